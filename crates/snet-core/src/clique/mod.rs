@@ -1,0 +1,1 @@
+//! S-cliques (placeholder while written).

@@ -1,0 +1,26 @@
+//! Coordinate frames of thesis §3.1: trilateration, local frames and frame transforms.
+//!
+//! Naming: `trilaterate_three` is the closed form from exactly three anchors (eq. 3.4–3.9),
+//! `multilaterate` the least-squares fix from n ≥ 3 anchors; [`LocalFrame`] builds the frame of
+//! eq. (3.10)–(3.11) from three pairwise distances; [`transform_from_two_points`] is the rigid
+//! transform of eq. (3.12)–(3.23) and [`compose_chain`] chains such transforms.
+//!
+//! Every function returns a [`GeometryError`] for degenerate input (collinear or coincident
+//! points, negative distances, violated triangle inequality) instead of a NaN or a panic.
+
+mod error;
+mod global;
+mod local;
+mod multilateration;
+mod transform;
+
+pub use error::GeometryError;
+pub use global::{Anchors3, trilaterate_three};
+pub use local::{Handedness, LocalFrame};
+pub use multilateration::{Fix, cramer_rao_rms, multilaterate, multilaterate_weighted};
+pub use transform::{compose_chain, transform_from_two_points};
+
+/// Relative tolerance of the collinearity tests: three points are collinear when twice their
+/// triangle's area is at most `COLLINEAR_TOL · L²`, with `L` the longest side. At this bound
+/// the 2×2 systems of eq. (3.8)–(3.9) lose about 10 of their 16 significant digits.
+pub const COLLINEAR_TOL: f64 = 1e-10;
