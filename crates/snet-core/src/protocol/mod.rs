@@ -1,1 +1,71 @@
-//! wip
+//! The S-Net message protocol of thesis §2.2 and its byte codec.
+//!
+//! # Wire layout
+//!
+//! | byte | content |
+//! |---|---|
+//! | 0 | header: bit 7 **N** new message (the thesis's "X" bit), bit 6 **K** sender kind (1 = s-element, 0 = robot), bits 5–0 reserved, always 0 |
+//! | 1–2 | sender ID, `u16` little-endian |
+//! | 3 | command: bit 7 reserved (0), bit 6 the table (1 = s-element command, must equal K), bits 5–0 the code |
+//! | 4 … n−2 | the command's fields, little-endian |
+//! | n−1 | CRC-8 of bytes 0 … n−2 (polynomial x⁸+x²+x+1 = 0x07, initial value 0, no reflection, no final xor: CRC-8/SMBUS) |
+//!
+//! The thesis puts the "X" bit in the command value (`X1000001`) and in the first byte; here it
+//! lives in the header only and the command byte keeps the remaining seven bits of the thesis's
+//! value, so robot commands are `0x00`–`0x07` and s-element commands `0x40`–`0x44`.
+//!
+//! | code | command | sender | fields (bytes) |
+//! |---|---|---|---|
+//! | `0x00` | reset | robot | — |
+//! | `0x01` | is anybody there | robot | — |
+//! | `0x02` | talk to origin | robot | 2× (s-element ID 2, x 2, y 2) |
+//! | `0x03` | talk to one | robot | count 1, count × s-element ID 2 |
+//! | `0x04` | local position | robot | origin ID 2, x 2, y 2 |
+//! | `0x05` | is home around | robot | — |
+//! | `0x06` | talk to black origin | robot | s-element ID 2 |
+//! | `0x07` | cooperation (robot → robot) | robot | robot ID 2, robot ID 2, distance 2, distance 2 |
+//! | `0x40` | reset | s-element | — |
+//! | `0x41` | range request | s-element | — |
+//! | `0x42` | range response | s-element | asking s-element ID 2, distance 2 |
+//! | `0x43` | origin assertion | s-element | — |
+//! | `0x44` | gradient to robot | s-element | robot ID 2, gradient x 2, gradient y 2 |
+//!
+//! The thesis leaves codes for "is home around", "talk to black origin" and the robot
+//! cooperation message open, and gives no byte count for the black origin's ID; the codes and
+//! the two-byte ID above are snet's choice.
+//!
+//! # Fixed point
+//!
+//! - positions ([`Coord`]): `i16` millimetres, resolution 1 mm, range ±32.767 m (a local
+//!   frame spans a few broadcast ranges, 1–2.5 m in §5);
+//! - distances ([`Distance`]): `u16` millimetres, resolution 1 mm, range 0–65.535 m;
+//! - gradients ([`GradientComponent`]): `i16` in units of 0.02 temperature units per metre,
+//!   range ±655.34 per m (the steepest slope of eq. 2.1 is `0.385·C`, so C ≤ 1700).
+//!
+//! Values are rounded to the nearest step; out-of-range or NaN values are an error when the
+//! fixed-point value is made, so an encoded message always holds exactly what it says.
+//!
+//! # Parity
+//!
+//! The CRC-8 trailer detects every single-bit error and every error of odd weight at any
+//! message length, and every burst of up to 8 bits; it detects every double-bit error in
+//! messages of up to 15 bytes (codewords up to 127 bits), which covers every command except
+//! talk-to-origin (17 bytes) and talk-to-one with five or more targets. The tests check all single-, double- and triple-bit errors of every
+//! command exhaustively and pin both facts. A corrupted message is discarded by the
+//! receiver and resent in the next period (§2.2 error model).
+
+mod codec;
+mod crc;
+mod fixed;
+mod message;
+
+pub use codec::{DecodeError, EncodeError, decode, encode, encode_into};
+pub use crc::crc8;
+pub use fixed::{Coord, Distance, FixedPointError, GradientComponent};
+pub use message::{Message, RobotCommand, SElementCommand};
+
+/// Bytes around the fields: header, two ID bytes, command byte, CRC byte.
+pub const OVERHEAD_BYTES: usize = 5;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,128 @@
+//! Fixed-point field types of the wire format (see the module docs for scales and ranges).
+
+use thiserror::Error;
+
+/// A value that has no fixed-point representation.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{what} = {value} is outside [{min}, {max}] or not a number")]
+pub struct FixedPointError {
+    /// Which kind of value.
+    pub what: &'static str,
+    /// The value given.
+    pub value: f64,
+    /// Smallest representable value.
+    pub min: f64,
+    /// Largest representable value.
+    pub max: f64,
+}
+
+fn quantise(value: f64, step: f64, min: i32, max: i32, what: &'static str) -> Result<i32, FixedPointError> {
+    let q = (value / step).round();
+    if q.is_nan() || q < f64::from(min) || q > f64::from(max) {
+        return Err(FixedPointError {
+            what,
+            value,
+            min: f64::from(min) * step,
+            max: f64::from(max) * step,
+        });
+    }
+    // In range by the check above, so the cast is exact.
+    Ok(q as i32)
+}
+
+/// A position coordinate: `i16` millimetres (±32.767 m, 1 mm resolution).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Coord(pub i16);
+
+impl Coord {
+    /// Metres per step.
+    pub const STEP: f64 = 1e-3;
+
+    /// Rounds `metres` to the nearest millimetre.
+    pub fn from_metres(metres: f64) -> Result<Self, FixedPointError> {
+        quantise(metres, Self::STEP, i16::MIN.into(), i16::MAX.into(), "coordinate (m)")
+            .map(|q| Self(q as i16))
+    }
+
+    /// The value in metres.
+    #[must_use]
+    pub fn metres(self) -> f64 {
+        f64::from(self.0) * Self::STEP
+    }
+}
+
+/// A distance: `u16` millimetres (0–65.535 m, 1 mm resolution).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Distance(pub u16);
+
+impl Distance {
+    /// Metres per step.
+    pub const STEP: f64 = 1e-3;
+
+    /// Rounds `metres` to the nearest millimetre.
+    pub fn from_metres(metres: f64) -> Result<Self, FixedPointError> {
+        quantise(metres, Self::STEP, 0, u16::MAX.into(), "distance (m)").map(|q| Self(q as u16))
+    }
+
+    /// The value in metres.
+    #[must_use]
+    pub fn metres(self) -> f64 {
+        f64::from(self.0) * Self::STEP
+    }
+}
+
+/// A gradient component: `i16` steps of 0.02 temperature units per metre (±655.34 per m).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct GradientComponent(pub i16);
+
+impl GradientComponent {
+    /// Temperature units per metre per step.
+    pub const STEP: f64 = 0.02;
+
+    /// Rounds `per_metre` to the nearest step.
+    pub fn from_per_metre(per_metre: f64) -> Result<Self, FixedPointError> {
+        quantise(per_metre, Self::STEP, i16::MIN.into(), i16::MAX.into(), "gradient (1/m)")
+            .map(|q| Self(q as i16))
+    }
+
+    /// The value in temperature units per metre.
+    #[must_use]
+    pub fn per_metre(self) -> f64 {
+        f64::from(self.0) * Self::STEP
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn rounding_to_nearest_millimetre() {
+        assert_eq!(Coord::from_metres(1.2344).expect("ok"), Coord(1234));
+        assert_eq!(Coord::from_metres(-1.2346).expect("ok"), Coord(-1235));
+        assert_relative_eq!(Coord(1500).metres(), 1.5);
+        assert_eq!(Distance::from_metres(2.5).expect("ok"), Distance(2500));
+        assert_eq!(GradientComponent::from_per_metre(-0.05).expect("ok").0, -3);
+    }
+
+    #[test]
+    fn range_limits() {
+        assert_eq!(Coord::from_metres(32.767).expect("ok"), Coord(i16::MAX));
+        assert!(Coord::from_metres(32.768).is_err());
+        assert!(Coord::from_metres(-32.7685).is_err());
+        assert!(Distance::from_metres(-0.001).is_err());
+        assert_eq!(Distance::from_metres(-0.0004).expect("rounds to 0"), Distance(0));
+        assert!(Distance::from_metres(65.6).is_err());
+        assert!(GradientComponent::from_per_metre(700.0).is_err());
+        assert!(Coord::from_metres(f64::NAN).is_err());
+        assert!(Distance::from_metres(f64::INFINITY).is_err());
+    }
+
+    #[test]
+    fn error_names_the_range() {
+        let e = Coord::from_metres(40.0).expect_err("out of range");
+        assert_relative_eq!(e.max, 32.767);
+        assert!(e.to_string().contains("coordinate"));
+    }
+}

@@ -1,0 +1,177 @@
+//! The messages of thesis §2.2, as typed values. The sender kind is part of the type: a robot
+//! can only send [`RobotCommand`]s and an s-element only [`SElementCommand`]s.
+
+use super::fixed::{Coord, Distance, GradientComponent};
+use crate::ids::{AgentId, RobotId, SElementId};
+
+/// Commands sent by a robot (to s-elements, or to robots for [`RobotCommand::Cooperation`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum RobotCommand {
+    /// `0000000`: reset all the s-elements.
+    Reset,
+    /// `0000001`: every s-element in range is asked to respond.
+    IsAnybodyThere,
+    /// `0000010`: talk to the origin of a local frame, giving two s-elements and their
+    /// positions in that local frame.
+    TalkToOrigin {
+        /// First s-element and its (x, y) in the local frame.
+        first: (SElementId, Coord, Coord),
+        /// Second s-element and its (x, y) in the local frame.
+        second: (SElementId, Coord, Coord),
+    },
+    /// `0000011`: talk to the listed s-elements separately (at most 255).
+    TalkToOne {
+        /// The s-elements addressed.
+        targets: Vec<SElementId>,
+    },
+    /// `0000100`: the robot's position in the local frame of `origin`, asking for the gradient.
+    LocalPosition {
+        /// Origin of the s-clique whose frame the position is in.
+        origin: SElementId,
+        /// x in that local frame.
+        x: Coord,
+        /// y in that local frame.
+        y: Coord,
+    },
+    /// `0000101`: is the home beacon around (back-and-forth, §4.2).
+    IsHomeAround,
+    /// `0000110`: talk to the origin of a black stripe (§4.2).
+    TalkToBlackOrigin {
+        /// The s-element addressed.
+        target: SElementId,
+    },
+    /// `0000111`: robot-to-robot cooperation message (§2.2, last robot table).
+    Cooperation {
+        /// First cooperating robot.
+        first: RobotId,
+        /// Second cooperating robot.
+        second: RobotId,
+        /// Distance to the first robot.
+        distance_first: Distance,
+        /// Distance to the second robot.
+        distance_second: Distance,
+    },
+}
+
+/// Commands sent by an s-element (to s-elements, or to a robot for the gradient).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SElementCommand {
+    /// `1000000`: reset all s-elements.
+    Reset,
+    /// `1000001`: range request: every s-element in range responds so distances can be measured.
+    RangeRequest,
+    /// `1000010`: response to the range request of `asked`.
+    RangeResponse {
+        /// The s-element whose request is answered.
+        asked: SElementId,
+        /// The measured distance to it.
+        distance: Distance,
+    },
+    /// `1000011`: the sender asserts it is the origin of an s-clique.
+    OriginAssertion,
+    /// `1000100`: the origin gives a robot the gradient at its position (local frame).
+    Gradient {
+        /// The robot addressed.
+        robot: RobotId,
+        /// Gradient x component in the local frame.
+        gx: GradientComponent,
+        /// Gradient y component in the local frame.
+        gy: GradientComponent,
+    },
+}
+
+/// One message: the header's new-message bit, the sender and its command.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Message {
+    /// Sent by a robot.
+    Robot {
+        /// The header's N bit: a new message this period (§2.2 "X" bit).
+        new: bool,
+        /// Sender.
+        sender: RobotId,
+        /// What it says.
+        command: RobotCommand,
+    },
+    /// Sent by an s-element.
+    SElement {
+        /// The header's N bit.
+        new: bool,
+        /// Sender.
+        sender: SElementId,
+        /// What it says.
+        command: SElementCommand,
+    },
+}
+
+impl Message {
+    /// The sender.
+    #[must_use]
+    pub fn sender(&self) -> AgentId {
+        match self {
+            Self::Robot { sender, .. } => AgentId::Robot(*sender),
+            Self::SElement { sender, .. } => AgentId::SElement(*sender),
+        }
+    }
+
+    /// The header's new-message bit.
+    #[must_use]
+    pub fn is_new(&self) -> bool {
+        match self {
+            Self::Robot { new, .. } | Self::SElement { new, .. } => *new,
+        }
+    }
+}
+
+impl RobotCommand {
+    /// The low six bits of the command byte.
+    #[must_use]
+    pub fn code(&self) -> u8 {
+        match self {
+            Self::Reset => 0,
+            Self::IsAnybodyThere => 1,
+            Self::TalkToOrigin { .. } => 2,
+            Self::TalkToOne { .. } => 3,
+            Self::LocalPosition { .. } => 4,
+            Self::IsHomeAround => 5,
+            Self::TalkToBlackOrigin { .. } => 6,
+            Self::Cooperation { .. } => 7,
+        }
+    }
+
+    /// Bytes of the command's fields.
+    #[must_use]
+    pub fn field_len(&self) -> usize {
+        match self {
+            Self::Reset | Self::IsAnybodyThere | Self::IsHomeAround => 0,
+            Self::TalkToOrigin { .. } => 12,
+            Self::TalkToOne { targets } => 1 + 2 * targets.len(),
+            Self::LocalPosition { .. } => 6,
+            Self::TalkToBlackOrigin { .. } => 2,
+            Self::Cooperation { .. } => 8,
+        }
+    }
+}
+
+impl SElementCommand {
+    /// The low six bits of the command byte.
+    #[must_use]
+    pub fn code(&self) -> u8 {
+        match self {
+            Self::Reset => 0,
+            Self::RangeRequest => 1,
+            Self::RangeResponse { .. } => 2,
+            Self::OriginAssertion => 3,
+            Self::Gradient { .. } => 4,
+        }
+    }
+
+    /// Bytes of the command's fields.
+    #[must_use]
+    pub fn field_len(&self) -> usize {
+        match self {
+            Self::Reset | Self::RangeRequest | Self::OriginAssertion => 0,
+            Self::RangeResponse { .. } => 4,
+            Self::Gradient { .. } => 6,
+        }
+    }
+}

@@ -1,0 +1,415 @@
+//! Codec tests: golden byte vectors, round trips, error detection, robustness.
+
+use super::*;
+use crate::ids::{RobotId, SElementId};
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn hex(s: &str) -> Vec<u8> {
+    s.split_whitespace()
+        .map(|b| u8::from_str_radix(b, 16).expect("hex byte"))
+        .collect()
+}
+
+fn m(metres: f64) -> Coord {
+    Coord::from_metres(metres).expect("in range")
+}
+
+/// Golden vectors, CRCs computed by an independent CRC-8/SMBUS implementation.
+fn golden() -> Vec<(Message, Vec<u8>)> {
+    vec![
+        (
+            Message::SElement {
+                new: true,
+                sender: SElementId(0x0102),
+                command: SElementCommand::RangeRequest,
+            },
+            hex("C0 02 01 41 A9"),
+        ),
+        (
+            Message::Robot {
+                new: false,
+                sender: RobotId(7),
+                command: RobotCommand::LocalPosition {
+                    origin: SElementId(0x0203),
+                    x: m(1.5),
+                    y: m(-0.25),
+                },
+            },
+            hex("00 07 00 04 03 02 DC 05 06 FF CA"),
+        ),
+        (
+            Message::SElement {
+                new: true,
+                sender: SElementId(9),
+                command: SElementCommand::Gradient {
+                    robot: RobotId(3),
+                    gx: GradientComponent::from_per_metre(0.5).expect("ok"),
+                    gy: GradientComponent::from_per_metre(-1.0).expect("ok"),
+                },
+            },
+            hex("C0 09 00 44 03 00 19 00 CE FF 30"),
+        ),
+        (
+            Message::Robot {
+                new: true,
+                sender: RobotId(1),
+                command: RobotCommand::TalkToOne {
+                    targets: vec![SElementId(5), SElementId(6)],
+                },
+            },
+            hex("80 01 00 03 02 05 00 06 00 A8"),
+        ),
+        (
+            Message::Robot {
+                new: true,
+                sender: RobotId(2),
+                command: RobotCommand::Cooperation {
+                    first: RobotId(3),
+                    second: RobotId(4),
+                    distance_first: Distance::from_metres(1.0).expect("ok"),
+                    distance_second: Distance::from_metres(2.0).expect("ok"),
+                },
+            },
+            hex("80 02 00 07 03 00 04 00 E8 03 D0 07 4B"),
+        ),
+        (
+            Message::Robot {
+                new: false,
+                sender: RobotId(5),
+                command: RobotCommand::TalkToOrigin {
+                    first: (SElementId(10), m(1.0), m(0.5)),
+                    second: (SElementId(11), m(-1.0), m(0.0)),
+                },
+            },
+            hex("00 05 00 02 0A 00 E8 03 F4 01 0B 00 18 FC 00 00 EB"),
+        ),
+    ]
+}
+
+/// One message of every command, with arbitrary field values.
+fn every_command() -> Vec<Message> {
+    let r = |command| Message::Robot {
+        new: true,
+        sender: RobotId(0xBEEF),
+        command,
+    };
+    let s = |command| Message::SElement {
+        new: false,
+        sender: SElementId(0x1234),
+        command,
+    };
+    vec![
+        r(RobotCommand::Reset),
+        r(RobotCommand::IsAnybodyThere),
+        r(RobotCommand::TalkToOrigin {
+            first: (SElementId(1), Coord(-3), Coord(4)),
+            second: (SElementId(2), Coord(i16::MIN), Coord(i16::MAX)),
+        }),
+        r(RobotCommand::TalkToOne {
+            targets: vec![SElementId(1), SElementId(65535), SElementId(3)],
+        }),
+        r(RobotCommand::LocalPosition {
+            origin: SElementId(77),
+            x: Coord(1),
+            y: Coord(-1),
+        }),
+        r(RobotCommand::IsHomeAround),
+        r(RobotCommand::TalkToBlackOrigin {
+            target: SElementId(9),
+        }),
+        r(RobotCommand::Cooperation {
+            first: RobotId(1),
+            second: RobotId(2),
+            distance_first: Distance(3),
+            distance_second: Distance(u16::MAX),
+        }),
+        s(SElementCommand::Reset),
+        s(SElementCommand::RangeRequest),
+        s(SElementCommand::RangeResponse {
+            asked: SElementId(5),
+            distance: Distance(2500),
+        }),
+        s(SElementCommand::OriginAssertion),
+        s(SElementCommand::Gradient {
+            robot: RobotId(4),
+            gx: GradientComponent(-7),
+            gy: GradientComponent(8),
+        }),
+    ]
+}
+
+#[test]
+fn golden_byte_vectors() {
+    for (msg, bytes) in golden() {
+        assert_eq!(encode(&msg).expect("encodable"), bytes, "{msg:?}");
+        assert_eq!(decode(&bytes).expect("valid"), msg);
+    }
+}
+
+#[test]
+fn every_command_round_trips() {
+    for msg in every_command() {
+        let bytes = encode(&msg).expect("encodable");
+        let len = match &msg {
+            Message::Robot { command, .. } => command.field_len(),
+            Message::SElement { command, .. } => command.field_len(),
+        };
+        assert_eq!(bytes.len(), OVERHEAD_BYTES + len);
+        assert_eq!(decode(&bytes), Ok(msg));
+    }
+}
+
+#[test]
+fn header_bits() {
+    for msg in every_command() {
+        let b = encode(&msg).expect("encodable");
+        assert_eq!(b[0] & 0x80 != 0, msg.is_new());
+        assert_eq!(b[0] & 0x40 != 0, matches!(msg, Message::SElement { .. }));
+        assert_eq!(b[0] & 0x3F, 0, "reserved header bits");
+        assert_eq!(b[3] & 0x80, 0, "reserved command bit");
+    }
+}
+
+#[test]
+fn too_many_targets() {
+    let msg = Message::Robot {
+        new: true,
+        sender: RobotId(1),
+        command: RobotCommand::TalkToOne {
+            targets: vec![SElementId(0); 256],
+        },
+    };
+    assert_eq!(encode(&msg), Err(EncodeError::TooManyTargets(256)));
+    let ok = Message::Robot {
+        new: true,
+        sender: RobotId(1),
+        command: RobotCommand::TalkToOne {
+            targets: vec![SElementId(0); 255],
+        },
+    };
+    let b = encode(&ok).expect("255 fits");
+    assert_eq!(decode(&b), Ok(ok));
+}
+
+/// Re-seals `body` with a correct CRC, to reach the checks after the parity check.
+fn sealed(body: &[u8]) -> Vec<u8> {
+    let mut v = body.to_vec();
+    v.push(crc8(body));
+    v
+}
+
+#[test]
+fn typed_errors() {
+    assert!(matches!(decode(&[]), Err(DecodeError::TooShort { got: 0, .. })));
+    assert!(matches!(decode(&[0xC0, 1, 0]), Err(DecodeError::TooShort { got: 3, .. })));
+    assert!(matches!(
+        decode(&hex("C0 02 01 41 AA")),
+        Err(DecodeError::Parity { trailer: 0xAA, computed: 0xA9 })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("C1 02 01 41"))),
+        Err(DecodeError::ReservedBits { .. })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("C0 02 01 C1"))),
+        Err(DecodeError::ReservedBits { .. })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("C0 02 01 01"))),
+        Err(DecodeError::SenderMismatch { selement_sender: true, .. })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("80 02 01 41"))),
+        Err(DecodeError::SenderMismatch { selement_sender: false, .. })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("C0 02 01 45"))),
+        Err(DecodeError::UnknownCommand(0x45))
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("80 02 01 08"))),
+        Err(DecodeError::UnknownCommand(0x08))
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("C0 02 01 41 00"))),
+        Err(DecodeError::FieldLength { expected: 0, got: 1, .. })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("C0 02 01 42 01 00 02"))),
+        Err(DecodeError::FieldLength { expected: 4, got: 3, .. })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("80 02 01 03 02 05 00"))),
+        Err(DecodeError::FieldLength { expected: 5, got: 3, .. })
+    ));
+    assert!(matches!(
+        decode(&sealed(&hex("80 02 01 03"))),
+        Err(DecodeError::FieldLength { expected: 1, got: 0, .. })
+    ));
+}
+
+fn flip(bytes: &[u8], bits: &[usize]) -> Vec<u8> {
+    let mut v = bytes.to_vec();
+    for &b in bits {
+        v[b / 8] ^= 1 << (b % 8);
+    }
+    v
+}
+
+/// Messages up to this many bytes (CRC included) have every double-bit error detected.
+const DOUBLE_BIT_MAX_BYTES: usize = 15;
+
+/// Every single- and triple-bit error of every command is detected (CRC-8 0x07 has the factor
+/// x + 1, so all odd-weight errors are caught), and every double-bit error of messages up to
+/// [`DOUBLE_BIT_MAX_BYTES`] (127-bit codewords are the limit of x⁸+x²+x+1); longer messages
+/// (talk-to-origin, 17 bytes; talk-to-one with ≥ 5 targets) have undetectable double-bit
+/// patterns, which the test also pins.
+#[test]
+fn parity_detects_all_one_two_and_three_bit_errors() {
+    let mut checked = 0u64;
+    let mut long_undetected = 0u64;
+    let four = Message::Robot {
+        new: true,
+        sender: RobotId(3),
+        command: RobotCommand::TalkToOne {
+            targets: (1..=4).map(SElementId).collect(),
+        },
+    };
+    let all = every_command().into_iter().chain(golden().into_iter().map(|g| g.0));
+    for msg in all.chain([four]) {
+        let b = encode(&msg).expect("encodable");
+        let n = b.len() * 8;
+        for i in 0..n {
+            assert!(decode(&flip(&b, &[i])).is_err(), "1-bit {i} of {msg:?}");
+            for j in i + 1..n {
+                let detected = decode(&flip(&b, &[i, j])).is_err();
+                if b.len() <= DOUBLE_BIT_MAX_BYTES {
+                    assert!(detected, "2-bit {i},{j} of {msg:?}");
+                } else if !detected {
+                    long_undetected += 1;
+                }
+                for k in j + 1..n {
+                    let f = flip(&b, &[i, j, k]);
+                    assert!(matches!(decode(&f), Err(DecodeError::Parity { .. })), "3-bit");
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 100_000, "{checked}");
+    assert!(long_undetected > 0, "messages over 15 bytes: the documented double-bit gap is gone");
+}
+
+/// The always-on robustness test: 10⁶ random and bit-flipped buffers never make `decode`
+/// panic, and whatever decodes re-encodes to the same bytes.
+#[test]
+fn decoder_survives_a_million_buffers() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5e7);
+    let valid: Vec<Vec<u8>> = every_command()
+        .iter()
+        .map(|m| encode(m).expect("encodable"))
+        .collect();
+    let mut decoded = 0u32;
+    let mut buf = Vec::with_capacity(64);
+    for i in 0..1_000_000u32 {
+        buf.clear();
+        if i % 2 == 0 {
+            let len = rng.random_range(0..40usize);
+            buf.extend((0..len).map(|_| rng.random::<u8>()));
+        } else {
+            buf.extend_from_slice(&valid[rng.random_range(0..valid.len())]);
+            let flips = rng.random_range(1..=8usize);
+            for _ in 0..flips {
+                let bit = rng.random_range(0..buf.len() * 8);
+                buf[bit / 8] ^= 1 << (bit % 8);
+            }
+            if rng.random_bool(0.1) {
+                let cut = rng.random_range(0..buf.len());
+                buf.truncate(cut);
+            }
+        }
+        if let Ok(msg) = decode(&buf) {
+            decoded += 1;
+            assert_eq!(encode(&msg).expect("decoded messages encode"), buf);
+        }
+    }
+    // About 1/256 of random buffers pass the CRC; few of those are well formed.
+    assert!(decoded < 20_000, "{decoded}");
+}
+
+fn arb_coord() -> impl Strategy<Value = Coord> {
+    any::<i16>().prop_map(Coord)
+}
+
+fn arb_message() -> impl Strategy<Value = Message> {
+    let sid = || any::<u16>().prop_map(SElementId);
+    let rid = || any::<u16>().prop_map(RobotId);
+    let robot_cmd = prop_oneof![
+        Just(RobotCommand::Reset),
+        Just(RobotCommand::IsAnybodyThere),
+        Just(RobotCommand::IsHomeAround),
+        (sid(), arb_coord(), arb_coord(), sid(), arb_coord(), arb_coord()).prop_map(
+            |(a, ax, ay, b, bx, by)| RobotCommand::TalkToOrigin {
+                first: (a, ax, ay),
+                second: (b, bx, by),
+            }
+        ),
+        proptest::collection::vec(sid(), 0..=255)
+            .prop_map(|targets| RobotCommand::TalkToOne { targets }),
+        (sid(), arb_coord(), arb_coord())
+            .prop_map(|(origin, x, y)| RobotCommand::LocalPosition { origin, x, y }),
+        sid().prop_map(|target| RobotCommand::TalkToBlackOrigin { target }),
+        (rid(), rid(), any::<u16>(), any::<u16>()).prop_map(|(first, second, a, b)| {
+            RobotCommand::Cooperation {
+                first,
+                second,
+                distance_first: Distance(a),
+                distance_second: Distance(b),
+            }
+        }),
+    ];
+    let s_cmd = prop_oneof![
+        Just(SElementCommand::Reset),
+        Just(SElementCommand::RangeRequest),
+        Just(SElementCommand::OriginAssertion),
+        (sid(), any::<u16>()).prop_map(|(asked, d)| SElementCommand::RangeResponse {
+            asked,
+            distance: Distance(d),
+        }),
+        (rid(), any::<i16>(), any::<i16>()).prop_map(|(robot, x, y)| SElementCommand::Gradient {
+            robot,
+            gx: GradientComponent(x),
+            gy: GradientComponent(y),
+        }),
+    ];
+    prop_oneof![
+        (any::<bool>(), rid(), robot_cmd)
+            .prop_map(|(new, sender, command)| Message::Robot { new, sender, command }),
+        (any::<bool>(), sid(), s_cmd)
+            .prop_map(|(new, sender, command)| Message::SElement { new, sender, command }),
+    ]
+}
+
+proptest! {
+    #[test]
+    fn round_trip(msg in arb_message()) {
+        let bytes = encode(&msg);
+        prop_assert!(bytes.is_ok());
+        let bytes = bytes.unwrap_or_default();
+        prop_assert_eq!(decode(&bytes), Ok(msg));
+    }
+
+    #[test]
+    fn decode_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
+        let _ = decode(&bytes);
+    }
+
+    #[test]
+    fn single_bit_errors_are_detected(msg in arb_message(), bit in any::<prop::sample::Index>()) {
+        let bytes = encode(&msg).unwrap_or_default();
+        let i = bit.index(bytes.len() * 8);
+        prop_assert!(decode(&flip(&bytes, &[i])).is_err());
+    }
+}
