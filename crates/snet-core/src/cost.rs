@@ -166,7 +166,11 @@ impl CostModel {
     /// The coefficient `c* = (C_s(A) − C_s(B)) / (P(B) − P(A))`, `P = tᵏ + dᵏ`, at which the
     /// two systems cost the same in one case (`a_t = a_d = c`). `None` when their performance
     /// terms are equal (then the coefficient never changes the winner).
-    pub fn break_even_coefficient(&self, a: &Outcome, b: &Outcome) -> Result<Option<f64>, CostError> {
+    pub fn break_even_coefficient(
+        &self,
+        a: &Outcome,
+        b: &Outcome,
+    ) -> Result<Option<f64>, CostError> {
         let unit = self.with_coefficient(1.0)?;
         let dp = unit.performance(b)? - unit.performance(a)?;
         if dp == 0.0 {
@@ -220,10 +224,27 @@ mod tests {
         let b = [plain(60.0, 60.0), plain(30.0, 30.0), plain(25.0, 25.0)];
         let m = model(Exponent::Linear);
         // Break-even: 200/100 = 2, 200/20 = 10, and none in case 3 (A is slower: negative c*).
-        assert_relative_eq!(m.break_even_coefficient(&a[0], &b[0]).expect("ok").expect("some"), 2.0);
-        assert_relative_eq!(m.break_even_coefficient(&a[1], &b[1]).expect("ok").expect("some"), 10.0);
-        assert!(m.break_even_coefficient(&a[2], &b[2]).expect("ok").expect("some") < 0.0);
-        let curve = m.share_curve(&[0.0, 1.0, 2.0, 2.5, 10.0, 11.0, 1e6], &a, &b).expect("ok");
+        assert_relative_eq!(
+            m.break_even_coefficient(&a[0], &b[0])
+                .expect("ok")
+                .expect("some"),
+            2.0
+        );
+        assert_relative_eq!(
+            m.break_even_coefficient(&a[1], &b[1])
+                .expect("ok")
+                .expect("some"),
+            10.0
+        );
+        assert!(
+            m.break_even_coefficient(&a[2], &b[2])
+                .expect("ok")
+                .expect("some")
+                < 0.0
+        );
+        let curve = m
+            .share_curve(&[0.0, 1.0, 2.0, 2.5, 10.0, 11.0, 1e6], &a, &b)
+            .expect("ok");
         let shares: Vec<f64> = curve.iter().map(|&(_, s)| s).collect();
         let third = 1.0 / 3.0;
         let expect = [0.0, 0.0, 0.0, third, third, 2.0 * third, 2.0 * third];
@@ -236,8 +257,12 @@ mod tests {
     fn quadratic_threshold_is_lower_for_long_tasks() {
         let a = [snet(10.0, 10.0)];
         let b = [plain(20.0, 20.0)];
-        let lin = model(Exponent::Linear).break_even_coefficient(&a[0], &b[0]).expect("ok");
-        let quad = model(Exponent::Quadratic).break_even_coefficient(&a[0], &b[0]).expect("ok");
+        let lin = model(Exponent::Linear)
+            .break_even_coefficient(&a[0], &b[0])
+            .expect("ok");
+        let quad = model(Exponent::Quadratic)
+            .break_even_coefficient(&a[0], &b[0])
+            .expect("ok");
         // 200/20 = 10 versus 200/600.
         assert_relative_eq!(lin.expect("some"), 10.0);
         assert_relative_eq!(quad.expect("some"), 200.0 / 600.0);
@@ -246,7 +271,10 @@ mod tests {
     #[test]
     fn equal_performance_has_no_break_even() {
         let m = model(Exponent::Linear);
-        assert_eq!(m.break_even_coefficient(&snet(5.0, 5.0), &plain(5.0, 5.0)), Ok(None));
+        assert_eq!(
+            m.break_even_coefficient(&snet(5.0, 5.0), &plain(5.0, 5.0)),
+            Ok(None)
+        );
     }
 
     #[test]

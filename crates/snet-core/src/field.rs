@@ -144,10 +144,7 @@ impl SourceField {
     /// Temperature at `p`: the maximum over the sources (0 with none).
     #[must_use]
     pub fn value(&self, p: &Point) -> f64 {
-        self.sources
-            .iter()
-            .map(|s| s.value(p))
-            .fold(0.0, f64::max)
+        self.sources.iter().map(|s| s.value(p)).fold(0.0, f64::max)
     }
 
     /// Gradient at `p`: that of the dominant source. Where two sources tie the maximum is not
@@ -190,9 +187,17 @@ mod tests {
     #[test]
     fn unit_distance_is_c_over_sqrt2() {
         let s = src(3.0, 2.0, 10.0);
-        assert_relative_eq!(s.value(&Point::new(4.0, 2.0)), 10.0 / 2f64.sqrt(), epsilon = 1e-15);
+        assert_relative_eq!(
+            s.value(&Point::new(4.0, 2.0)),
+            10.0 / 2f64.sqrt(),
+            epsilon = 1e-15
+        );
         // Thesis §5.1 setup: source at (3, 2), robot at the origin, r² = 13.
-        assert_relative_eq!(s.value(&Point::origin()), 10.0 / 14f64.sqrt(), epsilon = 1e-15);
+        assert_relative_eq!(
+            s.value(&Point::origin()),
+            10.0 / 14f64.sqrt(),
+            epsilon = 1e-15
+        );
     }
 
     #[test]
@@ -215,7 +220,11 @@ mod tests {
         let r = 1.0;
         let eq_4_2 = -10.0 * p.x / (r * (1.0 + r) * (1.0 + r));
         let fd = central_difference(|q| s.value(q), &p);
-        assert!((eq_4_2 - fd.x).abs() > 0.5, "eq. 4.2 {eq_4_2} vs fd {}", fd.x);
+        assert!(
+            (eq_4_2 - fd.x).abs() > 0.5,
+            "eq. 4.2 {eq_4_2} vs fd {}",
+            fd.x
+        );
         assert_relative_eq!(s.gradient(&p).x, fd.x, epsilon = FD_TOL);
     }
 

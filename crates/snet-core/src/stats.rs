@@ -73,7 +73,10 @@ impl Summary {
     /// The two-sided Student-t confidence interval for the mean at `level` (e.g. 0.90).
     pub fn confidence_interval(&self, level: f64) -> Result<ConfidenceInterval, StatsError> {
         if self.n < 2 {
-            return Err(StatsError::TooFewSamples { got: self.n, need: 2 });
+            return Err(StatsError::TooFewSamples {
+                got: self.n,
+                need: 2,
+            });
         }
         let t = t_quantile(self.n - 1, level)?;
         let half_width = t * (self.variance / self.n as f64).sqrt();
@@ -142,8 +145,10 @@ pub fn t_quantile(dof: usize, level: f64) -> Result<f64, StatsError> {
     if dof == 0 {
         return Err(StatsError::TooFewSamples { got: 1, need: 2 });
     }
-    let dist = StudentsT::new(0.0, 1.0, dof as f64)
-        .map_err(|_| StatsError::TooFewSamples { got: dof + 1, need: 2 })?;
+    let dist = StudentsT::new(0.0, 1.0, dof as f64).map_err(|_| StatsError::TooFewSamples {
+        got: dof + 1,
+        need: 2,
+    })?;
     Ok(dist.inverse_cdf(0.5 + level / 2.0))
 }
 
@@ -163,11 +168,23 @@ mod tests {
 
     #[test]
     fn table_values() {
-        assert_relative_eq!(t_quantile(1, 0.95).expect("ok"), 12.706, epsilon = TABLE_TOL);
+        assert_relative_eq!(
+            t_quantile(1, 0.95).expect("ok"),
+            12.706,
+            epsilon = TABLE_TOL
+        );
         assert_relative_eq!(t_quantile(4, 0.99).expect("ok"), 4.604, epsilon = TABLE_TOL);
-        assert_relative_eq!(t_quantile(29, 0.95).expect("ok"), 2.045, epsilon = TABLE_TOL);
+        assert_relative_eq!(
+            t_quantile(29, 0.95).expect("ok"),
+            2.045,
+            epsilon = TABLE_TOL
+        );
         // Large dof approaches the normal quantile 1.645.
-        assert_relative_eq!(t_quantile(100_000, 0.90).expect("ok"), 1.6449, epsilon = TABLE_TOL);
+        assert_relative_eq!(
+            t_quantile(100_000, 0.90).expect("ok"),
+            1.6449,
+            epsilon = TABLE_TOL
+        );
     }
 
     #[test]
@@ -175,7 +192,11 @@ mod tests {
         let x = [2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0];
         assert_relative_eq!(mean(&x).expect("ok"), 5.0);
         // Σ(x − 5)² = 32, n − 1 = 7.
-        assert_relative_eq!(sample_variance(&x).expect("ok"), 32.0 / 7.0, epsilon = 1e-12);
+        assert_relative_eq!(
+            sample_variance(&x).expect("ok"),
+            32.0 / 7.0,
+            epsilon = 1e-12
+        );
     }
 
     #[test]
@@ -198,7 +219,10 @@ mod tests {
 
     #[test]
     fn bad_input() {
-        assert_eq!(mean(&[]), Err(StatsError::TooFewSamples { got: 0, need: 1 }));
+        assert_eq!(
+            mean(&[]),
+            Err(StatsError::TooFewSamples { got: 0, need: 1 })
+        );
         assert!(sample_variance(&[1.0]).is_err());
         assert!(confidence_interval(&[1.0], 0.9).is_err());
         assert!(matches!(

@@ -107,7 +107,11 @@ mod tests {
 
     #[test]
     fn unit_triangle() {
-        let a = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
+        let a = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+        ];
         let p = Point::new(0.3, 0.4);
         let d = a.map(|q| dist(&q, &p));
         let got = trilaterate_three(&a, d).expect("non-collinear");
@@ -130,14 +134,22 @@ mod tests {
 
     #[test]
     fn point_on_an_anchor() {
-        let a = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
+        let a = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+        ];
         let got = trilaterate_three(&a, [0.0, 1.0, 1.0]).expect("ok");
         assert_relative_eq!(got, a[0], epsilon = EXACT_TOL);
     }
 
     #[test]
     fn collinear_anchors() {
-        let a = [Point::new(0.0, 0.0), Point::new(1.0, 1.0), Point::new(2.0, 2.0)];
+        let a = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(2.0, 2.0),
+        ];
         assert!(matches!(
             trilaterate_three(&a, [1.0, 1.0, 1.0]),
             Err(GeometryError::CollinearAnchors { .. })
@@ -146,7 +158,11 @@ mod tests {
 
     #[test]
     fn coincident_anchors() {
-        let a = [Point::new(1.0, 1.0), Point::new(1.0, 1.0), Point::new(0.0, 2.0)];
+        let a = [
+            Point::new(1.0, 1.0),
+            Point::new(1.0, 1.0),
+            Point::new(0.0, 2.0),
+        ];
         assert!(matches!(
             Anchors3::new(&a),
             Err(GeometryError::CollinearAnchors { .. })
@@ -155,7 +171,11 @@ mod tests {
 
     #[test]
     fn negative_and_nan_distances() {
-        let a = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
+        let a = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+        ];
         assert!(matches!(
             trilaterate_three(&a, [-1.0, 1.0, 1.0]),
             Err(GeometryError::BadDistance { .. })
@@ -176,7 +196,7 @@ mod tests {
         #[test]
         fn random_triples_trilaterate_exactly(
             ax in -50.0..50.0f64, ay in -50.0..50.0f64,
-            r in 0.5..10.0f64, t1 in 0.0..6.283f64, t2 in 0.6..2.5f64,
+            r in 0.5..10.0f64, t1 in 0.0..std::f64::consts::TAU, t2 in 0.6..2.5f64,
             r2 in 0.5..10.0f64,
             px in -20.0..20.0f64, py in -20.0..20.0f64,
         ) {

@@ -161,7 +161,11 @@ mod tests {
     #[test]
     fn equilateral() {
         let f = LocalFrame::from_distances(2.0, 2.0, 2.0).expect("valid");
-        assert_relative_eq!(f.points()[2], Point::new(1.0, 3f64.sqrt()), epsilon = EXACT_TOL);
+        assert_relative_eq!(
+            f.points()[2],
+            Point::new(1.0, 3f64.sqrt()),
+            epsilon = EXACT_TOL
+        );
     }
 
     #[test]
@@ -216,7 +220,7 @@ mod tests {
         /// its world coordinates under one rigid motion (plus a mirror when p₃ is clockwise).
         #[test]
         fn frame_round_trip(
-            p1x in -20.0..20.0f64, p1y in -20.0..20.0f64, r12 in 0.5..3.0f64, th in 0.0..6.283f64,
+            p1x in -20.0..20.0f64, p1y in -20.0..20.0f64, r12 in 0.5..3.0f64, th in 0.0..std::f64::consts::TAU,
             a3 in 0.5..2.6f64, r13 in 0.5..3.0f64, cw in any::<bool>(),
             qx in -3.0..3.0f64, qy in -3.0..3.0f64,
         ) {

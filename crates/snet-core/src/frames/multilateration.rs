@@ -89,7 +89,7 @@ pub fn cramer_rao_rms(anchors: &[Point], point: &Point, sigma: f64) -> Result<f6
 fn invert(m: &Matrix2<f64>) -> Option<Matrix2<f64>> {
     let det = m.determinant();
     let tr = m.trace();
-    if !(det > SINGULAR_TOL * tr * tr) {
+    if det.is_nan() || det <= SINGULAR_TOL * tr * tr {
         return None;
     }
     Some(Matrix2::new(m[(1, 1)], -m[(0, 1)], -m[(1, 0)], m[(0, 0)]) / det)
@@ -261,7 +261,9 @@ mod tests {
 
     #[test]
     fn collinear_anchors() {
-        let a: Vec<Point> = (0..5).map(|i| Point::new(i as f64, 2.0 * i as f64)).collect();
+        let a: Vec<Point> = (0..5)
+            .map(|i| Point::new(i as f64, 2.0 * i as f64))
+            .collect();
         assert!(matches!(
             multilaterate(&a, &[1.0; 5]),
             Err(GeometryError::CollinearAnchors { .. })
@@ -270,7 +272,11 @@ mod tests {
 
     #[test]
     fn bad_sigma() {
-        let a = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
+        let a = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+        ];
         assert!(multilaterate_weighted(&a, &[1.0; 3], &[1.0, 0.0, 1.0]).is_err());
         assert!(multilaterate_weighted(&a, &[1.0; 3], &[1.0]).is_err());
     }
@@ -285,11 +291,21 @@ mod tests {
             Point::new(-1.0, -1.0),
             Point::new(1.0, -1.0),
         ];
-        assert_relative_eq!(cramer_rao_rms(&a, &Point::origin(), 0.5).expect("ok"), 0.5, epsilon = 1e-12);
+        assert_relative_eq!(
+            cramer_rao_rms(&a, &Point::origin(), 0.5).expect("ok"),
+            0.5,
+            epsilon = 1e-12
+        );
     }
 
     /// RMS error over `draws` noisy draws of the same geometry: (LSQ, three-anchor closed form).
-    fn monte_carlo(anchors: &[Point], p: &Point, sigma: f64, draws: usize, seed: u64) -> (f64, f64) {
+    fn monte_carlo(
+        anchors: &[Point],
+        p: &Point,
+        sigma: f64,
+        draws: usize,
+        seed: u64,
+    ) -> (f64, f64) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let noise = Normal::new(0.0, sigma).expect("sigma > 0");
         let three = [anchors[0], anchors[1], anchors[2]];
@@ -327,7 +343,9 @@ mod tests {
             let (lsq, cf) = monte_carlo(&a, &p, sigma, 4000, n as u64);
             let crb = cramer_rao_rms(&a, &p, sigma).expect("ok");
             let ratio = lsq / crb;
-            eprintln!("n = {n}: RMS lsq {lsq:.5} m, CRB {crb:.5} m, ratio {ratio:.3}; 3-anchor closed form {cf:.5} m");
+            eprintln!(
+                "n = {n}: RMS lsq {lsq:.5} m, CRB {crb:.5} m, ratio {ratio:.3}; 3-anchor closed form {cf:.5} m"
+            );
             assert!(ratio <= CRB_RATIO_MAX, "n = {n}: ratio {ratio}");
             assert!(lsq <= cf, "n = {n}: lsq {lsq} worse than closed form {cf}");
         }
@@ -348,7 +366,7 @@ mod tests {
     proptest! {
         #[test]
         fn exact_distances_any_count(
-            n in 3usize..12, phase in 0.0..6.28f64, r in 0.5..5.0f64,
+            n in 3usize..12, phase in 0.0..std::f64::consts::TAU, r in 0.5..5.0f64,
             px in -1.0..1.0f64, py in -1.0..1.0f64,
         ) {
             let a = ring(n, Point::new(3.0, -2.0), r, phase);

@@ -68,7 +68,11 @@ mod tests {
         )
         .expect("ok");
         assert_relative_eq!(t.rotation.angle(), 0.0, epsilon = EXACT_TOL);
-        assert_relative_eq!(t.translation.vector, Vector::new(1.0, 2.0), epsilon = EXACT_TOL);
+        assert_relative_eq!(
+            t.translation.vector,
+            Vector::new(1.0, 2.0),
+            epsilon = EXACT_TOL
+        );
     }
 
     #[test]
@@ -79,8 +83,16 @@ mod tests {
             [Point::new(0.0, 0.0), Point::new(1.0, 0.0)],
         )
         .expect("ok");
-        assert_relative_eq!(t.rotation.angle(), std::f64::consts::FRAC_PI_2, epsilon = EXACT_TOL);
-        assert_relative_eq!(t * Point::new(2.0, 0.0), Point::new(0.0, 2.0), epsilon = EXACT_TOL);
+        assert_relative_eq!(
+            t.rotation.angle(),
+            std::f64::consts::FRAC_PI_2,
+            epsilon = EXACT_TOL
+        );
+        assert_relative_eq!(
+            t * Point::new(2.0, 0.0),
+            Point::new(0.0, 2.0),
+            epsilon = EXACT_TOL
+        );
     }
 
     #[test]
@@ -90,8 +102,16 @@ mod tests {
             [Point::new(0.0, 0.0), Point::new(1.0, 0.0)],
         )
         .expect("ok");
-        assert_relative_eq!(t.rotation.angle().abs(), std::f64::consts::PI, epsilon = EXACT_TOL);
-        assert_relative_eq!(t * Point::new(0.0, 1.0), Point::new(5.0, 4.0), epsilon = EXACT_TOL);
+        assert_relative_eq!(
+            t.rotation.angle().abs(),
+            std::f64::consts::PI,
+            epsilon = EXACT_TOL
+        );
+        assert_relative_eq!(
+            t * Point::new(0.0, 1.0),
+            Point::new(5.0, 4.0),
+            epsilon = EXACT_TOL
+        );
     }
 
     #[test]
@@ -123,7 +143,7 @@ mod tests {
         /// Recover a random rigid motion from two of its point pairs, and map a third point.
         #[test]
         fn recovers_random_motion(
-            x in -100.0..100.0f64, y in -100.0..100.0f64, th in -3.14..3.14f64,
+            x in -100.0..100.0f64, y in -100.0..100.0f64, th in -3.1..3.1f64,
             ax in -10.0..10.0f64, ay in -10.0..10.0f64, bx in -10.0..10.0f64, by in -10.0..10.0f64,
             cx in -10.0..10.0f64, cy in -10.0..10.0f64,
         ) {

@@ -162,7 +162,9 @@ fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>) {
 
 fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
     match cmd {
-        SElementCommand::Reset | SElementCommand::RangeRequest | SElementCommand::OriginAssertion => {}
+        SElementCommand::Reset
+        | SElementCommand::RangeRequest
+        | SElementCommand::OriginAssertion => {}
         SElementCommand::RangeResponse { asked, distance } => {
             put16(out, asked.0);
             put16(out, distance.0);

@@ -11,7 +11,11 @@ const fn build_table() -> [u8; 256] {
         let mut c = i as u8;
         let mut k = 0;
         while k < 8 {
-            c = if c & 0x80 != 0 { (c << 1) ^ POLY } else { c << 1 };
+            c = if c & 0x80 != 0 {
+                (c << 1) ^ POLY
+            } else {
+                c << 1
+            };
             k += 1;
         }
         t[i] = c;

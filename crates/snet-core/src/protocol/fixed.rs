@@ -16,7 +16,13 @@ pub struct FixedPointError {
     pub max: f64,
 }
 
-fn quantise(value: f64, step: f64, min: i32, max: i32, what: &'static str) -> Result<i32, FixedPointError> {
+fn quantise(
+    value: f64,
+    step: f64,
+    min: i32,
+    max: i32,
+    what: &'static str,
+) -> Result<i32, FixedPointError> {
     let q = (value / step).round();
     if q.is_nan() || q < f64::from(min) || q > f64::from(max) {
         return Err(FixedPointError {
@@ -40,8 +46,14 @@ impl Coord {
 
     /// Rounds `metres` to the nearest millimetre.
     pub fn from_metres(metres: f64) -> Result<Self, FixedPointError> {
-        quantise(metres, Self::STEP, i16::MIN.into(), i16::MAX.into(), "coordinate (m)")
-            .map(|q| Self(q as i16))
+        quantise(
+            metres,
+            Self::STEP,
+            i16::MIN.into(),
+            i16::MAX.into(),
+            "coordinate (m)",
+        )
+        .map(|q| Self(q as i16))
     }
 
     /// The value in metres.
@@ -81,8 +93,14 @@ impl GradientComponent {
 
     /// Rounds `per_metre` to the nearest step.
     pub fn from_per_metre(per_metre: f64) -> Result<Self, FixedPointError> {
-        quantise(per_metre, Self::STEP, i16::MIN.into(), i16::MAX.into(), "gradient (1/m)")
-            .map(|q| Self(q as i16))
+        quantise(
+            per_metre,
+            Self::STEP,
+            i16::MIN.into(),
+            i16::MAX.into(),
+            "gradient (1/m)",
+        )
+        .map(|q| Self(q as i16))
     }
 
     /// The value in temperature units per metre.
@@ -112,7 +130,10 @@ mod tests {
         assert!(Coord::from_metres(32.768).is_err());
         assert!(Coord::from_metres(-32.7685).is_err());
         assert!(Distance::from_metres(-0.001).is_err());
-        assert_eq!(Distance::from_metres(-0.0004).expect("rounds to 0"), Distance(0));
+        assert_eq!(
+            Distance::from_metres(-0.0004).expect("rounds to 0"),
+            Distance(0)
+        );
         assert!(Distance::from_metres(65.6).is_err());
         assert!(GradientComponent::from_per_metre(700.0).is_err());
         assert!(Coord::from_metres(f64::NAN).is_err());

@@ -202,11 +202,20 @@ fn sealed(body: &[u8]) -> Vec<u8> {
 
 #[test]
 fn typed_errors() {
-    assert!(matches!(decode(&[]), Err(DecodeError::TooShort { got: 0, .. })));
-    assert!(matches!(decode(&[0xC0, 1, 0]), Err(DecodeError::TooShort { got: 3, .. })));
+    assert!(matches!(
+        decode(&[]),
+        Err(DecodeError::TooShort { got: 0, .. })
+    ));
+    assert!(matches!(
+        decode(&[0xC0, 1, 0]),
+        Err(DecodeError::TooShort { got: 3, .. })
+    ));
     assert!(matches!(
         decode(&hex("C0 02 01 41 AA")),
-        Err(DecodeError::Parity { trailer: 0xAA, computed: 0xA9 })
+        Err(DecodeError::Parity {
+            trailer: 0xAA,
+            computed: 0xA9
+        })
     ));
     assert!(matches!(
         decode(&sealed(&hex("C1 02 01 41"))),
@@ -218,11 +227,17 @@ fn typed_errors() {
     ));
     assert!(matches!(
         decode(&sealed(&hex("C0 02 01 01"))),
-        Err(DecodeError::SenderMismatch { selement_sender: true, .. })
+        Err(DecodeError::SenderMismatch {
+            selement_sender: true,
+            ..
+        })
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 41"))),
-        Err(DecodeError::SenderMismatch { selement_sender: false, .. })
+        Err(DecodeError::SenderMismatch {
+            selement_sender: false,
+            ..
+        })
     ));
     assert!(matches!(
         decode(&sealed(&hex("C0 02 01 45"))),
@@ -234,19 +249,35 @@ fn typed_errors() {
     ));
     assert!(matches!(
         decode(&sealed(&hex("C0 02 01 41 00"))),
-        Err(DecodeError::FieldLength { expected: 0, got: 1, .. })
+        Err(DecodeError::FieldLength {
+            expected: 0,
+            got: 1,
+            ..
+        })
     ));
     assert!(matches!(
         decode(&sealed(&hex("C0 02 01 42 01 00 02"))),
-        Err(DecodeError::FieldLength { expected: 4, got: 3, .. })
+        Err(DecodeError::FieldLength {
+            expected: 4,
+            got: 3,
+            ..
+        })
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 03 02 05 00"))),
-        Err(DecodeError::FieldLength { expected: 5, got: 3, .. })
+        Err(DecodeError::FieldLength {
+            expected: 5,
+            got: 3,
+            ..
+        })
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 03"))),
-        Err(DecodeError::FieldLength { expected: 1, got: 0, .. })
+        Err(DecodeError::FieldLength {
+            expected: 1,
+            got: 0,
+            ..
+        })
     ));
 }
 
@@ -277,7 +308,9 @@ fn parity_detects_all_one_two_and_three_bit_errors() {
             targets: (1..=4).map(SElementId).collect(),
         },
     };
-    let all = every_command().into_iter().chain(golden().into_iter().map(|g| g.0));
+    let all = every_command()
+        .into_iter()
+        .chain(golden().into_iter().map(|g| g.0));
     for msg in all.chain([four]) {
         let b = encode(&msg).expect("encodable");
         let n = b.len() * 8;
@@ -292,14 +325,20 @@ fn parity_detects_all_one_two_and_three_bit_errors() {
                 }
                 for k in j + 1..n {
                     let f = flip(&b, &[i, j, k]);
-                    assert!(matches!(decode(&f), Err(DecodeError::Parity { .. })), "3-bit");
+                    assert!(
+                        matches!(decode(&f), Err(DecodeError::Parity { .. })),
+                        "3-bit"
+                    );
                     checked += 1;
                 }
             }
         }
     }
     assert!(checked > 100_000, "{checked}");
-    assert!(long_undetected > 0, "messages over 15 bytes: the documented double-bit gap is gone");
+    assert!(
+        long_undetected > 0,
+        "messages over 15 bytes: the documented double-bit gap is gone"
+    );
 }
 
 /// The always-on robustness test: 10⁶ random and bit-flipped buffers never make `decode`
@@ -346,30 +385,37 @@ fn arb_coord() -> impl Strategy<Value = Coord> {
 fn arb_message() -> impl Strategy<Value = Message> {
     let sid = || any::<u16>().prop_map(SElementId);
     let rid = || any::<u16>().prop_map(RobotId);
-    let robot_cmd = prop_oneof![
-        Just(RobotCommand::Reset),
-        Just(RobotCommand::IsAnybodyThere),
-        Just(RobotCommand::IsHomeAround),
-        (sid(), arb_coord(), arb_coord(), sid(), arb_coord(), arb_coord()).prop_map(
-            |(a, ax, ay, b, bx, by)| RobotCommand::TalkToOrigin {
-                first: (a, ax, ay),
-                second: (b, bx, by),
-            }
-        ),
-        proptest::collection::vec(sid(), 0..=255)
-            .prop_map(|targets| RobotCommand::TalkToOne { targets }),
-        (sid(), arb_coord(), arb_coord())
-            .prop_map(|(origin, x, y)| RobotCommand::LocalPosition { origin, x, y }),
-        sid().prop_map(|target| RobotCommand::TalkToBlackOrigin { target }),
-        (rid(), rid(), any::<u16>(), any::<u16>()).prop_map(|(first, second, a, b)| {
-            RobotCommand::Cooperation {
-                first,
-                second,
-                distance_first: Distance(a),
-                distance_second: Distance(b),
-            }
-        }),
-    ];
+    let robot_cmd =
+        prop_oneof![
+            Just(RobotCommand::Reset),
+            Just(RobotCommand::IsAnybodyThere),
+            Just(RobotCommand::IsHomeAround),
+            (
+                sid(),
+                arb_coord(),
+                arb_coord(),
+                sid(),
+                arb_coord(),
+                arb_coord()
+            )
+                .prop_map(|(a, ax, ay, b, bx, by)| RobotCommand::TalkToOrigin {
+                    first: (a, ax, ay),
+                    second: (b, bx, by),
+                }),
+            proptest::collection::vec(sid(), 0..=255)
+                .prop_map(|targets| RobotCommand::TalkToOne { targets }),
+            (sid(), arb_coord(), arb_coord())
+                .prop_map(|(origin, x, y)| RobotCommand::LocalPosition { origin, x, y }),
+            sid().prop_map(|target| RobotCommand::TalkToBlackOrigin { target }),
+            (rid(), rid(), any::<u16>(), any::<u16>()).prop_map(|(first, second, a, b)| {
+                RobotCommand::Cooperation {
+                    first,
+                    second,
+                    distance_first: Distance(a),
+                    distance_second: Distance(b),
+                }
+            }),
+        ];
     let s_cmd = prop_oneof![
         Just(SElementCommand::Reset),
         Just(SElementCommand::RangeRequest),
@@ -385,10 +431,16 @@ fn arb_message() -> impl Strategy<Value = Message> {
         }),
     ];
     prop_oneof![
-        (any::<bool>(), rid(), robot_cmd)
-            .prop_map(|(new, sender, command)| Message::Robot { new, sender, command }),
-        (any::<bool>(), sid(), s_cmd)
-            .prop_map(|(new, sender, command)| Message::SElement { new, sender, command }),
+        (any::<bool>(), rid(), robot_cmd).prop_map(|(new, sender, command)| Message::Robot {
+            new,
+            sender,
+            command
+        }),
+        (any::<bool>(), sid(), s_cmd).prop_map(|(new, sender, command)| Message::SElement {
+            new,
+            sender,
+            command
+        }),
     ]
 }
 
