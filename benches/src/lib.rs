@@ -1,1 +1,5 @@
-//! x
+//! Workloads shared by the criterion benches and the `peers` binary, built to match the peer
+//! scripts in `shared/peers/` (same geometry, same noise model), and a median timer.
+
+pub mod timing;
+pub mod trilat;

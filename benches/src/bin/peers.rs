@@ -1,1 +1,95 @@
-fn main() {}
+//! Prints snet's kernels in the peer format `name size median_seconds` (stdout) with derived
+//! rates and accuracies as `#` comments (stderr), to compare with `shared/peers/run_all.sh`
+//! output via `compare.py`. Single-threaded. Run: `cargo run --release -p snet-benches --bin peers`.
+
+use nalgebra::Point2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use snet_benches::timing::{emit, median_seconds, note};
+use snet_benches::trilat::{NOISE, Problem};
+use snet_core::frames::{cramer_rao_rms, multilaterate};
+use std::hint::black_box;
+use std::process::ExitCode;
+
+fn trilat() -> Result<(), String> {
+    let mut out = Vec::new();
+    for n in [1_000, 10_000, 100_000, 1_000_000] {
+        let exact = Problem::generate(200, 0.0, 1);
+        exact
+            .solve_closed_form(&mut out)
+            .map_err(|(i, e)| format!("point {i}: {e}"))?;
+        let e0 = exact.rms_error(&out);
+        if e0 > 1e-8 {
+            return Err(format!("noise-free RMS error {e0:e}"));
+        }
+        let prob = Problem::generate(n, NOISE, 42);
+        let t = median_seconds(7, || {
+            black_box(prob.solve_batch(black_box(&mut out))).ok();
+        });
+        emit("snet_trilat", n, t);
+        prob.solve_batch(&mut out)
+            .map_err(|(i, e)| format!("point {i}: {e}"))?;
+        let t1 = median_seconds(7, || {
+            black_box(prob.solve_closed_form(black_box(&mut out))).ok();
+        });
+        emit("snet_trilat_checked", n, t1);
+        note(&format!(
+            "snet_trilat N={n} {:.3e} points/s  RMS err (1% range noise) {:.2e}",
+            n as f64 / t,
+            prob.rms_error(&out)
+        ));
+    }
+    Ok(())
+}
+
+fn multilat_crb() -> Result<(), String> {
+    // n anchors on a ring of radius 2 m around the origin, point at (0.4, 0.9), σ = 1 cm.
+    let sigma = 0.01;
+    let p = Point2::new(0.4, 0.9);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let noise = Normal::new(0.0, sigma).map_err(|e| e.to_string())?;
+    for n in [3usize, 4, 6, 10] {
+        let anchors: Vec<Point2<f64>> = (0..n)
+            .map(|k| {
+                let a = 0.3 + std::f64::consts::TAU * k as f64 / n as f64;
+                Point2::new(2.0 * a.cos(), 2.0 * a.sin())
+            })
+            .collect();
+        let draws = 20_000;
+        let mut sq = 0.0;
+        let mut d = vec![0.0; n];
+        let t = median_seconds(5, || {
+            for (di, a) in d.iter_mut().zip(&anchors) {
+                *di = (a - p).norm();
+            }
+            black_box(multilaterate(&anchors, black_box(&d))).ok();
+        });
+        for _ in 0..draws {
+            for (di, a) in d.iter_mut().zip(&anchors) {
+                *di = ((a - p).norm() + noise.sample(&mut rng)).max(0.0);
+            }
+            let fix = multilaterate(&anchors, &d).map_err(|e| e.to_string())?;
+            sq += (fix.position - p).norm_squared();
+        }
+        let rms = (sq / draws as f64).sqrt();
+        let crb = cramer_rao_rms(&anchors, &p, sigma).map_err(|e| e.to_string())?;
+        emit("snet_multilat_lsq", n, t);
+        note(&format!(
+            "snet_multilat_lsq n={n}: RMS {rms:.3e} m, Cramér–Rao {crb:.3e} m, ratio {:.3} ({draws} draws, σ = 1 cm)",
+            rms / crb
+        ));
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    note("snet peers: single thread");
+    match trilat().and_then(|()| multilat_crb()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("peers: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -92,6 +92,70 @@ pub fn trilaterate_three(anchors: &[Point; 3], d: [f64; 3]) -> Result<Point, Geo
     Anchors3::new(anchors)?.locate(d)
 }
 
+/// Trilaterates a batch: point `i` from its own three `anchors[i]` and distances `d[i]`,
+/// eq. (3.4)–(3.9), written to `out[i]` (all slices of one length).
+///
+/// The loop is branch-free over the batch (every check is folded into one flag) so that it
+/// vectorises; when the flag trips, the batch is scanned again to report the first bad point
+/// as `(index, error)`, with exactly the error [`trilaterate_three`] gives for it. `out` is
+/// then partly written.
+pub fn trilaterate_batch(
+    anchors: &[[Point; 3]],
+    d: &[[f64; 3]],
+    out: &mut [Point],
+) -> Result<(), (usize, GeometryError)> {
+    let n = anchors.len();
+    if d.len() != n || out.len() != n {
+        let e = GeometryError::LengthMismatch {
+            what: "anchors, distances and output",
+            a: n,
+            b: if d.len() != n { d.len() } else { out.len() },
+        };
+        return Err((0, e));
+    }
+    let mut ok = true;
+    for ((a, di), o) in anchors.iter().zip(d).zip(out.iter_mut()) {
+        let (ux, uy) = (a[1].x - a[0].x, a[1].y - a[0].y);
+        let (vx, vy) = (a[2].x - a[0].x, a[2].y - a[0].y);
+        let det = ux * vy - uy * vx;
+        let (u2, v2) = (ux * ux + uy * uy, vx * vx + vy * vy);
+        let (wx, wy) = (ux - vx, uy - vy);
+        let longest2 = u2.max(v2).max(wx * wx + wy * wy);
+        let d1 = di[0] * di[0];
+        let c1 = 0.5 * (d1 - di[1] * di[1] + u2);
+        let c2 = 0.5 * (d1 - di[2] * di[2] + v2);
+        let inv = 1.0 / det;
+        let x = (vy * c1 - uy * c2) * inv;
+        let y = (ux * c2 - vx * c1) * inv;
+        *o = Point::new(a[0].x + x, a[0].y + y);
+        // Non-finite inputs make x or y non-finite (or det NaN); negative distances are
+        // caught by the sign test. `&` (not `&&`) keeps the loop branch-free.
+        ok &= (det.abs() > COLLINEAR_TOL * longest2)
+            & (x + y).is_finite()
+            & (di[0] >= 0.0)
+            & (di[1] >= 0.0)
+            & (di[2] >= 0.0);
+    }
+    if ok {
+        return Ok(());
+    }
+    for (i, (a, di)) in anchors.iter().zip(d).enumerate() {
+        trilaterate_three(a, *di).map_err(|e| (i, e))?;
+    }
+    // The fast loop flagged a point the careful path accepts (an overflow in x + y): report
+    // it as non-finite rather than return silently wrong output.
+    let i = out
+        .iter()
+        .position(|p| !(p.x + p.y).is_finite())
+        .unwrap_or(0);
+    Err((
+        i,
+        GeometryError::NonFinite {
+            what: "trilaterated point",
+        },
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -189,6 +253,47 @@ mod tests {
             Anchors3::new(&bad),
             Err(GeometryError::NonFinite { .. })
         ));
+    }
+
+    #[test]
+    fn batch_matches_single_and_reports_first_bad_point() {
+        let good = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+        ];
+        let flat = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(2.0, 2.0),
+        ];
+        let p = Point::new(0.2, 0.7);
+        let d = good.map(|q| dist(&q, &p));
+        let mut out = vec![Point::origin(); 3];
+        trilaterate_batch(&[good, good, good], &[d, d, d], &mut out).expect("ok");
+        for q in &out {
+            assert_relative_eq!(*q, p, epsilon = EXACT_TOL);
+        }
+        let r = trilaterate_batch(&[good, flat, good], &[d, d, d], &mut out);
+        assert!(
+            matches!(r, Err((1, GeometryError::CollinearAnchors { .. }))),
+            "{r:?}"
+        );
+        let r = trilaterate_batch(&[good, good, good], &[d, d, [1.0, -1.0, 1.0]], &mut out);
+        assert!(
+            matches!(r, Err((2, GeometryError::BadDistance { .. }))),
+            "{r:?}"
+        );
+        let r = trilaterate_batch(&[good, good, good], &[d, [f64::NAN, 1.0, 1.0], d], &mut out);
+        assert!(
+            matches!(r, Err((1, GeometryError::NonFinite { .. }))),
+            "{r:?}"
+        );
+        let r = trilaterate_batch(&[good], &[d, d], &mut out);
+        assert!(
+            matches!(r, Err((0, GeometryError::LengthMismatch { .. }))),
+            "{r:?}"
+        );
     }
 
     proptest! {

@@ -15,7 +15,7 @@ mod multilateration;
 mod transform;
 
 pub use error::GeometryError;
-pub use global::{Anchors3, trilaterate_three};
+pub use global::{Anchors3, trilaterate_batch, trilaterate_three};
 pub use local::{Handedness, LocalFrame};
 pub use multilateration::{Fix, cramer_rao_rms, multilaterate, multilaterate_weighted};
 pub use transform::{compose_chain, transform_from_two_points};
