@@ -58,20 +58,22 @@ fn multilat_crb() -> Result<(), String> {
             .collect();
         let draws = 20_000;
         let mut sq = 0.0;
-        let mut d = vec![0.0; n];
-        let t = median_seconds(5, || {
-            for (di, a) in d.iter_mut().zip(&anchors) {
-                *di = (a - p).norm();
-            }
-            black_box(multilaterate(&anchors, black_box(&d))).ok();
-        });
+        let mut batch: Vec<Vec<f64>> = Vec::with_capacity(draws);
         for _ in 0..draws {
-            for (di, a) in d.iter_mut().zip(&anchors) {
-                *di = ((a - p).norm() + noise.sample(&mut rng)).max(0.0);
-            }
+            let d: Vec<f64> = anchors
+                .iter()
+                .map(|a| ((a - p).norm() + noise.sample(&mut rng)).max(0.0))
+                .collect();
             let fix = multilaterate(&anchors, &d).map_err(|e| e.to_string())?;
             sq += (fix.position - p).norm_squared();
+            batch.push(d);
         }
+        // Time per fix: all 20 000 noisy fixes per sample.
+        let t = median_seconds(5, || {
+            for d in &batch {
+                black_box(multilaterate(&anchors, black_box(d))).ok();
+            }
+        }) / draws as f64;
         let rms = (sq / draws as f64).sqrt();
         let crb = cramer_rao_rms(&anchors, &p, sigma).map_err(|e| e.to_string())?;
         emit("snet_multilat_lsq", n, t);

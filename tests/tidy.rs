@@ -1,0 +1,256 @@
+//! Tidy rules, checked on the source tree (after rust-analyzer's `xtask/src/tidy.rs`):
+//! every source file opens with a `//!` doc, `ARCHITECTURE.md` names only paths that exist,
+//! snet-core stays pure (no rapier or parry, no IO, no clocks, no OS randomness, no `mul_add`),
+//! no `#[should_panic]` tests and no trailing whitespace.
+
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+}
+
+fn walk(dir: &Path, ext: &[&str], out: &mut Vec<PathBuf>) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<_> = entries.filter_map(Result::ok).map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        if p.is_dir() {
+            if !name.starts_with('.') && name != "target" {
+                walk(&p, ext, out);
+            }
+        } else if ext.iter().any(|e| name.ends_with(e)) {
+            out.push(p);
+        }
+    }
+}
+
+fn read(p: &Path) -> String {
+    fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn rust_sources() -> Vec<PathBuf> {
+    let r = root();
+    let mut files = Vec::new();
+    for dir in ["crates", "benches", "tests", "fuzz/fuzz_targets"] {
+        walk(&r.join(dir), &[".rs"], &mut files);
+    }
+    files
+}
+
+#[test]
+fn every_source_file_has_a_module_doc() {
+    let files = rust_sources();
+    assert!(files.len() > 20, "found only {} files", files.len());
+    let missing: Vec<_> = files
+        .iter()
+        .filter(|p| !read(p).starts_with("//!"))
+        .map(|p| p.display().to_string())
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "files without a leading //! doc: {missing:#?}"
+    );
+}
+
+#[test]
+fn no_should_panic_and_no_trailing_whitespace() {
+    let r = root();
+    let mut files = rust_sources();
+    for f in [
+        "README.md",
+        "ARCHITECTURE.md",
+        "BENCHMARKS.md",
+        "Cargo.toml",
+        ".ci/run",
+    ] {
+        files.push(r.join(f));
+    }
+    walk(&r.join("crates"), &["Cargo.toml"], &mut files);
+    let mut bad = Vec::new();
+    for p in &files {
+        let text = read(p);
+        for (i, line) in text.lines().enumerate() {
+            if line.ends_with(' ') || line.ends_with('\t') {
+                bad.push(format!("{}:{}: trailing whitespace", p.display(), i + 1));
+            }
+            let should_panic = ["#[should", "_panic"].concat();
+            if line.trim_start().starts_with(&should_panic) {
+                bad.push(format!("{}:{}: should_panic test", p.display(), i + 1));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+/// Backticked tokens of ARCHITECTURE.md that look like repository paths.
+fn architecture_paths(text: &str) -> Vec<String> {
+    let mut paths = Vec::new();
+    for (i, chunk) in text.split('`').enumerate() {
+        if i % 2 == 0 {
+            continue;
+        }
+        let looks_like_path = (chunk.contains('/')
+            || [".rs", ".md", ".toml"].iter().any(|e| chunk.ends_with(e)))
+            && !chunk.contains(' ')
+            && !chunk.contains("::")
+            && !chunk.starts_with("../")
+            && !chunk.contains('<');
+        if looks_like_path {
+            paths.push(chunk.trim_end_matches('/').to_string());
+        }
+    }
+    paths
+}
+
+#[test]
+fn architecture_names_only_existing_paths() {
+    let r = root();
+    let text = read(&r.join("ARCHITECTURE.md"));
+    let paths = architecture_paths(&text);
+    assert!(
+        paths.len() >= 10,
+        "ARCHITECTURE.md names only {} paths",
+        paths.len()
+    );
+    let missing: Vec<_> = paths.iter().filter(|p| !r.join(p).exists()).collect();
+    assert!(
+        missing.is_empty(),
+        "ARCHITECTURE.md names missing paths: {missing:?}"
+    );
+}
+
+#[test]
+fn path_extraction_sees_paths_and_skips_code() {
+    let got =
+        architecture_paths("see `crates/snet-core/src/lib.rs`, `World::step`, `a b/c`, `tests/`");
+    assert_eq!(got, vec!["crates/snet-core/src/lib.rs", "tests"]);
+}
+
+/// Names of snet-core's normal (non-dev) dependency closure, for every target, from
+/// `cargo tree` (Cargo.lock lists optional dependencies too, so it over-approximates).
+fn core_dependency_closure() -> BTreeSet<String> {
+    let out = std::process::Command::new(env!("CARGO"))
+        .args([
+            "tree",
+            "-p",
+            "snet-core",
+            "-e",
+            "normal",
+            "--prefix",
+            "none",
+            "--target",
+            "all",
+        ])
+        .current_dir(root())
+        .output()
+        .unwrap_or_else(|e| panic!("cargo tree: {e}"));
+    assert!(
+        out.status.success(),
+        "cargo tree failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect()
+}
+
+#[test]
+fn snet_core_has_no_physics_io_or_os_randomness_dependency() {
+    let deps = core_dependency_closure();
+    assert!(
+        deps.contains("snet-core") && deps.contains("nalgebra"),
+        "{deps:?}"
+    );
+    let forbidden = [
+        "rapier2d",
+        "parry2d",
+        "getrandom",
+        "tokio",
+        "wgpu",
+        "serde_json",
+        "anyhow",
+    ];
+    let bad: Vec<_> = forbidden.iter().filter(|f| deps.contains(**f)).collect();
+    assert!(bad.is_empty(), "snet-core depends on {bad:?}");
+    // rand must not be built with OS or thread-local generators for anyone in the workspace.
+    let manifest = read(&root().join("Cargo.toml"));
+    let rand_line = manifest
+        .lines()
+        .find(|l| l.starts_with("rand = "))
+        .unwrap_or_default();
+    for feature in ["os_rng", "thread_rng", "sys_rng", "\"default\""] {
+        assert!(
+            !rand_line.contains(feature),
+            "rand feature {feature}: {rand_line}"
+        );
+    }
+    assert!(
+        rand_line.contains("default-features = false"),
+        "{rand_line}"
+    );
+}
+
+/// Library code of snet-core: each file up to its `#[cfg(test)]` module; test files skipped.
+fn core_library_code() -> Vec<(PathBuf, String)> {
+    let mut files = Vec::new();
+    walk(&root().join("crates/snet-core/src"), &[".rs"], &mut files);
+    files
+        .into_iter()
+        .filter(|p| p.file_name().is_some_and(|n| n != "tests.rs"))
+        .map(|p| {
+            let text = read(&p);
+            let lib = text
+                .split("#[cfg(test)]")
+                .next()
+                .unwrap_or_default()
+                .to_string();
+            (p, lib)
+        })
+        .collect()
+}
+
+#[test]
+fn snet_core_library_code_is_pure() {
+    let forbidden = [
+        "std::fs",
+        "std::io",
+        "std::net",
+        "std::time",
+        "std::env",
+        "std::thread",
+        "std::process",
+        "thread_rng",
+        "OsRng",
+        "rand::rng(",
+        "SystemTime",
+        "Instant",
+        "println!",
+        "eprintln!",
+        "print!(",
+        "mul_add",
+        "static mut",
+        "HashMap",
+        "HashSet",
+        ".unwrap()",
+    ];
+    let files = core_library_code();
+    assert!(files.len() >= 15, "{}", files.len());
+    let mut bad = Vec::new();
+    for (p, text) in &files {
+        for f in forbidden {
+            if text.contains(f) {
+                bad.push(format!("{}: {f}", p.display()));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "snet-core library code uses {bad:#?}");
+}
