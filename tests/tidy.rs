@@ -199,7 +199,50 @@ fn snet_core_has_no_physics_io_or_os_randomness_dependency() {
     );
 }
 
-/// Library code of snet-core: each file up to its `#[cfg(test)]` module; test files skipped.
+/// Removes each `#[cfg(test)]` item: up to its `;` or through its matching closing brace.
+fn strip_test_modules(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("#[cfg(test)]") {
+        out.push_str(&rest[..at]);
+        let after = &rest[at..];
+        let open = after.find('{');
+        let semi = after.find(';');
+        let end = match (open, semi) {
+            (Some(o), s) if s.is_none_or(|s| o < s) => {
+                let mut depth = 0usize;
+                let mut end = after.len();
+                for (i, c) in after[o..].char_indices() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                end = o + i + 1;
+                                break;
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                end
+            }
+            (_, Some(s)) => s + 1,
+            _ => after.len(),
+        };
+        rest = &after[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+#[test]
+fn test_modules_are_stripped_but_code_after_them_is_kept() {
+    let src = "a\n#[cfg(test)]\nmod tests {\n fn f() { g(); }\n}\nb\n#[cfg(test)]\nmod t;\nc";
+    assert_eq!(strip_test_modules(src), "a\n\nb\n\nc");
+}
+
+/// Library code of snet-core, without its `#[cfg(test)]` modules; test files skipped.
 fn core_library_code() -> Vec<(PathBuf, String)> {
     let mut files = Vec::new();
     walk(&root().join("crates/snet-core/src"), &[".rs"], &mut files);
@@ -207,12 +250,7 @@ fn core_library_code() -> Vec<(PathBuf, String)> {
         .into_iter()
         .filter(|p| p.file_name().is_some_and(|n| n != "tests.rs"))
         .map(|p| {
-            let text = read(&p);
-            let lib = text
-                .split("#[cfg(test)]")
-                .next()
-                .unwrap_or_default()
-                .to_string();
+            let lib = strip_test_modules(&read(&p));
             (p, lib)
         })
         .collect()
