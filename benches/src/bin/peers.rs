@@ -1,13 +1,16 @@
 //! Prints snet's kernels in the peer format `name size median_seconds` (stdout) with derived
 //! rates and accuracies as `#` comments (stderr), to compare with `shared/peers/run_all.sh`
-//! output via `compare.py`. Single-threaded. Run: `cargo run --release -p snet-benches --bin peers`.
+//! output via `compare.py`. Single-threaded. Run: `cargo run --release -p snet-benches --bin peers
+//! [trilat] [multilat] [fmm] [fmm-accuracy]` (no argument: all sections).
 
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
+use snet_benches::fmm::{AccuracySource, FmmCase, accuracy};
 use snet_benches::timing::{emit, median_seconds, note};
 use snet_benches::trilat::{NOISE, Problem};
+use snet_core::eikonal::{FastMarcher, Order};
 use snet_core::frames::{cramer_rao_rms, multilaterate};
 use std::hint::black_box;
 use std::process::ExitCode;
@@ -85,9 +88,70 @@ fn multilat_crb() -> Result<(), String> {
     Ok(())
 }
 
+fn fmm() -> Result<(), String> {
+    for n in [256usize, 1024, 2048, 4096] {
+        let reps = match n {
+            256 => 9,
+            1024 => 5,
+            _ => 3,
+        };
+        for (name, case) in [
+            ("snet_fmm_speed1_o1", FmmCase::speed1(n, Order::First)),
+            ("snet_fmm_speed1_o2", FmmCase::speed1(n, Order::Second)),
+            ("snet_fmm_obst_o2", FmmCase::obstacles(n, Order::Second)),
+            ("snet_fmm_mask_o2", FmmCase::masked(n, Order::Second)),
+        ] {
+            let case = case.map_err(|e| e.to_string())?;
+            let mut marcher = FastMarcher::new(case.grid);
+            let t = median_seconds(reps, || {
+                black_box(case.run(&mut marcher)).ok();
+            });
+            emit(name, n, t);
+            let far = case.run(&mut marcher).map_err(|e| e.to_string())?[n * n - 1];
+            note(&format!(
+                "{name} n={n} ns/cell={:.0} T(far corner)={far:.4}",
+                t / (n * n) as f64 * 1e9
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn fmm_accuracy() -> Result<(), String> {
+    for (src, label) in [
+        (AccuracySource::Circle, "circle"),
+        (AccuracySource::Point, "point"),
+    ] {
+        for (order, o) in [(Order::First, 1), (Order::Second, 2)] {
+            let mut prev: Option<f64> = None;
+            for n in [128usize, 256, 512, 1024, 2048] {
+                let (l1, linf) = accuracy(src, order, n).map_err(|e| e.to_string())?;
+                let rate = prev.map_or(String::new(), |p| format!("{:.2}", (p / l1).log2()));
+                println!("snet_acc_{label}_o{o} {n} {l1:.3e} {linf:.3e} {rate}");
+                prev = Some(l1);
+            }
+        }
+    }
+    note("columns: name n L1(mean abs err) Linf(max abs err) observed_order(L1)");
+    Ok(())
+}
+
 fn main() -> ExitCode {
     note("snet peers: single thread");
-    match trilat().and_then(|()| multilat_crb()) {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let want = |s: &str| args.is_empty() || args.iter().any(|a| a == s);
+    let mut result = Ok(());
+    for (name, f) in [
+        ("trilat", trilat as fn() -> Result<(), String>),
+        ("multilat", multilat_crb),
+        ("fmm", fmm),
+        ("fmm-accuracy", fmm_accuracy),
+    ] {
+        if want(name) && result.is_ok() {
+            result = f();
+        }
+    }
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("peers: {e}");

@@ -38,6 +38,7 @@
 
 pub mod clique;
 pub mod cost;
+pub mod eikonal;
 pub mod field;
 pub mod frames;
 pub mod ids;

@@ -1,0 +1,406 @@
+//! Fast marching on a regular grid (Sethian 1999, ch. 8).
+
+use super::error::EikonalError;
+use super::grid::Grid;
+use super::radix_heap::RadixHeap;
+
+const FAR: u8 = 0;
+const TRIAL: u8 = 1;
+const KNOWN: u8 = 2;
+const BLOCKED: u8 = 3;
+
+/// Cells whose centres lie within this many cells of a point seed are initialised exactly.
+const POINT_SEED_RADIUS_CELLS: f64 = 2.0;
+
+/// Accuracy of the upwind difference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Order {
+    /// First order: `D⁻ˣT ≈ (T − T₁)/h` (Sethian eq. 8.5).
+    First,
+    /// Second order where two upwind cells are known and monotone:
+    /// `D⁻ˣT ≈ (3T − 4T₁ + T₂)/(2h)` (Sethian §8.3), first order elsewhere.
+    Second,
+}
+
+/// Where the front starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Seed {
+    /// The cell `(ix, iy)` with arrival time `time` (s, ≥ 0).
+    Cell {
+        /// Column.
+        ix: usize,
+        /// Row.
+        iy: usize,
+        /// Arrival time there, s.
+        time: f64,
+    },
+    /// A point source at `(x, y)` (m, grid frame) at time 0. Cells whose centres lie within
+    /// two cells of it start at `|c − p|/F(c)` (exact for a locally constant speed), which
+    /// removes the half-cell offset of a cell source.
+    Point {
+        /// x, m.
+        x: f64,
+        /// y, m.
+        y: f64,
+    },
+}
+
+/// A reusable fast-marching solver for one grid: buffers are allocated once.
+pub struct FastMarcher {
+    grid: Grid,
+    t: Vec<f64>,
+    state: Vec<u8>,
+    heap: RadixHeap,
+}
+
+impl FastMarcher {
+    /// A solver for `grid`.
+    #[must_use]
+    pub fn new(grid: Grid) -> Self {
+        Self {
+            grid,
+            t: vec![f64::INFINITY; grid.len()],
+            state: vec![FAR; grid.len()],
+            heap: RadixHeap::new(),
+        }
+    }
+
+    /// The grid.
+    #[must_use]
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The arrival times of the last solve (s; `∞` for masked or unreachable cells).
+    #[must_use]
+    pub fn times(&self) -> &[f64] {
+        &self.t
+    }
+
+    fn reset(&mut self, speed: &[f64], mask: Option<&[bool]>) -> Result<(), EikonalError> {
+        let n = self.grid.len();
+        if speed.len() != n {
+            return Err(EikonalError::LengthMismatch {
+                what: "speed",
+                got: speed.len(),
+                expected: n,
+            });
+        }
+        if let Some(m) = mask
+            && m.len() != n
+        {
+            return Err(EikonalError::LengthMismatch {
+                what: "mask",
+                got: m.len(),
+                expected: n,
+            });
+        }
+        for (i, &f) in speed.iter().enumerate() {
+            let masked = mask.is_some_and(|m| m[i]);
+            if !(masked || f.is_finite() && f > 0.0) {
+                return Err(EikonalError::BadSpeed { index: i, value: f });
+            }
+        }
+        self.t.fill(f64::INFINITY);
+        match mask {
+            Some(m) => {
+                for (s, &b) in self.state.iter_mut().zip(m) {
+                    *s = if b { BLOCKED } else { FAR };
+                }
+            }
+            None => self.state.fill(FAR),
+        }
+        self.heap.clear();
+        Ok(())
+    }
+
+    /// Solves `|∇T| = 1/F` from `seeds`. `speed` (m/s, one per cell, row-major) must be
+    /// finite and > 0 except in cells where `mask` is true, which are never entered.
+    pub fn solve(
+        &mut self,
+        speed: &[f64],
+        mask: Option<&[bool]>,
+        seeds: &[Seed],
+        order: Order,
+    ) -> Result<&[f64], EikonalError> {
+        if seeds.is_empty() {
+            return Err(EikonalError::NoSource);
+        }
+        self.reset(speed, mask)?;
+        let g = self.grid;
+        for (k, seed) in seeds.iter().enumerate() {
+            match *seed {
+                Seed::Cell { ix, iy, time } => {
+                    if ix >= g.nx() || iy >= g.ny() {
+                        return Err(EikonalError::SeedOutside(k));
+                    }
+                    if !(time.is_finite() && time >= 0.0) {
+                        return Err(EikonalError::BadSeedTime { index: k, time });
+                    }
+                    let i = g.index(ix, iy);
+                    if self.state[i] == BLOCKED {
+                        return Err(EikonalError::SeedInObstacle(k));
+                    }
+                    self.t[i] = self.t[i].min(time);
+                    self.state[i] = KNOWN;
+                }
+                Seed::Point { x, y } => {
+                    if !(x.is_finite() && y.is_finite() && g.contains(x, y)) {
+                        return Err(EikonalError::SeedOutside(k));
+                    }
+                    let (cx, cy) = g.cell_of(x, y);
+                    if self.state[g.index(cx, cy)] == BLOCKED {
+                        return Err(EikonalError::SeedInObstacle(k));
+                    }
+                    let r = POINT_SEED_RADIUS_CELLS;
+                    let span = r.ceil() as usize + 1;
+                    for iy in cy.saturating_sub(span)..(cy + span + 1).min(g.ny()) {
+                        for ix in cx.saturating_sub(span)..(cx + span + 1).min(g.nx()) {
+                            let i = g.index(ix, iy);
+                            let (px, py) = g.centre(ix, iy);
+                            let d = (px - x).hypot(py - y);
+                            if d <= r * g.h() && self.state[i] != BLOCKED {
+                                self.t[i] = self.t[i].min(d / speed[i]);
+                                self.state[i] = KNOWN;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        self.march(speed, order);
+        Ok(&self.t)
+    }
+
+    /// Solves from the zero level set of `phi` (one value per cell). Cells next to a sign
+    /// change start at the signed distance `φ/(|∇φ|·F)` (central differences; second-order
+    /// accurate for a smooth φ). The front then marches outwards (φ > 0) and inwards (φ < 0)
+    /// separately, each seeing the signed starting values on both sides of the interface so
+    /// that the second-order stencil never straddles the kink of `|φ|`. The result is the
+    /// unsigned arrival time.
+    pub fn solve_level_set(
+        &mut self,
+        speed: &[f64],
+        mask: Option<&[bool]>,
+        phi: &[f64],
+        order: Order,
+    ) -> Result<&[f64], EikonalError> {
+        let g = self.grid;
+        if phi.len() != g.len() {
+            return Err(EikonalError::LengthMismatch {
+                what: "level set",
+                got: phi.len(),
+                expected: g.len(),
+            });
+        }
+        if let Some(i) = phi.iter().position(|p| !p.is_finite()) {
+            return Err(EikonalError::BadLevelSet(i));
+        }
+        self.reset(speed, mask)?;
+        let init = self.interface_values(speed, phi);
+        if init.is_empty() {
+            return Err(EikonalError::NoSource);
+        }
+        let blocked: Vec<bool> = self.state.iter().map(|&s| s == BLOCKED).collect();
+        let mut result = vec![f64::INFINITY; g.len()];
+        for side in [1.0, -1.0] {
+            // March the side where side·φ > 0; the other side is blocked except its
+            // interface cells, which keep their (negative) signed values.
+            self.t.fill(f64::INFINITY);
+            self.heap.clear();
+            for (i, s) in self.state.iter_mut().enumerate() {
+                *s = if blocked[i] || side * phi[i] < 0.0 {
+                    BLOCKED
+                } else {
+                    FAR
+                };
+            }
+            for &(i, d) in &init {
+                self.t[i] = side * d;
+                self.state[i] = KNOWN;
+            }
+            self.march(speed, order);
+            for (i, r) in result.iter_mut().enumerate() {
+                if side * phi[i] >= 0.0 && self.state[i] != BLOCKED {
+                    *r = r.min(self.t[i].abs());
+                }
+            }
+        }
+        for &(i, d) in &init {
+            result[i] = d.abs();
+        }
+        for (i, s) in self.state.iter_mut().enumerate() {
+            *s = if blocked[i] { BLOCKED } else { KNOWN };
+        }
+        self.t = result;
+        Ok(&self.t)
+    }
+
+    /// Signed starting values `φ/(|∇φ|·F)` of the cells next to the zero level set.
+    fn interface_values(&self, speed: &[f64], phi: &[f64]) -> Vec<(usize, f64)> {
+        let g = self.grid;
+        let (nx, ny, h) = (g.nx(), g.ny(), g.h());
+        let mut init = Vec::new();
+        for iy in 0..ny {
+            for ix in 0..nx {
+                let i = g.index(ix, iy);
+                if self.state[i] == BLOCKED {
+                    continue;
+                }
+                let p = phi[i];
+                let crosses = |j: usize| (phi[j] > 0.0) != (p > 0.0) || phi[j] == 0.0;
+                let near = p == 0.0
+                    || (ix > 0 && crosses(i - 1))
+                    || (ix + 1 < nx && crosses(i + 1))
+                    || (iy > 0 && crosses(i - nx))
+                    || (iy + 1 < ny && crosses(i + nx));
+                if !near {
+                    continue;
+                }
+                let diff = |lo: Option<usize>, hi: Option<usize>| match (lo, hi) {
+                    (Some(a), Some(b)) => (phi[b] - phi[a]) / (2.0 * h),
+                    (None, Some(b)) => (phi[b] - p) / h,
+                    (Some(a), None) => (p - phi[a]) / h,
+                    (None, None) => 0.0,
+                };
+                let gx = diff((ix > 0).then(|| i - 1), (ix + 1 < nx).then(|| i + 1));
+                let gy = diff((iy > 0).then(|| i - nx), (iy + 1 < ny).then(|| i + nx));
+                let norm = gx.hypot(gy);
+                let d = if norm > 0.0 { p / norm } else { 0.0 };
+                init.push((i, d / speed[i]));
+            }
+        }
+        init
+    }
+
+    fn march(&mut self, speed: &[f64], order: Order) {
+        let g = self.grid;
+        let (nx, ny) = (g.nx(), g.ny());
+        // Queue the neighbours of every known cell.
+        for i in 0..g.len() {
+            if self.state[i] == KNOWN {
+                self.relax_neighbours(i, nx, ny, speed, order);
+            }
+        }
+        // Lazy deletion: a cell whose time dropped was pushed again with the smaller key, which
+        // pops first; its older entries find it known and are skipped.
+        while let Some((_, c)) = self.heap.pop() {
+            let c = c as usize;
+            if self.state[c] == KNOWN {
+                continue;
+            }
+            self.state[c] = KNOWN;
+            self.relax_neighbours(c, nx, ny, speed, order);
+        }
+    }
+
+    #[inline]
+    fn relax_neighbours(&mut self, c: usize, nx: usize, ny: usize, speed: &[f64], order: Order) {
+        // One division per accepted cell; the neighbours' coordinates follow from it.
+        let (ix, iy) = (c % nx, c / nx);
+        let nb = [
+            (ix > 0, c.wrapping_sub(1), ix.wrapping_sub(1), iy),
+            (ix + 1 < nx, c + 1, ix + 1, iy),
+            (iy > 0, c.wrapping_sub(nx), ix, iy.wrapping_sub(1)),
+            (iy + 1 < ny, c + nx, ix, iy + 1),
+        ];
+        for (ok, n, nix, niy) in nb {
+            if !ok || self.state[n] >= KNOWN {
+                continue;
+            }
+            let t = self.update(n, nix, niy, nx, ny, speed[n], order);
+            if t < self.t[n] {
+                self.t[n] = t;
+                self.state[n] = TRIAL;
+                self.heap.push(t.max(0.0).to_bits(), n as u32);
+            }
+        }
+    }
+
+    /// The upwind term `(a, b)` along one axis: `a(T − b)²` is the squared difference.
+    #[inline]
+    fn axis_term(
+        &self,
+        lo: Option<(usize, Option<usize>)>,
+        hi: Option<(usize, Option<usize>)>,
+        inv_h2: f64,
+        order: Order,
+    ) -> Option<(f64, f64)> {
+        let pick = |side: Option<(usize, Option<usize>)>| {
+            let (n1, n2) = side?;
+            (self.state[n1] == KNOWN).then(|| (self.t[n1], n2))
+        };
+        let (t1, n2) = match (pick(lo), pick(hi)) {
+            (Some(a), Some(b)) => {
+                if a.0 <= b.0 {
+                    a
+                } else {
+                    b
+                }
+            }
+            (Some(a), None) | (None, Some(a)) => a,
+            (None, None) => return None,
+        };
+        if order == Order::Second
+            && let Some(n2) = n2
+            && self.state[n2] == KNOWN
+        {
+            let t2 = self.t[n2];
+            if t2 <= t1 {
+                return Some((2.25 * inv_h2, (4.0 * t1 - t2) / 3.0));
+            }
+        }
+        Some((inv_h2, t1))
+    }
+
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn update(
+        &self,
+        c: usize,
+        ix: usize,
+        iy: usize,
+        nx: usize,
+        ny: usize,
+        f: f64,
+        order: Order,
+    ) -> f64 {
+        let h = self.grid.h();
+        let inv_h2 = 1.0 / (h * h);
+        let side =
+            |ok: bool, n1: usize, ok2: bool, n2: usize| ok.then_some((n1, ok2.then_some(n2)));
+        let x = self.axis_term(
+            side(ix > 0, c.wrapping_sub(1), ix > 1, c.wrapping_sub(2)),
+            side(ix + 1 < nx, c + 1, ix + 2 < nx, c + 2),
+            inv_h2,
+            order,
+        );
+        let y = self.axis_term(
+            side(iy > 0, c.wrapping_sub(nx), iy > 1, c.wrapping_sub(2 * nx)),
+            side(iy + 1 < ny, c + nx, iy + 2 < ny, c + 2 * nx),
+            inv_h2,
+            order,
+        );
+        let rhs = 1.0 / (f * f);
+        match (x, y) {
+            (Some((a, b)), None) | (None, Some((a, b))) => b + (rhs / a).sqrt(),
+            (Some(p), Some(q)) => {
+                let ((a1, b1), (a2, b2)) = if p.1 <= q.1 { (p, q) } else { (q, p) };
+                let single = b1 + (rhs / a1).sqrt();
+                if single <= b2 {
+                    return single;
+                }
+                // a₁(T − b₁)² + a₂(T − b₂)² = 1/F².
+                let sa = a1 + a2;
+                let sb = a1 * b1 + a2 * b2;
+                let sc = a1 * b1 * b1 + a2 * b2 * b2 - rhs;
+                let disc = sb * sb - sa * sc;
+                if disc < 0.0 {
+                    return single;
+                }
+                (sb + disc.sqrt()) / sa
+            }
+            (None, None) => f64::INFINITY,
+        }
+    }
+}

@@ -1,0 +1,298 @@
+//! Fast-marching tests against closed-form distance fields, and path extraction.
+
+use super::*;
+use approx::assert_relative_eq;
+
+fn unit_grid(n: usize) -> Grid {
+    Grid::new(n, n, 1.0 / n as f64).expect("valid grid")
+}
+
+/// Mean and max abs error of `t` against `exact(x, y)` over cells where `exact > 2h`.
+fn errors(g: &Grid, t: &[f64], exact: impl Fn(f64, f64) -> f64) -> (f64, f64) {
+    let (mut sum, mut max, mut n) = (0.0, 0.0f64, 0);
+    for iy in 0..g.ny() {
+        for ix in 0..g.nx() {
+            let (x, y) = g.centre(ix, iy);
+            let e = exact(x, y);
+            if e > 2.0 * g.h() {
+                let err = (t[g.index(ix, iy)] - e).abs();
+                sum += err;
+                max = max.max(err);
+                n += 1;
+            }
+        }
+    }
+    (sum / n as f64, max)
+}
+
+#[test]
+fn plane_wave_is_exact_at_both_orders() {
+    let g = unit_grid(64);
+    let speed = vec![2.0; g.len()];
+    let seeds: Vec<Seed> = (0..64)
+        .map(|iy| Seed::Cell {
+            ix: 0,
+            iy,
+            time: 0.0,
+        })
+        .collect();
+    for order in [Order::First, Order::Second] {
+        let mut fm = FastMarcher::new(g);
+        let t = fm.solve(&speed, None, &seeds, order).expect("ok");
+        for ix in 0..64 {
+            // Speed 2: T = (x − h/2)/2.
+            assert_relative_eq!(t[g.index(ix, 17)], ix as f64 * g.h() / 2.0, epsilon = 1e-12);
+        }
+    }
+}
+
+/// Second order on the circle: observed order ≥ 1.5 (scikit-fmm observes 0.97).
+#[test]
+fn circle_second_order_converges_at_order_two() {
+    let mut l1 = Vec::new();
+    for n in [64, 128, 256] {
+        let g = unit_grid(n);
+        let phi: Vec<f64> = (0..g.len())
+            .map(|i| {
+                let (x, y) = g.centre(i % n, i / n);
+                (x - 0.5).hypot(y - 0.5) - 0.1
+            })
+            .collect();
+        let mut fm = FastMarcher::new(g);
+        let t = fm
+            .solve_level_set(&vec![1.0; g.len()], None, &phi, Order::Second)
+            .expect("ok");
+        l1.push(errors(&g, t, |x, y| (x - 0.5).hypot(y - 0.5) - 0.1).0);
+    }
+    for w in l1.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(order >= 1.5, "observed order {order} ({l1:?})");
+    }
+    // scikit-fmm's second-order L1 at n = 128 and 256 (shared/peers/results): 4.40e-4, 1.54e-4.
+    assert!(l1[1] < 4.40e-4 && l1[2] < 1.54e-4, "{l1:?}");
+}
+
+/// A point seed has no half-cell offset: the mean signed error at second order is a small
+/// fraction of h (scikit-fmm's cell-source idiom gives ≈ −0.34 h).
+#[test]
+fn point_seed_has_no_half_cell_offset() {
+    let n = 256;
+    let g = unit_grid(n);
+    let c = (0.5 + 0.5 / n as f64, 0.5 + 0.5 / n as f64);
+    let mut fm = FastMarcher::new(g);
+    let t = fm
+        .solve(
+            &vec![1.0; g.len()],
+            None,
+            &[Seed::Point { x: c.0, y: c.1 }],
+            Order::Second,
+        )
+        .expect("ok");
+    let (mut signed, mut count) = (0.0, 0);
+    for iy in 0..n {
+        for ix in 0..n {
+            let (x, y) = g.centre(ix, iy);
+            let e = (x - c.0).hypot(y - c.1);
+            if e > 2.0 * g.h() {
+                signed += t[g.index(ix, iy)] - e;
+                count += 1;
+            }
+        }
+    }
+    let offset = signed / count as f64 / g.h();
+    assert!(offset.abs() < 0.2, "mean offset {offset} h");
+    let (l1, _) = errors(&g, t, |x, y| (x - c.0).hypot(y - c.1));
+    // scikit-fmm second order, point source, n = 256: L1 = 1.31e-3.
+    assert!(l1 < 1.31e-3, "L1 {l1}");
+}
+
+#[test]
+fn masked_cells_stay_unreachable_and_speed_epsilon_detours() {
+    // A wall across x = 0.5 with a gap near the top.
+    let n = 64;
+    let g = unit_grid(n);
+    let wall = |ix: usize, iy: usize| ix == 32 && iy < 56;
+    let mask: Vec<bool> = (0..g.len()).map(|i| wall(i % n, i / n)).collect();
+    let seeds = [Seed::Point { x: 0.25, y: 0.25 }];
+    let mut fm = FastMarcher::new(g);
+    let t = fm
+        .solve(&vec![1.0; g.len()], Some(&mask), &seeds, Order::Second)
+        .expect("ok")
+        .to_vec();
+    assert!(t[g.index(32, 10)].is_infinite());
+    let behind = t[g.index(40, 10)];
+    // Straight line 0.59; the detour through the gap (y ≥ 56/64) is much longer.
+    assert!(behind > 1.2, "{behind}");
+    let speed: Vec<f64> = mask.iter().map(|&b| if b { 1e-3 } else { 1.0 }).collect();
+    let t2 = fm.solve(&speed, None, &seeds, Order::Second).expect("ok");
+    assert_relative_eq!(t2[g.index(40, 10)], behind, max_relative = 0.02);
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let g = unit_grid(8);
+    let mut fm = FastMarcher::new(g);
+    let ok = vec![1.0; 64];
+    let seed = [Seed::Cell {
+        ix: 1,
+        iy: 1,
+        time: 0.0,
+    }];
+    assert_eq!(
+        fm.solve(&ok, None, &[], Order::First).err(),
+        Some(EikonalError::NoSource)
+    );
+    let mut bad = ok.clone();
+    bad[5] = 0.0;
+    assert!(matches!(
+        fm.solve(&bad, None, &seed, Order::First),
+        Err(EikonalError::BadSpeed { index: 5, .. })
+    ));
+    bad[5] = f64::NAN;
+    assert!(matches!(
+        fm.solve(&bad, None, &seed, Order::First),
+        Err(EikonalError::BadSpeed { .. })
+    ));
+    bad[5] = -1.0;
+    assert!(fm.solve(&bad, None, &seed, Order::First).is_err());
+    let mut mask = vec![false; 64];
+    mask[g.index(1, 1)] = true;
+    assert_eq!(
+        fm.solve(&ok, Some(&mask), &seed, Order::First).err(),
+        Some(EikonalError::SeedInObstacle(0))
+    );
+    // A masked cell may carry any speed.
+    mask[5] = true;
+    bad[5] = f64::NAN;
+    assert!(
+        fm.solve(
+            &bad,
+            Some(&mask),
+            &[Seed::Cell {
+                ix: 3,
+                iy: 3,
+                time: 0.0
+            }],
+            Order::First
+        )
+        .is_ok()
+    );
+    assert_eq!(
+        fm.solve(
+            &ok,
+            None,
+            &[Seed::Cell {
+                ix: 8,
+                iy: 0,
+                time: 0.0
+            }],
+            Order::First
+        )
+        .err(),
+        Some(EikonalError::SeedOutside(0))
+    );
+    assert!(matches!(
+        fm.solve(
+            &ok,
+            None,
+            &[Seed::Cell {
+                ix: 0,
+                iy: 0,
+                time: -1.0
+            }],
+            Order::First
+        ),
+        Err(EikonalError::BadSeedTime { .. })
+    ));
+    assert_eq!(
+        fm.solve(&ok, None, &[Seed::Point { x: 2.0, y: 0.5 }], Order::First)
+            .err(),
+        Some(EikonalError::SeedOutside(0))
+    );
+    assert!(matches!(
+        fm.solve(&ok[..10], None, &seed, Order::First),
+        Err(EikonalError::LengthMismatch { .. })
+    ));
+    assert_eq!(
+        fm.solve_level_set(&ok, None, &ok, Order::First).err(),
+        Some(EikonalError::NoSource)
+    );
+    assert!(Grid::new(0, 3, 1.0).is_err());
+    assert!(Grid::new(3, 3, 0.0).is_err());
+    assert!(Grid::new(3, 3, f64::NAN).is_err());
+}
+
+/// Wall with a gap (the peers' map without the block): the extracted path from behind the
+/// wall has the analytic shortest length within 1 % and never enters the wall.
+#[test]
+fn path_around_a_wall_has_the_analytic_length() {
+    let n = 256;
+    let g = unit_grid(n);
+    let wall = |x: f64, y: f64| (0.45..0.55).contains(&y) && x < 0.8;
+    let corner = |ix: usize, iy: usize| wall(ix as f64 / n as f64, iy as f64 / n as f64);
+    let mask: Vec<bool> = (0..g.len()).map(|i| corner(i % n, i / n)).collect();
+    let source = (0.1, 0.1);
+    let target = (0.1, 0.9);
+    let mut fm = FastMarcher::new(g);
+    let t = fm
+        .solve(
+            &vec![1.0; g.len()],
+            Some(&mask),
+            &[Seed::Point {
+                x: source.0,
+                y: source.1,
+            }],
+            Order::Second,
+        )
+        .expect("ok");
+    let path = extract_path(&g, t, target, 0.5 * g.h()).expect("reachable");
+    let mut len = 0.0;
+    for w in path.windows(2) {
+        len += (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1);
+        let (ix, iy) = g.cell_of(w[1].0, w[1].1);
+        assert!(!mask[g.index(ix, iy)], "path enters the wall at {:?}", w[1]);
+    }
+    let last = path.last().copied().unwrap_or(target);
+    len += (last.0 - source.0).hypot(last.1 - source.1);
+    // Around the wall's end: source → (0.8, 0.45) → (0.8, 0.55) → target.
+    let exact = 0.7f64.hypot(0.35) + 0.1 + 0.7f64.hypot(0.35);
+    assert!((len - exact).abs() / exact < 0.01, "path {len} vs {exact}");
+    // T at the target is the same length (F = 1).
+    let tt = value_at(&g, t, target.0, target.1).expect("finite");
+    assert!((tt - exact).abs() / exact < 0.01, "T {tt} vs {exact}");
+}
+
+#[test]
+fn path_errors() {
+    let g = unit_grid(16);
+    let mut mask = vec![false; g.len()];
+    for iy in 0..16 {
+        mask[g.index(8, iy)] = true;
+    }
+    let mut fm = FastMarcher::new(g);
+    let t = fm
+        .solve(
+            &vec![1.0; g.len()],
+            Some(&mask),
+            &[Seed::Point { x: 0.2, y: 0.5 }],
+            Order::First,
+        )
+        .expect("ok")
+        .to_vec();
+    assert!(matches!(
+        extract_path(&g, &t, (0.9, 0.5), 0.01),
+        Err(EikonalError::Unreachable { .. })
+    ));
+    assert!(matches!(
+        extract_path(&g, &t, (1.5, 0.5), 0.01),
+        Err(EikonalError::TargetOutside { .. })
+    ));
+    assert!(matches!(
+        extract_path(&g, &t, (0.3, 0.5), 0.0),
+        Err(EikonalError::BadStep(_))
+    ));
+    assert!(matches!(
+        extract_path(&g, &t[..3], (0.3, 0.5), 0.01),
+        Err(EikonalError::LengthMismatch { .. })
+    ));
+}
