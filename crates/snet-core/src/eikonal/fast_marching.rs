@@ -275,27 +275,72 @@ impl FastMarcher {
 
     fn march(&mut self, speed: &[f64], order: Order) {
         let g = self.grid;
-        let (nx, ny) = (g.nx(), g.ny());
-        // Queue the neighbours of every known cell.
+        // Interleave time, 1/F² and state: one cache line then serves all three for four
+        // cells, which is what the front's scattered accesses need.
+        let mut cells: Vec<Cell> = self
+            .t
+            .iter()
+            .zip(&self.state)
+            .zip(speed)
+            .map(|((&t, &state), &f)| Cell {
+                t,
+                rhs: (1.0 / (f * f)) as f32,
+                state,
+            })
+            .collect();
+        let mut m = March {
+            cells: &mut cells,
+            heap: &mut self.heap,
+            nx: g.nx(),
+            ny: g.ny(),
+            inv_h2: 1.0 / (g.h() * g.h()),
+            order,
+        };
         for i in 0..g.len() {
-            if self.state[i] == KNOWN {
-                self.relax_neighbours(i, nx, ny, speed, order);
+            if m.cells[i].state == KNOWN {
+                m.relax_neighbours(i);
             }
         }
         // Lazy deletion: a cell whose time dropped was pushed again with the smaller key, which
         // pops first; its older entries find it known and are skipped.
-        while let Some((_, c)) = self.heap.pop() {
+        while let Some((_, c)) = m.heap.pop() {
             let c = c as usize;
-            if self.state[c] == KNOWN {
+            if m.cells[c].state == KNOWN {
                 continue;
             }
-            self.state[c] = KNOWN;
-            self.relax_neighbours(c, nx, ny, speed, order);
+            m.cells[c].state = KNOWN;
+            m.relax_neighbours(c);
+        }
+        for ((t, s), c) in self.t.iter_mut().zip(self.state.iter_mut()).zip(&cells) {
+            *t = c.t;
+            *s = c.state;
         }
     }
+}
 
+/// Working state of one cell during a march (16 bytes). `1/F²` is kept to `f32` precision
+/// (7 significant digits of the speed), which changes arrival times by less than 1e-7
+/// relative.
+#[derive(Clone, Copy)]
+struct Cell {
+    t: f64,
+    rhs: f32,
+    state: u8,
+}
+
+struct March<'a> {
+    cells: &'a mut [Cell],
+    heap: &'a mut RadixHeap,
+    nx: usize,
+    ny: usize,
+    inv_h2: f64,
+    order: Order,
+}
+
+impl March<'_> {
     #[inline]
-    fn relax_neighbours(&mut self, c: usize, nx: usize, ny: usize, speed: &[f64], order: Order) {
+    fn relax_neighbours(&mut self, c: usize) {
+        let (nx, ny) = (self.nx, self.ny);
         // One division per accepted cell; the neighbours' coordinates follow from it.
         let (ix, iy) = (c % nx, c / nx);
         let nb = [
@@ -305,30 +350,31 @@ impl FastMarcher {
             (iy + 1 < ny, c + nx, ix, iy + 1),
         ];
         for (ok, n, nix, niy) in nb {
-            if !ok || self.state[n] >= KNOWN {
+            if !ok || self.cells[n].state >= KNOWN {
                 continue;
             }
-            let t = self.update(n, nix, niy, nx, ny, speed[n], order);
-            if t < self.t[n] {
-                self.t[n] = t;
-                self.state[n] = TRIAL;
+            let t = self.update(n, nix, niy);
+            let cell = &mut self.cells[n];
+            if t < cell.t {
+                cell.t = t;
+                cell.state = TRIAL;
                 self.heap.push(t.max(0.0).to_bits(), n as u32);
             }
         }
     }
 
-    /// The upwind term `(a, b)` along one axis: `a(T − b)²` is the squared difference.
+    /// The upwind term `(a, b)` along one axis, `a(T − b)²` being the squared difference:
+    /// `lo`/`hi` are the neighbour and the one beyond it on each side, when inside the grid.
     #[inline]
     fn axis_term(
         &self,
         lo: Option<(usize, Option<usize>)>,
         hi: Option<(usize, Option<usize>)>,
-        inv_h2: f64,
-        order: Order,
     ) -> Option<(f64, f64)> {
         let pick = |side: Option<(usize, Option<usize>)>| {
             let (n1, n2) = side?;
-            (self.state[n1] == KNOWN).then(|| (self.t[n1], n2))
+            let c = self.cells[n1];
+            (c.state == KNOWN).then_some((c.t, n2))
         };
         let (t1, n2) = match (pick(lo), pick(hi)) {
             (Some(a), Some(b)) => {
@@ -341,47 +387,34 @@ impl FastMarcher {
             (Some(a), None) | (None, Some(a)) => a,
             (None, None) => return None,
         };
-        if order == Order::Second
+        if self.order == Order::Second
             && let Some(n2) = n2
-            && self.state[n2] == KNOWN
         {
-            let t2 = self.t[n2];
-            if t2 <= t1 {
-                return Some((2.25 * inv_h2, (4.0 * t1 - t2) / 3.0));
+            let c2 = self.cells[n2];
+            if c2.state == KNOWN && c2.t <= t1 {
+                return Some((2.25 * self.inv_h2, (4.0 * t1 - c2.t) / 3.0));
             }
         }
-        Some((inv_h2, t1))
+        Some((self.inv_h2, t1))
     }
 
+    /// The arrival time at cell `c = (ix, iy)` from its known neighbours: the larger root of
+    /// `Σ aₖ(T − bₖ)² = 1/F²` over the upwind axes (Sethian eq. 8.5), or the one-axis solution
+    /// when it does not reach the other axis's `b`.
     #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn update(
-        &self,
-        c: usize,
-        ix: usize,
-        iy: usize,
-        nx: usize,
-        ny: usize,
-        f: f64,
-        order: Order,
-    ) -> f64 {
-        let h = self.grid.h();
-        let inv_h2 = 1.0 / (h * h);
+    fn update(&self, c: usize, ix: usize, iy: usize) -> f64 {
+        let (nx, ny) = (self.nx, self.ny);
         let side =
             |ok: bool, n1: usize, ok2: bool, n2: usize| ok.then_some((n1, ok2.then_some(n2)));
         let x = self.axis_term(
             side(ix > 0, c.wrapping_sub(1), ix > 1, c.wrapping_sub(2)),
             side(ix + 1 < nx, c + 1, ix + 2 < nx, c + 2),
-            inv_h2,
-            order,
         );
         let y = self.axis_term(
             side(iy > 0, c.wrapping_sub(nx), iy > 1, c.wrapping_sub(2 * nx)),
             side(iy + 1 < ny, c + nx, iy + 2 < ny, c + 2 * nx),
-            inv_h2,
-            order,
         );
-        let rhs = 1.0 / (f * f);
+        let rhs = f64::from(self.cells[c].rhs);
         match (x, y) {
             (Some((a, b)), None) | (None, Some((a, b))) => b + (rhs / a).sqrt(),
             (Some(p), Some(q)) => {
