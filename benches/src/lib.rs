@@ -2,5 +2,6 @@
 //! scripts in `shared/peers/` (same geometry, same noise model), and a median timer.
 
 pub mod fmm;
+pub mod rd;
 pub mod timing;
 pub mod trilat;

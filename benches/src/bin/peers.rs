@@ -1,7 +1,7 @@
 //! Prints snet's kernels in the peer format `name size median_seconds` (stdout) with derived
 //! rates and accuracies as `#` comments (stderr), to compare with `shared/peers/run_all.sh`
 //! output via `compare.py`. Single-threaded. Run: `cargo run --release -p snet-benches --bin peers
-//! [trilat] [multilat] [fmm] [fmm-accuracy]` (no argument: all sections).
+//! [trilat] [multilat] [fmm] [fmm-accuracy] [rd]` (no argument: all sections).
 
 use nalgebra::Point2;
 use rand::SeedableRng;
@@ -136,6 +136,35 @@ fn fmm_accuracy() -> Result<(), String> {
     Ok(())
 }
 
+fn rd() -> Result<(), String> {
+    for n in [512usize, 1024, 2048] {
+        // About 4M site updates per sample, as the peer does.
+        let inner = ((1usize << 22) / (n * n)).max(1);
+        let mut g = snet_benches::rd::grid(n).map_err(|e| e.to_string())?;
+        let t = median_seconds(7, || {
+            g.run(inner, snet_benches::rd::DT).ok();
+        }) / inner as f64;
+        if !g.state().0.iter().all(|x| x.is_finite()) {
+            return Err(format!("rd grid {n}: non-finite state"));
+        }
+        emit("snet_rd_f64", n, t);
+        note(&format!(
+            "snet_rd_f64 n={n} {:.1} Mcells/s",
+            (n * n) as f64 / t / 1e6
+        ));
+        let mut gg = snet_benches::rd::grid_graph(n).map_err(|e| e.to_string())?;
+        let t = median_seconds(7, || {
+            gg.run(inner, snet_benches::rd::DT).ok();
+        }) / inner as f64;
+        emit("snet_rd_graph", n, t);
+        note(&format!(
+            "snet_rd_graph n={n} {:.1} Mcells/s (4-neighbour grid graph, CSR)",
+            (n * n) as f64 / t / 1e6
+        ));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     note("snet peers: single thread");
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -146,6 +175,7 @@ fn main() -> ExitCode {
         ("multilat", multilat_crb),
         ("fmm", fmm),
         ("fmm-accuracy", fmm_accuracy),
+        ("rd", rd),
     ] {
         if want(name) && result.is_ok() {
             result = f();

@@ -44,4 +44,5 @@ pub mod frames;
 pub mod ids;
 pub mod math;
 pub mod protocol;
+pub mod rd;
 pub mod stats;
