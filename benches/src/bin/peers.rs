@@ -138,8 +138,9 @@ fn fmm_accuracy() -> Result<(), String> {
 
 fn rd() -> Result<(), String> {
     for n in [512usize, 1024, 2048] {
-        // About 4M site updates per sample, as the peer does.
-        let inner = ((1usize << 22) / (n * n)).max(1);
+        // About 4M site updates per sample, as the peer does, but at least two steps so that
+        // the two-step sweeps are what is timed (seconds per step = sample / steps).
+        let inner = ((1usize << 22) / (n * n)).max(2);
         let mut g = snet_benches::rd::grid(n).map_err(|e| e.to_string())?;
         let t = median_seconds(7, || {
             g.run(inner, snet_benches::rd::DT).ok();

@@ -10,36 +10,46 @@
 //! Weights are stored as `f32` (7 significant digits of `1/d²`, far finer than any range
 //! measurement) and accumulated in `f64`; this keeps the step's memory traffic low.
 
-use super::thomas::{RdError, Thomas};
+use super::thomas::{EulerStep, RdError, Thomas};
 use rand::{Rng, RngExt};
 
 /// Compressed-row graph Laplacian and the state of every s-element.
 pub struct GraphSolver {
     params: Thomas,
     offsets: Vec<u32>,
-    cols: Vec<u32>,
-    weights: Vec<f32>,
+    /// `(neighbour, weight)` per edge, row by row.
+    edges: Vec<(u32, f32)>,
+    /// `Σⱼ wᵢⱼ` per node, summed in edge order in `f64` (as [`RdNode`] sums it).
+    diag: Vec<f64>,
     uv: Vec<[f64; 2]>,
     uv2: Vec<[f64; 2]>,
     limit: f64,
+    /// `maxᵢⱼ |i − j|` over the edges.
+    bandwidth: usize,
 }
+
+/// Two-step sweeps keep a ring of about `2·bandwidth + 1` intermediate states; beyond this many
+/// (16 MiB) they would not stay in cache, and single steps are used.
+const MAX_RING: usize = 1 << 20;
 
 impl GraphSolver {
     /// Builds the Laplacian from each s-element's neighbour list `(index, distance m)`; the
     /// state starts at the homogeneous steady state. Neighbour lists need not be symmetric.
     pub fn new(params: Thomas, neighbours: &[Vec<(usize, f64)>]) -> Result<Self, RdError> {
         let n = neighbours.len();
+        let too_many = |what, got| RdError::Shape {
+            what,
+            expected: u32::MAX as usize,
+            got,
+        };
         if n >= u32::MAX as usize {
-            return Err(RdError::Shape {
-                what: "nodes",
-                expected: u32::MAX as usize,
-                got: n,
-            });
+            return Err(too_many("nodes", n));
         }
         let mut offsets = Vec::with_capacity(n + 1);
-        let mut cols = Vec::new();
-        let mut weights = Vec::new();
+        let mut edges: Vec<(u32, f32)> = Vec::new();
+        let mut diag = Vec::with_capacity(n);
         let mut max_row = 0.0f64;
+        let mut bandwidth = 0usize;
         offsets.push(0u32);
         for (i, list) in neighbours.iter().enumerate() {
             let mut row = 0.0;
@@ -51,18 +61,14 @@ impl GraphSolver {
                         distance: d,
                     });
                 }
-                let w = 1.0 / (d * d);
-                cols.push(j as u32);
-                weights.push(w as f32);
-                row += f64::from(w as f32);
+                let w = (1.0 / (d * d)) as f32;
+                bandwidth = bandwidth.max(i.abs_diff(j));
+                edges.push((j as u32, w));
+                row += f64::from(w);
             }
             max_row = max_row.max(row);
-            let len = u32::try_from(cols.len()).map_err(|_| RdError::Shape {
-                what: "edges",
-                expected: u32::MAX as usize,
-                got: cols.len(),
-            })?;
-            offsets.push(len);
+            diag.push(row);
+            offsets.push(u32::try_from(edges.len()).map_err(|_| too_many("edges", edges.len()))?);
         }
         let (u0, v0) = params.steady_state()?;
         let limit = if max_row > 0.0 {
@@ -73,11 +79,12 @@ impl GraphSolver {
         Ok(Self {
             params,
             offsets,
-            cols,
-            weights,
+            edges,
+            diag,
             uv: vec![[u0, v0]; n],
             uv2: vec![[0.0; 2]; n],
             limit,
+            bandwidth,
         })
     }
 
@@ -115,6 +122,14 @@ impl GraphSolver {
         self.limit
     }
 
+    /// `maxᵢⱼ |i − j|` over the edges: how far apart neighbours are in the node order. Two
+    /// steps share one sweep through memory when it is small (number s-elements in spatial
+    /// order, e.g. row by row, to keep it so).
+    #[must_use]
+    pub fn bandwidth(&self) -> usize {
+        self.bandwidth
+    }
+
     /// Advances `steps` steps of `dt` (s); errors before any step when `dt` is beyond
     /// [`Self::stability_limit`].
     pub fn run(&mut self, steps: usize, dt: f64) -> Result<(), RdError> {
@@ -124,29 +139,77 @@ impl GraphSolver {
                 limit: self.limit,
             });
         }
-        for _ in 0..steps {
-            self.step_unchecked(dt);
+        let p = EulerStep::new(&self.params, dt, 1.0);
+        let ring = (2 * self.bandwidth + 1).next_power_of_two();
+        let mut rest = steps;
+        if ring <= MAX_RING && rest >= 2 {
+            let mut buf = vec![[0.0; 2]; ring];
+            while rest >= 2 {
+                self.two_steps(&p, &mut buf);
+                rest -= 2;
+            }
+        }
+        for _ in 0..rest {
+            self.step(&p);
         }
         Ok(())
     }
 
-    fn step_unchecked(&mut self, dt: f64) {
-        let p = self.params;
-        let uv = &self.uv;
-        for (i, out) in self.uv2.iter_mut().enumerate() {
-            let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-            let (mut su, mut sv, mut sw) = (0.0, 0.0, 0.0);
-            for (&j, &w) in self.cols[a..b].iter().zip(&self.weights[a..b]) {
-                let w = f64::from(w);
-                let [uj, vj] = uv[j as usize];
-                su += w * uj;
-                sv += w * vj;
-                sw += w;
-            }
-            let [u, v] = uv[i];
-            let (nu, nv) = p.euler(u, v, su - sw * u, sv - sw * v, dt);
-            *out = [nu, nv];
+    /// The new state of node `i` (state `own`), reading neighbour states through `at`.
+    #[inline(always)]
+    fn node_step(
+        &self,
+        p: &EulerStep,
+        i: usize,
+        own: [f64; 2],
+        at: impl Fn(usize) -> [f64; 2],
+    ) -> [f64; 2] {
+        let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+        let (mut su, mut sv) = (0.0, 0.0);
+        for &(j, w) in &self.edges[a..b] {
+            let w = f64::from(w);
+            let [uj, vj] = at(j as usize);
+            su += w * uj;
+            sv += w * vj;
         }
+        let sw = self.diag[i];
+        let [u, v] = own;
+        let (nu, nv) = p.apply(u, v, su - sw * u, sv - sw * v);
+        [nu, nv]
+    }
+
+    fn step(&mut self, p: &EulerStep) {
+        let mut out = std::mem::take(&mut self.uv2);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.node_step(p, i, self.uv[i], |j| self.uv[j]);
+        }
+        self.uv2 = out;
+        std::mem::swap(&mut self.uv, &mut self.uv2);
+    }
+
+    /// Two steps in one sweep: the first step of node `k` goes into a ring buffer at
+    /// `k mod ring`, and the second step of node `k − bandwidth` reads its neighbours (all
+    /// within `bandwidth` of it) from the ring while they are still in cache. Bitwise equal to
+    /// two single steps.
+    fn two_steps(&mut self, p: &EulerStep, ring: &mut [[f64; 2]]) {
+        let n = self.uv.len();
+        let w = self.bandwidth;
+        let mask = ring.len() - 1;
+        // `j & mask` is provably inside a slice of length `mask + 1`: no bounds checks there.
+        let ring = &mut ring[..=mask];
+        let mut out = std::mem::take(&mut self.uv2);
+        let uv = &self.uv[..];
+        for pos in 0..n + w {
+            if pos < n {
+                ring[pos & mask] = self.node_step(p, pos, uv[pos], |j| uv[j]);
+            }
+            if pos >= w {
+                let b = pos - w;
+                let r: &[[f64; 2]] = ring;
+                out[b] = self.node_step(p, b, r[b & mask], |j| r[j & mask]);
+            }
+        }
+        self.uv2 = out;
         std::mem::swap(&mut self.uv, &mut self.uv2);
     }
 
@@ -156,10 +219,9 @@ impl GraphSolver {
         (0..self.uv.len())
             .map(|i| {
                 let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-                let neighbours: Vec<(usize, f32)> = self.cols[a..b]
+                let neighbours: Vec<(usize, f32)> = self.edges[a..b]
                     .iter()
-                    .zip(&self.weights[a..b])
-                    .map(|(&j, &w)| (j as usize, w))
+                    .map(|&(j, w)| (j as usize, w))
                     .collect();
                 let [u, v] = self.uv[i];
                 RdNode {
@@ -216,7 +278,9 @@ impl RdNode {
             sv += w * vj;
             sw += w;
         }
-        (self.u, self.v) = params.euler(self.u, self.v, su - sw * self.u, sv - sw * self.v, dt);
+        // Σw in edge order, as the graph solver precomputes it.
+        let p = EulerStep::new(params, dt, 1.0);
+        (self.u, self.v) = p.apply(self.u, self.v, su - sw * self.u, sv - sw * self.v);
     }
 }
 

@@ -1,6 +1,6 @@
 //! Eq. (3.25) on a regular grid: explicit Euler, 5-point Laplacian, zero-flux boundaries.
 
-use super::thomas::{RdError, Thomas};
+use super::thomas::{CentreWeights, EulerStep, RdError, Thomas};
 use rand::{Rng, RngExt};
 
 /// A grid of `nx × ny` sites at spacing `dx` (m), row-major, with two buffers per morphogen.
@@ -96,7 +96,10 @@ impl GridSolver {
         if !(dt.is_finite() && dt > 0.0 && dt <= limit) {
             return Err(RdError::UnstableStep { dt, limit });
         }
-        for _ in 0..steps {
+        for _ in 0..steps / 2 {
+            self.two_steps_unchecked(dt);
+        }
+        if steps % 2 == 1 {
             self.step_unchecked(dt);
         }
         Ok(())
@@ -109,43 +112,107 @@ impl GridSolver {
 
     fn step_unchecked(&mut self, dt: f64) {
         let (nx, ny) = (self.nx, self.ny);
-        let inv = 1.0 / (self.dx * self.dx);
-        let p = self.params;
+        let p = EulerStep::new(&self.params, dt, 1.0 / (self.dx * self.dx));
+        let centre = p.centre_weights(4.0);
+        let row = |r: usize| r * nx..(r + 1) * nx;
         for j in 0..ny {
             // Zero flux: the missing neighbour mirrors the boundary site.
-            let up = j.saturating_sub(1);
-            let dn = (j + 1).min(ny - 1);
-            let row = |r: usize| r * nx..(r + 1) * nx;
-            let (uc, uu, ud) = (&self.u[row(j)], &self.u[row(up)], &self.u[row(dn)]);
-            let (vc, vu, vd) = (&self.v[row(j)], &self.v[row(up)], &self.v[row(dn)]);
-            let ou = &mut self.u2[j * nx..(j + 1) * nx];
-            let ov = &mut self.v2[j * nx..(j + 1) * nx];
-            if nx == 1 {
-                let lu = (uu[0] + ud[0] - 2.0 * uc[0]) * inv;
-                let lv = (vu[0] + vd[0] - 2.0 * vc[0]) * inv;
-                (ou[0], ov[0]) = p.euler(uc[0], vc[0], lu, lv, dt);
-                continue;
+            let (up, dn) = (j.saturating_sub(1), (j + 1).min(ny - 1));
+            let (ou, ov) = (&mut self.u2[row(j)], &mut self.v2[row(j)]);
+            row_step(
+                &p,
+                &centre,
+                [&self.u[row(up)], &self.u[row(j)], &self.u[row(dn)]],
+                [&self.v[row(up)], &self.v[row(j)], &self.v[row(dn)]],
+                ou,
+                ov,
+            );
+        }
+        std::mem::swap(&mut self.u, &mut self.u2);
+        std::mem::swap(&mut self.v, &mut self.v2);
+    }
+
+    /// Two steps in one sweep (temporal blocking): the first step's rows go to a ring of three
+    /// row buffers and the second step reads them while they are still in cache, so each pair
+    /// of steps streams the grid through memory once. Bitwise equal to two single steps.
+    fn two_steps_unchecked(&mut self, dt: f64) {
+        let (nx, ny) = (self.nx, self.ny);
+        let p = EulerStep::new(&self.params, dt, 1.0 / (self.dx * self.dx));
+        let centre = p.centre_weights(4.0);
+        let row = |r: usize| r * nx..(r + 1) * nx;
+        let mut ring_u = vec![0.0; 3 * nx];
+        let mut ring_v = vec![0.0; 3 * nx];
+        let slot = |r: usize| (r % 3) * nx..(r % 3 + 1) * nx;
+        for j in 0..=ny {
+            if j < ny {
+                let (up, dn) = (j.saturating_sub(1), (j + 1).min(ny - 1));
+                let mut ou = std::mem::take(&mut ring_u);
+                let mut ov = std::mem::take(&mut ring_v);
+                row_step(
+                    &p,
+                    &centre,
+                    [&self.u[row(up)], &self.u[row(j)], &self.u[row(dn)]],
+                    [&self.v[row(up)], &self.v[row(j)], &self.v[row(dn)]],
+                    &mut ou[slot(j)],
+                    &mut ov[slot(j)],
+                );
+                ring_u = ou;
+                ring_v = ov;
             }
-            let edge = |i: usize, l: usize, r: usize| {
-                let lu = (uu[i] + ud[i] + uc[l] + uc[r] - 4.0 * uc[i]) * inv;
-                let lv = (vu[i] + vd[i] + vc[l] + vc[r] - 4.0 * vc[i]) * inv;
-                p.euler(uc[i], vc[i], lu, lv, dt)
-            };
-            (ou[0], ov[0]) = edge(0, 0, 1);
-            (ou[nx - 1], ov[nx - 1]) = edge(nx - 1, nx - 2, nx - 1);
-            // Interior: equal-length slices so that the loop vectorises without bounds checks.
-            let m = nx - 2;
-            let (ul, um, ur) = (&uc[..m], &uc[1..=m], &uc[2..]);
-            let (vl, vm, vr) = (&vc[..m], &vc[1..=m], &vc[2..]);
-            let (uu, ud, vu, vd) = (&uu[1..=m], &ud[1..=m], &vu[1..=m], &vd[1..=m]);
-            let (ou, ov) = (&mut ou[1..=m], &mut ov[1..=m]);
-            for k in 0..m {
-                let lu = (uu[k] + ud[k] + ul[k] + ur[k] - 4.0 * um[k]) * inv;
-                let lv = (vu[k] + vd[k] + vl[k] + vr[k] - 4.0 * vm[k]) * inv;
-                (ou[k], ov[k]) = p.euler(um[k], vm[k], lu, lv, dt);
+            if j >= 1 {
+                let r = j - 1;
+                let (up, dn) = (r.saturating_sub(1), (r + 1).min(ny - 1));
+                row_step(
+                    &p,
+                    &centre,
+                    [&ring_u[slot(up)], &ring_u[slot(r)], &ring_u[slot(dn)]],
+                    [&ring_v[slot(up)], &ring_v[slot(r)], &ring_v[slot(dn)]],
+                    &mut self.u2[row(r)],
+                    &mut self.v2[row(r)],
+                );
             }
         }
         std::mem::swap(&mut self.u, &mut self.u2);
         std::mem::swap(&mut self.v, &mut self.v2);
+    }
+}
+
+/// One row of one step: `u`/`v` are the rows above, at and below (mirrored at the grid's
+/// edges), `ou`/`ov` the new row.
+#[inline]
+fn row_step(
+    p: &EulerStep,
+    centre: &CentreWeights,
+    u: [&[f64]; 3],
+    v: [&[f64]; 3],
+    ou: &mut [f64],
+    ov: &mut [f64],
+) {
+    let [uu, uc, ud] = u;
+    let [vu, vc, vd] = v;
+    let nx = uc.len();
+    if nx == 1 {
+        let lu = uu[0] + ud[0] - 2.0 * uc[0];
+        let lv = vu[0] + vd[0] - 2.0 * vc[0];
+        (ou[0], ov[0]) = p.apply(uc[0], vc[0], lu, lv);
+        return;
+    }
+    let edge = |i: usize, l: usize, r: usize| {
+        let lu = uu[i] + ud[i] + uc[l] + uc[r] - 4.0 * uc[i];
+        let lv = vu[i] + vd[i] + vc[l] + vc[r] - 4.0 * vc[i];
+        p.apply(uc[i], vc[i], lu, lv)
+    };
+    (ou[0], ov[0]) = edge(0, 0, 1);
+    (ou[nx - 1], ov[nx - 1]) = edge(nx - 1, nx - 2, nx - 1);
+    // Interior: equal-length slices so that the loop vectorises without bounds checks.
+    let m = nx - 2;
+    let (ul, um, ur) = (&uc[..m], &uc[1..=m], &uc[2..]);
+    let (vl, vm, vr) = (&vc[..m], &vc[1..=m], &vc[2..]);
+    let (uu, ud, vu, vd) = (&uu[1..=m], &ud[1..=m], &vu[1..=m], &vd[1..=m]);
+    let (ou, ov) = (&mut ou[1..=m], &mut ov[1..=m]);
+    for k in 0..m {
+        let nu = (uu[k] + ud[k]) + (ul[k] + ur[k]);
+        let nv = (vu[k] + vd[k]) + (vl[k] + vr[k]);
+        (ou[k], ov[k]) = p.apply_neighbour_sums(um[k], vm[k], nu, nv, centre);
     }
 }

@@ -15,7 +15,7 @@
 //! - [`patterns`] thresholds a stable state into one bit per s-element and gives the
 //!   analytic patterns.
 //!
-//! All three integrators call the one local rule [`Thomas::euler`].
+//! All three integrators call the one local rule [`EulerStep::apply`] ([`Thomas::euler`]).
 
 mod graph;
 mod grid;
@@ -24,7 +24,7 @@ mod thomas;
 
 pub use graph::{GraphSolver, RdNode, run_rounds};
 pub use grid::GridSolver;
-pub use thomas::{RdError, Thomas, TuringAnalysis};
+pub use thomas::{CentreWeights, EulerStep, RdError, Thomas, TuringAnalysis};
 
 #[cfg(test)]
 mod tests;

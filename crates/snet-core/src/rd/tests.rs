@@ -94,6 +94,23 @@ fn bad_parameters_and_steps() {
 }
 
 #[test]
+fn two_step_sweeps_equal_single_steps_bitwise() {
+    for (nx, ny) in [(1, 1), (1, 7), (9, 1), (13, 8), (32, 33)] {
+        let mut a = GridSolver::new(M, nx, ny, 0.7).expect("ok");
+        a.perturb(0.05, &mut ChaCha8Rng::seed_from_u64(3));
+        let (u, v) = a.state();
+        let mut b = GridSolver::new(M, nx, ny, 0.7).expect("ok");
+        b.set_state(u, v).expect("ok");
+        let dt = 0.9 * a.stability_limit();
+        a.run(6, dt).expect("stable");
+        for _ in 0..6 {
+            b.step(dt).expect("stable");
+        }
+        assert_eq!(a.state(), b.state(), "{nx}×{ny}");
+    }
+}
+
+#[test]
 fn homogeneous_state_is_a_fixed_point() {
     let mut g = GridSolver::new(M, 16, 16, 1.0).expect("ok");
     g.run(200, 0.005).expect("stable");
@@ -249,7 +266,9 @@ fn node_programs_equal_the_graph_solver() {
     graph.perturb(0.01, &mut rng);
     let mut nodes = graph.nodes();
     let dt = 0.5 * graph.stability_limit();
-    graph.run(40, dt).expect("stable");
+    // 39 steps: nineteen two-step sweeps and one single step.
+    graph.run(39, dt).expect("stable");
+    graph.run(1, dt).expect("stable");
     let delivered = run_rounds(&mut nodes, &M, dt, 40).expect("stable");
     let edges: usize = nbrs.iter().map(Vec::len).sum();
     assert_eq!(delivered, 40 * edges);

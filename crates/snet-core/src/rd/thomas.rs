@@ -175,15 +175,11 @@ impl Thomas {
 
     /// One explicit-Euler step of eq. (3.25) for one site, given its Laplacians:
     /// `u' = u + dt·(γ·f + ∇²u)`, `v' = v + dt·(γ·g + d·∇²v)`. The one local rule of every
-    /// integrator in this module.
+    /// integrator in this module (they call it through [`EulerStep`]).
     #[inline(always)]
     #[must_use]
     pub fn euler(&self, u: f64, v: f64, lap_u: f64, lap_v: f64, dt: f64) -> (f64, f64) {
-        let h = self.rho * u * v / (1.0 + u * (1.0 + self.k * u));
-        (
-            u + dt * (self.gamma * (self.a - u - h) + lap_u),
-            v + dt * (self.gamma * (self.alpha * (self.b - v) - h) + self.d * lap_v),
-        )
+        EulerStep::new(self, dt, 1.0).apply(u, v, lap_u, lap_v)
     }
 
     /// The homogeneous steady state `(u₀, v₀)`: `f = g = 0` gives `v = b − (a − u)/α` and
@@ -277,4 +273,90 @@ impl Thomas {
         let [fu, fv, gu, gv] = t.jacobian;
         Ok(self.growth_rate(fu, fv, gu, gv, k2))
     }
+}
+
+/// The explicit-Euler update of eq. (3.25) with its constants folded for one time step `dt`
+/// and Laplacian scale `s` (`1/dx²` on a grid, 1 on a weighted graph):
+///
+/// `u' = dt·γ·a + (1 − dt·γ)·u − dt·γ·h + dt·s·Σu`,
+/// `v' = dt·γ·α·b + (1 − dt·γ·α)·v − dt·γ·h + dt·d·s·Σv`,
+///
+/// where `Σu` is the unscaled Laplacian sum (e.g. `u_N + u_S + u_W + u_E − 4u`). Algebraically
+/// the same as `u + dt·(γ·f + s·Σu)`; folding saves a third of the arithmetic per site.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerStep {
+    a0: f64,
+    a1: f64,
+    /// `dt·γ·ρ`: multiplies `uv/(1 + u + Ku²)`.
+    grho: f64,
+    su: f64,
+    b0: f64,
+    b1: f64,
+    sv: f64,
+    k: f64,
+}
+
+impl EulerStep {
+    /// Folds `p`, the step `dt` and the Laplacian scale `scale`.
+    #[must_use]
+    pub fn new(p: &Thomas, dt: f64, scale: f64) -> Self {
+        let g = dt * p.gamma;
+        Self {
+            a0: g * p.a,
+            a1: 1.0 - g,
+            grho: g * p.rho,
+            su: dt * scale,
+            b0: g * p.alpha * p.b,
+            b1: 1.0 - g * p.alpha,
+            sv: dt * p.d * scale,
+            k: p.k,
+        }
+    }
+
+    /// The new `(u, v)` of a site from its values and unscaled Laplacian sums.
+    #[inline(always)]
+    #[must_use]
+    pub fn apply(&self, u: f64, v: f64, sum_u: f64, sum_v: f64) -> (f64, f64) {
+        let gh = self.grho * u * v / (1.0 + u * (1.0 + self.k * u));
+        (
+            self.a0 + self.a1 * u - gh + self.su * sum_u,
+            self.b0 + self.b1 * v - gh + self.sv * sum_v,
+        )
+    }
+
+    /// [`Self::apply`] with the Laplacian given as the sum of the neighbours' values and the
+    /// total weight `w` of the centre (`Σu = n_u − w·u`), folded into the `u` coefficient:
+    /// the form the grid interior uses with `w = 4`.
+    #[inline(always)]
+    #[must_use]
+    pub fn apply_neighbour_sums(
+        &self,
+        u: f64,
+        v: f64,
+        n_u: f64,
+        n_v: f64,
+        c: &CentreWeights,
+    ) -> (f64, f64) {
+        let gh = self.grho * u * v / (1.0 + u * (1.0 + self.k * u));
+        (
+            self.a0 + c.cu * u - gh + self.su * n_u,
+            self.b0 + c.cv * v - gh + self.sv * n_v,
+        )
+    }
+
+    /// The folded centre coefficients for a total neighbour weight `w`.
+    #[must_use]
+    pub fn centre_weights(&self, w: f64) -> CentreWeights {
+        CentreWeights {
+            cu: self.a1 - self.su * w,
+            cv: self.b1 - self.sv * w,
+        }
+    }
+}
+
+/// `(1 − dt·γ) − dt·s·w` and its `v` counterpart: see [`EulerStep::apply_neighbour_sums`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CentreWeights {
+    cu: f64,
+    cv: f64,
 }
