@@ -72,6 +72,17 @@ pub enum EikonalError {
         /// y, m.
         y: f64,
     },
+    /// A neighbour entry names a missing node, the node itself, or a distance that is not
+    /// finite and > 0.
+    #[error("node {node}: neighbour {neighbour} at distance {distance} is invalid")]
+    BadNeighbour {
+        /// The node.
+        node: usize,
+        /// The neighbour index given.
+        neighbour: usize,
+        /// The distance given, m.
+        distance: f64,
+    },
     /// A path step length is not finite and > 0.
     #[error("path step {0} must be finite and > 0")]
     BadStep(f64),

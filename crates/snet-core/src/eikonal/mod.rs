@@ -8,13 +8,14 @@
 //!   (`F = ε`, the thesis's choice) or a mask (never entered, `T = ∞`).
 //! - [`extract_path`] descends `T` from a target back to the source (thesis §3.3.1: "back
 //!   propagation from B to A along the gradient").
-//! - (planned) the distributed Eikonal: the same equation over an irregular neighbour graph of
+//! - [`distributed`] is the same equation over an irregular neighbour graph of
 //!   s-elements, as a node-local program and a synchronous-rounds driver.
 //!
 //! The priority queue is a radix heap on the bit patterns of the non-negative travel times
 //! (the values popped by fast marching never decrease, which a radix heap needs): pushes are
 //! O(1) and pops amortised O(log C), with no per-cell allocation.
 
+pub mod distributed;
 mod error;
 mod fast_marching;
 mod grid;

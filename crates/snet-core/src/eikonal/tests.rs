@@ -296,3 +296,215 @@ fn path_errors() {
         Err(EikonalError::LengthMismatch { .. })
     ));
 }
+
+mod distributed_eikonal {
+    use super::super::distributed::{EikonalNetwork, triangle_update};
+    use super::super::*;
+    use approx::assert_relative_eq;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Positions and neighbour lists `(index, distance)`.
+    type Layout = (Vec<(f64, f64)>, Vec<Vec<(usize, f64)>>);
+
+    /// `n` s-elements uniform in `[0, w] × [0, hgt]` and their neighbours within `range`,
+    /// found through a cell grid.
+    fn layout(n: usize, w: f64, hgt: f64, range: f64, seed: u64) -> Layout {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let pts: Vec<(f64, f64)> = (0..n)
+            .map(|_| (w * rng.random::<f64>(), hgt * rng.random::<f64>()))
+            .collect();
+        let cols = (w / range).ceil() as usize + 1;
+        let rows = (hgt / range).ceil() as usize + 1;
+        let mut cells = vec![Vec::new(); cols * rows];
+        for (i, p) in pts.iter().enumerate() {
+            cells[(p.1 / range) as usize * cols + (p.0 / range) as usize].push(i);
+        }
+        let nbrs = pts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let (cx, cy) = ((p.0 / range) as usize, (p.1 / range) as usize);
+                let mut l = Vec::new();
+                for y in cy.saturating_sub(1)..(cy + 2).min(rows) {
+                    for x in cx.saturating_sub(1)..(cx + 2).min(cols) {
+                        for &j in &cells[y * cols + x] {
+                            let d = (pts[j].0 - p.0).hypot(pts[j].1 - p.1);
+                            if j != i && d < range {
+                                l.push((j, d));
+                            }
+                        }
+                    }
+                }
+                l
+            })
+            .collect();
+        (pts, nbrs)
+    }
+
+    fn hop_eccentricity(nbrs: &[Vec<(usize, f64)>], from: usize) -> usize {
+        let mut depth = vec![usize::MAX; nbrs.len()];
+        depth[from] = 0;
+        let mut q = std::collections::VecDeque::from([from]);
+        let mut max = 0;
+        while let Some(i) = q.pop_front() {
+            max = max.max(depth[i]);
+            for &(j, _) in &nbrs[i] {
+                if depth[j] == usize::MAX {
+                    depth[j] = depth[i] + 1;
+                    q.push_back(j);
+                }
+            }
+        }
+        max
+    }
+
+    #[test]
+    fn triangle_update_closed_forms() {
+        // Equilateral triangle, front arriving parallel to jk: T_i = T + height·s.
+        let h = 3f64.sqrt() / 2.0;
+        let t = triangle_update(1.0, 1.0, 1.0, 1.0, 1.0, 1.0).expect("valid");
+        assert_relative_eq!(t, 1.0 + h, epsilon = 1e-12);
+        // A front along jk (T_k = T_j + d_jk·s) has its characteristic along the edge: the
+        // foot lies outside the segment, no triangle update.
+        assert!(triangle_update(0.0, 1.0, 1.0, 1.0, 1.0, 1.0).is_none());
+        // Flat triangle: no update.
+        assert!(triangle_update(0.0, 0.0, 1.0, 1.0, 2.0, 1.0).is_none());
+    }
+
+    #[test]
+    fn a_line_of_nodes_gets_exact_distances() {
+        let n = 20;
+        let nbrs: Vec<Vec<(usize, f64)>> = (0..n)
+            .map(|i| {
+                let mut l = Vec::new();
+                if i > 0 {
+                    l.push((i - 1, 0.5));
+                }
+                if i + 1 < n {
+                    l.push((i + 1, 0.5));
+                }
+                l
+            })
+            .collect();
+        let mut net = EikonalNetwork::new(&nbrs, &vec![2.0; n]).expect("valid");
+        let stats = net.run(&[(0, 0.0)], 1000).expect("ok");
+        for (i, t) in net.values().iter().enumerate() {
+            assert_relative_eq!(*t, 0.25 * i as f64, epsilon = 1e-12);
+        }
+        // The front needs n − 1 hops; the last node's broadcast is the n-th round.
+        assert_eq!(stats.rounds, n);
+        assert_eq!(stats.broadcasts, n);
+    }
+
+    /// Rounds grow in proportion to the hop diameter on strips of growing length.
+    #[test]
+    fn rounds_grow_with_the_diameter() {
+        let mut ratios = Vec::new();
+        for (k, len) in [4.0, 8.0, 16.0, 32.0].into_iter().enumerate() {
+            let n = (len * 2.0 * 40.0) as usize;
+            let (pts, nbrs) = layout(n, len, 2.0, 0.5, 100 + k as u64);
+            let src = (0..n)
+                .min_by(|&a, &b| pts[a].0.total_cmp(&pts[b].0))
+                .unwrap_or(0);
+            let mut net = EikonalNetwork::new(&nbrs, &vec![1.0; n]).expect("valid");
+            let stats = net.run(&[(src, 0.0)], 100_000).expect("ok");
+            let ecc = hop_eccentricity(&nbrs, src);
+            let r = stats.rounds as f64 / ecc as f64;
+            eprintln!(
+                "strip {len} m: {n} nodes, eccentricity {ecc} hops, {} rounds ({r:.2}×), {} broadcasts",
+                stats.rounds, stats.broadcasts
+            );
+            ratios.push(r);
+        }
+        for r in &ratios {
+            assert!((1.0..=2.5).contains(r), "rounds/diameter {ratios:?}");
+        }
+        let spread = ratios.iter().copied().fold(0.0, f64::max)
+            / ratios.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(spread < 1.5, "rounds/diameter not proportional: {ratios:?}");
+    }
+
+    /// On dense uniform layouts the node values agree with the grid fast-marching solution
+    /// evaluated at the nodes, and the disagreement shrinks with density.
+    #[test]
+    fn agrees_with_grid_fmm_and_improves_with_density() {
+        let n_grid = 256;
+        let g = Grid::new(n_grid, n_grid, 1.0 / n_grid as f64).expect("grid");
+        let mut errs = Vec::new();
+        // A fixed radio range of 0.08 (unit square): mean degree 10, 20, 40 as density grows.
+        let range = 0.08;
+        for (k, n) in [500usize, 1000, 2000].into_iter().enumerate() {
+            let (pts, nbrs) = layout(n, 1.0, 1.0, range, 7 + k as u64);
+            let src = (0..n)
+                .min_by(|&a, &b| {
+                    let d = |p: (f64, f64)| (p.0 - 0.5).hypot(p.1 - 0.5);
+                    d(pts[a]).total_cmp(&d(pts[b]))
+                })
+                .unwrap_or(0);
+            let mut net = EikonalNetwork::new(&nbrs, &vec![1.0; n]).expect("valid");
+            net.run(&[(src, 0.0)], 100_000).expect("ok");
+            let mut fm = FastMarcher::new(g);
+            let t = fm
+                .solve(
+                    &vec![1.0; g.len()],
+                    None,
+                    &[Seed::Point {
+                        x: pts[src].0,
+                        y: pts[src].1,
+                    }],
+                    Order::Second,
+                )
+                .expect("ok");
+            let (mut sum, mut count) = (0.0, 0);
+            for (i, p) in pts.iter().enumerate() {
+                let v = net.values()[i];
+                let r = value_at(&g, t, p.0, p.1).expect("finite");
+                if r > 3.0 * range && v.is_finite() {
+                    sum += (v - r).abs() / r;
+                    count += 1;
+                }
+            }
+            let mean = sum / count as f64;
+            eprintln!(
+                "{n} s-elements, range {range:.4}: mean relative difference to grid FMM {mean:.4}"
+            );
+            errs.push(mean);
+        }
+        assert!(errs[0] > errs[1] && errs[1] > errs[2], "{errs:?}");
+        // Measured here: 8.2 %, 1.1 %, 0.43 %.
+        assert!(errs[2] < 0.01, "{errs:?}");
+    }
+
+    #[test]
+    fn network_errors() {
+        let nbrs = vec![vec![(1, 1.0)], vec![(0, 1.0)]];
+        assert!(matches!(
+            EikonalNetwork::new(&nbrs, &[1.0]),
+            Err(EikonalError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            EikonalNetwork::new(&nbrs, &[1.0, 0.0]),
+            Err(EikonalError::BadSpeed { index: 1, .. })
+        ));
+        assert!(matches!(
+            EikonalNetwork::new(&[vec![(5, 1.0)], vec![]], &[1.0, 1.0]),
+            Err(EikonalError::BadNeighbour {
+                node: 0,
+                neighbour: 5,
+                ..
+            })
+        ));
+        let mut net = EikonalNetwork::new(&nbrs, &[1.0, 1.0]).expect("valid");
+        assert_eq!(net.run(&[], 10), Err(EikonalError::NoSource));
+        assert_eq!(net.run(&[(7, 0.0)], 10), Err(EikonalError::SeedOutside(0)));
+        assert!(matches!(
+            net.run(&[(0, f64::NAN)], 10),
+            Err(EikonalError::BadSeedTime { .. })
+        ));
+        // A disconnected node stays at ∞.
+        let mut net = EikonalNetwork::new(&[vec![], vec![]], &[1.0, 1.0]).expect("valid");
+        net.run(&[(0, 0.0)], 10).expect("ok");
+        assert!(net.values()[1].is_infinite());
+    }
+}
