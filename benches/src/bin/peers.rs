@@ -118,21 +118,25 @@ fn fmm() -> Result<(), String> {
 }
 
 fn fmm_accuracy() -> Result<(), String> {
-    for (src, label) in [
-        (AccuracySource::Circle, "circle"),
-        (AccuracySource::Point, "point"),
-    ] {
-        for (order, o) in [(Order::First, 1), (Order::Second, 2)] {
-            let mut prev: Option<f64> = None;
-            for n in [128usize, 256, 512, 1024, 2048] {
-                let (l1, linf) = accuracy(src, order, n).map_err(|e| e.to_string())?;
-                let rate = prev.map_or(String::new(), |p| format!("{:.2}", (p / l1).log2()));
-                println!("snet_acc_{label}_o{o} {n} {l1:.3e} {linf:.3e} {rate}");
-                prev = Some(l1);
-            }
+    let cases = [
+        (AccuracySource::Circle, "circle_o1", Order::First),
+        (AccuracySource::Circle, "circle_o2", Order::Second),
+        (AccuracySource::Point, "point_o1", Order::First),
+        (AccuracySource::Point, "point_o1f", Order::FirstFactored),
+        (AccuracySource::Point, "point_o2", Order::Second),
+    ];
+    for (src, label, order) in cases {
+        let mut prev: Option<f64> = None;
+        for n in [128usize, 256, 512, 1024, 2048] {
+            let (l1, linf) = accuracy(src, order, n).map_err(|e| e.to_string())?;
+            let rate = prev.map_or(String::new(), |p| format!("{:.2}", (p / l1).log2()));
+            println!("snet_acc_{label} {n} {l1:.3e} {linf:.3e} {rate}");
+            prev = Some(l1);
         }
     }
-    note("columns: name n L1(mean abs err) Linf(max abs err) observed_order(L1)");
+    note(
+        "columns: name n L1(mean abs err) Linf(max abs err) observed_order(L1); o1f = factored first order",
+    );
     Ok(())
 }
 

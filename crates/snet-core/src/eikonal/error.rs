@@ -53,6 +53,9 @@ pub enum EikonalError {
         /// Its time.
         time: f64,
     },
+    /// The factored scheme needs point seeds only (seed index given; 0 for a level set).
+    #[error("Order::FirstFactored needs point seeds; seed {0} is not a point")]
+    FactoredNeedsPoints(usize),
     /// A level-set value is not finite.
     #[error("level-set value at cell {0} is not finite")]
     BadLevelSet(usize),

@@ -20,6 +20,12 @@ pub enum Order {
     /// Second order where two upwind cells are known and monotone:
     /// `D⁻ˣT ≈ (3T − 4T₁ + T₂)/(2h)` (Sethian §8.3), first order elsewhere.
     Second,
+    /// First order on the factored equation `T = T₀·τ`, `T₀ = |x − p|/F(p)` the arrival time
+    /// from the nearest point seed at its own speed (Fomel, Luo & Zhao, *Fast sweeping method
+    /// for the factored eikonal equation*, J. Comput. Phys. 228, 2009). It removes the source
+    /// singularity that limits plain first order near a point source (exact for a constant
+    /// speed). Needs point seeds only.
+    FirstFactored,
 }
 
 /// Where the front starts.
@@ -51,6 +57,15 @@ pub struct FastMarcher {
     t: Vec<f64>,
     state: Vec<u8>,
     heap: RadixHeap,
+    factors: Vec<Factor>,
+}
+
+/// A point seed as the factor `T₀ = slowness·|x − p|` of [`Order::FirstFactored`].
+#[derive(Clone, Copy, Debug)]
+struct Factor {
+    x: f64,
+    y: f64,
+    slowness: f64,
 }
 
 impl FastMarcher {
@@ -62,6 +77,7 @@ impl FastMarcher {
             t: vec![f64::INFINITY; grid.len()],
             state: vec![FAR; grid.len()],
             heap: RadixHeap::new(),
+            factors: Vec::new(),
         }
     }
 
@@ -126,6 +142,11 @@ impl FastMarcher {
         if seeds.is_empty() {
             return Err(EikonalError::NoSource);
         }
+        if order == Order::FirstFactored
+            && let Some(k) = seeds.iter().position(|s| matches!(s, Seed::Cell { .. }))
+        {
+            return Err(EikonalError::FactoredNeedsPoints(k));
+        }
         self.reset(speed, mask)?;
         let g = self.grid;
         for (k, seed) in seeds.iter().enumerate() {
@@ -168,6 +189,25 @@ impl FastMarcher {
                 }
             }
         }
+        let factors: Vec<Factor> = seeds
+            .iter()
+            .filter_map(|s| match *s {
+                Seed::Point { x, y } => {
+                    let (cx, cy) = g.cell_of(x, y);
+                    Some(Factor {
+                        x,
+                        y,
+                        slowness: 1.0 / speed[g.index(cx, cy)],
+                    })
+                }
+                Seed::Cell { .. } => None,
+            })
+            .collect();
+        self.factors = if order == Order::FirstFactored {
+            factors
+        } else {
+            Vec::new()
+        };
         self.march(speed, order);
         Ok(&self.t)
     }
@@ -186,6 +226,10 @@ impl FastMarcher {
         order: Order,
     ) -> Result<&[f64], EikonalError> {
         let g = self.grid;
+        if order == Order::FirstFactored {
+            return Err(EikonalError::FactoredNeedsPoints(0));
+        }
+        self.factors.clear();
         if phi.len() != g.len() {
             return Err(EikonalError::LengthMismatch {
                 what: "level set",
@@ -295,6 +339,8 @@ impl FastMarcher {
             ny: g.ny(),
             inv_h2: 1.0 / (g.h() * g.h()),
             order,
+            h: g.h(),
+            factors: &self.factors,
         };
         for i in 0..g.len() {
             if m.cells[i].state == KNOWN {
@@ -335,6 +381,8 @@ struct March<'a> {
     ny: usize,
     inv_h2: f64,
     order: Order,
+    h: f64,
+    factors: &'a [Factor],
 }
 
 impl March<'_> {
@@ -403,6 +451,9 @@ impl March<'_> {
     /// when it does not reach the other axis's `b`.
     #[inline]
     fn update(&self, c: usize, ix: usize, iy: usize) -> f64 {
+        if self.order == Order::FirstFactored {
+            return self.factored_update(c, ix, iy);
+        }
         let (nx, ny) = (self.nx, self.ny);
         let side =
             |ok: bool, n1: usize, ok2: bool, n2: usize| ok.then_some((n1, ok2.then_some(n2)));
@@ -435,5 +486,95 @@ impl March<'_> {
             }
             (None, None) => f64::INFINITY,
         }
+    }
+
+    /// `T₀` and `∇T₀` at cell `(ix, iy)`: the nearest point seed by `slowness·distance`.
+    fn factor_at(&self, ix: usize, iy: usize) -> (f64, f64, f64) {
+        let (x, y) = ((ix as f64 + 0.5) * self.h, (iy as f64 + 0.5) * self.h);
+        let mut best = (f64::INFINITY, 0.0, 0.0);
+        for f in self.factors {
+            let (dx, dy) = (x - f.x, y - f.y);
+            let r = dx.hypot(dy);
+            let t0 = f.slowness * r;
+            if t0 < best.0 {
+                best = if r > 0.0 {
+                    (t0, f.slowness * dx / r, f.slowness * dy / r)
+                } else {
+                    (0.0, 0.0, 0.0)
+                };
+            }
+        }
+        best
+    }
+
+    /// One axis of the factored first-order update: the known upwind neighbour `n` at
+    /// `(nix, niy)` on side `s` (+1 below, −1 above) gives `α·τ − β` for `∂(T₀τ)` with
+    /// `α = ∂T₀ + s·T₀/h` and `β = s·T₀·τₙ/h`; returns `(α, β, Tₙ)`.
+    fn factored_axis(
+        &self,
+        t0: f64,
+        g0: f64,
+        sides: [Option<(usize, usize, usize, f64)>; 2],
+    ) -> Option<(f64, f64, f64)> {
+        let mut best: Option<(usize, usize, usize, f64)> = None;
+        for (n, nix, niy, s) in sides.into_iter().flatten() {
+            let cell = self.cells[n];
+            if cell.state == KNOWN && best.is_none_or(|b| cell.t < self.cells[b.0].t) {
+                best = Some((n, nix, niy, s));
+            }
+        }
+        let (n, nix, niy, s) = best?;
+        let tn = self.cells[n].t;
+        let (t0n, _, _) = self.factor_at(nix, niy);
+        let tau_n = if t0n > 0.0 { tn / t0n } else { 1.0 };
+        Some((g0 + s * t0 / self.h, s * t0 * tau_n / self.h, tn))
+    }
+
+    fn factored_update(&self, c: usize, ix: usize, iy: usize) -> f64 {
+        let (nx, ny) = (self.nx, self.ny);
+        let (t0, gx, gy) = self.factor_at(ix, iy);
+        let rhs = f64::from(self.cells[c].rhs);
+        let x = self.factored_axis(
+            t0,
+            gx,
+            [
+                (ix > 0).then(|| (c - 1, ix - 1, iy, 1.0)),
+                (ix + 1 < nx).then(|| (c + 1, ix + 1, iy, -1.0)),
+            ],
+        );
+        let y = self.factored_axis(
+            t0,
+            gy,
+            [
+                (iy > 0).then(|| (c - nx, ix, iy - 1, 1.0)),
+                (iy + 1 < ny).then(|| (c + nx, ix, iy + 1, -1.0)),
+            ],
+        );
+        // (ατ − β)² = 1/F²: the larger root, τ = β/α + √(1/F²)/|α|.
+        let single = |(a, b, tn): (f64, f64, f64)| {
+            let t = t0 * (b / a + rhs.sqrt() / a.abs());
+            (a != 0.0 && t >= tn).then_some(t)
+        };
+        let mut best = f64::INFINITY;
+        if let (Some((a1, b1, t1)), Some((a2, b2, t2))) = (x, y) {
+            let (qa, qb) = (a1 * a1 + a2 * a2, a1 * b1 + a2 * b2);
+            let qc = b1 * b1 + b2 * b2 - rhs;
+            let disc = qb * qb - qa * qc;
+            if disc >= 0.0 && qa > 0.0 {
+                let t = t0 * (qb + disc.sqrt()) / qa;
+                if t >= t1.min(t2) {
+                    best = t;
+                }
+            }
+        }
+        if best.is_infinite() {
+            for term in [x, y].into_iter().flatten() {
+                if let Some(t) = single(term) {
+                    best = best.min(t);
+                }
+            }
+        }
+        // A cell on the seed itself (T₀ = 0) keeps its exact start value.
+        if t0 == 0.0 { f64::INFINITY } else { best }
     }
 }

@@ -107,6 +107,61 @@ fn point_seed_has_no_half_cell_offset() {
 }
 
 #[test]
+fn factored_first_order_is_exact_for_constant_speed() {
+    let n = 128;
+    let g = unit_grid(n);
+    let p = (0.3, 0.6);
+    let mut fm = FastMarcher::new(g);
+    let t = fm
+        .solve(
+            &vec![2.0; g.len()],
+            None,
+            &[Seed::Point { x: p.0, y: p.1 }],
+            Order::FirstFactored,
+        )
+        .expect("ok");
+    let (l1, linf) = errors(&g, t, |x, y| (x - p.0).hypot(y - p.1) / 2.0);
+    // Exact along most characteristics; cells straight above or beside the seed have no
+    // known neighbour across and carry an O(h) error. Measured: L1 1.6e-5, Linf 9.4e-5;
+    // plain first order here has L1 ≈ 3e-3.
+    assert!(l1 < 1e-4 && linf < 1e-3, "L1 {l1}, Linf {linf}");
+}
+
+/// Linear speed `F = 1 + x` (the classic factored-Eikonal test): the travel time from `s` is
+/// `arccosh(1 + |x − s|²/(2·F(s)·F(x)))` (gradient 1). Factored first order converges and is
+/// far more accurate than plain first order at every size (measured L1: 2.2e-4, 1.5e-4,
+/// 9.0e-5 against 5.8e-3 … for plain first order).
+#[test]
+fn factored_first_order_converges_on_a_linear_speed() {
+    let s = (0.25, 0.5);
+    let exact = |x: f64, y: f64| {
+        let r2 = (x - s.0).powi(2) + (y - s.1).powi(2);
+        (1.0 + r2 / (2.0 * (1.0 + s.0) * (1.0 + x))).acosh()
+    };
+    let mut factored = Vec::new();
+    for n in [64, 128, 256] {
+        let g = unit_grid(n);
+        let speed: Vec<f64> = (0..g.len())
+            .map(|i| 1.0 + g.centre(i % n, i / n).0)
+            .collect();
+        let mut fm = FastMarcher::new(g);
+        let seed = [Seed::Point { x: s.0, y: s.1 }];
+        let tf = fm
+            .solve(&speed, None, &seed, Order::FirstFactored)
+            .expect("ok")
+            .to_vec();
+        let tp = fm.solve(&speed, None, &seed, Order::First).expect("ok");
+        let (ef, ep) = (errors(&g, &tf, exact).0, errors(&g, tp, exact).0);
+        assert!(ef < 0.2 * ep, "n = {n}: factored {ef} vs plain {ep}");
+        factored.push(ef);
+    }
+    for w in factored.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(order > 0.4, "observed order {order} ({factored:?})");
+    }
+}
+
+#[test]
 fn masked_cells_stay_unreachable_and_speed_epsilon_detours() {
     // A wall across x = 0.5 with a gap near the top.
     let n = 64;
@@ -216,6 +271,15 @@ fn bad_input_is_a_typed_error() {
     assert_eq!(
         fm.solve_level_set(&ok, None, &ok, Order::First).err(),
         Some(EikonalError::NoSource)
+    );
+    assert_eq!(
+        fm.solve(&ok, None, &seed, Order::FirstFactored).err(),
+        Some(EikonalError::FactoredNeedsPoints(0))
+    );
+    assert_eq!(
+        fm.solve_level_set(&ok, None, &ok, Order::FirstFactored)
+            .err(),
+        Some(EikonalError::FactoredNeedsPoints(0))
     );
     assert!(Grid::new(0, 3, 1.0).is_err());
     assert!(Grid::new(3, 3, 0.0).is_err());
