@@ -129,8 +129,8 @@ fn factored_first_order_is_exact_for_constant_speed() {
 
 /// Linear speed `F = 1 + x` (the classic factored-Eikonal test): the travel time from `s` is
 /// `arccosh(1 + |x − s|²/(2·F(s)·F(x)))` (gradient 1). Factored first order converges and is
-/// far more accurate than plain first order at every size (measured L1: 2.2e-4, 1.5e-4,
-/// 9.0e-5 against 5.8e-3 … for plain first order).
+/// far more accurate than plain first order at every size (measured L1 at n = 64, 128, 256:
+/// 1.53e-4, 1.10e-4, 6.30e-5 against 5.78e-3, 3.69e-3, 2.26e-3).
 #[test]
 fn factored_first_order_converges_on_a_linear_speed() {
     let s = (0.25, 0.5);
@@ -152,6 +152,7 @@ fn factored_first_order_converges_on_a_linear_speed() {
             .to_vec();
         let tp = fm.solve(&speed, None, &seed, Order::First).expect("ok");
         let (ef, ep) = (errors(&g, &tf, exact).0, errors(&g, tp, exact).0);
+        eprintln!("linear speed n = {n}: factored L1 {ef:.3e}, plain L1 {ep:.3e}");
         assert!(ef < 0.2 * ep, "n = {n}: factored {ef} vs plain {ep}");
         factored.push(ef);
     }
