@@ -97,12 +97,13 @@ fn architecture_paths(text: &str) -> Vec<String> {
         if i % 2 == 0 {
             continue;
         }
-        let looks_like_path = (chunk.contains('/')
-            || [".rs", ".md", ".toml"].iter().any(|e| chunk.ends_with(e)))
-            && !chunk.contains(' ')
-            && !chunk.contains("::")
+        let path_chars = chunk
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "._-/".contains(c));
+        let looks_like_path = path_chars
             && !chunk.starts_with("../")
-            && !chunk.contains('<');
+            && (chunk.contains('/') || [".rs", ".md", ".toml"].iter().any(|e| chunk.ends_with(e)))
+            && chunk.chars().any(|c| c.is_ascii_alphabetic());
         if looks_like_path {
             paths.push(chunk.trim_end_matches('/').to_string());
         }
@@ -129,8 +130,8 @@ fn architecture_names_only_existing_paths() {
 
 #[test]
 fn path_extraction_sees_paths_and_skips_code() {
-    let got =
-        architecture_paths("see `crates/snet-core/src/lib.rs`, `World::step`, `a b/c`, `tests/`");
+    let text = "see `crates/snet-core/src/lib.rs`, `World::step`, `a b/c`, `tests/`, `1/F²`, `1/2`";
+    let got = architecture_paths(text);
     assert_eq!(got, vec!["crates/snet-core/src/lib.rs", "tests"]);
 }
 
