@@ -3,5 +3,24 @@
 //! carries the real encoded messages of `snet_core::protocol`, s-element programs and robot
 //! behaviours, and the metrics of chapter 5.
 //!
-//! This crate is still empty: the simulator arrives with its own issue. It will depend on
-//! `snet-core` for every algorithm and be the only crate that knows rapier.
+//! So far this crate holds the [`scenario`] schema and its validation; the world, event loop,
+//! sensors, radio, programs and behaviours arrive with the rest of the simulator issue.
+//!
+//! ```
+//! use snet_sim::scenario::Scenario;
+//!
+//! let text = r#"
+//!     version = 1
+//!     name = "demo"
+//!     time_limit = 15.0
+//!     world = { min = [-2.0, -2.0], max = [8.0, 6.0] }
+//!     sources = [{ position = [3.0, 2.0], intensity = 100.0 }]
+//!     robots = [{ start = [0.0, 0.0], behaviour = "to-source-onboard" }]
+//! "#;
+//! let s = Scenario::from_toml("demo.toml", text)?;
+//! assert_eq!(s.robots[0].radius, 0.1); // the default disc radius, m
+//! # Ok::<(), snet_sim::scenario::ScenarioError>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod scenario;

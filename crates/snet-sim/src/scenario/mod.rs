@@ -1,0 +1,52 @@
+//! The scenario: everything a run needs, as a versioned TOML schema (thesis ch. 2 and §5).
+//!
+//! A scenario file is parsed with serde (`deny_unknown_fields`: a misspelt key is an error,
+//! never silently ignored) and then validated as a whole: [`Scenario::from_toml`] reports every
+//! problem at once, each as `file: field: reason`. Units are SI (m, s, rad, bit/s); points are
+//! in the world frame. The shipped files in `scenarios/` document the source of every value.
+//!
+//! Schema version 1 (the `version` key must be 1):
+//!
+//! ```toml
+//! version = 1
+//! name = "example"
+//! seed = 7              # run seed; per-agent streams derive from it
+//! time_step = 0.01      # s
+//! time_limit = 15.0     # s
+//!
+//! [world]
+//! min = [-2.0, -2.0]    # lower-left corner, m
+//! max = [8.0, 6.0]      # upper-right corner, m
+//! obstacles = [{ center = [5.0, 0.0], edge = 0.5 }]   # squares, may overlap
+//! random_obstacles = { count = 0, edge = 0.5 }
+//!
+//! [[sources]]
+//! position = [3.0, 2.0]
+//! intensity = 100.0     # C of eq. (2.1)
+//! decay_per_visit = 0.0
+//!
+//! [selements]
+//! count = 200           # placed uniformly at random (or give `positions = [[x, y], …]`)
+//! broadcast_range = 2.0 # m
+//! noise_variance = 0.0  # σ² of eq. (2.2); each reading averages 10 samples
+//!
+//! [[robots]]
+//! start = [0.0, 0.0]
+//! heading = 0.0         # rad
+//! behaviour = "to-source-snet"
+//!
+//! [radio]
+//! range = 2.0
+//! bandwidth = 9600.0    # bit/s
+//! ```
+
+mod schema;
+mod validate;
+
+pub use schema::{
+    Obstacle, RadioSpec, RandomObstacles, RobotSpec, Scenario, SelementSpec, SourceSpec, WorldSpec,
+};
+pub use validate::{ScenarioError, ScenarioIssue};
+
+#[cfg(test)]
+mod tests;

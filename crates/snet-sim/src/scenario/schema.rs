@@ -1,0 +1,198 @@
+//! The serde types of scenario schema version 1.
+
+use serde::{Deserialize, Serialize};
+
+/// The schema version this build reads and writes.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A whole scenario (see the module docs for the TOML layout).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Schema version; must be 1.
+    pub version: u32,
+    /// Short name, used in output file names.
+    pub name: String,
+    /// Free text: what the scenario reproduces and where its values come from.
+    #[serde(default)]
+    pub description: String,
+    /// Run seed.
+    #[serde(default)]
+    pub seed: u64,
+    /// Fixed time step of the §2.4 event loop, s.
+    #[serde(default = "default_time_step")]
+    pub time_step: f64,
+    /// Time limit of a run, s.
+    pub time_limit: f64,
+    /// The world.
+    pub world: WorldSpec,
+    /// Sources of eq. (2.1).
+    #[serde(default)]
+    pub sources: Vec<SourceSpec>,
+    /// The s-elements.
+    #[serde(default)]
+    pub selements: Option<SelementSpec>,
+    /// The robots.
+    #[serde(default)]
+    pub robots: Vec<RobotSpec>,
+    /// The radio.
+    #[serde(default)]
+    pub radio: RadioSpec,
+}
+
+fn default_time_step() -> f64 {
+    0.01
+}
+
+/// The rectangular world and its obstacles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldSpec {
+    /// Lower-left corner, m.
+    pub min: [f64; 2],
+    /// Upper-right corner, m.
+    pub max: [f64; 2],
+    /// Explicit square obstacles (§2.1: they may overlap).
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    /// Squares placed uniformly at random, with the run seed.
+    #[serde(default)]
+    pub random_obstacles: Option<RandomObstacles>,
+}
+
+/// An axis-aligned square obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    /// Centre, m.
+    pub center: [f64; 2],
+    /// Edge length, m.
+    pub edge: f64,
+}
+
+/// Randomly placed square obstacles.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomObstacles {
+    /// How many.
+    pub count: u32,
+    /// Edge length of each, m.
+    pub edge: f64,
+}
+
+/// A source of eq. (2.1).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SourceSpec {
+    /// Position, m.
+    pub position: [f64; 2],
+    /// Intensity C (temperature units).
+    pub intensity: f64,
+    /// Intensity removed by each robot visit (§4.2), ≥ 0.
+    #[serde(default)]
+    pub decay_per_visit: f64,
+}
+
+/// The s-elements: a random layout of `count`, or explicit `positions`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SelementSpec {
+    /// Number placed uniformly at random in the world (outside obstacles).
+    #[serde(default)]
+    pub count: Option<u32>,
+    /// Explicit positions, m.
+    #[serde(default)]
+    pub positions: Option<Vec<[f64; 2]>>,
+    /// Broadcast range, m (§5: 1–2.5 m).
+    pub broadcast_range: f64,
+    /// Variance σ² of the temperature sensing noise, eq. (2.2) (§5: 0–25).
+    #[serde(default)]
+    pub noise_variance: f64,
+}
+
+/// One robot (or `count` identical ones side by side).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// Start position, m.
+    pub start: [f64; 2],
+    /// Start heading, rad.
+    #[serde(default)]
+    pub heading: f64,
+    /// Disc radius, m.
+    #[serde(default = "default_radius")]
+    pub radius: f64,
+    /// Maximum linear speed, m/s.
+    #[serde(default = "default_speed")]
+    pub max_speed: f64,
+    /// Maximum rotational speed, rad/s.
+    #[serde(default = "default_turn")]
+    pub max_turn_rate: f64,
+    /// Distance of the four on-board sensors from the centre, m.
+    #[serde(default = "default_sensor_offset")]
+    pub sensor_offset: f64,
+    /// Behaviour name (e.g. `to-source-onboard`, `to-source-snet`).
+    pub behaviour: String,
+    /// Copies of this robot.
+    #[serde(default = "default_count")]
+    pub count: u32,
+}
+
+fn default_radius() -> f64 {
+    0.1
+}
+fn default_speed() -> f64 {
+    1.0
+}
+fn default_turn() -> f64 {
+    std::f64::consts::PI
+}
+fn default_sensor_offset() -> f64 {
+    0.05
+}
+fn default_count() -> u32 {
+    1
+}
+
+/// The radio medium of §2.2.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RadioSpec {
+    /// Range, m.
+    #[serde(default = "default_range")]
+    pub range: f64,
+    /// Bandwidth, bit/s.
+    #[serde(default = "default_bandwidth")]
+    pub bandwidth: f64,
+    /// Probability that a message is lost.
+    #[serde(default)]
+    pub loss: f64,
+    /// Bit error rate of delivered bits.
+    #[serde(default)]
+    pub bit_error_rate: f64,
+    /// Message renewal period, s (§2.2: "every hundredth of second").
+    #[serde(default = "default_period")]
+    pub period: f64,
+}
+
+fn default_range() -> f64 {
+    2.0
+}
+fn default_bandwidth() -> f64 {
+    9600.0
+}
+fn default_period() -> f64 {
+    0.01
+}
+
+impl Default for RadioSpec {
+    fn default() -> Self {
+        Self {
+            range: default_range(),
+            bandwidth: default_bandwidth(),
+            loss: 0.0,
+            bit_error_rate: 0.0,
+            period: default_period(),
+        }
+    }
+}

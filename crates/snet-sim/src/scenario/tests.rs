@@ -1,0 +1,132 @@
+//! Scenario parsing and validation tests.
+
+use super::*;
+
+const MINIMAL: &str = r#"
+version = 1
+name = "t"
+time_limit = 10.0
+world = { min = [0.0, 0.0], max = [10.0, 10.0] }
+sources = [{ position = [5.0, 5.0], intensity = 10.0 }]
+selements = { count = 50, broadcast_range = 1.5 }
+robots = [{ start = [1.0, 1.0], behaviour = "to-source-snet" }]
+"#;
+
+#[test]
+fn minimal_scenario_gets_the_defaults() {
+    let s = Scenario::from_toml("t.toml", MINIMAL).expect("valid");
+    assert_eq!(s.time_step, 0.01);
+    assert_eq!(s.robots[0].radius, 0.1);
+    assert_eq!(s.robots[0].max_turn_rate, std::f64::consts::PI);
+    assert_eq!(s.robots[0].count, 1);
+    assert_eq!(s.radio.period, 0.01);
+    assert_eq!(s.radio.loss, 0.0);
+}
+
+#[test]
+fn toml_round_trip() {
+    let s = Scenario::from_toml("t.toml", MINIMAL).expect("valid");
+    let text = s.to_toml().expect("serialisable");
+    assert_eq!(Scenario::from_toml("again.toml", &text).expect("valid"), s);
+}
+
+#[test]
+fn unknown_keys_are_errors_that_name_the_file_and_key() {
+    let text = MINIMAL.replace("time_limit = 10.0", "time_limit = 10.0\ntime_limt = 3.0");
+    let e = Scenario::from_toml("typo.toml", &text).expect_err("unknown key");
+    let msg = e.to_string();
+    assert!(matches!(e, ScenarioError::Parse { .. }));
+    assert!(
+        msg.starts_with("typo.toml: ") && msg.contains("time_limt"),
+        "{msg}"
+    );
+    let nested = MINIMAL.replace("broadcast_range = 1.5", "broadcast_range = 1.5, rang = 2.0");
+    let msg = Scenario::from_toml("n.toml", &nested)
+        .expect_err("unknown key")
+        .to_string();
+    assert!(msg.contains("rang"), "{msg}");
+    let wrong_type = MINIMAL.replace("time_limit = 10.0", "time_limit = \"ten\"");
+    assert!(matches!(
+        Scenario::from_toml("w.toml", &wrong_type),
+        Err(ScenarioError::Parse { .. })
+    ));
+}
+
+#[test]
+fn every_problem_is_reported_at_once() {
+    let text = r#"
+version = 2
+name = "bad"
+time_step = 0.0
+time_limit = -1.0
+world = { min = [0.0, 0.0], max = [10.0, 10.0], obstacles = [{ center = [2.0, 2.0], edge = 1.0 }] }
+sources = [{ position = [20.0, 5.0], intensity = -1.0 }]
+selements = { count = 0, broadcast_range = 0.0, noise_variance = -2.0 }
+robots = [
+  { start = [2.2, 2.0], behaviour = "x" },
+  { start = [1.0, 8.0], radius = -0.1, max_speed = 0.0, behaviour = "" },
+]
+radio = { range = -1.0, loss = 1.5, bit_error_rate = -0.1, period = 0.0 }
+"#;
+    let Err(ScenarioError::Invalid { file, issues }) = Scenario::from_toml("bad.toml", text) else {
+        panic!("expected validation errors");
+    };
+    assert_eq!(file, "bad.toml");
+    let fields: Vec<&str> = issues.iter().map(|i| i.field.as_str()).collect();
+    for f in [
+        "version",
+        "time_step",
+        "time_limit",
+        "sources[0].position",
+        "sources[0].intensity",
+        "selements.count",
+        "selements.broadcast_range",
+        "selements.noise_variance",
+        "robots[0].start",
+        "robots[1].radius",
+        "robots[1].max_speed",
+        "robots[1].behaviour",
+        "radio.range",
+        "radio.loss",
+        "radio.bit_error_rate",
+        "radio.period",
+    ] {
+        assert!(fields.contains(&f), "{f} missing from {fields:?}");
+    }
+    let msg = ScenarioError::Invalid { file, issues }.to_string();
+    assert!(msg.lines().count() >= 16, "{msg}");
+    assert!(msg.lines().all(|l| l.starts_with("bad.toml: ")), "{msg}");
+    assert!(
+        msg.contains("robots[0].start: the robot overlaps world.obstacles[0]"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn s_elements_need_exactly_one_layout() {
+    let both = MINIMAL.replace("count = 50,", "count = 50, positions = [[1.0, 1.0]],");
+    let Err(ScenarioError::Invalid { issues, .. }) = Scenario::from_toml("b.toml", &both) else {
+        panic!("expected an error");
+    };
+    assert_eq!(issues[0].field, "selements");
+    let outside = MINIMAL.replace("count = 50,", "positions = [[1.0, 1.0], [11.0, 1.0]],");
+    let Err(ScenarioError::Invalid { issues, .. }) = Scenario::from_toml("o.toml", &outside) else {
+        panic!("expected an error");
+    };
+    assert_eq!(issues[0].field, "selements.positions[1]");
+}
+
+#[test]
+fn a_robot_touching_an_obstacle_is_rejected_and_one_clear_of_it_accepted() {
+    let with = |x: f64| {
+        MINIMAL
+            .replace(
+                "world = { min = [0.0, 0.0], max = [10.0, 10.0] }",
+                "world = { min = [0.0, 0.0], max = [10.0, 10.0], obstacles = [{ center = [3.0, 1.0], edge = 1.0 }] }",
+            )
+            .replace("start = [1.0, 1.0]", &format!("start = [{x}, 1.0]"))
+    };
+    // The square spans x ∈ [2.5, 3.5]; the disc has radius 0.1.
+    assert!(Scenario::from_toml("a.toml", &with(2.45)).is_err());
+    assert!(Scenario::from_toml("b.toml", &with(2.35)).is_ok());
+}

@@ -1,0 +1,244 @@
+//! Parsing and whole-scenario validation: every problem is reported, each with its field.
+
+use super::schema::{Obstacle, SCHEMA_VERSION, Scenario};
+use std::fmt;
+use thiserror::Error;
+
+/// One problem in a scenario: the dotted path of the field and what is wrong with it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenarioIssue {
+    /// Field path, e.g. `robots[1].radius`.
+    pub field: String,
+    /// What is wrong.
+    pub reason: String,
+}
+
+/// A scenario that cannot be used.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// Not valid TOML for the schema (syntax, wrong type, unknown or missing key).
+    #[error("{file}: {message}")]
+    Parse {
+        /// The file (or a label for in-memory text).
+        file: String,
+        /// The parser's message, with line and column.
+        message: String,
+    },
+    /// Parsed, but some values are impossible; all of them are listed.
+    #[error("{}", IssueList { file, issues })]
+    Invalid {
+        /// The file.
+        file: String,
+        /// Every problem found.
+        issues: Vec<ScenarioIssue>,
+    },
+}
+
+struct IssueList<'a> {
+    file: &'a str,
+    issues: &'a [ScenarioIssue],
+}
+
+impl fmt::Display for IssueList<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (k, i) in self.issues.iter().enumerate() {
+            if k > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{}: {}: {}", self.file, i.field, i.reason)?;
+        }
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// Parses and validates `text`; `file` names it in every message.
+    pub fn from_toml(file: &str, text: &str) -> Result<Self, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            file: file.to_string(),
+            message: e.to_string().trim_end().replace('\n', " | "),
+        })?;
+        let issues = s.validate();
+        if issues.is_empty() {
+            Ok(s)
+        } else {
+            Err(ScenarioError::Invalid {
+                file: file.to_string(),
+                issues,
+            })
+        }
+    }
+
+    /// The scenario as TOML (parses back to an equal scenario).
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string(self)
+    }
+
+    /// Every problem of the scenario (empty when it is valid).
+    #[must_use]
+    pub fn validate(&self) -> Vec<ScenarioIssue> {
+        let mut v = Checks::default();
+        if self.version != SCHEMA_VERSION {
+            v.push(
+                "version",
+                format!(
+                    "is {}, this build reads version {SCHEMA_VERSION}",
+                    self.version
+                ),
+            );
+        }
+        v.positive("time_step", self.time_step);
+        v.positive("time_limit", self.time_limit);
+        if self.time_limit.is_finite()
+            && self.time_step.is_finite()
+            && self.time_limit < self.time_step
+        {
+            v.push(
+                "time_limit",
+                format!("{} s is shorter than one time step", self.time_limit),
+            );
+        }
+        let w = &self.world;
+        for (k, x) in w.min.iter().chain(&w.max).enumerate() {
+            v.finite(
+                &format!("world.{}[{}]", if k < 2 { "min" } else { "max" }, k % 2),
+                *x,
+            );
+        }
+        if !(w.max[0] > w.min[0] && w.max[1] > w.min[1]) {
+            v.push("world", "max must exceed min on both axes".to_string());
+        }
+        let inside = |p: &[f64; 2]| {
+            p[0] >= w.min[0] && p[0] <= w.max[0] && p[1] >= w.min[1] && p[1] <= w.max[1]
+        };
+        for (k, o) in w.obstacles.iter().enumerate() {
+            v.positive(&format!("world.obstacles[{k}].edge"), o.edge);
+            if !inside(&o.center) {
+                v.push(
+                    &format!("world.obstacles[{k}].center"),
+                    "lies outside the world".to_string(),
+                );
+            }
+        }
+        if let Some(r) = &w.random_obstacles {
+            v.positive("world.random_obstacles.edge", r.edge);
+        }
+        for (k, s) in self.sources.iter().enumerate() {
+            if !(s.position.iter().all(|x| x.is_finite()) && inside(&s.position)) {
+                v.push(
+                    &format!("sources[{k}].position"),
+                    "lies outside the world".to_string(),
+                );
+            }
+            v.non_negative(&format!("sources[{k}].intensity"), s.intensity);
+            v.non_negative(&format!("sources[{k}].decay_per_visit"), s.decay_per_visit);
+        }
+        if let Some(e) = &self.selements {
+            match (&e.count, &e.positions) {
+                (Some(_), Some(_)) => v.push(
+                    "selements",
+                    "give either count or positions, not both".to_string(),
+                ),
+                (None, None) => v.push("selements", "give count or positions".to_string()),
+                (Some(0), None) => v.push("selements.count", "must be at least 1".to_string()),
+                (None, Some(p)) => {
+                    if p.is_empty() {
+                        v.push("selements.positions", "is empty".to_string());
+                    }
+                    for (k, q) in p.iter().enumerate() {
+                        if !(q.iter().all(|x| x.is_finite()) && inside(q)) {
+                            v.push(
+                                &format!("selements.positions[{k}]"),
+                                "lies outside the world".to_string(),
+                            );
+                        }
+                    }
+                }
+                (Some(_), None) => {}
+            }
+            v.positive("selements.broadcast_range", e.broadcast_range);
+            v.non_negative("selements.noise_variance", e.noise_variance);
+        }
+        for (k, r) in self.robots.iter().enumerate() {
+            let f = |name: &str| format!("robots[{k}].{name}");
+            v.positive(&f("radius"), r.radius);
+            v.positive(&f("max_speed"), r.max_speed);
+            v.positive(&f("max_turn_rate"), r.max_turn_rate);
+            v.non_negative(&f("sensor_offset"), r.sensor_offset);
+            v.finite(&f("heading"), r.heading);
+            if r.count == 0 {
+                v.push(&f("count"), "must be at least 1".to_string());
+            }
+            if r.behaviour.trim().is_empty() {
+                v.push(&f("behaviour"), "is empty".to_string());
+            }
+            if !(r.start.iter().all(|x| x.is_finite()) && inside(&r.start)) {
+                v.push(&f("start"), "lies outside the world".to_string());
+            } else if let Some(j) = w
+                .obstacles
+                .iter()
+                .position(|o| disc_hits_square(r.start, r.radius, o))
+            {
+                v.push(
+                    &f("start"),
+                    format!("the robot overlaps world.obstacles[{j}]"),
+                );
+            }
+        }
+        let radio = &self.radio;
+        v.positive("radio.range", radio.range);
+        v.positive("radio.bandwidth", radio.bandwidth);
+        v.positive("radio.period", radio.period);
+        v.probability("radio.loss", radio.loss);
+        v.probability("radio.bit_error_rate", radio.bit_error_rate);
+        v.issues
+    }
+}
+
+/// Whether a disc of radius `r` at `c` overlaps the square obstacle `o`.
+fn disc_hits_square(c: [f64; 2], r: f64, o: &Obstacle) -> bool {
+    let h = 0.5 * o.edge;
+    let dx = (c[0] - o.center[0]).abs() - h;
+    let dy = (c[1] - o.center[1]).abs() - h;
+    let (ox, oy) = (dx.max(0.0), dy.max(0.0));
+    ox * ox + oy * oy < r * r
+}
+
+#[derive(Default)]
+struct Checks {
+    issues: Vec<ScenarioIssue>,
+}
+
+impl Checks {
+    fn push(&mut self, field: &str, reason: String) {
+        self.issues.push(ScenarioIssue {
+            field: field.to_string(),
+            reason,
+        });
+    }
+
+    fn finite(&mut self, field: &str, x: f64) {
+        if !x.is_finite() {
+            self.push(field, format!("{x} is not a finite number"));
+        }
+    }
+
+    fn positive(&mut self, field: &str, x: f64) {
+        if !(x.is_finite() && x > 0.0) {
+            self.push(field, format!("{x} must be finite and > 0"));
+        }
+    }
+
+    fn non_negative(&mut self, field: &str, x: f64) {
+        if !(x.is_finite() && x >= 0.0) {
+            self.push(field, format!("{x} must be finite and ≥ 0"));
+        }
+    }
+
+    fn probability(&mut self, field: &str, x: f64) {
+        if !(0.0..=1.0).contains(&x) {
+            self.push(field, format!("{x} is not a probability in [0, 1]"));
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! Every file in `scenarios/` parses, validates and round-trips through TOML, and the thesis
+//! constants they claim are the ones in them.
+
+use snet_sim::scenario::Scenario;
+use std::path::{Path, PathBuf};
+
+fn scenario_files() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn load(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn every_shipped_scenario_is_valid_and_round_trips() {
+    let files = scenario_files();
+    assert_eq!(files.len(), 6, "{files:?}");
+    for f in files {
+        let name = f
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_string();
+        let s = load(&name);
+        assert_eq!(format!("{}.toml", s.name), name, "name matches the file");
+        let again = Scenario::from_toml(&name, &s.to_toml().unwrap_or_default());
+        assert_eq!(again.as_ref().ok(), Some(&s), "{name}: {again:?}");
+    }
+}
+
+#[test]
+fn thesis_constants() {
+    let s = load("thesis-5.1-snet.toml");
+    assert_eq!(s.sources[0].position, [3.0, 2.0]);
+    assert_eq!(s.robots[0].start, [0.0, 0.0]);
+    assert_eq!(
+        (s.robots[0].max_speed, s.robots[0].max_turn_rate),
+        (1.0, std::f64::consts::PI)
+    );
+    assert_eq!(s.time_limit, 15.0);
+    let s = load("thesis-5.2-snet.toml");
+    let starts: Vec<[f64; 2]> = s.robots.iter().map(|r| r.start).collect();
+    assert_eq!(starts, vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
+    assert_eq!(s.robots[2].heading, std::f64::consts::FRAC_PI_2);
+    let s = load("thesis-5.3-snet.toml");
+    assert_eq!(s.sources[0].position, [10.0, 20.0]);
+    assert_eq!(s.selements.as_ref().and_then(|e| e.count), Some(500));
+    assert_eq!(
+        (s.robots[0].max_speed, s.robots[0].max_turn_rate),
+        (10.0, 20.0 * std::f64::consts::PI)
+    );
+    let s = load("thesis-5.3-onboard.toml");
+    assert_eq!(s.sources[0].position, [40.0, 46.0]);
+}
