@@ -3,8 +3,10 @@
 //! carries the real encoded messages of `snet_core::protocol`, s-element programs and robot
 //! behaviours, and the metrics of chapter 5.
 //!
-//! So far this crate holds the [`scenario`] schema and its validation; the world, event loop,
-//! sensors, radio, programs and behaviours arrive with the rest of the simulator issue.
+//! So far this crate holds the [`scenario`] schema and its validation and the rapier2d
+//! [`world`] (robots as discs driven by the §2.1 primitives, square obstacles, arena walls);
+//! the event loop, sensors, radio, programs and behaviours arrive with the rest of the
+//! simulator issue.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -24,3 +26,4 @@
 #![warn(missing_docs)]
 
 pub mod scenario;
+pub mod world;
