@@ -3,10 +3,11 @@
 //! carries the real encoded messages of `snet_core::protocol`, s-element programs and robot
 //! behaviours, and the metrics of chapter 5.
 //!
-//! So far this crate holds the [`scenario`] schema and its validation and the rapier2d
-//! [`world`] (robots as discs driven by the §2.1 primitives, square obstacles, arena walls);
-//! the event loop, sensors, radio, programs and behaviours arrive with the rest of the
-//! simulator issue.
+//! So far this crate holds the [`scenario`] schema and its validation, the rapier2d [`world`]
+//! (robots as discs driven by the §2.1 primitives, square obstacles, arena walls), the §2.4
+//! [`events`] list, the §2.1 temperature [`sensors`] and per-agent random streams ([`rng`]);
+//! the stepping loop, radio, s-element programs, behaviours and metrics arrive with the rest of
+//! the simulator issue.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -25,5 +26,8 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod events;
+pub mod rng;
 pub mod scenario;
+pub mod sensors;
 pub mod world;

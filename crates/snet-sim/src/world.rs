@@ -27,7 +27,7 @@ pub enum WorldError {
 }
 
 /// Direction of a turn primitive.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum TurnDirection {
     /// Counter-clockwise (positive angular velocity).
     CounterClockwise,

@@ -1,0 +1,131 @@
+//! Sensor models of thesis §2.1.
+//!
+//! - Temperature, eq. (2.2): `T̂ = T + N(μ, σ)`, where the scenario's `noise_variance` is σ²
+//!   (the thesis calls σ the variance loosely; snet draws with standard deviation √σ²). Each
+//!   reading averages [`SAMPLES_PER_READING`] draws (§5.1).
+//! - Four on-board sensors on the robot's ±x and ±y axes at a set distance from its centre
+//!   (fig. 2.1); their readings give a central-difference gradient in the world frame.
+
+use rand::{Rng, RngExt};
+use snet_core::field::SourceField;
+use snet_core::math::{Point, Vector};
+
+/// Draws averaged per temperature reading.
+pub const SAMPLES_PER_READING: usize = 10;
+
+/// A temperature sensor with Gaussian noise of mean `mean` and variance `variance`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TemperatureSensor {
+    /// μ of eq. (2.2).
+    pub mean: f64,
+    /// σ² of eq. (2.2).
+    pub variance: f64,
+}
+
+impl TemperatureSensor {
+    /// One reading at `p` (world frame): the mean of [`SAMPLES_PER_READING`] noisy samples.
+    pub fn read(&self, field: &SourceField, p: &Point, rng: &mut impl Rng) -> f64 {
+        let t = field.value(p);
+        if self.variance <= 0.0 && self.mean == 0.0 {
+            return t;
+        }
+        let sd = self.variance.max(0.0).sqrt();
+        let sum: f64 = (0..SAMPLES_PER_READING)
+            .map(|_| t + self.mean + sd * standard_normal(rng))
+            .sum();
+        sum / SAMPLES_PER_READING as f64
+    }
+}
+
+/// Box–Muller standard normal draw.
+fn standard_normal(rng: &mut impl Rng) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// The world positions of the four on-board sensors of a robot at `centre` with `heading`
+/// (rad): on its +x, +y, −x and −y axes at `offset` (m).
+#[must_use]
+pub fn onboard_positions(centre: &Point, heading: f64, offset: f64) -> [Point; 4] {
+    let (s, c) = heading.sin_cos();
+    let ex = Vector::new(c, s) * offset;
+    let ey = Vector::new(-s, c) * offset;
+    [centre + ex, centre + ey, centre - ex, centre - ey]
+}
+
+/// The gradient (world frame, per m) from the four readings `[+x, +y, −x, −y]` taken at
+/// `offset` on the axes of a robot with `heading`: central differences in the robot frame,
+/// rotated into the world frame.
+#[must_use]
+pub fn onboard_gradient(readings: [f64; 4], heading: f64, offset: f64) -> Vector {
+    let gx = (readings[0] - readings[2]) / (2.0 * offset);
+    let gy = (readings[1] - readings[3]) / (2.0 * offset);
+    let (s, c) = heading.sin_cos();
+    Vector::new(c * gx - s * gy, s * gx + c * gy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{Purpose, stream};
+    use snet_core::field::Source;
+
+    fn field() -> SourceField {
+        SourceField::new(vec![
+            Source::new(Point::new(3.0, 2.0), 100.0).expect("valid"),
+        ])
+    }
+
+    #[test]
+    fn noiseless_reading_is_the_field() {
+        let s = TemperatureSensor {
+            mean: 0.0,
+            variance: 0.0,
+        };
+        let mut rng = stream(1, None, Purpose::Sensing);
+        let p = Point::new(0.0, 0.0);
+        assert_eq!(s.read(&field(), &p, &mut rng), field().value(&p));
+    }
+
+    #[test]
+    fn averaged_noise_has_variance_over_ten() {
+        let s = TemperatureSensor {
+            mean: 0.0,
+            variance: 10.0,
+        };
+        let mut rng = stream(2, None, Purpose::Sensing);
+        let p = Point::new(1.0, 1.0);
+        let t = field().value(&p);
+        let n = 20_000;
+        let xs: Vec<f64> = (0..n).map(|_| s.read(&field(), &p, &mut rng) - t).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        // Mean 0 ± 3·√(1/20000); variance σ²/10 = 1 within 5 %.
+        assert!(mean.abs() < 0.03, "mean {mean}");
+        assert!((var - 1.0).abs() < 0.05, "variance {var}");
+    }
+
+    #[test]
+    fn onboard_gradient_matches_the_exact_gradient() {
+        let f = field();
+        for heading in [0.0, 0.7, 2.0, -2.5] {
+            let c = Point::new(0.5, -0.3);
+            let offset = 0.01;
+            let pos = onboard_positions(&c, heading, offset);
+            let g = onboard_gradient(pos.map(|p| f.value(&p)), heading, offset);
+            let exact = f.gradient(&c);
+            assert!(
+                (g - exact).norm() < 1e-4 * exact.norm(),
+                "heading {heading}: {g} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn sensors_sit_on_the_robot_axes() {
+        let p = onboard_positions(&Point::new(1.0, 1.0), std::f64::consts::FRAC_PI_2, 0.05);
+        assert!((p[0] - Point::new(1.0, 1.05)).norm() < 1e-12);
+        assert!((p[1] - Point::new(0.95, 1.0)).norm() < 1e-12);
+    }
+}
