@@ -5,9 +5,9 @@
 //!
 //! So far this crate holds the [`scenario`] schema and its validation, the rapier2d [`world`]
 //! (robots as discs driven by the §2.1 primitives, square obstacles, arena walls), the §2.4
-//! [`events`] list, the §2.1 temperature [`sensors`] and per-agent random streams ([`rng`]);
-//! the stepping loop, radio, s-element programs, behaviours and metrics arrive with the rest of
-//! the simulator issue.
+//! [`events`] list, the §2.1 temperature [`sensors`], the §2.2 [`radio`] medium and per-agent
+//! random streams ([`rng`]); the stepping loop, s-element programs, behaviours and metrics
+//! arrive with the rest of the simulator issue.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod events;
+pub mod radio;
 pub mod rng;
 pub mod scenario;
 pub mod sensors;
