@@ -5,9 +5,10 @@
 //!
 //! So far this crate holds the [`scenario`] schema and its validation, the rapier2d [`world`]
 //! (robots as discs driven by the §2.1 primitives, square obstacles, arena walls), the §2.4
-//! [`events`] list, the §2.1 temperature [`sensors`], the §2.2 [`radio`] medium and per-agent
-//! random streams ([`rng`]); the stepping loop, s-element programs, behaviours and metrics
-//! arrive with the rest of the simulator issue.
+//! [`events`] list, the §2.1 temperature [`sensors`], the §2.2 [`radio`] medium, per-agent
+//! random streams ([`rng`]), [`behaviour`]s (on-board gradient ascent, go-to) and the
+//! [`sim`]ulation loop with per-robot metrics. The s-element programs over the radio, the S-Net
+//! behaviours and the remaining sensors arrive with the rest of the simulator issue.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -26,9 +27,11 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod behaviour;
 pub mod events;
 pub mod radio;
 pub mod rng;
 pub mod scenario;
 pub mod sensors;
+pub mod sim;
 pub mod world;

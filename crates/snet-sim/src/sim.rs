@@ -1,0 +1,241 @@
+//! The simulation loop of §2.4 for one scenario: each fixed step runs the event list
+//! (RunRobots for every robot with a behaviour), applies the primitives, steps the world and
+//! updates the metrics.
+//!
+//! Pose estimates: a robot's estimate starts at its scenario start pose and is kept equal to
+//! the true pose by this loop (perfect odometry); the S-Net localisation of §3.1.3 replaces it
+//! when the s-element programs arrive.
+
+use crate::behaviour::{Behaviour, GoTo, Observation, OnboardGradient};
+use crate::events::{Event, EventKind, EventList, TimeCode};
+use crate::rng::{Purpose, stream};
+use crate::scenario::Scenario;
+use crate::sensors::{TemperatureSensor, onboard_positions};
+use crate::world::{World, WorldError};
+use rand_chacha::ChaCha8Rng;
+use snet_core::field::{Source, SourceField};
+use snet_core::ids::{AgentId, RobotId};
+use snet_core::math::Point;
+use thiserror::Error;
+
+/// A simulation that cannot be built.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The world could not be built.
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// A robot names a behaviour this build does not know.
+    #[error(
+        "robots[{index}].behaviour: unknown behaviour {name:?} (known: to-source-onboard, go-to-source)"
+    )]
+    UnknownBehaviour {
+        /// Index of the robot spec.
+        index: usize,
+        /// The name given.
+        name: String,
+    },
+    /// A source of the scenario is invalid.
+    #[error("sources: {0}")]
+    Source(#[from] snet_core::field::FieldError),
+}
+
+/// Metrics of one robot (chapter 5).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RobotMetrics {
+    /// The behaviour finished before the time limit.
+    pub finished: bool,
+    /// Time used, s (the time limit if unfinished).
+    pub time: f64,
+    /// Distance travelled, m.
+    pub distance: f64,
+    /// Final distance to the nearest source, m.
+    pub final_distance: f64,
+}
+
+/// Success radius of the go-to-source tasks, m: a robot that ends within it of the source
+/// succeeded (§5.1: it goes "to a place close to the temperature source").
+pub const SUCCESS_RADIUS: f64 = 0.5;
+
+impl RobotMetrics {
+    /// Finished within [`SUCCESS_RADIUS`] of the source.
+    #[must_use]
+    pub fn success(&self) -> bool {
+        self.finished && self.final_distance <= SUCCESS_RADIUS
+    }
+}
+
+struct RobotState {
+    behaviour: Box<dyn Behaviour>,
+    sensor: TemperatureSensor,
+    offset: f64,
+    rng: ChaCha8Rng,
+    metrics: RobotMetrics,
+    last: Point,
+}
+
+/// One run of a scenario.
+pub struct Simulation {
+    world: World,
+    field: SourceField,
+    events: EventList,
+    robots: Vec<RobotState>,
+    step: u64,
+    dt: f64,
+    limit: f64,
+}
+
+impl Simulation {
+    /// Builds the run. Behaviours: `to-source-onboard` ([`OnboardGradient`] with the
+    /// temperature limit at 95 % of the strongest source's C, reached 0.33 m from a lone
+    /// source: snet's choice until the schema carries behaviour parameters) and `go-to-source`
+    /// ([`GoTo`] the first source, for tests and baselines).
+    pub fn new(s: &Scenario) -> Result<Self, SimError> {
+        let world = World::new(s)?;
+        let sources = s
+            .sources
+            .iter()
+            .map(|x| Source::new(Point::new(x.position[0], x.position[1]), x.intensity))
+            .collect::<Result<Vec<_>, _>>()?;
+        let field = SourceField::new(sources);
+        let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
+        let mut robots = Vec::new();
+        let mut events = EventList::new();
+        for (index, spec) in s.robots.iter().enumerate() {
+            for _ in 0..spec.count {
+                let behaviour: Box<dyn Behaviour> = match spec.behaviour.as_str() {
+                    "to-source-onboard" => {
+                        let c = field
+                            .sources()
+                            .iter()
+                            .map(Source::intensity)
+                            .fold(0.0, f64::max);
+                        Box::new(OnboardGradient {
+                            stop_temperature: 0.95 * c,
+                        })
+                    }
+                    "go-to-source" => {
+                        let target = field
+                            .sources()
+                            .first()
+                            .map_or(Point::origin(), Source::position);
+                        Box::new(GoTo {
+                            target,
+                            tolerance: 0.1,
+                        })
+                    }
+                    other => {
+                        return Err(SimError::UnknownBehaviour {
+                            index,
+                            name: other.to_string(),
+                        });
+                    }
+                };
+                let id = RobotId(robots.len() as u16);
+                events.add(Event {
+                    agent: AgentId::Robot(id),
+                    kind: EventKind::RunRobots,
+                    time: TimeCode::EveryStep,
+                });
+                robots.push(RobotState {
+                    behaviour,
+                    sensor: TemperatureSensor {
+                        mean: 0.0,
+                        variance,
+                    },
+                    offset: spec.sensor_offset,
+                    rng: stream(s.seed, Some(AgentId::Robot(id)), Purpose::Sensing),
+                    metrics: RobotMetrics::default(),
+                    last: Point::new(spec.start[0], spec.start[1]),
+                });
+            }
+        }
+        for (i, r) in robots.iter_mut().enumerate() {
+            let p = world.pose(i)?;
+            r.last = Point::new(p.x, p.y);
+        }
+        Ok(Self {
+            world,
+            field,
+            events,
+            robots,
+            step: 0,
+            dt: s.time_step,
+            limit: s.time_limit,
+        })
+    }
+
+    /// Simulated time, s.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.dt
+    }
+
+    /// One fixed step of the §2.4 loop.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let t = self.time();
+        for e in self.events.due(self.step) {
+            let AgentId::Robot(RobotId(i)) = e.agent else {
+                continue;
+            };
+            let i = usize::from(i);
+            if e.kind != EventKind::RunRobots || self.robots[i].metrics.finished {
+                continue;
+            }
+            let pose = self.world.pose(i)?;
+            let r = &mut self.robots[i];
+            let centre = Point::new(pose.x, pose.y);
+            let sensors = onboard_positions(&centre, pose.heading, r.offset);
+            let onboard = sensors.map(|p| r.sensor.read(&self.field, &p, &mut r.rng));
+            let obs = Observation {
+                position: centre,
+                heading: pose.heading,
+                onboard,
+                sensor_offset: r.offset,
+                time: t,
+            };
+            let d = r.behaviour.decide(&obs);
+            for p in d.primitives {
+                self.world.apply(i, p)?;
+            }
+            if d.done {
+                r.metrics.finished = true;
+                r.metrics.time = t;
+            }
+        }
+        self.world.step();
+        self.step += 1;
+        for (i, r) in self.robots.iter_mut().enumerate() {
+            let p = self.world.pose(i)?;
+            let now = Point::new(p.x, p.y);
+            r.metrics.distance += (now - r.last).norm();
+            r.last = now;
+        }
+        Ok(())
+    }
+
+    /// Runs until every robot is done or the time limit; returns the metrics per robot.
+    pub fn run(&mut self) -> Result<Vec<RobotMetrics>, SimError> {
+        while self.time() < self.limit && !self.robots.iter().all(|r| r.metrics.finished) {
+            self.step()?;
+        }
+        let limit = self.limit;
+        let field = &self.field;
+        Ok(self
+            .robots
+            .iter()
+            .map(|r| {
+                let mut m = r.metrics;
+                if !m.finished {
+                    m.time = limit;
+                }
+                m.final_distance = field
+                    .sources()
+                    .iter()
+                    .map(|s| (s.position() - r.last).norm())
+                    .fold(f64::INFINITY, f64::min);
+                m
+            })
+            .collect())
+    }
+}

@@ -1,0 +1,71 @@
+//! Thesis §5.1 without the S-Net: one robot climbs the gradient sensed by its four on-board
+//! sensors. Noise-free it reaches the source; with noise variance 10 (§5.1's sweep goes to 25)
+//! it degrades, the direction of the thesis's finding for on-board sensing.
+
+use snet_sim::scenario::Scenario;
+use snet_sim::sim::{RobotMetrics, Simulation};
+use std::path::Path;
+
+fn scenario() -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/thesis-5.1-onboard.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    Scenario::from_toml("thesis-5.1-onboard.toml", &text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn run(variance: f64, seed: u64) -> RobotMetrics {
+    let mut s = scenario();
+    s.seed = seed;
+    if let Some(e) = s.selements.as_mut() {
+        e.noise_variance = variance;
+    }
+    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    let m = sim.run().unwrap_or_else(|e| panic!("{e}"));
+    m[0]
+}
+
+#[test]
+fn onboard_sensing_reaches_the_source_without_noise_and_degrades_with_it() {
+    let seeds = 1..=10u64;
+    let clean: Vec<RobotMetrics> = seeds.clone().map(|s| run(0.0, s)).collect();
+    let noisy: Vec<RobotMetrics> = seeds.map(|s| run(10.0, s)).collect();
+    for (k, m) in clean.iter().enumerate() {
+        assert!(m.success(), "seed {}: {m:?}", k + 1);
+    }
+    let mean = |v: &[RobotMetrics], f: fn(&RobotMetrics) -> f64| {
+        v.iter().map(f).sum::<f64>() / v.len() as f64
+    };
+    let (tc, tn) = (mean(&clean, |m| m.time), mean(&noisy, |m| m.time));
+    let (dc, dn) = (mean(&clean, |m| m.distance), mean(&noisy, |m| m.distance));
+    let ok = noisy.iter().filter(|m| m.success()).count();
+    eprintln!(
+        "clean: time {tc:.2} s, distance {dc:.2} m; noise 10: time {tn:.2} s, distance {dn:.2} m, {ok}/10 succeed"
+    );
+    assert!(
+        tn > 1.5 * tc || ok < 10,
+        "noise did not degrade on-board sensing: {noisy:?}"
+    );
+}
+
+#[test]
+fn same_seed_same_metrics_bitwise() {
+    let a = run(10.0, 3);
+    let b = run(10.0, 3);
+    assert_eq!(
+        (
+            a.time.to_bits(),
+            a.distance.to_bits(),
+            a.final_distance.to_bits()
+        ),
+        (
+            b.time.to_bits(),
+            b.distance.to_bits(),
+            b.final_distance.to_bits()
+        )
+    );
+    let c = run(10.0, 4);
+    assert_ne!(
+        a.distance.to_bits(),
+        c.distance.to_bits(),
+        "different seeds, same path"
+    );
+}
