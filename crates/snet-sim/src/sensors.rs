@@ -44,6 +44,25 @@ fn standard_normal(rng: &mut impl Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
+/// A range sensor, eq. (2.3): `R̂ = R + N(μ, σ)` on the true range of a ray cast
+/// ([`crate::world::World::range`]), clamped at 0; no echo stays no echo.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RangeSensor {
+    /// μ of eq. (2.3), m.
+    pub mean: f64,
+    /// σ² of eq. (2.3), m².
+    pub variance: f64,
+}
+
+impl RangeSensor {
+    /// A noisy reading of `true_range` (m).
+    pub fn read(&self, true_range: Option<f64>, rng: &mut impl Rng) -> Option<f64> {
+        let r = true_range?;
+        let sd = self.variance.max(0.0).sqrt();
+        Some((r + self.mean + sd * standard_normal(rng)).max(0.0))
+    }
+}
+
 /// The world positions of the four on-board sensors of a robot at `centre` with `heading`
 /// (rad): on its +x, +y, −x and −y axes at `offset` (m).
 #[must_use]
@@ -120,6 +139,30 @@ mod tests {
                 "heading {heading}: {g} vs {exact}"
             );
         }
+    }
+
+    #[test]
+    fn range_noise_has_the_given_moments() {
+        let s = RangeSensor {
+            mean: 0.1,
+            variance: 0.04,
+        };
+        let mut rng = stream(3, None, Purpose::Sensing);
+        let n = 20_000;
+        let xs: Vec<f64> = (0..n).filter_map(|_| s.read(Some(5.0), &mut rng)).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        assert!((mean - 5.1).abs() < 0.005, "{mean}");
+        assert!((var - 0.04).abs() < 0.002, "{var}");
+        assert_eq!(s.read(None, &mut rng), None);
+        assert_eq!(
+            RangeSensor {
+                mean: -10.0,
+                variance: 0.0
+            }
+            .read(Some(1.0), &mut rng),
+            Some(0.0)
+        );
     }
 
     #[test]

@@ -51,6 +51,8 @@ pub struct RobotMetrics {
     pub distance: f64,
     /// Final distance to the nearest source, m.
     pub final_distance: f64,
+    /// Contact onsets with obstacles, walls or robots.
+    pub collisions: u64,
 }
 
 /// Success radius of the go-to-source tasks, m: a robot that ends within it of the source
@@ -221,11 +223,14 @@ impl Simulation {
         }
         let limit = self.limit;
         let field = &self.field;
+        let world = &self.world;
         Ok(self
             .robots
             .iter()
-            .map(|r| {
+            .enumerate()
+            .map(|(i, r)| {
                 let mut m = r.metrics;
+                m.collisions = world.collisions(i).unwrap_or(0);
                 if !m.finished {
                     m.time = limit;
                 }

@@ -63,6 +63,16 @@ pub struct TruePose {
 
 struct Robot {
     body: RigidBodyHandle,
+    collider: ColliderHandle,
+    radius: f64,
+    /// In contact with anything at the end of the last step.
+    touching: bool,
+    /// Contact onsets so far.
+    collisions: u64,
+    /// Steps whose end state was infeasible and was rolled back.
+    rollbacks: u64,
+    /// Pose at the end of the last feasible step.
+    last_feasible: (Vector, f32),
     max_speed: f32,
     max_turn: f32,
     /// −1, 0 or 1 times the maximum linear speed.
@@ -85,7 +95,13 @@ pub struct World {
     ccd: CCDSolver,
     params: IntegrationParameters,
     robots: Vec<Robot>,
+    /// Obstacles and walls as `(centre, half extents)` in `f64`, for the feasibility check.
+    boxes: Vec<([f64; 2], [f64; 2])>,
 }
+
+/// Penetration (m) beyond which a robot's end-of-step state is infeasible (§2.4) and rolled
+/// back; contact resolution leaves overlaps far below it.
+pub const PENETRATION_TOLERANCE: f64 = 0.02;
 
 impl World {
     /// Builds the world of a validated scenario: arena walls around `world.min..world.max`,
@@ -109,6 +125,7 @@ impl World {
             0.5 * (max[1] - min[1]) as f32,
         );
         let t = WALL_THICKNESS;
+        let mut boxes = Vec::new();
         for (x, y, wx, wy) in [
             (cx, cy - hy - 0.5 * t, hx + t, 0.5 * t),
             (cx, cy + hy + 0.5 * t, hx + t, 0.5 * t),
@@ -120,8 +137,10 @@ impl World {
                 ground,
                 &mut bodies,
             );
+            boxes.push(([f64::from(x), f64::from(y)], [f64::from(wx), f64::from(wy)]));
         }
         for o in &s.world.obstacles {
+            boxes.push((o.center, [0.5 * o.edge, 0.5 * o.edge]));
             let h = 0.5 * o.edge as f32;
             colliders.insert_with_parent(
                 ColliderBuilder::cuboid(h, h)
@@ -141,13 +160,22 @@ impl World {
                         .ccd_enabled(true)
                         .can_sleep(false),
                 );
-                colliders.insert_with_parent(
+                let collider = colliders.insert_with_parent(
                     ColliderBuilder::ball(spec.radius as f32).friction(0.0),
                     body,
                     &mut bodies,
                 );
                 robots.push(Robot {
                     body,
+                    collider,
+                    radius: spec.radius,
+                    touching: false,
+                    collisions: 0,
+                    rollbacks: 0,
+                    last_feasible: (
+                        Vector::new(spec.start[0] as f32, y as f32),
+                        spec.heading as f32,
+                    ),
                     max_speed: spec.max_speed as f32,
                     max_turn: spec.max_turn_rate as f32,
                     go: 0.0,
@@ -172,6 +200,7 @@ impl World {
             ccd: CCDSolver::new(),
             params,
             robots,
+            boxes,
         })
     }
 
@@ -220,6 +249,80 @@ impl World {
             &(),
             &(),
         );
+        self.check_feasibility();
+        for r in &mut self.robots {
+            let touching = self
+                .narrow_phase
+                .contact_pairs_with(r.collider)
+                .any(|p| p.has_any_active_contact());
+            if touching && !r.touching {
+                r.collisions += 1;
+            }
+            r.touching = touching;
+        }
+    }
+
+    /// The §2.4 feasibility check and its handler: a robot that ends a step overlapping an
+    /// obstacle or wall by more than [`PENETRATION_TOLERANCE`] is put back at its pose at the
+    /// end of its last feasible step, at rest.
+    fn check_feasibility(&mut self) {
+        for r in &mut self.robots {
+            let body = &mut self.bodies[r.body];
+            let t = body.translation();
+            let c = [f64::from(t.x), f64::from(t.y)];
+            let deepest = self
+                .boxes
+                .iter()
+                .map(|b| penetration(c, r.radius, b))
+                .fold(0.0, f64::max);
+            if deepest > PENETRATION_TOLERANCE {
+                let (t0, a0) = r.last_feasible;
+                body.set_translation(t0, true);
+                body.set_rotation(Rotation::new(a0), true);
+                body.set_linvel(Vector::new(0.0, 0.0), true);
+                body.set_angvel(0.0, true);
+                r.rollbacks += 1;
+            } else {
+                r.last_feasible = (t, body.rotation().angle());
+            }
+        }
+    }
+
+    /// Contact onsets of robot `i` so far (with obstacles, walls or robots).
+    pub fn collisions(&self, i: usize) -> Result<u64, WorldError> {
+        self.robots
+            .get(i)
+            .map(|r| r.collisions)
+            .ok_or(WorldError::NoRobot(i))
+    }
+
+    /// Steps of robot `i` rolled back by the feasibility handler.
+    pub fn rollbacks(&self, i: usize) -> Result<u64, WorldError> {
+        self.robots
+            .get(i)
+            .map(|r| r.rollbacks)
+            .ok_or(WorldError::NoRobot(i))
+    }
+
+    /// The true range (m) from robot `i`'s centre along `bearing` (rad, robot frame: 0 is
+    /// straight ahead) to the nearest obstacle, wall or other robot within `max_range`, by a
+    /// ray cast (the `R(x, y, θ)` of eq. 2.3). `None` when nothing is in range. The broad phase
+    /// is built by [`Self::step`], so cast after the first step.
+    pub fn range(&self, i: usize, bearing: f64, max_range: f64) -> Result<Option<f64>, WorldError> {
+        let r = self.robots.get(i).ok_or(WorldError::NoRobot(i))?;
+        let b = &self.bodies[r.body];
+        let a = b.rotation().angle() + bearing as f32;
+        let ray = Ray::new(b.translation(), Vector::new(a.cos(), a.sin()));
+        let filter = QueryFilter::default().exclude_rigid_body(r.body);
+        let qp = self.broad_phase.as_query_pipeline(
+            self.narrow_phase.query_dispatcher(),
+            &self.bodies,
+            &self.colliders,
+            filter,
+        );
+        Ok(qp
+            .cast_ray(&ray, max_range as f32, true)
+            .map(|(_, toi)| f64::from(toi)))
     }
 
     /// Robot `i`'s true pose (world frame).
@@ -232,6 +335,20 @@ impl World {
             y: f64::from(t.y),
             heading: f64::from(b.rotation().angle()),
         })
+    }
+}
+
+/// How deep a disc at `c` with radius `r` reaches into the box `(centre, half extents)`, m.
+fn penetration(c: [f64; 2], r: f64, b: &([f64; 2], [f64; 2])) -> f64 {
+    let (centre, half) = b;
+    let dx = (c[0] - centre[0]).abs() - half[0];
+    let dy = (c[1] - centre[1]).abs() - half[1];
+    if dx <= 0.0 && dy <= 0.0 {
+        // Centre inside the box: the disc is in by its radius plus the distance to the face.
+        r + (-dx).min(-dy)
+    } else {
+        let d = dx.max(0.0).hypot(dy.max(0.0));
+        (r - d).max(0.0)
     }
 }
 
@@ -367,6 +484,92 @@ robots = [{{ {robot}, behaviour = "test" }}]
                 (q.x.to_bits(), q.y.to_bits(), q.heading.to_bits())
             );
         }
+    }
+
+    #[test]
+    fn range_rays_hit_obstacles_walls_and_robots() {
+        let s = scenario(
+            ", obstacles = [{ center = [2.0, 0.0], edge = 0.2 }]",
+            "start = [0.0, 0.0]",
+        );
+        let mut w = World::new(&s).expect("valid");
+        w.step();
+        // Face of the square at x = 1.9; straight behind, the arena wall at x = −5.
+        let ahead = w.range(0, 0.0, 10.0).expect("robot 0").expect("hit");
+        assert!((ahead - 1.9).abs() < 1e-3, "{ahead}");
+        let behind = w
+            .range(0, std::f64::consts::PI, 10.0)
+            .expect("robot 0")
+            .expect("hit");
+        assert!((behind - 5.0).abs() < 1e-3, "{behind}");
+        assert_eq!(w.range(0, 0.0, 1.0).expect("robot 0"), None, "out of range");
+        let two = scenario("", "start = [0.0, 0.0], count = 2");
+        let mut w = World::new(&two).expect("valid");
+        w.step();
+        // The copy stands 0.2 m along +y: its near edge is 0.1 m away.
+        let up = w
+            .range(0, std::f64::consts::FRAC_PI_2, 10.0)
+            .expect("robot 0")
+            .expect("hit");
+        assert!((up - 0.1).abs() < 1e-3, "{up}");
+    }
+
+    #[test]
+    fn contacts_are_counted_and_feasibility_holds() {
+        let s = scenario(
+            ", obstacles = [{ center = [1.0, 0.0], edge = 0.2 }]",
+            "start = [0.0, 0.0], max_speed = 2.0",
+        );
+        let mut w = World::new(&s).expect("valid");
+        w.apply(0, Primitive::GoForward).expect("robot 0");
+        run(&mut w, 100);
+        assert_eq!(
+            w.collisions(0).expect("robot 0"),
+            1,
+            "one contact onset with the block"
+        );
+        assert_eq!(
+            w.rollbacks(0).expect("robot 0"),
+            0,
+            "contact resolution keeps the state feasible"
+        );
+        w.apply(0, Primitive::GoBackward).expect("robot 0");
+        run(&mut w, 20);
+        w.apply(0, Primitive::GoForward).expect("robot 0");
+        run(&mut w, 40);
+        assert_eq!(
+            w.collisions(0).expect("robot 0"),
+            2,
+            "backing off and returning is a new contact"
+        );
+    }
+
+    #[test]
+    fn an_infeasible_state_is_rolled_back() {
+        let s = scenario(
+            ", obstacles = [{ center = [2.0, 0.0], edge = 1.0 }]",
+            "start = [0.0, 0.0]",
+        );
+        let mut w = World::new(&s).expect("valid");
+        run(&mut w, 3);
+        // Force the robot into the block, as a bad actuation model could.
+        let h = w.robots[0].body;
+        w.bodies[h].set_translation(Vector::new(2.0, 0.0), true);
+        w.step();
+        let p = w.pose(0).expect("robot 0");
+        assert_eq!(w.rollbacks(0).expect("robot 0"), 1);
+        assert!(
+            p.x.abs() < 1e-6 && p.y.abs() < 1e-6,
+            "back at the last feasible pose: {p:?}"
+        );
+    }
+
+    #[test]
+    fn penetration_depths() {
+        let b = ([0.0, 0.0], [1.0, 1.0]);
+        assert!((penetration([1.05, 0.0], 0.1, &b) - 0.05).abs() < 1e-12);
+        assert!((penetration([0.5, 0.0], 0.1, &b) - 0.6).abs() < 1e-12);
+        assert_eq!(penetration([1.5, 1.5], 0.1, &b), 0.0);
     }
 
     #[test]
