@@ -25,6 +25,41 @@
 //! assert_eq!(s.robots[0].radius, 0.1); // the default disc radius, m
 //! # Ok::<(), snet_sim::scenario::ScenarioError>(())
 //! ```
+//!
+//! Building a scenario in code, running it and reading the metrics:
+//!
+//! ```
+//! use snet_sim::scenario::{RadioSpec, RobotSpec, Scenario, SourceSpec, WorldSpec};
+//! use snet_sim::sim::Simulation;
+//!
+//! let scenario = Scenario {
+//!     version: 1,
+//!     name: "library-demo".into(),
+//!     description: String::new(),
+//!     seed: 42,
+//!     time_step: 0.01,
+//!     time_limit: 15.0,
+//!     world: WorldSpec { min: [-2.0, -2.0], max: [5.0, 4.0], obstacles: vec![], random_obstacles: None },
+//!     sources: vec![SourceSpec { position: [3.0, 2.0], intensity: 100.0, decay_per_visit: 0.0 }],
+//!     selements: None,
+//!     robots: vec![RobotSpec {
+//!         start: [0.0, 0.0],
+//!         heading: 0.0,
+//!         radius: 0.1,
+//!         max_speed: 1.0,
+//!         max_turn_rate: std::f64::consts::PI,
+//!         sensor_offset: 0.05,
+//!         behaviour: "to-source-onboard".into(),
+//!         count: 1,
+//!     }],
+//!     radio: RadioSpec::default(),
+//! };
+//! assert!(scenario.validate().is_empty());
+//! let metrics = Simulation::new(&scenario)?.run()?;
+//! let m = metrics[0];
+//! assert!(m.success() && m.time < 5.0 && m.final_distance < 0.5, "{m:?}");
+//! # Ok::<(), snet_sim::sim::SimError>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod behaviour;

@@ -173,6 +173,11 @@ impl Simulation {
         self.step as f64 * self.dt
     }
 
+    /// Robot `i`'s true pose.
+    pub fn pose(&self, i: usize) -> Result<crate::world::TruePose, SimError> {
+        Ok(self.world.pose(i)?)
+    }
+
     /// One fixed step of the §2.4 loop.
     pub fn step(&mut self) -> Result<(), SimError> {
         let t = self.time();
