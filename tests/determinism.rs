@@ -10,7 +10,7 @@ use std::path::Path;
 
 /// Pinned on 2026-12-13 (x86_64, rustc 1.95, rapier2d 0.36.1 with enhanced-determinism).
 const GOLDEN_SIZE: usize = 300 * 24;
-const GOLDEN_DIGEST: u64 = 0xd1bb_f79e_067b_b01d;
+const GOLDEN_DIGEST: u64 = 0x4b4f_9cc0_9ee1_95d4;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {

@@ -5,3 +5,4 @@ pub mod fmm;
 pub mod rd;
 pub mod timing;
 pub mod trilat;
+pub mod world;

@@ -1,7 +1,7 @@
 //! Prints snet's kernels in the peer format `name size median_seconds` (stdout) with derived
 //! rates and accuracies as `#` comments (stderr), to compare with `shared/peers/run_all.sh`
 //! output via `compare.py`. Single-threaded. Run: `cargo run --release -p snet-benches --bin peers
-//! [trilat] [multilat] [fmm] [fmm-accuracy] [rd]` (no argument: all sections).
+//! [trilat] [multilat] [fmm] [fmm-accuracy] [rd] [world]` (no argument: all sections).
 
 use nalgebra::Point2;
 use rand::SeedableRng;
@@ -170,6 +170,33 @@ fn rd() -> Result<(), String> {
     Ok(())
 }
 
+fn world() -> Result<(), String> {
+    for n in [1000usize, 10_000] {
+        let s = snet_benches::world::scenario(n);
+        let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
+        // Like rapier_bench: chunks of 20 steps, 3 warm-up chunks, then the median chunk.
+        let chunks = if n >= 10_000 { 8 } else { 15 };
+        let mut samples = Vec::new();
+        for c in 0..chunks + 3 {
+            let t0 = std::time::Instant::now();
+            for _ in 0..20 {
+                sim.step().map_err(|e| e.to_string())?;
+            }
+            if c >= 3 {
+                samples.push(t0.elapsed().as_secs_f64() / 20.0);
+            }
+        }
+        samples.sort_by(f64::total_cmp);
+        let t = samples[samples.len() / 2];
+        emit("snet_world_robots", n, t);
+        note(&format!(
+            "snet_world_robots N={n}: {:.3} ms/step (physics + 4 noisy sensors + behaviour per robot; no s-elements or radio yet)",
+            t * 1e3
+        ));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     note("snet peers: single thread");
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -181,6 +208,7 @@ fn main() -> ExitCode {
         ("fmm", fmm),
         ("fmm-accuracy", fmm_accuracy),
         ("rd", rd),
+        ("world", world),
     ] {
         if want(name) && result.is_ok() {
             result = f();

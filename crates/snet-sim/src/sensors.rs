@@ -24,24 +24,21 @@ pub struct TemperatureSensor {
 
 impl TemperatureSensor {
     /// One reading at `p` (world frame): the mean of [`SAMPLES_PER_READING`] noisy samples.
+    /// The mean of n independent `N(μ, σ)` draws is exactly `N(μ, σ/√n)`, so one draw with
+    /// that deviation is taken (the same distribution at a tenth of the cost).
     pub fn read(&self, field: &SourceField, p: &Point, rng: &mut impl Rng) -> f64 {
         let t = field.value(p);
         if self.variance <= 0.0 && self.mean == 0.0 {
             return t;
         }
-        let sd = self.variance.max(0.0).sqrt();
-        let sum: f64 = (0..SAMPLES_PER_READING)
-            .map(|_| t + self.mean + sd * standard_normal(rng))
-            .sum();
-        sum / SAMPLES_PER_READING as f64
+        let sd = (self.variance.max(0.0) / SAMPLES_PER_READING as f64).sqrt();
+        t + self.mean + sd * standard_normal(rng)
     }
 }
 
-/// Box–Muller standard normal draw.
+/// A standard normal draw (ziggurat, `rand_distr`).
 fn standard_normal(rng: &mut impl Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    rng.sample(rand_distr::StandardNormal)
 }
 
 /// A range sensor, eq. (2.3): `R̂ = R + N(μ, σ)` on the true range of a ray cast

@@ -68,6 +68,8 @@ impl RobotMetrics {
 }
 
 struct RobotState {
+    /// The true pose at the end of the last step (what the next step's behaviour sees).
+    pose: crate::world::TruePose,
     behaviour: Box<dyn Behaviour>,
     sensor: TemperatureSensor,
     offset: f64,
@@ -140,6 +142,11 @@ impl Simulation {
                     time: TimeCode::EveryStep,
                 });
                 robots.push(RobotState {
+                    pose: crate::world::TruePose {
+                        x: 0.0,
+                        y: 0.0,
+                        heading: 0.0,
+                    },
                     behaviour,
                     sensor: TemperatureSensor {
                         mean: 0.0,
@@ -155,6 +162,7 @@ impl Simulation {
         for (i, r) in robots.iter_mut().enumerate() {
             let p = world.pose(i)?;
             r.last = Point::new(p.x, p.y);
+            r.pose = p;
         }
         Ok(Self {
             world,
@@ -189,8 +197,8 @@ impl Simulation {
             if e.kind != EventKind::RunRobots || self.robots[i].metrics.finished {
                 continue;
             }
-            let pose = self.world.pose(i)?;
             let r = &mut self.robots[i];
+            let pose = r.pose;
             let centre = Point::new(pose.x, pose.y);
             let sensors = onboard_positions(&centre, pose.heading, r.offset);
             let onboard = sensors.map(|p| r.sensor.read(&self.field, &p, &mut r.rng));
@@ -217,6 +225,7 @@ impl Simulation {
             let now = Point::new(p.x, p.y);
             r.metrics.distance += (now - r.last).norm();
             r.last = now;
+            r.pose = p;
         }
         Ok(())
     }

@@ -64,7 +64,6 @@ pub struct TruePose {
 struct Robot {
     body: RigidBodyHandle,
     collider: ColliderHandle,
-    radius: f64,
     /// In contact with anything at the end of the last step.
     touching: bool,
     /// Contact onsets so far.
@@ -95,8 +94,8 @@ pub struct World {
     ccd: CCDSolver,
     params: IntegrationParameters,
     robots: Vec<Robot>,
-    /// Obstacles and walls as `(centre, half extents)` in `f64`, for the feasibility check.
-    boxes: Vec<([f64; 2], [f64; 2])>,
+    /// The fixed body that carries the obstacles and walls.
+    ground: RigidBodyHandle,
 }
 
 /// Penetration (m) beyond which a robot's end-of-step state is infeasible (§2.4) and rolled
@@ -125,7 +124,6 @@ impl World {
             0.5 * (max[1] - min[1]) as f32,
         );
         let t = WALL_THICKNESS;
-        let mut boxes = Vec::new();
         for (x, y, wx, wy) in [
             (cx, cy - hy - 0.5 * t, hx + t, 0.5 * t),
             (cx, cy + hy + 0.5 * t, hx + t, 0.5 * t),
@@ -137,10 +135,8 @@ impl World {
                 ground,
                 &mut bodies,
             );
-            boxes.push(([f64::from(x), f64::from(y)], [f64::from(wx), f64::from(wy)]));
         }
         for o in &s.world.obstacles {
-            boxes.push((o.center, [0.5 * o.edge, 0.5 * o.edge]));
             let h = 0.5 * o.edge as f32;
             colliders.insert_with_parent(
                 ColliderBuilder::cuboid(h, h)
@@ -157,7 +153,9 @@ impl World {
                     RigidBodyBuilder::dynamic()
                         .translation(Vector::new(spec.start[0] as f32, y as f32))
                         .rotation(spec.heading as f32)
-                        .ccd_enabled(true)
+                        // Continuous collision detection where a step can carry the robot
+                        // half its diameter or more; it costs time on slow crowds.
+                        .ccd_enabled(spec.max_speed * s.time_step >= 0.5 * spec.radius)
                         .can_sleep(false),
                 );
                 let collider = colliders.insert_with_parent(
@@ -168,7 +166,6 @@ impl World {
                 robots.push(Robot {
                     body,
                     collider,
-                    radius: spec.radius,
                     touching: false,
                     collisions: 0,
                     rollbacks: 0,
@@ -200,7 +197,7 @@ impl World {
             ccd: CCDSolver::new(),
             params,
             robots,
-            boxes,
+            ground,
         })
     }
 
@@ -229,8 +226,8 @@ impl World {
     pub fn step(&mut self) {
         for r in &self.robots {
             let body = &mut self.bodies[r.body];
-            let a = body.rotation().angle();
-            let v = Vector::new(a.cos(), a.sin()) * (r.go * r.max_speed);
+            let rot = body.rotation();
+            let v = Vector::new(rot.cos(), rot.sin()) * (r.go * r.max_speed);
             body.set_linvel(v, true);
             body.set_angvel(r.turn * r.max_turn, true);
         }
@@ -267,14 +264,26 @@ impl World {
     /// end of its last feasible step, at rest.
     fn check_feasibility(&mut self) {
         for r in &mut self.robots {
+            // The deepest contact with a fixed collider (obstacle or wall), from rapier's own
+            // contact manifolds: a robot without such a contact cannot be in an obstacle.
+            let mut deepest = 0.0f64;
+            for pair in self.narrow_phase.contact_pairs_with(r.collider) {
+                let other = if pair.collider1 == r.collider {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let fixed = self.colliders.get(other).and_then(|c| c.parent()) == Some(self.ground);
+                if !fixed {
+                    continue;
+                }
+                for m in pair.manifolds() {
+                    for p in &m.points {
+                        deepest = deepest.max(f64::from(-p.dist));
+                    }
+                }
+            }
             let body = &mut self.bodies[r.body];
-            let t = body.translation();
-            let c = [f64::from(t.x), f64::from(t.y)];
-            let deepest = self
-                .boxes
-                .iter()
-                .map(|b| penetration(c, r.radius, b))
-                .fold(0.0, f64::max);
             if deepest > PENETRATION_TOLERANCE {
                 let (t0, a0) = r.last_feasible;
                 body.set_translation(t0, true);
@@ -283,7 +292,7 @@ impl World {
                 body.set_angvel(0.0, true);
                 r.rollbacks += 1;
             } else {
-                r.last_feasible = (t, body.rotation().angle());
+                r.last_feasible = (body.translation(), body.rotation().angle());
             }
         }
     }
@@ -335,20 +344,6 @@ impl World {
             y: f64::from(t.y),
             heading: f64::from(b.rotation().angle()),
         })
-    }
-}
-
-/// How deep a disc at `c` with radius `r` reaches into the box `(centre, half extents)`, m.
-fn penetration(c: [f64; 2], r: f64, b: &([f64; 2], [f64; 2])) -> f64 {
-    let (centre, half) = b;
-    let dx = (c[0] - centre[0]).abs() - half[0];
-    let dy = (c[1] - centre[1]).abs() - half[1];
-    if dx <= 0.0 && dy <= 0.0 {
-        // Centre inside the box: the disc is in by its radius plus the distance to the face.
-        r + (-dx).min(-dy)
-    } else {
-        let d = dx.max(0.0).hypot(dy.max(0.0));
-        (r - d).max(0.0)
     }
 }
 
@@ -562,14 +557,6 @@ robots = [{{ {robot}, behaviour = "test" }}]
             p.x.abs() < 1e-6 && p.y.abs() < 1e-6,
             "back at the last feasible pose: {p:?}"
         );
-    }
-
-    #[test]
-    fn penetration_depths() {
-        let b = ([0.0, 0.0], [1.0, 1.0]);
-        assert!((penetration([1.05, 0.0], 0.1, &b) - 0.05).abs() < 1e-12);
-        assert!((penetration([0.5, 0.0], 0.1, &b) - 0.6).abs() < 1e-12);
-        assert_eq!(penetration([1.5, 1.5], 0.1, &b), 0.0);
     }
 
     #[test]
