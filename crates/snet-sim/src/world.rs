@@ -104,8 +104,8 @@ pub const PENETRATION_TOLERANCE: f64 = 0.02;
 
 impl World {
     /// Builds the world of a validated scenario: arena walls around `world.min..world.max`,
-    /// the explicit obstacles (random ones are placed by the simulator with its seed), and one
-    /// disc per robot (`count` copies side by side, one diameter apart along +y).
+    /// the explicit obstacles, the random ones ([`random_obstacles`]), and one disc per robot
+    /// (`count` copies side by side, one diameter apart along +y).
     pub fn new(s: &Scenario) -> Result<Self, WorldError> {
         let issues = s.validate();
         if !issues.is_empty() {
@@ -136,7 +136,7 @@ impl World {
                 &mut bodies,
             );
         }
-        for o in &s.world.obstacles {
+        for o in s.world.obstacles.iter().chain(&random_obstacles(s)) {
             let h = 0.5 * o.edge as f32;
             colliders.insert_with_parent(
                 ColliderBuilder::cuboid(h, h)
@@ -345,6 +345,43 @@ impl World {
             heading: f64::from(b.rotation().angle()),
         })
     }
+}
+
+/// The scenario's random obstacles: `count` squares with centres uniform in the world, drawn
+/// from the run's layout stream; a square that would touch a robot's start disc is drawn
+/// again (at most 1000 tries each, then skipped), so a valid scenario stays feasible.
+#[must_use]
+pub fn random_obstacles(s: &Scenario) -> Vec<crate::scenario::Obstacle> {
+    use rand::RngExt;
+    let Some(spec) = s.world.random_obstacles else {
+        return Vec::new();
+    };
+    let mut rng = crate::rng::stream(s.seed, None, crate::rng::Purpose::Layout);
+    let (min, max) = (s.world.min, s.world.max);
+    let clear = |c: [f64; 2]| {
+        s.robots.iter().all(|r| {
+            let dx = ((r.start[0] - c[0]).abs() - 0.5 * spec.edge).max(0.0);
+            let dy = ((r.start[1] - c[1]).abs() - 0.5 * spec.edge).max(0.0);
+            dx * dx + dy * dy >= r.radius * r.radius
+        })
+    };
+    let mut out = Vec::with_capacity(spec.count as usize);
+    for _ in 0..spec.count {
+        for _ in 0..1000 {
+            let c = [
+                min[0] + (max[0] - min[0]) * rng.random::<f64>(),
+                min[1] + (max[1] - min[1]) * rng.random::<f64>(),
+            ];
+            if clear(c) {
+                out.push(crate::scenario::Obstacle {
+                    center: c,
+                    edge: spec.edge,
+                });
+                break;
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -557,6 +594,35 @@ robots = [{{ {robot}, behaviour = "test" }}]
             p.x.abs() < 1e-6 && p.y.abs() < 1e-6,
             "back at the last feasible pose: {p:?}"
         );
+    }
+
+    #[test]
+    fn random_obstacles_are_seeded_and_clear_of_the_robots() {
+        let s = scenario(
+            ", random_obstacles = { count = 40, edge = 1.0 }",
+            "start = [0.0, 0.0]",
+        );
+        let a = random_obstacles(&s);
+        assert_eq!(a.len(), 40);
+        assert_eq!(a, random_obstacles(&s), "same seed, same obstacles");
+        for o in &a {
+            let d = ((o.center[0].abs() - 0.5).max(0.0)).hypot((o.center[1].abs() - 0.5).max(0.0));
+            assert!(d >= 0.1, "{o:?} touches the robot");
+        }
+        let mut t = s.clone();
+        t.seed += 1;
+        assert_ne!(a, random_obstacles(&t));
+        // They are in the physics: the robot's rays now hit more than the walls.
+        let mut w = World::new(&s).expect("valid");
+        w.step();
+        let hits = (0..16)
+            .filter_map(|k| {
+                w.range(0, f64::from(k) * std::f64::consts::TAU / 16.0, 20.0)
+                    .expect("robot 0")
+            })
+            .filter(|&r| r < 4.8)
+            .count();
+        assert!(hits > 0);
     }
 
     #[test]
