@@ -7,8 +7,9 @@
 //! (robots as discs driven by the §2.1 primitives, square obstacles, arena walls), the §2.4
 //! [`events`] list, the §2.1 temperature [`sensors`], the §2.2 [`radio`] medium, per-agent
 //! random streams ([`rng`]), [`behaviour`]s (on-board gradient ascent, go-to) and the
-//! [`sim`]ulation loop with per-robot metrics. The s-element programs over the radio, the S-Net
-//! behaviours and the remaining sensors arrive with the rest of the simulator issue.
+//! [`sim`]ulation loop with per-robot metrics, and the s-clique formation [`programs`] over the
+//! radio. The S-Net behaviours, robot localisation and the remaining sensors arrive with the
+//! rest of the simulator issue.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -64,6 +65,7 @@
 
 pub mod behaviour;
 pub mod events;
+pub mod programs;
 pub mod radio;
 pub mod rng;
 pub mod scenario;

@@ -146,6 +146,16 @@ pub fn form_cliques(table: &RangeTable) -> CliqueSet {
     CliqueSet { cliques, graph }
 }
 
+/// The frame `origin` builds from `table` by the rule of the module docs (best-shaped
+/// triangle, then multilateration of the other members), with `y₃ > 0`: what each origin
+/// computes locally from the distances it has heard. `None` when `origin` is not in the table
+/// or no range triangle contains it.
+#[must_use]
+pub fn clique_frame(table: &RangeTable, origin: SElementId) -> Option<CliqueFrame> {
+    let o = table.ids().binary_search(&origin).ok()?;
+    build_frame(table, o)
+}
+
 fn build_clique(table: &RangeTable, origin: usize, election: Election) -> SClique {
     let mut members: Vec<SElementId> = table
         .neighbour_indices(origin)

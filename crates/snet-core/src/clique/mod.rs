@@ -58,7 +58,7 @@ mod formation;
 mod graph;
 mod range_table;
 
-pub use formation::{CliqueFrame, CliqueSet, Election, SClique, form_cliques};
+pub use formation::{CliqueFrame, CliqueSet, Election, SClique, clique_frame, form_cliques};
 pub use graph::{CliqueGraph, CliqueLink};
 pub use range_table::{CliqueError, RangeTable};
 

@@ -174,6 +174,7 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
             puti16(out, gx.0);
             puti16(out, gy.0);
         }
+        SElementCommand::Member { origin } => put16(out, origin.0),
     }
 }
 
@@ -271,6 +272,12 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                     robot: RobotId(f.u16()),
                     gx: GradientComponent(f.i16()),
                     gy: GradientComponent(f.i16()),
+                }
+            }
+            5 => {
+                expect_len(2)?;
+                SElementCommand::Member {
+                    origin: SElementId(f.u16()),
                 }
             }
             _ => return Err(DecodeError::UnknownCommand(command)),

@@ -69,6 +69,13 @@ pub enum SElementCommand {
     },
     /// `1000011`: the sender asserts it is the origin of an s-clique.
     OriginAssertion,
+    /// `1000101` (snet extension): the sender has joined the s-clique of `origin`, so it is no
+    /// longer a candidate origin (the distributed election needs this; §2.2 has no such
+    /// message).
+    Member {
+        /// The origin whose clique the sender joined.
+        origin: SElementId,
+    },
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
         /// The robot addressed.
@@ -162,6 +169,7 @@ impl SElementCommand {
             Self::RangeResponse { .. } => 2,
             Self::OriginAssertion => 3,
             Self::Gradient { .. } => 4,
+            Self::Member { .. } => 5,
         }
     }
 
@@ -172,6 +180,7 @@ impl SElementCommand {
             Self::Reset | Self::RangeRequest | Self::OriginAssertion => 0,
             Self::RangeResponse { .. } => 4,
             Self::Gradient { .. } => 6,
+            Self::Member { .. } => 2,
         }
     }
 }

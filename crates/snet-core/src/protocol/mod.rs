@@ -29,10 +29,13 @@
 //! | `0x42` | range response | s-element | asking s-element ID 2, distance 2 |
 //! | `0x43` | origin assertion | s-element | — |
 //! | `0x44` | gradient to robot | s-element | robot ID 2, gradient x 2, gradient y 2 |
+//! | `0x45` | clique member (snet extension) | s-element | origin ID 2 |
 //!
 //! The thesis leaves codes for "is home around", "talk to black origin" and the robot
 //! cooperation message open, and gives no byte count for the black origin's ID; the codes and
-//! the two-byte ID above are snet's choice.
+//! the two-byte ID above are snet's choice. "Clique member" is an snet extension: in the
+//! distributed election an s-element that joins a clique says so, so that its neighbours know
+//! it is no longer a candidate origin.
 //!
 //! # Fixed point
 //!

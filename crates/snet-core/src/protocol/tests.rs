@@ -137,6 +137,9 @@ fn every_command() -> Vec<Message> {
             gx: GradientComponent(-7),
             gy: GradientComponent(8),
         }),
+        s(SElementCommand::Member {
+            origin: SElementId(77),
+        }),
     ]
 }
 
@@ -240,8 +243,8 @@ fn typed_errors() {
         })
     ));
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 45"))),
-        Err(DecodeError::UnknownCommand(0x45))
+        decode(&sealed(&hex("C0 02 01 46"))),
+        Err(DecodeError::UnknownCommand(0x46))
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 08"))),
@@ -424,6 +427,7 @@ fn arb_message() -> impl Strategy<Value = Message> {
             asked,
             distance: Distance(d),
         }),
+        sid().prop_map(|origin| SElementCommand::Member { origin }),
         (rid(), any::<i16>(), any::<i16>()).prop_map(|(robot, x, y)| SElementCommand::Gradient {
             robot,
             gx: GradientComponent(x),

@@ -1,0 +1,392 @@
+//! S-element programs that run over the [`crate::radio`] (§2.2): s-clique formation as the
+//! thesis's message sequence.
+//!
+//! 1. **Ranging** (periods `0 … RANGING_PERIODS − 1`): every s-element broadcasts a range request
+//!    (X1000001) in period 0; each s-element that hears one answers with a range response
+//!    (X1000010) carrying the distance it measured, one response per period. Every response
+//!    is overheard by the responder's neighbours, so each s-element learns the distances to its
+//!    neighbours and between pairs of them.
+//! 2. **Election** (from period `RANGING_PERIODS`): the lowest-ID rule of
+//!    `snet_core::clique`: a candidate whose smaller-ID neighbours have all decided, none as
+//!    origin, asserts it is an origin (X1000011); a candidate that hears a neighbour's
+//!    assertion joins it and says so with the snet extension "clique member" (X1000101).
+//! 3. **Frames**: each origin builds its local frame from the distances it heard, with
+//!    `snet_core::clique::clique_frame`.
+//!
+//! Decided s-elements repeat their assertion or membership every period, so losses delay the
+//! election but do not stall it.
+//!
+//! Not yet: rule 2 of the election (s-elements located in no frame asserting themselves) needs
+//! origins to tell members they are located; until then a layout where the core reference
+//! applies rule 2 differs from this program there.
+
+use crate::radio::{Radio, RadioCounters};
+use crate::rng::{Purpose, stream};
+use crate::scenario::RadioSpec;
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+use snet_core::clique::{CliqueFrame, RangeTable, clique_frame};
+use snet_core::ids::{AgentId, SElementId};
+use snet_core::math::Point;
+use snet_core::protocol::{Distance, Message, SElementCommand};
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
+
+/// Periods reserved for ranging before the election starts.
+pub const RANGING_PERIODS: u64 = 64;
+
+/// Where an s-element stands in the election.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Status {
+    /// Not decided yet.
+    Candidate,
+    /// Asserted itself origin.
+    Origin,
+    /// Joined the clique of this origin.
+    Member(SElementId),
+}
+
+/// One s-element's clique-formation program.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CliqueProgram {
+    id: SElementId,
+    status: Status,
+    announced: bool,
+    neighbours: BTreeSet<SElementId>,
+    decided: BTreeMap<SElementId, Status>,
+    heard: BTreeMap<(SElementId, SElementId), (f64, u32)>,
+    pending: VecDeque<(SElementId, f64)>,
+}
+
+impl CliqueProgram {
+    /// A fresh program for s-element `id`.
+    #[must_use]
+    pub fn new(id: SElementId) -> Self {
+        Self {
+            id,
+            status: Status::Candidate,
+            announced: false,
+            neighbours: BTreeSet::new(),
+            decided: BTreeMap::new(),
+            heard: BTreeMap::new(),
+            pending: VecDeque::new(),
+        }
+    }
+
+    /// The election status.
+    #[must_use]
+    pub fn status(&self) -> Status {
+        self.status
+    }
+
+    /// The s-elements heard so far (its radio neighbours).
+    pub fn neighbours(&self) -> impl Iterator<Item = SElementId> + '_ {
+        self.neighbours.iter().copied()
+    }
+
+    fn record(&mut self, a: SElementId, b: SElementId, d: f64) {
+        let key = (a.min(b), a.max(b));
+        let e = self.heard.entry(key).or_insert((0.0, 0));
+        e.0 += d;
+        e.1 += 1;
+    }
+
+    /// The message for `period`, if any (at most one new message per period, §2.2).
+    pub fn on_period(&mut self, period: u64) -> Option<Message> {
+        let msg = |command| Message::SElement {
+            new: true,
+            sender: self.id,
+            command,
+        };
+        if period == 0 {
+            return Some(msg(SElementCommand::RangeRequest));
+        }
+        if period < RANGING_PERIODS {
+            let (asked, d) = self.pending.pop_front()?;
+            let distance = Distance::from_metres(d).ok()?;
+            return Some(msg(SElementCommand::RangeResponse { asked, distance }));
+        }
+        if self.status == Status::Candidate {
+            let smaller_undecided = self
+                .neighbours
+                .range(..self.id)
+                .any(|n| !self.decided.contains_key(n));
+            if !smaller_undecided {
+                self.status = Status::Origin;
+            }
+        }
+        // Decided s-elements renew their announcement every period (§2.2), so a lost
+        // assertion or membership is heard the next time.
+        let command = match self.status {
+            Status::Candidate => return None,
+            Status::Origin => SElementCommand::OriginAssertion,
+            Status::Member(origin) => SElementCommand::Member { origin },
+        };
+        self.announced = true;
+        Some(msg(command))
+    }
+
+    /// Handles a received message; `measured` is the distance (m) this s-element measured to
+    /// the sender when it heard it (the ranging chirp).
+    pub fn on_receive(&mut self, m: &Message, measured: f64) {
+        let Message::SElement {
+            sender, command, ..
+        } = m
+        else {
+            return;
+        };
+        let from = *sender;
+        match command {
+            SElementCommand::RangeRequest => {
+                // What it reports is what it knows: the measurement at the wire's 1 mm
+                // resolution, so every s-element's table holds the same values.
+                let Ok(d) = Distance::from_metres(measured) else {
+                    return;
+                };
+                self.neighbours.insert(from);
+                self.record(self.id, from, d.metres());
+                self.pending.push_back((from, d.metres()));
+            }
+            SElementCommand::RangeResponse { asked, distance } => {
+                self.neighbours.insert(from);
+                self.record(from, *asked, distance.metres());
+            }
+            SElementCommand::OriginAssertion => {
+                self.decided.insert(from, Status::Origin);
+                if self.status == Status::Candidate {
+                    self.status = Status::Member(from);
+                }
+            }
+            SElementCommand::Member { origin } => {
+                self.decided.insert(from, Status::Member(*origin));
+            }
+            SElementCommand::Reset | SElementCommand::Gradient { .. } => {}
+        }
+    }
+
+    /// The distances this s-element has heard among itself and its neighbours, as a table.
+    #[must_use]
+    pub fn local_table(&self) -> Option<RangeTable> {
+        let ids: Vec<SElementId> = std::iter::once(self.id)
+            .chain(self.neighbours.iter().copied())
+            .collect();
+        let mut t = RangeTable::new(ids).ok()?;
+        for (&(a, b), &(sum, n)) in &self.heard {
+            if (a == self.id || self.neighbours.contains(&a))
+                && (b == self.id || self.neighbours.contains(&b))
+            {
+                t.insert(a, b, sum / f64::from(n)).ok()?;
+            }
+        }
+        Some(t)
+    }
+
+    /// The local frame, when this s-element is an origin.
+    #[must_use]
+    pub fn frame(&self) -> Option<CliqueFrame> {
+        (self.status == Status::Origin)
+            .then(|| clique_frame(&self.local_table()?, self.id))
+            .flatten()
+    }
+}
+
+/// Result of running clique formation over the radio.
+pub struct FormationRun {
+    /// Every program, by s-element ID.
+    pub programs: BTreeMap<SElementId, CliqueProgram>,
+    /// Periods run.
+    pub periods: u64,
+    /// Radio counters summed over all s-elements.
+    pub radio: RadioCounters,
+}
+
+/// Runs clique formation for s-elements at `positions` (world frame) over a radio with
+/// `spec`, with Gaussian ranging noise of standard deviation `ranging_sigma` (m), until no
+/// candidate is left (or `max_periods`).
+pub fn form_cliques_over_radio(
+    positions: &[(SElementId, Point)],
+    spec: RadioSpec,
+    ranging_sigma: f64,
+    seed: u64,
+    max_periods: u64,
+) -> FormationRun {
+    let mut radio = Radio::new(spec, seed);
+    let mut programs: BTreeMap<SElementId, CliqueProgram> = positions
+        .iter()
+        .map(|&(id, _)| (id, CliqueProgram::new(id)))
+        .collect();
+    let at: BTreeMap<SElementId, Point> = positions.iter().copied().collect();
+    let agents: Vec<(AgentId, Point)> = positions
+        .iter()
+        .map(|&(id, p)| (AgentId::SElement(id), p))
+        .collect();
+    let mut rngs: BTreeMap<SElementId, ChaCha8Rng> = positions
+        .iter()
+        .map(|&(id, _)| {
+            (
+                id,
+                stream(seed, Some(AgentId::SElement(id)), Purpose::Ranging),
+            )
+        })
+        .collect();
+    let mut period = 0;
+    while period < max_periods {
+        let outbox: Vec<Message> = programs
+            .values_mut()
+            .filter_map(|p| p.on_period(period))
+            .collect();
+        for r in radio.period(&agents, outbox) {
+            let (AgentId::SElement(to), AgentId::SElement(from)) = (r.to, r.message.sender())
+            else {
+                continue;
+            };
+            let (Some(pt), Some(pf)) = (at.get(&to), at.get(&from)) else {
+                continue;
+            };
+            let mut d = (pt - pf).norm();
+            if ranging_sigma > 0.0
+                && let Some(rng) = rngs.get_mut(&to)
+            {
+                let z: f64 = rng.sample(rand_distr::StandardNormal);
+                d = (d + ranging_sigma * z).max(1e-3);
+            }
+            if let Some(p) = programs.get_mut(&to) {
+                p.on_receive(&r.message, d);
+            }
+        }
+        period += 1;
+        let settled = programs
+            .values()
+            .all(|p| p.status() != Status::Candidate && p.announced);
+        if period > RANGING_PERIODS && settled {
+            break;
+        }
+    }
+    FormationRun {
+        programs,
+        periods: period,
+        radio: radio.totals(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use snet_core::clique::{Election, form_cliques};
+
+    fn layout(n: u16, side: f64, seed: u64) -> Vec<(SElementId, Point)> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|i| {
+                (
+                    SElementId(i),
+                    Point::new(side * rng.random::<f64>(), side * rng.random::<f64>()),
+                )
+            })
+            .collect()
+    }
+
+    fn perfect(range: f64) -> RadioSpec {
+        RadioSpec {
+            range,
+            bandwidth: 1e6,
+            loss: 0.0,
+            bit_error_rate: 0.0,
+            period: 0.01,
+        }
+    }
+
+    /// With a perfect radio and exact ranging the message-passing cliques equal the core
+    /// reference's (rule 1) on the same measurements (distances at the wire's 1 mm
+    /// resolution), members and frame coordinates included.
+    #[test]
+    fn perfect_radio_matches_the_core_reference() {
+        let mut compared = 0;
+        for seed in 0..6u64 {
+            let pos = layout(150, 10.0, seed);
+            let range = 2.0;
+            let mut rng = ChaCha8Rng::seed_from_u64(0);
+            let exact = RangeTable::measure(&pos, range, 0.0, &mut rng).expect("valid");
+            let mut table = RangeTable::new(pos.iter().map(|p| p.0)).expect("valid");
+            for (a, _) in &pos {
+                for (b, d) in exact.neighbours(*a) {
+                    if *a < b {
+                        let q = Distance::from_metres(d).expect("in range").metres();
+                        table.insert(*a, b, q).expect("valid");
+                    }
+                }
+            }
+            let reference = form_cliques(&table);
+            if reference
+                .cliques()
+                .iter()
+                .any(|c| c.election == Election::Uncovered)
+            {
+                continue; // rule 2 is not in the program yet
+            }
+            let run = form_cliques_over_radio(&pos, perfect(range), 0.0, seed, 400);
+            let origins: Vec<SElementId> = run
+                .programs
+                .values()
+                .filter(|p| p.status() == Status::Origin)
+                .map(|p| p.id)
+                .collect();
+            let ref_origins: Vec<SElementId> =
+                reference.cliques().iter().map(|c| c.origin).collect();
+            assert_eq!(origins, ref_origins, "seed {seed}");
+            for c in reference.cliques() {
+                let p = &run.programs[&c.origin];
+                let mut members: Vec<SElementId> = p.neighbours().chain([c.origin]).collect();
+                members.sort();
+                assert_eq!(members, c.members, "seed {seed}, clique {}", c.origin);
+                let (got, want) = (p.frame(), clique_frame(&table, c.origin));
+                assert_eq!(got.is_some(), want.is_some());
+                if let (Some(g), Some(w)) = (got, want) {
+                    assert_eq!((g.axis, g.third), (w.axis, w.third));
+                    for (id, q) in &w.coordinates {
+                        let r = g.coordinates[id];
+                        assert_eq!(r, *q, "seed {seed}, {id}");
+                    }
+                }
+                compared += 1;
+            }
+            assert!(
+                run.periods > RANGING_PERIODS && run.periods < 400,
+                "{}",
+                run.periods
+            );
+            assert_eq!(run.radio.lost + run.radio.corrupted_detected, 0);
+        }
+        eprintln!("compared {compared} cliques");
+        assert!(compared > 20, "only {compared} cliques compared");
+    }
+
+    #[test]
+    fn a_lossy_radio_still_elects_and_counts_its_losses() {
+        let pos = layout(120, 10.0, 3);
+        let spec = RadioSpec {
+            range: 2.0,
+            bandwidth: 1e6,
+            loss: 0.2,
+            bit_error_rate: 0.001,
+            period: 0.01,
+        };
+        let run = form_cliques_over_radio(&pos, spec, 0.01, 9, 600);
+        let t = run.radio;
+        assert!(t.lost > 0 && t.corrupted_detected > 0, "{t:?}");
+        let origins = run
+            .programs
+            .values()
+            .filter(|p| p.status() == Status::Origin)
+            .count();
+        assert!(origins > 0);
+        // Every s-element decided (or the run hit its limit, which it must not here).
+        assert!(
+            run.programs
+                .values()
+                .all(|p| p.status() != Status::Candidate),
+            "periods {}",
+            run.periods
+        );
+    }
+}
