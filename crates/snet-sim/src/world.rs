@@ -246,35 +246,28 @@ impl World {
             &(),
             &(),
         );
-        self.check_feasibility();
-        for r in &mut self.robots {
-            let touching = self
-                .narrow_phase
-                .contact_pairs_with(r.collider)
-                .any(|p| p.has_any_active_contact());
-            if touching && !r.touching {
-                r.collisions += 1;
-            }
-            r.touching = touching;
-        }
+        self.check_contacts();
     }
 
-    /// The §2.4 feasibility check and its handler: a robot that ends a step overlapping an
-    /// obstacle or wall by more than [`PENETRATION_TOLERANCE`] is put back at its pose at the
-    /// end of its last feasible step, at rest.
-    fn check_feasibility(&mut self) {
+    /// One pass over each robot's contacts: counts contact onsets, and runs the §2.4
+    /// feasibility check and its handler: a robot that ends a step deeper than
+    /// [`PENETRATION_TOLERANCE`] in an obstacle or wall (rapier's own contact depths against
+    /// fixed colliders) is put back at its pose at the end of its last feasible step, at rest.
+    fn check_contacts(&mut self) {
         for r in &mut self.robots {
-            // The deepest contact with a fixed collider (obstacle or wall), from rapier's own
-            // contact manifolds: a robot without such a contact cannot be in an obstacle.
+            let mut touching = false;
             let mut deepest = 0.0f64;
             for pair in self.narrow_phase.contact_pairs_with(r.collider) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                touching = true;
                 let other = if pair.collider1 == r.collider {
                     pair.collider2
                 } else {
                     pair.collider1
                 };
-                let fixed = self.colliders.get(other).and_then(|c| c.parent()) == Some(self.ground);
-                if !fixed {
+                if self.colliders.get(other).and_then(|c| c.parent()) != Some(self.ground) {
                     continue;
                 }
                 for m in pair.manifolds() {
@@ -283,6 +276,10 @@ impl World {
                     }
                 }
             }
+            if touching && !r.touching {
+                r.collisions += 1;
+            }
+            r.touching = touching;
             let body = &mut self.bodies[r.body];
             if deepest > PENETRATION_TOLERANCE {
                 let (t0, a0) = r.last_feasible;
