@@ -1,6 +1,8 @@
-//! Thesis §5.1 without the S-Net: one robot climbs the gradient sensed by its four on-board
-//! sensors. Noise-free it reaches the source; with noise variance 10 (§5.1's sweep goes to 25)
-//! it degrades, the direction of the thesis's finding for on-board sensing.
+//! Thesis §5.1 both ways, over 10 seeds. On-board: the robot climbs the gradient sensed by its
+//! four on-board sensors; noise-free it reaches the source, with noise variance 10 (§5.1's
+//! sweep goes to 25) it fails. S-Net: the robot hops clique to clique to the hottest
+//! s-element; it succeeds with and without noise, and is slower than on-board sensing in the
+//! noise-free case, the direction of the thesis's findings.
 
 use snet_sim::scenario::Scenario;
 use snet_sim::sim::{RobotMetrics, Simulation};
@@ -67,5 +69,52 @@ fn same_seed_same_metrics_bitwise() {
         a.distance.to_bits(),
         c.distance.to_bits(),
         "different seeds, same path"
+    );
+}
+
+fn run_snet(variance: f64, seed: u64) -> RobotMetrics {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/thesis-5.1-snet.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut s =
+        Scenario::from_toml("thesis-5.1-snet.toml", &text).unwrap_or_else(|e| panic!("{e}"));
+    s.seed = seed;
+    if let Some(e) = s.selements.as_mut() {
+        e.noise_variance = variance;
+    }
+    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    sim.run().unwrap_or_else(|e| panic!("{e}"))[0]
+}
+
+#[test]
+fn snet_degrades_far_less_than_onboard_sensing() {
+    let seeds = 1..=10u64;
+    let clean: Vec<RobotMetrics> = seeds.clone().map(|s| run_snet(0.0, s)).collect();
+    let noisy: Vec<RobotMetrics> = seeds.clone().map(|s| run_snet(10.0, s)).collect();
+    let onboard: Vec<RobotMetrics> = seeds.map(|s| run(10.0, s)).collect();
+    let ok = |v: &[RobotMetrics]| v.iter().filter(|m| m.success()).count();
+    let mean = |v: &[RobotMetrics], f: fn(&RobotMetrics) -> f64| {
+        v.iter().map(f).sum::<f64>() / v.len() as f64
+    };
+    eprintln!(
+        "S-Net clean: {}/10, time {:.2} s, distance {:.2} m, final {:.3} m; noise 10: {}/10, time {:.2} s, distance {:.2} m; on-board noise 10: {}/10",
+        ok(&clean),
+        mean(&clean, |m| m.time),
+        mean(&clean, |m| m.distance),
+        mean(&clean, |m| m.final_distance),
+        ok(&noisy),
+        mean(&noisy, |m| m.time),
+        mean(&noisy, |m| m.distance),
+        ok(&onboard)
+    );
+    assert!(ok(&clean) >= 9, "S-Net without noise: {clean:?}");
+    // §5: in the ideal (noise-free) case the S-Net robot takes more time than on-board sensing.
+    let onboard_clean = run(0.0, 1);
+    assert!(
+        mean(&clean, |m| m.time) > onboard_clean.time,
+        "{clean:?} vs {onboard_clean:?}"
+    );
+    assert!(
+        ok(&noisy) >= ok(&onboard) + 5,
+        "S-Net {noisy:?} vs on-board {onboard:?}"
     );
 }

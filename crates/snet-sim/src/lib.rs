@@ -7,9 +7,9 @@
 //! (robots as discs driven by the §2.1 primitives, square obstacles, arena walls), the §2.4
 //! [`events`] list, the §2.1 temperature [`sensors`], the §2.2 [`radio`] medium, per-agent
 //! random streams ([`rng`]), [`behaviour`]s (on-board gradient ascent, go-to) and the
-//! [`sim`]ulation loop with per-robot metrics, and the s-clique formation [`programs`] over the
-//! radio. The S-Net behaviours, robot localisation and the remaining sensors arrive with the
-//! rest of the simulator issue.
+//! [`sim`]ulation loop with per-robot metrics, the s-clique formation [`programs`] over the
+//! radio, and the S-Net robot of §5.1 ([`snet_hop`]). Message-level robot exchanges, the §5.2
+//! and §5.3 behaviours and the home sensor arrive with the rest of the simulator issue.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -71,4 +71,5 @@ pub mod rng;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+pub mod snet_hop;
 pub mod world;

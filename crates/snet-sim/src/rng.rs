@@ -15,8 +15,10 @@ pub enum Purpose {
     Radio,
     /// Range-measurement noise.
     Ranging,
-    /// Random layouts (s-elements, obstacles).
+    /// Random layouts of obstacles.
     Layout,
+    /// Random layouts of s-elements.
+    SElementLayout,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

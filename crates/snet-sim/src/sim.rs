@@ -2,9 +2,8 @@
 //! (RunRobots for every robot with a behaviour), applies the primitives, steps the world and
 //! updates the metrics.
 //!
-//! Pose estimates: a robot's estimate starts at its scenario start pose and is kept equal to
-//! the true pose by this loop (perfect odometry); the S-Net localisation of §3.1.3 replaces it
-//! when the s-element programs arrive.
+//! Pose estimates: a robot's odometry estimate is kept equal to its true pose by this loop
+//! (perfect odometry); the S-Net robot localises itself in clique frames (§3.1.3) on top of it.
 
 use crate::behaviour::{Behaviour, GoTo, Observation, OnboardGradient};
 use crate::events::{Event, EventKind, EventList, TimeCode};
@@ -35,6 +34,9 @@ pub enum SimError {
         /// The name given.
         name: String,
     },
+    /// `to-source-snet` needs s-elements.
+    #[error("robots[{0}].behaviour: to-source-snet needs a [selements] section")]
+    NoSElements(usize),
     /// A source of the scenario is invalid.
     #[error("sources: {0}")]
     Source(#[from] snet_core::field::FieldError),
@@ -78,6 +80,72 @@ struct RobotState {
     last: Point,
 }
 
+/// Lays out the scenario's s-elements (explicit positions, or `count` uniform in the world
+/// outside every obstacle, from the run's s-element layout stream), lets each read the
+/// temperature once (eq. 2.2 with the scenario's noise), measures their ranges (exactly: the
+/// schema has no ranging noise yet) and forms the s-cliques.
+fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetView> {
+    use rand::RngExt;
+    use snet_core::clique::{RangeTable, form_cliques};
+    use snet_core::ids::SElementId;
+    let spec = s.selements.as_ref()?;
+    let obstacles: Vec<crate::scenario::Obstacle> = s
+        .world
+        .obstacles
+        .iter()
+        .copied()
+        .chain(crate::world::random_obstacles(s))
+        .collect();
+    let free = |p: &Point| {
+        obstacles.iter().all(|o| {
+            (p.x - o.center[0]).abs() > 0.5 * o.edge || (p.y - o.center[1]).abs() > 0.5 * o.edge
+        })
+    };
+    let mut positions: Vec<(SElementId, Point)> = Vec::new();
+    match (&spec.positions, spec.count) {
+        (Some(list), _) => {
+            for (i, q) in list.iter().enumerate() {
+                positions.push((SElementId(u16::try_from(i).ok()?), Point::new(q[0], q[1])));
+            }
+        }
+        (None, Some(n)) => {
+            let mut rng = stream(s.seed, None, Purpose::SElementLayout);
+            let (min, max) = (s.world.min, s.world.max);
+            let mut tries = 0u64;
+            while positions.len() < n as usize && tries < 1000 * u64::from(n) {
+                tries += 1;
+                let p = Point::new(
+                    min[0] + (max[0] - min[0]) * rng.random::<f64>(),
+                    min[1] + (max[1] - min[1]) * rng.random::<f64>(),
+                );
+                if free(&p) {
+                    positions.push((SElementId(u16::try_from(positions.len()).ok()?), p));
+                }
+            }
+        }
+        (None, None) => return None,
+    }
+    let sensor = TemperatureSensor {
+        mean: 0.0,
+        variance: spec.noise_variance,
+    };
+    let readings = positions
+        .iter()
+        .map(|&(id, p)| {
+            let mut rng = stream(s.seed, Some(AgentId::SElement(id)), Purpose::Sensing);
+            (id, sensor.read(field, &p, &mut rng))
+        })
+        .collect();
+    let mut rng = stream(s.seed, None, Purpose::Ranging);
+    let table = RangeTable::measure(&positions, spec.broadcast_range, 0.0, &mut rng).ok()?;
+    Some(crate::snet_hop::SNetView {
+        cliques: form_cliques(&table),
+        positions: positions.into_iter().collect(),
+        readings,
+        range: spec.broadcast_range,
+    })
+}
+
 /// One run of a scenario.
 pub struct Simulation {
     world: World,
@@ -103,6 +171,7 @@ impl Simulation {
             .collect::<Result<Vec<_>, _>>()?;
         let field = SourceField::new(sources);
         let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
+        let mut view: Option<std::rc::Rc<crate::snet_hop::SNetView>> = None;
         let mut robots = Vec::new();
         let mut events = EventList::new();
         for (index, spec) in s.robots.iter().enumerate() {
@@ -117,6 +186,17 @@ impl Simulation {
                         Box::new(OnboardGradient {
                             stop_temperature: 0.95 * c,
                         })
+                    }
+                    "to-source-snet" => {
+                        if view.is_none() {
+                            view = Some(std::rc::Rc::new(
+                                snet_view(s, &field).ok_or(SimError::NoSElements(index))?,
+                            ));
+                        }
+                        match &view {
+                            Some(v) => Box::new(crate::snet_hop::SNetHop::new(v.clone())),
+                            None => return Err(SimError::NoSElements(index)),
+                        }
                     }
                     "go-to-source" => {
                         let target = field
