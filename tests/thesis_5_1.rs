@@ -106,7 +106,10 @@ fn snet_degrades_far_less_than_onboard_sensing() {
         mean(&noisy, |m| m.distance),
         ok(&onboard)
     );
-    assert!(ok(&clean) >= 9, "S-Net without noise: {clean:?}");
+    for (k, m) in clean.iter().enumerate().filter(|(_, m)| !m.success()) {
+        eprintln!("  seed {}: {m:?}", k + 1);
+    }
+    assert_eq!(ok(&clean), 10, "S-Net without noise: {clean:?}");
     // §5: in the ideal (noise-free) case the S-Net robot takes more time than on-board sensing.
     let onboard_clean = run(0.0, 1);
     assert!(

@@ -1,13 +1,15 @@
 //! The S-Net way to the source (§5 "overview of methodology", §3.1.3): a robot without a
 //! temperature sensor hops from s-clique to s-clique towards the hottest s-element.
 //!
-//! Each hop: pick the nearest clique origin in radio range; fix the robot's position in that
+//! Each hop: among the cliques the robot can hear (three located members in range, the origin
+//! at most one relay away), pick the one whose hottest member reads highest; fix the robot's
+//! position in that
 //! clique's local frame by multilateration from measured ranges to its located members; drive
 //! a short leg along the robot's own x-axis and fix again (the two common points of eq.
 //! 3.12–3.23); turn a quarter turn, drive another leg and fix a third time, which decides the
 //! frame's handedness (the §3.1.2 exploration); map the clique's hottest s-element into the
 //! robot's odometry frame and drive there. The robot stops when the s-element it reached is
-//! the hottest of every clique it can hear.
+//! the hottest of every clique it can hear (a local maximum of the s-elements' readings).
 //!
 //! The cliques come from `snet_core::clique::form_cliques` on the s-elements' measured ranges:
 //! the reference rule, which [`crate::programs`] reproduces as radio messages for rule 1. The
@@ -37,8 +39,10 @@ pub struct SNetView {
 }
 
 impl SNetView {
-    /// The nearest clique origin within radio range of `p` that has a frame.
-    fn nearest_clique(&self, p: &Point) -> Option<usize> {
+    /// Among the cliques that can fix the robot at `p` (three located members in radio range)
+    /// and whose origin is at most two radio ranges away (one member relays the robot's
+    /// messages to it), the one whose hottest member reads highest (ties: the nearer origin).
+    fn best_clique(&self, p: &Point) -> Option<usize> {
         self.cliques
             .cliques()
             .iter()
@@ -46,10 +50,14 @@ impl SNetView {
             .filter(|(_, c)| c.frame.is_some())
             .filter_map(|(i, c)| {
                 let d = (self.positions.get(&c.origin)? - p).norm();
-                (d < self.range).then_some((i, d))
+                if d >= 2.0 * self.range || self.fix(i, p).is_none() {
+                    return None;
+                }
+                let (id, _) = self.hottest(i)?;
+                Some((i, *self.readings.get(&id)?, d))
             })
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(i, _)| i)
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.2.total_cmp(&a.2)))
+            .map(|(i, _, _)| i)
     }
 
     /// The robot's position in clique `k`'s frame from its ranges (true position `p`) to the
@@ -114,8 +122,12 @@ pub enum Phase {
     },
     /// Driving to an s-element, in odometry coordinates.
     Go {
+        /// The clique whose frame located it.
+        k: usize,
         /// The s-element.
         target: SElementId,
+        /// Its position in the clique frame.
+        q: Point,
         /// Its odometry position.
         at: Point,
     },
@@ -159,6 +171,9 @@ pub struct SNetHop {
 
 /// Hops after which the robot gives up.
 pub const MAX_HOPS: u32 = 60;
+
+/// An arrival counts when a fix puts the robot within this distance of the target, m.
+pub const ARRIVAL_CHECK: f64 = 0.25;
 
 impl SNetHop {
     /// A robot using `view`.
@@ -208,7 +223,7 @@ impl Behaviour for SNetHop {
                     self.hops += 1;
                     let fix = self
                         .view
-                        .nearest_clique(&odo)
+                        .best_clique(&odo)
                         .and_then(|k| Some((k, self.view.fix(k, &odo)?)));
                     let Some((k, c)) = fix.filter(|_| self.hops <= MAX_HOPS) else {
                         self.phase = Phase::Lost;
@@ -266,15 +281,15 @@ impl Behaviour for SNetHop {
                     let target = self.view.fix(k, &odo).and_then(|c3| {
                         let t = clique_to_odometry([fixes[0], fixes[1], (c3, odo)])?;
                         let (id, q) = self.view.hottest(k)?;
-                        Some((id, map_point(&t, q)))
+                        Some((id, q, map_point(&t, q)))
                     });
-                    let Some((target, at)) = target else {
+                    let Some((target, q, at)) = target else {
                         self.phase = Phase::Lost;
                         continue;
                     };
-                    self.phase = Phase::Go { target, at };
+                    self.phase = Phase::Go { k, target, q, at };
                 }
-                Phase::Go { target, at } => {
+                Phase::Go { k, target, q, at } => {
                     let mut go = crate::behaviour::GoTo {
                         target: at,
                         tolerance: 0.05,
@@ -283,10 +298,17 @@ impl Behaviour for SNetHop {
                     if !d.done {
                         return d;
                     }
-                    // Arrived: done if this s-element is the hottest of the nearest clique.
+                    // Check the arrival with a fix in the same frame: a wrong handedness or a
+                    // poor fix shows here, and the robot localises again.
+                    let here = self.view.fix(k, &odo);
+                    if here.is_none_or(|p| (p - q).norm() > ARRIVAL_CHECK) {
+                        self.phase = Phase::Start;
+                        continue;
+                    }
+                    // Arrived: done if this s-element is the hottest the robot can reach from here.
                     let best = self
                         .view
-                        .nearest_clique(&odo)
+                        .best_clique(&odo)
                         .and_then(|k| self.view.hottest(k));
                     self.phase = if best.is_some_and(|(id, _)| id == target) {
                         Phase::Done
