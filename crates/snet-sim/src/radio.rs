@@ -3,7 +3,9 @@
 //! Every period each agent may hand the radio one new message (§2.2: messages are renewed
 //! every period). The radio encodes it with `snet_core::protocol` and queues it; each agent
 //! sends queued messages while its bandwidth budget for the period (`bandwidth · period` bits)
-//! lasts, keeps at most [`QUEUE_LIMIT`] waiting and drops (and counts) the oldest beyond that.
+//! lasts — unused budget carries over while a message waits, so a message longer than one
+//! period's budget goes out after a few periods — keeps at most [`QUEUE_LIMIT`] waiting and
+//! drops (and counts) the oldest beyond that.
 //! A sent message reaches every agent within `range` (found through a grid of `range`-sized
 //! cells, not by comparing all pairs); each reception is lost with probability `loss`, and
 //! otherwise each bit flips with probability `bit_error_rate`. The receiver decodes the bytes:
@@ -76,6 +78,8 @@ pub struct Radio {
     queues: BTreeMap<AgentId, VecDeque<(Vec<u8>, Message)>>,
     rngs: BTreeMap<AgentId, ChaCha8Rng>,
     counters: BTreeMap<AgentId, RadioCounters>,
+    /// Unused sending budget carried over while a message waits (bits).
+    credit: BTreeMap<AgentId, u64>,
 }
 
 impl Radio {
@@ -89,6 +93,7 @@ impl Radio {
             queues: BTreeMap::new(),
             rngs: BTreeMap::new(),
             counters: BTreeMap::new(),
+            credit: BTreeMap::new(),
         }
     }
 
@@ -134,18 +139,20 @@ impl Radio {
             let Some(&(_, p)) = positions.iter().find(|(a, _)| *a == from) else {
                 continue;
             };
-            let mut used = 0u64;
+            // Budget this period plus what was saved while a long message waited: a message
+            // longer than one period's budget goes out once enough has accumulated.
+            let mut avail = budget + self.credit.get(&from).copied().unwrap_or(0);
             let mut resend = Vec::new();
             while let Some(q) = self.queues.get_mut(&from) {
                 let Some((bytes, _)) = q.front() else { break };
                 let bits = 8 * bytes.len() as u64;
-                if used + bits > budget {
+                if bits > avail {
                     break;
                 }
                 let Some((bytes, sent)) = q.pop_front() else {
                     break;
                 };
-                used += bits;
+                avail -= bits;
                 let seed = self.seed;
                 let rng = self
                     .rngs
@@ -191,6 +198,21 @@ impl Radio {
                 }
                 if detected {
                     resend.push((bytes, sent));
+                }
+            }
+            // Credit carries over only while something waits, and never beyond one budget plus
+            // the longest waiting message (so an idle agent cannot save up a burst).
+            let waiting = self
+                .queues
+                .get(&from)
+                .and_then(|q| q.front())
+                .map(|(b, _)| 8 * b.len() as u64);
+            match waiting {
+                Some(bits) => {
+                    self.credit.insert(from, avail.min(bits.max(budget)));
+                }
+                None => {
+                    self.credit.remove(&from);
                 }
             }
             // Detected corruptions are resent next period, ahead of newer messages.
@@ -368,6 +390,34 @@ mod tests {
         assert_eq!((c.sent, c.dropped), (4, 3), "the other 2 go next period");
         radio.period(&pos, vec![]);
         assert_eq!(radio.counters(AgentId::SElement(SElementId(0))).sent, 4);
+    }
+
+    #[test]
+    fn a_message_longer_than_one_budget_goes_out_later() {
+        use snet_core::ids::RobotId;
+        use snet_core::protocol::{Coord, RobotCommand};
+        let pos = vec![
+            (AgentId::Robot(RobotId(0)), Point::new(0.0, 0.0)),
+            (AgentId::SElement(SElementId(1)), Point::new(1.0, 0.0)),
+        ];
+        // 9600 bit/s and 0.01 s periods: 96 bits per period; talk-to-origin is 17 bytes.
+        let mut radio = Radio::new(spec(0.0, 0.0, 9600.0), 1);
+        let m = Message::Robot {
+            new: true,
+            sender: RobotId(0),
+            command: RobotCommand::TalkToOrigin {
+                first: (SElementId(1), Coord(1), Coord(2)),
+                second: (SElementId(2), Coord(3), Coord(4)),
+            },
+        };
+        assert!(
+            radio.period(&pos, vec![m.clone()]).is_empty(),
+            "136 bits do not fit 96"
+        );
+        let rx = radio.period(&pos, vec![]);
+        assert_eq!(rx.len(), 1, "sent with two periods' budget");
+        assert_eq!(rx[0].message, m);
+        assert_eq!(radio.totals().sent, 1);
     }
 
     #[test]
