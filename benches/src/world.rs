@@ -44,6 +44,7 @@ pub fn scenario(n: usize) -> Scenario {
                 sensor_offset: 0.2,
                 behaviour: "to-source-onboard".into(),
                 count: 1,
+                params: Default::default(),
             });
         }
     }

@@ -52,6 +52,7 @@
 //!         sensor_offset: 0.05,
 //!         behaviour: "to-source-onboard".into(),
 //!         count: 1,
+//!         params: Default::default(),
 //!     }],
 //!     radio: RadioSpec::default(),
 //! };

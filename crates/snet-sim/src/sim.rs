@@ -158,10 +158,10 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Builds the run. Behaviours: `to-source-onboard` ([`OnboardGradient`] with the
-    /// temperature limit at 95 % of the strongest source's C, reached 0.33 m from a lone
-    /// source: snet's choice until the schema carries behaviour parameters) and `go-to-source`
-    /// ([`GoTo`] the first source, for tests and baselines).
+    /// Builds the run. Behaviours: `to-source-onboard` ([`OnboardGradient`]; parameter
+    /// `stop_temperature`, default 95 % of the strongest source's C, reached 0.33 m from a lone
+    /// source), `to-source-snet` ([`crate::snet_hop::SNetHop`]) and `go-to-source` ([`GoTo`]
+    /// the first source; parameter `tolerance`, default 0.1 m).
     pub fn new(s: &Scenario) -> Result<Self, SimError> {
         let world = World::new(s)?;
         let sources = s

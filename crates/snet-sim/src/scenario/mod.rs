@@ -33,7 +33,8 @@
 //! [[robots]]
 //! start = [0.0, 0.0]
 //! heading = 0.0         # rad
-//! behaviour = "to-source-snet"
+//! behaviour = "to-source-onboard"
+//! params = { stop_temperature = 95.0 }   # per behaviour: see behaviour_parameters
 //!
 //! [radio]
 //! range = 2.0
@@ -45,6 +46,7 @@ mod validate;
 
 pub use schema::{
     Obstacle, RadioSpec, RandomObstacles, RobotSpec, Scenario, SelementSpec, SourceSpec, WorldSpec,
+    behaviour_parameters,
 };
 pub use validate::{ScenarioError, ScenarioIssue};
 

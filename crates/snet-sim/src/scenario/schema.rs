@@ -1,6 +1,7 @@
 //! The serde types of scenario schema version 1.
 
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// The schema version this build reads and writes.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -136,6 +137,23 @@ pub struct RobotSpec {
     /// Copies of this robot.
     #[serde(default = "default_count")]
     pub count: u32,
+    /// Behaviour parameters by name (see [`behaviour_parameters`] for the known ones).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub params: BTreeMap<String, f64>,
+}
+
+/// The parameters each built-in behaviour accepts, with their meaning; other behaviour names
+/// (planned ones in the shipped scenarios) accept none yet.
+#[must_use]
+pub fn behaviour_parameters(behaviour: &str) -> &'static [(&'static str, &'static str)] {
+    match behaviour {
+        "to-source-onboard" => &[(
+            "stop_temperature",
+            "mean reading at which the robot stops (default 0.95·C)",
+        )],
+        "go-to-source" => &[("tolerance", "arrival radius, m (default 0.1)")],
+        _ => &[],
+    }
 }
 
 fn default_radius() -> f64 {

@@ -130,3 +130,32 @@ fn a_robot_touching_an_obstacle_is_rejected_and_one_clear_of_it_accepted() {
     assert!(Scenario::from_toml("a.toml", &with(2.45)).is_err());
     assert!(Scenario::from_toml("b.toml", &with(2.35)).is_ok());
 }
+
+#[test]
+fn behaviour_parameters_are_checked() {
+    let ok = MINIMAL.replace(
+        r#"robots = [{ start = [1.0, 1.0], behaviour = "to-source-snet" }]"#,
+        r#"robots = [{ start = [1.0, 1.0], behaviour = "to-source-onboard", params = { stop_temperature = 90.0 } }]"#,
+    );
+    let s = Scenario::from_toml("p.toml", &ok).expect("valid");
+    assert_eq!(s.robots[0].params["stop_temperature"], 90.0);
+    let bad = ok.replace("stop_temperature = 90.0", "stop_temp = 90.0");
+    let msg = Scenario::from_toml("p.toml", &bad)
+        .expect_err("unknown parameter")
+        .to_string();
+    assert!(
+        msg.contains("robots[0].params.stop_temp: unknown parameter")
+            && msg.contains("allowed: stop_temperature"),
+        "{msg}"
+    );
+    let negative = ok.replace("stop_temperature = 90.0", "stop_temperature = -1.0");
+    assert!(Scenario::from_toml("p.toml", &negative).is_err());
+    let none = MINIMAL.replace(
+        r#"behaviour = "to-source-snet" }"#,
+        r#"behaviour = "to-source-snet", params = { x = 1.0 } }"#,
+    );
+    let msg = Scenario::from_toml("p.toml", &none)
+        .expect_err("no parameters")
+        .to_string();
+    assert!(msg.contains("allowed: none"), "{msg}");
+}

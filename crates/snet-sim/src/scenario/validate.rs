@@ -1,6 +1,6 @@
 //! Parsing and whole-scenario validation: every problem is reported, each with its field.
 
-use super::schema::{Obstacle, SCHEMA_VERSION, Scenario};
+use super::schema::{Obstacle, SCHEMA_VERSION, Scenario, behaviour_parameters};
 use std::fmt;
 use thiserror::Error;
 
@@ -172,6 +172,27 @@ impl Scenario {
             }
             if r.behaviour.trim().is_empty() {
                 v.push(&f("behaviour"), "is empty".to_string());
+            }
+            let known = behaviour_parameters(&r.behaviour);
+            for (name, value) in &r.params {
+                let field = f(&format!("params.{name}"));
+                if !known.iter().any(|(k, _)| k == name) {
+                    let allowed: Vec<&str> = known.iter().map(|(k, _)| *k).collect();
+                    v.push(
+                        &field,
+                        format!(
+                            "unknown parameter for behaviour {:?} (allowed: {})",
+                            r.behaviour,
+                            if allowed.is_empty() {
+                                "none".to_string()
+                            } else {
+                                allowed.join(", ")
+                            }
+                        ),
+                    );
+                } else {
+                    v.positive(&field, *value);
+                }
             }
             if !(r.start.iter().all(|x| x.is_finite()) && inside(&r.start)) {
                 v.push(&f("start"), "lies outside the world".to_string());
