@@ -10,15 +10,16 @@
 //!    `snet_core::clique`: a candidate whose smaller-ID neighbours have all decided, none as
 //!    origin, asserts it is an origin (X1000011); a candidate that hears a neighbour's
 //!    assertion joins it and says so with the snet extension "clique member" (X1000101).
-//! 3. **Frames**: each origin builds its local frame from the distances it heard, with
-//!    `snet_core::clique::clique_frame`.
+//! 3. **Frames** (from period `RANGING_PERIODS + ELECTION_PERIODS`): each origin builds its
+//!    local frame from the distances it heard, with `snet_core::clique::clique_frame`, and
+//!    lists the s-elements it locates (extension "located", X1000110).
+//! 4. **Rule 2**: a member that no list names but that could build a frame announces it is
+//!    eligible (extension X1000111); once every smaller-ID eligible neighbour has decided, it
+//!    becomes an origin itself and publishes its own list; an eligible s-element that a list
+//!    names joins that clique instead.
 //!
-//! Decided s-elements repeat their assertion or membership every period, so losses delay the
-//! election but do not stall it.
-//!
-//! Not yet: rule 2 of the election (s-elements located in no frame asserting themselves) needs
-//! origins to tell members they are located; until then a layout where the core reference
-//! applies rule 2 differs from this program there.
+//! Decided s-elements repeat their assertion, list or membership every period, so losses
+//! delay the election but do not stall it. The phases follow a fixed schedule of periods.
 
 use crate::radio::{Radio, RadioCounters};
 use crate::rng::{Purpose, stream};
@@ -34,15 +35,27 @@ use std::collections::{BTreeMap, BTreeSet, VecDeque};
 /// Periods reserved for ranging before the election starts.
 pub const RANGING_PERIODS: u64 = 64;
 
+/// Periods of the rule-1 election; origins then publish their frames.
+pub const ELECTION_PERIODS: u64 = 128;
+
+/// Periods for the frames' "located" lists to arrive before rule-2 candidates announce
+/// themselves, and again before they decide.
+pub const RULE2_SETTLE: u64 = 16;
+
 /// Where an s-element stands in the election.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Status {
     /// Not decided yet.
     Candidate,
-    /// Asserted itself origin.
-    Origin,
+    /// Asserted itself origin (by rule 1, or by rule 2 when `rule2`).
+    Origin {
+        /// Elected by rule 2.
+        rule2: bool,
+    },
     /// Joined the clique of this origin.
     Member(SElementId),
+    /// Located in no frame but able to build one: a rule-2 candidate.
+    Eligible,
 }
 
 /// One s-element's clique-formation program.
@@ -50,11 +63,15 @@ pub enum Status {
 pub struct CliqueProgram {
     id: SElementId,
     status: Status,
-    announced: bool,
     neighbours: BTreeSet<SElementId>,
     decided: BTreeMap<SElementId, Status>,
     heard: BTreeMap<(SElementId, SElementId), (f64, u32)>,
     pending: VecDeque<(SElementId, f64)>,
+    /// The origin whose "located" list named this s-element, if any.
+    located_by: Option<SElementId>,
+    /// Neighbours that announced rule-2 eligibility, and whether they have decided since.
+    eligible: BTreeMap<SElementId, bool>,
+    frame: Option<CliqueFrame>,
 }
 
 impl CliqueProgram {
@@ -64,11 +81,13 @@ impl CliqueProgram {
         Self {
             id,
             status: Status::Candidate,
-            announced: false,
             neighbours: BTreeSet::new(),
             decided: BTreeMap::new(),
             heard: BTreeMap::new(),
             pending: VecDeque::new(),
+            located_by: None,
+            eligible: BTreeMap::new(),
+            frame: None,
         }
     }
 
@@ -76,6 +95,12 @@ impl CliqueProgram {
     #[must_use]
     pub fn status(&self) -> Status {
         self.status
+    }
+
+    /// Whether this s-element is an origin (by either rule).
+    #[must_use]
+    pub fn is_origin(&self) -> bool {
+        matches!(self.status, Status::Origin { .. })
     }
 
     /// The s-elements heard so far (its radio neighbours).
@@ -90,11 +115,27 @@ impl CliqueProgram {
         e.1 += 1;
     }
 
+    fn become_origin(&mut self, rule2: bool) {
+        self.status = Status::Origin { rule2 };
+    }
+
+    fn located_list(&mut self) -> Vec<SElementId> {
+        if self.frame.is_none() {
+            self.frame = self.local_table().and_then(|t| clique_frame(&t, self.id));
+        }
+        self.frame
+            .as_ref()
+            .map(|f| f.coordinates.keys().copied().collect())
+            .unwrap_or_default()
+    }
+
     /// The message for `period`, if any (at most one new message per period, §2.2).
     pub fn on_period(&mut self, period: u64) -> Option<Message> {
+        let frames_at = RANGING_PERIODS + ELECTION_PERIODS;
+        let id = self.id;
         let msg = |command| Message::SElement {
             new: true,
-            sender: self.id,
+            sender: id,
             command,
         };
         if period == 0 {
@@ -105,23 +146,50 @@ impl CliqueProgram {
             let distance = Distance::from_metres(d).ok()?;
             return Some(msg(SElementCommand::RangeResponse { asked, distance }));
         }
+        // Rule 1: no smaller-ID neighbour undecided, none of them an origin.
         if self.status == Status::Candidate {
             let smaller_undecided = self
                 .neighbours
                 .range(..self.id)
                 .any(|n| !self.decided.contains_key(n));
             if !smaller_undecided {
-                self.status = Status::Origin;
+                self.become_origin(false);
             }
         }
-        // Decided s-elements renew their announcement every period (§2.2), so a lost
-        // assertion or membership is heard the next time.
+        if period >= frames_at + RULE2_SETTLE {
+            if let (Status::Member(_), None) = (self.status, self.located_by) {
+                let capable = self
+                    .local_table()
+                    .and_then(|t| clique_frame(&t, self.id))
+                    .is_some();
+                if capable {
+                    self.status = Status::Eligible;
+                }
+            }
+            if self.status == Status::Eligible {
+                if let Some(k) = self.located_by {
+                    self.status = Status::Member(k);
+                } else if period >= frames_at + 2 * RULE2_SETTLE
+                    && self.eligible.range(..self.id).all(|(_, &done)| done)
+                {
+                    self.become_origin(true);
+                }
+            }
+        }
+        // Decided s-elements renew their announcement every period (§2.2), so a lost one is
+        // heard the next time.
         let command = match self.status {
             Status::Candidate => return None,
-            Status::Origin => SElementCommand::OriginAssertion,
-            Status::Member(origin) => SElementCommand::Member { origin },
+            Status::Eligible => SElementCommand::Eligible,
+            Status::Origin { .. } if period >= frames_at => {
+                let members = self.located_list();
+                SElementCommand::Located { members }
+            }
+            Status::Origin { .. } => SElementCommand::OriginAssertion,
+            Status::Member(origin) => SElementCommand::Member {
+                origin: self.located_by.unwrap_or(origin),
+            },
         };
-        self.announced = true;
         Some(msg(command))
     }
 
@@ -150,16 +218,33 @@ impl CliqueProgram {
                 self.neighbours.insert(from);
                 self.record(from, *asked, distance.metres());
             }
-            SElementCommand::OriginAssertion => {
-                self.decided.insert(from, Status::Origin);
-                if self.status == Status::Candidate {
-                    self.status = Status::Member(from);
+            SElementCommand::OriginAssertion => self.heard_origin(from),
+            SElementCommand::Located { members } => {
+                self.heard_origin(from);
+                if let Some(done) = self.eligible.get_mut(&from) {
+                    *done = true;
+                }
+                if members.contains(&self.id) && self.located_by.is_none() {
+                    self.located_by = Some(from);
                 }
             }
             SElementCommand::Member { origin } => {
                 self.decided.insert(from, Status::Member(*origin));
+                if let Some(done) = self.eligible.get_mut(&from) {
+                    *done = true;
+                }
+            }
+            SElementCommand::Eligible => {
+                self.eligible.entry(from).or_insert(false);
             }
             SElementCommand::Reset | SElementCommand::Gradient { .. } => {}
+        }
+    }
+
+    fn heard_origin(&mut self, from: SElementId) {
+        self.decided.insert(from, Status::Origin { rule2: false });
+        if self.status == Status::Candidate {
+            self.status = Status::Member(from);
         }
     }
 
@@ -183,9 +268,12 @@ impl CliqueProgram {
     /// The local frame, when this s-element is an origin.
     #[must_use]
     pub fn frame(&self) -> Option<CliqueFrame> {
-        (self.status == Status::Origin)
-            .then(|| clique_frame(&self.local_table()?, self.id))
-            .flatten()
+        if !self.is_origin() {
+            return None;
+        }
+        self.frame
+            .clone()
+            .or_else(|| clique_frame(&self.local_table()?, self.id))
     }
 }
 
@@ -256,8 +344,8 @@ pub fn form_cliques_over_radio(
         period += 1;
         let settled = programs
             .values()
-            .all(|p| p.status() != Status::Candidate && p.announced);
-        if period > RANGING_PERIODS && settled {
+            .all(|p| !matches!(p.status(), Status::Candidate | Status::Eligible));
+        if period > RANGING_PERIODS + ELECTION_PERIODS + 2 * RULE2_SETTLE && settled {
             break;
         }
     }
@@ -302,6 +390,7 @@ mod tests {
     #[test]
     fn perfect_radio_matches_the_core_reference() {
         let mut compared = 0;
+        let mut rule2 = 0;
         for seed in 0..6u64 {
             let pos = layout(150, 10.0, seed);
             let range = 2.0;
@@ -317,18 +406,16 @@ mod tests {
                 }
             }
             let reference = form_cliques(&table);
-            if reference
+            rule2 += reference
                 .cliques()
                 .iter()
-                .any(|c| c.election == Election::Uncovered)
-            {
-                continue; // rule 2 is not in the program yet
-            }
-            let run = form_cliques_over_radio(&pos, perfect(range), 0.0, seed, 400);
+                .filter(|c| c.election == Election::Uncovered)
+                .count();
+            let run = form_cliques_over_radio(&pos, perfect(range), 0.0, seed, 1000);
             let origins: Vec<SElementId> = run
                 .programs
                 .values()
-                .filter(|p| p.status() == Status::Origin)
+                .filter(|p| p.is_origin())
                 .map(|p| p.id)
                 .collect();
             let ref_origins: Vec<SElementId> =
@@ -351,14 +438,16 @@ mod tests {
                 compared += 1;
             }
             assert!(
-                run.periods > RANGING_PERIODS && run.periods < 400,
+                run.periods > RANGING_PERIODS && run.periods < 1000,
                 "{}",
                 run.periods
             );
             assert_eq!(run.radio.lost + run.radio.corrupted_detected, 0);
         }
-        eprintln!("compared {compared} cliques");
+        eprintln!("compared {compared} cliques, {rule2} of them elected by rule 2");
         assert!(compared > 20, "only {compared} cliques compared");
+        assert!(rule2 > 0, "no layout exercised rule 2");
+        assert!(rule2 > 0, "no layout exercised rule 2");
     }
 
     #[test]
@@ -371,20 +460,16 @@ mod tests {
             bit_error_rate: 0.001,
             period: 0.01,
         };
-        let run = form_cliques_over_radio(&pos, spec, 0.01, 9, 600);
+        let run = form_cliques_over_radio(&pos, spec, 0.01, 9, 1000);
         let t = run.radio;
         assert!(t.lost > 0 && t.corrupted_detected > 0, "{t:?}");
-        let origins = run
-            .programs
-            .values()
-            .filter(|p| p.status() == Status::Origin)
-            .count();
+        let origins = run.programs.values().filter(|p| p.is_origin()).count();
         assert!(origins > 0);
         // Every s-element decided (or the run hit its limit, which it must not here).
         assert!(
             run.programs
                 .values()
-                .all(|p| p.status() != Status::Candidate),
+                .all(|p| !matches!(p.status(), Status::Candidate | Status::Eligible)),
             "periods {}",
             run.periods
         );

@@ -17,8 +17,8 @@ const CODE_MASK: u8 = 0x3F;
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum EncodeError {
-    /// "Talk to one" addresses more s-elements than its one-byte count can hold.
-    #[error("talk-to-one lists {0} s-elements; at most 255 fit the count byte")]
+    /// A list (talk-to-one targets, located members) is longer than its one-byte count holds.
+    #[error("the message lists {0} s-elements; at most 255 fit the count byte")]
     TooManyTargets(usize),
 }
 
@@ -82,13 +82,19 @@ pub fn encode(msg: &Message) -> Result<Vec<u8>, EncodeError> {
 
 /// Appends the encoding of `msg` to `out`; on error `out` is left unchanged.
 pub fn encode_into(msg: &Message, out: &mut Vec<u8>) -> Result<(), EncodeError> {
-    if let Message::Robot {
-        command: RobotCommand::TalkToOne { targets },
-        ..
-    } = msg
-        && targets.len() > usize::from(u8::MAX)
-    {
-        return Err(EncodeError::TooManyTargets(targets.len()));
+    let listed = match msg {
+        Message::Robot {
+            command: RobotCommand::TalkToOne { targets },
+            ..
+        } => targets.len(),
+        Message::SElement {
+            command: SElementCommand::Located { members },
+            ..
+        } => members.len(),
+        _ => 0,
+    };
+    if listed > usize::from(u8::MAX) {
+        return Err(EncodeError::TooManyTargets(listed));
     }
     let start = out.len();
     let (new, kind, id, code) = match msg {
@@ -175,6 +181,14 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
             puti16(out, gy.0);
         }
         SElementCommand::Member { origin } => put16(out, origin.0),
+        SElementCommand::Located { members } => {
+            // Checked by encode_into: at most 255 members.
+            out.push(u8::try_from(members.len()).unwrap_or(u8::MAX));
+            for m in members {
+                put16(out, m.0);
+            }
+        }
+        SElementCommand::Eligible => {}
     }
 }
 
@@ -280,6 +294,23 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                     origin: SElementId(f.u16()),
                 }
             }
+            6 => {
+                let Some((&count, ids)) = fields.split_first() else {
+                    return Err(DecodeError::FieldLength {
+                        command,
+                        expected: 1,
+                        got: 0,
+                    });
+                };
+                expect_len(1 + 2 * usize::from(count))?;
+                SElementCommand::Located {
+                    members: ids
+                        .chunks_exact(2)
+                        .map(|c| SElementId(u16::from_le_bytes([c[0], c[1]])))
+                        .collect(),
+                }
+            }
+            7 => SElementCommand::Eligible,
             _ => return Err(DecodeError::UnknownCommand(command)),
         };
         expect_len(cmd.field_len())?;

@@ -76,6 +76,15 @@ pub enum SElementCommand {
         /// The origin whose clique the sender joined.
         origin: SElementId,
     },
+    /// `1000110` (snet extension): an origin lists the s-elements located in its frame (at
+    /// most 255), so that unlocated ones can apply election rule 2.
+    Located {
+        /// The located members.
+        members: Vec<SElementId>,
+    },
+    /// `1000111` (snet extension): the sender is located in no frame but can build one: a
+    /// candidate of election rule 2.
+    Eligible,
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
         /// The robot addressed.
@@ -170,6 +179,8 @@ impl SElementCommand {
             Self::OriginAssertion => 3,
             Self::Gradient { .. } => 4,
             Self::Member { .. } => 5,
+            Self::Located { .. } => 6,
+            Self::Eligible => 7,
         }
     }
 
@@ -181,6 +192,8 @@ impl SElementCommand {
             Self::RangeResponse { .. } => 4,
             Self::Gradient { .. } => 6,
             Self::Member { .. } => 2,
+            Self::Located { members } => 1 + 2 * members.len(),
+            Self::Eligible => 0,
         }
     }
 }

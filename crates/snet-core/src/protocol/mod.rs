@@ -30,12 +30,15 @@
 //! | `0x43` | origin assertion | s-element | — |
 //! | `0x44` | gradient to robot | s-element | robot ID 2, gradient x 2, gradient y 2 |
 //! | `0x45` | clique member (snet extension) | s-element | origin ID 2 |
+//! | `0x46` | located members (snet extension) | s-element | count 1, count × s-element ID 2 |
+//! | `0x47` | eligible for rule 2 (snet extension) | s-element | — |
 //!
 //! The thesis leaves codes for "is home around", "talk to black origin" and the robot
 //! cooperation message open, and gives no byte count for the black origin's ID; the codes and
-//! the two-byte ID above are snet's choice. "Clique member" is an snet extension: in the
-//! distributed election an s-element that joins a clique says so, so that its neighbours know
-//! it is no longer a candidate origin.
+//! the two-byte ID above are snet's choice. "Clique member", "located members" and
+//! "eligible" are snet extensions for the distributed election of `snet_core::clique` (see
+//! `snet_sim::programs`): an s-element that joins a clique says so, an origin lists whom its
+//! frame locates, and an unlocated s-element that could build a frame says so (rule 2).
 //!
 //! # Fixed point
 //!

@@ -140,6 +140,10 @@ fn every_command() -> Vec<Message> {
         s(SElementCommand::Member {
             origin: SElementId(77),
         }),
+        s(SElementCommand::Located {
+            members: vec![SElementId(3), SElementId(9)],
+        }),
+        s(SElementCommand::Eligible),
     ]
 }
 
@@ -243,8 +247,8 @@ fn typed_errors() {
         })
     ));
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 46"))),
-        Err(DecodeError::UnknownCommand(0x46))
+        decode(&sealed(&hex("C0 02 01 48"))),
+        Err(DecodeError::UnknownCommand(0x48))
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 08"))),
@@ -428,6 +432,9 @@ fn arb_message() -> impl Strategy<Value = Message> {
             distance: Distance(d),
         }),
         sid().prop_map(|origin| SElementCommand::Member { origin }),
+        Just(SElementCommand::Eligible),
+        proptest::collection::vec(sid(), 0..=255)
+            .prop_map(|members| SElementCommand::Located { members }),
         (rid(), any::<i16>(), any::<i16>()).prop_map(|(robot, x, y)| SElementCommand::Gradient {
             robot,
             gx: GradientComponent(x),
