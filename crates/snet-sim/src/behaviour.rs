@@ -39,9 +39,15 @@ pub trait Behaviour {
 /// Heading error below which a robot drives instead of turning, rad.
 const ALIGNED: f64 = 0.2;
 
+/// The signed angle from `heading` to `desired`, wrapped into [−π, π) (rad).
+#[must_use]
+pub fn heading_error(heading: f64, desired: f64) -> f64 {
+    (desired - heading + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+        - std::f64::consts::PI
+}
+
 fn steer(heading: f64, desired: f64) -> Vec<Primitive> {
-    let e = (desired - heading + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-        - std::f64::consts::PI;
+    let e = heading_error(heading, desired);
     if e.abs() > ALIGNED {
         let dir = if e > 0.0 {
             TurnDirection::CounterClockwise

@@ -255,9 +255,7 @@ impl Behaviour for SNetHop {
                     };
                 }
                 Phase::Turn { k, fixes, heading } => {
-                    let e = (heading - obs.heading + std::f64::consts::PI)
-                        .rem_euclid(std::f64::consts::TAU)
-                        - std::f64::consts::PI;
+                    let e = crate::behaviour::heading_error(obs.heading, heading);
                     if e > 0.03 {
                         return Decision {
                             primitives: vec![

@@ -139,13 +139,7 @@ fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>) {
                 puti16(out, y.0);
             }
         }
-        RobotCommand::TalkToOne { targets } => {
-            // Checked by encode_into: at most 255 targets.
-            out.push(u8::try_from(targets.len()).unwrap_or(u8::MAX));
-            for t in targets {
-                put16(out, t.0);
-            }
-        }
+        RobotCommand::TalkToOne { targets } => put_id_list(out, targets),
         RobotCommand::LocalPosition { origin, x, y } => {
             put16(out, origin.0);
             puti16(out, x.0);
@@ -166,6 +160,38 @@ fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>) {
     }
 }
 
+/// A counted list of s-element IDs: count byte, then the IDs (talk-to-one, located).
+fn put_id_list(out: &mut Vec<u8>, ids: &[SElementId]) {
+    // Checked by encode_into: at most 255 IDs.
+    out.push(u8::try_from(ids.len()).unwrap_or(u8::MAX));
+    for id in ids {
+        put16(out, id.0);
+    }
+}
+
+/// Reads a counted ID list that must fill `fields` exactly.
+fn read_id_list(command: u8, fields: &[u8]) -> Result<Vec<SElementId>, DecodeError> {
+    let Some((&count, ids)) = fields.split_first() else {
+        return Err(DecodeError::FieldLength {
+            command,
+            expected: 1,
+            got: 0,
+        });
+    };
+    let expected = 1 + 2 * usize::from(count);
+    if fields.len() != expected {
+        return Err(DecodeError::FieldLength {
+            command,
+            expected,
+            got: fields.len(),
+        });
+    }
+    Ok(ids
+        .chunks_exact(2)
+        .map(|c| SElementId(u16::from_le_bytes([c[0], c[1]])))
+        .collect())
+}
+
 fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
     match cmd {
         SElementCommand::Reset
@@ -181,13 +207,7 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
             puti16(out, gy.0);
         }
         SElementCommand::Member { origin } => put16(out, origin.0),
-        SElementCommand::Located { members } => {
-            // Checked by encode_into: at most 255 members.
-            out.push(u8::try_from(members.len()).unwrap_or(u8::MAX));
-            for m in members {
-                put16(out, m.0);
-            }
-        }
+        SElementCommand::Located { members } => put_id_list(out, members),
         SElementCommand::Eligible => {}
     }
 }
@@ -294,22 +314,9 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                     origin: SElementId(f.u16()),
                 }
             }
-            6 => {
-                let Some((&count, ids)) = fields.split_first() else {
-                    return Err(DecodeError::FieldLength {
-                        command,
-                        expected: 1,
-                        got: 0,
-                    });
-                };
-                expect_len(1 + 2 * usize::from(count))?;
-                SElementCommand::Located {
-                    members: ids
-                        .chunks_exact(2)
-                        .map(|c| SElementId(u16::from_le_bytes([c[0], c[1]])))
-                        .collect(),
-                }
-            }
+            6 => SElementCommand::Located {
+                members: read_id_list(command, fields)?,
+            },
             7 => SElementCommand::Eligible,
             _ => return Err(DecodeError::UnknownCommand(command)),
         };
@@ -330,21 +337,9 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
             let second = one();
             RobotCommand::TalkToOrigin { first, second }
         }
-        3 => {
-            let Some((&count, ids)) = fields.split_first() else {
-                return Err(DecodeError::FieldLength {
-                    command,
-                    expected: 1,
-                    got: 0,
-                });
-            };
-            expect_len(1 + 2 * usize::from(count))?;
-            let targets = ids
-                .chunks_exact(2)
-                .map(|c| SElementId(u16::from_le_bytes([c[0], c[1]])))
-                .collect();
-            RobotCommand::TalkToOne { targets }
-        }
+        3 => RobotCommand::TalkToOne {
+            targets: read_id_list(command, fields)?,
+        },
         4 => {
             expect_len(6)?;
             RobotCommand::LocalPosition {
