@@ -11,8 +11,10 @@ use snet_core::math::{Point, Vector};
 pub struct Observation {
     /// The robot's pose estimate: position (world frame, m)…
     pub position: Point,
-    /// …and heading (rad).
+    /// …and heading (rad)…
     pub heading: f64,
+    /// …also as the unit vector `(cos, sin)` of the heading (no trigonometry needed to use it).
+    pub heading_unit: Vector,
     /// Readings of the four on-board temperature sensors `[+x, +y, −x, −y]`.
     pub onboard: [f64; 4],
     /// Distance of those sensors from the robot's centre, m.
@@ -21,11 +23,40 @@ pub struct Observation {
     pub time: f64,
 }
 
+/// Up to [`Primitives::CAPACITY`] primitives, stored inline: every robot decides every step,
+/// so a decision allocates nothing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Primitives {
+    items: [Option<Primitive>; Primitives::CAPACITY],
+}
+
+impl Primitives {
+    /// The most primitives one decision holds (a robot's state is one motion and one turn
+    /// primitive, so two always suffice; four leave room).
+    pub const CAPACITY: usize = 4;
+
+    /// These primitives, applied in order. `N` above [`Self::CAPACITY`] does not compile.
+    #[must_use]
+    pub fn of<const N: usize>(list: [Primitive; N]) -> Self {
+        const { assert!(N <= Primitives::CAPACITY) };
+        let mut items = [None; Self::CAPACITY];
+        for (slot, p) in items.iter_mut().zip(list) {
+            *slot = Some(p);
+        }
+        Self { items }
+    }
+
+    /// The primitives in order.
+    pub fn iter(&self) -> impl Iterator<Item = Primitive> + '_ {
+        self.items.iter().flatten().copied()
+    }
+}
+
 /// What a behaviour decides for this step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Decision {
     /// Primitives to apply now (they hold until changed).
-    pub primitives: Vec<Primitive>,
+    pub primitives: Primitives,
     /// The task is over (the robot stops and its metrics are final).
     pub done: bool,
 }
@@ -46,17 +77,21 @@ pub fn heading_error(heading: f64, desired: f64) -> f64 {
         - std::f64::consts::PI
 }
 
-fn steer(heading: f64, desired: f64) -> Vec<Primitive> {
-    let e = heading_error(heading, desired);
-    if e.abs() > ALIGNED {
-        let dir = if e > 0.0 {
+/// Turn towards the direction `desired` (any length) from the unit heading `unit`, or drive
+/// when within [`ALIGNED`] of it: the angle test `|e| ≤ ALIGNED` as `cos e ≥ cos ALIGNED`
+/// (dot product) and the turn sense as the sign of the cross product, without `atan2`.
+fn steer(unit: Vector, desired: Vector) -> Primitives {
+    let dot = unit.dot(&desired);
+    let cross = unit.x * desired.y - unit.y * desired.x;
+    if dot >= ALIGNED.cos() * desired.norm() {
+        Primitives::of([Primitive::StopTurn, Primitive::GoForward])
+    } else {
+        let dir = if cross > 0.0 {
             TurnDirection::CounterClockwise
         } else {
             TurnDirection::Clockwise
         };
-        vec![Primitive::StopGo, Primitive::Turn(dir)]
-    } else {
-        vec![Primitive::StopTurn, Primitive::GoForward]
+        Primitives::of([Primitive::StopGo, Primitive::Turn(dir)])
     }
 }
 
@@ -76,14 +111,14 @@ impl Behaviour for OnboardGradient {
         let mean = obs.onboard.iter().sum::<f64>() / 4.0;
         if mean >= self.stop_temperature {
             return Decision {
-                primitives: vec![Primitive::StopGo, Primitive::StopTurn],
+                primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
                 done: true,
             };
         }
         let g: Vector =
-            crate::sensors::onboard_gradient(obs.onboard, obs.heading, obs.sensor_offset);
+            crate::sensors::onboard_gradient(obs.onboard, obs.heading_unit, obs.sensor_offset);
         Decision {
-            primitives: steer(obs.heading, g.y.atan2(g.x)),
+            primitives: steer(obs.heading_unit, g),
             done: false,
         }
     }
@@ -103,13 +138,65 @@ impl Behaviour for GoTo {
         let d = self.target - obs.position;
         if d.norm() <= self.tolerance {
             return Decision {
-                primitives: vec![Primitive::StopGo, Primitive::StopTurn],
+                primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
                 done: true,
             };
         }
         Decision {
-            primitives: steer(obs.heading, d.y.atan2(d.x)),
+            primitives: steer(obs.heading_unit, d),
             done: false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The trigonometry-free steering equals the angle rule `|e| > ALIGNED → turn towards e`
+    /// away from the boundary `|e| = ALIGNED`.
+    #[test]
+    fn steering_matches_the_heading_error_rule() {
+        let mut checked = 0;
+        for i in 0..720 {
+            let heading = -3.1 + 0.0087 * f64::from(i);
+            for j in 0..90 {
+                let desired = -3.0 + 0.0701 * f64::from(j);
+                let e = heading_error(heading, desired);
+                if (e.abs() - ALIGNED).abs() < 1e-9 || (e.abs() - std::f64::consts::PI).abs() < 1e-9
+                {
+                    continue;
+                }
+                let unit = Vector::new(heading.cos(), heading.sin());
+                let d = Vector::new(desired.cos(), desired.sin()) * 3.0;
+                let expected = if e.abs() > ALIGNED {
+                    let dir = if e > 0.0 {
+                        TurnDirection::CounterClockwise
+                    } else {
+                        TurnDirection::Clockwise
+                    };
+                    Primitives::of([Primitive::StopGo, Primitive::Turn(dir)])
+                } else {
+                    Primitives::of([Primitive::StopTurn, Primitive::GoForward])
+                };
+                assert_eq!(
+                    steer(unit, d),
+                    expected,
+                    "heading {heading} desired {desired}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 60_000);
+    }
+
+    #[test]
+    fn primitives_keep_their_order() {
+        let p = Primitives::of([Primitive::StopGo, Primitive::GoForward]);
+        assert_eq!(
+            p.iter().collect::<Vec<_>>(),
+            vec![Primitive::StopGo, Primitive::GoForward]
+        );
+        assert_eq!(Primitives::default().iter().count(), 0);
     }
 }

@@ -60,24 +60,24 @@ impl RangeSensor {
     }
 }
 
-/// The world positions of the four on-board sensors of a robot at `centre` with `heading`
-/// (rad): on its +x, +y, −x and −y axes at `offset` (m).
+/// The world positions of the four on-board sensors of a robot at `centre` with unit heading
+/// vector `unit = (cos θ, sin θ)`: on its +x, +y, −x and −y axes at `offset` (m).
 #[must_use]
-pub fn onboard_positions(centre: &Point, heading: f64, offset: f64) -> [Point; 4] {
-    let (s, c) = heading.sin_cos();
+pub fn onboard_positions(centre: &Point, unit: Vector, offset: f64) -> [Point; 4] {
+    let (c, s) = (unit.x, unit.y);
     let ex = Vector::new(c, s) * offset;
     let ey = Vector::new(-s, c) * offset;
     [centre + ex, centre + ey, centre - ex, centre - ey]
 }
 
 /// The gradient (world frame, per m) from the four readings `[+x, +y, −x, −y]` taken at
-/// `offset` on the axes of a robot with `heading`: central differences in the robot frame,
-/// rotated into the world frame.
+/// `offset` on the axes of a robot with unit heading vector `unit = (cos θ, sin θ)`: central
+/// differences in the robot frame, rotated into the world frame.
 #[must_use]
-pub fn onboard_gradient(readings: [f64; 4], heading: f64, offset: f64) -> Vector {
+pub fn onboard_gradient(readings: [f64; 4], unit: Vector, offset: f64) -> Vector {
     let gx = (readings[0] - readings[2]) / (2.0 * offset);
     let gy = (readings[1] - readings[3]) / (2.0 * offset);
-    let (s, c) = heading.sin_cos();
+    let (c, s) = (unit.x, unit.y);
     Vector::new(c * gx - s * gy, s * gx + c * gy)
 }
 
@@ -128,8 +128,9 @@ mod tests {
         for heading in [0.0, 0.7, 2.0, -2.5] {
             let c = Point::new(0.5, -0.3);
             let offset = 0.01;
-            let pos = onboard_positions(&c, heading, offset);
-            let g = onboard_gradient(pos.map(|p| f.value(&p)), heading, offset);
+            let unit = Vector::new(f64::cos(heading), f64::sin(heading));
+            let pos = onboard_positions(&c, unit, offset);
+            let g = onboard_gradient(pos.map(|p| f.value(&p)), unit, offset);
             let exact = f.gradient(&c);
             assert!(
                 (g - exact).norm() < 1e-4 * exact.norm(),
@@ -164,7 +165,7 @@ mod tests {
 
     #[test]
     fn sensors_sit_on_the_robot_axes() {
-        let p = onboard_positions(&Point::new(1.0, 1.0), std::f64::consts::FRAC_PI_2, 0.05);
+        let p = onboard_positions(&Point::new(1.0, 1.0), Vector::new(0.0, 1.0), 0.05);
         assert!((p[0] - Point::new(1.0, 1.05)).norm() < 1e-12);
         assert!((p[1] - Point::new(0.95, 1.0)).norm() < 1e-12);
     }

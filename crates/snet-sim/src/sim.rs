@@ -226,6 +226,7 @@ impl Simulation {
                         x: 0.0,
                         y: 0.0,
                         heading: 0.0,
+                        unit: snet_core::math::Vector::new(1.0, 0.0),
                     },
                     behaviour,
                     sensor: TemperatureSensor {
@@ -280,17 +281,18 @@ impl Simulation {
             let r = &mut self.robots[i];
             let pose = r.pose;
             let centre = Point::new(pose.x, pose.y);
-            let sensors = onboard_positions(&centre, pose.heading, r.offset);
+            let sensors = onboard_positions(&centre, pose.unit, r.offset);
             let onboard = sensors.map(|p| r.sensor.read(&self.field, &p, &mut r.rng));
             let obs = Observation {
                 position: centre,
                 heading: pose.heading,
+                heading_unit: pose.unit,
                 onboard,
                 sensor_offset: r.offset,
                 time: t,
             };
             let d = r.behaviour.decide(&obs);
-            for p in d.primitives {
+            for p in d.primitives.iter() {
                 self.world.apply(i, p)?;
             }
             if d.done {

@@ -193,19 +193,19 @@ impl SNetHop {
     }
 }
 
-use crate::behaviour::{Behaviour, Decision, Observation};
+use crate::behaviour::{Behaviour, Decision, Observation, Primitives};
 use crate::world::{Primitive, TurnDirection};
 
 fn stop(done: bool) -> Decision {
     Decision {
-        primitives: vec![Primitive::StopGo, Primitive::StopTurn],
+        primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
         done,
     }
 }
 
 fn drive() -> Decision {
     Decision {
-        primitives: vec![Primitive::StopTurn, Primitive::GoForward],
+        primitives: Primitives::of([Primitive::StopTurn, Primitive::GoForward]),
         done: false,
     }
 }
@@ -247,10 +247,10 @@ impl Behaviour for SNetHop {
                         heading,
                     };
                     return Decision {
-                        primitives: vec![
+                        primitives: Primitives::of([
                             Primitive::StopGo,
                             Primitive::Turn(TurnDirection::CounterClockwise),
-                        ],
+                        ]),
                         done: false,
                     };
                 }
@@ -258,10 +258,10 @@ impl Behaviour for SNetHop {
                     let e = crate::behaviour::heading_error(obs.heading, heading);
                     if e > 0.03 {
                         return Decision {
-                            primitives: vec![
+                            primitives: Primitives::of([
                                 Primitive::StopGo,
                                 Primitive::Turn(TurnDirection::CounterClockwise),
-                            ],
+                            ]),
                             done: false,
                         };
                     }

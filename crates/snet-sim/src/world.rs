@@ -59,6 +59,8 @@ pub struct TruePose {
     pub y: f64,
     /// Heading, rad, in (−π, π].
     pub heading: f64,
+    /// `(cos, sin)` of the heading, as the physics engine holds it.
+    pub unit: snet_core::math::Vector,
 }
 
 struct Robot {
@@ -71,7 +73,7 @@ struct Robot {
     /// Steps whose end state was infeasible and was rolled back.
     rollbacks: u64,
     /// Pose at the end of the last feasible step.
-    last_feasible: (Vector, f32),
+    last_feasible: (Vector, Rotation),
     max_speed: f32,
     max_turn: f32,
     /// −1, 0 or 1 times the maximum linear speed.
@@ -171,7 +173,7 @@ impl World {
                     rollbacks: 0,
                     last_feasible: (
                         Vector::new(spec.start[0] as f32, y as f32),
-                        spec.heading as f32,
+                        Rotation::new(spec.heading as f32),
                     ),
                     max_speed: spec.max_speed as f32,
                     max_turn: spec.max_turn_rate as f32,
@@ -284,12 +286,12 @@ impl World {
             if deepest > PENETRATION_TOLERANCE {
                 let (t0, a0) = r.last_feasible;
                 body.set_translation(t0, true);
-                body.set_rotation(Rotation::new(a0), true);
+                body.set_rotation(a0, true);
                 body.set_linvel(Vector::new(0.0, 0.0), true);
                 body.set_angvel(0.0, true);
                 r.rollbacks += 1;
             } else {
-                r.last_feasible = (body.translation(), body.rotation().angle());
+                r.last_feasible = (body.translation(), *body.rotation());
             }
         }
     }
@@ -336,10 +338,12 @@ impl World {
         let r = self.robots.get(i).ok_or(WorldError::NoRobot(i))?;
         let b = &self.bodies[r.body];
         let t = b.translation();
+        let rot = b.rotation();
         Ok(TruePose {
             x: f64::from(t.x),
             y: f64::from(t.y),
-            heading: f64::from(b.rotation().angle()),
+            heading: f64::from(rot.angle()),
+            unit: snet_core::math::Vector::new(f64::from(rot.cos()), f64::from(rot.sin())),
         })
     }
 }
