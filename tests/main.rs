@@ -1,6 +1,7 @@
 //! The integration-test binary of the snet workspace. One module per concern:
 
 mod determinism; // golden size + FNV-1a digest of a noisy run, reruns byte-identical
+mod in_loop; // s-clique formation over the radio inside the simulation loop
 mod scenarios; // every shipped scenario file parses, validates and round-trips
 mod thesis_5_1; // §5.1 on-board gradient ascent, without and with sensor noise
 mod tidy; // repository rules: module docs, ARCHITECTURE.md paths, snet-core purity

@@ -71,6 +71,8 @@ pub fn scenario(n: usize) -> Scenario {
             positions: None,
             broadcast_range: 2.0,
             noise_variance: 1.0,
+            ranging_sigma: 0.0,
+            form_cliques_in_loop: false,
         }),
         robots,
         radio: RadioSpec::default(),

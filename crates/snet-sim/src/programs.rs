@@ -42,6 +42,14 @@ pub const ELECTION_PERIODS: u64 = 128;
 /// themselves, and again before they decide.
 pub const RULE2_SETTLE: u64 = 16;
 
+/// Periods a decided s-element keeps renewing its announcement after its status last changed,
+/// once the schedule is over; then it falls silent (the network is formed, and a silent radio
+/// saves the s-element's energy, §2.3).
+pub const RENEWALS: u64 = 32;
+
+/// The end of the formation schedule (ranging, election, rule-2 settling), in periods.
+pub const SCHEDULE_END: u64 = RANGING_PERIODS + ELECTION_PERIODS + 2 * RULE2_SETTLE;
+
 /// Where an s-element stands in the election.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Status {
@@ -72,6 +80,9 @@ pub struct CliqueProgram {
     /// Neighbours that announced rule-2 eligibility, and whether they have decided since.
     eligible: BTreeMap<SElementId, bool>,
     frame: Option<CliqueFrame>,
+    /// The latest period seen, and the period of the last status change.
+    now: u64,
+    changed_at: u64,
 }
 
 impl CliqueProgram {
@@ -88,6 +99,24 @@ impl CliqueProgram {
             located_by: None,
             eligible: BTreeMap::new(),
             frame: None,
+            now: 0,
+            changed_at: 0,
+        }
+    }
+
+    /// Decided, past the schedule and [`RENEWALS`] periods after its last change: it sends
+    /// nothing more unless something changes.
+    #[must_use]
+    pub fn is_quiet(&self, period: u64) -> bool {
+        matches!(self.status, Status::Origin { .. } | Status::Member(_))
+            && period >= SCHEDULE_END
+            && period > self.changed_at + RENEWALS
+    }
+
+    fn set_status(&mut self, status: Status) {
+        if status != self.status {
+            self.status = status;
+            self.changed_at = self.now;
         }
     }
 
@@ -116,7 +145,7 @@ impl CliqueProgram {
     }
 
     fn become_origin(&mut self, rule2: bool) {
-        self.status = Status::Origin { rule2 };
+        self.set_status(Status::Origin { rule2 });
     }
 
     fn located_list(&mut self) -> Vec<SElementId> {
@@ -131,6 +160,7 @@ impl CliqueProgram {
 
     /// The message for `period`, if any (at most one new message per period, §2.2).
     pub fn on_period(&mut self, period: u64) -> Option<Message> {
+        self.now = period;
         let frames_at = RANGING_PERIODS + ELECTION_PERIODS;
         let id = self.id;
         let msg = |command| Message::SElement {
@@ -163,12 +193,12 @@ impl CliqueProgram {
                     .and_then(|t| clique_frame(&t, self.id))
                     .is_some();
                 if capable {
-                    self.status = Status::Eligible;
+                    self.set_status(Status::Eligible);
                 }
             }
             if self.status == Status::Eligible {
                 if let Some(k) = self.located_by {
-                    self.status = Status::Member(k);
+                    self.set_status(Status::Member(k));
                 } else if period >= frames_at + 2 * RULE2_SETTLE
                     && self.eligible.range(..self.id).all(|(_, &done)| done)
                 {
@@ -177,7 +207,10 @@ impl CliqueProgram {
             }
         }
         // Decided s-elements renew their announcement every period (§2.2), so a lost one is
-        // heard the next time.
+        // heard the next time, until the network is formed.
+        if self.is_quiet(period) {
+            return None;
+        }
         let command = match self.status {
             Status::Candidate => return None,
             Status::Eligible => SElementCommand::Eligible,
@@ -244,7 +277,7 @@ impl CliqueProgram {
     fn heard_origin(&mut self, from: SElementId) {
         self.decided.insert(from, Status::Origin { rule2: false });
         if self.status == Status::Candidate {
-            self.status = Status::Member(from);
+            self.set_status(Status::Member(from));
         }
     }
 
@@ -277,6 +310,130 @@ impl CliqueProgram {
     }
 }
 
+/// Clique formation over the radio for s-elements at fixed positions: the programs, the
+/// radio and the ranging noise, advanced one radio period at a time (by
+/// [`form_cliques_over_radio`] alone, or by the simulation loop).
+pub struct FormationNet {
+    programs: BTreeMap<SElementId, CliqueProgram>,
+    radio: Radio,
+    at: BTreeMap<SElementId, Point>,
+    /// `(agent, position)` sorted by agent, as the radio wants them.
+    agents: Vec<(AgentId, Point)>,
+    rngs: BTreeMap<SElementId, ChaCha8Rng>,
+    ranging_sigma: f64,
+    period: u64,
+    quiescent: bool,
+}
+
+impl FormationNet {
+    /// The s-elements at `positions` (world frame) on a radio with `spec`; ranging noise of
+    /// standard deviation `ranging_sigma` (m); random draws from streams of `seed`.
+    #[must_use]
+    pub fn new(
+        positions: &[(SElementId, Point)],
+        spec: RadioSpec,
+        ranging_sigma: f64,
+        seed: u64,
+    ) -> Self {
+        let mut agents: Vec<(AgentId, Point)> = positions
+            .iter()
+            .map(|&(id, p)| (AgentId::SElement(id), p))
+            .collect();
+        agents.sort_by_key(|a| a.0);
+        Self {
+            programs: positions
+                .iter()
+                .map(|&(id, _)| (id, CliqueProgram::new(id)))
+                .collect(),
+            radio: Radio::new(spec, seed),
+            at: positions.iter().copied().collect(),
+            agents,
+            rngs: positions
+                .iter()
+                .map(|&(id, _)| {
+                    (
+                        id,
+                        stream(seed, Some(AgentId::SElement(id)), Purpose::Ranging),
+                    )
+                })
+                .collect(),
+            ranging_sigma,
+            period: 0,
+            quiescent: false,
+        }
+    }
+
+    /// Runs one radio period: every program may send, the radio delivers, receivers measure
+    /// the distance to the sender (with noise) and handle the message. Once every program is
+    /// quiet and the radio idle the network is quiescent and a period costs nothing.
+    pub fn run_period(&mut self) {
+        let period = self.period;
+        self.period += 1;
+        if self.quiescent {
+            return;
+        }
+        let outbox: Vec<Message> = self
+            .programs
+            .values_mut()
+            .filter_map(|p| p.on_period(period))
+            .collect();
+        let sent = !outbox.is_empty();
+        for r in self.radio.period(&self.agents, outbox) {
+            let (AgentId::SElement(to), AgentId::SElement(from)) = (r.to, r.message.sender())
+            else {
+                continue;
+            };
+            let (Some(pt), Some(pf)) = (self.at.get(&to), self.at.get(&from)) else {
+                continue;
+            };
+            let mut d = (pt - pf).norm();
+            if self.ranging_sigma > 0.0
+                && let Some(rng) = self.rngs.get_mut(&to)
+            {
+                let z: f64 = rng.sample(rand_distr::StandardNormal);
+                d = (d + self.ranging_sigma * z).max(1e-3);
+            }
+            if let Some(p) = self.programs.get_mut(&to) {
+                p.on_receive(&r.message, d);
+            }
+        }
+        self.quiescent =
+            !sent && self.radio.is_idle() && self.programs.values().all(|p| p.is_quiet(period + 1));
+    }
+
+    /// Periods run so far.
+    #[must_use]
+    pub fn periods(&self) -> u64 {
+        self.period
+    }
+
+    /// Every s-element has decided (none is a candidate or rule-2 eligible).
+    #[must_use]
+    pub fn settled(&self) -> bool {
+        self.programs
+            .values()
+            .all(|p| !matches!(p.status(), Status::Candidate | Status::Eligible))
+    }
+
+    /// Every program is quiet and nothing is on the air: later periods cost nothing.
+    #[must_use]
+    pub fn quiescent(&self) -> bool {
+        self.quiescent
+    }
+
+    /// The programs, by s-element ID.
+    #[must_use]
+    pub fn programs(&self) -> &BTreeMap<SElementId, CliqueProgram> {
+        &self.programs
+    }
+
+    /// The radio (its counters per s-element and in total).
+    #[must_use]
+    pub fn radio(&self) -> &Radio {
+        &self.radio
+    }
+}
+
 /// Result of running clique formation over the radio.
 pub struct FormationRun {
     /// Every program, by s-element ID.
@@ -289,7 +446,7 @@ pub struct FormationRun {
 
 /// Runs clique formation for s-elements at `positions` (world frame) over a radio with
 /// `spec`, with Gaussian ranging noise of standard deviation `ranging_sigma` (m), until no
-/// candidate is left (or `max_periods`).
+/// candidate is left after the schedule (or `max_periods`).
 pub fn form_cliques_over_radio(
     positions: &[(SElementId, Point)],
     spec: RadioSpec,
@@ -297,62 +454,17 @@ pub fn form_cliques_over_radio(
     seed: u64,
     max_periods: u64,
 ) -> FormationRun {
-    let mut radio = Radio::new(spec, seed);
-    let mut programs: BTreeMap<SElementId, CliqueProgram> = positions
-        .iter()
-        .map(|&(id, _)| (id, CliqueProgram::new(id)))
-        .collect();
-    let at: BTreeMap<SElementId, Point> = positions.iter().copied().collect();
-    let agents: Vec<(AgentId, Point)> = positions
-        .iter()
-        .map(|&(id, p)| (AgentId::SElement(id), p))
-        .collect();
-    let mut rngs: BTreeMap<SElementId, ChaCha8Rng> = positions
-        .iter()
-        .map(|&(id, _)| {
-            (
-                id,
-                stream(seed, Some(AgentId::SElement(id)), Purpose::Ranging),
-            )
-        })
-        .collect();
-    let mut period = 0;
-    while period < max_periods {
-        let outbox: Vec<Message> = programs
-            .values_mut()
-            .filter_map(|p| p.on_period(period))
-            .collect();
-        for r in radio.period(&agents, outbox) {
-            let (AgentId::SElement(to), AgentId::SElement(from)) = (r.to, r.message.sender())
-            else {
-                continue;
-            };
-            let (Some(pt), Some(pf)) = (at.get(&to), at.get(&from)) else {
-                continue;
-            };
-            let mut d = (pt - pf).norm();
-            if ranging_sigma > 0.0
-                && let Some(rng) = rngs.get_mut(&to)
-            {
-                let z: f64 = rng.sample(rand_distr::StandardNormal);
-                d = (d + ranging_sigma * z).max(1e-3);
-            }
-            if let Some(p) = programs.get_mut(&to) {
-                p.on_receive(&r.message, d);
-            }
-        }
-        period += 1;
-        let settled = programs
-            .values()
-            .all(|p| !matches!(p.status(), Status::Candidate | Status::Eligible));
-        if period > RANGING_PERIODS + ELECTION_PERIODS + 2 * RULE2_SETTLE && settled {
+    let mut net = FormationNet::new(positions, spec, ranging_sigma, seed);
+    while net.periods() < max_periods {
+        net.run_period();
+        if net.periods() > SCHEDULE_END && net.settled() {
             break;
         }
     }
     FormationRun {
-        programs,
-        periods: period,
-        radio: radio.totals(),
+        periods: net.periods(),
+        radio: net.radio.totals(),
+        programs: net.programs,
     }
 }
 

@@ -10,7 +10,8 @@
 //! cells, not by comparing all pairs); each reception is lost with probability `loss`, and
 //! otherwise each bit flips with probability `bit_error_rate`. The receiver decodes the bytes:
 //! a failed CRC is a detected corruption (the message is discarded and the sender resends it
-//! next period), a message that decodes but differs from what was sent is an undetected one.
+//! next period, at most [`MAX_RESENDS`] times: with many receivers some reception of a long
+//! message is nearly always corrupted, and renewals carry the content again anyway), a message that decodes but differs from what was sent is an undetected one.
 //! Energy is counted as [`ENERGY_PER_BIT`] joules per bit sent.
 
 use crate::rng::{Purpose, stream};
@@ -24,6 +25,9 @@ use std::collections::{BTreeMap, VecDeque};
 
 /// Messages an agent keeps waiting when its bandwidth is used up.
 pub const QUEUE_LIMIT: usize = 4;
+
+/// Times a message is resent after detected corruptions before the sender gives up on it.
+pub const MAX_RESENDS: u8 = 3;
 
 /// Radio energy per bit sent, J (a nominal value: the thesis gives no device figures).
 pub const ENERGY_PER_BIT: f64 = 1e-7;
@@ -75,7 +79,7 @@ pub struct Reception {
 pub struct Radio {
     spec: RadioSpec,
     seed: u64,
-    queues: BTreeMap<AgentId, VecDeque<(Vec<u8>, Message)>>,
+    queues: BTreeMap<AgentId, VecDeque<(Vec<u8>, Message, u8)>>,
     rngs: BTreeMap<AgentId, ChaCha8Rng>,
     counters: BTreeMap<AgentId, RadioCounters>,
     /// Unused sending budget carried over while a message waits (bits).
@@ -103,6 +107,12 @@ impl Radio {
         self.counters.get(&agent).copied().unwrap_or_default()
     }
 
+    /// Nothing waits to be sent.
+    #[must_use]
+    pub fn is_idle(&self) -> bool {
+        self.queues.is_empty()
+    }
+
     /// Counters summed over all agents.
     #[must_use]
     pub fn totals(&self) -> RadioCounters {
@@ -115,7 +125,8 @@ impl Radio {
 
     /// One period: queue each agent's new message, send within bandwidth, deliver to agents in
     /// range at `positions` (world frame), apply loss and bit errors, decode. Receptions come
-    /// back in (sender, receiver) order.
+    /// back in (sender, receiver) order. A period with nothing to send costs nothing; the
+    /// lookups are fastest with `positions` sorted by agent (as the simulation keeps them).
     pub fn period(
         &mut self,
         positions: &[(AgentId, Point)],
@@ -125,18 +136,42 @@ impl Radio {
             let from = m.sender();
             let Ok(bytes) = encode(&m) else { continue };
             let q = self.queues.entry(from).or_default();
-            q.push_back((bytes, m));
+            q.push_back((bytes, m, 0));
             while q.len() > QUEUE_LIMIT {
                 q.pop_front();
                 self.counters.entry(from).or_default().dropped += 1;
             }
         }
+        let mut out = Vec::new();
+        if self.queues.is_empty() {
+            return out;
+        }
+        let sorted = positions.windows(2).all(|w| w[0].0 < w[1].0);
+        let unsorted_index: BTreeMap<AgentId, usize> = if sorted {
+            BTreeMap::new()
+        } else {
+            positions
+                .iter()
+                .enumerate()
+                .map(|(i, (a, _))| (*a, i))
+                .collect()
+        };
+        let locate = |a: AgentId| -> Option<Point> {
+            if sorted {
+                positions
+                    .binary_search_by_key(&a, |(b, _)| *b)
+                    .ok()
+                    .map(|i| positions[i].1)
+            } else {
+                unsorted_index.get(&a).map(|&i| positions[i].1)
+            }
+        };
         let grid = Grid::new(positions, self.spec.range);
         let budget = (self.spec.bandwidth * self.spec.period).floor() as u64;
-        let mut out = Vec::new();
         let senders: Vec<AgentId> = self.queues.keys().copied().collect();
+        let mut near = Vec::new();
         for from in senders {
-            let Some(&(_, p)) = positions.iter().find(|(a, _)| *a == from) else {
+            let Some(p) = locate(from) else {
                 continue;
             };
             // Budget this period plus what was saved while a long message waited: a message
@@ -144,12 +179,14 @@ impl Radio {
             let mut avail = budget + self.credit.get(&from).copied().unwrap_or(0);
             let mut resend = Vec::new();
             while let Some(q) = self.queues.get_mut(&from) {
-                let Some((bytes, _)) = q.front() else { break };
+                let Some((bytes, _, _)) = q.front() else {
+                    break;
+                };
                 let bits = 8 * bytes.len() as u64;
                 if bits > avail {
                     break;
                 }
-                let Some((bytes, sent)) = q.pop_front() else {
+                let Some((bytes, sent, tries)) = q.pop_front() else {
                     break;
                 };
                 avail -= bits;
@@ -163,24 +200,24 @@ impl Radio {
                 c.bits += bits;
                 c.energy += bits as f64 * ENERGY_PER_BIT;
                 let mut detected = false;
-                for to in grid.within(positions, &p, self.spec.range) {
+                grid.within(positions, &p, self.spec.range, &mut near);
+                for &to in &near {
                     if to == from {
                         continue;
                     }
-                    if rng.random::<f64>() < self.spec.loss {
+                    if self.spec.loss > 0.0 && rng.random::<f64>() < self.spec.loss {
                         c.lost += 1;
                         continue;
                     }
-                    let mut rx = bytes.clone();
-                    if self.spec.bit_error_rate > 0.0 {
-                        for b in rx.iter_mut() {
-                            for k in 0..8 {
-                                if rng.random::<f64>() < self.spec.bit_error_rate {
-                                    *b ^= 1 << k;
-                                }
-                            }
-                        }
-                    }
+                    let Some(rx) = flip_bits(&bytes, self.spec.bit_error_rate, rng) else {
+                        // No bit flipped: the receiver decodes exactly what was sent.
+                        c.delivered += 1;
+                        out.push(Reception {
+                            to,
+                            message: sent.clone(),
+                        });
+                        continue;
+                    };
                     match decode(&rx) {
                         Ok(m) if m == sent => {
                             c.delivered += 1;
@@ -196,8 +233,8 @@ impl Radio {
                         }
                     }
                 }
-                if detected {
-                    resend.push((bytes, sent));
+                if detected && tries < MAX_RESENDS {
+                    resend.push((bytes, sent, tries + 1));
                 }
             }
             // Credit carries over only while something waits, and never beyond one budget plus
@@ -206,7 +243,7 @@ impl Radio {
                 .queues
                 .get(&from)
                 .and_then(|q| q.front())
-                .map(|(b, _)| 8 * b.len() as u64);
+                .map(|(b, _, _)| 8 * b.len() as u64);
             match waiting {
                 Some(bits) => {
                     self.credit.insert(from, avail.min(bits.max(budget)));
@@ -226,13 +263,48 @@ impl Radio {
                 }
             }
         }
+        self.queues.retain(|_, q| !q.is_empty());
         out
     }
 }
 
-/// Agents bucketed into square cells of side `range`.
+/// The received copy of `bytes` when at least one bit flipped, each independently with
+/// probability `ber`; `None` when none did. The gaps between flips are drawn directly
+/// (geometric, `⌊ln U / ln(1 − ber)⌋`), so a clean message costs one draw, not one per bit.
+fn flip_bits(bytes: &[u8], ber: f64, rng: &mut ChaCha8Rng) -> Option<Vec<u8>> {
+    if ber <= 0.0 {
+        return None;
+    }
+    let nbits = 8 * bytes.len();
+    let mut rx: Option<Vec<u8>> = None;
+    let log_q = (-ber).ln_1p();
+    let mut pos = 0usize;
+    loop {
+        let gap = if ber >= 1.0 {
+            0.0
+        } else {
+            // U in (0, 1]: ln U ≤ 0, the gap is ≥ 0.
+            let u = 1.0 - rng.random::<f64>();
+            (u.ln() / log_q).floor()
+        };
+        // (A NaN gap cannot arise: ln U is finite for U in (0, 1] and log_q < 0.)
+        if gap >= (nbits - pos) as f64 {
+            return rx;
+        }
+        pos += gap as usize;
+        let v = rx.get_or_insert_with(|| bytes.to_vec());
+        v[pos / 8] ^= 1 << (pos % 8);
+        pos += 1;
+        if pos >= nbits {
+            return rx;
+        }
+    }
+}
+
+/// Agents bucketed into square cells of side `range`: `(cell key, agent index)` sorted, so a
+/// cell is one binary search away and building it is one sort.
 struct Grid {
-    cells: BTreeMap<(i64, i64), Vec<usize>>,
+    cells: Vec<((i64, i64), usize)>,
 }
 
 impl Grid {
@@ -241,30 +313,39 @@ impl Grid {
     }
 
     fn new(positions: &[(AgentId, Point)], range: f64) -> Self {
-        let mut cells: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
-        for (i, (_, p)) in positions.iter().enumerate() {
-            cells.entry(Self::key(p, range)).or_default().push(i);
-        }
+        let mut cells: Vec<((i64, i64), usize)> = positions
+            .iter()
+            .enumerate()
+            .map(|(i, (_, p))| (Self::key(p, range), i))
+            .collect();
+        cells.sort_unstable();
         Self { cells }
     }
 
-    /// Agents strictly within `range` of `p`, in position order.
-    fn within(&self, positions: &[(AgentId, Point)], p: &Point, range: f64) -> Vec<AgentId> {
+    /// Agents strictly within `range` of `p`, in position order, into `out`.
+    fn within(
+        &self,
+        positions: &[(AgentId, Point)],
+        p: &Point,
+        range: f64,
+        out: &mut Vec<AgentId>,
+    ) {
         let (cx, cy) = Self::key(p, range);
         let mut idx = Vec::new();
-        for dy in -1..=1 {
-            for dx in -1..=1 {
-                if let Some(v) = self.cells.get(&(cx + dx, cy + dy)) {
-                    idx.extend(
-                        v.iter()
-                            .copied()
-                            .filter(|&i| (positions[i].1 - p).norm() < range),
-                    );
-                }
-            }
+        for dx in -1..=1 {
+            // Cells (cx + dx, cy − 1 … cy + 1) are contiguous in the sorted order.
+            let lo = self.cells.partition_point(|&(k, _)| k < (cx + dx, cy - 1));
+            let hi = self.cells.partition_point(|&(k, _)| k <= (cx + dx, cy + 1));
+            idx.extend(
+                self.cells[lo..hi]
+                    .iter()
+                    .map(|&(_, i)| i)
+                    .filter(|&i| (positions[i].1 - p).norm() < range),
+            );
         }
         idx.sort_unstable();
-        idx.into_iter().map(|i| positions[i].0).collect()
+        out.clear();
+        out.extend(idx.into_iter().map(|i| positions[i].0));
     }
 }
 
@@ -430,5 +511,42 @@ mod tests {
                 .collect::<Vec<_>>()
         };
         assert_eq!(run(), run());
+    }
+
+    /// The gap sampling flips each bit independently with probability `ber`: the flip count
+    /// matches `n·ber` and every bit position is hit about equally often.
+    #[test]
+    fn bit_flips_are_independent_with_the_given_rate() {
+        let mut rng = stream(9, None, Purpose::Radio);
+        let bytes = [0u8; 10];
+        let (trials, ber) = (20_000, 0.01);
+        let mut per_bit = [0u32; 80];
+        let mut clean = 0;
+        for _ in 0..trials {
+            match flip_bits(&bytes, ber, &mut rng) {
+                None => clean += 1,
+                Some(rx) => {
+                    for (k, hit) in per_bit.iter_mut().enumerate() {
+                        *hit += u32::from(rx[k / 8] >> (k % 8) & 1);
+                    }
+                }
+            }
+        }
+        let total: u32 = per_bit.iter().sum();
+        let expected = f64::from(trials) * 80.0 * ber; // 16 000
+        assert!(
+            (f64::from(total) - expected).abs() < 4.0 * expected.sqrt(),
+            "{total}"
+        );
+        let per = expected / 80.0; // 200 per bit
+        assert!(
+            per_bit
+                .iter()
+                .all(|&h| (f64::from(h) - per).abs() < 5.0 * per.sqrt())
+        );
+        let p_clean = (1.0 - ber).powi(80);
+        assert!((f64::from(clean) / f64::from(trials) - p_clean).abs() < 0.01);
+        assert_eq!(flip_bits(&bytes, 0.0, &mut rng), None);
+        assert_eq!(flip_bits(&bytes, 1.0, &mut rng), Some(vec![0xff; 10]));
     }
 }

@@ -37,6 +37,9 @@ pub enum SimError {
     /// `to-source-snet` needs s-elements.
     #[error("robots[{0}].behaviour: to-source-snet needs a [selements] section")]
     NoSElements(usize),
+    /// The s-elements could not be laid out (too many for 16-bit IDs, or no room).
+    #[error("selements: cannot lay out the s-elements (more than 65 536, or no free room)")]
+    NoLayout,
     /// A source of the scenario is invalid.
     #[error("sources: {0}")]
     Source(#[from] snet_core::field::FieldError),
@@ -80,13 +83,11 @@ struct RobotState {
     last: Point,
 }
 
-/// Lays out the scenario's s-elements (explicit positions, or `count` uniform in the world
-/// outside every obstacle, from the run's s-element layout stream), lets each read the
-/// temperature once (eq. 2.2 with the scenario's noise), measures their ranges (exactly: the
-/// schema has no ranging noise yet) and forms the s-cliques.
-fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetView> {
+/// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
+/// outside every obstacle, from the run's s-element layout stream. `None` without s-elements
+/// (or with more than 16-bit IDs can name).
+pub fn selement_positions(s: &Scenario) -> Option<Vec<(snet_core::ids::SElementId, Point)>> {
     use rand::RngExt;
-    use snet_core::clique::{RangeTable, form_cliques};
     use snet_core::ids::SElementId;
     let spec = s.selements.as_ref()?;
     let obstacles: Vec<crate::scenario::Obstacle> = s
@@ -125,6 +126,16 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetV
         }
         (None, None) => return None,
     }
+    Some(positions)
+}
+
+/// The s-elements of [`selement_positions`], each reading the temperature once (eq. 2.2 with
+/// the scenario's noise), their ranges measured (with `ranging_sigma`) and the s-cliques
+/// formed by the core reference.
+fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetView> {
+    use snet_core::clique::{RangeTable, form_cliques};
+    let spec = s.selements.as_ref()?;
+    let positions = selement_positions(s)?;
     let sensor = TemperatureSensor {
         mean: 0.0,
         variance: spec.noise_variance,
@@ -137,7 +148,13 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetV
         })
         .collect();
     let mut rng = stream(s.seed, None, Purpose::Ranging);
-    let table = RangeTable::measure(&positions, spec.broadcast_range, 0.0, &mut rng).ok()?;
+    let table = RangeTable::measure(
+        &positions,
+        spec.broadcast_range,
+        spec.ranging_sigma,
+        &mut rng,
+    )
+    .ok()?;
     Some(crate::snet_hop::SNetView {
         cliques: form_cliques(&table),
         positions: positions.into_iter().collect(),
@@ -155,6 +172,9 @@ pub struct Simulation {
     step: u64,
     dt: f64,
     limit: f64,
+    /// S-clique formation over the radio, when the scenario runs it in the loop.
+    formation: Option<crate::programs::FormationNet>,
+    period: f64,
 }
 
 impl Simulation {
@@ -245,6 +265,23 @@ impl Simulation {
             r.last = Point::new(p.x, p.y);
             r.pose = p;
         }
+        let formation = match &s.selements {
+            Some(spec) if spec.form_cliques_in_loop => {
+                let positions = selement_positions(s).ok_or(SimError::NoLayout)?;
+                events.add(Event {
+                    agent: AgentId::SElement(snet_core::ids::SElementId(0)),
+                    kind: EventKind::RunSElements,
+                    time: TimeCode::EveryStep,
+                });
+                Some(crate::programs::FormationNet::new(
+                    &positions,
+                    s.radio,
+                    spec.ranging_sigma,
+                    s.seed,
+                ))
+            }
+            _ => None,
+        };
         Ok(Self {
             world,
             field,
@@ -253,6 +290,8 @@ impl Simulation {
             step: 0,
             dt: s.time_step,
             limit: s.time_limit,
+            formation,
+            period: s.radio.period,
         })
     }
 
@@ -260,6 +299,13 @@ impl Simulation {
     #[must_use]
     pub fn time(&self) -> f64 {
         self.step as f64 * self.dt
+    }
+
+    /// The in-loop s-clique formation (its programs and radio counters), if the scenario runs
+    /// it (`selements.form_cliques_in_loop`).
+    #[must_use]
+    pub fn formation(&self) -> Option<&crate::programs::FormationNet> {
+        self.formation.as_ref()
     }
 
     /// Robot `i`'s true pose.
@@ -271,6 +317,17 @@ impl Simulation {
     pub fn step(&mut self) -> Result<(), SimError> {
         let t = self.time();
         for e in self.events.due(self.step) {
+            if e.kind == EventKind::RunSElements {
+                // One event runs every s-element program: each radio period that starts
+                // within this step, in ID order.
+                if let Some(net) = &mut self.formation {
+                    let end = (self.step + 1) as f64 * self.dt;
+                    while (net.periods() as f64) * self.period < end - 1e-12 {
+                        net.run_period();
+                    }
+                }
+                continue;
+            }
             let AgentId::Robot(RobotId(i)) = e.agent else {
                 continue;
             };

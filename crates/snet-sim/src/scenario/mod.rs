@@ -29,6 +29,8 @@
 //! count = 200           # placed uniformly at random (or give `positions = [[x, y], …]`)
 //! broadcast_range = 2.0 # m
 //! noise_variance = 0.0  # σ² of eq. (2.2); each reading averages 10 samples
+//! ranging_sigma = 0.0   # m, noise of s-element ranging
+//! form_cliques_in_loop = false   # true: s-clique formation over the radio, in the loop
 //!
 //! [[robots]]
 //! start = [0.0, 0.0]

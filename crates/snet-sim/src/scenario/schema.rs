@@ -109,6 +109,14 @@ pub struct SelementSpec {
     /// Variance σ² of the temperature sensing noise, eq. (2.2) (§5: 0–25).
     #[serde(default)]
     pub noise_variance: f64,
+    /// Standard deviation of the ranging noise between s-elements, m (§3.1: distances come
+    /// from a noisy range measurement; 0 = exact).
+    #[serde(default)]
+    pub ranging_sigma: f64,
+    /// Run s-clique formation as radio messages inside the simulation loop (the programs of
+    /// `snet_sim::programs` on the scenario's radio, one `RunSElements` event per step).
+    #[serde(default)]
+    pub form_cliques_in_loop: bool,
 }
 
 /// One robot (or `count` identical ones side by side).

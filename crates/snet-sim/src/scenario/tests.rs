@@ -61,7 +61,7 @@ time_step = 0.0
 time_limit = -1.0
 world = { min = [0.0, 0.0], max = [10.0, 10.0], obstacles = [{ center = [2.0, 2.0], edge = 1.0 }] }
 sources = [{ position = [20.0, 5.0], intensity = -1.0 }]
-selements = { count = 0, broadcast_range = 0.0, noise_variance = -2.0 }
+selements = { count = 0, broadcast_range = 0.0, noise_variance = -2.0, ranging_sigma = -0.1 }
 robots = [
   { start = [2.2, 2.0], behaviour = "x" },
   { start = [1.0, 8.0], radius = -0.1, max_speed = 0.0, behaviour = "" },
@@ -82,6 +82,7 @@ radio = { range = -1.0, loss = 1.5, bit_error_rate = -0.1, period = 0.0 }
         "selements.count",
         "selements.broadcast_range",
         "selements.noise_variance",
+        "selements.ranging_sigma",
         "robots[0].start",
         "robots[1].radius",
         "robots[1].max_speed",
