@@ -10,6 +10,24 @@ use snet_sim::scenario::{
     Obstacle, RadioSpec, RobotSpec, Scenario, SelementSpec, SourceSpec, WorldSpec,
 };
 
+/// The scenario with `n` robots and `s` s-elements (uniform, outside obstacles; broadcast and
+/// radio range 1 m, ~2.5 s-elements per m² at `s = 10 n`), whose s-clique formation runs
+/// over the radio inside the loop.
+pub fn scenario_with_selements(n: usize, s: u32) -> Scenario {
+    let mut sc = scenario(n);
+    sc.name = format!("world-step-{n}-{s}");
+    sc.selements = Some(SelementSpec {
+        count: Some(s),
+        positions: None,
+        broadcast_range: 1.0,
+        noise_variance: 1.0,
+        ranging_sigma: 0.0,
+        form_cliques_in_loop: true,
+    });
+    sc.radio.range = 1.0;
+    sc
+}
+
 /// The scenario with `n` robots.
 pub fn scenario(n: usize) -> Scenario {
     let mut rng = ChaCha8Rng::seed_from_u64(12_345 + n as u64);

@@ -170,28 +170,67 @@ fn rd() -> Result<(), String> {
     Ok(())
 }
 
+/// Median seconds per step over chunks of 20 steps after 3 warm-up chunks, as rapier_bench.
+fn chunked_step_time(sim: &mut snet_sim::sim::Simulation, chunks: usize) -> Result<f64, String> {
+    let mut samples = Vec::new();
+    for c in 0..chunks + 3 {
+        let t0 = std::time::Instant::now();
+        for _ in 0..20 {
+            sim.step().map_err(|e| e.to_string())?;
+        }
+        if c >= 3 {
+            samples.push(t0.elapsed().as_secs_f64() / 20.0);
+        }
+    }
+    samples.sort_by(f64::total_cmp);
+    Ok(samples[samples.len() / 2])
+}
+
 fn world() -> Result<(), String> {
     for n in [1000usize, 10_000] {
+        let chunks = if n >= 10_000 { 8 } else { 15 };
         let s = snet_benches::world::scenario(n);
         let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
-        // Like rapier_bench: chunks of 20 steps, 3 warm-up chunks, then the median chunk.
-        let chunks = if n >= 10_000 { 8 } else { 15 };
-        let mut samples = Vec::new();
-        for c in 0..chunks + 3 {
-            let t0 = std::time::Instant::now();
-            for _ in 0..20 {
-                sim.step().map_err(|e| e.to_string())?;
-            }
-            if c >= 3 {
-                samples.push(t0.elapsed().as_secs_f64() / 20.0);
-            }
-        }
-        samples.sort_by(f64::total_cmp);
-        let t = samples[samples.len() / 2];
+        let t = chunked_step_time(&mut sim, chunks)?;
         emit("snet_world_robots", n, t);
         note(&format!(
-            "snet_world_robots N={n}: {:.3} ms/step (physics + 4 noisy sensors + behaviour per robot; no s-elements or radio yet)",
+            "snet_world_robots N={n}: {:.3} ms/step (physics + 4 noisy sensors + behaviour per robot; no s-elements)",
             t * 1e3
+        ));
+    }
+    // With 10 s-elements per robot at a constant density (16-bit IDs: at most 65 536; the
+    // N = 10 000 run has 6.5 per robot) forming s-cliques over the radio in the loop: the
+    // formation phase, then the formed (silent) network.
+    for (n, count) in [
+        (1000usize, 10_000u32),
+        (3000, 30_000),
+        (6553, 65_530),
+        (10_000, 65_536),
+    ] {
+        let chunks = if n >= 10_000 { 8 } else { 15 };
+        let s = snet_benches::world::scenario_with_selements(n, count);
+        let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
+        let t0 = std::time::Instant::now();
+        let mut steps = 0u32;
+        while !sim.formation().is_some_and(|f| f.quiescent()) && steps < 20_000 {
+            sim.step().map_err(|e| e.to_string())?;
+            steps += 1;
+        }
+        let formation = t0.elapsed().as_secs_f64();
+        let net = sim.formation().ok_or("no formation")?;
+        let origins = net.programs().values().filter(|p| p.is_origin()).count();
+        let radio = net.radio().totals();
+        let periods = net.periods();
+        let t = chunked_step_time(&mut sim, chunks)?;
+        println!("snet_world_step {n} {count} {t:.6e}");
+        note(&format!(
+            "snet_world_step N={n} s={count}: formed network {:.3} ms/step; formation took {steps} steps \
+             ({} periods, {origins} cliques, {} messages, {} receptions) at {:.2} ms/step",
+            t * 1e3,
+            periods,
+            radio.sent,
+            radio.delivered,
+            formation / f64::from(steps.max(1)) * 1e3
         ));
     }
     Ok(())
