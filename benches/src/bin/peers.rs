@@ -163,7 +163,7 @@ fn rd() -> Result<(), String> {
         }) / inner as f64;
         emit("snet_rd_graph", n, t);
         note(&format!(
-            "snet_rd_graph n={n} {:.1} Mcells/s (4-neighbour grid graph, CSR)",
+            "snet_rd_graph n={n} {:.1} Mcells/s (4-neighbour grid graph, SELL-8)",
             (n * n) as f64 / t / 1e6
         ));
     }

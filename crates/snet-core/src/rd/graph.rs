@@ -1,5 +1,5 @@
 //! Eq. (3.25) on an irregular s-element layout: a distance-weighted graph Laplacian over radio
-//! neighbours, as a compressed-row solver and as a node-local program with its driver.
+//! neighbours, as a sliced-ELLPACK solver and as a node-local program with its driver.
 //!
 //! The Laplacian at s-element i is `Lᵢu = Σⱼ wᵢⱼ(uⱼ − uᵢ)` over its neighbours j at measured
 //! distances `dᵢⱼ`, with `wᵢⱼ = 1/dᵢⱼ²`: on a square grid of spacing h with 4-neighbours this
@@ -7,18 +7,33 @@
 //! stable for `dt ≤ 1/(max(1, d)·maxᵢ Σⱼ wᵢⱼ)` (Gershgorin: the spectrum of L lies in
 //! `[−2·maxᵢ Σⱼ wᵢⱼ, 0]`).
 //!
-//! Weights are stored as `f32` (7 significant digits of `1/d²`, far finer than any range
-//! measurement) and accumulated in `f64`; this keeps the step's memory traffic low.
+//! Layout (SELL-C, C = [`LANES`]): s-elements are taken in chunks of `C` consecutive ones; a
+//! chunk stores its neighbour lists column by column (`C` first neighbours, then `C` second
+//! ones, …), padded to its longest list with zero-weight self-edges, so one pass over a
+//! column updates `C` s-elements at once and the reaction term runs two s-elements per SIMD
+//! operation (`wide::f64x2`, SSE2 on x86-64). Sums keep the edge order of each list, so every
+//! value equals the node program's ([`RdNode`]) to the bit. Weights are stored as `f32`
+//! (7 significant digits of `1/d²`, far finer than any range measurement) and accumulated in
+//! `f64`.
 
 use super::thomas::{EulerStep, RdError, Thomas};
 use rand::{Rng, RngExt};
+use wide::f64x2;
 
-/// Compressed-row graph Laplacian and the state of every s-element.
+/// S-elements per chunk of the sliced layout.
+pub const LANES: usize = 8;
+
+/// Sliced-ELLPACK graph Laplacian and the state of every s-element.
 pub struct GraphSolver {
     params: Thomas,
-    offsets: Vec<u32>,
-    /// `(neighbour, weight)` per edge, row by row.
-    edges: Vec<(u32, f32)>,
+    /// Number of s-elements (the state is padded to whole chunks).
+    n: usize,
+    /// Start of each chunk's columns in `index`/`weight` (`chunks + 1` entries).
+    chunk_start: Vec<u32>,
+    /// Neighbour index per slot (column-major within a chunk; padding points at the node).
+    index: Vec<u32>,
+    /// Weight per slot (0 for padding).
+    weight: Vec<f32>,
     /// `Σⱼ wᵢⱼ` per node, summed in edge order in `f64` (as [`RdNode`] sums it).
     diag: Vec<f64>,
     uv: Vec<[f64; 2]>,
@@ -27,10 +42,6 @@ pub struct GraphSolver {
     /// `maxᵢⱼ |i − j|` over the edges.
     bandwidth: usize,
 }
-
-/// Two-step sweeps keep a ring of about `2·bandwidth + 1` intermediate states; beyond this many
-/// (16 MiB) they would not stay in cache, and single steps are used.
-const MAX_RING: usize = 1 << 20;
 
 impl GraphSolver {
     /// Builds the Laplacian from each s-element's neighbour list `(index, distance m)`; the
@@ -42,15 +53,12 @@ impl GraphSolver {
             expected: u32::MAX as usize,
             got,
         };
-        if n >= u32::MAX as usize {
+        if n >= u32::MAX as usize - LANES {
             return Err(too_many("nodes", n));
         }
-        let mut offsets = Vec::with_capacity(n + 1);
-        let mut edges: Vec<(u32, f32)> = Vec::new();
-        let mut diag = Vec::with_capacity(n);
+        let mut diag = Vec::with_capacity(n.next_multiple_of(LANES));
         let mut max_row = 0.0f64;
         let mut bandwidth = 0usize;
-        offsets.push(0u32);
         for (i, list) in neighbours.iter().enumerate() {
             let mut row = 0.0;
             for &(j, d) in list {
@@ -61,14 +69,39 @@ impl GraphSolver {
                         distance: d,
                     });
                 }
-                let w = (1.0 / (d * d)) as f32;
                 bandwidth = bandwidth.max(i.abs_diff(j));
-                edges.push((j as u32, w));
-                row += f64::from(w);
+                row += f64::from((1.0 / (d * d)) as f32);
             }
             max_row = max_row.max(row);
             diag.push(row);
-            offsets.push(u32::try_from(edges.len()).map_err(|_| too_many("edges", edges.len()))?);
+        }
+        let padded = n.next_multiple_of(LANES);
+        diag.resize(padded, 0.0);
+        let mut chunk_start = vec![0u32];
+        let (mut index, mut weight) = (Vec::new(), Vec::new());
+        for c in 0..padded / LANES {
+            let lists = (0..LANES).map(|l| neighbours.get(c * LANES + l));
+            let width = lists
+                .clone()
+                .map(|x| x.map_or(0, Vec::len))
+                .max()
+                .unwrap_or(0);
+            for k in 0..width {
+                for (l, list) in lists.clone().enumerate() {
+                    match list.and_then(|x| x.get(k)) {
+                        Some(&(j, d)) => {
+                            index.push(j as u32);
+                            weight.push((1.0 / (d * d)) as f32);
+                        }
+                        None => {
+                            index.push((c * LANES + l) as u32);
+                            weight.push(0.0);
+                        }
+                    }
+                }
+            }
+            chunk_start
+                .push(u32::try_from(index.len()).map_err(|_| too_many("edges", index.len()))?);
         }
         let (u0, v0) = params.steady_state()?;
         let limit = if max_row > 0.0 {
@@ -78,11 +111,13 @@ impl GraphSolver {
         };
         Ok(Self {
             params,
-            offsets,
-            edges,
+            n,
+            chunk_start,
+            index,
+            weight,
             diag,
-            uv: vec![[u0, v0]; n],
-            uv2: vec![[0.0; 2]; n],
+            uv: vec![[u0, v0]; padded],
+            uv2: vec![[u0, v0]; padded],
             limit,
             bandwidth,
         })
@@ -90,7 +125,7 @@ impl GraphSolver {
 
     /// Multiplies every value by `1 + ε`, `ε` uniform in `[−amplitude, amplitude]`.
     pub fn perturb(&mut self, amplitude: f64, rng: &mut impl Rng) {
-        for s in &mut self.uv {
+        for s in &mut self.uv[..self.n] {
             for x in s.iter_mut() {
                 *x *= 1.0 + amplitude * (2.0 * rng.random::<f64>() - 1.0);
             }
@@ -99,21 +134,21 @@ impl GraphSolver {
 
     /// Sets the state, one `[u, v]` per s-element.
     pub fn set_state(&mut self, uv: &[[f64; 2]]) -> Result<(), RdError> {
-        if uv.len() != self.uv.len() {
+        if uv.len() != self.n {
             return Err(RdError::Shape {
                 what: "state",
-                expected: self.uv.len(),
+                expected: self.n,
                 got: uv.len(),
             });
         }
-        self.uv.copy_from_slice(uv);
+        self.uv[..self.n].copy_from_slice(uv);
         Ok(())
     }
 
     /// The state, one `[u, v]` per s-element.
     #[must_use]
     pub fn state(&self) -> &[[f64; 2]] {
-        &self.uv
+        &self.uv[..self.n]
     }
 
     /// The largest stable explicit-Euler step.
@@ -122,9 +157,8 @@ impl GraphSolver {
         self.limit
     }
 
-    /// `maxᵢⱼ |i − j|` over the edges: how far apart neighbours are in the node order. Two
-    /// steps share one sweep through memory when it is small (number s-elements in spatial
-    /// order, e.g. row by row, to keep it so).
+    /// `maxᵢⱼ |i − j|` over the edges: how far apart neighbours are in the node order (number
+    /// s-elements in spatial order, e.g. row by row, to keep it small and the gathers local).
     #[must_use]
     pub fn bandwidth(&self) -> usize {
         self.bandwidth
@@ -140,88 +174,69 @@ impl GraphSolver {
             });
         }
         let p = EulerStep::new(&self.params, dt, 1.0);
-        let ring = (2 * self.bandwidth + 1).next_power_of_two();
-        let mut rest = steps;
-        if ring <= MAX_RING && rest >= 2 {
-            let mut buf = vec![[0.0; 2]; ring];
-            while rest >= 2 {
-                self.two_steps(&p, &mut buf);
-                rest -= 2;
-            }
-        }
-        for _ in 0..rest {
+        for _ in 0..steps {
             self.step(&p);
         }
         Ok(())
     }
 
-    /// The new state of node `i` (state `own`), reading neighbour states through `at`.
-    #[inline(always)]
-    fn node_step(
-        &self,
-        p: &EulerStep,
-        i: usize,
-        own: [f64; 2],
-        at: impl Fn(usize) -> [f64; 2],
-    ) -> [f64; 2] {
-        let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-        let (mut su, mut sv) = (0.0, 0.0);
-        for &(j, w) in &self.edges[a..b] {
-            let w = f64::from(w);
-            let [uj, vj] = at(j as usize);
-            su += w * uj;
-            sv += w * vj;
-        }
-        let sw = self.diag[i];
-        let [u, v] = own;
-        let (nu, nv) = p.apply(u, v, su - sw * u, sv - sw * v);
-        [nu, nv]
-    }
-
+    /// One step of every chunk: the neighbour sums column by column, then eq. (3.26)'s
+    /// reaction and the Euler update two s-elements at a time, in exactly the operation order
+    /// of [`EulerStep::apply`].
     fn step(&mut self, p: &EulerStep) {
-        let mut out = std::mem::take(&mut self.uv2);
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.node_step(p, i, self.uv[i], |j| self.uv[j]);
-        }
-        self.uv2 = out;
-        std::mem::swap(&mut self.uv, &mut self.uv2);
-    }
-
-    /// Two steps in one sweep: the first step of node `k` goes into a ring buffer at
-    /// `k mod ring`, and the second step of node `k − bandwidth` reads its neighbours (all
-    /// within `bandwidth` of it) from the ring while they are still in cache. Bitwise equal to
-    /// two single steps.
-    fn two_steps(&mut self, p: &EulerStep, ring: &mut [[f64; 2]]) {
-        let n = self.uv.len();
-        let w = self.bandwidth;
-        let mask = ring.len() - 1;
-        // `j & mask` is provably inside a slice of length `mask + 1`: no bounds checks there.
-        let ring = &mut ring[..=mask];
-        let mut out = std::mem::take(&mut self.uv2);
         let uv = &self.uv[..];
-        for pos in 0..n + w {
-            if pos < n {
-                ring[pos & mask] = self.node_step(p, pos, uv[pos], |j| uv[j]);
+        let one = f64x2::splat(1.0);
+        let (grho, k) = (f64x2::splat(p.grho), f64x2::splat(p.k));
+        let (a0, a1, su) = (f64x2::splat(p.a0), f64x2::splat(p.a1), f64x2::splat(p.su));
+        let (b0, b1, sv) = (f64x2::splat(p.b0), f64x2::splat(p.b1), f64x2::splat(p.sv));
+        for (c, out) in self.uv2.chunks_exact_mut(LANES).enumerate() {
+            let (a, b) = (
+                self.chunk_start[c] as usize,
+                self.chunk_start[c + 1] as usize,
+            );
+            let mut acc = [f64x2::ZERO; LANES];
+            for (col, w) in self.index[a..b]
+                .chunks_exact(LANES)
+                .zip(self.weight[a..b].chunks_exact(LANES))
+            {
+                for l in 0..LANES {
+                    acc[l] += f64x2::splat(f64::from(w[l])) * f64x2::from(uv[col[l] as usize]);
+                }
             }
-            if pos >= w {
-                let b = pos - w;
-                let r: &[[f64; 2]] = ring;
-                out[b] = self.node_step(p, b, r[b & mask], |j| r[j & mask]);
+            let own = &uv[c * LANES..(c + 1) * LANES];
+            let diag = &self.diag[c * LANES..(c + 1) * LANES];
+            for h in 0..LANES / 2 {
+                let (l0, l1) = (2 * h, 2 * h + 1);
+                let (s0, s1) = (acc[l0].to_array(), acc[l1].to_array());
+                let u = f64x2::from([own[l0][0], own[l1][0]]);
+                let v = f64x2::from([own[l0][1], own[l1][1]]);
+                let sw = f64x2::from([diag[l0], diag[l1]]);
+                let lu = f64x2::from([s0[0], s1[0]]) - sw * u;
+                let lv = f64x2::from([s0[1], s1[1]]) - sw * v;
+                let gh = grho * u * v / (one + u * (one + k * u));
+                let nu = (a0 + a1 * u - gh + su * lu).to_array();
+                let nv = (b0 + b1 * v - gh + sv * lv).to_array();
+                out[l0] = [nu[0], nv[0]];
+                out[l1] = [nu[1], nv[1]];
             }
         }
-        self.uv2 = out;
         std::mem::swap(&mut self.uv, &mut self.uv2);
     }
 
     /// The same system as node-local programs, one per s-element, at the current state.
     #[must_use]
     pub fn nodes(&self) -> Vec<RdNode> {
-        (0..self.uv.len())
+        (0..self.n)
             .map(|i| {
-                let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-                let neighbours: Vec<(usize, f32)> = self.edges[a..b]
-                    .iter()
-                    .map(|&(j, w)| (j as usize, w))
+                let (c, l) = (i / LANES, i % LANES);
+                let (a, b) = (
+                    self.chunk_start[c] as usize,
+                    self.chunk_start[c + 1] as usize,
+                );
+                let neighbours: Vec<(usize, f32)> = (a + l..b)
+                    .step_by(LANES)
+                    .map(|s| (self.index[s] as usize, self.weight[s]))
+                    .filter(|&(j, _)| j != i)
                     .collect();
                 let [u, v] = self.uv[i];
                 RdNode {

@@ -266,7 +266,7 @@ fn node_programs_equal_the_graph_solver() {
     graph.perturb(0.01, &mut rng);
     let mut nodes = graph.nodes();
     let dt = 0.5 * graph.stability_limit();
-    // 39 steps: nineteen two-step sweeps and one single step.
+    // 40 steps, in two calls.
     graph.run(39, dt).expect("stable");
     graph.run(1, dt).expect("stable");
     let delivered = run_rounds(&mut nodes, &M, dt, 40).expect("stable");

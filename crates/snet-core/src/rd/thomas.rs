@@ -285,15 +285,15 @@ impl Thomas {
 /// the same as `u + dt·(γ·f + s·Σu)`; folding saves a third of the arithmetic per site.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EulerStep {
-    a0: f64,
-    a1: f64,
+    pub(super) a0: f64,
+    pub(super) a1: f64,
     /// `dt·γ·ρ`: multiplies `uv/(1 + u + Ku²)`.
-    grho: f64,
-    su: f64,
-    b0: f64,
-    b1: f64,
-    sv: f64,
-    k: f64,
+    pub(super) grho: f64,
+    pub(super) su: f64,
+    pub(super) b0: f64,
+    pub(super) b1: f64,
+    pub(super) sv: f64,
+    pub(super) k: f64,
 }
 
 impl EulerStep {
