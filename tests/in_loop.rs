@@ -68,6 +68,8 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
     assert_eq!(statuses(net), statuses(&alone));
     assert_eq!(net.radio().totals(), alone.radio().totals());
     assert!(alone.settled());
+    let t = net.radio().totals();
+    assert!((t.energy - t.bits as f64 * s.energy.radio_per_bit).abs() < 1e-9 * t.energy);
     assert!(net.programs().values().filter(|p| p.is_origin()).count() >= 3);
     // Quiet: more steps send nothing more.
     for _ in 0..60 {

@@ -1,5 +1,6 @@
 //! The integration-test binary of the snet workspace. One module per concern:
 
+mod behaviours; // home sensors, clique-frame goals, parameters, odometry noise
 mod determinism; // golden size + FNV-1a digest of a noisy run, reruns byte-identical
 mod in_loop; // s-clique formation over the radio inside the simulation loop
 mod scenarios; // every shipped scenario file parses, validates and round-trips

@@ -63,6 +63,7 @@ pub fn scenario(n: usize) -> Scenario {
                 behaviour: "to-source-onboard".into(),
                 count: 1,
                 params: Default::default(),
+                odometry_noise: 0.0,
             });
         }
     }
@@ -94,5 +95,7 @@ pub fn scenario(n: usize) -> Scenario {
         }),
         robots,
         radio: RadioSpec::default(),
+        home: None,
+        energy: Default::default(),
     }
 }

@@ -4,6 +4,7 @@
 //! frame from the robot's own pose estimate.
 
 use crate::world::{Primitive, TurnDirection};
+use snet_core::ids::SElementId;
 use snet_core::math::{Point, Vector};
 
 /// What a behaviour sees at one step.
@@ -17,6 +18,8 @@ pub struct Observation {
     pub heading_unit: Vector,
     /// Readings of the four on-board temperature sensors `[+x, +y, −x, −y]`.
     pub onboard: [f64; 4],
+    /// Readings of the four on-board home sensors, same placement, when the world has a home.
+    pub home: Option<[f64; 4]>,
     /// Distance of those sensors from the robot's centre, m.
     pub sensor_offset: f64,
     /// Simulated time, s.
@@ -61,10 +64,29 @@ pub struct Decision {
     pub done: bool,
 }
 
+/// Measurements a behaviour takes on demand, from the robot's *true* pose (the observation
+/// holds only the pose estimate).
+pub trait Senses {
+    /// The measured distance (m, with the scenario's ranging noise) to s-element `id` when it
+    /// lies within `max_range` of the robot (§3.1: ranging to s-elements; beyond one radio
+    /// range a member relays), `None` otherwise or without s-elements.
+    fn range_to(&mut self, id: SElementId, max_range: f64) -> Option<f64>;
+}
+
+/// A world without s-elements: no ranges.
+pub struct NoSenses;
+
+impl Senses for NoSenses {
+    fn range_to(&mut self, _id: SElementId, _max_range: f64) -> Option<f64> {
+        None
+    }
+}
+
 /// A robot program. Implement it to add a behaviour.
 pub trait Behaviour {
-    /// Decides this step's primitives from the observation.
-    fn decide(&mut self, obs: &Observation) -> Decision;
+    /// Decides this step's primitives from the observation, taking measurements through
+    /// `senses` as needed.
+    fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision;
 }
 
 /// Heading error below which a robot drives instead of turning, rad.
@@ -107,7 +129,7 @@ pub struct OnboardGradient {
 }
 
 impl Behaviour for OnboardGradient {
-    fn decide(&mut self, obs: &Observation) -> Decision {
+    fn decide(&mut self, obs: &Observation, _senses: &mut dyn Senses) -> Decision {
         let mean = obs.onboard.iter().sum::<f64>() / 4.0;
         if mean >= self.stop_temperature {
             return Decision {
@@ -124,6 +146,36 @@ impl Behaviour for OnboardGradient {
     }
 }
 
+/// Back home without the S-Net (§5 overview, back and forth: "using four on-board *Home*
+/// sensors to move back to *Home*"): [`OnboardGradient`] on the home-sensor readings, done once
+/// their mean reaches `stop_level`. A robot without home readings stops (not done).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ToHome {
+    /// Mean home reading at which the robot stops.
+    pub stop_level: f64,
+}
+
+impl Behaviour for ToHome {
+    fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
+        let Some(home) = obs.home else {
+            return Decision {
+                primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
+                done: false,
+            };
+        };
+        let mut towards = OnboardGradient {
+            stop_temperature: self.stop_level,
+        };
+        towards.decide(
+            &Observation {
+                onboard: home,
+                ..*obs
+            },
+            senses,
+        )
+    }
+}
+
 /// Drive to `target` (world frame) using the pose estimate; done within `tolerance` m.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GoTo {
@@ -134,7 +186,7 @@ pub struct GoTo {
 }
 
 impl Behaviour for GoTo {
-    fn decide(&mut self, obs: &Observation) -> Decision {
+    fn decide(&mut self, obs: &Observation, _senses: &mut dyn Senses) -> Decision {
         let d = self.target - obs.position;
         if d.norm() <= self.tolerance {
             return Decision {

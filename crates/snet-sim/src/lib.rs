@@ -8,8 +8,10 @@
 //! [`events`] list, the §2.1 temperature [`sensors`], the §2.2 [`radio`] medium, per-agent
 //! random streams ([`rng`]), [`behaviour`]s (on-board gradient ascent, go-to) and the
 //! [`sim`]ulation loop with per-robot metrics, the s-clique formation [`programs`] over the
-//! radio, and the S-Net robot of §5.1 ([`snet_hop`]). Message-level robot exchanges, the §5.2
-//! and §5.3 behaviours and the home sensor arrive with the rest of the simulator issue.
+//! radio (also inside the loop), and the S-Net robot of §5.1 ([`snet_hop`]), which also goes to
+//! points given in an s-clique's frame. Robots see an odometry pose estimate (with noise if
+//! asked) and measure ranges from their true pose; four on-board home sensors read a home
+//! beacon. Message-level robot exchanges and the §5.2/§5.3 behaviours are still to come.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -30,7 +32,7 @@
 //! Building a scenario in code, running it and reading the metrics:
 //!
 //! ```
-//! use snet_sim::scenario::{RadioSpec, RobotSpec, Scenario, SourceSpec, WorldSpec};
+//! use snet_sim::scenario::{EnergySpec, RadioSpec, RobotSpec, Scenario, SourceSpec, WorldSpec};
 //! use snet_sim::sim::Simulation;
 //!
 //! let scenario = Scenario {
@@ -53,13 +55,17 @@
 //!         behaviour: "to-source-onboard".into(),
 //!         count: 1,
 //!         params: Default::default(),
+//!         odometry_noise: 0.0,
 //!     }],
 //!     radio: RadioSpec::default(),
+//!     home: None,
+//!     energy: EnergySpec::default(),
 //! };
 //! assert!(scenario.validate().is_empty());
 //! let metrics = Simulation::new(&scenario)?.run()?;
 //! let m = metrics[0];
 //! assert!(m.success() && m.time < 5.0 && m.final_distance < 0.5, "{m:?}");
+//! assert_eq!(m.motion_energy, m.distance * 1.0); // the nominal 1 J/m
 //! # Ok::<(), snet_sim::sim::SimError>(())
 //! ```
 #![warn(missing_docs)]

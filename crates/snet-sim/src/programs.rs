@@ -401,6 +401,13 @@ impl FormationNet {
             !sent && self.radio.is_idle() && self.programs.values().all(|p| p.is_quiet(period + 1));
     }
 
+    /// The same network with its radio counting `joules` per bit sent.
+    #[must_use]
+    pub fn with_energy_per_bit(mut self, joules: f64) -> Self {
+        self.radio = self.radio.with_energy_per_bit(joules);
+        self
+    }
+
     /// Periods run so far.
     #[must_use]
     pub fn periods(&self) -> u64 {

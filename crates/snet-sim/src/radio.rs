@@ -12,7 +12,8 @@
 //! a failed CRC is a detected corruption (the message is discarded and the sender resends it
 //! next period, at most [`MAX_RESENDS`] times: with many receivers some reception of a long
 //! message is nearly always corrupted, and renewals carry the content again anyway), a message that decodes but differs from what was sent is an undetected one.
-//! Energy is counted as [`ENERGY_PER_BIT`] joules per bit sent.
+//! Energy is counted per bit sent ([`ENERGY_PER_BIT`] J unless the scenario's
+//! `energy.radio_per_bit` says otherwise).
 
 use crate::rng::{Purpose, stream};
 use crate::scenario::RadioSpec;
@@ -84,6 +85,7 @@ pub struct Radio {
     counters: BTreeMap<AgentId, RadioCounters>,
     /// Unused sending budget carried over while a message waits (bits).
     credit: BTreeMap<AgentId, u64>,
+    energy_per_bit: f64,
 }
 
 impl Radio {
@@ -98,7 +100,15 @@ impl Radio {
             rngs: BTreeMap::new(),
             counters: BTreeMap::new(),
             credit: BTreeMap::new(),
+            energy_per_bit: ENERGY_PER_BIT,
         }
+    }
+
+    /// The same radio counting `joules` per bit sent (default [`ENERGY_PER_BIT`]).
+    #[must_use]
+    pub fn with_energy_per_bit(mut self, joules: f64) -> Self {
+        self.energy_per_bit = joules;
+        self
     }
 
     /// Counters of one agent.
@@ -198,7 +208,7 @@ impl Radio {
                 let c = self.counters.entry(from).or_default();
                 c.sent += 1;
                 c.bits += bits;
-                c.energy += bits as f64 * ENERGY_PER_BIT;
+                c.energy += bits as f64 * self.energy_per_bit;
                 let mut detected = false;
                 grid.within(positions, &p, self.spec.range, &mut near);
                 for &to in &near {

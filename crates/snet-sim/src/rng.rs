@@ -19,6 +19,8 @@ pub enum Purpose {
     Layout,
     /// Random layouts of s-elements.
     SElementLayout,
+    /// Odometry noise.
+    Odometry,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

@@ -2,10 +2,12 @@
 //! (RunRobots for every robot with a behaviour), applies the primitives, steps the world and
 //! updates the metrics.
 //!
-//! Pose estimates: a robot's odometry estimate is kept equal to its true pose by this loop
-//! (perfect odometry); the S-Net robot localises itself in clique frames (§3.1.3) on top of it.
+//! Pose estimates: behaviours see a robot's odometry estimate, integrated from each step's true
+//! motion with the robot's `odometry_noise` (0: the estimate is the true pose); sensors and
+//! ranges ([`Senses`]) work from the true pose. The S-Net robot localises itself in clique
+//! frames (§3.1.3) on top of its odometry.
 
-use crate::behaviour::{Behaviour, GoTo, Observation, OnboardGradient};
+use crate::behaviour::{Behaviour, GoTo, Observation, OnboardGradient, Senses};
 use crate::events::{Event, EventKind, EventList, TimeCode};
 use crate::rng::{Purpose, stream};
 use crate::scenario::Scenario;
@@ -26,7 +28,7 @@ pub enum SimError {
     World(#[from] WorldError),
     /// A robot names a behaviour this build does not know.
     #[error(
-        "robots[{index}].behaviour: unknown behaviour {name:?} (known: to-source-onboard, go-to-source)"
+        "robots[{index}].behaviour: unknown behaviour {name:?} (known: to-source-onboard, to-source-snet, go-to-source, to-home-onboard, go-to-clique-point)"
     )]
     UnknownBehaviour {
         /// Index of the robot spec.
@@ -58,6 +60,8 @@ pub struct RobotMetrics {
     pub final_distance: f64,
     /// Contact onsets with obstacles, walls or robots.
     pub collisions: u64,
+    /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.
+    pub motion_energy: f64,
 }
 
 /// Success radius of the go-to-source tasks, m: a robot that ends within it of the source
@@ -73,8 +77,13 @@ impl RobotMetrics {
 }
 
 struct RobotState {
-    /// The true pose at the end of the last step (what the next step's behaviour sees).
+    /// The true pose at the end of the last step.
     pose: crate::world::TruePose,
+    /// The odometry estimate of it (what the behaviour sees).
+    estimate: crate::world::TruePose,
+    odometry_noise: f64,
+    odometry_rng: ChaCha8Rng,
+    ranging_rng: ChaCha8Rng,
     behaviour: Box<dyn Behaviour>,
     sensor: TemperatureSensor,
     offset: f64,
@@ -163,6 +172,37 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetV
     })
 }
 
+/// The odometry estimate after a step from true pose `a` to `b`: exact without noise; else
+/// the step's translation (in the robot frame at `a`) and rotation, each times `1 + σ·z`,
+/// integrated onto `est`.
+fn odometry(
+    est: crate::world::TruePose,
+    a: &crate::world::TruePose,
+    b: &crate::world::TruePose,
+    sigma: f64,
+    rng: &mut ChaCha8Rng,
+) -> crate::world::TruePose {
+    if sigma == 0.0 {
+        return *b;
+    }
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let (c, s) = (a.unit.x, a.unit.y);
+    let (fx, fy) = (c * dx + s * dy, -s * dx + c * dy);
+    let dtheta = crate::behaviour::heading_error(a.heading, b.heading);
+    let mut z = || -> f64 { rand::RngExt::sample(&mut *rng, rand_distr::StandardNormal) };
+    let k = 1.0 + sigma * z();
+    let (fx, fy) = (fx * k, fy * k);
+    let dtheta = dtheta * (1.0 + sigma * z());
+    let (ec, es) = (est.unit.x, est.unit.y);
+    let heading = crate::behaviour::heading_error(0.0, est.heading + dtheta);
+    crate::world::TruePose {
+        x: est.x + ec * fx - es * fy,
+        y: est.y + es * fx + ec * fy,
+        heading,
+        unit: snet_core::math::Vector::new(heading.cos(), heading.sin()),
+    }
+}
+
 /// One run of a scenario.
 pub struct Simulation {
     world: World,
@@ -175,6 +215,35 @@ pub struct Simulation {
     /// S-clique formation over the radio, when the scenario runs it in the loop.
     formation: Option<crate::programs::FormationNet>,
     period: f64,
+    /// The S-Net the S-Net robots use (and whose s-elements they range to).
+    view: Option<std::rc::Rc<crate::snet_hop::SNetView>>,
+    ranging_sigma: f64,
+    /// The home beacon as a one-source field.
+    home: Option<SourceField>,
+    motion_per_metre: f64,
+}
+
+/// A robot's [`Senses`]: ranges from its true position to the S-Net's s-elements.
+struct RobotSenses<'a> {
+    at: Point,
+    view: Option<&'a crate::snet_hop::SNetView>,
+    sigma: f64,
+    rng: &'a mut ChaCha8Rng,
+}
+
+impl Senses for RobotSenses<'_> {
+    fn range_to(&mut self, id: snet_core::ids::SElementId, max_range: f64) -> Option<f64> {
+        let q = self.view?.positions.get(&id)?;
+        let d = (q - self.at).norm();
+        if d >= max_range {
+            return None;
+        }
+        if self.sigma > 0.0 {
+            let z: f64 = rand::RngExt::sample(&mut *self.rng, rand_distr::StandardNormal);
+            return Some((d + self.sigma * z).max(0.0));
+        }
+        Some(d)
+    }
 }
 
 impl Simulation {
@@ -196,6 +265,8 @@ impl Simulation {
         let mut events = EventList::new();
         for (index, spec) in s.robots.iter().enumerate() {
             for _ in 0..spec.count {
+                let param =
+                    |name: &str, default: f64| spec.params.get(name).copied().unwrap_or(default);
                 let behaviour: Box<dyn Behaviour> = match spec.behaviour.as_str() {
                     "to-source-onboard" => {
                         let c = field
@@ -204,17 +275,33 @@ impl Simulation {
                             .map(Source::intensity)
                             .fold(0.0, f64::max);
                         Box::new(OnboardGradient {
-                            stop_temperature: 0.95 * c,
+                            stop_temperature: param("stop_temperature", 0.95 * c),
                         })
                     }
-                    "to-source-snet" => {
+                    "to-home-onboard" => {
+                        let h = s.home.map_or(0.0, |h| h.intensity);
+                        Box::new(crate::behaviour::ToHome {
+                            stop_level: param("stop_level", 0.95 * h),
+                        })
+                    }
+                    "to-source-snet" | "go-to-clique-point" => {
                         if view.is_none() {
                             view = Some(std::rc::Rc::new(
                                 snet_view(s, &field).ok_or(SimError::NoSElements(index))?,
                             ));
                         }
+                        let goal = if spec.behaviour == "to-source-snet" {
+                            crate::snet_hop::Goal::HottestSElement
+                        } else {
+                            crate::snet_hop::Goal::CliquePoint {
+                                origin: snet_core::ids::SElementId(param("origin", 0.0) as u16),
+                                point: Point::new(param("x", 0.0), param("y", 0.0)),
+                            }
+                        };
                         match &view {
-                            Some(v) => Box::new(crate::snet_hop::SNetHop::new(v.clone())),
+                            Some(v) => {
+                                Box::new(crate::snet_hop::SNetHop::with_goal(v.clone(), goal))
+                            }
                             None => return Err(SimError::NoSElements(index)),
                         }
                     }
@@ -225,7 +312,7 @@ impl Simulation {
                             .map_or(Point::origin(), Source::position);
                         Box::new(GoTo {
                             target,
-                            tolerance: 0.1,
+                            tolerance: param("tolerance", 0.1),
                         })
                     }
                     other => {
@@ -241,13 +328,19 @@ impl Simulation {
                     kind: EventKind::RunRobots,
                     time: TimeCode::EveryStep,
                 });
+                let origin = crate::world::TruePose {
+                    x: 0.0,
+                    y: 0.0,
+                    heading: 0.0,
+                    unit: snet_core::math::Vector::new(1.0, 0.0),
+                };
+                let agent = Some(AgentId::Robot(id));
                 robots.push(RobotState {
-                    pose: crate::world::TruePose {
-                        x: 0.0,
-                        y: 0.0,
-                        heading: 0.0,
-                        unit: snet_core::math::Vector::new(1.0, 0.0),
-                    },
+                    pose: origin,
+                    estimate: origin,
+                    odometry_noise: spec.odometry_noise,
+                    odometry_rng: stream(s.seed, agent, Purpose::Odometry),
+                    ranging_rng: stream(s.seed, agent, Purpose::Ranging),
                     behaviour,
                     sensor: TemperatureSensor {
                         mean: 0.0,
@@ -264,6 +357,7 @@ impl Simulation {
             let p = world.pose(i)?;
             r.last = Point::new(p.x, p.y);
             r.pose = p;
+            r.estimate = p;
         }
         let formation = match &s.selements {
             Some(spec) if spec.form_cliques_in_loop => {
@@ -273,12 +367,15 @@ impl Simulation {
                     kind: EventKind::RunSElements,
                     time: TimeCode::EveryStep,
                 });
-                Some(crate::programs::FormationNet::new(
-                    &positions,
-                    s.radio,
-                    spec.ranging_sigma,
-                    s.seed,
-                ))
+                Some(
+                    crate::programs::FormationNet::new(
+                        &positions,
+                        s.radio,
+                        spec.ranging_sigma,
+                        s.seed,
+                    )
+                    .with_energy_per_bit(s.energy.radio_per_bit),
+                )
             }
             _ => None,
         };
@@ -292,6 +389,16 @@ impl Simulation {
             limit: s.time_limit,
             formation,
             period: s.radio.period,
+            view,
+            ranging_sigma: s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma),
+            home: match s.home {
+                Some(h) => Some(SourceField::new(vec![Source::new(
+                    Point::new(h.position[0], h.position[1]),
+                    h.intensity,
+                )?])),
+                None => None,
+            },
+            motion_per_metre: s.energy.motion_per_metre,
         })
     }
 
@@ -340,15 +447,27 @@ impl Simulation {
             let centre = Point::new(pose.x, pose.y);
             let sensors = onboard_positions(&centre, pose.unit, r.offset);
             let onboard = sensors.map(|p| r.sensor.read(&self.field, &p, &mut r.rng));
+            let home = self
+                .home
+                .as_ref()
+                .map(|beacon| sensors.map(|p| r.sensor.read(beacon, &p, &mut r.rng)));
+            let est = r.estimate;
             let obs = Observation {
-                position: centre,
-                heading: pose.heading,
-                heading_unit: pose.unit,
+                position: Point::new(est.x, est.y),
+                heading: est.heading,
+                heading_unit: est.unit,
                 onboard,
+                home,
                 sensor_offset: r.offset,
                 time: t,
             };
-            let d = r.behaviour.decide(&obs);
+            let mut senses = RobotSenses {
+                at: centre,
+                view: self.view.as_deref(),
+                sigma: self.ranging_sigma,
+                rng: &mut r.ranging_rng,
+            };
+            let d = r.behaviour.decide(&obs, &mut senses);
             for p in d.primitives.iter() {
                 self.world.apply(i, p)?;
             }
@@ -364,6 +483,13 @@ impl Simulation {
             let now = Point::new(p.x, p.y);
             r.metrics.distance += (now - r.last).norm();
             r.last = now;
+            r.estimate = odometry(
+                r.estimate,
+                &r.pose,
+                &p,
+                r.odometry_noise,
+                &mut r.odometry_rng,
+            );
             r.pose = p;
         }
         Ok(())
@@ -384,6 +510,7 @@ impl Simulation {
             .map(|(i, r)| {
                 let mut m = r.metrics;
                 m.collisions = world.collisions(i).unwrap_or(0);
+                m.motion_energy = m.distance * self.motion_per_metre;
                 if !m.finished {
                     m.time = limit;
                 }
@@ -395,5 +522,56 @@ impl Simulation {
                 m
             })
             .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::TruePose;
+
+    fn pose(x: f64, heading: f64) -> TruePose {
+        TruePose {
+            x,
+            y: 0.0,
+            heading,
+            unit: snet_core::math::Vector::new(heading.cos(), heading.sin()),
+        }
+    }
+
+    /// Noisy odometry of 1000 straight 1 cm steps: unbiased, with the spread of
+    /// `σ · 1 cm · √1000`; without noise it is the true pose.
+    #[test]
+    fn odometry_noise_is_unbiased_with_the_expected_spread() {
+        let sigma = 0.05;
+        let mut rng = stream(4, None, Purpose::Odometry);
+        let trials = 400;
+        let xs: Vec<f64> = (0..trials)
+            .map(|_| {
+                let mut est = pose(0.0, 0.0);
+                for k in 0..1000 {
+                    let (a, b) = (
+                        pose(0.01 * f64::from(k), 0.0),
+                        pose(0.01 * f64::from(k + 1), 0.0),
+                    );
+                    est = odometry(est, &a, &b, sigma, &mut rng);
+                }
+                est.x
+            })
+            .collect();
+        let mean = xs.iter().sum::<f64>() / f64::from(trials);
+        let sd =
+            (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / f64::from(trials - 1)).sqrt();
+        let expected = sigma * 0.01 * 1000f64.sqrt();
+        assert!(
+            (mean - 10.0).abs() < 4.0 * expected / f64::from(trials).sqrt(),
+            "{mean}"
+        );
+        assert!((sd / expected - 1.0).abs() < 0.15, "{sd} vs {expected}");
+        let b = pose(0.3, 0.2);
+        assert_eq!(
+            odometry(pose(5.0, 1.0), &pose(0.0, 0.0), &b, 0.0, &mut rng),
+            b
+        );
     }
 }

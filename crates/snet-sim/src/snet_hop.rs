@@ -12,10 +12,16 @@
 //! the hottest of every clique it can hear (a local maximum of the s-elements' readings).
 //!
 //! The cliques come from `snet_core::clique::form_cliques` on the s-elements' measured ranges:
-//! the reference rule, which [`crate::programs`] reproduces as radio messages for rule 1. The
-//! robot's exchanges with the s-elements are modelled as direct reads of the clique data
-//! within radio range (the message-level version comes with the gradient service).
+//! the reference rule, which [`crate::programs`] reproduces as radio messages. Ranges come
+//! from the robot's true position through [`Senses`] (with the scenario's ranging noise); the
+//! robot's pose is its odometry estimate. The robot's exchanges with the s-elements (clique
+//! data, readings) are modelled as direct reads of the clique data within radio range (the
+//! message-level version comes with the gradient service).
+//!
+//! The same localisation drives [`Goal::CliquePoint`]: go to a point given in an s-clique's
+//! local frame (§4.1).
 
+use crate::behaviour::Senses;
 use snet_core::clique::CliqueSet;
 use snet_core::frames::{multilaterate, transform_from_two_points};
 use snet_core::ids::SElementId;
@@ -42,17 +48,15 @@ impl SNetView {
     /// Among the cliques that can fix the robot at `p` (three located members in radio range)
     /// and whose origin is at most two radio ranges away (one member relays the robot's
     /// messages to it), the one whose hottest member reads highest (ties: the nearer origin).
-    fn best_clique(&self, p: &Point) -> Option<usize> {
+    fn best_clique(&self, senses: &mut dyn Senses) -> Option<usize> {
         self.cliques
             .cliques()
             .iter()
             .enumerate()
             .filter(|(_, c)| c.frame.is_some())
             .filter_map(|(i, c)| {
-                let d = (self.positions.get(&c.origin)? - p).norm();
-                if d >= 2.0 * self.range || self.fix(i, p).is_none() {
-                    return None;
-                }
+                let d = senses.range_to(c.origin, 2.0 * self.range)?;
+                self.fix(i, senses)?;
                 let (id, _) = self.hottest(i)?;
                 Some((i, *self.readings.get(&id)?, d))
             })
@@ -60,22 +64,27 @@ impl SNetView {
             .map(|(i, _, _)| i)
     }
 
-    /// The robot's position in clique `k`'s frame from its ranges (true position `p`) to the
-    /// located members in radio range.
-    fn fix(&self, k: usize, p: &Point) -> Option<Point> {
+    /// The robot's position in clique `k`'s frame from its measured ranges to the located
+    /// members in radio range.
+    fn fix(&self, k: usize, senses: &mut dyn Senses) -> Option<Point> {
         let frame = self.cliques.cliques().get(k)?.frame.as_ref()?;
         let (anchors, d): (Vec<Point>, Vec<f64>) = frame
             .coordinates
             .iter()
-            .filter_map(|(id, q)| {
-                let r = (self.positions.get(id)? - p).norm();
-                (r < self.range).then_some((*q, r))
-            })
+            .filter_map(|(id, q)| Some((*q, senses.range_to(*id, self.range)?)))
             .unzip();
         if anchors.len() < 3 {
             return None;
         }
         multilaterate(&anchors, &d).ok().map(|f| f.position)
+    }
+
+    /// The index of the clique whose origin is `origin`.
+    fn clique_of(&self, origin: SElementId) -> Option<usize> {
+        self.cliques
+            .cliques()
+            .iter()
+            .position(|c| c.origin == origin && c.frame.is_some())
     }
 
     /// The hottest located member of clique `k` and its coordinates in that frame.
@@ -124,8 +133,8 @@ pub enum Phase {
     Go {
         /// The clique whose frame located it.
         k: usize,
-        /// The s-element.
-        target: SElementId,
+        /// The s-element (none when the goal is a clique point).
+        target: Option<SElementId>,
         /// Its position in the clique frame.
         q: Point,
         /// Its odometry position.
@@ -162,9 +171,25 @@ pub fn map_point(t: &(Pose, bool), p: Point) -> Point {
     t.0 * q
 }
 
-/// The S-Net hop behaviour (`to-source-snet`).
+/// What an S-Net robot is after.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Goal {
+    /// The hottest s-element it can reach, hop by hop (`to-source-snet`).
+    HottestSElement,
+    /// A point given in the local frame of the s-clique whose origin is `origin`
+    /// (`go-to-clique-point`).
+    CliquePoint {
+        /// The clique's origin s-element.
+        origin: SElementId,
+        /// The point in that clique's frame, m.
+        point: Point,
+    },
+}
+
+/// The S-Net hop behaviour (`to-source-snet`, `go-to-clique-point`).
 pub struct SNetHop {
     view: std::rc::Rc<SNetView>,
+    goal: Goal,
     phase: Phase,
     hops: u32,
 }
@@ -176,13 +201,36 @@ pub const MAX_HOPS: u32 = 60;
 pub const ARRIVAL_CHECK: f64 = 0.25;
 
 impl SNetHop {
-    /// A robot using `view`.
+    /// A robot using `view` to go to the hottest s-element.
     #[must_use]
     pub fn new(view: std::rc::Rc<SNetView>) -> Self {
+        Self::with_goal(view, Goal::HottestSElement)
+    }
+
+    /// A robot using `view` to reach `goal`.
+    #[must_use]
+    pub fn with_goal(view: std::rc::Rc<SNetView>, goal: Goal) -> Self {
         Self {
             view,
+            goal,
             phase: Phase::Start,
             hops: 0,
+        }
+    }
+
+    /// The clique to localise in from here, and the goal's point in its frame (with the
+    /// s-element it is, for the hottest-s-element goal).
+    fn choose(&self, senses: &mut dyn Senses) -> Option<usize> {
+        match self.goal {
+            Goal::HottestSElement => self.view.best_clique(senses),
+            Goal::CliquePoint { origin, .. } => self.view.clique_of(origin),
+        }
+    }
+
+    fn goal_in(&self, k: usize) -> Option<(Option<SElementId>, Point)> {
+        match self.goal {
+            Goal::HottestSElement => self.view.hottest(k).map(|(id, q)| (Some(id), q)),
+            Goal::CliquePoint { point, .. } => Some((None, point)),
         }
     }
 
@@ -211,7 +259,7 @@ fn drive() -> Decision {
 }
 
 impl Behaviour for SNetHop {
-    fn decide(&mut self, obs: &Observation) -> Decision {
+    fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         // Odometry is the pose estimate; ranges are measured from where the robot is.
         let odo = obs.position;
         loop {
@@ -222,9 +270,8 @@ impl Behaviour for SNetHop {
                 Phase::Start => {
                     self.hops += 1;
                     let fix = self
-                        .view
-                        .best_clique(&odo)
-                        .and_then(|k| Some((k, self.view.fix(k, &odo)?)));
+                        .choose(senses)
+                        .and_then(|k| Some((k, self.view.fix(k, senses)?)));
                     let Some((k, c)) = fix.filter(|_| self.hops <= MAX_HOPS) else {
                         self.phase = Phase::Lost;
                         continue;
@@ -236,7 +283,7 @@ impl Behaviour for SNetHop {
                     if (odo - fix.1).norm() < LEG {
                         return drive();
                     }
-                    let Some(c2) = self.view.fix(k, &odo) else {
+                    let Some(c2) = self.view.fix(k, senses) else {
                         self.phase = Phase::Lost;
                         continue;
                     };
@@ -276,9 +323,9 @@ impl Behaviour for SNetHop {
                     if (odo - from).norm() < LEG {
                         return drive();
                     }
-                    let target = self.view.fix(k, &odo).and_then(|c3| {
+                    let target = self.view.fix(k, senses).and_then(|c3| {
                         let t = clique_to_odometry([fixes[0], fixes[1], (c3, odo)])?;
-                        let (id, q) = self.view.hottest(k)?;
+                        let (id, q) = self.goal_in(k)?;
                         Some((id, q, map_point(&t, q)))
                     });
                     let Some((target, q, at)) = target else {
@@ -292,23 +339,28 @@ impl Behaviour for SNetHop {
                         target: at,
                         tolerance: 0.05,
                     };
-                    let d = go.decide(obs);
+                    let d = go.decide(obs, senses);
                     if !d.done {
                         return d;
                     }
                     // Check the arrival with a fix in the same frame: a wrong handedness or a
                     // poor fix shows here, and the robot localises again.
-                    let here = self.view.fix(k, &odo);
+                    let here = self.view.fix(k, senses);
                     if here.is_none_or(|p| (p - q).norm() > ARRIVAL_CHECK) {
                         self.phase = Phase::Start;
+                        continue;
+                    }
+                    if target.is_none() {
+                        // A clique point: reached.
+                        self.phase = Phase::Done;
                         continue;
                     }
                     // Arrived: done if this s-element is the hottest the robot can reach from here.
                     let best = self
                         .view
-                        .best_clique(&odo)
+                        .best_clique(senses)
                         .and_then(|k| self.view.hottest(k));
-                    self.phase = if best.is_some_and(|(id, _)| id == target) {
+                    self.phase = if best.is_some_and(|(id, _)| Some(id) == target) {
                         Phase::Done
                     } else {
                         Phase::Start

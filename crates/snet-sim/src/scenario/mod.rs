@@ -37,6 +37,15 @@
 //! heading = 0.0         # rad
 //! behaviour = "to-source-onboard"
 //! params = { stop_temperature = 95.0 }   # per behaviour: see behaviour_parameters
+//! odometry_noise = 0.0  # σ: each step's measured motion is the true one × (1 + σ·z)
+//!
+//! [home]                # optional: the beacon the on-board home sensors read
+//! position = [0.0, 0.0]
+//! intensity = 100.0
+//!
+//! [energy]              # nominal: §2.3 gives no figures
+//! motion_per_metre = 1.0   # J/m
+//! radio_per_bit = 1e-7     # J/bit
 //!
 //! [radio]
 //! range = 2.0
@@ -47,8 +56,8 @@ mod schema;
 mod validate;
 
 pub use schema::{
-    Obstacle, RadioSpec, RandomObstacles, RobotSpec, Scenario, SelementSpec, SourceSpec, WorldSpec,
-    behaviour_parameters,
+    EnergySpec, HomeSpec, Obstacle, RadioSpec, RandomObstacles, RobotSpec, Scenario, SelementSpec,
+    SourceSpec, WorldSpec, behaviour_parameters,
 };
 pub use validate::{ScenarioError, ScenarioIssue};
 

@@ -39,6 +39,57 @@ pub struct Scenario {
     /// The radio.
     #[serde(default)]
     pub radio: RadioSpec,
+    /// The robots' home beacon, sensed by their on-board home sensors (§5.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub home: Option<HomeSpec>,
+    /// The energy model of the metrics.
+    #[serde(default)]
+    pub energy: EnergySpec,
+}
+
+/// Home: a beacon whose signal the robots' four on-board home sensors read like temperature,
+/// `H/√(r² + 1)` (the form of eq. 2.1), with the robots' sensing noise.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HomeSpec {
+    /// Position, m.
+    pub position: [f64; 2],
+    /// Beacon strength `H` at home.
+    #[serde(default = "default_home_intensity")]
+    pub intensity: f64,
+}
+
+fn default_home_intensity() -> f64 {
+    100.0
+}
+
+/// Energy per unit of work (§2.3 names power requirements but gives no figures: the defaults
+/// are nominal).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnergySpec {
+    /// Motion, J per metre travelled.
+    #[serde(default = "default_motion_energy")]
+    pub motion_per_metre: f64,
+    /// Radio, J per bit sent.
+    #[serde(default = "default_radio_energy")]
+    pub radio_per_bit: f64,
+}
+
+fn default_motion_energy() -> f64 {
+    1.0
+}
+fn default_radio_energy() -> f64 {
+    1e-7
+}
+
+impl Default for EnergySpec {
+    fn default() -> Self {
+        Self {
+            motion_per_metre: default_motion_energy(),
+            radio_per_bit: default_radio_energy(),
+        }
+    }
 }
 
 fn default_time_step() -> f64 {
@@ -148,6 +199,14 @@ pub struct RobotSpec {
     /// Behaviour parameters by name (see [`behaviour_parameters`] for the known ones).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub params: BTreeMap<String, f64>,
+    /// Odometry noise σ: each step's measured translation and rotation are the true ones times
+    /// `1 + σ·z`, `z ~ N(0, 1)`; the behaviour sees the pose integrated from them (0: exact).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub odometry_noise: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// The parameters each built-in behaviour accepts, with their meaning; other behaviour names
@@ -160,6 +219,21 @@ pub fn behaviour_parameters(behaviour: &str) -> &'static [(&'static str, &'stati
             "mean reading at which the robot stops (default 0.95·C)",
         )],
         "go-to-source" => &[("tolerance", "arrival radius, m (default 0.1)")],
+        "to-home-onboard" => &[(
+            "stop_level",
+            "mean home-sensor reading at which the robot stops (default 0.95·H)",
+        )],
+        "go-to-clique-point" => &[
+            ("origin", "ID of the s-clique's origin s-element (required)"),
+            (
+                "x",
+                "x of the point in that clique's local frame, m (default 0)",
+            ),
+            (
+                "y",
+                "y of the point in that clique's local frame, m (default 0)",
+            ),
+        ],
         _ => &[],
     }
 }

@@ -172,8 +172,33 @@ impl Scenario {
                 );
             }
         }
+        if let Some(h) = &self.home {
+            if !(h.position.iter().all(|x| x.is_finite()) && inside(&h.position)) {
+                v.push("home.position", "lies outside the world".to_string());
+            }
+            v.positive("home.intensity", h.intensity);
+        }
+        v.non_negative("energy.motion_per_metre", self.energy.motion_per_metre);
+        v.non_negative("energy.radio_per_bit", self.energy.radio_per_bit);
         for (k, r) in self.robots.iter().enumerate() {
             let f = |name: &str| format!("robots[{k}].{name}");
+            v.non_negative(&f("odometry_noise"), r.odometry_noise);
+            if r.behaviour == "to-home-onboard" && self.home.is_none() {
+                v.push(
+                    &f("behaviour"),
+                    "to-home-onboard needs a [home] section".to_string(),
+                );
+            }
+            if r.behaviour == "go-to-clique-point" {
+                match r.params.get("origin") {
+                    None => v.push(&f("params.origin"), "is required".to_string()),
+                    Some(o) if !(o.fract() == 0.0 && (0.0..=65535.0).contains(o)) => v.push(
+                        &f("params.origin"),
+                        format!("{o} is no s-element ID (an integer 0–65535)"),
+                    ),
+                    Some(_) => {}
+                }
+            }
             v.positive(&f("radius"), r.radius);
             v.positive(&f("max_speed"), r.max_speed);
             v.positive(&f("max_turn_rate"), r.max_turn_rate);
@@ -202,7 +227,11 @@ impl Scenario {
                             }
                         ),
                     );
-                } else {
+                } else if matches!(name.as_str(), "x" | "y") {
+                    // Coordinates in a local frame: any finite value.
+                    v.finite(&field, *value);
+                } else if name != "origin" {
+                    // `origin` is checked with its behaviour above.
                     v.positive(&field, *value);
                 }
             }
