@@ -187,6 +187,11 @@ fn chunked_step_time(sim: &mut snet_sim::sim::Simulation, chunks: usize) -> Resu
 }
 
 fn world() -> Result<(), String> {
+    world_robots()?;
+    world_selements()
+}
+
+fn world_robots() -> Result<(), String> {
     for n in [1000usize, 10_000] {
         let chunks = if n >= 10_000 { 8 } else { 15 };
         let s = snet_benches::world::scenario(n);
@@ -198,6 +203,10 @@ fn world() -> Result<(), String> {
             t * 1e3
         ));
     }
+    Ok(())
+}
+
+fn world_selements() -> Result<(), String> {
     // With 10 s-elements per robot at a constant density (16-bit IDs: at most 65 536; the
     // N = 10 000 run has 6.5 per robot) forming s-cliques over the radio in the loop: the
     // formation phase, then the formed (silent) network.
@@ -239,7 +248,8 @@ fn world() -> Result<(), String> {
 fn main() -> ExitCode {
     note("snet peers: single thread");
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let want = |s: &str| args.is_empty() || args.iter().any(|a| a == s);
+    // No arguments: every section except the `world-robots` subset of `world`.
+    let want = |s: &str| (args.is_empty() && s != "world-robots") || args.iter().any(|a| a == s);
     let mut result = Ok(());
     for (name, f) in [
         ("trilat", trilat as fn() -> Result<(), String>),
@@ -248,6 +258,7 @@ fn main() -> ExitCode {
         ("fmm-accuracy", fmm_accuracy),
         ("rd", rd),
         ("world", world),
+        ("world-robots", world_robots),
     ] {
         if want(name) && result.is_ok() {
             result = f();

@@ -82,8 +82,10 @@ struct RobotState {
     /// The odometry estimate of it (what the behaviour sees).
     estimate: crate::world::TruePose,
     odometry_noise: f64,
-    odometry_rng: ChaCha8Rng,
-    ranging_rng: ChaCha8Rng,
+    /// Created only for noisy odometry / noisy ranging: a stream is ~300 bytes, and the hot
+    /// per-robot state should stay small for large crowds.
+    odometry_rng: Option<Box<ChaCha8Rng>>,
+    ranging_rng: Option<Box<ChaCha8Rng>>,
     behaviour: Box<dyn Behaviour>,
     sensor: TemperatureSensor,
     offset: f64,
@@ -228,7 +230,7 @@ struct RobotSenses<'a> {
     at: Point,
     view: Option<&'a crate::snet_hop::SNetView>,
     sigma: f64,
-    rng: &'a mut ChaCha8Rng,
+    rng: Option<&'a mut ChaCha8Rng>,
 }
 
 impl Senses for RobotSenses<'_> {
@@ -238,11 +240,13 @@ impl Senses for RobotSenses<'_> {
         if d >= max_range {
             return None;
         }
-        if self.sigma > 0.0 {
-            let z: f64 = rand::RngExt::sample(&mut *self.rng, rand_distr::StandardNormal);
-            return Some((d + self.sigma * z).max(0.0));
+        match self.rng.as_deref_mut() {
+            Some(rng) if self.sigma > 0.0 => {
+                let z: f64 = rand::RngExt::sample(rng, rand_distr::StandardNormal);
+                Some((d + self.sigma * z).max(0.0))
+            }
+            _ => Some(d),
         }
-        Some(d)
     }
 }
 
@@ -339,8 +343,13 @@ impl Simulation {
                     pose: origin,
                     estimate: origin,
                     odometry_noise: spec.odometry_noise,
-                    odometry_rng: stream(s.seed, agent, Purpose::Odometry),
-                    ranging_rng: stream(s.seed, agent, Purpose::Ranging),
+                    odometry_rng: (spec.odometry_noise > 0.0)
+                        .then(|| Box::new(stream(s.seed, agent, Purpose::Odometry))),
+                    ranging_rng: s
+                        .selements
+                        .as_ref()
+                        .is_some_and(|e| e.ranging_sigma > 0.0)
+                        .then(|| Box::new(stream(s.seed, agent, Purpose::Ranging))),
                     behaviour,
                     sensor: TemperatureSensor {
                         mean: 0.0,
@@ -465,7 +474,7 @@ impl Simulation {
                 at: centre,
                 view: self.view.as_deref(),
                 sigma: self.ranging_sigma,
-                rng: &mut r.ranging_rng,
+                rng: r.ranging_rng.as_deref_mut(),
             };
             let d = r.behaviour.decide(&obs, &mut senses);
             for p in d.primitives.iter() {
@@ -483,13 +492,11 @@ impl Simulation {
             let now = Point::new(p.x, p.y);
             r.metrics.distance += (now - r.last).norm();
             r.last = now;
-            r.estimate = odometry(
-                r.estimate,
-                &r.pose,
-                &p,
-                r.odometry_noise,
-                &mut r.odometry_rng,
-            );
+            if let Some(rng) = r.odometry_rng.as_deref_mut() {
+                r.estimate = odometry(r.estimate, &r.pose, &p, r.odometry_noise, rng);
+            } else {
+                r.estimate = p;
+            }
             r.pose = p;
         }
         Ok(())

@@ -65,7 +65,6 @@ pub struct TruePose {
 
 struct Robot {
     body: RigidBodyHandle,
-    collider: ColliderHandle,
     /// In contact with anything at the end of the last step.
     touching: bool,
     /// Contact onsets so far.
@@ -98,6 +97,9 @@ pub struct World {
     robots: Vec<Robot>,
     /// The fixed body that carries the obstacles and walls.
     ground: RigidBodyHandle,
+    /// Scratch of the contact pass, per robot.
+    touching: Vec<bool>,
+    deepest: Vec<f64>,
 }
 
 /// Penetration (m) beyond which a robot's end-of-step state is infeasible (§2.4) and rolled
@@ -160,14 +162,16 @@ impl World {
                         .ccd_enabled(spec.max_speed * s.time_step >= 0.5 * spec.radius)
                         .can_sleep(false),
                 );
-                let collider = colliders.insert_with_parent(
-                    ColliderBuilder::ball(spec.radius as f32).friction(0.0),
+                // user_data: robot index + 1 (0 marks obstacles and walls).
+                colliders.insert_with_parent(
+                    ColliderBuilder::ball(spec.radius as f32)
+                        .friction(0.0)
+                        .user_data(robots.len() as u128 + 1),
                     body,
                     &mut bodies,
                 );
                 robots.push(Robot {
                     body,
-                    collider,
                     touching: false,
                     collisions: 0,
                     rollbacks: 0,
@@ -200,6 +204,8 @@ impl World {
             params,
             robots,
             ground,
+            touching: Vec::new(),
+            deepest: Vec::new(),
         })
     }
 
@@ -256,34 +262,48 @@ impl World {
     /// [`PENETRATION_TOLERANCE`] in an obstacle or wall (rapier's own contact depths against
     /// fixed colliders) is put back at its pose at the end of its last feasible step, at rest.
     fn check_contacts(&mut self) {
-        for r in &mut self.robots {
-            let mut touching = false;
-            let mut deepest = 0.0f64;
-            for pair in self.narrow_phase.contact_pairs_with(r.collider) {
-                if !pair.has_any_active_contact() {
+        // One pass over the active contact pairs (cheaper than asking the contact graph robot
+        // by robot in large crowds).
+        let n = self.robots.len();
+        self.touching.clear();
+        self.touching.resize(n, false);
+        self.deepest.clear();
+        self.deepest.resize(n, 0.0);
+        let robot_of = |c: ColliderHandle| -> Option<usize> {
+            let data = self.colliders.get(c)?.user_data;
+            usize::try_from(data).ok()?.checked_sub(1)
+        };
+        let fixed =
+            |c: ColliderHandle| self.colliders.get(c).and_then(|c| c.parent()) == Some(self.ground);
+        for pair in self.narrow_phase.contact_pairs() {
+            if !pair.has_any_active_contact() {
+                continue;
+            }
+            for (me, other) in [
+                (pair.collider1, pair.collider2),
+                (pair.collider2, pair.collider1),
+            ] {
+                let Some(i) = robot_of(me).filter(|&i| i < n) else {
                     continue;
-                }
-                touching = true;
-                let other = if pair.collider1 == r.collider {
-                    pair.collider2
-                } else {
-                    pair.collider1
                 };
-                if self.colliders.get(other).and_then(|c| c.parent()) != Some(self.ground) {
-                    continue;
-                }
-                for m in pair.manifolds() {
-                    for p in &m.points {
-                        deepest = deepest.max(f64::from(-p.dist));
+                self.touching[i] = true;
+                if fixed(other) {
+                    for m in pair.manifolds() {
+                        for p in &m.points {
+                            self.deepest[i] = self.deepest[i].max(f64::from(-p.dist));
+                        }
                     }
                 }
             }
+        }
+        for (i, r) in self.robots.iter_mut().enumerate() {
+            let touching = self.touching[i];
             if touching && !r.touching {
                 r.collisions += 1;
             }
             r.touching = touching;
             let body = &mut self.bodies[r.body];
-            if deepest > PENETRATION_TOLERANCE {
+            if self.deepest[i] > PENETRATION_TOLERANCE {
                 let (t0, a0) = r.last_feasible;
                 body.set_translation(t0, true);
                 body.set_rotation(a0, true);
