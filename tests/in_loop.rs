@@ -41,7 +41,7 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
         .unwrap_or_else(|| panic!("formation runs in the loop"));
     let loud: Vec<_> = net
         .programs()
-        .values()
+        .iter()
         .filter(|p| !p.is_quiet(net.periods()))
         .map(|p| p.status())
         .collect();
@@ -59,18 +59,13 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
     while alone.periods() < net.periods() {
         alone.run_period();
     }
-    let statuses = |n: &FormationNet| {
-        n.programs()
-            .values()
-            .map(|p| p.status())
-            .collect::<Vec<_>>()
-    };
+    let statuses = |n: &FormationNet| n.programs().iter().map(|p| p.status()).collect::<Vec<_>>();
     assert_eq!(statuses(net), statuses(&alone));
     assert_eq!(net.radio().totals(), alone.radio().totals());
     assert!(alone.settled());
     let t = net.radio().totals();
     assert!((t.energy - t.bits as f64 * s.energy.radio_per_bit).abs() < 1e-9 * t.energy);
-    assert!(net.programs().values().filter(|p| p.is_origin()).count() >= 3);
+    assert!(net.programs().iter().filter(|p| p.is_origin()).count() >= 3);
     // Quiet: more steps send nothing more.
     for _ in 0..60 {
         sim.step().unwrap_or_else(|e| panic!("{e}"));

@@ -227,7 +227,7 @@ fn world_selements() -> Result<(), String> {
         }
         let formation = t0.elapsed().as_secs_f64();
         let net = sim.formation().ok_or("no formation")?;
-        let origins = net.programs().values().filter(|p| p.is_origin()).count();
+        let origins = net.programs().iter().filter(|p| p.is_origin()).count();
         let radio = net.radio().totals();
         let periods = net.periods();
         let t = chunked_step_time(&mut sim, chunks)?;

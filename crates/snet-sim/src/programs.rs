@@ -126,6 +126,12 @@ impl CliqueProgram {
         self.status
     }
 
+    /// The s-element this program runs on.
+    #[must_use]
+    pub fn id(&self) -> SElementId {
+        self.id
+    }
+
     /// Whether this s-element is an origin (by either rule).
     #[must_use]
     pub fn is_origin(&self) -> bool {
@@ -314,12 +320,13 @@ impl CliqueProgram {
 /// radio and the ranging noise, advanced one radio period at a time (by
 /// [`form_cliques_over_radio`] alone, or by the simulation loop).
 pub struct FormationNet {
-    programs: BTreeMap<SElementId, CliqueProgram>,
+    /// Programs, positions and ranging streams, all in ascending s-element ID order (the
+    /// radio's agent order, so a reception's receiver index is also the program's).
+    programs: Vec<CliqueProgram>,
     radio: Radio,
-    at: BTreeMap<SElementId, Point>,
     /// `(agent, position)` sorted by agent, as the radio wants them.
     agents: Vec<(AgentId, Point)>,
-    rngs: BTreeMap<SElementId, ChaCha8Rng>,
+    rngs: Vec<ChaCha8Rng>,
     ranging_sigma: f64,
     period: u64,
     quiescent: bool,
@@ -335,27 +342,22 @@ impl FormationNet {
         ranging_sigma: f64,
         seed: u64,
     ) -> Self {
-        let mut agents: Vec<(AgentId, Point)> = positions
-            .iter()
-            .map(|&(id, p)| (AgentId::SElement(id), p))
-            .collect();
-        agents.sort_by_key(|a| a.0);
+        let mut sorted = positions.to_vec();
+        sorted.sort_by_key(|a| a.0);
+        sorted.dedup_by_key(|a| a.0);
         Self {
-            programs: positions
+            programs: sorted
                 .iter()
-                .map(|&(id, _)| (id, CliqueProgram::new(id)))
+                .map(|&(id, _)| CliqueProgram::new(id))
                 .collect(),
             radio: Radio::new(spec, seed),
-            at: positions.iter().copied().collect(),
-            agents,
-            rngs: positions
+            agents: sorted
                 .iter()
-                .map(|&(id, _)| {
-                    (
-                        id,
-                        stream(seed, Some(AgentId::SElement(id)), Purpose::Ranging),
-                    )
-                })
+                .map(|&(id, p)| (AgentId::SElement(id), p))
+                .collect(),
+            rngs: sorted
+                .iter()
+                .map(|&(id, _)| stream(seed, Some(AgentId::SElement(id)), Purpose::Ranging))
                 .collect(),
             ranging_sigma,
             period: 0,
@@ -374,31 +376,41 @@ impl FormationNet {
         }
         let outbox: Vec<Message> = self
             .programs
-            .values_mut()
+            .iter_mut()
             .filter_map(|p| p.on_period(period))
             .collect();
         let sent = !outbox.is_empty();
+        // Receptions come grouped by sender: look each sender up once.
+        let mut sender: Option<(AgentId, Point)> = None;
         for r in self.radio.period(&self.agents, outbox) {
-            let (AgentId::SElement(to), AgentId::SElement(from)) = (r.to, r.message.sender())
-            else {
-                continue;
+            let from = r.message.sender();
+            let pf = match sender {
+                Some((a, p)) if a == from => p,
+                _ => {
+                    let Ok(k) = self.agents.binary_search_by_key(&from, |a| a.0) else {
+                        continue;
+                    };
+                    sender = Some(self.agents[k]);
+                    self.agents[k].1
+                }
             };
-            let (Some(pt), Some(pf)) = (self.at.get(&to), self.at.get(&from)) else {
+            let k = r.to_index;
+            let Some(&(_, pt)) = self.agents.get(k) else {
                 continue;
             };
             let mut d = (pt - pf).norm();
             if self.ranging_sigma > 0.0
-                && let Some(rng) = self.rngs.get_mut(&to)
+                && let Some(rng) = self.rngs.get_mut(k)
             {
                 let z: f64 = rng.sample(rand_distr::StandardNormal);
                 d = (d + self.ranging_sigma * z).max(1e-3);
             }
-            if let Some(p) = self.programs.get_mut(&to) {
+            if let Some(p) = self.programs.get_mut(k) {
                 p.on_receive(&r.message, d);
             }
         }
         self.quiescent =
-            !sent && self.radio.is_idle() && self.programs.values().all(|p| p.is_quiet(period + 1));
+            !sent && self.radio.is_idle() && self.programs.iter().all(|p| p.is_quiet(period + 1));
     }
 
     /// The same network with its radio counting `joules` per bit sent.
@@ -418,7 +430,7 @@ impl FormationNet {
     #[must_use]
     pub fn settled(&self) -> bool {
         self.programs
-            .values()
+            .iter()
             .all(|p| !matches!(p.status(), Status::Candidate | Status::Eligible))
     }
 
@@ -428,9 +440,9 @@ impl FormationNet {
         self.quiescent
     }
 
-    /// The programs, by s-element ID.
+    /// The programs, in ascending s-element ID order.
     #[must_use]
-    pub fn programs(&self) -> &BTreeMap<SElementId, CliqueProgram> {
+    pub fn programs(&self) -> &[CliqueProgram] {
         &self.programs
     }
 
@@ -471,7 +483,7 @@ pub fn form_cliques_over_radio(
     FormationRun {
         periods: net.periods(),
         radio: net.radio.totals(),
-        programs: net.programs,
+        programs: net.programs.into_iter().map(|p| (p.id, p)).collect(),
     }
 }
 

@@ -22,7 +22,8 @@ use rand_chacha::ChaCha8Rng;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
 use snet_core::protocol::{Message, decode, encode};
-use std::collections::{BTreeMap, VecDeque};
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
+use std::rc::Rc;
 
 /// Messages an agent keeps waiting when its bandwidth is used up.
 pub const QUEUE_LIMIT: usize = 4;
@@ -72,20 +73,34 @@ impl RadioCounters {
 pub struct Reception {
     /// Receiver.
     pub to: AgentId,
-    /// The message as decoded (its sender is in it).
-    pub message: Message,
+    /// The receiver's index in the `positions` given to [`Radio::period`].
+    pub to_index: usize,
+    /// The message as decoded (its sender is in it); shared between the receivers of one
+    /// clean transmission.
+    pub message: Rc<Message>,
 }
 
 /// The radio of one run.
 pub struct Radio {
     spec: RadioSpec,
     seed: u64,
-    queues: BTreeMap<AgentId, VecDeque<(Vec<u8>, Message, u8)>>,
-    rngs: BTreeMap<AgentId, ChaCha8Rng>,
-    counters: BTreeMap<AgentId, RadioCounters>,
-    /// Unused sending budget carried over while a message waits (bits).
-    credit: BTreeMap<AgentId, u64>,
+    /// Per agent that ever used the radio: one lookup per sender and period.
+    agents: BTreeMap<AgentId, AgentRadio>,
+    /// Agents with messages waiting.
+    pending: BTreeSet<AgentId>,
     energy_per_bit: f64,
+}
+
+/// One agent's side of the radio.
+#[derive(Default)]
+struct AgentRadio {
+    /// Encoded bytes, the message, and how often it was resent.
+    queue: VecDeque<(Vec<u8>, Rc<Message>, u8)>,
+    /// Loss and bit-error draws, created on first send.
+    rng: Option<ChaCha8Rng>,
+    counters: RadioCounters,
+    /// Unused sending budget carried over while a message waits (bits).
+    credit: u64,
 }
 
 impl Radio {
@@ -96,10 +111,8 @@ impl Radio {
         Self {
             spec,
             seed,
-            queues: BTreeMap::new(),
-            rngs: BTreeMap::new(),
-            counters: BTreeMap::new(),
-            credit: BTreeMap::new(),
+            agents: BTreeMap::new(),
+            pending: BTreeSet::new(),
             energy_per_bit: ENERGY_PER_BIT,
         }
     }
@@ -114,21 +127,24 @@ impl Radio {
     /// Counters of one agent.
     #[must_use]
     pub fn counters(&self, agent: AgentId) -> RadioCounters {
-        self.counters.get(&agent).copied().unwrap_or_default()
+        self.agents
+            .get(&agent)
+            .map(|a| a.counters)
+            .unwrap_or_default()
     }
 
     /// Nothing waits to be sent.
     #[must_use]
     pub fn is_idle(&self) -> bool {
-        self.queues.is_empty()
+        self.pending.is_empty()
     }
 
     /// Counters summed over all agents.
     #[must_use]
     pub fn totals(&self) -> RadioCounters {
         let mut t = RadioCounters::default();
-        for c in self.counters.values() {
-            t.add(c);
+        for a in self.agents.values() {
+            t.add(&a.counters);
         }
         t
     }
@@ -145,15 +161,16 @@ impl Radio {
         for m in outbox {
             let from = m.sender();
             let Ok(bytes) = encode(&m) else { continue };
-            let q = self.queues.entry(from).or_default();
-            q.push_back((bytes, m, 0));
-            while q.len() > QUEUE_LIMIT {
-                q.pop_front();
-                self.counters.entry(from).or_default().dropped += 1;
+            let a = self.agents.entry(from).or_default();
+            a.queue.push_back((bytes, Rc::new(m), 0));
+            while a.queue.len() > QUEUE_LIMIT {
+                a.queue.pop_front();
+                a.counters.dropped += 1;
             }
+            self.pending.insert(from);
         }
         let mut out = Vec::new();
-        if self.queues.is_empty() {
+        if self.pending.is_empty() {
             return out;
         }
         let sorted = positions.windows(2).all(|w| w[0].0 < w[1].0);
@@ -178,64 +195,69 @@ impl Radio {
         };
         let grid = Grid::new(positions, self.spec.range);
         let budget = (self.spec.bandwidth * self.spec.period).floor() as u64;
-        let senders: Vec<AgentId> = self.queues.keys().copied().collect();
+        let senders: Vec<AgentId> = self.pending.iter().copied().collect();
         let mut near = Vec::new();
+        let (spec, seed, energy_per_bit) = (self.spec, self.seed, self.energy_per_bit);
         for from in senders {
             let Some(p) = locate(from) else {
                 continue;
             };
+            let Some(a) = self.agents.get_mut(&from) else {
+                continue;
+            };
             // Budget this period plus what was saved while a long message waited: a message
             // longer than one period's budget goes out once enough has accumulated.
-            let mut avail = budget + self.credit.get(&from).copied().unwrap_or(0);
+            let mut avail = budget + a.credit;
             let mut resend = Vec::new();
-            while let Some(q) = self.queues.get_mut(&from) {
-                let Some((bytes, _, _)) = q.front() else {
-                    break;
-                };
+            while let Some((bytes, _, _)) = a.queue.front() {
                 let bits = 8 * bytes.len() as u64;
                 if bits > avail {
                     break;
                 }
-                let Some((bytes, sent, tries)) = q.pop_front() else {
+                let Some((bytes, sent, tries)) = a.queue.pop_front() else {
                     break;
                 };
                 avail -= bits;
-                let seed = self.seed;
-                let rng = self
-                    .rngs
-                    .entry(from)
-                    .or_insert_with(|| stream(seed, Some(from), Purpose::Radio));
-                let c = self.counters.entry(from).or_default();
+                let rng = a
+                    .rng
+                    .get_or_insert_with(|| stream(seed, Some(from), Purpose::Radio));
+                let c = &mut a.counters;
                 c.sent += 1;
                 c.bits += bits;
-                c.energy += bits as f64 * self.energy_per_bit;
+                c.energy += bits as f64 * energy_per_bit;
                 let mut detected = false;
-                grid.within(positions, &p, self.spec.range, &mut near);
-                for &to in &near {
+                grid.within(positions, &p, spec.range, &mut near);
+                for &k in &near {
+                    let to = positions[k].0;
                     if to == from {
                         continue;
                     }
-                    if self.spec.loss > 0.0 && rng.random::<f64>() < self.spec.loss {
+                    if spec.loss > 0.0 && rng.random::<f64>() < spec.loss {
                         c.lost += 1;
                         continue;
                     }
-                    let Some(rx) = flip_bits(&bytes, self.spec.bit_error_rate, rng) else {
+                    let Some(rx) = flip_bits(&bytes, spec.bit_error_rate, rng) else {
                         // No bit flipped: the receiver decodes exactly what was sent.
                         c.delivered += 1;
                         out.push(Reception {
                             to,
-                            message: sent.clone(),
+                            to_index: k,
+                            message: Rc::clone(&sent),
                         });
                         continue;
                     };
                     match decode(&rx) {
-                        Ok(m) if m == sent => {
-                            c.delivered += 1;
-                            out.push(Reception { to, message: m });
-                        }
                         Ok(m) => {
-                            c.corrupted_undetected += 1;
-                            out.push(Reception { to, message: m });
+                            if m == *sent {
+                                c.delivered += 1;
+                            } else {
+                                c.corrupted_undetected += 1;
+                            }
+                            out.push(Reception {
+                                to,
+                                to_index: k,
+                                message: Rc::new(m),
+                            });
                         }
                         Err(_) => {
                             c.corrupted_detected += 1;
@@ -247,33 +269,24 @@ impl Radio {
                     resend.push((bytes, sent, tries + 1));
                 }
             }
+            // Detected corruptions are resent next period, ahead of newer messages.
+            for r in resend.into_iter().rev() {
+                a.queue.push_front(r);
+            }
+            while a.queue.len() > QUEUE_LIMIT {
+                a.queue.pop_back();
+                a.counters.dropped += 1;
+            }
             // Credit carries over only while something waits, and never beyond one budget plus
             // the longest waiting message (so an idle agent cannot save up a burst).
-            let waiting = self
-                .queues
-                .get(&from)
-                .and_then(|q| q.front())
-                .map(|(b, _, _)| 8 * b.len() as u64);
-            match waiting {
-                Some(bits) => {
-                    self.credit.insert(from, avail.min(bits.max(budget)));
-                }
+            match a.queue.front().map(|(b, _, _)| 8 * b.len() as u64) {
+                Some(bits) => a.credit = avail.min(bits.max(budget)),
                 None => {
-                    self.credit.remove(&from);
-                }
-            }
-            // Detected corruptions are resent next period, ahead of newer messages.
-            if let Some(q) = self.queues.get_mut(&from) {
-                for r in resend.into_iter().rev() {
-                    q.push_front(r);
-                }
-                while q.len() > QUEUE_LIMIT {
-                    q.pop_back();
-                    self.counters.entry(from).or_default().dropped += 1;
+                    a.credit = 0;
+                    self.pending.remove(&from);
                 }
             }
         }
-        self.queues.retain(|_, q| !q.is_empty());
         out
     }
 }
@@ -332,14 +345,8 @@ impl Grid {
         Self { cells }
     }
 
-    /// Agents strictly within `range` of `p`, in position order, into `out`.
-    fn within(
-        &self,
-        positions: &[(AgentId, Point)],
-        p: &Point,
-        range: f64,
-        out: &mut Vec<AgentId>,
-    ) {
+    /// Indices of the agents strictly within `range` of `p`, ascending, into `out`.
+    fn within(&self, positions: &[(AgentId, Point)], p: &Point, range: f64, out: &mut Vec<usize>) {
         let (cx, cy) = Self::key(p, range);
         let mut idx = Vec::new();
         for dx in -1..=1 {
@@ -355,7 +362,7 @@ impl Grid {
         }
         idx.sort_unstable();
         out.clear();
-        out.extend(idx.into_iter().map(|i| positions[i].0));
+        out.extend(idx);
     }
 }
 
@@ -507,7 +514,7 @@ mod tests {
         );
         let rx = radio.period(&pos, vec![]);
         assert_eq!(rx.len(), 1, "sent with two periods' budget");
-        assert_eq!(rx[0].message, m);
+        assert_eq!(*rx[0].message, m);
         assert_eq!(radio.totals().sent, 1);
     }
 
