@@ -12,9 +12,7 @@ use snet_core::math::{Point, Vector};
 pub struct Observation {
     /// The robot's pose estimate: position (world frame, m)…
     pub position: Point,
-    /// …and heading (rad)…
-    pub heading: f64,
-    /// …also as the unit vector `(cos, sin)` of the heading (no trigonometry needed to use it).
+    /// …and heading as the unit vector `(cos θ, sin θ)` ([`Observation::heading`] gives θ).
     pub heading_unit: Vector,
     /// Readings of the four on-board temperature sensors `[+x, +y, −x, −y]`.
     pub onboard: [f64; 4],
@@ -52,6 +50,14 @@ impl Primitives {
     /// The primitives in order.
     pub fn iter(&self) -> impl Iterator<Item = Primitive> + '_ {
         self.items.iter().flatten().copied()
+    }
+}
+
+impl Observation {
+    /// The estimated heading θ, rad, in (−π, π].
+    #[must_use]
+    pub fn heading(&self) -> f64 {
+        self.heading_unit.y.atan2(self.heading_unit.x)
     }
 }
 

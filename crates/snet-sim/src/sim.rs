@@ -78,9 +78,9 @@ impl RobotMetrics {
 
 struct RobotState {
     /// The true pose at the end of the last step.
-    pose: crate::world::TruePose,
+    pose: crate::world::Place,
     /// The odometry estimate of it (what the behaviour sees).
-    estimate: crate::world::TruePose,
+    estimate: crate::world::Place,
     odometry_noise: f64,
     /// Created only for noisy odometry / noisy ranging: a stream is ~300 bytes, and the hot
     /// per-robot state should stay small for large crowds.
@@ -178,29 +178,28 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetV
 /// the step's translation (in the robot frame at `a`) and rotation, each times `1 + σ·z`,
 /// integrated onto `est`.
 fn odometry(
-    est: crate::world::TruePose,
-    a: &crate::world::TruePose,
-    b: &crate::world::TruePose,
+    est: crate::world::Place,
+    a: &crate::world::Place,
+    b: &crate::world::Place,
     sigma: f64,
     rng: &mut ChaCha8Rng,
-) -> crate::world::TruePose {
+) -> crate::world::Place {
     if sigma == 0.0 {
         return *b;
     }
     let (dx, dy) = (b.x - a.x, b.y - a.y);
     let (c, s) = (a.unit.x, a.unit.y);
     let (fx, fy) = (c * dx + s * dy, -s * dx + c * dy);
-    let dtheta = crate::behaviour::heading_error(a.heading, b.heading);
+    // The step's rotation from the two unit vectors: atan2(a × b, a · b).
+    let dtheta = (c * b.unit.y - s * b.unit.x).atan2(c * b.unit.x + s * b.unit.y);
     let mut z = || -> f64 { rand::RngExt::sample(&mut *rng, rand_distr::StandardNormal) };
     let k = 1.0 + sigma * z();
     let (fx, fy) = (fx * k, fy * k);
-    let dtheta = dtheta * (1.0 + sigma * z());
+    let heading = est.heading() + dtheta * (1.0 + sigma * z());
     let (ec, es) = (est.unit.x, est.unit.y);
-    let heading = crate::behaviour::heading_error(0.0, est.heading + dtheta);
-    crate::world::TruePose {
+    crate::world::Place {
         x: est.x + ec * fx - es * fy,
         y: est.y + es * fx + ec * fy,
-        heading,
         unit: snet_core::math::Vector::new(heading.cos(), heading.sin()),
     }
 }
@@ -332,10 +331,9 @@ impl Simulation {
                     kind: EventKind::RunRobots,
                     time: TimeCode::EveryStep,
                 });
-                let origin = crate::world::TruePose {
+                let origin = crate::world::Place {
                     x: 0.0,
                     y: 0.0,
-                    heading: 0.0,
                     unit: snet_core::math::Vector::new(1.0, 0.0),
                 };
                 let agent = Some(AgentId::Robot(id));
@@ -363,7 +361,7 @@ impl Simulation {
             }
         }
         for (i, r) in robots.iter_mut().enumerate() {
-            let p = world.pose(i)?;
+            let p = world.place(i)?;
             r.last = Point::new(p.x, p.y);
             r.pose = p;
             r.estimate = p;
@@ -463,7 +461,6 @@ impl Simulation {
             let est = r.estimate;
             let obs = Observation {
                 position: Point::new(est.x, est.y),
-                heading: est.heading,
                 heading_unit: est.unit,
                 onboard,
                 home,
@@ -488,7 +485,7 @@ impl Simulation {
         self.world.step();
         self.step += 1;
         for (i, r) in self.robots.iter_mut().enumerate() {
-            let p = self.world.pose(i)?;
+            let p = self.world.place(i)?;
             let now = Point::new(p.x, p.y);
             r.metrics.distance += (now - r.last).norm();
             r.last = now;
@@ -535,13 +532,12 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::TruePose;
+    use crate::world::Place;
 
-    fn pose(x: f64, heading: f64) -> TruePose {
-        TruePose {
+    fn pose(x: f64, heading: f64) -> Place {
+        Place {
             x,
             y: 0.0,
-            heading,
             unit: snet_core::math::Vector::new(heading.cos(), heading.sin()),
         }
     }

@@ -287,7 +287,7 @@ impl Behaviour for SNetHop {
                         self.phase = Phase::Lost;
                         continue;
                     };
-                    let heading = obs.heading + std::f64::consts::FRAC_PI_2;
+                    let heading = obs.heading() + std::f64::consts::FRAC_PI_2;
                     self.phase = Phase::Turn {
                         k,
                         fixes: [fix, (c2, odo)],
@@ -302,7 +302,7 @@ impl Behaviour for SNetHop {
                     };
                 }
                 Phase::Turn { k, fixes, heading } => {
-                    let e = crate::behaviour::heading_error(obs.heading, heading);
+                    let e = crate::behaviour::heading_error(obs.heading(), heading);
                     if e > 0.03 {
                         return Decision {
                             primitives: Primitives::of([

@@ -63,6 +63,25 @@ pub struct TruePose {
     pub unit: snet_core::math::Vector,
 }
 
+/// A position and a unit heading vector `(cos θ, sin θ)`, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Place {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// `(cos θ, sin θ)`.
+    pub unit: snet_core::math::Vector,
+}
+
+impl Place {
+    /// The heading θ, rad, in (−π, π].
+    #[must_use]
+    pub fn heading(&self) -> f64 {
+        self.unit.y.atan2(self.unit.x)
+    }
+}
+
 struct Robot {
     body: RigidBodyHandle,
     /// In contact with anything at the end of the last step.
@@ -351,6 +370,19 @@ impl World {
         Ok(qp
             .cast_ray(&ray, max_range as f32, true)
             .map(|(_, toi)| f64::from(toi)))
+    }
+
+    /// Robot `i`'s true position and unit heading vector (world frame): the pose without the
+    /// `atan2` of [`Self::pose`]'s heading.
+    pub fn place(&self, i: usize) -> Result<Place, WorldError> {
+        let r = self.robots.get(i).ok_or(WorldError::NoRobot(i))?;
+        let b = &self.bodies[r.body];
+        let (t, rot) = (b.translation(), b.rotation());
+        Ok(Place {
+            x: f64::from(t.x),
+            y: f64::from(t.y),
+            unit: snet_core::math::Vector::new(f64::from(rot.cos()), f64::from(rot.sin())),
+        })
     }
 
     /// Robot `i`'s true pose (world frame).
