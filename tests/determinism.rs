@@ -8,9 +8,11 @@ use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
 use std::path::Path;
 
-/// Pinned on 2026-12-13 (x86_64, rustc 1.95, rapier2d 0.36.1 with enhanced-determinism).
+/// Pinned on 2026-12-13 (x86_64, rustc 1.95, rapier2d 0.36.1 with enhanced-determinism);
+/// re-pinned the same day when the per-agent streams moved from ChaCha8 to PCG-64 MCG (other
+/// noise draws; was 0x4b4f_9cc0_9ee1_95d4).
 const GOLDEN_SIZE: usize = 300 * 24;
-const GOLDEN_DIGEST: u64 = 0x4b4f_9cc0_9ee1_95d4;
+const GOLDEN_DIGEST: u64 = 0xbbda_4786_90ba_0124;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {

@@ -22,10 +22,10 @@
 //! delay the election but do not stall it. The phases follow a fixed schedule of periods.
 
 use crate::radio::{Radio, RadioCounters};
+use crate::rng::AgentRng;
 use crate::rng::{Purpose, stream};
 use crate::scenario::RadioSpec;
 use rand::RngExt;
-use rand_chacha::ChaCha8Rng;
 use snet_core::clique::{CliqueFrame, RangeTable, clique_frame};
 use snet_core::ids::{AgentId, SElementId};
 use snet_core::math::Point;
@@ -326,7 +326,7 @@ pub struct FormationNet {
     radio: Radio,
     /// `(agent, position)` sorted by agent, as the radio wants them.
     agents: Vec<(AgentId, Point)>,
-    rngs: Vec<ChaCha8Rng>,
+    rngs: Vec<AgentRng>,
     ranging_sigma: f64,
     period: u64,
     quiescent: bool,
@@ -494,7 +494,7 @@ mod tests {
     use snet_core::clique::{Election, form_cliques};
 
     fn layout(n: u16, side: f64, seed: u64) -> Vec<(SElementId, Point)> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut rng = AgentRng::seed_from_u64(seed);
         (0..n)
             .map(|i| {
                 (
@@ -525,7 +525,7 @@ mod tests {
         for seed in 0..6u64 {
             let pos = layout(150, 10.0, seed);
             let range = 2.0;
-            let mut rng = ChaCha8Rng::seed_from_u64(0);
+            let mut rng = AgentRng::seed_from_u64(0);
             let exact = RangeTable::measure(&pos, range, 0.0, &mut rng).expect("valid");
             let mut table = RangeTable::new(pos.iter().map(|p| p.0)).expect("valid");
             for (a, _) in &pos {

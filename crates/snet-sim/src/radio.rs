@@ -15,10 +15,10 @@
 //! Energy is counted per bit sent ([`ENERGY_PER_BIT`] J unless the scenario's
 //! `energy.radio_per_bit` says otherwise).
 
+use crate::rng::AgentRng;
 use crate::rng::{Purpose, stream};
 use crate::scenario::RadioSpec;
 use rand::RngExt;
-use rand_chacha::ChaCha8Rng;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
 use snet_core::protocol::{Message, decode, encode};
@@ -97,7 +97,7 @@ struct AgentRadio {
     /// Encoded bytes, the message, and how often it was resent.
     queue: VecDeque<(Vec<u8>, Rc<Message>, u8)>,
     /// Loss and bit-error draws, created on first send.
-    rng: Option<ChaCha8Rng>,
+    rng: Option<AgentRng>,
     counters: RadioCounters,
     /// Unused sending budget carried over while a message waits (bits).
     credit: u64,
@@ -294,7 +294,7 @@ impl Radio {
 /// The received copy of `bytes` when at least one bit flipped, each independently with
 /// probability `ber`; `None` when none did. The gaps between flips are drawn directly
 /// (geometric, `⌊ln U / ln(1 − ber)⌋`), so a clean message costs one draw, not one per bit.
-fn flip_bits(bytes: &[u8], ber: f64, rng: &mut ChaCha8Rng) -> Option<Vec<u8>> {
+fn flip_bits(bytes: &[u8], ber: f64, rng: &mut AgentRng) -> Option<Vec<u8>> {
     if ber <= 0.0 {
         return None;
     }
@@ -384,7 +384,7 @@ mod tests {
     }
 
     fn layout(n: u16, seed: u64) -> Vec<(AgentId, Point)> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut rng = AgentRng::seed_from_u64(seed);
         (0..n)
             .map(|i| {
                 (

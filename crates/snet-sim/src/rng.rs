@@ -1,9 +1,14 @@
 //! Per-agent random streams (determinism, `shared/design.md` §4): every agent and purpose gets
-//! its own ChaCha8 stream seeded from a hash of `(run seed, agent, purpose)`, so adding an
+//! its own stream ([`AgentRng`]) seeded from a hash of `(run seed, agent, purpose)`, so adding an
 //! agent or a draw in one place never shifts the numbers another agent sees.
 
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use rand_pcg::Pcg64Mcg;
+
+/// The generator of every per-agent stream: PCG-64 MCG, 16 bytes of state (a simulation keeps
+/// several streams per robot and touches them every step, so small state matters for large
+/// crowds; statistical quality is ample for sensing, radio and layout noise).
+pub type AgentRng = Pcg64Mcg;
 use snet_core::ids::AgentId;
 
 /// What a stream is used for.
@@ -34,14 +39,14 @@ fn mix(mut z: u64) -> u64 {
 /// The stream of `agent` for `purpose` in the run with seed `seed` (`None`: the run itself,
 /// e.g. for layouts).
 #[must_use]
-pub fn stream(seed: u64, agent: Option<AgentId>, purpose: Purpose) -> ChaCha8Rng {
+pub fn stream(seed: u64, agent: Option<AgentId>, purpose: Purpose) -> AgentRng {
     let (kind, id) = match agent {
         None => (0u64, 0u64),
         Some(AgentId::Robot(r)) => (1, u64::from(r.0)),
         Some(AgentId::SElement(s)) => (2, u64::from(s.0)),
     };
     let h = mix(mix(mix(mix(seed) ^ kind) ^ id) ^ purpose as u64);
-    ChaCha8Rng::seed_from_u64(h)
+    AgentRng::seed_from_u64(h)
 }
 
 #[cfg(test)]
@@ -54,7 +59,7 @@ mod tests {
     fn streams_are_reproducible_and_distinct() {
         let r = Some(AgentId::Robot(RobotId(3)));
         let s = Some(AgentId::SElement(SElementId(3)));
-        let draw = |mut g: ChaCha8Rng| (0..4).map(|_| g.random::<u64>()).collect::<Vec<_>>();
+        let draw = |mut g: AgentRng| (0..4).map(|_| g.random::<u64>()).collect::<Vec<_>>();
         assert_eq!(
             draw(stream(7, r, Purpose::Sensing)),
             draw(stream(7, r, Purpose::Sensing))

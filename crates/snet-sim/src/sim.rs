@@ -9,11 +9,11 @@
 
 use crate::behaviour::{Behaviour, GoTo, Observation, OnboardGradient, Senses};
 use crate::events::{Event, EventKind, EventList, TimeCode};
+use crate::rng::AgentRng;
 use crate::rng::{Purpose, stream};
 use crate::scenario::Scenario;
 use crate::sensors::{TemperatureSensor, onboard_positions};
 use crate::world::{World, WorldError};
-use rand_chacha::ChaCha8Rng;
 use snet_core::field::{Source, SourceField};
 use snet_core::ids::{AgentId, RobotId};
 use snet_core::math::Point;
@@ -84,12 +84,12 @@ struct RobotState {
     odometry_noise: f64,
     /// Created only for noisy odometry / noisy ranging: a stream is ~300 bytes, and the hot
     /// per-robot state should stay small for large crowds.
-    odometry_rng: Option<Box<ChaCha8Rng>>,
-    ranging_rng: Option<Box<ChaCha8Rng>>,
+    odometry_rng: Option<Box<AgentRng>>,
+    ranging_rng: Option<Box<AgentRng>>,
     behaviour: Box<dyn Behaviour>,
     sensor: TemperatureSensor,
     offset: f64,
-    rng: ChaCha8Rng,
+    rng: AgentRng,
     metrics: RobotMetrics,
     last: Point,
 }
@@ -182,7 +182,7 @@ fn odometry(
     a: &crate::world::Place,
     b: &crate::world::Place,
     sigma: f64,
-    rng: &mut ChaCha8Rng,
+    rng: &mut AgentRng,
 ) -> crate::world::Place {
     if sigma == 0.0 {
         return *b;
@@ -229,7 +229,7 @@ struct RobotSenses<'a> {
     at: Point,
     view: Option<&'a crate::snet_hop::SNetView>,
     sigma: f64,
-    rng: Option<&'a mut ChaCha8Rng>,
+    rng: Option<&'a mut AgentRng>,
 }
 
 impl Senses for RobotSenses<'_> {
