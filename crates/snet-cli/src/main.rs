@@ -1,14 +1,94 @@
 //! `snet`, the command line of the S-Net toolkit.
 //!
-//! No command is implemented yet: running a scenario, sweeps and `snet reproduce` arrive with
-//! the CLI issue. Until then the binary says so and exits with status 2.
+//! - `snet run <scenario.toml> [--seeds A..B] [--out DIR]`: runs a scenario for each seed and
+//!   writes one row per robot and seed to `DIR/<name>.csv` (and prints it).
+//! - `snet reproduce [--seeds N] [--out DIR]`: the thesis experiments this build can run (§5.1
+//!   both ways, without and with noise variance 10), over seeds `1..=N`; per-run rows in
+//!   `DIR/thesis-5.1.csv`, means with 90 % Student-t intervals in `DIR/thesis-5.1-summary.json`.
+//!   An interrupted run resumes: rows already in the CSV are kept and not run again.
+//!
+//! Errors name the file, the field and the reason; the exit status is 1 on any error.
 
+mod experiments;
+mod rows;
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
+#[derive(Parser)]
+#[command(
+    name = "snet",
+    version,
+    about = "Smart Sensor Networks: scenarios and the thesis experiments"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scenario file for one or more seeds.
+    Run {
+        /// The scenario (TOML, schema version 1).
+        scenario: PathBuf,
+        /// Seeds as `A..B` (inclusive) or one number; default: the scenario's seed.
+        #[arg(long)]
+        seeds: Option<String>,
+        /// Output folder.
+        #[arg(long, default_value = "snet-out")]
+        out: PathBuf,
+    },
+    /// Reproduce the thesis experiments this build supports, with their defaults.
+    Reproduce {
+        /// Seeds 1..=N per configuration (the thesis uses ten).
+        #[arg(long, default_value_t = 10)]
+        seeds: u64,
+        /// Output folder.
+        #[arg(long, default_value = "snet-results")]
+        out: PathBuf,
+    },
+}
+
+fn parse_seeds(text: &str) -> Result<Vec<u64>> {
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<u64>()
+            .with_context(|| format!("--seeds: {s:?} is not a whole number"))
+    };
+    match text.split_once("..") {
+        Some((a, b)) => {
+            let (a, b) = (parse(a)?, parse(b)?);
+            if a > b {
+                bail!("--seeds: empty range {a}..{b}");
+            }
+            Ok((a..=b).collect())
+        }
+        None => Ok(vec![parse(text)?]),
+    }
+}
+
 fn main() -> ExitCode {
-    eprintln!(
-        "snet {}: no commands yet (the simulator and CLI are not built); see README.md",
-        env!("CARGO_PKG_VERSION")
-    );
-    ExitCode::from(2)
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            scenario,
+            seeds,
+            out,
+        } => seeds
+            .as_deref()
+            .map(parse_seeds)
+            .transpose()
+            .and_then(|seeds| experiments::run_file(&scenario, seeds, &out)),
+        Command::Reproduce { seeds, out } => experiments::reproduce(seeds, &out),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("snet: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -1,0 +1,212 @@
+//! Running scenario files and the thesis experiments.
+
+use crate::rows;
+use anyhow::{Context, Result};
+use serde::Serialize;
+use snet_core::stats::Summary;
+use snet_sim::scenario::Scenario;
+use snet_sim::sim::{RobotMetrics, Simulation};
+use std::path::Path;
+
+fn load(path: &Path) -> Result<Scenario> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    Ok(Scenario::from_toml(&path.display().to_string(), &text)?)
+}
+
+fn simulate(s: &Scenario) -> Result<Vec<RobotMetrics>> {
+    let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
+    Ok(sim.run()?)
+}
+
+/// `snet run`: the scenario at `path` for each seed, rows into `out/<name>.csv`.
+pub fn run_file(path: &Path, seeds: Option<Vec<u64>>, out: &Path) -> Result<()> {
+    let scenario = load(path)?;
+    let seeds = seeds.unwrap_or_else(|| vec![scenario.seed]);
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let csv = out.join(format!("{}.csv", scenario.name));
+    let (done, mut f) = rows::open_resumable(&csv)?;
+    println!("{}", rows::HEADER);
+    for seed in seeds {
+        if done.contains(&(scenario.name.clone(), seed)) {
+            eprintln!("{}: seed {seed} already done", csv.display());
+            continue;
+        }
+        let mut s = scenario.clone();
+        s.seed = seed;
+        let metrics = simulate(&s)?;
+        let lines: Vec<String> = metrics
+            .iter()
+            .enumerate()
+            .map(|(i, m)| rows::format(&s.name, seed, i, m))
+            .collect();
+        for l in &lines {
+            println!("{l}");
+        }
+        rows::append(&mut f, &csv, &lines)?;
+    }
+    eprintln!("wrote {}", csv.display());
+    Ok(())
+}
+
+/// One configuration of §5.1: a shipped scenario and the s-elements' / on-board noise.
+struct Config {
+    name: &'static str,
+    file: &'static str,
+    text: &'static str,
+    variance: f64,
+}
+
+const CONFIGS: [Config; 4] = [
+    Config {
+        name: "5.1-onboard-clean",
+        file: "scenarios/thesis-5.1-onboard.toml",
+        text: include_str!("../../../scenarios/thesis-5.1-onboard.toml"),
+        variance: 0.0,
+    },
+    Config {
+        name: "5.1-onboard-noise10",
+        file: "scenarios/thesis-5.1-onboard.toml",
+        text: include_str!("../../../scenarios/thesis-5.1-onboard.toml"),
+        variance: 10.0,
+    },
+    Config {
+        name: "5.1-snet-clean",
+        file: "scenarios/thesis-5.1-snet.toml",
+        text: include_str!("../../../scenarios/thesis-5.1-snet.toml"),
+        variance: 0.0,
+    },
+    Config {
+        name: "5.1-snet-noise10",
+        file: "scenarios/thesis-5.1-snet.toml",
+        text: include_str!("../../../scenarios/thesis-5.1-snet.toml"),
+        variance: 10.0,
+    },
+];
+
+/// Mean and 90 % interval of one measure.
+#[derive(Serialize)]
+struct Estimate {
+    mean: f64,
+    std_dev: f64,
+    ci90_low: f64,
+    ci90_high: f64,
+}
+
+#[derive(Serialize)]
+struct ConfigSummary {
+    config: String,
+    runs: usize,
+    successes: usize,
+    time_s: Estimate,
+    distance_m: Estimate,
+    final_distance_m: Estimate,
+}
+
+fn estimate(xs: &[f64]) -> Result<Estimate> {
+    let s = Summary::of(xs)?;
+    let (lo, hi) = if xs.len() >= 2 {
+        let ci = s.confidence_interval(0.90)?;
+        (ci.lower(), ci.upper())
+    } else {
+        (s.mean, s.mean)
+    };
+    // Fixed precision: the same runs give the same bytes.
+    let r = |x: f64| (x * 1e6).round() / 1e6;
+    Ok(Estimate {
+        mean: r(s.mean),
+        std_dev: r(s.std_dev()),
+        ci90_low: r(lo),
+        ci90_high: r(hi),
+    })
+}
+
+/// `snet reproduce`: §5.1 both ways, clean and with noise variance 10, seeds `1..=seeds`.
+pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
+    anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let csv = out.join("thesis-5.1.csv");
+    let (done, mut f) = rows::open_resumable(&csv)?;
+    let total = CONFIGS.len() as u64 * seeds;
+    let mut k = 0;
+    for c in &CONFIGS {
+        let mut base = Scenario::from_toml(c.file, c.text)?;
+        if let Some(e) = base.selements.as_mut() {
+            e.noise_variance = c.variance;
+        }
+        for seed in 1..=seeds {
+            k += 1;
+            if done.contains(&(c.name.to_string(), seed)) {
+                continue;
+            }
+            eprintln!("[{k}/{total}] {} seed {seed}", c.name);
+            let mut s = base.clone();
+            s.seed = seed;
+            let metrics = simulate(&s)?;
+            let lines: Vec<String> = metrics
+                .iter()
+                .enumerate()
+                .map(|(i, m)| rows::format(c.name, seed, i, m))
+                .collect();
+            rows::append(&mut f, &csv, &lines)?;
+        }
+    }
+    // The summary from the CSV itself, so a resumed run summarises every run.
+    let text =
+        std::fs::read_to_string(&csv).with_context(|| format!("{}: cannot read", csv.display()))?;
+    let mut summaries = Vec::new();
+    for c in &CONFIGS {
+        let rows: Vec<Vec<&str>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|cols| cols.first() == Some(&c.name))
+            .filter(|cols| {
+                cols.get(1)
+                    .and_then(|s| s.parse::<u64>().ok())
+                    .is_some_and(|s| s <= seeds)
+            })
+            .collect();
+        let col = |i: usize| -> Result<Vec<f64>> {
+            rows.iter()
+                .map(|r| {
+                    r.get(i)
+                        .and_then(|v| v.parse::<f64>().ok())
+                        .with_context(|| format!("{}: malformed row {r:?}", csv.display()))
+                })
+                .collect()
+        };
+        summaries.push(ConfigSummary {
+            config: c.name.to_string(),
+            runs: rows.len(),
+            successes: col(3)?.iter().filter(|&&x| x == 1.0).count(),
+            time_s: estimate(&col(5)?)?,
+            distance_m: estimate(&col(6)?)?,
+            final_distance_m: estimate(&col(7)?)?,
+        });
+    }
+    let json = out.join("thesis-5.1-summary.json");
+    let body = serde_json::to_string_pretty(&summaries)?;
+    std::fs::write(&json, body + "\n")
+        .with_context(|| format!("{}: cannot write", json.display()))?;
+    for s in &summaries {
+        println!(
+            "{:<22} {}/{} succeed  time {:.2} s [{:.2}, {:.2}]  distance {:.2} m  final {:.3} m",
+            s.config,
+            s.successes,
+            s.runs,
+            s.time_s.mean,
+            s.time_s.ci90_low,
+            s.time_s.ci90_high,
+            s.distance_m.mean,
+            s.final_distance_m.mean
+        );
+    }
+    eprintln!(
+        "wrote {} and {}; not reproduced yet: §5.2 (surround) and §5.3 (back and forth), whose \
+         behaviours this build lacks; no plots yet",
+        csv.display(),
+        json.display()
+    );
+    Ok(())
+}

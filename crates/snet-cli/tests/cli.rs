@@ -1,0 +1,123 @@
+//! The `snet` binary end to end: reproducible bytes, resuming an interrupted sweep, and named
+//! errors for bad input.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn snet() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_snet"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("snet-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
+    let (a, b) = (scratch("a"), scratch("b"));
+    for dir in [&a, &b] {
+        let st = snet()
+            .args(["reproduce", "--seeds", "2", "--out"])
+            .arg(dir)
+            .status()
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(st.success());
+    }
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let csv = read(a.join("thesis-5.1.csv"));
+    let json = read(a.join("thesis-5.1-summary.json"));
+    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
+    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    let text = String::from_utf8(csv.clone()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(text.lines().count(), 1 + 4 * 2, "{text}");
+    // Noise-free on-board runs succeed (the §5.1 finding).
+    assert!(
+        text.lines()
+            .filter(|l| l.starts_with("5.1-onboard-clean,"))
+            .all(|l| l.split(',').nth(3) == Some("1"))
+    );
+
+    // Interrupt: keep the header, three runs and half a line; the rerun completes the rest.
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = format!(
+        "{}\n{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[2],
+        lines[3],
+        &lines[4][..10]
+    );
+    std::fs::write(b.join("thesis-5.1.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
+    let out = snet()
+        .args(["reproduce", "--seeds", "2", "--out"])
+        .arg(&b)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(out.status.success());
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        log.matches("] 5.1-").count(),
+        5,
+        "only the missing runs ran: {log}"
+    );
+    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
+    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+}
+
+#[test]
+fn bad_scenarios_are_named_errors() {
+    let dir = scratch("bad");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "version = 1\nname = \"x\"\ntime_limit = -1.0\nworld = { min = [0.0, 0.0], max = [1.0, 1.0] }\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let out = snet()
+        .arg("run")
+        .arg(&bad)
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml: time_limit:"), "{err}");
+    let missing = snet()
+        .args(["run", "/nonexistent/s.toml"])
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/s.toml: cannot read"));
+    let seeds = snet()
+        .args(["run", "x.toml", "--seeds", "3..1"])
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(String::from_utf8_lossy(&seeds.stderr).contains("--seeds: empty range 3..1"));
+}
+
+#[test]
+fn run_writes_one_row_per_robot_and_seed() {
+    let dir = scratch("run");
+    let scenario =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-onboard.toml");
+    let out = snet()
+        .arg("run")
+        .arg(&scenario)
+        .args(["--seeds", "1..3", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("thesis-5.1-onboard.csv"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert_eq!(String::from_utf8_lossy(&out.stdout), csv);
+}
