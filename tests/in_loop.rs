@@ -72,4 +72,9 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
     }
     let net = sim.formation().unwrap_or_else(|| panic!("formation"));
     assert_eq!(net.radio().totals().sent, sent);
+    let run = sim.run_metrics();
+    assert_eq!(run.radio, net.radio().totals());
+    assert!(run.radio.bits > 0 && run.distance > 0.0);
+    assert!((run.energy - (run.motion_energy + run.radio.energy)).abs() < 1e-12);
+    assert_eq!(run.robots, 1);
 }

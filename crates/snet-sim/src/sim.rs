@@ -504,29 +504,74 @@ impl Simulation {
         while self.time() < self.limit && !self.robots.iter().all(|r| r.metrics.finished) {
             self.step()?;
         }
-        let limit = self.limit;
-        let field = &self.field;
-        let world = &self.world;
-        Ok(self
-            .robots
+        Ok(self.robot_metrics())
+    }
+
+    /// The metrics of every robot so far (an unfinished robot's time is the time limit).
+    #[must_use]
+    pub fn robot_metrics(&self) -> Vec<RobotMetrics> {
+        self.robots
             .iter()
             .enumerate()
             .map(|(i, r)| {
                 let mut m = r.metrics;
-                m.collisions = world.collisions(i).unwrap_or(0);
+                m.collisions = self.world.collisions(i).unwrap_or(0);
                 m.motion_energy = m.distance * self.motion_per_metre;
                 if !m.finished {
-                    m.time = limit;
+                    m.time = self.limit;
                 }
-                m.final_distance = field
+                m.final_distance = self
+                    .field
                     .sources()
                     .iter()
                     .map(|s| (s.position() - r.last).norm())
                     .fold(f64::INFINITY, f64::min);
                 m
             })
-            .collect())
+            .collect()
     }
+
+    /// The metrics of the whole run so far.
+    #[must_use]
+    pub fn run_metrics(&self) -> RunMetrics {
+        let robots = self.robot_metrics();
+        let radio = self
+            .formation
+            .as_ref()
+            .map(|f| f.radio().totals())
+            .unwrap_or_default();
+        let motion_energy: f64 = robots.iter().map(|m| m.motion_energy).sum();
+        RunMetrics {
+            robots: robots.len(),
+            successes: robots.iter().filter(|m| m.success()).count(),
+            time: self.time(),
+            distance: robots.iter().map(|m| m.distance).sum(),
+            motion_energy,
+            energy: motion_energy + radio.energy,
+            radio,
+        }
+    }
+}
+
+/// Metrics of a whole run: the robots' totals and the s-elements' radio (chapter 5's measures
+/// plus the cost side of §5.3).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunMetrics {
+    /// Robots in the run.
+    pub robots: usize,
+    /// Robots that succeeded ([`RobotMetrics::success`]).
+    pub successes: usize,
+    /// Simulated time so far, s.
+    pub time: f64,
+    /// Distance travelled by all robots, m.
+    pub distance: f64,
+    /// Energy of motion of all robots, J.
+    pub motion_energy: f64,
+    /// The in-loop s-element radio's counters (messages, receptions, bits, energy); zero
+    /// unless `selements.form_cliques_in_loop`.
+    pub radio: crate::radio::RadioCounters,
+    /// Motion plus radio energy, J.
+    pub energy: f64,
 }
 
 #[cfg(test)]
