@@ -19,6 +19,51 @@ fn simulate(s: &Scenario) -> Result<Vec<RobotMetrics>> {
     Ok(sim.run()?)
 }
 
+/// Runs `s` recording robot 0's path (every 5th step), and draws it with the S-Net.
+fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
+    let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
+    let mut path = Vec::new();
+    let mut k = 0u64;
+    loop {
+        if k % 5 == 0 {
+            let p = sim.pose(0)?;
+            path.push([p.x, p.y]);
+        }
+        if sim.time() >= s.time_limit || sim.robot_metrics().first().is_some_and(|m| m.finished) {
+            break;
+        }
+        sim.step()?;
+        k += 1;
+    }
+    let p = sim.pose(0)?;
+    path.push([p.x, p.y]);
+    let (selements, origins, range) = match sim.snet_view() {
+        Some(v) => {
+            let at = |id| v.positions.get(id).map(|p| [p.x, p.y]);
+            (
+                v.positions.values().map(|p| [p.x, p.y]).collect(),
+                v.cliques
+                    .cliques()
+                    .iter()
+                    .filter_map(|c| at(&c.origin))
+                    .collect(),
+                v.range,
+            )
+        }
+        None => (Vec::new(), Vec::new(), 0.0),
+    };
+    let sources: Vec<[f64; 2]> = s.sources.iter().map(|x| x.position).collect();
+    Ok(crate::svg::trace(&crate::svg::Trace {
+        title,
+        world: (s.world.min, s.world.max),
+        path: &path,
+        sources: &sources,
+        selements: &selements,
+        origins: &origins,
+        range,
+    }))
+}
+
 /// `snet run`: the scenario at `path` for each seed, rows into `out/<name>.csv`.
 pub fn run_file(path: &Path, seeds: Option<Vec<u64>>, out: &Path) -> Result<()> {
     let scenario = load(path)?;
@@ -185,6 +230,50 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
             final_distance_m: estimate(&col(7)?)?,
         });
     }
+    // Figures: seed 1's trace of every configuration, and the mean times with intervals.
+    let mut written = Vec::new();
+    for c in &CONFIGS {
+        let mut s = Scenario::from_toml(c.file, c.text)?;
+        if let Some(e) = s.selements.as_mut() {
+            e.noise_variance = c.variance;
+        }
+        s.seed = 1;
+        let svg = trace_figure(&s, &format!("thesis {} (seed 1)", c.name))?;
+        let path = out.join(format!("thesis-{}-trace.svg", c.name));
+        std::fs::write(&path, svg).with_context(|| format!("{}: cannot write", path.display()))?;
+        written.push(path);
+    }
+    let labels: Vec<String> = summaries
+        .iter()
+        .map(|s| {
+            format!(
+                "{} ({}/{})",
+                s.config.trim_start_matches("5.1-"),
+                s.successes,
+                s.runs
+            )
+        })
+        .collect();
+    let time_bars: Vec<crate::svg::Bar> = summaries
+        .iter()
+        .zip(&labels)
+        .map(|(s, label)| crate::svg::Bar {
+            label,
+            mean: s.time_s.mean,
+            low: s.time_s.ci90_low,
+            high: s.time_s.ci90_high,
+        })
+        .collect();
+    let path = out.join("thesis-5.1-time.svg");
+    let svg = crate::svg::bars(
+        &format!(
+            "§5.1 time to finish (time limit if unfinished), mean and 90 % interval over {seeds} seeds; (successes/runs)"
+        ),
+        "s",
+        &time_bars,
+    );
+    std::fs::write(&path, svg).with_context(|| format!("{}: cannot write", path.display()))?;
+    written.push(path);
     let json = out.join("thesis-5.1-summary.json");
     let body = serde_json::to_string_pretty(&summaries)?;
     std::fs::write(&json, body + "\n")
@@ -203,10 +292,11 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
         );
     }
     eprintln!(
-        "wrote {} and {}; not reproduced yet: §5.2 (surround) and §5.3 (back and forth), whose \
-         behaviours this build lacks; no plots yet",
+        "wrote {}, {} and {} figures; not reproduced yet: §5.2 (surround) and §5.3 (back and \
+         forth), whose behaviours this build lacks",
         csv.display(),
-        json.display()
+        json.display(),
+        written.len()
     );
     Ok(())
 }

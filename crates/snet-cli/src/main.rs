@@ -4,13 +4,15 @@
 //!   writes one row per robot and seed to `DIR/<name>.csv` (and prints it).
 //! - `snet reproduce [--seeds N] [--out DIR]`: the thesis experiments this build can run (§5.1
 //!   both ways, without and with noise variance 10), over seeds `1..=N`; per-run rows in
-//!   `DIR/thesis-5.1.csv`, means with 90 % Student-t intervals in `DIR/thesis-5.1-summary.json`.
+//!   `DIR/thesis-5.1.csv`, means with 90 % Student-t intervals in `DIR/thesis-5.1-summary.json`,
+//!   SVG figures: seed 1's trace per configuration and the mean times with their intervals.
 //!   An interrupted run resumes: rows already in the CSV are kept and not run again.
 //!
 //! Errors name the file, the field and the reason; the exit status is 1 on any error.
 
 mod experiments;
 mod rows;
+mod svg;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};

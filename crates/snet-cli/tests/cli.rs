@@ -30,6 +30,24 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     let json = read(a.join("thesis-5.1-summary.json"));
     assert_eq!(csv, read(b.join("thesis-5.1.csv")));
     assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    for fig in [
+        "thesis-5.1-time.svg",
+        "thesis-5.1-snet-clean-trace.svg",
+        "thesis-5.1-onboard-noise10-trace.svg",
+    ] {
+        let svg = read(a.join(fig));
+        assert!(
+            svg.starts_with(b"<svg ") && svg.ends_with(b"</svg>\n"),
+            "{fig}"
+        );
+        assert_eq!(svg, read(b.join(fig)), "{fig} differs between runs");
+    }
+    let snet_trace =
+        String::from_utf8(read(a.join("thesis-5.1-snet-clean-trace.svg"))).unwrap_or_default();
+    assert!(
+        snet_trace.contains("<polyline") && snet_trace.matches("fill=\"#777\"").count() == 200,
+        "path and 200 s-elements"
+    );
     let text = String::from_utf8(csv.clone()).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(text.lines().count(), 1 + 4 * 2, "{text}");
     // Noise-free on-board runs succeed (the §5.1 finding).

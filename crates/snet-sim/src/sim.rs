@@ -422,6 +422,13 @@ impl Simulation {
         self.formation.as_ref()
     }
 
+    /// The S-Net the S-Net robots use (s-element positions, readings and the reference
+    /// cliques), if any robot uses one.
+    #[must_use]
+    pub fn snet_view(&self) -> Option<&crate::snet_hop::SNetView> {
+        self.view.as_deref()
+    }
+
     /// Robot `i`'s true pose.
     pub fn pose(&self, i: usize) -> Result<crate::world::TruePose, SimError> {
         Ok(self.world.pose(i)?)
