@@ -25,7 +25,7 @@ fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
     let mut path = Vec::new();
     let mut k = 0u64;
     loop {
-        if k % 5 == 0 {
+        if k.is_multiple_of(5) {
             let p = sim.pose(0)?;
             path.push([p.x, p.y]);
         }
