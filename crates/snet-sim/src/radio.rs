@@ -348,21 +348,19 @@ impl Grid {
     /// Indices of the agents strictly within `range` of `p`, ascending, into `out`.
     fn within(&self, positions: &[(AgentId, Point)], p: &Point, range: f64, out: &mut Vec<usize>) {
         let (cx, cy) = Self::key(p, range);
-        let mut idx = Vec::new();
+        out.clear();
         for dx in -1..=1 {
             // Cells (cx + dx, cy − 1 … cy + 1) are contiguous in the sorted order.
             let lo = self.cells.partition_point(|&(k, _)| k < (cx + dx, cy - 1));
             let hi = self.cells.partition_point(|&(k, _)| k <= (cx + dx, cy + 1));
-            idx.extend(
+            out.extend(
                 self.cells[lo..hi]
                     .iter()
                     .map(|&(_, i)| i)
                     .filter(|&i| (positions[i].1 - p).norm() < range),
             );
         }
-        idx.sort_unstable();
-        out.clear();
-        out.extend(idx);
+        out.sort_unstable();
     }
 }
 
