@@ -2,6 +2,9 @@
 //!
 //! - `snet run <scenario.toml> [--seeds A..B] [--out DIR]`: runs a scenario for each seed and
 //!   writes one row per robot and seed to `DIR/<name>.csv` (and prints it).
+//! - `snet sweep <scenario.toml> --param P --values a,b,c [--seeds N] [--out DIR]`: one
+//!   parameter over values, seeds `1..=N` each (thesis figures 5.3–5.15 are such sweeps): rows,
+//!   a summary per value and SVG line charts of time, distance and final distance; resumable.
 //! - `snet reproduce [--seeds N] [--out DIR]`: the thesis experiments this build can run (§5.1
 //!   both ways, without and with noise variance 10), over seeds `1..=N`; per-run rows in
 //!   `DIR/thesis-5.1.csv`, means with 90 % Student-t intervals in `DIR/thesis-5.1-summary.json`,
@@ -43,6 +46,24 @@ enum Command {
         #[arg(long, default_value = "snet-out")]
         out: PathBuf,
     },
+    /// Sweep one parameter of a scenario over values, several seeds each.
+    Sweep {
+        /// The scenario (TOML, schema version 1).
+        scenario: PathBuf,
+        /// The parameter: selements.count, selements.broadcast_range (also the radio range),
+        /// selements.noise_variance, radio.loss or robots.max_speed.
+        #[arg(long)]
+        param: String,
+        /// Comma-separated values.
+        #[arg(long)]
+        values: String,
+        /// Seeds 1..=N per value.
+        #[arg(long, default_value_t = 10)]
+        seeds: u64,
+        /// Output folder.
+        #[arg(long, default_value = "snet-out")]
+        out: PathBuf,
+    },
     /// Reproduce the thesis experiments this build supports, with their defaults.
     Reproduce {
         /// Seeds 1..=N per configuration (the thesis uses ten).
@@ -72,6 +93,19 @@ fn parse_seeds(text: &str) -> Result<Vec<u64>> {
     }
 }
 
+fn parse_values(text: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .map(|v| {
+            let x: f64 = v
+                .trim()
+                .parse()
+                .with_context(|| format!("--values: {v:?} is not a number"))?;
+            anyhow::ensure!(x.is_finite(), "--values: {v:?} is not finite");
+            Ok(x)
+        })
+        .collect()
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -84,6 +118,14 @@ fn main() -> ExitCode {
             .map(parse_seeds)
             .transpose()
             .and_then(|seeds| experiments::run_file(&scenario, seeds, &out)),
+        Command::Sweep {
+            scenario,
+            param,
+            values,
+            seeds,
+            out,
+        } => parse_values(&values)
+            .and_then(|values| experiments::sweep(&scenario, &param, &values, seeds, &out)),
         Command::Reproduce { seeds, out } => experiments::reproduce(seeds, &out),
     };
     match result {

@@ -197,6 +197,108 @@ pub fn bars(title: &str, unit: &str, bars: &[Bar]) -> String {
     s
 }
 
+/// One point of a line chart: `x`, the mean and its interval.
+pub struct Point {
+    /// Abscissa.
+    pub x: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Interval.
+    pub low: f64,
+    /// Interval.
+    pub high: f64,
+}
+
+/// A line chart of means with interval whiskers against `x_label` (thesis figures 5.3–5.15).
+pub fn line(title: &str, x_label: &str, unit: &str, points: &[Point]) -> String {
+    let h = 400.0;
+    let (left, bottom) = (70.0, 50.0);
+    let xs = points.iter().map(|p| p.x);
+    let (xmin, xmax) = (
+        xs.clone().fold(f64::INFINITY, f64::min),
+        xs.fold(f64::NEG_INFINITY, f64::max),
+    );
+    let top = points
+        .iter()
+        .map(|p| p.high.max(p.mean))
+        .fold(0.0, f64::max)
+        .max(1e-9)
+        * 1.1;
+    let span = (xmax - xmin).max(1e-9);
+    let px = |x: f64| left + (x - xmin) / span * (W - left - MARGIN);
+    let py = |v: f64| h - bottom - v / top * (h - bottom - MARGIN);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W:.0}" height="{h:.0}" viewBox="0 0 {W:.0} {h:.0}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{MARGIN:.0}" y="20">{}</text>"#,
+        escape(title)
+    );
+    let (x0, y0, x1, y1) = (left, py(0.0), W - MARGIN, MARGIN);
+    let _ = writeln!(
+        s,
+        r#"<path d="M {x0:.1} {y1:.1} L {x0:.1} {y0:.1} L {x1:.1} {y0:.1}" fill="none" stroke="black"/>"#
+    );
+    for k in 0..=4 {
+        let v = top / 1.1 * f64::from(k) / 4.0;
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.2}</text>"#,
+            left - 6.0,
+            py(v) + 4.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+        (left + W - MARGIN) / 2.0,
+        h - 12.0,
+        escape(x_label)
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#,
+        left - 6.0,
+        MARGIN - 8.0,
+        escape(unit)
+    );
+    let pts: Vec<String> = points
+        .iter()
+        .map(|p| format!("{:.1},{:.1}", px(p.x), py(p.mean)))
+        .collect();
+    let _ = writeln!(
+        s,
+        r##"<polyline points="{}" fill="none" stroke="#1f77b4" stroke-width="2"/>"##,
+        pts.join(" ")
+    );
+    for p in points {
+        let cx = px(p.x);
+        let _ = writeln!(
+            s,
+            r#"<line x1="{cx:.1}" y1="{:.1}" x2="{cx:.1}" y2="{:.1}" stroke="black"/>"#,
+            py(p.low),
+            py(p.high)
+        );
+        let _ = writeln!(
+            s,
+            r##"<circle cx="{cx:.1}" cy="{:.1}" r="3" fill="#1f77b4"/>"##,
+            py(p.mean)
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+            y0 + 16.0,
+            p.x
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 fn escape(t: &str) -> String {
     t.replace('&', "&amp;")
         .replace('<', "&lt;")

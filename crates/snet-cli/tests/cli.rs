@@ -139,3 +139,67 @@ fn run_writes_one_row_per_robot_and_seed() {
     assert_eq!(csv.lines().count(), 4, "{csv}");
     assert_eq!(String::from_utf8_lossy(&out.stdout), csv);
 }
+
+#[test]
+fn sweep_writes_rows_summary_and_figures_and_names_bad_parameters() {
+    let (a, b) = (scratch("sweep-a"), scratch("sweep-b"));
+    let scenario =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-snet.toml");
+    for dir in [&a, &b] {
+        let out = snet()
+            .arg("sweep")
+            .arg(&scenario)
+            .args([
+                "--param",
+                "selements.count",
+                "--values",
+                "100,300",
+                "--seeds",
+                "2",
+                "--out",
+            ])
+            .arg(dir)
+            .output()
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let stem = "thesis-5.1-snet-sweep-selements.count";
+    for suffix in [
+        ".csv",
+        "-summary.json",
+        "-time.svg",
+        "-distance.svg",
+        "-final-distance.svg",
+    ] {
+        let read = |d: &PathBuf| {
+            std::fs::read(d.join(format!("{stem}{suffix}")))
+                .unwrap_or_else(|e| panic!("{suffix}: {e}"))
+        };
+        assert_eq!(read(&a), read(&b), "{suffix} differs between runs");
+    }
+    let csv =
+        std::fs::read_to_string(a.join(format!("{stem}.csv"))).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
+    assert!(csv.contains("\nselements.count=300,2,0,"), "{csv}");
+    for (param, values, message) in [
+        ("foo", "1", "unknown parameter \"foo\""),
+        ("radio.loss", "0.5,2", "radio.loss: 2 is not a probability"),
+        ("selements.count", "1.5", "1.5 is no s-element count"),
+        ("radio.loss", "x", "--values: \"x\" is not a number"),
+    ] {
+        let out = snet()
+            .arg("sweep")
+            .arg(&scenario)
+            .args(["--param", param, "--values", values, "--out"])
+            .arg(&a)
+            .output()
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(message), "{param} {values}: {err}");
+    }
+}
