@@ -245,11 +245,37 @@ fn world_selements() -> Result<(), String> {
     Ok(())
 }
 
+/// S-clique formation over the radio alone, on the world-step layouts (10 s-elements per
+/// robot's 4 m², range 1 m): seconds per radio period until quiescent.
+fn formation() -> Result<(), String> {
+    for (n, count) in [(1000usize, 10_000u32), (3000, 30_000), (6553, 65_530)] {
+        let s = snet_benches::world::scenario_with_selements(n, count);
+        let positions = snet_sim::sim::selement_positions(&s).ok_or("layout")?;
+        let mut net = snet_sim::programs::FormationNet::new(&positions, s.radio, 0.0, s.seed);
+        let t0 = std::time::Instant::now();
+        while !net.quiescent() && net.periods() < 2000 {
+            net.run_period();
+        }
+        let t = t0.elapsed().as_secs_f64() / net.periods() as f64;
+        emit("snet_formation_period", count as usize, t);
+        note(&format!(
+            "snet_formation_period s={count}: {:.2} ms per period over {} periods, {:.0} ns per s-element-period",
+            t * 1e3,
+            net.periods(),
+            t / f64::from(count) * 1e9
+        ));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     note("snet peers: single thread");
     let args: Vec<String> = std::env::args().skip(1).collect();
     // No arguments: every section except the `world-robots` subset of `world`.
-    let want = |s: &str| (args.is_empty() && s != "world-robots") || args.iter().any(|a| a == s);
+    let want = |s: &str| {
+        (args.is_empty() && !matches!(s, "world-robots" | "formation"))
+            || args.iter().any(|a| a == s)
+    };
     let mut result = Ok(());
     for (name, f) in [
         ("trilat", trilat as fn() -> Result<(), String>),
@@ -259,6 +285,7 @@ fn main() -> ExitCode {
         ("rd", rd),
         ("world", world),
         ("world-robots", world_robots),
+        ("formation", formation),
     ] {
         if want(name) && result.is_ok() {
             result = f();
