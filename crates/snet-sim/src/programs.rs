@@ -380,19 +380,9 @@ impl FormationNet {
             .filter_map(|p| p.on_period(period))
             .collect();
         let sent = !outbox.is_empty();
-        // Receptions come grouped by sender: look each sender up once.
-        let mut sender: Option<(AgentId, Point)> = None;
         for r in self.radio.period(&self.agents, outbox) {
-            let from = r.message.sender();
-            let pf = match sender {
-                Some((a, p)) if a == from => p,
-                _ => {
-                    let Ok(k) = self.agents.binary_search_by_key(&from, |a| a.0) else {
-                        continue;
-                    };
-                    sender = Some(self.agents[k]);
-                    self.agents[k].1
-                }
+            let Some(&(_, pf)) = self.agents.get(r.from_index) else {
+                continue;
             };
             let k = r.to_index;
             let Some(&(_, pt)) = self.agents.get(k) else {

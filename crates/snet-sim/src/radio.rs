@@ -22,7 +22,7 @@ use rand::RngExt;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
 use snet_core::protocol::{Message, decode, encode};
-use std::collections::{BTreeMap, BTreeSet, VecDeque};
+use std::collections::{BTreeMap, VecDeque};
 use std::rc::Rc;
 
 /// Messages an agent keeps waiting when its bandwidth is used up.
@@ -75,19 +75,30 @@ pub struct Reception {
     pub to: AgentId,
     /// The receiver's index in the `positions` given to [`Radio::period`].
     pub to_index: usize,
+    /// The sender's index there.
+    pub from_index: usize,
     /// The message as decoded (its sender is in it); shared between the receivers of one
     /// clean transmission.
     pub message: Rc<Message>,
 }
 
 /// The radio of one run.
+///
+/// Per-agent state lives in a vector aligned with the `positions` of the last period: while
+/// the agent list stays the same (robots move, s-elements do not come and go) a sender's state
+/// is found by its index, not by a search. A changed list re-keys the state once; agents that
+/// left keep their counters and waiting messages.
 pub struct Radio {
     spec: RadioSpec,
     seed: u64,
-    /// Per agent that ever used the radio: one lookup per sender and period.
-    agents: BTreeMap<AgentId, AgentRadio>,
-    /// Agents with messages waiting.
-    pending: BTreeSet<AgentId>,
+    /// The agents of the last period, in its `positions` order…
+    ids: Vec<AgentId>,
+    /// …and their radio state.
+    state: Vec<AgentRadio>,
+    /// Agents not in the last period's list (their counters and queues are kept).
+    absent: BTreeMap<AgentId, AgentRadio>,
+    /// Indices (into `ids`) of the agents with messages waiting, ascending.
+    pending: Vec<usize>,
     energy_per_bit: f64,
 }
 
@@ -111,8 +122,10 @@ impl Radio {
         Self {
             spec,
             seed,
-            agents: BTreeMap::new(),
-            pending: BTreeSet::new(),
+            ids: Vec::new(),
+            state: Vec::new(),
+            absent: BTreeMap::new(),
+            pending: Vec::new(),
             energy_per_bit: ENERGY_PER_BIT,
         }
     }
@@ -127,54 +140,72 @@ impl Radio {
     /// Counters of one agent.
     #[must_use]
     pub fn counters(&self, agent: AgentId) -> RadioCounters {
-        self.agents
-            .get(&agent)
-            .map(|a| a.counters)
+        self.ids
+            .iter()
+            .position(|a| *a == agent)
+            .map(|i| self.state[i].counters)
+            .or_else(|| self.absent.get(&agent).map(|a| a.counters))
             .unwrap_or_default()
     }
 
     /// Nothing waits to be sent.
     #[must_use]
     pub fn is_idle(&self) -> bool {
-        self.pending.is_empty()
+        self.pending.is_empty() && self.absent.values().all(|a| a.queue.is_empty())
     }
 
     /// Counters summed over all agents.
     #[must_use]
     pub fn totals(&self) -> RadioCounters {
         let mut t = RadioCounters::default();
-        for a in self.agents.values() {
+        for a in self.state.iter().chain(self.absent.values()) {
             t.add(&a.counters);
         }
         t
     }
 
+    /// Aligns the state with this period's agent list (a no-op while it is unchanged).
+    fn align(&mut self, positions: &[(AgentId, Point)]) {
+        let same = self.ids.len() == positions.len()
+            && self.ids.iter().zip(positions).all(|(a, (b, _))| a == b);
+        if same {
+            return;
+        }
+        let mut all = std::mem::take(&mut self.absent);
+        for (id, st) in self.ids.drain(..).zip(self.state.drain(..)) {
+            all.insert(id, st);
+        }
+        self.ids = positions.iter().map(|(a, _)| *a).collect();
+        self.state = self
+            .ids
+            .iter()
+            .map(|a| all.remove(a).unwrap_or_default())
+            .collect();
+        self.absent = all;
+        self.pending = (0..self.state.len())
+            .filter(|&i| !self.state[i].queue.is_empty())
+            .collect();
+    }
+
     /// One period: queue each agent's new message, send within bandwidth, deliver to agents in
     /// range at `positions` (world frame), apply loss and bit errors, decode. Receptions come
-    /// back in (sender, receiver) order. A period with nothing to send costs nothing; the
-    /// lookups are fastest with `positions` sorted by agent (as the simulation keeps them).
+    /// back in (sender, receiver) order, senders in the order of `positions` (sort it by agent
+    /// for agent order; the simulation does). A period with nothing to send costs nothing.
     pub fn period(
         &mut self,
         positions: &[(AgentId, Point)],
         outbox: Vec<Message>,
     ) -> Vec<Reception> {
-        for m in outbox {
-            let from = m.sender();
-            let Ok(bytes) = encode(&m) else { continue };
-            let a = self.agents.entry(from).or_default();
-            a.queue.push_back((bytes, Rc::new(m), 0));
-            while a.queue.len() > QUEUE_LIMIT {
-                a.queue.pop_front();
-                a.counters.dropped += 1;
-            }
-            self.pending.insert(from);
+        if outbox.is_empty()
+            && self.pending.is_empty()
+            && self.absent.values().all(|a| a.queue.is_empty())
+        {
+            return Vec::new();
         }
-        let mut out = Vec::new();
-        if self.pending.is_empty() {
-            return out;
-        }
+        self.align(positions);
+        // Senders to indices: one merge pass when both are in agent order, else a map.
         let sorted = positions.windows(2).all(|w| w[0].0 < w[1].0);
-        let unsorted_index: BTreeMap<AgentId, usize> = if sorted {
+        let index: BTreeMap<AgentId, usize> = if sorted {
             BTreeMap::new()
         } else {
             positions
@@ -183,28 +214,58 @@ impl Radio {
                 .map(|(i, (a, _))| (*a, i))
                 .collect()
         };
-        let locate = |a: AgentId| -> Option<Point> {
-            if sorted {
-                positions
-                    .binary_search_by_key(&a, |(b, _)| *b)
-                    .ok()
-                    .map(|i| positions[i].1)
-            } else {
-                unsorted_index.get(&a).map(|&i| positions[i].1)
+        let mut cursor = 0usize;
+        let mut find = |a: AgentId| -> Option<usize> {
+            if !sorted {
+                return index.get(&a).copied();
             }
+            if cursor >= positions.len() || positions[cursor].0 > a {
+                cursor = positions.partition_point(|(b, _)| *b < a);
+            } else {
+                while cursor < positions.len() && positions[cursor].0 < a {
+                    cursor += 1;
+                }
+            }
+            (positions.get(cursor).map(|(b, _)| *b) == Some(a)).then_some(cursor)
         };
+        let mut added = false;
+        for m in outbox {
+            let from = m.sender();
+            let Ok(bytes) = encode(&m) else { continue };
+            let a = match find(from) {
+                Some(i) => {
+                    if self.state[i].queue.is_empty() {
+                        self.pending.push(i);
+                        added = true;
+                    }
+                    &mut self.state[i]
+                }
+                // Not on the air this period: it waits with the agent's state.
+                None => self.absent.entry(from).or_default(),
+            };
+            a.queue.push_back((bytes, Rc::new(m), 0));
+            while a.queue.len() > QUEUE_LIMIT {
+                a.queue.pop_front();
+                a.counters.dropped += 1;
+            }
+        }
+        if added {
+            self.pending.sort_unstable();
+            self.pending.dedup();
+        }
+        let mut out = Vec::new();
+        if self.pending.is_empty() {
+            return out;
+        }
         let grid = Grid::new(positions, self.spec.range);
         let budget = (self.spec.bandwidth * self.spec.period).floor() as u64;
-        let senders: Vec<AgentId> = self.pending.iter().copied().collect();
+        let senders = std::mem::take(&mut self.pending);
+        let mut still = Vec::with_capacity(senders.len());
         let mut near = Vec::new();
         let (spec, seed, energy_per_bit) = (self.spec, self.seed, self.energy_per_bit);
-        for from in senders {
-            let Some(p) = locate(from) else {
-                continue;
-            };
-            let Some(a) = self.agents.get_mut(&from) else {
-                continue;
-            };
+        for i in senders {
+            let (from, p) = positions[i];
+            let a = &mut self.state[i];
             // Budget this period plus what was saved while a long message waited: a message
             // longer than one period's budget goes out once enough has accumulated.
             let mut avail = budget + a.credit;
@@ -242,6 +303,7 @@ impl Radio {
                         out.push(Reception {
                             to,
                             to_index: k,
+                            from_index: i,
                             message: Rc::clone(&sent),
                         });
                         continue;
@@ -256,6 +318,7 @@ impl Radio {
                             out.push(Reception {
                                 to,
                                 to_index: k,
+                                from_index: i,
                                 message: Rc::new(m),
                             });
                         }
@@ -280,13 +343,14 @@ impl Radio {
             // Credit carries over only while something waits, and never beyond one budget plus
             // the longest waiting message (so an idle agent cannot save up a burst).
             match a.queue.front().map(|(b, _, _)| 8 * b.len() as u64) {
-                Some(bits) => a.credit = avail.min(bits.max(budget)),
-                None => {
-                    a.credit = 0;
-                    self.pending.remove(&from);
+                Some(bits) => {
+                    a.credit = avail.min(bits.max(budget));
+                    still.push(i);
                 }
+                None => a.credit = 0,
             }
         }
+        self.pending = still;
         out
     }
 }
@@ -324,41 +388,101 @@ fn flip_bits(bytes: &[u8], ber: f64, rng: &mut AgentRng) -> Option<Vec<u8>> {
     }
 }
 
-/// Agents bucketed into square cells of side `range`: `(cell key, agent index)` sorted, so a
-/// cell is one binary search away and building it is one sort.
+/// Agents bucketed into a dense grid of square cells (side at least `range`, larger when the
+/// agents are sparse, so there are at most about 4 cells per agent): one counting sort to
+/// build, and each of a query's 3 × 3 cells is a contiguous slice.
 struct Grid {
-    cells: Vec<((i64, i64), usize)>,
+    origin: (f64, f64),
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    /// `start[c] .. start[c + 1]` are cell `c`'s entries in `items`.
+    start: Vec<usize>,
+    items: Vec<usize>,
 }
 
 impl Grid {
-    fn key(p: &Point, range: f64) -> (i64, i64) {
-        ((p.x / range).floor() as i64, (p.y / range).floor() as i64)
+    fn new(positions: &[(AgentId, Point)], range: f64) -> Self {
+        let (mut x0, mut y0, mut x1, mut y1) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for (_, p) in positions {
+            x0 = x0.min(p.x);
+            y0 = y0.min(p.y);
+            x1 = x1.max(p.x);
+            y1 = y1.max(p.y);
+        }
+        if positions.is_empty()
+            || !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite())
+        {
+            return Self {
+                origin: (0.0, 0.0),
+                cell: range,
+                nx: 1,
+                ny: 1,
+                start: vec![0, 0],
+                items: Vec::new(),
+            };
+        }
+        // Cells no smaller than the range, and not many more than 4 per agent.
+        let area = ((x1 - x0) * (y1 - y0)).max(range * range);
+        let cell = range.max((area / (4.0 * positions.len() as f64)).sqrt());
+        let nx = ((x1 - x0) / cell).floor() as usize + 1;
+        let ny = ((y1 - y0) / cell).floor() as usize + 1;
+        let mut g = Self {
+            origin: (x0, y0),
+            cell,
+            nx,
+            ny,
+            start: vec![0; nx * ny + 1],
+            items: vec![0; positions.len()],
+        };
+        let cells: Vec<usize> = positions.iter().map(|(_, p)| g.cell_of(p)).collect();
+        for &c in &cells {
+            g.start[c + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            g.start[c + 1] += g.start[c];
+        }
+        let mut fill = g.start.clone();
+        for (i, &c) in cells.iter().enumerate() {
+            g.items[fill[c]] = i;
+            fill[c] += 1;
+        }
+        g
     }
 
-    fn new(positions: &[(AgentId, Point)], range: f64) -> Self {
-        let mut cells: Vec<((i64, i64), usize)> = positions
-            .iter()
-            .enumerate()
-            .map(|(i, (_, p))| (Self::key(p, range), i))
-            .collect();
-        cells.sort_unstable();
-        Self { cells }
+    fn coords(&self, p: &Point) -> (i64, i64) {
+        (
+            ((p.x - self.origin.0) / self.cell).floor() as i64,
+            ((p.y - self.origin.1) / self.cell).floor() as i64,
+        )
+    }
+
+    fn cell_of(&self, p: &Point) -> usize {
+        let (cx, cy) = self.coords(p);
+        let cx = cx.clamp(0, self.nx as i64 - 1) as usize;
+        let cy = cy.clamp(0, self.ny as i64 - 1) as usize;
+        cy * self.nx + cx
     }
 
     /// Indices of the agents strictly within `range` of `p`, ascending, into `out`.
     fn within(&self, positions: &[(AgentId, Point)], p: &Point, range: f64, out: &mut Vec<usize>) {
-        let (cx, cy) = Self::key(p, range);
+        let (cx, cy) = self.coords(p);
         out.clear();
-        for dx in -1..=1 {
-            // Cells (cx + dx, cy − 1 … cy + 1) are contiguous in the sorted order.
-            let lo = self.cells.partition_point(|&(k, _)| k < (cx + dx, cy - 1));
-            let hi = self.cells.partition_point(|&(k, _)| k <= (cx + dx, cy + 1));
-            out.extend(
-                self.cells[lo..hi]
-                    .iter()
-                    .map(|&(_, i)| i)
-                    .filter(|&i| (positions[i].1 - p).norm() < range),
-            );
+        for y in (cy - 1).max(0)..=(cy + 1).min(self.ny as i64 - 1) {
+            for x in (cx - 1).max(0)..=(cx + 1).min(self.nx as i64 - 1) {
+                let c = y as usize * self.nx + x as usize;
+                out.extend(
+                    self.items[self.start[c]..self.start[c + 1]]
+                        .iter()
+                        .copied()
+                        .filter(|&i| (positions[i].1 - p).norm() < range),
+                );
+            }
         }
         out.sort_unstable();
     }
@@ -563,5 +687,32 @@ mod tests {
         assert!((f64::from(clean) / f64::from(trials) - p_clean).abs() < 0.01);
         assert_eq!(flip_bits(&bytes, 0.0, &mut rng), None);
         assert_eq!(flip_bits(&bytes, 1.0, &mut rng), Some(vec![0xff; 10]));
+    }
+
+    /// The agent list may change between periods: an agent that is absent keeps its counters
+    /// and its waiting message, which goes out once it is back.
+    #[test]
+    fn agents_that_leave_keep_their_state_and_send_when_back() {
+        let mut radio = Radio::new(spec(0.0, 0.0, 1e6), 1);
+        let all = layout(80, 4);
+        let r = radio.period(&all, vec![request(3)]);
+        assert!(!r.is_empty());
+        let sent = radio.counters(AgentId::SElement(SElementId(3))).sent;
+        assert_eq!(sent, 1);
+        // Agent 3 leaves; a message it hands over waits.
+        let without: Vec<_> = all
+            .iter()
+            .copied()
+            .filter(|(a, _)| *a != AgentId::SElement(SElementId(3)))
+            .collect();
+        assert!(radio.period(&without, vec![request(3)]).is_empty());
+        assert!(!radio.is_idle());
+        assert_eq!(radio.counters(AgentId::SElement(SElementId(3))).sent, 1);
+        // Back: the waiting message goes out without a new one.
+        let back = radio.period(&all, vec![]);
+        assert_eq!(back.len(), r.len());
+        assert_eq!(radio.counters(AgentId::SElement(SElementId(3))).sent, 2);
+        assert!(radio.is_idle());
+        assert_eq!(radio.totals().sent, 2);
     }
 }
