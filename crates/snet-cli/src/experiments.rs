@@ -269,6 +269,54 @@ fn set_parameter(s: &mut Scenario, file: &Path, param: &str, value: f64) -> Resu
     Ok(())
 }
 
+/// Runs every `(configuration, seed)` of `scenarios` × `1..=seeds` not in `done`, appending
+/// each run's rows to `csv` as soon as it ends.
+fn run_missing(
+    scenarios: &[(String, Scenario)],
+    seeds: u64,
+    done: &[(String, u64)],
+    f: &mut std::fs::File,
+    csv: &Path,
+) -> Result<()> {
+    let total = scenarios.len() as u64 * seeds;
+    let mut k = 0;
+    for (config, scenario) in scenarios {
+        for seed in 1..=seeds {
+            k += 1;
+            if done.contains(&(config.clone(), seed)) {
+                continue;
+            }
+            eprintln!("[{k}/{total}] {config} seed {seed}");
+            let mut s = scenario.clone();
+            s.seed = seed;
+            let lines: Vec<String> = simulate(&s)?
+                .iter()
+                .enumerate()
+                .map(|(i, m)| rows::format(config, seed, i, m))
+                .collect();
+            rows::append(f, csv, &lines)?;
+        }
+    }
+    Ok(())
+}
+
+fn print_summaries(summaries: &[ConfigSummary]) {
+    let width = summaries.iter().map(|s| s.config.len()).max().unwrap_or(0) + 2;
+    for s in summaries {
+        println!(
+            "{:<width$} {}/{} succeed  time {:.2} s [{:.2}, {:.2}]  distance {:.2} m  final {:.3} m",
+            s.config,
+            s.successes,
+            s.runs,
+            s.time_s.mean,
+            s.time_s.ci90_low,
+            s.time_s.ci90_high,
+            s.distance_m.mean,
+            s.final_distance_m.mean
+        );
+    }
+}
+
 /// Picks one measure of a summary.
 type Measure = fn(&ConfigSummary) -> &Estimate;
 
@@ -290,26 +338,7 @@ pub fn sweep(path: &Path, param: &str, values: &[f64], seeds: u64, out: &Path) -
     let stem = format!("{}-sweep-{param}", base.name);
     let csv = out.join(format!("{stem}.csv"));
     let (done, mut f) = rows::open_resumable(&csv)?;
-    let total = scenarios.len() as u64 * seeds;
-    let mut k = 0;
-    for (config, scenario) in &scenarios {
-        for seed in 1..=seeds {
-            k += 1;
-            if done.contains(&(config.clone(), seed)) {
-                continue;
-            }
-            eprintln!("[{k}/{total}] {config} seed {seed}");
-            let mut s = scenario.clone();
-            s.seed = seed;
-            let metrics = simulate(&s)?;
-            let lines: Vec<String> = metrics
-                .iter()
-                .enumerate()
-                .map(|(i, m)| rows::format(config, seed, i, m))
-                .collect();
-            rows::append(&mut f, &csv, &lines)?;
-        }
-    }
+    run_missing(&scenarios, seeds, &done, &mut f, &csv)?;
     let names: Vec<String> = scenarios.iter().map(|(c, _)| c.clone()).collect();
     let summaries = summarise(&csv, &names, seeds)?;
     let json = out.join(format!("{stem}-summary.json"));
@@ -344,19 +373,7 @@ pub fn sweep(path: &Path, param: &str, values: &[f64], seeds: u64, out: &Path) -
         let p = out.join(format!("{stem}-{what}.svg"));
         std::fs::write(&p, svg).with_context(|| format!("{}: cannot write", p.display()))?;
     }
-    for s in &summaries {
-        println!(
-            "{:<32} {}/{} succeed  time {:.2} s [{:.2}, {:.2}]  distance {:.2} m  final {:.3} m",
-            s.config,
-            s.successes,
-            s.runs,
-            s.time_s.mean,
-            s.time_s.ci90_low,
-            s.time_s.ci90_high,
-            s.distance_m.mean,
-            s.final_distance_m.mean
-        );
-    }
+    print_summaries(&summaries);
     eprintln!("wrote {}, {} and 3 figures", csv.display(), json.display());
     Ok(())
 }
@@ -367,43 +384,25 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
     let csv = out.join("thesis-5.1.csv");
     let (done, mut f) = rows::open_resumable(&csv)?;
-    let total = CONFIGS.len() as u64 * seeds;
-    let mut k = 0;
+    let mut scenarios = Vec::new();
     for c in &CONFIGS {
         let mut base = Scenario::from_toml(c.file, c.text)?;
         if let Some(e) = base.selements.as_mut() {
             e.noise_variance = c.variance;
         }
-        for seed in 1..=seeds {
-            k += 1;
-            if done.contains(&(c.name.to_string(), seed)) {
-                continue;
-            }
-            eprintln!("[{k}/{total}] {} seed {seed}", c.name);
-            let mut s = base.clone();
-            s.seed = seed;
-            let metrics = simulate(&s)?;
-            let lines: Vec<String> = metrics
-                .iter()
-                .enumerate()
-                .map(|(i, m)| rows::format(c.name, seed, i, m))
-                .collect();
-            rows::append(&mut f, &csv, &lines)?;
-        }
+        scenarios.push((c.name.to_string(), base));
     }
+    run_missing(&scenarios, seeds, &done, &mut f, &csv)?;
     // The summary from the CSV itself, so a resumed run summarises every run.
     let names: Vec<String> = CONFIGS.iter().map(|c| c.name.to_string()).collect();
     let summaries = summarise(&csv, &names, seeds)?;
     // Figures: seed 1's trace of every configuration, and the mean times with intervals.
     let mut written = Vec::new();
-    for c in &CONFIGS {
-        let mut s = Scenario::from_toml(c.file, c.text)?;
-        if let Some(e) = s.selements.as_mut() {
-            e.noise_variance = c.variance;
-        }
+    for (name, base) in &scenarios {
+        let mut s = base.clone();
         s.seed = 1;
-        let svg = trace_figure(&s, &format!("thesis {} (seed 1)", c.name))?;
-        let path = out.join(format!("thesis-{}-trace.svg", c.name));
+        let svg = trace_figure(&s, &format!("thesis {name} (seed 1)"))?;
+        let path = out.join(format!("thesis-{name}-trace.svg"));
         std::fs::write(&path, svg).with_context(|| format!("{}: cannot write", path.display()))?;
         written.push(path);
     }
@@ -442,19 +441,7 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
     let body = serde_json::to_string_pretty(&summaries)?;
     std::fs::write(&json, body + "\n")
         .with_context(|| format!("{}: cannot write", json.display()))?;
-    for s in &summaries {
-        println!(
-            "{:<22} {}/{} succeed  time {:.2} s [{:.2}, {:.2}]  distance {:.2} m  final {:.3} m",
-            s.config,
-            s.successes,
-            s.runs,
-            s.time_s.mean,
-            s.time_s.ci90_low,
-            s.time_s.ci90_high,
-            s.distance_m.mean,
-            s.final_distance_m.mean
-        );
-    }
+    print_summaries(&summaries);
     eprintln!(
         "wrote {}, {} and {} figures; not reproduced yet: §5.2 (surround) and §5.3 (back and \
          forth), whose behaviours this build lacks",

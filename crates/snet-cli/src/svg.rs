@@ -36,12 +36,7 @@ pub fn trace(t: &Trace) -> String {
             h - MARGIN - (p[1] - y0) * scale,
         )
     };
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W:.0}" height="{h:.0}" viewBox="0 0 {W:.0} {h:.0}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut s = open(h);
     let (a, b) = (px([x0, y1]), px([x1, y0]));
     let _ = writeln!(
         s,
@@ -146,12 +141,7 @@ pub fn bars(title: &str, unit: &str, bars: &[Bar]) -> String {
     let plot_h = h - 2.0 * MARGIN - 20.0;
     let y = |v: f64| h - MARGIN - 20.0 - v / top * plot_h;
     let slot = (W - 2.0 * MARGIN) / bars.len().max(1) as f64;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W:.0}" height="{h:.0}" viewBox="0 0 {W:.0} {h:.0}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut s = open(h);
     let _ = writeln!(
         s,
         r#"<text x="{MARGIN:.0}" y="20">{} ({})</text>"#,
@@ -227,12 +217,7 @@ pub fn line(title: &str, x_label: &str, unit: &str, points: &[Point]) -> String 
     let span = (xmax - xmin).max(1e-9);
     let px = |x: f64| left + (x - xmin) / span * (W - left - MARGIN);
     let py = |v: f64| h - bottom - v / top * (h - bottom - MARGIN);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W:.0}" height="{h:.0}" viewBox="0 0 {W:.0} {h:.0}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut s = open(h);
     let _ = writeln!(
         s,
         r#"<text x="{MARGIN:.0}" y="20">{}</text>"#,
@@ -296,6 +281,17 @@ pub fn line(title: &str, x_label: &str, unit: &str, points: &[Point]) -> String 
         );
     }
     s.push_str("</svg>\n");
+    s
+}
+
+/// A figure `W` wide and `h` high on a white background, open for its elements.
+fn open(h: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W:.0}" height="{h:.0}" viewBox="0 0 {W:.0} {h:.0}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
     s
 }
 
