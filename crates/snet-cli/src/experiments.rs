@@ -29,7 +29,7 @@ fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
             let p = sim.pose(0)?;
             path.push([p.x, p.y]);
         }
-        if sim.time() >= s.time_limit || sim.robot_metrics().first().is_some_and(|m| m.finished) {
+        if sim.over() {
             break;
         }
         sim.step()?;

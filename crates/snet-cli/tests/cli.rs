@@ -8,6 +8,22 @@ fn snet() -> Command {
     Command::new(env!("CARGO_BIN_EXE_snet"))
 }
 
+/// Runs the prepared command and returns its output.
+fn output(cmd: &mut Command) -> std::process::Output {
+    cmd.output().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Runs the prepared command and asserts it succeeded.
+fn succeed(cmd: &mut Command) -> std::process::Output {
+    let out = output(cmd);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("snet-cli-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -68,11 +84,7 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         &lines[4][..10]
     );
     std::fs::write(b.join("thesis-5.1.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
-    let out = snet()
-        .args(["reproduce", "--seeds", "2", "--out"])
-        .arg(&b)
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
+    let out = output(snet().args(["reproduce", "--seeds", "2", "--out"]).arg(&b));
     assert!(out.status.success());
     let log = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
@@ -94,26 +106,14 @@ fn bad_scenarios_are_named_errors() {
         "version = 1\nname = \"x\"\ntime_limit = -1.0\nworld = { min = [0.0, 0.0], max = [1.0, 1.0] }\n",
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let out = snet()
-        .arg("run")
-        .arg(&bad)
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
+    let out = output(snet().arg("run").arg(&bad).arg("--out").arg(&dir));
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml: time_limit:"), "{err}");
-    let missing = snet()
-        .args(["run", "/nonexistent/s.toml"])
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
+    let missing = output(snet().args(["run", "/nonexistent/s.toml"]));
     assert_eq!(missing.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/s.toml: cannot read"));
-    let seeds = snet()
-        .args(["run", "x.toml", "--seeds", "3..1"])
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
+    let seeds = output(snet().args(["run", "x.toml", "--seeds", "3..1"]));
     assert!(String::from_utf8_lossy(&seeds.stderr).contains("--seeds: empty range 3..1"));
 }
 
@@ -122,17 +122,12 @@ fn run_writes_one_row_per_robot_and_seed() {
     let dir = scratch("run");
     let scenario =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-onboard.toml");
-    let out = snet()
-        .arg("run")
-        .arg(&scenario)
-        .args(["--seeds", "1..3", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeed(
+        snet()
+            .arg("run")
+            .arg(&scenario)
+            .args(["--seeds", "1..3", "--out"])
+            .arg(&dir),
     );
     let csv = std::fs::read_to_string(dir.join("thesis-5.1-onboard.csv"))
         .unwrap_or_else(|e| panic!("{e}"));
@@ -146,25 +141,20 @@ fn sweep_writes_rows_summary_and_figures_and_names_bad_parameters() {
     let scenario =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-snet.toml");
     for dir in [&a, &b] {
-        let out = snet()
-            .arg("sweep")
-            .arg(&scenario)
-            .args([
-                "--param",
-                "selements.count",
-                "--values",
-                "100,300",
-                "--seeds",
-                "2",
-                "--out",
-            ])
-            .arg(dir)
-            .output()
-            .unwrap_or_else(|e| panic!("{e}"));
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
+        succeed(
+            snet()
+                .arg("sweep")
+                .arg(&scenario)
+                .args([
+                    "--param",
+                    "selements.count",
+                    "--values",
+                    "100,300",
+                    "--seeds",
+                    "2",
+                    "--out",
+                ])
+                .arg(dir),
         );
     }
     let stem = "thesis-5.1-snet-sweep-selements.count";
@@ -191,13 +181,13 @@ fn sweep_writes_rows_summary_and_figures_and_names_bad_parameters() {
         ("selements.count", "1.5", "1.5 is no s-element count"),
         ("radio.loss", "x", "--values: \"x\" is not a number"),
     ] {
-        let out = snet()
-            .arg("sweep")
-            .arg(&scenario)
-            .args(["--param", param, "--values", values, "--out"])
-            .arg(&a)
-            .output()
-            .unwrap_or_else(|e| panic!("{e}"));
+        let out = output(
+            snet()
+                .arg("sweep")
+                .arg(&scenario)
+                .args(["--param", param, "--values", values, "--out"])
+                .arg(&a),
+        );
         assert_eq!(out.status.code(), Some(1));
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(message), "{param} {values}: {err}");

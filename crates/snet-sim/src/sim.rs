@@ -506,9 +506,15 @@ impl Simulation {
         Ok(())
     }
 
+    /// The run is over: the time limit is reached or every robot is done.
+    #[must_use]
+    pub fn over(&self) -> bool {
+        self.time() >= self.limit || self.robots.iter().all(|r| r.metrics.finished)
+    }
+
     /// Runs until every robot is done or the time limit; returns the metrics per robot.
     pub fn run(&mut self) -> Result<Vec<RobotMetrics>, SimError> {
-        while self.time() < self.limit && !self.robots.iter().all(|r| r.metrics.finished) {
+        while !self.over() {
             self.step()?;
         }
         Ok(self.robot_metrics())
