@@ -40,6 +40,7 @@ pub mod clique;
 pub mod cost;
 pub mod eikonal;
 pub mod field;
+pub mod gradient;
 pub mod frames;
 pub mod ids;
 pub mod math;

@@ -276,7 +276,11 @@ impl CliqueProgram {
             SElementCommand::Eligible => {
                 self.eligible.entry(from).or_insert(false);
             }
-            SElementCommand::Reset | SElementCommand::Gradient { .. } => {}
+            // The robot service's messages (crate::link) do not concern formation.
+            SElementCommand::Reset
+            | SElementCommand::Gradient { .. }
+            | SElementCommand::Reading { .. }
+            | SElementCommand::Frame { .. } => {}
         }
     }
 

@@ -2,7 +2,7 @@
 
 use super::OVERHEAD_BYTES;
 use super::crc::crc8;
-use super::fixed::{Coord, Distance, GradientComponent};
+use super::fixed::{Coord, Distance, GradientComponent, Reading};
 use super::message::{Message, RobotCommand, SElementCommand};
 use crate::ids::{RobotId, SElementId};
 use thiserror::Error;
@@ -209,6 +209,22 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
         SElementCommand::Member { origin } => put16(out, origin.0),
         SElementCommand::Located { members } => put_id_list(out, members),
         SElementCommand::Eligible => {}
+        SElementCommand::Reading { value } => puti16(out, value.0),
+        SElementCommand::Frame {
+            axis,
+            third,
+            hottest,
+        } => {
+            put16(out, axis.0.0);
+            puti16(out, axis.1.0);
+            put16(out, third.0.0);
+            puti16(out, third.1.0);
+            puti16(out, third.2.0);
+            put16(out, hottest.0.0);
+            puti16(out, hottest.1.0);
+            puti16(out, hottest.2.0);
+            puti16(out, hottest.3.0);
+        }
     }
 }
 
@@ -318,6 +334,28 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 members: read_id_list(command, fields)?,
             },
             7 => SElementCommand::Eligible,
+            8 => {
+                expect_len(2)?;
+                SElementCommand::Reading {
+                    value: Reading(f.i16()),
+                }
+            }
+            9 => {
+                expect_len(18)?;
+                let axis = (SElementId(f.u16()), Coord(f.i16()));
+                let third = (SElementId(f.u16()), Coord(f.i16()), Coord(f.i16()));
+                let hottest = (
+                    SElementId(f.u16()),
+                    Coord(f.i16()),
+                    Coord(f.i16()),
+                    Reading(f.i16()),
+                );
+                SElementCommand::Frame {
+                    axis,
+                    third,
+                    hottest,
+                }
+            }
             _ => return Err(DecodeError::UnknownCommand(command)),
         };
         expect_len(cmd.field_len())?;

@@ -110,6 +110,50 @@ impl GradientComponent {
     }
 }
 
+/// A sensed value (temperature, concentration): `i16` steps of 0.02 units (±655.34).
+///
+/// The thesis sends no readings (§2.2); snet's reading and frame messages need one. Readings
+/// beyond the range saturate ([`Reading::saturating`]) rather than fail: an s-element next to
+/// a very strong source still reports "as hot as can be said".
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Reading(pub i16);
+
+impl Reading {
+    /// Units per step.
+    pub const STEP: f64 = 0.02;
+
+    /// Rounds `value` to the nearest step.
+    pub fn from_value(value: f64) -> Result<Self, FixedPointError> {
+        quantise(
+            value,
+            Self::STEP,
+            i16::MIN.into(),
+            i16::MAX.into(),
+            "reading",
+        )
+        .map(|q| Self(q as i16))
+    }
+
+    /// Rounds `value` to the nearest step, clamped to the range (NaN reads as 0).
+    #[must_use]
+    pub fn saturating(value: f64) -> Self {
+        if value.is_nan() {
+            return Self(0);
+        }
+        let q = (value / Self::STEP)
+            .round()
+            .clamp(f64::from(i16::MIN), f64::from(i16::MAX));
+        // Clamped into the i16 range above, so the cast is exact.
+        Self(q as i16)
+    }
+
+    /// The value in the sensed quantity's units.
+    #[must_use]
+    pub fn value(self) -> f64 {
+        f64::from(self.0) * Self::STEP
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -138,6 +182,12 @@ mod tests {
         assert!(GradientComponent::from_per_metre(700.0).is_err());
         assert!(Coord::from_metres(f64::NAN).is_err());
         assert!(Distance::from_metres(f64::INFINITY).is_err());
+        assert_eq!(Reading::from_value(100.009).expect("ok"), Reading(5000));
+        assert!(Reading::from_value(700.0).is_err());
+        assert_eq!(Reading::saturating(700.0), Reading(i16::MAX));
+        assert_eq!(Reading::saturating(-1e9), Reading(i16::MIN));
+        assert_eq!(Reading::saturating(f64::NAN), Reading(0));
+        assert_relative_eq!(Reading::saturating(42.5).value(), 42.5);
     }
 
     #[test]

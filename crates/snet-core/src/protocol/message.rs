@@ -1,7 +1,7 @@
 //! The messages of thesis §2.2, as typed values. The sender kind is part of the type: a robot
 //! can only send [`RobotCommand`]s and an s-element only [`SElementCommand`]s.
 
-use super::fixed::{Coord, Distance, GradientComponent};
+use super::fixed::{Coord, Distance, GradientComponent, Reading};
 use crate::ids::{AgentId, RobotId, SElementId};
 
 /// Commands sent by a robot (to s-elements, or to robots for [`RobotCommand::Cooperation`]).
@@ -85,6 +85,26 @@ pub enum SElementCommand {
     /// `1000111` (snet extension): the sender is located in no frame but can build one: a
     /// candidate of election rule 2.
     Eligible,
+    /// `1001000` (snet extension): the sender's sensed value (eq. 2.2, the 10-sample mean). An
+    /// s-element announces it when its service starts (so that its origins learn their
+    /// members' readings) and answers with it when a robot talks to it (`0000011`), which
+    /// lets the robot measure its range to the sender.
+    Reading {
+        /// The value.
+        value: Reading,
+    },
+    /// `1001001` (snet extension): an origin answers a robot's "is anybody there" with what
+    /// "talk to origin" is for (§2.2: "information of s-elements in local frame"): the two
+    /// s-elements that fix its frame (p₂ on the x-axis, p₃) with their local coordinates, and
+    /// its hottest located member with its coordinates and reading.
+    Frame {
+        /// p₂ and its x coordinate (its y is 0 by construction, eq. 3.10).
+        axis: (SElementId, Coord),
+        /// p₃ and its (x, y).
+        third: (SElementId, Coord, Coord),
+        /// The hottest located member (the origin itself possibly), its (x, y) and reading.
+        hottest: (SElementId, Coord, Coord, Reading),
+    },
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
         /// The robot addressed.
@@ -181,6 +201,8 @@ impl SElementCommand {
             Self::Member { .. } => 5,
             Self::Located { .. } => 6,
             Self::Eligible => 7,
+            Self::Reading { .. } => 8,
+            Self::Frame { .. } => 9,
         }
     }
 
@@ -194,6 +216,8 @@ impl SElementCommand {
             Self::Member { .. } => 2,
             Self::Located { members } => 1 + 2 * members.len(),
             Self::Eligible => 0,
+            Self::Reading { .. } => 2,
+            Self::Frame { .. } => 18,
         }
     }
 }

@@ -32,6 +32,8 @@
 //! | `0x45` | clique member (snet extension) | s-element | origin ID 2 |
 //! | `0x46` | located members (snet extension) | s-element | count 1, count × s-element ID 2 |
 //! | `0x47` | eligible for rule 2 (snet extension) | s-element | — |
+//! | `0x48` | reading (snet extension) | s-element | reading 2 |
+//! | `0x49` | frame (snet extension) | s-element | p₂ ID 2, p₂ x 2, p₃ ID 2, p₃ x 2, p₃ y 2, hottest ID 2, x 2, y 2, reading 2 |
 //!
 //! The thesis leaves codes for "is home around", "talk to black origin" and the robot
 //! cooperation message open, and gives no byte count for the black origin's ID; the codes and
@@ -39,6 +41,10 @@
 //! "eligible" are snet extensions for the distributed election of `snet_core::clique` (see
 //! `snet_sim::programs`): an s-element that joins a clique says so, an origin lists whom its
 //! frame locates, and an unlocated s-element that could build a frame says so (rule 2).
+//! "Reading" and "frame" serve the robots (`snet_sim::link`): the thesis's "talk to origin"
+//! is for getting "information of s-elements in local frame" but its table gives no reply,
+//! so an origin answers "is anybody there" with a frame message, and every other s-element
+//! (and any s-element a robot talks to) with its reading.
 //!
 //! # Fixed point
 //!
@@ -46,7 +52,8 @@
 //!   frame spans a few broadcast ranges, 1–2.5 m in §5);
 //! - distances ([`Distance`]): `u16` millimetres, resolution 1 mm, range 0–65.535 m;
 //! - gradients ([`GradientComponent`]): `i16` in units of 0.02 temperature units per metre,
-//!   range ±655.34 per m (the steepest slope of eq. 2.1 is `0.385·C`, so C ≤ 1700).
+//!   range ±655.34 per m (the steepest slope of eq. 2.1 is `0.385·C`, so C ≤ 1700);
+//! - readings ([`Reading`]): `i16` in units of 0.02, range ±655.34 (saturating).
 //!
 //! Values are rounded to the nearest step; out-of-range or NaN values are an error when the
 //! fixed-point value is made, so an encoded message always holds exactly what it says.
@@ -67,7 +74,7 @@ mod message;
 
 pub use codec::{DecodeError, EncodeError, decode, encode, encode_into};
 pub use crc::crc8;
-pub use fixed::{Coord, Distance, FixedPointError, GradientComponent};
+pub use fixed::{Coord, Distance, FixedPointError, GradientComponent, Reading};
 pub use message::{Message, RobotCommand, SElementCommand};
 
 /// Bytes around the fields: header, two ID bytes, command byte, CRC byte.

@@ -144,6 +144,14 @@ fn every_command() -> Vec<Message> {
             members: vec![SElementId(3), SElementId(9)],
         }),
         s(SElementCommand::Eligible),
+        s(SElementCommand::Reading {
+            value: Reading(-5),
+        }),
+        s(SElementCommand::Frame {
+            axis: (SElementId(2), Coord(1500)),
+            third: (SElementId(3), Coord(-700), Coord(900)),
+            hottest: (SElementId(65535), Coord(i16::MIN), Coord(i16::MAX), Reading(5000)),
+        }),
     ]
 }
 
@@ -247,8 +255,8 @@ fn typed_errors() {
         })
     ));
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 48"))),
-        Err(DecodeError::UnknownCommand(0x48))
+        decode(&sealed(&hex("C0 02 01 4A"))),
+        Err(DecodeError::UnknownCommand(0x4A))
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 08"))),
@@ -435,6 +443,17 @@ fn arb_message() -> impl Strategy<Value = Message> {
         Just(SElementCommand::Eligible),
         proptest::collection::vec(sid(), 0..=255)
             .prop_map(|members| SElementCommand::Located { members }),
+        any::<i16>().prop_map(|v| SElementCommand::Reading { value: Reading(v) }),
+        (
+            (sid(), arb_coord()),
+            (sid(), arb_coord(), arb_coord()),
+            (sid(), arb_coord(), arb_coord(), any::<i16>())
+        )
+            .prop_map(|(axis, third, (h, hx, hy, v))| SElementCommand::Frame {
+                axis,
+                third,
+                hottest: (h, hx, hy, Reading(v)),
+            }),
         (rid(), any::<i16>(), any::<i16>()).prop_map(|(robot, x, y)| SElementCommand::Gradient {
             robot,
             gx: GradientComponent(x),
