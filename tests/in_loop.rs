@@ -73,7 +73,15 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
     let net = sim.formation().unwrap_or_else(|| panic!("formation"));
     assert_eq!(net.radio().totals().sent, sent);
     let run = sim.run_metrics();
-    assert_eq!(run.radio, net.radio().totals());
+    // The run's radio is the formation channel plus the robot service channel.
+    let mut both = net.radio().totals();
+    let service = sim.service().unwrap_or_else(|| panic!("service")).totals();
+    assert!(service.sent > 0);
+    both.add(&service);
+    assert_eq!(run.radio, both);
+    let robot = sim.robot_metrics()[0];
+    assert!(robot.messages > 0 && robot.bits > 8 * 5 * robot.messages);
+    assert!((robot.radio_energy - robot.bits as f64 * s.energy.radio_per_bit).abs() < 1e-12);
     assert!(run.radio.bits > 0 && run.distance > 0.0);
     assert!((run.energy - (run.motion_energy + run.radio.energy)).abs() < 1e-12);
     assert_eq!(run.robots, 1);

@@ -77,6 +77,12 @@ pub trait Senses {
     /// lies within `max_range` of the robot (§3.1: ranging to s-elements; beyond one radio
     /// range a member relays), `None` otherwise or without s-elements.
     fn range_to(&mut self, id: SElementId, max_range: f64) -> Option<f64>;
+
+    /// The robot's radio client for talking to s-elements ([`crate::link`]), when the run
+    /// has an S-Net service channel.
+    fn link(&mut self) -> Option<&mut crate::link::RobotLink> {
+        None
+    }
 }
 
 /// A world without s-elements: no ranges.

@@ -72,6 +72,7 @@
 
 pub mod behaviour;
 pub mod events;
+pub mod link;
 pub mod programs;
 pub mod radio;
 pub mod rng;

@@ -56,7 +56,8 @@ pub struct RadioCounters {
 }
 
 impl RadioCounters {
-    fn add(&mut self, o: &RadioCounters) {
+    /// Adds `o`'s counts to these.
+    pub fn add(&mut self, o: &RadioCounters) {
         self.sent += o.sent;
         self.delivered += o.delivered;
         self.lost += o.lost;
@@ -100,6 +101,8 @@ pub struct Radio {
     /// Indices (into `ids`) of the agents with messages waiting, ascending.
     pending: Vec<usize>,
     energy_per_bit: f64,
+    /// The purpose of the per-sender loss and bit-error streams (one per channel).
+    purpose: Purpose,
 }
 
 /// One agent's side of the radio.
@@ -127,7 +130,16 @@ impl Radio {
             absent: BTreeMap::new(),
             pending: Vec::new(),
             energy_per_bit: ENERGY_PER_BIT,
+            purpose: Purpose::Radio,
         }
+    }
+
+    /// The same radio drawing its losses and bit errors from `purpose` streams: a second
+    /// channel of the same run (the robot service) is independent of the first.
+    #[must_use]
+    pub fn with_streams(mut self, purpose: Purpose) -> Self {
+        self.purpose = purpose;
+        self
     }
 
     /// The same radio counting `joules` per bit sent (default [`ENERGY_PER_BIT`]).
@@ -262,7 +274,8 @@ impl Radio {
         let senders = std::mem::take(&mut self.pending);
         let mut still = Vec::with_capacity(senders.len());
         let mut near = Vec::new();
-        let (spec, seed, energy_per_bit) = (self.spec, self.seed, self.energy_per_bit);
+        let (spec, seed, energy_per_bit, purpose) =
+            (self.spec, self.seed, self.energy_per_bit, self.purpose);
         for i in senders {
             let (from, p) = positions[i];
             let a = &mut self.state[i];
@@ -281,7 +294,7 @@ impl Radio {
                 avail -= bits;
                 let rng = a
                     .rng
-                    .get_or_insert_with(|| stream(seed, Some(from), Purpose::Radio));
+                    .get_or_insert_with(|| stream(seed, Some(from), purpose));
                 let c = &mut a.counters;
                 c.sent += 1;
                 c.bits += bits;

@@ -26,6 +26,8 @@ pub enum Purpose {
     SElementLayout,
     /// Odometry noise.
     Odometry,
+    /// Loss and bit errors on the robot service channel ([`crate::link`]).
+    ServiceRadio,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

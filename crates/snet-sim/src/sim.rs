@@ -62,6 +62,12 @@ pub struct RobotMetrics {
     pub collisions: u64,
     /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.
     pub motion_energy: f64,
+    /// Messages the robot put on the air (service channel, [`crate::link`]).
+    pub messages: u64,
+    /// Bits the robot put on the air.
+    pub bits: u64,
+    /// Radio energy, J: bits × the scenario's `energy.radio_per_bit`.
+    pub radio_energy: f64,
 }
 
 /// Success radius of the go-to-source tasks, m: a robot that ends within it of the source
@@ -174,6 +180,34 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetV
     })
 }
 
+/// The service channel over `view`: every s-element with its reading, origins with their
+/// frames.
+fn service_net(
+    view: &crate::snet_hop::SNetView,
+    robots: &[Point],
+    s: &Scenario,
+) -> crate::link::ServiceNet {
+    let frames: std::collections::BTreeMap<_, _> = view
+        .cliques
+        .cliques()
+        .iter()
+        .filter_map(|c| Some((c.origin, c.frame.clone()?)))
+        .collect();
+    let services = view
+        .positions
+        .iter()
+        .map(|(id, p)| {
+            let value = view.readings.get(id).copied().unwrap_or(0.0);
+            let svc =
+                crate::link::SElementService::new(*id, value, frames.get(id).cloned(), view.range);
+            (svc, *p)
+        })
+        .collect();
+    let sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
+    crate::link::ServiceNet::new(robots, services, s.radio, sigma, s.seed)
+        .with_energy_per_bit(s.energy.radio_per_bit)
+}
+
 /// The odometry estimate after a step from true pose `a` to `b`: exact without noise; else
 /// the step's translation (in the robot frame at `a`) and rotation, each times `1 + σ·z`,
 /// integrated onto `est`.
@@ -218,6 +252,9 @@ pub struct Simulation {
     period: f64,
     /// The S-Net the S-Net robots use (and whose s-elements they range to).
     view: Option<std::rc::Rc<crate::snet_hop::SNetView>>,
+    /// The robot service channel, when a robot uses the S-Net.
+    service: Option<crate::link::ServiceNet>,
+    service_periods: u64,
     ranging_sigma: f64,
     /// The home beacon as a one-source field.
     home: Option<SourceField>,
@@ -230,6 +267,7 @@ struct RobotSenses<'a> {
     view: Option<&'a crate::snet_hop::SNetView>,
     sigma: f64,
     rng: Option<&'a mut AgentRng>,
+    link: Option<&'a mut crate::link::RobotLink>,
 }
 
 impl Senses for RobotSenses<'_> {
@@ -246,6 +284,10 @@ impl Senses for RobotSenses<'_> {
             }
             _ => Some(d),
         }
+    }
+
+    fn link(&mut self) -> Option<&mut crate::link::RobotLink> {
+        self.link.as_deref_mut()
     }
 }
 
@@ -301,12 +343,7 @@ impl Simulation {
                                 point: Point::new(param("x", 0.0), param("y", 0.0)),
                             }
                         };
-                        match &view {
-                            Some(v) => {
-                                Box::new(crate::snet_hop::SNetHop::with_goal(v.clone(), goal))
-                            }
-                            None => return Err(SimError::NoSElements(index)),
-                        }
+                        Box::new(crate::snet_hop::SNetHop::with_goal(goal))
                     }
                     "go-to-source" => {
                         let target = field
@@ -386,17 +423,32 @@ impl Simulation {
             }
             _ => None,
         };
+        let service = view.as_ref().map(|v| {
+            if formation.is_none() {
+                events.add(Event {
+                    agent: AgentId::SElement(snet_core::ids::SElementId(0)),
+                    kind: EventKind::RunSElements,
+                    time: TimeCode::EveryStep,
+                });
+            }
+            let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
+            let mut net = service_net(v, &at, s);
+            net.start(&at);
+            net
+        });
         Ok(Self {
             world,
             field,
             events,
             robots,
+            service,
             step: 0,
             dt: s.time_step,
             limit: s.time_limit,
             formation,
             period: s.radio.period,
             view,
+            service_periods: 0,
             ranging_sigma: s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma),
             home: match s.home {
                 Some(h) => Some(SourceField::new(vec![Source::new(
@@ -422,6 +474,13 @@ impl Simulation {
         self.formation.as_ref()
     }
 
+    /// The robot service channel (robots' links, s-elements' services, its radio counters),
+    /// when a robot uses the S-Net.
+    #[must_use]
+    pub fn service(&self) -> Option<&crate::link::ServiceNet> {
+        self.service.as_ref()
+    }
+
     /// The S-Net the S-Net robots use (s-element positions, readings and the reference
     /// cliques), if any robot uses one.
     #[must_use]
@@ -441,10 +500,21 @@ impl Simulation {
             if e.kind == EventKind::RunSElements {
                 // One event runs every s-element program: each radio period that starts
                 // within this step, in ID order.
+                let end = (self.step + 1) as f64 * self.dt;
                 if let Some(net) = &mut self.formation {
-                    let end = (self.step + 1) as f64 * self.dt;
                     while (net.periods() as f64) * self.period < end - 1e-12 {
                         net.run_period();
+                    }
+                }
+                if let Some(net) = &mut self.service {
+                    let at: Vec<Point> = self
+                        .robots
+                        .iter()
+                        .map(|r| Point::new(r.pose.x, r.pose.y))
+                        .collect();
+                    while (self.service_periods as f64) * self.period < end - 1e-12 {
+                        net.run_period(&at);
+                        self.service_periods += 1;
                     }
                 }
                 continue;
@@ -479,6 +549,7 @@ impl Simulation {
                 view: self.view.as_deref(),
                 sigma: self.ranging_sigma,
                 rng: r.ranging_rng.as_deref_mut(),
+                link: self.service.as_mut().and_then(|n| n.link(i)),
             };
             let d = r.behaviour.decide(&obs, &mut senses);
             for p in d.primitives.iter() {
@@ -530,6 +601,11 @@ impl Simulation {
                 let mut m = r.metrics;
                 m.collisions = self.world.collisions(i).unwrap_or(0);
                 m.motion_energy = m.distance * self.motion_per_metre;
+                if let Some(net) = &self.service {
+                    let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
+                    let c = net.counters(AgentId::Robot(id));
+                    (m.messages, m.bits, m.radio_energy) = (c.sent, c.bits, c.energy);
+                }
                 if !m.finished {
                     m.time = self.limit;
                 }
@@ -548,11 +624,14 @@ impl Simulation {
     #[must_use]
     pub fn run_metrics(&self) -> RunMetrics {
         let robots = self.robot_metrics();
-        let radio = self
+        let mut radio = self
             .formation
             .as_ref()
             .map(|f| f.radio().totals())
             .unwrap_or_default();
+        if let Some(net) = &self.service {
+            radio.add(&net.totals());
+        }
         let motion_energy: f64 = robots.iter().map(|m| m.motion_energy).sum();
         RunMetrics {
             robots: robots.len(),
@@ -580,8 +659,9 @@ pub struct RunMetrics {
     pub distance: f64,
     /// Energy of motion of all robots, J.
     pub motion_energy: f64,
-    /// The in-loop s-element radio's counters (messages, receptions, bits, energy); zero
-    /// unless `selements.form_cliques_in_loop`.
+    /// Radio counters (messages, receptions, bits, energy) of the in-loop formation channel
+    /// (`selements.form_cliques_in_loop`) and the robot service channel ([`crate::link`])
+    /// together; zero when the run has neither.
     pub radio: crate::radio::RadioCounters,
     /// Motion plus radio energy, J.
     pub energy: f64,

@@ -1,29 +1,24 @@
 //! The S-Net way to the source (§5 "overview of methodology", §3.1.3): a robot without a
 //! temperature sensor hops from s-clique to s-clique towards the hottest s-element.
 //!
-//! Each hop: among the cliques the robot can hear (three located members in range, the origin
-//! at most one relay away), pick the one whose hottest member reads highest; fix the robot's
-//! position in that
-//! clique's local frame by multilateration from measured ranges to its located members; drive
-//! a short leg along the robot's own x-axis and fix again (the two common points of eq.
-//! 3.12–3.23); turn a quarter turn, drive another leg and fix a third time, which decides the
-//! frame's handedness (the §3.1.2 exploration); map the clique's hottest s-element into the
-//! robot's odometry frame and drive there. The robot stops when the s-element it reached is
-//! the hottest of every clique it can hear (a local maximum of the s-elements' readings).
-//!
-//! The cliques come from `snet_core::clique::form_cliques` on the s-elements' measured ranges:
-//! the reference rule, which [`crate::programs`] reproduces as radio messages. Ranges come
-//! from the robot's true position through [`Senses`] (with the scenario's ranging noise); the
-//! robot's pose is its odometry estimate. The robot's exchanges with the s-elements (clique
-//! data, readings) are modelled as direct reads of the clique data within radio range (the
-//! message-level version comes with the gradient service).
+//! Everything the robot learns of the S-Net comes over the radio through its
+//! [`RobotLink`](crate::link::RobotLink). Each hop: ask "is anybody there"; among the origins
+//! that answer, pick the one whose hottest member reads highest; fix the robot's position in
+//! that clique's local frame from its measured ranges to the origin, p₂ and p₃ (talk to one);
+//! drive a short leg along the robot's own x-axis and fix again (the two common points of
+//! eq. 3.12–3.23); turn a quarter turn, drive another leg and fix a third time, which decides
+//! the frame's handedness (the §3.1.2 exploration); map the clique's hottest s-element into
+//! the robot's odometry frame and drive there. The robot stops when the s-element it reached
+//! is the hottest of every clique that answers (a local maximum of the s-elements' readings).
+//! While it waits for answers it stands still.
 //!
 //! The same localisation drives [`Goal::CliquePoint`]: go to a point given in an s-clique's
-//! local frame (§4.1).
+//! local frame (§4.1); that clique's origin must answer where the robot starts.
 
 use crate::behaviour::Senses;
+use crate::link::{FrameInfo, Poll};
 use snet_core::clique::CliqueSet;
-use snet_core::frames::{multilaterate, transform_from_two_points};
+use snet_core::frames::transform_from_two_points;
 use snet_core::ids::SElementId;
 use snet_core::math::{Point, Pose};
 use std::collections::BTreeMap;
@@ -31,12 +26,13 @@ use std::collections::BTreeMap;
 /// Length of each localisation leg, m.
 pub const LEG: f64 = 0.3;
 
-/// The S-Net as a robot sees it: cliques, s-element positions (for range measurement) and the
-/// s-elements' temperature readings.
+/// The S-Net of a run as the simulation builds it: the s-cliques (from the s-elements'
+/// measured ranges), the s-elements' true positions and their readings. The s-elements serve
+/// it to robots over the radio ([`crate::link`]); robots never read it directly.
 pub struct SNetView {
     /// The cliques.
     pub cliques: CliqueSet,
-    /// True positions (world frame), used only to measure ranges.
+    /// True positions (world frame).
     pub positions: BTreeMap<SElementId, Point>,
     /// Each s-element's temperature reading.
     pub readings: BTreeMap<SElementId, f64>,
@@ -44,77 +40,34 @@ pub struct SNetView {
     pub range: f64,
 }
 
-impl SNetView {
-    /// Among the cliques that can fix the robot at `p` (three located members in radio range)
-    /// and whose origin is at most two radio ranges away (one member relays the robot's
-    /// messages to it), the one whose hottest member reads highest (ties: the nearer origin).
-    fn best_clique(&self, senses: &mut dyn Senses) -> Option<usize> {
-        self.cliques
-            .cliques()
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.frame.is_some())
-            .filter_map(|(i, c)| {
-                let d = senses.range_to(c.origin, 2.0 * self.range)?;
-                self.fix(i, senses)?;
-                let (id, _) = self.hottest(i)?;
-                Some((i, *self.readings.get(&id)?, d))
-            })
-            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.2.total_cmp(&a.2)))
-            .map(|(i, _, _)| i)
-    }
-
-    /// The robot's position in clique `k`'s frame from its measured ranges to the located
-    /// members in radio range.
-    fn fix(&self, k: usize, senses: &mut dyn Senses) -> Option<Point> {
-        let frame = self.cliques.cliques().get(k)?.frame.as_ref()?;
-        let (anchors, d): (Vec<Point>, Vec<f64>) = frame
-            .coordinates
-            .iter()
-            .filter_map(|(id, q)| Some((*q, senses.range_to(*id, self.range)?)))
-            .unzip();
-        if anchors.len() < 3 {
-            return None;
-        }
-        multilaterate(&anchors, &d).ok().map(|f| f.position)
-    }
-
-    /// The index of the clique whose origin is `origin`.
-    fn clique_of(&self, origin: SElementId) -> Option<usize> {
-        self.cliques
-            .cliques()
-            .iter()
-            .position(|c| c.origin == origin && c.frame.is_some())
-    }
-
-    /// The hottest located member of clique `k` and its coordinates in that frame.
-    fn hottest(&self, k: usize) -> Option<(SElementId, Point)> {
-        let frame = self.cliques.cliques().get(k)?.frame.as_ref()?;
-        frame
-            .coordinates
-            .iter()
-            .filter_map(|(id, q)| Some((*id, *q, *self.readings.get(id)?)))
-            .max_by(|a, b| a.2.total_cmp(&b.2))
-            .map(|(id, q, _)| (id, q))
-    }
-}
-
 /// Where a hop stands.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Phase {
-    /// Choose a clique and take the first fix.
+    /// Ask who is there, choose a clique.
     Start,
+    /// Taking the first fix in the chosen clique.
+    Fix1 {
+        /// The clique (its origin's answer).
+        f: FrameInfo,
+    },
     /// Driving the first leg (until odometry has covered [`LEG`]).
     Leg1 {
-        /// Clique index.
-        k: usize,
+        /// The clique.
+        f: FrameInfo,
         /// First fix (clique frame) and odometry.
+        fix: (Point, Point),
+    },
+    /// Taking the second fix.
+    Fix2 {
+        /// The clique.
+        f: FrameInfo,
+        /// First fix.
         fix: (Point, Point),
     },
     /// Turning a quarter turn counter-clockwise (until this heading).
     Turn {
-        /// Clique index.
-        k: usize,
+        /// The clique.
+        f: FrameInfo,
         /// Two fixes.
         fixes: [(Point, Point); 2],
         /// Heading to reach, rad.
@@ -122,17 +75,24 @@ pub enum Phase {
     },
     /// Driving the second leg.
     Leg2 {
-        /// Clique index.
-        k: usize,
+        /// The clique.
+        f: FrameInfo,
         /// Two fixes.
         fixes: [(Point, Point); 2],
         /// Odometry at the start of the leg.
         from: Point,
     },
-    /// Driving to an s-element, in odometry coordinates.
+    /// Taking the third fix.
+    Fix3 {
+        /// The clique.
+        f: FrameInfo,
+        /// Two fixes.
+        fixes: [(Point, Point); 2],
+    },
+    /// Driving to the goal point, in odometry coordinates.
     Go {
         /// The clique whose frame located it.
-        k: usize,
+        f: FrameInfo,
         /// The s-element (none when the goal is a clique point).
         target: Option<SElementId>,
         /// Its position in the clique frame.
@@ -140,11 +100,40 @@ pub enum Phase {
         /// Its odometry position.
         at: Point,
     },
+    /// Checking the arrival with a fix in the same frame.
+    Check {
+        /// The clique.
+        f: FrameInfo,
+        /// The s-element reached (none for a clique point).
+        target: Option<SElementId>,
+        /// The goal in the clique frame.
+        q: Point,
+    },
+    /// Arrived at `target`: is it the hottest that answers from here?
+    Last {
+        /// The s-element reached.
+        target: SElementId,
+    },
+    /// No clique answering here could be fixed: turn a quarter turn…
+    ExploreTurn {
+        /// Heading to reach, rad.
+        heading: f64,
+    },
+    /// …and drive a leg, then ask again (a square spiral, legs growing by [`EXPLORE`]).
+    Explore {
+        /// Odometry at the start of the leg.
+        from: Point,
+        /// Its length, m.
+        length: f64,
+    },
     /// Finished.
     Done,
-    /// No clique in range, or too few members to fix.
+    /// Nothing answers at all, or the hop budget is spent.
     Lost,
 }
+
+/// Growth of the exploration legs, m.
+pub const EXPLORE: f64 = 0.25;
 
 /// The clique→odometry transform from three fixes `(clique point, odometry point)`: eq.
 /// (3.12)–(3.23) from the first two, for the frame as given and mirrored; the third fix picks
@@ -188,11 +177,21 @@ pub enum Goal {
 
 /// The S-Net hop behaviour (`to-source-snet`, `go-to-clique-point`).
 pub struct SNetHop {
-    view: std::rc::Rc<SNetView>,
     goal: Goal,
     phase: Phase,
     hops: u32,
+    /// Origins whose fix failed since the last survey.
+    failed: Vec<SElementId>,
+    /// The last survey's answers.
+    heard: Vec<FrameInfo>,
+    /// Surveys in a row that gave no usable clique.
+    silent: u32,
+    /// Exploration legs driven.
+    explored: u32,
 }
+
+/// Surveys in a row without a usable answer after which the robot is lost.
+pub const SURVEYS: u32 = 3;
 
 /// Hops after which the robot gives up.
 pub const MAX_HOPS: u32 = 60;
@@ -201,36 +200,64 @@ pub const MAX_HOPS: u32 = 60;
 pub const ARRIVAL_CHECK: f64 = 0.25;
 
 impl SNetHop {
-    /// A robot using `view` to go to the hottest s-element.
+    /// A robot going to the hottest s-element.
     #[must_use]
-    pub fn new(view: std::rc::Rc<SNetView>) -> Self {
-        Self::with_goal(view, Goal::HottestSElement)
+    pub fn new() -> Self {
+        Self::with_goal(Goal::HottestSElement)
     }
 
-    /// A robot using `view` to reach `goal`.
+    /// A robot going for `goal`.
     #[must_use]
-    pub fn with_goal(view: std::rc::Rc<SNetView>, goal: Goal) -> Self {
+    pub fn with_goal(goal: Goal) -> Self {
         Self {
-            view,
             goal,
             phase: Phase::Start,
             hops: 0,
+            failed: Vec::new(),
+            heard: Vec::new(),
+            silent: 0,
+            explored: 0,
         }
     }
 
-    /// The clique to localise in from here, and the goal's point in its frame (with the
-    /// s-element it is, for the hottest-s-element goal).
-    fn choose(&self, senses: &mut dyn Senses) -> Option<usize> {
+    /// The clique to localise in among the last survey's answers (not yet failed): for the
+    /// hottest s-element, the one whose hottest member reads highest (ties: the nearer origin,
+    /// then the lower ID); for a clique point, that clique.
+    fn choose(&self) -> Option<FrameInfo> {
+        let open = self
+            .heard
+            .iter()
+            .filter(|f| !self.failed.contains(&f.origin));
         match self.goal {
-            Goal::HottestSElement => self.view.best_clique(senses),
-            Goal::CliquePoint { origin, .. } => self.view.clique_of(origin),
+            Goal::HottestSElement => open
+                .max_by(|a, b| {
+                    a.hottest
+                        .2
+                        .total_cmp(&b.hottest.2)
+                        .then(b.range.total_cmp(&a.range))
+                        .then(b.origin.cmp(&a.origin))
+                })
+                .copied(),
+            Goal::CliquePoint { origin, .. } => {
+                open.into_iter().find(|f| f.origin == origin).copied()
+            }
         }
     }
 
-    fn goal_in(&self, k: usize) -> Option<(Option<SElementId>, Point)> {
+    fn goal_in(&self, f: &FrameInfo) -> (Option<SElementId>, Point) {
         match self.goal {
-            Goal::HottestSElement => self.view.hottest(k).map(|(id, q)| (Some(id), q)),
-            Goal::CliquePoint { point, .. } => Some((None, point)),
+            Goal::HottestSElement => (Some(f.hottest.0), f.hottest.1),
+            Goal::CliquePoint { point, .. } => (None, point),
+        }
+    }
+
+    /// The next exploration leg: a quarter turn left, then a leg [`EXPLORE`] longer than the
+    /// last.
+    fn explore(&mut self, obs: &Observation) -> Phase {
+        self.explored += 1;
+        self.silent = 0;
+        Phase::ExploreTurn {
+            heading: obs.heading() + std::f64::consts::FRAC_PI_2,
         }
     }
 
@@ -238,6 +265,12 @@ impl SNetHop {
     #[must_use]
     pub fn phase(&self) -> Phase {
         self.phase
+    }
+}
+
+impl Default for SNetHop {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
@@ -258,116 +291,182 @@ fn drive() -> Decision {
     }
 }
 
+fn turn_left() -> Decision {
+    Decision {
+        primitives: Primitives::of([
+            Primitive::StopGo,
+            Primitive::Turn(TurnDirection::CounterClockwise),
+        ]),
+        done: false,
+    }
+}
+
 impl Behaviour for SNetHop {
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         // Odometry is the pose estimate; ranges are measured from where the robot is.
         let odo = obs.position;
+        let Some(link) = senses.link() else {
+            self.phase = Phase::Lost;
+            return stop(false);
+        };
         loop {
             match self.phase {
                 Phase::Done => return stop(true),
                 // Lost: stopped, but the task is not over (its time runs to the limit).
                 Phase::Lost => return stop(false),
                 Phase::Start => {
-                    self.hops += 1;
-                    let fix = self
-                        .choose(senses)
-                        .and_then(|k| Some((k, self.view.fix(k, senses)?)));
-                    let Some((k, c)) = fix.filter(|_| self.hops <= MAX_HOPS) else {
-                        self.phase = Phase::Lost;
-                        continue;
+                    let Poll::Ready(heard) = link.survey() else {
+                        return stop(false);
                     };
-                    self.phase = Phase::Leg1 { k, fix: (c, odo) };
+                    self.hops += 1;
+                    self.heard = heard;
+                    self.failed.clear();
+                    self.phase = match self.choose().filter(|_| self.hops <= MAX_HOPS) {
+                        Some(f) => Phase::Fix1 { f },
+                        // Nobody useful answered: ask again (answers may have been lost or
+                        // still be on their way), a few times.
+                        None if self.hops <= MAX_HOPS && self.silent < SURVEYS => {
+                            self.silent += 1;
+                            Phase::Start
+                        }
+                        None if self.hops <= MAX_HOPS => self.explore(obs),
+                        None => Phase::Lost,
+                    };
+                    if let Phase::Fix1 { .. } = self.phase {
+                        self.silent = 0;
+                    } else if self.phase == Phase::Start {
+                        return stop(false);
+                    }
+                }
+                Phase::Fix1 { f } => match link.fix(&f) {
+                    Poll::Pending => return stop(false),
+                    Poll::Ready(Some(c)) => {
+                        self.phase = Phase::Leg1 { f, fix: (c, odo) };
+                        return drive();
+                    }
+                    Poll::Ready(None) => {
+                        // Try the next clique that answered, else move and ask again.
+                        self.failed.push(f.origin);
+                        self.phase = match self.choose() {
+                            Some(f) => Phase::Fix1 { f },
+                            None => self.explore(obs),
+                        };
+                    }
+                },
+                Phase::ExploreTurn { heading } => {
+                    if crate::behaviour::heading_error(obs.heading(), heading) > 0.03 {
+                        return turn_left();
+                    }
+                    self.phase = Phase::Explore {
+                        from: odo,
+                        length: EXPLORE * f64::from(self.explored),
+                    };
                     return drive();
                 }
-                Phase::Leg1 { k, fix } => {
+                Phase::Explore { from, length } => {
+                    if (odo - from).norm() < length {
+                        return drive();
+                    }
+                    self.phase = Phase::Start;
+                    return stop(false);
+                }
+                Phase::Leg1 { f, fix } => {
                     if (odo - fix.1).norm() < LEG {
                         return drive();
                     }
-                    let Some(c2) = self.view.fix(k, senses) else {
-                        self.phase = Phase::Lost;
-                        continue;
-                    };
-                    let heading = obs.heading() + std::f64::consts::FRAC_PI_2;
-                    self.phase = Phase::Turn {
-                        k,
-                        fixes: [fix, (c2, odo)],
-                        heading,
-                    };
-                    return Decision {
-                        primitives: Primitives::of([
-                            Primitive::StopGo,
-                            Primitive::Turn(TurnDirection::CounterClockwise),
-                        ]),
-                        done: false,
-                    };
+                    self.phase = Phase::Fix2 { f, fix };
                 }
-                Phase::Turn { k, fixes, heading } => {
+                Phase::Fix2 { f, fix } => match link.fix(&f) {
+                    Poll::Pending => return stop(false),
+                    Poll::Ready(Some(c2)) => {
+                        let heading = obs.heading() + std::f64::consts::FRAC_PI_2;
+                        self.phase = Phase::Turn {
+                            f,
+                            fixes: [fix, (c2, odo)],
+                            heading,
+                        };
+                        return turn_left();
+                    }
+                    Poll::Ready(None) => self.phase = Phase::Start,
+                },
+                Phase::Turn { f, fixes, heading } => {
                     let e = crate::behaviour::heading_error(obs.heading(), heading);
                     if e > 0.03 {
-                        return Decision {
-                            primitives: Primitives::of([
-                                Primitive::StopGo,
-                                Primitive::Turn(TurnDirection::CounterClockwise),
-                            ]),
-                            done: false,
-                        };
+                        return turn_left();
                     }
                     self.phase = Phase::Leg2 {
-                        k,
+                        f,
                         fixes,
                         from: odo,
                     };
                     return drive();
                 }
-                Phase::Leg2 { k, fixes, from } => {
+                Phase::Leg2 { f, fixes, from } => {
                     if (odo - from).norm() < LEG {
                         return drive();
                     }
-                    let target = self.view.fix(k, senses).and_then(|c3| {
-                        let t = clique_to_odometry([fixes[0], fixes[1], (c3, odo)])?;
-                        let (id, q) = self.goal_in(k)?;
-                        Some((id, q, map_point(&t, q)))
-                    });
-                    let Some((target, q, at)) = target else {
-                        self.phase = Phase::Lost;
-                        continue;
-                    };
-                    self.phase = Phase::Go { k, target, q, at };
+                    self.phase = Phase::Fix3 { f, fixes };
                 }
-                Phase::Go { k, target, q, at } => {
+                Phase::Fix3 { f, fixes } => match link.fix(&f) {
+                    Poll::Pending => return stop(false),
+                    Poll::Ready(c3) => {
+                        let t =
+                            c3.and_then(|c3| clique_to_odometry([fixes[0], fixes[1], (c3, odo)]));
+                        self.phase = match t {
+                            Some(t) => {
+                                let (target, q) = self.goal_in(&f);
+                                Phase::Go {
+                                    f,
+                                    target,
+                                    q,
+                                    at: map_point(&t, q),
+                                }
+                            }
+                            None => Phase::Start,
+                        };
+                    }
+                },
+                Phase::Go { f, target, q, at } => {
                     let mut go = crate::behaviour::GoTo {
                         target: at,
                         tolerance: 0.05,
                     };
-                    let d = go.decide(obs, senses);
+                    let d = go.decide(obs, &mut crate::behaviour::NoSenses);
                     if !d.done {
                         return d;
                     }
-                    // Check the arrival with a fix in the same frame: a wrong handedness or a
-                    // poor fix shows here, and the robot localises again.
-                    let here = self.view.fix(k, senses);
-                    if here.is_none_or(|p| (p - q).norm() > ARRIVAL_CHECK) {
-                        self.phase = Phase::Start;
-                        continue;
+                    self.phase = Phase::Check { f, target, q };
+                }
+                // Check the arrival with a fix in the same frame: a wrong handedness or a
+                // poor fix shows here, and the robot localises again.
+                Phase::Check { f, target, q } => match link.fix(&f) {
+                    Poll::Pending => return stop(false),
+                    Poll::Ready(here) => {
+                        // An s-element far from its origin may leave the anchors out of
+                        // range: no fix is no evidence against the arrival.
+                        self.phase = match (here, target) {
+                            (Some(p), _) if (p - q).norm() > ARRIVAL_CHECK => Phase::Start,
+                            (None, None) => Phase::Start,
+                            (_, None) => Phase::Done,
+                            (_, Some(target)) => Phase::Last { target },
+                        };
                     }
-                    if target.is_none() {
-                        // A clique point: reached.
-                        self.phase = Phase::Done;
-                        continue;
-                    }
-                    // Arrived: done if this s-element is the hottest the robot can reach from here.
-                    let best = self
-                        .view
-                        .best_clique(senses)
-                        .and_then(|k| self.view.hottest(k));
-                    self.phase = if best.is_some_and(|(id, _)| Some(id) == target) {
-                        Phase::Done
-                    } else {
-                        Phase::Start
+                },
+                Phase::Last { target } => {
+                    let Poll::Ready(heard) = link.survey() else {
+                        return stop(false);
                     };
-                    if self.phase == Phase::Done {
-                        continue;
-                    }
+                    self.heard = heard;
+                    self.failed.clear();
+                    let best = self.choose();
+                    self.phase = match best {
+                        Some(b) if b.hottest.0 == target => Phase::Done,
+                        Some(f) if self.hops < MAX_HOPS => {
+                            self.hops += 1;
+                            Phase::Fix1 { f }
+                        }
+                        _ => Phase::Lost,
+                    };
                 }
             }
         }

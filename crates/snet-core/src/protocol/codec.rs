@@ -91,6 +91,10 @@ pub fn encode_into(msg: &Message, out: &mut Vec<u8>) -> Result<(), EncodeError> 
             command: SElementCommand::Located { members },
             ..
         } => members.len(),
+        Message::SElement {
+            command: SElementCommand::Frame { anchors, .. },
+            ..
+        } => anchors.len(),
         _ => 0,
     };
     if listed > usize::from(u8::MAX) {
@@ -210,20 +214,18 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
         SElementCommand::Located { members } => put_id_list(out, members),
         SElementCommand::Eligible => {}
         SElementCommand::Reading { value } => puti16(out, value.0),
-        SElementCommand::Frame {
-            axis,
-            third,
-            hottest,
-        } => {
-            put16(out, axis.0.0);
-            puti16(out, axis.1.0);
-            put16(out, third.0.0);
-            puti16(out, third.1.0);
-            puti16(out, third.2.0);
+        SElementCommand::Frame { hottest, anchors } => {
             put16(out, hottest.0.0);
             puti16(out, hottest.1.0);
             puti16(out, hottest.2.0);
             puti16(out, hottest.3.0);
+            // Checked by encode_into: at most 255 anchors.
+            out.push(u8::try_from(anchors.len()).unwrap_or(u8::MAX));
+            for (id, x, y) in anchors {
+                put16(out, id.0);
+                puti16(out, x.0);
+                puti16(out, y.0);
+            }
         }
     }
 }
@@ -243,6 +245,10 @@ impl Fields<'_> {
             // Unreachable after the length check; a zero keeps decode total.
             _ => 0,
         }
+    }
+
+    fn skip(&mut self, n: usize) {
+        self.bytes = self.bytes.get(n..).unwrap_or_default();
     }
 
     fn i16(&mut self) -> i16 {
@@ -341,20 +347,19 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 }
             }
             9 => {
-                expect_len(18)?;
-                let axis = (SElementId(f.u16()), Coord(f.i16()));
-                let third = (SElementId(f.u16()), Coord(f.i16()), Coord(f.i16()));
+                let count = fields.get(8).map_or(0, |&c| usize::from(c));
+                expect_len(9 + 6 * count)?;
                 let hottest = (
                     SElementId(f.u16()),
                     Coord(f.i16()),
                     Coord(f.i16()),
                     Reading(f.i16()),
                 );
-                SElementCommand::Frame {
-                    axis,
-                    third,
-                    hottest,
-                }
+                f.skip(1);
+                let anchors = (0..count)
+                    .map(|_| (SElementId(f.u16()), Coord(f.i16()), Coord(f.i16())))
+                    .collect();
+                SElementCommand::Frame { hottest, anchors }
             }
             _ => return Err(DecodeError::UnknownCommand(command)),
         };

@@ -94,16 +94,15 @@ pub enum SElementCommand {
         value: Reading,
     },
     /// `1001001` (snet extension): an origin answers a robot's "is anybody there" with what
-    /// "talk to origin" is for (§2.2: "information of s-elements in local frame"): the two
-    /// s-elements that fix its frame (p₂ on the x-axis, p₃) with their local coordinates, and
-    /// its hottest located member with its coordinates and reading.
+    /// "talk to origin" is for (§2.2: "information of s-elements in local frame"): its hottest
+    /// located member with its local coordinates and reading, and anchors: located members
+    /// spread around it with their local coordinates (at most 255), which a robot ranges to
+    /// for its §3.1.3 fix.
     Frame {
-        /// p₂ and its x coordinate (its y is 0 by construction, eq. 3.10).
-        axis: (SElementId, Coord),
-        /// p₃ and its (x, y).
-        third: (SElementId, Coord, Coord),
         /// The hottest located member (the origin itself possibly), its (x, y) and reading.
         hottest: (SElementId, Coord, Coord, Reading),
+        /// Anchors and their (x, y).
+        anchors: Vec<(SElementId, Coord, Coord)>,
     },
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
@@ -217,7 +216,7 @@ impl SElementCommand {
             Self::Located { members } => 1 + 2 * members.len(),
             Self::Eligible => 0,
             Self::Reading { .. } => 2,
-            Self::Frame { .. } => 18,
+            Self::Frame { anchors, .. } => 9 + 6 * anchors.len(),
         }
     }
 }

@@ -33,7 +33,7 @@
 //! | `0x46` | located members (snet extension) | s-element | count 1, count × s-element ID 2 |
 //! | `0x47` | eligible for rule 2 (snet extension) | s-element | — |
 //! | `0x48` | reading (snet extension) | s-element | reading 2 |
-//! | `0x49` | frame (snet extension) | s-element | p₂ ID 2, p₂ x 2, p₃ ID 2, p₃ x 2, p₃ y 2, hottest ID 2, x 2, y 2, reading 2 |
+//! | `0x49` | frame (snet extension) | s-element | hottest ID 2, x 2, y 2, reading 2, count 1, count × (anchor ID 2, x 2, y 2) |
 //!
 //! The thesis leaves codes for "is home around", "talk to black origin" and the robot
 //! cooperation message open, and gives no byte count for the black origin's ID; the codes and

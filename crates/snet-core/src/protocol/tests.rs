@@ -144,13 +144,18 @@ fn every_command() -> Vec<Message> {
             members: vec![SElementId(3), SElementId(9)],
         }),
         s(SElementCommand::Eligible),
-        s(SElementCommand::Reading {
-            value: Reading(-5),
-        }),
+        s(SElementCommand::Reading { value: Reading(-5) }),
         s(SElementCommand::Frame {
-            axis: (SElementId(2), Coord(1500)),
-            third: (SElementId(3), Coord(-700), Coord(900)),
-            hottest: (SElementId(65535), Coord(i16::MIN), Coord(i16::MAX), Reading(5000)),
+            hottest: (
+                SElementId(65535),
+                Coord(i16::MIN),
+                Coord(i16::MAX),
+                Reading(5000),
+            ),
+            anchors: vec![
+                (SElementId(2), Coord(1500), Coord(-2)),
+                (SElementId(3), Coord(-700), Coord(900)),
+            ],
         }),
     ]
 }
@@ -445,14 +450,12 @@ fn arb_message() -> impl Strategy<Value = Message> {
             .prop_map(|members| SElementCommand::Located { members }),
         any::<i16>().prop_map(|v| SElementCommand::Reading { value: Reading(v) }),
         (
-            (sid(), arb_coord()),
-            (sid(), arb_coord(), arb_coord()),
-            (sid(), arb_coord(), arb_coord(), any::<i16>())
+            (sid(), arb_coord(), arb_coord(), any::<i16>()),
+            proptest::collection::vec((sid(), arb_coord(), arb_coord()), 0..=255)
         )
-            .prop_map(|(axis, third, (h, hx, hy, v))| SElementCommand::Frame {
-                axis,
-                third,
+            .prop_map(|((h, hx, hy, v), anchors)| SElementCommand::Frame {
                 hottest: (h, hx, hy, Reading(v)),
+                anchors,
             }),
         (rid(), any::<i16>(), any::<i16>()).prop_map(|(robot, x, y)| SElementCommand::Gradient {
             robot,

@@ -1,0 +1,208 @@
+//! Robots and s-elements talking over the radio (§2.2 robot commands, §3.1.3, `X1000100`).
+//!
+//! The robot service runs on its own channel, a [`Radio`] with the scenario's range,
+//! bandwidth, loss and bit errors whose robots and s-elements are all agents. Each s-element
+//! runs an [`SElementService`]: when the service starts it announces its reading for
+//! [`service::ANNOUNCEMENTS`] periods, so that each origin learns its located members'
+//! readings; afterwards it only answers robots. Each robot has a [`RobotLink`] its behaviour
+//! drives:
+//!
+//! | robot sends | who answers | with |
+//! |---|---|---|
+//! | is anybody there (`0x01`) | every s-element in range | an origin: frame (`0x49`: hottest member, anchors); any other: reading (`0x48`) |
+//! | talk to one (`0x03`), targets the origin and its anchors | each target in range | reading (`0x48`) |
+//! | local position (`0x04`) | the named origin | gradient (`0x44`), fitted by [`snet_core::gradient`] |
+//!
+//! The robot measures its range to an s-element when it hears it (true distance plus the
+//! scenario's ranging noise), so three or more answers give the §3.1.3 fix. The thesis has
+//! the robot range to "the three s-elements that form the s-clique frame"; from far out in a
+//! clique those can be out of the robot's radio range, so each origin names up to
+//! [`service::ANCHOR_DIRECTIONS`] anchors spread around it ([`service::anchors`]) and the
+//! robot uses whichever answer. Requests that get no
+//! answer in a round trip (plus [`robot::SLACK`] periods for resends) are sent again, up to
+//! [`robot::TRIES`] times.
+//!
+//! The s-cliques the services serve are those the simulation's S-Net has (the core
+//! reference on measured ranges; with `selements.form_cliques_in_loop` the in-loop formation
+//! runs on its own channel beside this one).
+
+mod robot;
+pub mod service;
+
+pub use robot::{FrameInfo, Poll, RobotLink, SLACK, TRIES};
+pub use service::SElementService;
+
+use crate::radio::{Radio, RadioCounters};
+use crate::rng::{Purpose, stream};
+use crate::scenario::RadioSpec;
+use rand::RngExt;
+use snet_core::ids::{AgentId, RobotId};
+use snet_core::math::Point;
+use snet_core::protocol::{Message, OVERHEAD_BYTES};
+
+/// Bytes of the longest answer, the frame message with all its anchors.
+const FRAME_BYTES: usize = OVERHEAD_BYTES + 9 + 6 * service::ANCHOR_DIRECTIONS;
+/// Bytes of the gradient answer (longer than a reading).
+const GRADIENT_BYTES: usize = OVERHEAD_BYTES + 6;
+/// Bytes of the longest request, talk-to-one with the origin and every anchor.
+const REQUEST_BYTES: usize = OVERHEAD_BYTES + 1 + 2 * (1 + service::ANCHOR_DIRECTIONS);
+
+/// The service channel: robots' links and s-elements' services on one radio.
+pub struct ServiceNet {
+    radio: Radio,
+    /// Robots first (their `AgentId`s sort first), then s-elements, as the radio wants them.
+    agents: Vec<(AgentId, Point)>,
+    links: Vec<RobotLink>,
+    services: Vec<SElementService>,
+    /// Indices of the services that may have something to send (all of them while they
+    /// announce; afterwards those that owe answers), ascending.
+    busy: Vec<usize>,
+}
+
+impl ServiceNet {
+    /// Robots (IDs 0…) at `robots` and the `services` at their positions (ascending ID) on a
+    /// radio with `spec`; ranging noise `ranging_sigma` (m); streams of `seed`. The channel
+    /// is not yet started: [`ServiceNet::start`] runs the announcements.
+    #[must_use]
+    pub fn new(
+        robots: &[Point],
+        services: Vec<(SElementService, Point)>,
+        spec: RadioSpec,
+        ranging_sigma: f64,
+        seed: u64,
+    ) -> Self {
+        let budget = (spec.bandwidth * spec.period).max(1.0);
+        let periods = |bytes: usize| ((8 * bytes) as f64 / budget).ceil() as u64;
+        let round_trip = periods(REQUEST_BYTES) + periods(FRAME_BYTES);
+        let short_trip = periods(REQUEST_BYTES) + periods(GRADIENT_BYTES);
+        let links = (0..robots.len())
+            .map(|i| {
+                let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
+                let mut l = RobotLink::new(id, round_trip, short_trip);
+                l.ranging_sigma = ranging_sigma;
+                if ranging_sigma > 0.0 {
+                    let agent = Some(AgentId::Robot(id));
+                    l.rng = Some(Box::new(stream(seed, agent, Purpose::Ranging)));
+                }
+                l
+            })
+            .collect();
+        let mut agents: Vec<(AgentId, Point)> = robots
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
+                (AgentId::Robot(id), *p)
+            })
+            .collect();
+        let mut list = Vec::with_capacity(services.len());
+        for (s, p) in services {
+            agents.push((AgentId::SElement(s.id()), p));
+            list.push(s);
+        }
+        Self {
+            radio: Radio::new(spec, seed).with_streams(Purpose::ServiceRadio),
+            agents,
+            links,
+            busy: (0..list.len()).collect(),
+            services: list,
+        }
+    }
+
+    /// The same channel counting `joules` per bit sent.
+    #[must_use]
+    pub fn with_energy_per_bit(mut self, joules: f64) -> Self {
+        self.radio = self.radio.with_energy_per_bit(joules);
+        self
+    }
+
+    /// Starts the service before the run: the s-elements announce their readings for
+    /// [`service::ANNOUNCEMENTS`] periods (the S-Net is in place before the robots' task
+    /// begins, as in §5), with the robots at their start positions.
+    pub fn start(&mut self, robots: &[Point]) {
+        for _ in 0..service::ANNOUNCEMENTS {
+            self.run_period(robots);
+        }
+    }
+
+    /// Robot `i`'s link.
+    pub fn link(&mut self, i: usize) -> Option<&mut RobotLink> {
+        self.links.get_mut(i)
+    }
+
+    /// The s-elements' services, ascending ID.
+    #[must_use]
+    pub fn services(&self) -> &[SElementService] {
+        &self.services
+    }
+
+    /// Counters of one agent on this channel.
+    #[must_use]
+    pub fn counters(&self, agent: AgentId) -> RadioCounters {
+        self.radio.counters(agent)
+    }
+
+    /// Counters summed over the channel.
+    #[must_use]
+    pub fn totals(&self) -> RadioCounters {
+        self.radio.totals()
+    }
+
+    /// One period with the robots at `robots` (true positions, robot order): services and
+    /// links hand over their messages, the radio delivers them, robots measure ranges.
+    pub fn run_period(&mut self, robots: &[Point]) {
+        let n = self.links.len();
+        for (slot, p) in self.agents.iter_mut().zip(robots) {
+            slot.1 = *p;
+        }
+        let mut outbox: Vec<Message> = self
+            .links
+            .iter_mut()
+            .filter_map(RobotLink::take_outbox)
+            .collect();
+        for &k in &self.busy {
+            if let Some(m) = self
+                .services
+                .get_mut(k)
+                .and_then(SElementService::on_period)
+            {
+                outbox.push(m);
+            }
+        }
+        let services = &self.services;
+        self.busy
+            .retain(|&k| services.get(k).is_some_and(|s| !s.is_quiet()));
+        let before = self.busy.len();
+        for r in self.radio.period(&self.agents, outbox) {
+            if r.to_index < n {
+                let (Some(&(_, pf)), Some(&(_, pt))) =
+                    (self.agents.get(r.from_index), self.agents.get(r.to_index))
+                else {
+                    continue;
+                };
+                let Some(link) = self.links.get_mut(r.to_index) else {
+                    continue;
+                };
+                let mut d = (pt - pf).norm();
+                if let Some(rng) = link.rng.as_deref_mut() {
+                    let z: f64 = rng.sample(rand_distr::StandardNormal);
+                    d = (d + link.ranging_sigma * z).max(1e-3);
+                }
+                link.on_receive(&r.message, d);
+            } else if let Some(s) = self.services.get_mut(r.to_index - n) {
+                let quiet = s.is_quiet();
+                s.on_receive(&r.message);
+                if quiet && !s.is_quiet() {
+                    self.busy.push(r.to_index - n);
+                }
+            }
+        }
+        if self.busy.len() > before {
+            self.busy.sort_unstable();
+            self.busy.dedup();
+        }
+        for l in &mut self.links {
+            l.end_period();
+        }
+    }
+}

@@ -1,0 +1,251 @@
+//! The robot side of the service: requests as radio messages, answers collected as they
+//! arrive, and the §3.1.3 fix from the measured ranges to an s-clique's origin, p₂ and p₃.
+
+use crate::rng::AgentRng;
+use snet_core::frames::multilaterate;
+use snet_core::ids::{RobotId, SElementId};
+use snet_core::math::{Point, Vector};
+use snet_core::protocol::{Coord, Message, RobotCommand, SElementCommand};
+use std::collections::BTreeMap;
+
+/// An answer that may not have arrived yet.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Poll<T> {
+    /// Still waiting (the robot should hold still).
+    Pending,
+    /// The answer.
+    Ready(T),
+}
+
+/// What an origin said of its s-clique ([`SElementCommand::Frame`]), with the robot's
+/// measured range to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameInfo {
+    /// The origin.
+    pub origin: SElementId,
+    /// Measured range to the origin when its answer arrived, m.
+    pub range: f64,
+    /// The anchors and their local coordinates (the first `anchor_count`).
+    pub anchors: [(SElementId, Point); ANCHORS],
+    /// How many of `anchors` are given.
+    pub anchor_count: usize,
+    /// The hottest located member, its local coordinates and reading.
+    pub hottest: (SElementId, Point, f64),
+}
+
+/// The most anchors a robot keeps of a frame answer.
+pub const ANCHORS: usize = crate::link::service::ANCHOR_DIRECTIONS;
+
+/// Times a request is sent before the robot gives up on its answer.
+pub const TRIES: u8 = 2;
+
+/// Extra periods a fix or gradient waits beyond the nominal round trip (corrupted answers
+/// are resent up to [`crate::radio::MAX_RESENDS`] times).
+pub const SLACK: u64 = 2;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Ask {
+    Survey,
+    Fix(SElementId, SElementId),
+    Gradient(SElementId, Coord, Coord),
+}
+
+/// One robot's radio client.
+pub struct RobotLink {
+    id: RobotId,
+    /// Completed service periods.
+    periods: u64,
+    /// Nominal round trip of a request and a frame answer, periods…
+    round_trip: u64,
+    /// …and of a request and a reading or gradient answer.
+    short_trip: u64,
+    outbox: Option<RobotCommand>,
+    asking: Option<(Ask, u64, u8)>,
+    /// Latest measured range to each s-element heard, and the period it arrived in.
+    ranges: BTreeMap<SElementId, (f64, u64)>,
+    frames: BTreeMap<SElementId, (FrameInfo, u64)>,
+    gradients: BTreeMap<SElementId, (Vector, u64)>,
+    pub(super) ranging_sigma: f64,
+    pub(super) rng: Option<Box<AgentRng>>,
+}
+
+impl RobotLink {
+    /// The client of robot `id`; `round_trip` periods for a request and a frame answer,
+    /// `short_trip` for a request and a reading or gradient answer.
+    #[must_use]
+    pub fn new(id: RobotId, round_trip: u64, short_trip: u64) -> Self {
+        Self {
+            id,
+            periods: 0,
+            round_trip,
+            short_trip,
+            outbox: None,
+            asking: None,
+            ranges: BTreeMap::new(),
+            frames: BTreeMap::new(),
+            gradients: BTreeMap::new(),
+            ranging_sigma: 0.0,
+            rng: None,
+        }
+    }
+
+    /// The robot's message for this period, if any.
+    pub(super) fn take_outbox(&mut self) -> Option<Message> {
+        self.outbox.take().map(|command| Message::Robot {
+            new: true,
+            sender: self.id,
+            command,
+        })
+    }
+
+    /// Ends a period.
+    pub(super) fn end_period(&mut self) {
+        self.periods += 1;
+    }
+
+    /// Handles a message heard from an s-element at measured distance `range`.
+    pub(super) fn on_receive(&mut self, m: &Message, range: f64) {
+        let Message::SElement {
+            sender, command, ..
+        } = m
+        else {
+            return;
+        };
+        let now = self.periods;
+        self.ranges.insert(*sender, (range, now));
+        match command {
+            SElementCommand::Frame { hottest, anchors } => {
+                let at = |x: Coord, y: Coord| Point::new(x.metres(), y.metres());
+                let mut list = [(SElementId(0), Point::origin()); ANCHORS];
+                for (slot, (id, x, y)) in list.iter_mut().zip(anchors) {
+                    *slot = (*id, at(*x, *y));
+                }
+                let info = FrameInfo {
+                    origin: *sender,
+                    range,
+                    anchors: list,
+                    anchor_count: anchors.len().min(ANCHORS),
+                    hottest: (
+                        hottest.0,
+                        Point::new(hottest.1.metres(), hottest.2.metres()),
+                        hottest.3.value(),
+                    ),
+                };
+                self.frames.insert(*sender, (info, now));
+            }
+            SElementCommand::Gradient { robot, gx, gy } if *robot == self.id => {
+                self.gradients
+                    .insert(*sender, (Vector::new(gx.per_metre(), gy.per_metre()), now));
+            }
+            _ => {}
+        }
+    }
+
+    /// Starts `ask` unless it is already in flight; returns the period it was sent in, or
+    /// `None` when it timed out after [`TRIES`] sends (the request is then cleared).
+    fn ask(&mut self, ask: Ask, command: impl FnOnce() -> RobotCommand, wait: u64) -> Option<u64> {
+        match self.asking {
+            Some((a, sent, tries)) if a == ask => {
+                if self.periods < sent + wait {
+                    return Some(sent);
+                }
+                if tries >= TRIES {
+                    self.asking = None;
+                    return None;
+                }
+                self.outbox = Some(command());
+                self.asking = Some((ask, self.periods, tries + 1));
+                Some(self.periods)
+            }
+            _ => {
+                self.outbox = Some(command());
+                self.asking = Some((ask, self.periods, 1));
+                Some(self.periods)
+            }
+        }
+    }
+
+    /// "Is anybody there" (`X0000001`): every s-element in range answers; the origins'
+    /// answers, collected for one round trip, are the s-cliques the robot can use here
+    /// (ascending origin ID).
+    pub fn survey(&mut self) -> Poll<Vec<FrameInfo>> {
+        let Some((Ask::Survey, sent, _)) = self.asking else {
+            self.ask(Ask::Survey, || RobotCommand::IsAnybodyThere, 0);
+            return Poll::Pending;
+        };
+        if self.periods < sent + self.round_trip + 1 {
+            return Poll::Pending;
+        }
+        self.asking = None;
+        Poll::Ready(
+            self.frames
+                .values()
+                .filter(|(_, at)| *at >= sent)
+                .map(|(f, _)| *f)
+                .collect(),
+        )
+    }
+
+    /// The robot's position in `frame`'s local frame: it talks to the origin and the anchors
+    /// (`X0000011`), measures its range to each that answers within a round trip, and fixes
+    /// its position from three or more (eq. 3.4–3.9 generalised to least squares,
+    /// `snet_core::frames::multilaterate`). `Ready(None)` when fewer answer or they are
+    /// collinear.
+    pub fn fix(&mut self, frame: &FrameInfo) -> Poll<Option<Point>> {
+        let given = &frame.anchors[..frame.anchor_count];
+        let key = Ask::Fix(frame.origin, given.first().map_or(frame.origin, |a| a.0));
+        let wait = self.short_trip + SLACK;
+        let sent = match self.asking {
+            Some((a, sent, _)) if a == key => sent,
+            _ => {
+                let mut targets = vec![frame.origin];
+                targets.extend(given.iter().map(|a| a.0));
+                self.outbox = Some(RobotCommand::TalkToOne { targets });
+                self.asking = Some((key, self.periods, 1));
+                self.periods
+            }
+        };
+        let fresh = |id: SElementId| {
+            self.ranges
+                .get(&id)
+                .filter(|(_, at)| *at >= sent)
+                .map(|(d, _)| *d)
+        };
+        let heard: Vec<(Point, f64)> = std::iter::once((frame.origin, Point::origin()))
+            .chain(given.iter().copied())
+            .filter_map(|(id, p)| Some((p, fresh(id)?)))
+            .collect();
+        if heard.len() < 1 + given.len() && self.periods < sent + wait {
+            return Poll::Pending;
+        }
+        self.asking = None;
+        if heard.len() < 3 {
+            return Poll::Ready(None);
+        }
+        let (anchors, d): (Vec<Point>, Vec<f64>) = heard.into_iter().unzip();
+        Poll::Ready(multilaterate(&anchors, &d).ok().map(|f| f.position))
+    }
+
+    /// The gradient at `at` in `origin`'s local frame (`X0000100` "local position", answered
+    /// by `X1000100`), in that frame. `Ready(None)` when no answer comes or `at` does not fit
+    /// the wire format.
+    pub fn gradient(&mut self, origin: SElementId, at: Point) -> Poll<Option<Vector>> {
+        let (Ok(x), Ok(y)) = (Coord::from_metres(at.x), Coord::from_metres(at.y)) else {
+            return Poll::Ready(None);
+        };
+        let Some(sent) = self.ask(
+            Ask::Gradient(origin, x, y),
+            || RobotCommand::LocalPosition { origin, x, y },
+            self.short_trip + SLACK,
+        ) else {
+            return Poll::Ready(None);
+        };
+        match self.gradients.get(&origin) {
+            Some((g, at)) if *at >= sent => {
+                self.asking = None;
+                Poll::Ready(Some(*g))
+            }
+            _ => Poll::Pending,
+        }
+    }
+}

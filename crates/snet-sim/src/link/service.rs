@@ -1,0 +1,223 @@
+//! The s-element side of the robot service: announce the reading, answer "is anybody there",
+//! "talk to one" and "local position" (the gradient, `X1000100`).
+
+use snet_core::clique::CliqueFrame;
+use snet_core::gradient::local_gradient;
+use snet_core::ids::{RobotId, SElementId};
+use snet_core::math::Point;
+use snet_core::protocol::{
+    Coord, GradientComponent, Message, Reading, RobotCommand, SElementCommand,
+};
+use std::collections::{BTreeMap, VecDeque};
+
+/// Periods an s-element announces its reading when the service starts (the first with the
+/// new-message bit set): renewals make up for losses.
+pub const ANNOUNCEMENTS: u64 = 3;
+
+/// One s-element's service program.
+pub struct SElementService {
+    id: SElementId,
+    reading: Reading,
+    /// The local frame, when this s-element is an origin.
+    frame: Option<CliqueFrame>,
+    /// Readings heard from the located members (and its own).
+    member_readings: BTreeMap<SElementId, Reading>,
+    /// Gradient bandwidth `h`, m.
+    bandwidth: f64,
+    /// Replies owed, oldest first; one goes out per period.
+    replies: VecDeque<SElementCommand>,
+    announced: u64,
+    /// The located members a robot ranges to beside the origin.
+    anchors: Vec<SElementId>,
+}
+
+/// Anchors are chosen among the located members within this share of the broadcast range
+/// of the origin.
+pub const ANCHOR_REACH: f64 = 0.75;
+
+/// Directions an origin picks anchors in (evenly spaced), hence the most anchors it names.
+pub const ANCHOR_DIRECTIONS: usize = 8;
+
+/// The anchors of `f`: in each of [`ANCHOR_DIRECTIONS`] directions around the origin, the
+/// located member within `reach` of it that lies farthest along that direction (once each,
+/// ascending ID). A robot anywhere within range of the origin is then within range of the
+/// anchors on its side.
+#[must_use]
+pub fn anchors(f: &CliqueFrame, origin: SElementId, reach: f64) -> Vec<SElementId> {
+    let near: Vec<(SElementId, Point)> = f
+        .coordinates
+        .iter()
+        .filter(|(id, p)| **id != origin && p.coords.norm() <= reach)
+        .map(|(id, p)| (*id, *p))
+        .collect();
+    let mut out: Vec<SElementId> = (0..ANCHOR_DIRECTIONS)
+        .filter_map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / ANCHOR_DIRECTIONS as f64;
+            let (c, s) = (a.cos(), a.sin());
+            near.iter()
+                .map(|(id, p)| (*id, c * p.x + s * p.y))
+                .filter(|(_, along)| *along > 0.0)
+                .max_by(|x, y| x.1.total_cmp(&y.1).then(y.0.cmp(&x.0)))
+                .map(|(id, _)| id)
+        })
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+impl SElementService {
+    /// The service of s-element `id` reading `value` (eq. 2.2, once), origin of `frame` if
+    /// given, for broadcast range `range` (m); gradients are fitted with bandwidth
+    /// `range / 2`.
+    #[must_use]
+    pub fn new(id: SElementId, value: f64, frame: Option<CliqueFrame>, range: f64) -> Self {
+        let reading = Reading::saturating(value);
+        let mut member_readings = BTreeMap::new();
+        if frame
+            .as_ref()
+            .is_some_and(|f| f.coordinates.contains_key(&id))
+        {
+            member_readings.insert(id, reading);
+        }
+        Self {
+            id,
+            reading,
+            anchors: frame
+                .as_ref()
+                .map(|f| anchors(f, id, ANCHOR_REACH * range))
+                .unwrap_or_default(),
+            frame,
+            member_readings,
+            bandwidth: 0.5 * range,
+            replies: VecDeque::new(),
+            announced: 0,
+        }
+    }
+
+    /// This s-element's ID.
+    #[must_use]
+    pub fn id(&self) -> SElementId {
+        self.id
+    }
+
+    /// The readings this origin knows of its located members.
+    #[must_use]
+    pub fn member_readings(&self) -> &BTreeMap<SElementId, Reading> {
+        &self.member_readings
+    }
+
+    /// Nothing to send now or later.
+    #[must_use]
+    pub fn is_quiet(&self) -> bool {
+        self.announced >= ANNOUNCEMENTS && self.replies.is_empty()
+    }
+
+    /// The message for this period, if any: an announcement while they last, else the oldest
+    /// reply owed.
+    pub fn on_period(&mut self) -> Option<Message> {
+        let command = if self.announced < ANNOUNCEMENTS {
+            self.announced += 1;
+            SElementCommand::Reading {
+                value: self.reading,
+            }
+        } else {
+            self.replies.pop_front()?
+        };
+        Some(Message::SElement {
+            new: true,
+            sender: self.id,
+            command,
+        })
+    }
+
+    fn owe(&mut self, c: SElementCommand) {
+        if !self.replies.contains(&c) {
+            self.replies.push_back(c);
+        }
+    }
+
+    /// Handles a received message.
+    pub fn on_receive(&mut self, m: &Message) {
+        match m {
+            Message::SElement {
+                sender,
+                command: SElementCommand::Reading { value },
+                ..
+            } => {
+                if self
+                    .frame
+                    .as_ref()
+                    .is_some_and(|f| f.coordinates.contains_key(sender))
+                {
+                    self.member_readings.insert(*sender, *value);
+                }
+            }
+            Message::Robot {
+                sender, command, ..
+            } => self.on_robot(*sender, command),
+            Message::SElement { .. } => {}
+        }
+    }
+
+    fn on_robot(&mut self, robot: RobotId, command: &RobotCommand) {
+        match command {
+            RobotCommand::IsAnybodyThere => {
+                let reply = self.frame_reply().unwrap_or(SElementCommand::Reading {
+                    value: self.reading,
+                });
+                self.owe(reply);
+            }
+            RobotCommand::TalkToOne { targets } if targets.contains(&self.id) => {
+                self.owe(SElementCommand::Reading {
+                    value: self.reading,
+                });
+            }
+            RobotCommand::LocalPosition { origin, x, y } if *origin == self.id => {
+                if let Some((gx, gy)) = self.gradient_at(Point::new(x.metres(), y.metres())) {
+                    self.owe(SElementCommand::Gradient { robot, gx, gy });
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// The frame message: the hottest located member whose reading is known, and the
+    /// anchors ([`anchors`]).
+    fn frame_reply(&self) -> Option<SElementCommand> {
+        let f = self.frame.as_ref()?;
+        let c = |id: &SElementId| {
+            let p = f.coordinates.get(id)?;
+            Some((Coord::from_metres(p.x).ok()?, Coord::from_metres(p.y).ok()?))
+        };
+        let (hot, value) = self
+            .member_readings
+            .iter()
+            .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))?;
+        let (hx, hy) = c(hot)?;
+        let anchors = self
+            .anchors
+            .iter()
+            .filter_map(|id| c(id).map(|(x, y)| (*id, x, y)))
+            .collect();
+        Some(SElementCommand::Frame {
+            hottest: (*hot, hx, hy, *value),
+            anchors,
+        })
+    }
+
+    /// The gradient at `q` (local frame) fitted to the members' readings.
+    fn gradient_at(&self, q: Point) -> Option<(GradientComponent, GradientComponent)> {
+        let f = self.frame.as_ref()?;
+        let samples: Vec<(Point, f64)> = self
+            .member_readings
+            .iter()
+            .filter_map(|(id, r)| Some((*f.coordinates.get(id)?, r.value())))
+            .collect();
+        let g = local_gradient(&samples, q, self.bandwidth).ok()?;
+        Some((
+            GradientComponent::from_per_metre(g.x).ok()?,
+            GradientComponent::from_per_metre(g.y).ok()?,
+        ))
+    }
+}
