@@ -75,7 +75,22 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
     let run = sim.run_metrics();
     // The run's radio is the formation channel plus the robot service channel.
     let mut both = net.radio().totals();
-    let service = sim.service().unwrap_or_else(|| panic!("service")).totals();
+    let channel = sim.service().unwrap_or_else(|| panic!("service"));
+    // The services serve the in-loop formation's frames, not the reference's.
+    let served: Vec<_> = channel
+        .services()
+        .iter()
+        .filter(|s| s.is_origin())
+        .map(|s| s.id())
+        .collect();
+    let formed: Vec<_> = net
+        .programs()
+        .iter()
+        .filter(|p| p.is_origin())
+        .map(|p| p.id())
+        .collect();
+    assert_eq!(served, formed);
+    let service = channel.totals();
     assert!(service.sent > 0);
     both.add(&service);
     assert_eq!(run.radio, both);

@@ -180,19 +180,23 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetV
     })
 }
 
-/// The service channel over `view`: every s-element with its reading, origins with their
-/// frames.
+/// What the service channel needs of the scenario.
+#[derive(Clone, Copy)]
+struct ServiceSpec {
+    radio: crate::scenario::RadioSpec,
+    ranging_sigma: f64,
+    seed: u64,
+    energy_per_bit: f64,
+}
+
+/// The service channel over `view`'s s-elements and readings, origins with `frames` (by
+/// origin), started with the robots at `robots`.
 fn service_net(
     view: &crate::snet_hop::SNetView,
+    frames: &std::collections::BTreeMap<snet_core::ids::SElementId, snet_core::clique::CliqueFrame>,
     robots: &[Point],
-    s: &Scenario,
+    spec: ServiceSpec,
 ) -> crate::link::ServiceNet {
-    let frames: std::collections::BTreeMap<_, _> = view
-        .cliques
-        .cliques()
-        .iter()
-        .filter_map(|c| Some((c.origin, c.frame.clone()?)))
-        .collect();
     let services = view
         .positions
         .iter()
@@ -203,9 +207,11 @@ fn service_net(
             (svc, *p)
         })
         .collect();
-    let sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
-    crate::link::ServiceNet::new(robots, services, s.radio, sigma, s.seed)
-        .with_energy_per_bit(s.energy.radio_per_bit)
+    let mut net =
+        crate::link::ServiceNet::new(robots, services, spec.radio, spec.ranging_sigma, spec.seed)
+            .with_energy_per_bit(spec.energy_per_bit);
+    net.start(robots);
+    net
 }
 
 /// The odometry estimate after a step from true pose `a` to `b`: exact without noise; else
@@ -254,6 +260,7 @@ pub struct Simulation {
     view: Option<std::rc::Rc<crate::snet_hop::SNetView>>,
     /// The robot service channel, when a robot uses the S-Net.
     service: Option<crate::link::ServiceNet>,
+    service_spec: ServiceSpec,
     service_periods: u64,
     ranging_sigma: f64,
     /// The home beacon as a one-source field.
@@ -423,25 +430,39 @@ impl Simulation {
             }
             _ => None,
         };
-        let service = view.as_ref().map(|v| {
-            if formation.is_none() {
+        let service_spec = ServiceSpec {
+            radio: s.radio,
+            ranging_sigma: s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma),
+            seed: s.seed,
+            energy_per_bit: s.energy.radio_per_bit,
+        };
+        // With in-loop formation the services start once the formation is quiescent, from its
+        // frames; otherwise now, from the reference cliques.
+        let service = match (&view, &formation) {
+            (Some(v), None) => {
                 events.add(Event {
                     agent: AgentId::SElement(snet_core::ids::SElementId(0)),
                     kind: EventKind::RunSElements,
                     time: TimeCode::EveryStep,
                 });
+                let frames = v
+                    .cliques
+                    .cliques()
+                    .iter()
+                    .filter_map(|c| Some((c.origin, c.frame.clone()?)))
+                    .collect();
+                let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
+                Some(service_net(v, &frames, &at, service_spec))
             }
-            let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
-            let mut net = service_net(v, &at, s);
-            net.start(&at);
-            net
-        });
+            _ => None,
+        };
         Ok(Self {
             world,
             field,
             events,
             robots,
             service,
+            service_spec,
             step: 0,
             dt: s.time_step,
             limit: s.time_limit,
@@ -506,12 +527,23 @@ impl Simulation {
                         net.run_period();
                     }
                 }
-                if let Some(net) = &mut self.service {
-                    let at: Vec<Point> = self
-                        .robots
+                let at: Vec<Point> = self
+                    .robots
+                    .iter()
+                    .map(|r| Point::new(r.pose.x, r.pose.y))
+                    .collect();
+                if let (None, Some(view), Some(f)) = (&self.service, &self.view, &self.formation)
+                    && f.quiescent()
+                {
+                    let frames = f
+                        .programs()
                         .iter()
-                        .map(|r| Point::new(r.pose.x, r.pose.y))
+                        .filter_map(|p| Some((p.id(), p.frame()?)))
                         .collect();
+                    self.service = Some(service_net(view, &frames, &at, self.service_spec));
+                    self.service_periods = f.periods();
+                }
+                if let Some(net) = &mut self.service {
                     while (self.service_periods as f64) * self.period < end - 1e-12 {
                         net.run_period(&at);
                         self.service_periods += 1;

@@ -305,8 +305,9 @@ impl Behaviour for SNetHop {
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         // Odometry is the pose estimate; ranges are measured from where the robot is.
         let odo = obs.position;
+        // No service channel (yet: with in-loop formation it opens once the cliques are
+        // formed): wait.
         let Some(link) = senses.link() else {
-            self.phase = Phase::Lost;
             return stop(false);
         };
         loop {

@@ -22,9 +22,9 @@
 //! answer in a round trip (plus [`robot::SLACK`] periods for resends) are sent again, up to
 //! [`robot::TRIES`] times.
 //!
-//! The s-cliques the services serve are those the simulation's S-Net has (the core
-//! reference on measured ranges; with `selements.form_cliques_in_loop` the in-loop formation
-//! runs on its own channel beside this one).
+//! The s-cliques the services serve: with `selements.form_cliques_in_loop` those the in-loop
+//! formation built (the channel opens once it is quiescent; formation keeps its own channel),
+//! otherwise the core reference on measured ranges.
 
 mod robot;
 pub mod service;

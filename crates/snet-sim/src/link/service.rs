@@ -101,6 +101,12 @@ impl SElementService {
         self.id
     }
 
+    /// This s-element is the origin of a frame it serves.
+    #[must_use]
+    pub fn is_origin(&self) -> bool {
+        self.frame.is_some()
+    }
+
     /// The readings this origin knows of its located members.
     #[must_use]
     pub fn member_readings(&self) -> &BTreeMap<SElementId, Reading> {
