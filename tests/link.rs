@@ -17,7 +17,7 @@ fn network(loss: f64) -> (ServiceNet, Vec<(SElementId, Point)>, Point) {
         let (i, j) = (f64::from(k % 8), f64::from(k / 8));
         let jitter = 0.05 * f64::from((k * 37) % 7) - 0.15;
         positions.push((
-            SElementId(k),
+            SElementId(u32::from(k)),
             Point::new(0.5 * i + jitter, 0.5 * j - 0.5 * jitter),
         ));
     }

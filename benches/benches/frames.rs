@@ -43,7 +43,7 @@ fn multilateration(c: &mut Criterion) {
 
 fn cliques(c: &mut Criterion) {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let pos: Vec<(SElementId, Point2<f64>)> = (0..300u16)
+    let pos: Vec<(SElementId, Point2<f64>)> = (0..300u32)
         .map(|i| {
             let p = Point2::new(rng.random::<f64>() * 10.0, rng.random::<f64>() * 10.0);
             (SElementId(i), p)

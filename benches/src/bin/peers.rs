@@ -206,16 +206,26 @@ fn world_robots() -> Result<(), String> {
     Ok(())
 }
 
+/// The world step with 100 000 robots and 1 000 000 s-elements (same densities as
+/// [`world_selements`]).
+fn world_large() -> Result<(), String> {
+    world_selements_at(&[(100_000usize, 1_000_000u32)])
+}
+
 fn world_selements() -> Result<(), String> {
-    // With 10 s-elements per robot at a constant density (16-bit IDs: at most 65 536; the
-    // N = 10 000 run has 6.5 per robot) forming s-cliques over the radio in the loop: the
-    // formation phase, then the formed (silent) network.
-    for (n, count) in [
+    // With 10 s-elements per robot at a constant density forming s-cliques over the radio in
+    // the loop: the formation phase, then the formed (silent) network. 100 000 s-elements
+    // need four-byte IDs on the wire.
+    world_selements_at(&[
         (1000usize, 10_000u32),
         (3000, 30_000),
         (6553, 65_530),
-        (10_000, 65_536),
-    ] {
+        (10_000, 100_000),
+    ])
+}
+
+fn world_selements_at(sizes: &[(usize, u32)]) -> Result<(), String> {
+    for &(n, count) in sizes {
         let chunks = if n >= 10_000 { 8 } else { 15 };
         let s = snet_benches::world::scenario_with_selements(n, count);
         let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
@@ -248,7 +258,16 @@ fn world_selements() -> Result<(), String> {
 /// S-clique formation over the radio alone, on the world-step layouts (10 s-elements per
 /// robot's 4 m², range 1 m): seconds per radio period until quiescent.
 fn formation() -> Result<(), String> {
-    for (n, count) in [(1000usize, 10_000u32), (3000, 30_000), (6553, 65_530)] {
+    formation_at(&[(1000usize, 10_000u32), (3000, 30_000), (6553, 65_530)])
+}
+
+/// Formation beyond 16-bit IDs: 100 000 and 1 000 000 s-elements (four-byte IDs on the wire).
+fn formation_large() -> Result<(), String> {
+    formation_at(&[(10_000usize, 100_000u32), (100_000, 1_000_000)])
+}
+
+fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
+    for &(n, count) in sizes {
         let s = snet_benches::world::scenario_with_selements(n, count);
         let positions = snet_sim::sim::selement_positions(&s).ok_or("layout")?;
         let mut net = snet_sim::programs::FormationNet::new(&positions, s.radio, 0.0, s.seed);
@@ -273,7 +292,11 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     // No arguments: every section except the `world-robots` subset of `world`.
     let want = |s: &str| {
-        (args.is_empty() && !matches!(s, "world-robots" | "formation"))
+        (args.is_empty()
+            && !matches!(
+                s,
+                "world-robots" | "formation" | "formation-large" | "world-large"
+            ))
             || args.iter().any(|a| a == s)
     };
     let mut result = Ok(());
@@ -286,6 +309,8 @@ fn main() -> ExitCode {
         ("world", world),
         ("world-robots", world_robots),
         ("formation", formation),
+        ("formation-large", formation_large),
+        ("world-large", world_large),
     ] {
         if want(name) && result.is_ok() {
             result = f();

@@ -1,11 +1,13 @@
 //! Agent identifiers. Robot and s-element IDs are distinct types (thesis §2.4: "Robot IDs are
-//! distinguishable from s-element IDs"); on the wire both are two bytes (§2.2).
+//! distinguishable from s-element IDs"); on the wire both are two bytes (§2.2), and s-element
+//! IDs beyond 16 bits take four (the header's wide bit, `crate::protocol`).
 
 use std::fmt;
 
-/// The ID of an s-element (a stationary sensor device), two bytes on the wire.
+/// The ID of an s-element (a stationary sensor device): two bytes on the wire up to 65 535,
+/// four beyond (snet extension: the thesis's 16-bit IDs cap a network at 65 536 s-elements).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct SElementId(pub u16);
+pub struct SElementId(pub u32);
 
 /// The ID of a mobile robot, two bytes on the wire.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

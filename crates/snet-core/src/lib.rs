@@ -8,6 +8,7 @@
 //! | module | thesis | what |
 //! |---|---|---|
 //! | [`field`] | §2.1, eq. (2.1) | the temperature source field `T = C/√(r²+1)` and its exact gradient |
+//! | [`gradient`] | §2.2 `X1000100`, §4.1 | the gradient an origin fits to its members' readings for a robot |
 //! | [`frames`] | §3.1, eq. (3.1)–(3.23) | global and local frames by trilateration, frame transforms, least-squares multilateration |
 //! | [`clique`] | §2.2, §3.1, §4.1 | s-clique formation from measured ranges, the clique graph and transform chaining |
 //! | [`protocol`] | §2.2 | the message layout and its byte codec with a CRC-8 parity trailer |

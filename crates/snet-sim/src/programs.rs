@@ -492,7 +492,7 @@ mod tests {
         (0..n)
             .map(|i| {
                 (
-                    SElementId(i),
+                    SElementId(u32::from(i)),
                     Point::new(side * rng.random::<f64>(), side * rng.random::<f64>()),
                 )
             })
@@ -511,13 +511,18 @@ mod tests {
 
     /// With a perfect radio and exact ranging the message-passing cliques equal the core
     /// reference's (rule 1) on the same measurements (distances at the wire's 1 mm
-    /// resolution), members and frame coordinates included.
+    /// resolution), members and frame coordinates included; the last two layouts use IDs
+    /// beyond 16 bits (every message then carries four-byte s-element IDs).
     #[test]
     fn perfect_radio_matches_the_core_reference() {
         let mut compared = 0;
         let mut rule2 = 0;
         for seed in 0..6u64 {
-            let pos = layout(150, 10.0, seed);
+            let offset = if seed >= 4 { 100_000 } else { 0 };
+            let pos: Vec<(SElementId, Point)> = layout(150, 10.0, seed)
+                .into_iter()
+                .map(|(id, p)| (SElementId(id.0 + offset), p))
+                .collect();
             let range = 2.0;
             let mut rng = AgentRng::seed_from_u64(0);
             let exact = RangeTable::measure(&pos, range, 0.0, &mut rng).expect("valid");

@@ -523,7 +523,7 @@ mod tests {
         (0..n)
             .map(|i| {
                 (
-                    AgentId::SElement(SElementId(i)),
+                    AgentId::SElement(SElementId(u32::from(i))),
                     Point::new(10.0 * rng.random::<f64>(), 10.0 * rng.random::<f64>()),
                 )
             })
@@ -533,7 +533,7 @@ mod tests {
     fn request(i: u16) -> Message {
         Message::SElement {
             new: true,
-            sender: SElementId(i),
+            sender: SElementId(u32::from(i)),
             command: SElementCommand::RangeRequest,
         }
     }

@@ -39,8 +39,8 @@ pub enum SimError {
     /// `to-source-snet` needs s-elements.
     #[error("robots[{0}].behaviour: to-source-snet needs a [selements] section")]
     NoSElements(usize),
-    /// The s-elements could not be laid out (too many for 16-bit IDs, or no room).
-    #[error("selements: cannot lay out the s-elements (more than 65 536, or no free room)")]
+    /// The s-elements could not be laid out (no free room).
+    #[error("selements: cannot lay out the s-elements (no free room)")]
     NoLayout,
     /// A source of the scenario is invalid.
     #[error("sources: {0}")]
@@ -102,7 +102,7 @@ struct RobotState {
 
 /// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
 /// outside every obstacle, from the run's s-element layout stream. `None` without s-elements
-/// (or with more than 16-bit IDs can name).
+/// (or with more than 2³² of them).
 pub fn selement_positions(s: &Scenario) -> Option<Vec<(snet_core::ids::SElementId, Point)>> {
     use rand::RngExt;
     use snet_core::ids::SElementId;
@@ -123,7 +123,7 @@ pub fn selement_positions(s: &Scenario) -> Option<Vec<(snet_core::ids::SElementI
     match (&spec.positions, spec.count) {
         (Some(list), _) => {
             for (i, q) in list.iter().enumerate() {
-                positions.push((SElementId(u16::try_from(i).ok()?), Point::new(q[0], q[1])));
+                positions.push((SElementId(u32::try_from(i).ok()?), Point::new(q[0], q[1])));
             }
         }
         (None, Some(n)) => {
@@ -137,7 +137,7 @@ pub fn selement_positions(s: &Scenario) -> Option<Vec<(snet_core::ids::SElementI
                     min[1] + (max[1] - min[1]) * rng.random::<f64>(),
                 );
                 if free(&p) {
-                    positions.push((SElementId(u16::try_from(positions.len()).ok()?), p));
+                    positions.push((SElementId(u32::try_from(positions.len()).ok()?), p));
                 }
             }
         }
@@ -346,7 +346,7 @@ impl Simulation {
                             crate::snet_hop::Goal::HottestSElement
                         } else {
                             crate::snet_hop::Goal::CliquePoint {
-                                origin: snet_core::ids::SElementId(param("origin", 0.0) as u16),
+                                origin: snet_core::ids::SElementId(param("origin", 0.0) as u32),
                                 point: Point::new(param("x", 0.0), param("y", 0.0)),
                             }
                         };

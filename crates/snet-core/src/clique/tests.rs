@@ -14,7 +14,7 @@ use rand_chacha::ChaCha8Rng;
 const EXACT_TOL: f64 = 1e-7;
 
 fn s(i: u16) -> SElementId {
-    SElementId(i)
+    SElementId(u32::from(i))
 }
 
 fn layout(points: &[(f64, f64)]) -> Vec<(SElementId, Point)> {

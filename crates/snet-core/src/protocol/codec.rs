@@ -9,7 +9,8 @@ use thiserror::Error;
 
 const NEW_BIT: u8 = 0x80;
 const SELEMENT_BIT: u8 = 0x40;
-const HEADER_RESERVED: u8 = 0x3F;
+const WIDE_BIT: u8 = 0x20;
+const HEADER_RESERVED: u8 = 0x1F;
 const COMMAND_RESERVED: u8 = 0x80;
 const CODE_MASK: u8 = 0x3F;
 
@@ -61,6 +62,10 @@ pub enum DecodeError {
     /// No command has this code.
     #[error("unknown command code {0:#04x}")]
     UnknownCommand(u8),
+    /// The wide-ID bit is set but every s-element ID of the message fits two bytes (the
+    /// encoder sets it only when one does not, so each message has one encoding).
+    #[error("wide s-element IDs flagged, but every s-element ID fits 16 bits")]
+    NotWide,
     /// The fields are shorter or longer than the command needs.
     #[error("command {command:#04x} needs {expected} field bytes, got {got}")]
     FieldLength {
@@ -100,29 +105,48 @@ pub fn encode_into(msg: &Message, out: &mut Vec<u8>) -> Result<(), EncodeError> 
     if listed > usize::from(u8::MAX) {
         return Err(EncodeError::TooManyTargets(listed));
     }
+    let w = Width::of(msg);
     let start = out.len();
-    let (new, kind, id, code) = match msg {
-        Message::Robot {
-            new,
-            sender,
-            command,
-        } => (*new, 0, sender.0, command.code()),
-        Message::SElement {
-            new,
-            sender,
-            command,
-        } => (*new, SELEMENT_BIT, sender.0, SELEMENT_BIT | command.code()),
+    let (new, kind, code) = match msg {
+        Message::Robot { new, command, .. } => (*new, 0, command.code()),
+        Message::SElement { new, command, .. } => {
+            (*new, SELEMENT_BIT, SELEMENT_BIT | command.code())
+        }
     };
-    out.push(if new { NEW_BIT } else { 0 } | kind);
-    out.extend_from_slice(&id.to_le_bytes());
+    let wide = if w.0 == 4 { WIDE_BIT } else { 0 };
+    out.push(if new { NEW_BIT } else { 0 } | kind | wide);
+    match msg {
+        Message::Robot { sender, .. } => put16(out, sender.0),
+        Message::SElement { sender, .. } => w.put(out, *sender),
+    }
     out.push(code);
     match msg {
-        Message::Robot { command, .. } => put_robot_fields(command, out),
-        Message::SElement { command, .. } => put_selement_fields(command, out),
+        Message::Robot { command, .. } => put_robot_fields(command, out, w),
+        Message::SElement { command, .. } => put_selement_fields(command, out, w),
     }
     let crc = crc8(&out[start..]);
     out.push(crc);
     Ok(())
+}
+
+/// Bytes per s-element ID in one message: 2, or 4 when the header's wide bit is set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Width(usize);
+
+impl Width {
+    /// The width `msg` is encoded with: 4 bytes when any s-element ID in it exceeds 16 bits.
+    fn of(msg: &Message) -> Self {
+        Self(msg.id_bytes())
+    }
+
+    fn put(self, out: &mut Vec<u8>, id: SElementId) {
+        if self.0 == 4 {
+            out.extend_from_slice(&id.0.to_le_bytes());
+        } else {
+            // Narrow only when every ID fits (Width::of).
+            put16(out, u16::try_from(id.0).unwrap_or(u16::MAX));
+        }
+    }
 }
 
 fn put16(out: &mut Vec<u8>, v: u16) {
@@ -133,23 +157,23 @@ fn puti16(out: &mut Vec<u8>, v: i16) {
     out.extend_from_slice(&v.to_le_bytes());
 }
 
-fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>) {
+fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>, w: Width) {
     match cmd {
         RobotCommand::Reset | RobotCommand::IsAnybodyThere | RobotCommand::IsHomeAround => {}
         RobotCommand::TalkToOrigin { first, second } => {
             for (id, x, y) in [first, second] {
-                put16(out, id.0);
+                w.put(out, *id);
                 puti16(out, x.0);
                 puti16(out, y.0);
             }
         }
-        RobotCommand::TalkToOne { targets } => put_id_list(out, targets),
+        RobotCommand::TalkToOne { targets } => put_id_list(out, targets, w),
         RobotCommand::LocalPosition { origin, x, y } => {
-            put16(out, origin.0);
+            w.put(out, *origin);
             puti16(out, x.0);
             puti16(out, y.0);
         }
-        RobotCommand::TalkToBlackOrigin { target } => put16(out, target.0),
+        RobotCommand::TalkToBlackOrigin { target } => w.put(out, *target),
         RobotCommand::Cooperation {
             first,
             second,
@@ -165,16 +189,16 @@ fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>) {
 }
 
 /// A counted list of s-element IDs: count byte, then the IDs (talk-to-one, located).
-fn put_id_list(out: &mut Vec<u8>, ids: &[SElementId]) {
+fn put_id_list(out: &mut Vec<u8>, ids: &[SElementId], w: Width) {
     // Checked by encode_into: at most 255 IDs.
     out.push(u8::try_from(ids.len()).unwrap_or(u8::MAX));
     for id in ids {
-        put16(out, id.0);
+        w.put(out, *id);
     }
 }
 
 /// Reads a counted ID list that must fill `fields` exactly.
-fn read_id_list(command: u8, fields: &[u8]) -> Result<Vec<SElementId>, DecodeError> {
+fn read_id_list(command: u8, fields: &[u8], w: Width) -> Result<Vec<SElementId>, DecodeError> {
     let Some((&count, ids)) = fields.split_first() else {
         return Err(DecodeError::FieldLength {
             command,
@@ -182,7 +206,7 @@ fn read_id_list(command: u8, fields: &[u8]) -> Result<Vec<SElementId>, DecodeErr
             got: 0,
         });
     };
-    let expected = 1 + 2 * usize::from(count);
+    let expected = 1 + w.0 * usize::from(count);
     if fields.len() != expected {
         return Err(DecodeError::FieldLength {
             command,
@@ -190,19 +214,17 @@ fn read_id_list(command: u8, fields: &[u8]) -> Result<Vec<SElementId>, DecodeErr
             got: fields.len(),
         });
     }
-    Ok(ids
-        .chunks_exact(2)
-        .map(|c| SElementId(u16::from_le_bytes([c[0], c[1]])))
-        .collect())
+    let mut f = Fields { bytes: ids };
+    Ok((0..count).map(|_| f.sid(w)).collect())
 }
 
-fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
+fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
     match cmd {
         SElementCommand::Reset
         | SElementCommand::RangeRequest
         | SElementCommand::OriginAssertion => {}
         SElementCommand::RangeResponse { asked, distance } => {
-            put16(out, asked.0);
+            w.put(out, *asked);
             put16(out, distance.0);
         }
         SElementCommand::Gradient { robot, gx, gy } => {
@@ -210,19 +232,19 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>) {
             puti16(out, gx.0);
             puti16(out, gy.0);
         }
-        SElementCommand::Member { origin } => put16(out, origin.0),
-        SElementCommand::Located { members } => put_id_list(out, members),
+        SElementCommand::Member { origin } => w.put(out, *origin),
+        SElementCommand::Located { members } => put_id_list(out, members, w),
         SElementCommand::Eligible => {}
         SElementCommand::Reading { value } => puti16(out, value.0),
         SElementCommand::Frame { hottest, anchors } => {
-            put16(out, hottest.0.0);
+            w.put(out, hottest.0);
             puti16(out, hottest.1.0);
             puti16(out, hottest.2.0);
             puti16(out, hottest.3.0);
             // Checked by encode_into: at most 255 anchors.
             out.push(u8::try_from(anchors.len()).unwrap_or(u8::MAX));
             for (id, x, y) in anchors {
-                put16(out, id.0);
+                w.put(out, *id);
                 puti16(out, x.0);
                 puti16(out, y.0);
             }
@@ -245,6 +267,24 @@ impl Fields<'_> {
             // Unreachable after the length check; a zero keeps decode total.
             _ => 0,
         }
+    }
+
+    fn u32(&mut self) -> u32 {
+        match self.bytes {
+            [a, b, c, d, rest @ ..] => {
+                self.bytes = rest;
+                u32::from_le_bytes([*a, *b, *c, *d])
+            }
+            _ => 0,
+        }
+    }
+
+    fn sid(&mut self, w: Width) -> SElementId {
+        SElementId(if w.0 == 4 {
+            self.u32()
+        } else {
+            u32::from(self.u16())
+        })
     }
 
     fn skip(&mut self, n: usize) {
@@ -278,25 +318,41 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
             computed,
         });
     }
-    let [header, id0, id1, command, fields @ ..] = body else {
+    let [header, rest @ ..] = body else {
         return Err(DecodeError::TooShort {
             got: bytes.len(),
             min: OVERHEAD_BYTES,
         });
     };
-    let (header, command) = (*header, *command);
-    if header & HEADER_RESERVED != 0 || command & COMMAND_RESERVED != 0 {
-        return Err(DecodeError::ReservedBits { header, command });
+    let header = *header;
+    if header & HEADER_RESERVED != 0 {
+        return Err(DecodeError::ReservedBits {
+            header,
+            command: rest.get(2).copied().unwrap_or(0),
+        });
     }
     let new = header & NEW_BIT != 0;
     let selement_sender = header & SELEMENT_BIT != 0;
+    let w = Width(if header & WIDE_BIT != 0 { 4 } else { 2 });
+    let id_len = if selement_sender { w.0 } else { 2 };
+    let (Some(id_bytes), Some((&command, fields))) = (
+        rest.get(..id_len),
+        rest.get(id_len..).and_then(<[u8]>::split_first),
+    ) else {
+        return Err(DecodeError::TooShort {
+            got: bytes.len(),
+            min: OVERHEAD_BYTES + id_len - 2,
+        });
+    };
+    if command & COMMAND_RESERVED != 0 {
+        return Err(DecodeError::ReservedBits { header, command });
+    }
     if (command & SELEMENT_BIT != 0) != selement_sender {
         return Err(DecodeError::SenderMismatch {
             command,
             selement_sender,
         });
     }
-    let id = u16::from_le_bytes([*id0, *id1]);
     let code = command & CODE_MASK;
     let expect_len = |expected: usize| {
         if fields.len() == expected {
@@ -310,14 +366,15 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
         }
     };
     let mut f = Fields { bytes: fields };
-    if selement_sender {
+    let msg = if selement_sender {
+        let sender = Fields { bytes: id_bytes }.sid(w);
         let cmd = match code {
             0 => SElementCommand::Reset,
             1 => SElementCommand::RangeRequest,
             2 => {
-                expect_len(4)?;
+                expect_len(w.0 + 2)?;
                 SElementCommand::RangeResponse {
-                    asked: SElementId(f.u16()),
+                    asked: f.sid(w),
                     distance: Distance(f.u16()),
                 }
             }
@@ -331,13 +388,11 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 }
             }
             5 => {
-                expect_len(2)?;
-                SElementCommand::Member {
-                    origin: SElementId(f.u16()),
-                }
+                expect_len(w.0)?;
+                SElementCommand::Member { origin: f.sid(w) }
             }
             6 => SElementCommand::Located {
-                members: read_id_list(command, fields)?,
+                members: read_id_list(command, fields, w)?,
             },
             7 => SElementCommand::Eligible,
             8 => {
@@ -347,72 +402,72 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 }
             }
             9 => {
-                let count = fields.get(8).map_or(0, |&c| usize::from(c));
-                expect_len(9 + 6 * count)?;
-                let hottest = (
-                    SElementId(f.u16()),
-                    Coord(f.i16()),
-                    Coord(f.i16()),
-                    Reading(f.i16()),
-                );
+                let count = fields.get(w.0 + 6).map_or(0, |&c| usize::from(c));
+                expect_len(w.0 + 7 + (w.0 + 4) * count)?;
+                let hottest = (f.sid(w), Coord(f.i16()), Coord(f.i16()), Reading(f.i16()));
                 f.skip(1);
                 let anchors = (0..count)
-                    .map(|_| (SElementId(f.u16()), Coord(f.i16()), Coord(f.i16())))
+                    .map(|_| (f.sid(w), Coord(f.i16()), Coord(f.i16())))
                     .collect();
                 SElementCommand::Frame { hottest, anchors }
             }
             _ => return Err(DecodeError::UnknownCommand(command)),
         };
-        expect_len(cmd.field_len())?;
-        return Ok(Message::SElement {
+        expect_len(cmd.field_len_with(w.0))?;
+        Message::SElement {
             new,
-            sender: SElementId(id),
+            sender,
             command: cmd,
-        });
-    }
-    let cmd = match code {
-        0 => RobotCommand::Reset,
-        1 => RobotCommand::IsAnybodyThere,
-        2 => {
-            expect_len(12)?;
-            let mut one = || (SElementId(f.u16()), Coord(f.i16()), Coord(f.i16()));
-            let first = one();
-            let second = one();
-            RobotCommand::TalkToOrigin { first, second }
         }
-        3 => RobotCommand::TalkToOne {
-            targets: read_id_list(command, fields)?,
-        },
-        4 => {
-            expect_len(6)?;
-            RobotCommand::LocalPosition {
-                origin: SElementId(f.u16()),
-                x: Coord(f.i16()),
-                y: Coord(f.i16()),
+    } else {
+        let sender = RobotId(Fields { bytes: id_bytes }.u16());
+        let cmd = match code {
+            0 => RobotCommand::Reset,
+            1 => RobotCommand::IsAnybodyThere,
+            2 => {
+                expect_len(2 * (w.0 + 4))?;
+                let mut one = || (f.sid(w), Coord(f.i16()), Coord(f.i16()));
+                let first = one();
+                let second = one();
+                RobotCommand::TalkToOrigin { first, second }
             }
-        }
-        5 => RobotCommand::IsHomeAround,
-        6 => {
-            expect_len(2)?;
-            RobotCommand::TalkToBlackOrigin {
-                target: SElementId(f.u16()),
+            3 => RobotCommand::TalkToOne {
+                targets: read_id_list(command, fields, w)?,
+            },
+            4 => {
+                expect_len(w.0 + 4)?;
+                RobotCommand::LocalPosition {
+                    origin: f.sid(w),
+                    x: Coord(f.i16()),
+                    y: Coord(f.i16()),
+                }
             }
-        }
-        7 => {
-            expect_len(8)?;
-            RobotCommand::Cooperation {
-                first: RobotId(f.u16()),
-                second: RobotId(f.u16()),
-                distance_first: Distance(f.u16()),
-                distance_second: Distance(f.u16()),
+            5 => RobotCommand::IsHomeAround,
+            6 => {
+                expect_len(w.0)?;
+                RobotCommand::TalkToBlackOrigin { target: f.sid(w) }
             }
+            7 => {
+                expect_len(8)?;
+                RobotCommand::Cooperation {
+                    first: RobotId(f.u16()),
+                    second: RobotId(f.u16()),
+                    distance_first: Distance(f.u16()),
+                    distance_second: Distance(f.u16()),
+                }
+            }
+            _ => return Err(DecodeError::UnknownCommand(command)),
+        };
+        expect_len(cmd.field_len_with(w.0))?;
+        Message::Robot {
+            new,
+            sender,
+            command: cmd,
         }
-        _ => return Err(DecodeError::UnknownCommand(command)),
     };
-    expect_len(cmd.field_len())?;
-    Ok(Message::Robot {
-        new,
-        sender: RobotId(id),
-        command: cmd,
-    })
+    // One encoding per message: the wide bit only when an ID needs it.
+    if w.0 == 4 && Width::of(&msg).0 != 4 {
+        return Err(DecodeError::NotWide);
+    }
+    Ok(msg)
 }

@@ -148,6 +148,37 @@ impl Message {
         }
     }
 
+    /// Bytes per s-element ID on the wire: 4 when any s-element ID of the message (sender
+    /// or field) exceeds 16 bits, else 2 (see the wide bit in [`crate::protocol`]).
+    #[must_use]
+    pub fn id_bytes(&self) -> usize {
+        let max = match self {
+            Self::Robot { command, .. } => command.max_selement_id(),
+            Self::SElement {
+                sender, command, ..
+            } => command.max_selement_id().max(sender.0),
+        };
+        if max > u32::from(u16::MAX) { 4 } else { 2 }
+    }
+
+    /// Length of the encoded message, bytes.
+    #[must_use]
+    pub fn encoded_len(&self) -> usize {
+        let w = self.id_bytes();
+        match self {
+            Self::Robot { command, .. } => super::OVERHEAD_BYTES + command.field_len_with(w),
+            Self::SElement { command, .. } => {
+                super::OVERHEAD_BYTES + (w - 2) + command.field_len_with(w)
+            }
+        }
+    }
+
+    /// An s-element sent it.
+    #[must_use]
+    pub fn is_selement(&self) -> bool {
+        matches!(self, Self::SElement { .. })
+    }
+
     /// The header's new-message bit.
     #[must_use]
     pub fn is_new(&self) -> bool {
@@ -173,9 +204,40 @@ impl RobotCommand {
         }
     }
 
-    /// Bytes of the command's fields.
+    /// Bytes of the command's fields with two-byte s-element IDs.
     #[must_use]
     pub fn field_len(&self) -> usize {
+        self.field_len_with(2)
+    }
+
+    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs.
+    #[must_use]
+    pub fn field_len_with(&self, id_bytes: usize) -> usize {
+        self.narrow_len() + (id_bytes - 2) * self.selement_ids()
+    }
+
+    /// The largest s-element ID in the fields (0 without any).
+    #[must_use]
+    pub fn max_selement_id(&self) -> u32 {
+        match self {
+            Self::TalkToOrigin { first, second } => first.0.0.max(second.0.0),
+            Self::TalkToOne { targets } => targets.iter().map(|t| t.0).max().unwrap_or(0),
+            Self::LocalPosition { origin, .. } => origin.0,
+            Self::TalkToBlackOrigin { target } => target.0,
+            _ => 0,
+        }
+    }
+
+    fn selement_ids(&self) -> usize {
+        match self {
+            Self::TalkToOrigin { .. } => 2,
+            Self::TalkToOne { targets } => targets.len(),
+            Self::LocalPosition { .. } | Self::TalkToBlackOrigin { .. } => 1,
+            _ => 0,
+        }
+    }
+
+    fn narrow_len(&self) -> usize {
         match self {
             Self::Reset | Self::IsAnybodyThere | Self::IsHomeAround => 0,
             Self::TalkToOrigin { .. } => 12,
@@ -205,9 +267,45 @@ impl SElementCommand {
         }
     }
 
-    /// Bytes of the command's fields.
+    /// Bytes of the command's fields with two-byte s-element IDs.
     #[must_use]
     pub fn field_len(&self) -> usize {
+        self.field_len_with(2)
+    }
+
+    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs.
+    #[must_use]
+    pub fn field_len_with(&self, id_bytes: usize) -> usize {
+        self.narrow_len() + (id_bytes - 2) * self.selement_ids()
+    }
+
+    /// The largest s-element ID in the fields (0 without any).
+    #[must_use]
+    pub fn max_selement_id(&self) -> u32 {
+        match self {
+            Self::RangeResponse { asked, .. } => asked.0,
+            Self::Member { origin } => origin.0,
+            Self::Located { members } => members.iter().map(|m| m.0).max().unwrap_or(0),
+            Self::Frame { hottest, anchors } => anchors
+                .iter()
+                .map(|a| a.0.0)
+                .max()
+                .unwrap_or(0)
+                .max(hottest.0.0),
+            _ => 0,
+        }
+    }
+
+    fn selement_ids(&self) -> usize {
+        match self {
+            Self::RangeResponse { .. } | Self::Member { .. } => 1,
+            Self::Located { members } => members.len(),
+            Self::Frame { anchors, .. } => 1 + anchors.len(),
+            _ => 0,
+        }
+    }
+
+    fn narrow_len(&self) -> usize {
         match self {
             Self::Reset | Self::RangeRequest | Self::OriginAssertion => 0,
             Self::RangeResponse { .. } => 4,

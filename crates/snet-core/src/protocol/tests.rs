@@ -144,6 +144,18 @@ fn every_command() -> Vec<Message> {
             members: vec![SElementId(3), SElementId(9)],
         }),
         s(SElementCommand::Eligible),
+        Message::SElement {
+            new: true,
+            sender: SElementId(0x0012_3456),
+            command: SElementCommand::Member {
+                origin: SElementId(9),
+            },
+        },
+        r(RobotCommand::LocalPosition {
+            origin: SElementId(u32::MAX),
+            x: Coord(5),
+            y: Coord(-5),
+        }),
         s(SElementCommand::Reading { value: Reading(-5) }),
         s(SElementCommand::Frame {
             hottest: (
@@ -173,10 +185,13 @@ fn every_command_round_trips() {
     for msg in every_command() {
         let bytes = encode(&msg).expect("encodable");
         let len = match &msg {
-            Message::Robot { command, .. } => command.field_len(),
-            Message::SElement { command, .. } => command.field_len(),
+            Message::Robot { command, .. } => command.field_len_with(msg.id_bytes()),
+            Message::SElement { command, .. } => {
+                msg.id_bytes() - 2 + command.field_len_with(msg.id_bytes())
+            }
         };
         assert_eq!(bytes.len(), OVERHEAD_BYTES + len);
+        assert_eq!(bytes.len(), msg.encoded_len());
         assert_eq!(decode(&bytes), Ok(msg));
     }
 }
@@ -187,9 +202,57 @@ fn header_bits() {
         let b = encode(&msg).expect("encodable");
         assert_eq!(b[0] & 0x80 != 0, msg.is_new());
         assert_eq!(b[0] & 0x40 != 0, matches!(msg, Message::SElement { .. }));
-        assert_eq!(b[0] & 0x3F, 0, "reserved header bits");
-        assert_eq!(b[3] & 0x80, 0, "reserved command bit");
+        let wide = b[0] & 0x20 != 0;
+        assert_eq!(b[0] & 0x1F, 0, "reserved header bits");
+        let command = if wide && msg.is_selement() {
+            b[5]
+        } else {
+            b[3]
+        };
+        assert_eq!(command & 0x80, 0, "reserved command bit");
     }
+}
+
+/// S-element IDs beyond 16 bits: the header's wide bit, four bytes per s-element ID (robot
+/// IDs stay two), and only when needed.
+#[test]
+fn wide_selement_ids() {
+    let narrow = Message::Robot {
+        new: true,
+        sender: RobotId(7),
+        command: RobotCommand::TalkToOne {
+            targets: vec![SElementId(1), SElementId(65_535)],
+        },
+    };
+    let wide = Message::Robot {
+        new: true,
+        sender: RobotId(7),
+        command: RobotCommand::TalkToOne {
+            targets: vec![SElementId(1), SElementId(65_536)],
+        },
+    };
+    let (n, w) = (encode(&narrow).expect("ok"), encode(&wide).expect("ok"));
+    assert_eq!(n[0] & 0x20, 0);
+    assert_eq!(w[0] & 0x20, 0x20);
+    assert_eq!(w.len(), n.len() + 2 * 2);
+    assert_eq!(decode(&w).expect("decodes"), wide);
+    let sender = Message::SElement {
+        new: false,
+        sender: SElementId(1_000_000),
+        command: SElementCommand::RangeResponse {
+            asked: SElementId(3),
+            distance: Distance(1500),
+        },
+    };
+    let b = encode(&sender).expect("ok");
+    assert_eq!(b.len(), OVERHEAD_BYTES + 2 + 4 + 2);
+    assert_eq!(&b[1..5], &1_000_000u32.to_le_bytes());
+    assert_eq!(decode(&b).expect("decodes"), sender);
+    // The wide bit on IDs that all fit 16 bits is not a valid encoding.
+    assert_eq!(
+        decode(&sealed(&hex("60 01 00 00 00 41"))),
+        Err(DecodeError::NotWide)
+    );
 }
 
 #[test]
@@ -403,7 +466,13 @@ fn arb_coord() -> impl Strategy<Value = Coord> {
 }
 
 fn arb_message() -> impl Strategy<Value = Message> {
-    let sid = || any::<u16>().prop_map(SElementId);
+    // Mostly 16-bit IDs (the thesis's width), sometimes wide ones.
+    let sid = || {
+        prop_oneof![
+            3 => any::<u16>().prop_map(|v| SElementId(u32::from(v))),
+            1 => any::<u32>().prop_map(SElementId),
+        ]
+    };
     let rid = || any::<u16>().prop_map(RobotId);
     let robot_cmd =
         prop_oneof![

@@ -160,17 +160,6 @@ impl Scenario {
             v.positive("selements.broadcast_range", e.broadcast_range);
             v.non_negative("selements.noise_variance", e.noise_variance);
             v.non_negative("selements.ranging_sigma", e.ranging_sigma);
-            if e.form_cliques_in_loop
-                && e.positions
-                    .as_ref()
-                    .map_or(e.count.unwrap_or(0) as usize, Vec::len)
-                    > usize::from(u16::MAX) + 1
-            {
-                v.push(
-                    "selements",
-                    "more than 65 536 s-elements: the protocol's IDs are 16 bits".to_string(),
-                );
-            }
         }
         if let Some(h) = &self.home {
             if !(h.position.iter().all(|x| x.is_finite()) && inside(&h.position)) {
