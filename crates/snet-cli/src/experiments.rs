@@ -269,6 +269,54 @@ fn set_parameter(s: &mut Scenario, file: &Path, param: &str, value: f64) -> Resu
     Ok(())
 }
 
+/// Progress of a batch of runs on stderr: a bar with the run under way and the time left when
+/// stderr is a terminal, one `[k/total] run` line per run otherwise (logs, CI).
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    total: u64,
+}
+
+impl Progress {
+    fn new(total: u64) -> Self {
+        use std::io::IsTerminal;
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(total);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "{bar:30} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left: {msg}",
+            ) {
+                b.set_style(style);
+            }
+            b
+        });
+        Self { bar, total }
+    }
+
+    fn skip(&self) {
+        if let Some(b) = &self.bar {
+            b.inc(1);
+        }
+    }
+
+    fn start(&self, k: u64, what: &str) {
+        match &self.bar {
+            Some(b) => b.set_message(what.to_string()),
+            None => eprintln!("[{k}/{}] {what}", self.total),
+        }
+    }
+
+    fn done(&self) {
+        if let Some(b) = &self.bar {
+            b.inc(1);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
 /// Runs every `(configuration, seed)` of `scenarios` × `1..=seeds` not in `done`, appending
 /// each run's rows to `csv` as soon as it ends.
 fn run_missing(
@@ -279,14 +327,16 @@ fn run_missing(
     csv: &Path,
 ) -> Result<()> {
     let total = scenarios.len() as u64 * seeds;
+    let bar = Progress::new(total);
     let mut k = 0;
     for (config, scenario) in scenarios {
         for seed in 1..=seeds {
             k += 1;
             if done.contains(&(config.clone(), seed)) {
+                bar.skip();
                 continue;
             }
-            eprintln!("[{k}/{total}] {config} seed {seed}");
+            bar.start(k, &format!("{config} seed {seed}"));
             let mut s = scenario.clone();
             s.seed = seed;
             let lines: Vec<String> = simulate(&s)?
@@ -295,8 +345,10 @@ fn run_missing(
                 .map(|(i, m)| rows::format(config, seed, i, m))
                 .collect();
             rows::append(f, csv, &lines)?;
+            bar.done();
         }
     }
+    bar.finish();
     Ok(())
 }
 
