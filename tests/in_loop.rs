@@ -83,12 +83,13 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
         .filter(|s| s.is_origin())
         .map(|s| s.id())
         .collect();
-    let formed: Vec<_> = net
+    let mut formed: Vec<_> = net
         .programs()
         .iter()
         .filter(|p| p.is_origin())
         .map(|p| p.id())
         .collect();
+    formed.sort_unstable();
     assert_eq!(served, formed);
     let service = channel.totals();
     assert!(service.sent > 0);

@@ -324,8 +324,11 @@ impl CliqueProgram {
 /// radio and the ranging noise, advanced one radio period at a time (by
 /// [`form_cliques_over_radio`] alone, or by the simulation loop).
 pub struct FormationNet {
-    /// Programs, positions and ranging streams, all in ascending s-element ID order (the
-    /// radio's agent order, so a reception's receiver index is also the program's).
+    /// Programs, positions and ranging streams, all in one spatial order (rows of
+    /// range-sized cells, then ID), which is also the radio's agent order: a reception's
+    /// receiver index is the program's, and neighbours sit near each other in memory (random
+    /// layouts give IDs no spatial order; in ID order every reception touched a far-away
+    /// program, and the cost per s-element grew with the network).
     programs: Vec<CliqueProgram>,
     radio: Radio,
     /// `(agent, position)` sorted by agent, as the radio wants them.
@@ -349,6 +352,9 @@ impl FormationNet {
         let mut sorted = positions.to_vec();
         sorted.sort_by_key(|a| a.0);
         sorted.dedup_by_key(|a| a.0);
+        let cell = if spec.range > 0.0 { spec.range } else { 1.0 };
+        let key = |p: &Point| ((p.y / cell).floor() as i64, (p.x / cell).floor() as i64);
+        sorted.sort_by(|a, b| key(&a.1).cmp(&key(&b.1)).then(a.0.cmp(&b.0)));
         Self {
             programs: sorted
                 .iter()
@@ -378,13 +384,14 @@ impl FormationNet {
         if self.quiescent {
             return;
         }
-        let outbox: Vec<Message> = self
+        let outbox: Vec<(usize, Message)> = self
             .programs
             .iter_mut()
-            .filter_map(|p| p.on_period(period))
+            .enumerate()
+            .filter_map(|(i, p)| Some((i, p.on_period(period)?)))
             .collect();
         let sent = !outbox.is_empty();
-        for r in self.radio.period(&self.agents, outbox) {
+        for r in self.radio.period_indexed(&self.agents, outbox) {
             let Some(&(_, pf)) = self.agents.get(r.from_index) else {
                 continue;
             };
@@ -434,7 +441,8 @@ impl FormationNet {
         self.quiescent
     }
 
-    /// The programs, in ascending s-element ID order.
+    /// The programs, in the net's spatial order (rows of range-sized cells, then ID); sort
+    /// by [`CliqueProgram::id`] for ID order.
     #[must_use]
     pub fn programs(&self) -> &[CliqueProgram] {
         &self.programs

@@ -240,11 +240,48 @@ impl Radio {
             }
             (positions.get(cursor).map(|(b, _)| *b) == Some(a)).then_some(cursor)
         };
+        let indexed: Vec<(Option<usize>, Message)> =
+            outbox.into_iter().map(|m| (find(m.sender()), m)).collect();
+        self.transmit(positions, indexed)
+    }
+
+    /// As [`Radio::period`], with each message's sender given by its index in `positions`,
+    /// which then need not be in agent order (a caller that keeps its agents in spatial order
+    /// for memory locality, like [`crate::programs::FormationNet`]). A message whose index
+    /// does not name its sender waits with the sender's state, as for an absent agent.
+    pub fn period_indexed(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        outbox: Vec<(usize, Message)>,
+    ) -> Vec<Reception> {
+        if outbox.is_empty()
+            && self.pending.is_empty()
+            && self.absent.values().all(|a| a.queue.is_empty())
+        {
+            return Vec::new();
+        }
+        self.align(positions);
+        let indexed = outbox
+            .into_iter()
+            .map(|(i, m)| {
+                let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
+                (ok.then_some(i), m)
+            })
+            .collect();
+        self.transmit(positions, indexed)
+    }
+
+    /// Queues `outbox` (sender indices resolved), then sends within bandwidth and delivers.
+    fn transmit(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        outbox: Vec<(Option<usize>, Message)>,
+    ) -> Vec<Reception> {
         let mut added = false;
-        for m in outbox {
+        for (index, m) in outbox {
             let from = m.sender();
             let Ok(bytes) = encode(&m) else { continue };
-            let a = match find(from) {
+            let a = match index {
                 Some(i) => {
                     if self.state[i].queue.is_empty() {
                         self.pending.push(i);
