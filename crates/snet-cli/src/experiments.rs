@@ -291,12 +291,6 @@ impl Progress {
         Self { bar, total }
     }
 
-    fn skip(&self) {
-        if let Some(b) = &self.bar {
-            b.inc(1);
-        }
-    }
-
     fn start(&self, k: u64, what: &str) {
         match &self.bar {
             Some(b) => b.set_message(what.to_string()),
@@ -304,7 +298,8 @@ impl Progress {
         }
     }
 
-    fn done(&self) {
+    /// One more run done (or found done already).
+    fn advance(&self) {
         if let Some(b) = &self.bar {
             b.inc(1);
         }
@@ -333,7 +328,7 @@ fn run_missing(
         for seed in 1..=seeds {
             k += 1;
             if done.contains(&(config.clone(), seed)) {
-                bar.skip();
+                bar.advance();
                 continue;
             }
             bar.start(k, &format!("{config} seed {seed}"));
@@ -345,7 +340,7 @@ fn run_missing(
                 .map(|(i, m)| rows::format(config, seed, i, m))
                 .collect();
             rows::append(f, csv, &lines)?;
-            bar.done();
+            bar.advance();
         }
     }
     bar.finish();

@@ -208,10 +208,7 @@ impl Radio {
         positions: &[(AgentId, Point)],
         outbox: Vec<Message>,
     ) -> Vec<Reception> {
-        if outbox.is_empty()
-            && self.pending.is_empty()
-            && self.absent.values().all(|a| a.queue.is_empty())
-        {
+        if outbox.is_empty() && self.is_idle() {
             return Vec::new();
         }
         self.align(positions);
@@ -254,10 +251,7 @@ impl Radio {
         positions: &[(AgentId, Point)],
         outbox: Vec<(usize, Message)>,
     ) -> Vec<Reception> {
-        if outbox.is_empty()
-            && self.pending.is_empty()
-            && self.absent.values().all(|a| a.queue.is_empty())
-        {
+        if outbox.is_empty() && self.is_idle() {
             return Vec::new();
         }
         self.align(positions);

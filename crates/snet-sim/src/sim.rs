@@ -527,6 +527,10 @@ impl Simulation {
                         net.run_period();
                     }
                 }
+                // The service channel exists only when a robot uses the S-Net.
+                if self.view.is_none() {
+                    continue;
+                }
                 let at: Vec<Point> = self
                     .robots
                     .iter()
