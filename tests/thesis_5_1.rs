@@ -121,3 +121,33 @@ fn snet_degrades_far_less_than_onboard_sensing() {
         "S-Net {noisy:?} vs on-board {onboard:?}"
     );
 }
+
+/// §4.1's other S-Net robot: it follows the gradient the origins fit to their members'
+/// readings (`X1000100`) instead of hopping to the hottest s-element. Noise-free, seeds 1–10:
+/// at least 8 reach the source region, and every robot that stops stops within 0.3 m of it.
+#[test]
+fn the_gradient_walk_reaches_the_source() {
+    let runs: Vec<RobotMetrics> = (1..=10u64)
+        .map(|seed| {
+            let path =
+                Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/thesis-5.1-snet.toml");
+            let text = std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let mut s = Scenario::from_toml("thesis-5.1-snet.toml", &text)
+                .unwrap_or_else(|e| panic!("{e}"));
+            s.seed = seed;
+            for r in &mut s.robots {
+                r.behaviour = "to-source-snet-gradient".into();
+            }
+            let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+            sim.run().unwrap_or_else(|e| panic!("{e}"))[0]
+        })
+        .collect();
+    let ok = runs.iter().filter(|m| m.success()).count();
+    eprintln!("gradient walk: {ok}/10 succeed: {runs:?}");
+    assert!(ok >= 8, "{runs:?}");
+    for m in runs.iter().filter(|m| m.finished) {
+        assert!(m.final_distance < 0.3, "{m:?}");
+        assert!(m.messages > 0);
+    }
+}

@@ -28,7 +28,7 @@ pub enum SimError {
     World(#[from] WorldError),
     /// A robot names a behaviour this build does not know.
     #[error(
-        "robots[{index}].behaviour: unknown behaviour {name:?} (known: to-source-onboard, to-source-snet, go-to-source, to-home-onboard, go-to-clique-point)"
+        "robots[{index}].behaviour: unknown behaviour {name:?} (known: to-source-onboard, to-source-snet, to-source-snet-gradient, go-to-source, to-home-onboard, go-to-clique-point)"
     )]
     UnknownBehaviour {
         /// Index of the robot spec.
@@ -301,8 +301,10 @@ impl Senses for RobotSenses<'_> {
 impl Simulation {
     /// Builds the run. Behaviours: `to-source-onboard` ([`OnboardGradient`]; parameter
     /// `stop_temperature`, default 95 % of the strongest source's C, reached 0.33 m from a lone
-    /// source), `to-source-snet` ([`crate::snet_hop::SNetHop`]) and `go-to-source` ([`GoTo`]
-    /// the first source; parameter `tolerance`, default 0.1 m).
+    /// source), `to-source-snet`, `to-source-snet-gradient` and `go-to-clique-point`
+    /// ([`crate::snet_hop::SNetHop`] with [`crate::snet_hop::Goal`]), `to-home-onboard`
+    /// ([`crate::behaviour::ToHome`]) and `go-to-source` ([`GoTo`] the first source; parameter
+    /// `tolerance`, default 0.1 m).
     pub fn new(s: &Scenario) -> Result<Self, SimError> {
         let world = World::new(s)?;
         let sources = s
@@ -336,7 +338,7 @@ impl Simulation {
                             stop_level: param("stop_level", 0.95 * h),
                         })
                     }
-                    "to-source-snet" | "go-to-clique-point" => {
+                    "to-source-snet" | "go-to-clique-point" | "to-source-snet-gradient" => {
                         if view.is_none() {
                             view = Some(std::rc::Rc::new(
                                 snet_view(s, &field).ok_or(SimError::NoSElements(index))?,
@@ -344,6 +346,8 @@ impl Simulation {
                         }
                         let goal = if spec.behaviour == "to-source-snet" {
                             crate::snet_hop::Goal::HottestSElement
+                        } else if spec.behaviour == "to-source-snet-gradient" {
+                            crate::snet_hop::Goal::Gradient
                         } else {
                             crate::snet_hop::Goal::CliquePoint {
                                 origin: snet_core::ids::SElementId(param("origin", 0.0) as u32),

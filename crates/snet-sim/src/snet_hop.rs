@@ -13,7 +13,8 @@
 //! While it waits for answers it stands still.
 //!
 //! The same localisation drives [`Goal::CliquePoint`]: go to a point given in an s-clique's
-//! local frame (§4.1); that clique's origin must answer where the robot starts.
+//! local frame (§4.1; that clique's origin must answer where the robot starts), and
+//! [`Goal::Gradient`]: walk up the gradient the origins give (`X1000100`).
 
 use crate::behaviour::Senses;
 use crate::link::{FrameInfo, Poll};
@@ -99,6 +100,8 @@ pub enum Phase {
         q: Point,
         /// Its odometry position.
         at: Point,
+        /// The clique→odometry map, kept for the gradient walk.
+        t: (Pose, bool),
     },
     /// Checking the arrival with a fix in the same frame.
     Check {
@@ -108,6 +111,18 @@ pub enum Phase {
         target: Option<SElementId>,
         /// The goal in the clique frame.
         q: Point,
+        /// The clique→odometry map.
+        t: (Pose, bool),
+    },
+    /// Asking the origin for the gradient at the robot's position `c` in its frame (the
+    /// gradient walk, [`Goal::Gradient`]).
+    Ask {
+        /// The clique.
+        f: FrameInfo,
+        /// The clique→odometry map.
+        t: (Pose, bool),
+        /// The robot's position in the clique frame.
+        c: Point,
     },
     /// Arrived at `target`: is it the hottest that answers from here?
     Last {
@@ -173,9 +188,22 @@ pub enum Goal {
         /// The point in that clique's frame, m.
         point: Point,
     },
+    /// Up the gradient the origins give (`X1000100`, `to-source-snet-gradient`; §4.1 "with
+    /// the S-Nets, the robot will obtain the gradient information from the scattered
+    /// s-elements"): steps of [`GRADIENT_STEP`] along it; each time the gradient turns back
+    /// (the walk passed the maximum) the step halves, and the walk ends when it would be
+    /// shorter than [`MIN_GRADIENT_STEP`].
+    Gradient,
 }
 
-/// The S-Net hop behaviour (`to-source-snet`, `go-to-clique-point`).
+/// Length of the first steps of the gradient walk, m.
+pub const GRADIENT_STEP: f64 = 0.3;
+
+/// The gradient walk ends when its step would be shorter than this, m.
+pub const MIN_GRADIENT_STEP: f64 = 0.07;
+
+/// The S-Net hop behaviour (`to-source-snet`, `go-to-clique-point`,
+/// `to-source-snet-gradient`).
 pub struct SNetHop {
     goal: Goal,
     phase: Phase,
@@ -186,6 +214,9 @@ pub struct SNetHop {
     heard: Vec<FrameInfo>,
     /// Surveys in a row that gave no usable clique.
     silent: u32,
+    /// The gradient walk's last direction (odometry frame, unit) and step length, m.
+    last_direction: Option<snet_core::math::Vector>,
+    step: f64,
     /// Exploration legs driven.
     explored: u32,
 }
@@ -216,6 +247,8 @@ impl SNetHop {
             failed: Vec::new(),
             heard: Vec::new(),
             silent: 0,
+            last_direction: None,
+            step: GRADIENT_STEP,
             explored: 0,
         }
     }
@@ -229,7 +262,7 @@ impl SNetHop {
             .iter()
             .filter(|f| !self.failed.contains(&f.origin));
         match self.goal {
-            Goal::HottestSElement => open
+            Goal::HottestSElement | Goal::Gradient => open
                 .max_by(|a, b| {
                     a.hottest
                         .2
@@ -248,6 +281,8 @@ impl SNetHop {
         match self.goal {
             Goal::HottestSElement => (Some(f.hottest.0), f.hottest.1),
             Goal::CliquePoint { point, .. } => (None, point),
+            // Not reached: the gradient walk asks for the gradient instead.
+            Goal::Gradient => (None, Point::origin()),
         }
     }
 
@@ -413,21 +448,63 @@ impl Behaviour for SNetHop {
                     Poll::Ready(c3) => {
                         let t =
                             c3.and_then(|c3| clique_to_odometry([fixes[0], fixes[1], (c3, odo)]));
-                        self.phase = match t {
-                            Some(t) => {
+                        self.phase = match (t, c3) {
+                            (Some(t), Some(c)) if self.goal == Goal::Gradient => {
+                                Phase::Ask { f, t, c }
+                            }
+                            (Some(t), _) => {
                                 let (target, q) = self.goal_in(&f);
                                 Phase::Go {
                                     f,
                                     target,
                                     q,
                                     at: map_point(&t, q),
+                                    t,
                                 }
                             }
-                            None => Phase::Start,
+                            _ => Phase::Start,
                         };
                     }
                 },
-                Phase::Go { f, target, q, at } => {
+                Phase::Ask { f, t, c } => match link.gradient(f.origin, c) {
+                    Poll::Pending => return stop(false),
+                    Poll::Ready(None) => self.phase = Phase::Start,
+                    Poll::Ready(Some(g)) => {
+                        let n = g.norm();
+                        // The gradient's direction in odometry (the map is rigid or mirrored).
+                        let dir = (n > 0.0).then(|| map_point(&t, c + g / n) - map_point(&t, c));
+                        let back = match (dir, self.last_direction) {
+                            (Some(d), Some(prev)) => d.dot(&prev) < 0.0,
+                            (None, _) => true,
+                            _ => false,
+                        };
+                        // Past the maximum: halve the step and turn back, until it is short.
+                        if back {
+                            self.step *= 0.5;
+                        }
+                        self.phase = match dir {
+                            Some(d) if self.step >= MIN_GRADIENT_STEP => {
+                                self.last_direction = Some(d);
+                                let q = c + g * (self.step / n);
+                                Phase::Go {
+                                    f,
+                                    target: None,
+                                    q,
+                                    at: map_point(&t, q),
+                                    t,
+                                }
+                            }
+                            _ => Phase::Done,
+                        };
+                    }
+                },
+                Phase::Go {
+                    f,
+                    target,
+                    q,
+                    at,
+                    t,
+                } => {
                     let mut go = crate::behaviour::GoTo {
                         target: at,
                         tolerance: 0.05,
@@ -436,11 +513,11 @@ impl Behaviour for SNetHop {
                     if !d.done {
                         return d;
                     }
-                    self.phase = Phase::Check { f, target, q };
+                    self.phase = Phase::Check { f, target, q, t };
                 }
                 // Check the arrival with a fix in the same frame: a wrong handedness or a
                 // poor fix shows here, and the robot localises again.
-                Phase::Check { f, target, q } => match link.fix(&f) {
+                Phase::Check { f, target, q, t } => match link.fix(&f) {
                     Poll::Pending => return stop(false),
                     Poll::Ready(here) => {
                         // An s-element far from its origin may leave the anchors out of
@@ -448,6 +525,9 @@ impl Behaviour for SNetHop {
                         self.phase = match (here, target) {
                             (Some(p), _) if (p - q).norm() > ARRIVAL_CHECK => Phase::Start,
                             (None, None) => Phase::Start,
+                            (Some(c), None) if self.goal == Goal::Gradient => {
+                                Phase::Ask { f, t, c }
+                            }
                             (_, None) => Phase::Done,
                             (_, Some(target)) => Phase::Last { target },
                         };

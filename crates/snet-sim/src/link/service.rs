@@ -69,7 +69,7 @@ pub fn anchors(f: &CliqueFrame, origin: SElementId, reach: f64) -> Vec<SElementI
 impl SElementService {
     /// The service of s-element `id` reading `value` (eq. 2.2, once), origin of `frame` if
     /// given, for broadcast range `range` (m); gradients are fitted with bandwidth
-    /// `range / 2`.
+    /// `range / 4` (local enough for the gradient walk: with `range / 2` it stopped short).
     #[must_use]
     pub fn new(id: SElementId, value: f64, frame: Option<CliqueFrame>, range: f64) -> Self {
         let reading = Reading::saturating(value);
@@ -89,7 +89,7 @@ impl SElementService {
                 .unwrap_or_default(),
             frame,
             member_readings,
-            bandwidth: 0.5 * range,
+            bandwidth: 0.25 * range,
             replies: VecDeque::new(),
             announced: 0,
         }
