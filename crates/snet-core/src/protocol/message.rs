@@ -188,6 +188,12 @@ impl Message {
     }
 }
 
+/// Field bytes of a command of `narrow` bytes with two-byte IDs, `ids` of them s-element
+/// IDs, when each s-element ID takes `id_bytes`.
+fn widened(narrow: usize, ids: usize, id_bytes: usize) -> usize {
+    narrow + id_bytes.saturating_sub(2) * ids
+}
+
 impl RobotCommand {
     /// The low six bits of the command byte.
     #[must_use]
@@ -204,16 +210,11 @@ impl RobotCommand {
         }
     }
 
-    /// Bytes of the command's fields with two-byte s-element IDs.
-    #[must_use]
-    pub fn field_len(&self) -> usize {
-        self.field_len_with(2)
-    }
-
-    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs.
+    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs (2, or 4 with the
+    /// wide bit; [`Message::id_bytes`]).
     #[must_use]
     pub fn field_len_with(&self, id_bytes: usize) -> usize {
-        self.narrow_len() + (id_bytes - 2) * self.selement_ids()
+        widened(self.narrow_len(), self.selement_ids(), id_bytes)
     }
 
     /// The largest s-element ID in the fields (0 without any).
@@ -267,16 +268,11 @@ impl SElementCommand {
         }
     }
 
-    /// Bytes of the command's fields with two-byte s-element IDs.
-    #[must_use]
-    pub fn field_len(&self) -> usize {
-        self.field_len_with(2)
-    }
-
-    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs.
+    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs (2, or 4 with the
+    /// wide bit; [`Message::id_bytes`]).
     #[must_use]
     pub fn field_len_with(&self, id_bytes: usize) -> usize {
-        self.narrow_len() + (id_bytes - 2) * self.selement_ids()
+        widened(self.narrow_len(), self.selement_ids(), id_bytes)
     }
 
     /// The largest s-element ID in the fields (0 without any).

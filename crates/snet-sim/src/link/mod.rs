@@ -18,9 +18,10 @@
 //! the robot range to "the three s-elements that form the s-clique frame"; from far out in a
 //! clique those can be out of the robot's radio range, so each origin names up to
 //! [`service::ANCHOR_DIRECTIONS`] anchors spread around it ([`service::anchors`]) and the
-//! robot uses whichever answer. Requests that get no
-//! answer in a round trip (plus [`robot::SLACK`] periods for resends) are sent again, up to
-//! [`robot::TRIES`] times.
+//! robot uses whichever answer. A survey collects answers for one round trip; a fix uses the
+//! anchors that answered within one round trip plus [`robot::SLACK`] periods (for resends of
+//! corrupted answers); a gradient request without an answer by then is sent again, up to
+//! [`robot::TRIES`] times in all. The S-Net hop itself repeats empty surveys and failed fixes.
 //!
 //! The s-cliques the services serve: with `selements.form_cliques_in_loop` those the in-loop
 //! formation built (the channel opens once it is quiescent; formation keeps its own channel),

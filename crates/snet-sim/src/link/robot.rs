@@ -36,7 +36,8 @@ pub struct FrameInfo {
 /// The most anchors a robot keeps of a frame answer.
 pub const ANCHORS: usize = crate::link::service::ANCHOR_DIRECTIONS;
 
-/// Times a request is sent before the robot gives up on its answer.
+/// Times a gradient request is sent before the robot gives up on its answer (surveys and
+/// fixes go out once: they use whatever answered in their window).
 pub const TRIES: u8 = 2;
 
 /// Extra periods a fix or gradient waits beyond the nominal round trip (corrupted answers
