@@ -3,8 +3,9 @@
 //! pose estimate from the true pose.
 
 use snet_core::clique::{RangeTable, form_cliques};
+use snet_sim::assembly::selement_positions;
 use snet_sim::scenario::{HomeSpec, Scenario};
-use snet_sim::sim::{Simulation, selement_positions};
+use snet_sim::sim::Simulation;
 use std::path::Path;
 
 fn load(name: &str) -> Scenario {
@@ -13,7 +14,7 @@ fn load(name: &str) -> Scenario {
     Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn final_position(s: &Scenario) -> (snet_core::math::Point, snet_sim::sim::RobotMetrics) {
+fn final_position(s: &Scenario) -> (snet_core::math::Point, snet_sim::metrics::RobotMetrics) {
     let mut sim = Simulation::new(s).unwrap_or_else(|e| panic!("{e}"));
     let m = sim.run().unwrap_or_else(|e| panic!("{e}"));
     let p = sim.pose(0).unwrap_or_else(|e| panic!("{e}"));

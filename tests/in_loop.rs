@@ -2,9 +2,10 @@
 //! in-loop network elects exactly what the standalone formation run elects on the same
 //! layout, seed and radio, and falls silent once formed.
 
+use snet_sim::assembly::selement_positions;
 use snet_sim::programs::{FormationNet, SCHEDULE_END};
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::{Simulation, selement_positions};
+use snet_sim::sim::Simulation;
 use std::path::Path;
 
 fn scenario() -> Scenario {

@@ -4,8 +4,10 @@
 use snet_sim::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
-fn scenario_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+fn scenario_files_in(sub: &str) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join(sub);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .filter_map(Result::ok)
@@ -14,6 +16,10 @@ fn scenario_files() -> Vec<PathBuf> {
         .collect();
     files.sort();
     files
+}
+
+fn scenario_files() -> Vec<PathBuf> {
+    scenario_files_in("")
 }
 
 fn load(name: &str) -> Scenario {
@@ -27,7 +33,7 @@ fn load(name: &str) -> Scenario {
 #[test]
 fn every_shipped_scenario_is_valid_and_round_trips() {
     let files = scenario_files();
-    assert_eq!(files.len(), 6, "{files:?}");
+    assert_eq!(files.len(), 4, "{files:?}");
     for f in files {
         let name = f
             .file_name()
@@ -55,13 +61,24 @@ fn thesis_constants() {
     let starts: Vec<[f64; 2]> = s.robots.iter().map(|r| r.start).collect();
     assert_eq!(starts, vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
     assert_eq!(s.robots[2].heading, std::f64::consts::FRAC_PI_2);
-    let s = load("thesis-5.3-snet.toml");
-    assert_eq!(s.sources[0].position, [10.0, 20.0]);
-    assert_eq!(s.selements.as_ref().and_then(|e| e.count), Some(500));
-    assert_eq!(
-        (s.robots[0].max_speed, s.robots[0].max_turn_rate),
-        (10.0, 20.0 * std::f64::consts::PI)
-    );
-    let s = load("thesis-5.3-onboard.toml");
-    assert_eq!(s.sources[0].position, [40.0, 46.0]);
+}
+
+/// The §5.3 files name behaviours this build lacks (the back-and-forth issue adds them): they
+/// wait in `scenarios/planned/` and fail validation naming the field and the known behaviours.
+#[test]
+fn planned_scenarios_fail_validation_naming_the_missing_behaviour() {
+    let files = scenario_files_in("planned");
+    assert_eq!(files.len(), 2, "{files:?}");
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let err = Scenario::from_toml("p.toml", &text)
+            .err()
+            .map(|e| e.to_string());
+        let err = err.unwrap_or_else(|| panic!("{} validated", f.display()));
+        assert!(
+            err.contains("p.toml: robots[0].behaviour: unknown behaviour")
+                && err.contains("known: go-to-clique-point, go-to-source"),
+            "{err}"
+        );
+    }
 }

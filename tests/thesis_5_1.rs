@@ -4,8 +4,9 @@
 //! s-element; it succeeds with and without noise, and is slower than on-board sensing in the
 //! noise-free case, the direction of the thesis's findings.
 
+use snet_sim::metrics::RobotMetrics;
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::{RobotMetrics, Simulation};
+use snet_sim::sim::Simulation;
 use std::path::Path;
 
 fn scenario() -> Scenario {

@@ -269,7 +269,7 @@ fn formation_large() -> Result<(), String> {
 fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
     for &(n, count) in sizes {
         let s = snet_benches::world::scenario_with_selements(n, count);
-        let positions = snet_sim::sim::selement_positions(&s).ok_or("layout")?;
+        let positions = snet_sim::assembly::selement_positions(&s).ok_or("layout")?;
         let mut net = snet_sim::programs::FormationNet::new(&positions, s.radio, 0.0, s.seed);
         let t0 = std::time::Instant::now();
         while !net.quiescent() && net.periods() < 2000 {

@@ -4,8 +4,9 @@ use crate::rows;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use snet_core::stats::Summary;
+use snet_sim::metrics::RobotMetrics;
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::{RobotMetrics, Simulation};
+use snet_sim::sim::Simulation;
 use std::path::Path;
 
 fn load(path: &Path) -> Result<Scenario> {

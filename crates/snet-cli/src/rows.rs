@@ -2,7 +2,7 @@
 //! same bytes; reading back the rows of an interrupted file lets a sweep resume.
 
 use anyhow::{Context, Result};
-use snet_sim::sim::RobotMetrics;
+use snet_sim::metrics::RobotMetrics;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;

@@ -3,6 +3,7 @@
 //! "go to the source without the S-Net" and [`GoTo`] drives to a location given in the world
 //! frame from the robot's own pose estimate.
 
+use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use crate::world::{Primitive, TurnDirection};
 use snet_core::ids::SElementId;
 use snet_core::math::{Point, Vector};
@@ -83,6 +84,11 @@ pub trait Senses {
     fn link(&mut self) -> Option<&mut crate::link::RobotLink> {
         None
     }
+
+    /// The robot's robot-to-robot radio ([`crate::crew`]), when its behaviour declares it.
+    fn crew(&mut self) -> Option<&mut crate::crew::CrewLink> {
+        None
+    }
 }
 
 /// A world without s-elements: no ranges.
@@ -99,6 +105,16 @@ pub trait Behaviour {
     /// Decides this step's primitives from the observation, taking measurements through
     /// `senses` as needed.
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision;
+
+    /// The task state in words, for snapshots and traces (empty by default).
+    fn task(&self) -> String {
+        String::new()
+    }
+
+    /// The path the behaviour plans ahead, in its pose-estimate frame (empty by default).
+    fn planned(&self) -> Vec<Point> {
+        Vec::new()
+    }
 }
 
 /// Heading error below which a robot drives instead of turning, rad.
@@ -114,7 +130,7 @@ pub fn heading_error(heading: f64, desired: f64) -> f64 {
 /// Turn towards the direction `desired` (any length) from the unit heading `unit`, or drive
 /// when within [`ALIGNED`] of it: the angle test `|e| ≤ ALIGNED` as `cos e ≥ cos ALIGNED`
 /// (dot product) and the turn sense as the sign of the cross product, without `atan2`.
-fn steer(unit: Vector, desired: Vector) -> Primitives {
+pub fn steer(unit: Vector, desired: Vector) -> Primitives {
     let dot = unit.dot(&desired);
     let cross = unit.x * desired.y - unit.y * desired.x;
     if dot >= ALIGNED.cos() * desired.norm() {
@@ -127,6 +143,28 @@ fn steer(unit: Vector, desired: Vector) -> Primitives {
         };
         Primitives::of([Primitive::StopGo, Primitive::Turn(dir)])
     }
+}
+
+/// Move along the direction `v` (any length) forward or backward, whichever needs the
+/// smaller turn: the heading is steered towards `v` or `−v` as [`steer`] does, and the robot
+/// drives forward or backward once aligned.
+#[must_use]
+pub fn steer_reversible(unit: Vector, v: Vector) -> Primitives {
+    if unit.dot(&v) >= 0.0 {
+        return steer(unit, v);
+    }
+    let p = steer(unit, -v);
+    if p.iter().any(|x| x == Primitive::GoForward) {
+        Primitives::of([Primitive::StopTurn, Primitive::GoBackward])
+    } else {
+        p
+    }
+}
+
+/// Stop moving and turning.
+#[must_use]
+pub fn halt() -> Primitives {
+    Primitives::of([Primitive::StopGo, Primitive::StopTurn])
 }
 
 /// Gradient ascent with the four on-board sensors (§5 overview: "move against temperature
@@ -212,6 +250,101 @@ impl Behaviour for GoTo {
         }
     }
 }
+
+/// The strongest source's intensity C (0 without sources).
+fn strongest_source(s: &crate::scenario::Scenario) -> f64 {
+    s.sources.iter().map(|x| x.intensity).fold(0.0, f64::max)
+}
+
+/// `to-source-onboard`: [`OnboardGradient`].
+pub const ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
+    name: "to-source-onboard",
+    summary: "Climb the temperature gradient with the four on-board sensors and stop at a reading level (§5.1 without the S-Net).",
+    params: &[ParamDecl::real(
+        "stop_temperature",
+        "temperature",
+        "mean on-board reading at which the robot stops (eq. 2.1: reached at r = √((C/T)² − 1))",
+        ParamDefault::Derived {
+            text: "0.95·C of the strongest source",
+            of: |s| 0.95 * strongest_source(s),
+        },
+        0.0,
+        1e12,
+    )],
+    requires: Requirements {
+        selements: false,
+        home: false,
+        min_robots: 0,
+        service: false,
+        crew: false,
+    },
+    build: |c| {
+        Box::new(OnboardGradient {
+            stop_temperature: c.params.get("stop_temperature"),
+        })
+    },
+};
+
+/// `to-home-onboard`: [`ToHome`].
+pub const TO_HOME_DECL: BehaviourDecl = BehaviourDecl {
+    name: "to-home-onboard",
+    summary: "Back home by the four on-board home sensors (§5 overview, back and forth without the S-Net).",
+    params: &[ParamDecl::real(
+        "stop_level",
+        "home signal",
+        "mean home-sensor reading at which the robot stops",
+        ParamDefault::Derived {
+            text: "0.95·H of the home beacon",
+            of: |s| 0.95 * s.home.map_or(0.0, |h| h.intensity),
+        },
+        0.0,
+        1e12,
+    )],
+    requires: Requirements {
+        selements: false,
+        home: true,
+        min_robots: 0,
+        service: false,
+        crew: false,
+    },
+    build: |c| {
+        Box::new(ToHome {
+            stop_level: c.params.get("stop_level"),
+        })
+    },
+};
+
+/// `go-to-source`: [`GoTo`] the first source.
+pub const GO_TO_SOURCE_DECL: BehaviourDecl = BehaviourDecl {
+    name: "go-to-source",
+    summary: "Drive straight to the first source from the pose estimate (a reference robot that knows where the source is).",
+    params: &[ParamDecl::real(
+        "tolerance",
+        "m",
+        "arrival radius",
+        ParamDefault::Value(0.1),
+        0.001,
+        1000.0,
+    )],
+    requires: Requirements {
+        selements: false,
+        home: false,
+        min_robots: 0,
+        service: false,
+        crew: false,
+    },
+    build: |c| {
+        let target = c
+            .field
+            .sources()
+            .first()
+            .map_or(Point::origin(), snet_core::field::Source::position);
+        Box::new(GoTo {
+            target,
+            tolerance: c.params.get("tolerance"),
+        })
+    },
+};
 
 #[cfg(test)]
 mod tests {

@@ -70,14 +70,20 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod assembly;
 pub mod behaviour;
+pub mod crew;
 pub mod events;
 pub mod link;
+pub mod metrics;
 pub mod programs;
 pub mod radio;
+pub mod registry;
 pub mod rng;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+pub mod snapshot;
 pub mod snet_hop;
+pub mod surround;
 pub mod world;

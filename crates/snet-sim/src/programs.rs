@@ -448,6 +448,11 @@ impl FormationNet {
         &self.programs
     }
 
+    /// The position of every program, in the programs' order.
+    pub fn positions(&self) -> impl Iterator<Item = Point> + '_ {
+        self.agents.iter().map(|a| a.1)
+    }
+
     /// The radio (its counters per s-element and in total).
     #[must_use]
     pub fn radio(&self) -> &Radio {

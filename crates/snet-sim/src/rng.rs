@@ -28,6 +28,10 @@ pub enum Purpose {
     Odometry,
     /// Loss and bit errors on the robot service channel ([`crate::link`]).
     ServiceRadio,
+    /// Loss and bit errors on the robot-to-robot channel ([`crate::crew`]).
+    CrewRadio,
+    /// Range-measurement noise between robots ([`crate::crew`]).
+    CrewRanging,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

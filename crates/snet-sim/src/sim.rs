@@ -1,21 +1,28 @@
-//! The simulation loop of §2.4 for one scenario: each fixed step runs the event list
-//! (RunRobots for every robot with a behaviour), applies the primitives, steps the world and
-//! updates the metrics.
+//! The simulation loop of §2.4 for one scenario. Each fixed step runs the event list in its
+//! deterministic order: `RunSElements` (the S-Net layer: in-loop formation and the robot
+//! service channel, every radio period that starts within the step), `RunRobots` for every
+//! robot whose task is not over (observe, decide, apply the primitives), then `Broadcast`
+//! (the robot-to-robot channel, when a behaviour declares it); then the world steps and the
+//! metrics and pose estimates are updated.
 //!
 //! Pose estimates: behaviours see a robot's odometry estimate, integrated from each step's true
 //! motion with the robot's `odometry_noise` (0: the estimate is the true pose); sensors and
 //! ranges ([`Senses`]) work from the true pose. The S-Net robot localises itself in clique
 //! frames (§3.1.3) on top of its odometry.
 
-use crate::behaviour::{Behaviour, GoTo, Observation, OnboardGradient, Senses};
+use crate::assembly::SNetLayer;
+use crate::behaviour::{Behaviour, Observation, Senses};
+use crate::crew::CrewNet;
 use crate::events::{Event, EventKind, EventList, TimeCode};
+use crate::metrics::{RobotMetrics, RunMetrics};
+use crate::registry::{BuildContext, Registry};
 use crate::rng::AgentRng;
 use crate::rng::{Purpose, stream};
 use crate::scenario::Scenario;
 use crate::sensors::{TemperatureSensor, onboard_positions};
 use crate::world::{World, WorldError};
 use snet_core::field::{Source, SourceField};
-use snet_core::ids::{AgentId, RobotId};
+use snet_core::ids::{AgentId, RobotId, SElementId};
 use snet_core::math::Point;
 use thiserror::Error;
 
@@ -26,19 +33,10 @@ pub enum SimError {
     /// The world could not be built.
     #[error(transparent)]
     World(#[from] WorldError),
-    /// A robot names a behaviour this build does not know.
-    #[error(
-        "robots[{index}].behaviour: unknown behaviour {name:?} (known: to-source-onboard, to-source-snet, to-source-snet-gradient, go-to-source, to-home-onboard, go-to-clique-point)"
-    )]
-    UnknownBehaviour {
-        /// Index of the robot spec.
-        index: usize,
-        /// The name given.
-        name: String,
-    },
-    /// `to-source-snet` needs s-elements.
-    #[error("robots[{0}].behaviour: to-source-snet needs a [selements] section")]
-    NoSElements(usize),
+    /// The robots' behaviours do not fit the scenario or the registry (unknown behaviour,
+    /// bad parameter, unmet requirement): every problem as `field: reason`.
+    #[error("{0}")]
+    Behaviours(String),
     /// The s-elements could not be laid out (no free room).
     #[error("selements: cannot lay out the s-elements (no free room)")]
     NoLayout,
@@ -47,171 +45,25 @@ pub enum SimError {
     Source(#[from] snet_core::field::FieldError),
 }
 
-/// Metrics of one robot (chapter 5).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RobotMetrics {
-    /// The behaviour finished before the time limit.
-    pub finished: bool,
-    /// Time used, s (the time limit if unfinished).
-    pub time: f64,
-    /// Distance travelled, m.
-    pub distance: f64,
-    /// Final distance to the nearest source, m.
-    pub final_distance: f64,
-    /// Contact onsets with obstacles, walls or robots.
-    pub collisions: u64,
-    /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.
-    pub motion_energy: f64,
-    /// Messages the robot put on the air (service channel, [`crate::link`]).
-    pub messages: u64,
-    /// Bits the robot put on the air.
-    pub bits: u64,
-    /// Radio energy, J: bits × the scenario's `energy.radio_per_bit`.
-    pub radio_energy: f64,
-}
-
-/// Success radius of the go-to-source tasks, m: a robot that ends within it of the source
-/// succeeded (§5.1: it goes "to a place close to the temperature source").
-pub const SUCCESS_RADIUS: f64 = 0.5;
-
-impl RobotMetrics {
-    /// Finished within [`SUCCESS_RADIUS`] of the source.
-    #[must_use]
-    pub fn success(&self) -> bool {
-        self.finished && self.final_distance <= SUCCESS_RADIUS
-    }
-}
-
-struct RobotState {
+pub(crate) struct RobotState {
     /// The true pose at the end of the last step.
-    pose: crate::world::Place,
+    pub(crate) pose: crate::world::Place,
     /// The odometry estimate of it (what the behaviour sees).
-    estimate: crate::world::Place,
-    odometry_noise: f64,
+    pub(crate) estimate: crate::world::Place,
+    pub(crate) odometry_noise: f64,
     /// Created only for noisy odometry / noisy ranging: a stream is ~300 bytes, and the hot
     /// per-robot state should stay small for large crowds.
-    odometry_rng: Option<Box<AgentRng>>,
-    ranging_rng: Option<Box<AgentRng>>,
-    behaviour: Box<dyn Behaviour>,
-    sensor: TemperatureSensor,
-    offset: f64,
-    rng: AgentRng,
-    metrics: RobotMetrics,
-    last: Point,
-}
-
-/// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
-/// outside every obstacle, from the run's s-element layout stream. `None` without s-elements
-/// (or with more than 2³² of them).
-pub fn selement_positions(s: &Scenario) -> Option<Vec<(snet_core::ids::SElementId, Point)>> {
-    use rand::RngExt;
-    use snet_core::ids::SElementId;
-    let spec = s.selements.as_ref()?;
-    let obstacles: Vec<crate::scenario::Obstacle> = s
-        .world
-        .obstacles
-        .iter()
-        .copied()
-        .chain(crate::world::random_obstacles(s))
-        .collect();
-    let free = |p: &Point| {
-        obstacles.iter().all(|o| {
-            (p.x - o.center[0]).abs() > 0.5 * o.edge || (p.y - o.center[1]).abs() > 0.5 * o.edge
-        })
-    };
-    let mut positions: Vec<(SElementId, Point)> = Vec::new();
-    match (&spec.positions, spec.count) {
-        (Some(list), _) => {
-            for (i, q) in list.iter().enumerate() {
-                positions.push((SElementId(u32::try_from(i).ok()?), Point::new(q[0], q[1])));
-            }
-        }
-        (None, Some(n)) => {
-            let mut rng = stream(s.seed, None, Purpose::SElementLayout);
-            let (min, max) = (s.world.min, s.world.max);
-            let mut tries = 0u64;
-            while positions.len() < n as usize && tries < 1000 * u64::from(n) {
-                tries += 1;
-                let p = Point::new(
-                    min[0] + (max[0] - min[0]) * rng.random::<f64>(),
-                    min[1] + (max[1] - min[1]) * rng.random::<f64>(),
-                );
-                if free(&p) {
-                    positions.push((SElementId(u32::try_from(positions.len()).ok()?), p));
-                }
-            }
-        }
-        (None, None) => return None,
-    }
-    Some(positions)
-}
-
-/// The s-elements of [`selement_positions`], each reading the temperature once (eq. 2.2 with
-/// the scenario's noise), their ranges measured (with `ranging_sigma`) and the s-cliques
-/// formed by the core reference.
-fn snet_view(s: &Scenario, field: &SourceField) -> Option<crate::snet_hop::SNetView> {
-    use snet_core::clique::{RangeTable, form_cliques};
-    let spec = s.selements.as_ref()?;
-    let positions = selement_positions(s)?;
-    let sensor = TemperatureSensor {
-        mean: 0.0,
-        variance: spec.noise_variance,
-    };
-    let readings = positions
-        .iter()
-        .map(|&(id, p)| {
-            let mut rng = stream(s.seed, Some(AgentId::SElement(id)), Purpose::Sensing);
-            (id, sensor.read(field, &p, &mut rng))
-        })
-        .collect();
-    let mut rng = stream(s.seed, None, Purpose::Ranging);
-    let table = RangeTable::measure(
-        &positions,
-        spec.broadcast_range,
-        spec.ranging_sigma,
-        &mut rng,
-    )
-    .ok()?;
-    Some(crate::snet_hop::SNetView {
-        cliques: form_cliques(&table),
-        positions: positions.into_iter().collect(),
-        readings,
-        range: spec.broadcast_range,
-    })
-}
-
-/// What the service channel needs of the scenario.
-#[derive(Clone, Copy)]
-struct ServiceSpec {
-    radio: crate::scenario::RadioSpec,
-    ranging_sigma: f64,
-    seed: u64,
-    energy_per_bit: f64,
-}
-
-/// The service channel over `view`'s s-elements and readings, origins with `frames` (by
-/// origin), started with the robots at `robots`.
-fn service_net(
-    view: &crate::snet_hop::SNetView,
-    frames: &std::collections::BTreeMap<snet_core::ids::SElementId, snet_core::clique::CliqueFrame>,
-    robots: &[Point],
-    spec: ServiceSpec,
-) -> crate::link::ServiceNet {
-    let services = view
-        .positions
-        .iter()
-        .map(|(id, p)| {
-            let value = view.readings.get(id).copied().unwrap_or(0.0);
-            let svc =
-                crate::link::SElementService::new(*id, value, frames.get(id).cloned(), view.range);
-            (svc, *p)
-        })
-        .collect();
-    let mut net =
-        crate::link::ServiceNet::new(robots, services, spec.radio, spec.ranging_sigma, spec.seed)
-            .with_energy_per_bit(spec.energy_per_bit);
-    net.start(robots);
-    net
+    pub(crate) odometry_rng: Option<Box<AgentRng>>,
+    pub(crate) ranging_rng: Option<Box<AgentRng>>,
+    pub(crate) behaviour: Box<dyn Behaviour>,
+    /// Its name (registry) and the robot's disc radius, for snapshots.
+    pub(crate) name: &'static str,
+    pub(crate) radius: f64,
+    pub(crate) sensor: TemperatureSensor,
+    pub(crate) offset: f64,
+    pub(crate) rng: AgentRng,
+    pub(crate) metrics: RobotMetrics,
+    pub(crate) last: Point,
 }
 
 /// The odometry estimate after a step from true pose `a` to `b`: exact without noise; else
@@ -246,39 +98,41 @@ fn odometry(
 
 /// One run of a scenario.
 pub struct Simulation {
-    world: World,
-    field: SourceField,
-    events: EventList,
-    robots: Vec<RobotState>,
-    step: u64,
-    dt: f64,
-    limit: f64,
-    /// S-clique formation over the radio, when the scenario runs it in the loop.
-    formation: Option<crate::programs::FormationNet>,
-    period: f64,
-    /// The S-Net the S-Net robots use (and whose s-elements they range to).
-    view: Option<std::rc::Rc<crate::snet_hop::SNetView>>,
-    /// The robot service channel, when a robot uses the S-Net.
-    service: Option<crate::link::ServiceNet>,
-    service_spec: ServiceSpec,
-    service_periods: u64,
-    ranging_sigma: f64,
+    pub(crate) world: World,
+    pub(crate) field: SourceField,
+    pub(crate) events: EventList,
+    pub(crate) robots: Vec<RobotState>,
+    pub(crate) step: u64,
+    pub(crate) dt: f64,
+    pub(crate) limit: f64,
+    pub(crate) period: f64,
+    /// The s-element side: formation, the S-Net view and the service channel.
+    pub(crate) snet: SNetLayer,
+    /// The robot-to-robot channel, when a behaviour declares it.
+    pub(crate) crew: Option<CrewNet>,
+    pub(crate) crew_periods: u64,
+    pub(crate) ranging_sigma: f64,
     /// The home beacon as a one-source field.
-    home: Option<SourceField>,
-    motion_per_metre: f64,
+    pub(crate) home: Option<SourceField>,
+    pub(crate) motion_per_metre: f64,
+    /// For snapshots.
+    pub(crate) world_box: ([f64; 2], [f64; 2]),
+    pub(crate) obstacles: Vec<crate::scenario::Obstacle>,
 }
 
-/// A robot's [`Senses`]: ranges from its true position to the S-Net's s-elements.
+/// A robot's [`Senses`]: ranges from its true position to the S-Net's s-elements, its
+/// service link and its robot-to-robot link.
 struct RobotSenses<'a> {
     at: Point,
     view: Option<&'a crate::snet_hop::SNetView>,
     sigma: f64,
     rng: Option<&'a mut AgentRng>,
     link: Option<&'a mut crate::link::RobotLink>,
+    crew: Option<&'a mut crate::crew::CrewLink>,
 }
 
 impl Senses for RobotSenses<'_> {
-    fn range_to(&mut self, id: snet_core::ids::SElementId, max_range: f64) -> Option<f64> {
+    fn range_to(&mut self, id: SElementId, max_range: f64) -> Option<f64> {
         let q = self.view?.positions.get(&id)?;
         let d = (q - self.at).norm();
         if d >= max_range {
@@ -296,16 +150,29 @@ impl Senses for RobotSenses<'_> {
     fn link(&mut self) -> Option<&mut crate::link::RobotLink> {
         self.link.as_deref_mut()
     }
+
+    fn crew(&mut self) -> Option<&mut crate::crew::CrewLink> {
+        self.crew.as_deref_mut()
+    }
 }
 
 impl Simulation {
-    /// Builds the run. Behaviours: `to-source-onboard` ([`OnboardGradient`]; parameter
-    /// `stop_temperature`, default 95 % of the strongest source's C, reached 0.33 m from a lone
-    /// source), `to-source-snet`, `to-source-snet-gradient` and `go-to-clique-point`
-    /// ([`crate::snet_hop::SNetHop`] with [`crate::snet_hop::Goal`]), `to-home-onboard`
-    /// ([`crate::behaviour::ToHome`]) and `go-to-source` ([`GoTo`] the first source; parameter
-    /// `tolerance`, default 0.1 m).
+    /// Builds the run with snet's own behaviours ([`Registry::builtin`]).
     pub fn new(s: &Scenario) -> Result<Self, SimError> {
+        Self::with_registry(s, &Registry::builtin())
+    }
+
+    /// Builds the run, taking each robot's behaviour from `registry` (its declaration's
+    /// parameters, defaults and constructor).
+    pub fn with_registry(s: &Scenario, registry: &Registry) -> Result<Self, SimError> {
+        let issues = registry.check(s);
+        if !issues.is_empty() {
+            let text: Vec<String> = issues
+                .iter()
+                .map(|i| format!("{}: {}", i.field, i.reason))
+                .collect();
+            return Err(SimError::Behaviours(text.join("; ")));
+        }
         let world = World::new(s)?;
         let sources = s
             .sources
@@ -314,66 +181,33 @@ impl Simulation {
             .collect::<Result<Vec<_>, _>>()?;
         let field = SourceField::new(sources);
         let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
-        let mut view: Option<std::rc::Rc<crate::snet_hop::SNetView>> = None;
         let mut robots = Vec::new();
         let mut events = EventList::new();
-        for (index, spec) in s.robots.iter().enumerate() {
+        let (mut service, mut crew) = (false, false);
+        for spec in &s.robots {
+            // `check` above found every behaviour.
+            let Some(decl) = registry.get(&spec.behaviour) else {
+                continue;
+            };
+            service |= decl.requires.service;
+            crew |= decl.requires.crew;
+            let params = Registry::resolve(decl, s, spec);
+            let team = s
+                .robots
+                .iter()
+                .filter(|o| o.behaviour == spec.behaviour)
+                .map(|o| o.count as usize)
+                .sum();
             for _ in 0..spec.count {
-                let param =
-                    |name: &str, default: f64| spec.params.get(name).copied().unwrap_or(default);
-                let behaviour: Box<dyn Behaviour> = match spec.behaviour.as_str() {
-                    "to-source-onboard" => {
-                        let c = field
-                            .sources()
-                            .iter()
-                            .map(Source::intensity)
-                            .fold(0.0, f64::max);
-                        Box::new(OnboardGradient {
-                            stop_temperature: param("stop_temperature", 0.95 * c),
-                        })
-                    }
-                    "to-home-onboard" => {
-                        let h = s.home.map_or(0.0, |h| h.intensity);
-                        Box::new(crate::behaviour::ToHome {
-                            stop_level: param("stop_level", 0.95 * h),
-                        })
-                    }
-                    "to-source-snet" | "go-to-clique-point" | "to-source-snet-gradient" => {
-                        if view.is_none() {
-                            view = Some(std::rc::Rc::new(
-                                snet_view(s, &field).ok_or(SimError::NoSElements(index))?,
-                            ));
-                        }
-                        let goal = if spec.behaviour == "to-source-snet" {
-                            crate::snet_hop::Goal::HottestSElement
-                        } else if spec.behaviour == "to-source-snet-gradient" {
-                            crate::snet_hop::Goal::Gradient
-                        } else {
-                            crate::snet_hop::Goal::CliquePoint {
-                                origin: snet_core::ids::SElementId(param("origin", 0.0) as u32),
-                                point: Point::new(param("x", 0.0), param("y", 0.0)),
-                            }
-                        };
-                        Box::new(crate::snet_hop::SNetHop::with_goal(goal))
-                    }
-                    "go-to-source" => {
-                        let target = field
-                            .sources()
-                            .first()
-                            .map_or(Point::origin(), Source::position);
-                        Box::new(GoTo {
-                            target,
-                            tolerance: param("tolerance", 0.1),
-                        })
-                    }
-                    other => {
-                        return Err(SimError::UnknownBehaviour {
-                            index,
-                            name: other.to_string(),
-                        });
-                    }
-                };
-                let id = RobotId(robots.len() as u16);
+                let id = RobotId(u16::try_from(robots.len()).unwrap_or(u16::MAX));
+                let behaviour = (decl.build)(&BuildContext {
+                    scenario: s,
+                    spec,
+                    params: &params,
+                    robot: id,
+                    team,
+                    field: &field,
+                });
                 events.add(Event {
                     agent: AgentId::Robot(id),
                     kind: EventKind::RunRobots,
@@ -397,12 +231,14 @@ impl Simulation {
                         .is_some_and(|e| e.ranging_sigma > 0.0)
                         .then(|| Box::new(stream(s.seed, agent, Purpose::Ranging))),
                     behaviour,
+                    name: decl.name,
+                    radius: spec.radius,
                     sensor: TemperatureSensor {
                         mean: 0.0,
                         variance,
                     },
                     offset: spec.sensor_offset,
-                    rng: stream(s.seed, Some(AgentId::Robot(id)), Purpose::Sensing),
+                    rng: stream(s.seed, agent, Purpose::Sensing),
                     metrics: RobotMetrics::default(),
                     last: Point::new(spec.start[0], spec.start[1]),
                 });
@@ -414,67 +250,38 @@ impl Simulation {
             r.pose = p;
             r.estimate = p;
         }
-        let formation = match &s.selements {
-            Some(spec) if spec.form_cliques_in_loop => {
-                let positions = selement_positions(s).ok_or(SimError::NoLayout)?;
-                events.add(Event {
-                    agent: AgentId::SElement(snet_core::ids::SElementId(0)),
-                    kind: EventKind::RunSElements,
-                    time: TimeCode::EveryStep,
-                });
-                Some(
-                    crate::programs::FormationNet::new(
-                        &positions,
-                        s.radio,
-                        spec.ranging_sigma,
-                        s.seed,
-                    )
-                    .with_energy_per_bit(s.energy.radio_per_bit),
-                )
-            }
-            _ => None,
-        };
-        let service_spec = ServiceSpec {
-            radio: s.radio,
-            ranging_sigma: s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma),
-            seed: s.seed,
-            energy_per_bit: s.energy.radio_per_bit,
-        };
-        // With in-loop formation the services start once the formation is quiescent, from its
-        // frames; otherwise now, from the reference cliques.
-        let service = match (&view, &formation) {
-            (Some(v), None) => {
-                events.add(Event {
-                    agent: AgentId::SElement(snet_core::ids::SElementId(0)),
-                    kind: EventKind::RunSElements,
-                    time: TimeCode::EveryStep,
-                });
-                let frames = v
-                    .cliques
-                    .cliques()
-                    .iter()
-                    .filter_map(|c| Some((c.origin, c.frame.clone()?)))
-                    .collect();
-                let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
-                Some(service_net(v, &frames, &at, service_spec))
-            }
-            _ => None,
-        };
+        let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
+        let snet = SNetLayer::build(s, &field, service, &at)?;
+        if snet.is_active() {
+            events.add(Event {
+                agent: AgentId::SElement(SElementId(0)),
+                kind: EventKind::RunSElements,
+                time: TimeCode::EveryStep,
+            });
+        }
+        let ranging_sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
+        let crew = crew.then(|| {
+            events.add(Event {
+                agent: AgentId::Robot(RobotId(0)),
+                kind: EventKind::Broadcast,
+                time: TimeCode::EveryStep,
+            });
+            CrewNet::new(robots.len(), s.radio, ranging_sigma, s.seed)
+                .with_energy_per_bit(s.energy.radio_per_bit)
+        });
         Ok(Self {
             world,
             field,
             events,
             robots,
-            service,
-            service_spec,
             step: 0,
             dt: s.time_step,
             limit: s.time_limit,
-            formation,
             period: s.radio.period,
-            view,
-            service_periods: 0,
-            ranging_sigma: s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma),
+            snet,
+            crew,
+            crew_periods: 0,
+            ranging_sigma,
             home: match s.home {
                 Some(h) => Some(SourceField::new(vec![Source::new(
                     Point::new(h.position[0], h.position[1]),
@@ -483,6 +290,14 @@ impl Simulation {
                 None => None,
             },
             motion_per_metre: s.energy.motion_per_metre,
+            world_box: (s.world.min, s.world.max),
+            obstacles: s
+                .world
+                .obstacles
+                .iter()
+                .copied()
+                .chain(crate::world::random_obstacles(s))
+                .collect(),
         })
     }
 
@@ -496,21 +311,27 @@ impl Simulation {
     /// it (`selements.form_cliques_in_loop`).
     #[must_use]
     pub fn formation(&self) -> Option<&crate::programs::FormationNet> {
-        self.formation.as_ref()
+        self.snet.formation()
     }
 
     /// The robot service channel (robots' links, s-elements' services, its radio counters),
     /// when a robot uses the S-Net.
     #[must_use]
     pub fn service(&self) -> Option<&crate::link::ServiceNet> {
-        self.service.as_ref()
+        self.snet.service()
+    }
+
+    /// The robot-to-robot channel, when a behaviour uses it.
+    #[must_use]
+    pub fn crew(&self) -> Option<&CrewNet> {
+        self.crew.as_ref()
     }
 
     /// The S-Net the S-Net robots use (s-element positions, readings and the reference
     /// cliques), if any robot uses one.
     #[must_use]
     pub fn snet_view(&self) -> Option<&crate::snet_hop::SNetView> {
-        self.view.as_deref()
+        self.snet.view()
     }
 
     /// Robot `i`'s true pose.
@@ -518,86 +339,39 @@ impl Simulation {
         Ok(self.world.pose(i)?)
     }
 
+    fn positions(&self) -> Vec<Point> {
+        self.robots
+            .iter()
+            .map(|r| Point::new(r.pose.x, r.pose.y))
+            .collect()
+    }
+
     /// One fixed step of the §2.4 loop.
     pub fn step(&mut self) -> Result<(), SimError> {
         let t = self.time();
+        let end = (self.step + 1) as f64 * self.dt;
         for e in self.events.due(self.step) {
-            if e.kind == EventKind::RunSElements {
-                // One event runs every s-element program: each radio period that starts
-                // within this step, in ID order.
-                let end = (self.step + 1) as f64 * self.dt;
-                if let Some(net) = &mut self.formation {
-                    while (net.periods() as f64) * self.period < end - 1e-12 {
-                        net.run_period();
+            match e.kind {
+                EventKind::RunSElements => {
+                    let at = self.positions();
+                    self.snet.run_until(end, &at);
+                }
+                EventKind::Broadcast => {
+                    let at = self.positions();
+                    if let Some(net) = &mut self.crew {
+                        while (self.crew_periods as f64) * self.period < end - 1e-12 {
+                            net.run_period(&at);
+                            self.crew_periods += 1;
+                        }
                     }
                 }
-                // The service channel exists only when a robot uses the S-Net.
-                if self.view.is_none() {
-                    continue;
-                }
-                let at: Vec<Point> = self
-                    .robots
-                    .iter()
-                    .map(|r| Point::new(r.pose.x, r.pose.y))
-                    .collect();
-                if let (None, Some(view), Some(f)) = (&self.service, &self.view, &self.formation)
-                    && f.quiescent()
-                {
-                    let frames = f
-                        .programs()
-                        .iter()
-                        .filter_map(|p| Some((p.id(), p.frame()?)))
-                        .collect();
-                    self.service = Some(service_net(view, &frames, &at, self.service_spec));
-                    self.service_periods = f.periods();
-                }
-                if let Some(net) = &mut self.service {
-                    while (self.service_periods as f64) * self.period < end - 1e-12 {
-                        net.run_period(&at);
-                        self.service_periods += 1;
+                EventKind::RunRobots => {
+                    if let AgentId::Robot(RobotId(i)) = e.agent {
+                        self.run_robot(usize::from(i), t)?;
                     }
                 }
-                continue;
-            }
-            let AgentId::Robot(RobotId(i)) = e.agent else {
-                continue;
-            };
-            let i = usize::from(i);
-            if e.kind != EventKind::RunRobots || self.robots[i].metrics.finished {
-                continue;
-            }
-            let r = &mut self.robots[i];
-            let pose = r.pose;
-            let centre = Point::new(pose.x, pose.y);
-            let sensors = onboard_positions(&centre, pose.unit, r.offset);
-            let onboard = sensors.map(|p| r.sensor.read(&self.field, &p, &mut r.rng));
-            let home = self
-                .home
-                .as_ref()
-                .map(|beacon| sensors.map(|p| r.sensor.read(beacon, &p, &mut r.rng)));
-            let est = r.estimate;
-            let obs = Observation {
-                position: Point::new(est.x, est.y),
-                heading_unit: est.unit,
-                onboard,
-                home,
-                sensor_offset: r.offset,
-                time: t,
-            };
-            let mut senses = RobotSenses {
-                at: centre,
-                view: self.view.as_deref(),
-                sigma: self.ranging_sigma,
-                rng: r.ranging_rng.as_deref_mut(),
-                link: self.service.as_mut().and_then(|n| n.link(i)),
-            };
-            let d = r.behaviour.decide(&obs, &mut senses);
-            for p in d.primitives.iter() {
-                self.world.apply(i, p)?;
-            }
-            if d.done {
-                r.metrics.finished = true;
-                r.metrics.time = t;
+                // Primitives are applied by the robot that decides them.
+                _ => {}
             }
         }
         self.world.step();
@@ -613,6 +387,51 @@ impl Simulation {
                 r.estimate = p;
             }
             r.pose = p;
+        }
+        Ok(())
+    }
+
+    /// Robot `i` observes, decides and applies its primitives.
+    fn run_robot(&mut self, i: usize, t: f64) -> Result<(), SimError> {
+        let Some(r) = self.robots.get_mut(i) else {
+            return Ok(());
+        };
+        if r.metrics.finished {
+            return Ok(());
+        }
+        let pose = r.pose;
+        let centre = Point::new(pose.x, pose.y);
+        let sensors = onboard_positions(&centre, pose.unit, r.offset);
+        let onboard = sensors.map(|p| r.sensor.read(&self.field, &p, &mut r.rng));
+        let home = self
+            .home
+            .as_ref()
+            .map(|beacon| sensors.map(|p| r.sensor.read(beacon, &p, &mut r.rng)));
+        let est = r.estimate;
+        let obs = Observation {
+            position: Point::new(est.x, est.y),
+            heading_unit: est.unit,
+            onboard,
+            home,
+            sensor_offset: r.offset,
+            time: t,
+        };
+        let (view, link) = self.snet.view_and_link(i);
+        let mut senses = RobotSenses {
+            at: centre,
+            view,
+            sigma: self.ranging_sigma,
+            rng: r.ranging_rng.as_deref_mut(),
+            link,
+            crew: self.crew.as_mut().and_then(|n| n.link(i)),
+        };
+        let d = r.behaviour.decide(&obs, &mut senses);
+        for p in d.primitives.iter() {
+            self.world.apply(i, p)?;
+        }
+        if d.done {
+            r.metrics.finished = true;
+            r.metrics.time = t;
         }
         Ok(())
     }
@@ -641,11 +460,15 @@ impl Simulation {
                 let mut m = r.metrics;
                 m.collisions = self.world.collisions(i).unwrap_or(0);
                 m.motion_energy = m.distance * self.motion_per_metre;
-                if let Some(net) = &self.service {
-                    let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
-                    let c = net.counters(AgentId::Robot(id));
-                    (m.messages, m.bits, m.radio_energy) = (c.sent, c.bits, c.energy);
+                let agent = AgentId::Robot(RobotId(u16::try_from(i).unwrap_or(u16::MAX)));
+                let mut c = crate::radio::RadioCounters::default();
+                if let Some(net) = self.snet.service() {
+                    c.add(&net.counters(agent));
                 }
+                if let Some(net) = &self.crew {
+                    c.add(&net.counters(agent));
+                }
+                (m.messages, m.bits, m.radio_energy) = (c.sent, c.bits, c.energy);
                 if !m.finished {
                     m.time = self.limit;
                 }
@@ -665,14 +488,22 @@ impl Simulation {
     pub fn run_metrics(&self) -> RunMetrics {
         let robots = self.robot_metrics();
         let mut radio = self
-            .formation
-            .as_ref()
+            .snet
+            .formation()
             .map(|f| f.radio().totals())
             .unwrap_or_default();
-        if let Some(net) = &self.service {
+        if let Some(net) = self.snet.service() {
             radio.add(&net.totals());
         }
+        let crew_radio = self.crew.as_ref().map(CrewNet::totals).unwrap_or_default();
+        radio.add(&crew_radio);
         let motion_energy: f64 = robots.iter().map(|m| m.motion_energy).sum();
+        let at: Vec<Point> = self.robots.iter().map(|r| r.last).collect();
+        let evenness = self
+            .field
+            .sources()
+            .first()
+            .and_then(|s| crate::metrics::evenness(&at, s.position()));
         RunMetrics {
             robots: robots.len(),
             successes: robots.iter().filter(|m| m.success()).count(),
@@ -681,30 +512,16 @@ impl Simulation {
             motion_energy,
             energy: motion_energy + radio.energy,
             radio,
+            crew_radio,
+            evenness,
         }
     }
-}
 
-/// Metrics of a whole run: the robots' totals and the s-elements' radio (chapter 5's measures
-/// plus the cost side of §5.3).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RunMetrics {
-    /// Robots in the run.
-    pub robots: usize,
-    /// Robots that succeeded ([`RobotMetrics::success`]).
-    pub successes: usize,
-    /// Simulated time so far, s.
-    pub time: f64,
-    /// Distance travelled by all robots, m.
-    pub distance: f64,
-    /// Energy of motion of all robots, J.
-    pub motion_energy: f64,
-    /// Radio counters (messages, receptions, bits, energy) of the in-loop formation channel
-    /// (`selements.form_cliques_in_loop`) and the robot service channel ([`crate::link`])
-    /// together; zero when the run has neither.
-    pub radio: crate::radio::RadioCounters,
-    /// Motion plus radio energy, J.
-    pub energy: f64,
+    /// This step as plain data ([`crate::snapshot`]).
+    #[must_use]
+    pub fn snapshot(&self) -> crate::snapshot::Snapshot {
+        crate::snapshot::take(self)
+    }
 }
 
 #[cfg(test)]

@@ -18,6 +18,7 @@
 
 use crate::behaviour::Senses;
 use crate::link::{FrameInfo, Poll};
+use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault};
 use snet_core::clique::CliqueSet;
 use snet_core::frames::transform_from_two_points;
 use snet_core::ids::SElementId;
@@ -202,6 +203,75 @@ pub const GRADIENT_STEP: f64 = 0.3;
 /// The gradient walk ends when its step would be shorter than this, m.
 pub const MIN_GRADIENT_STEP: f64 = 0.07;
 
+/// What the S-Net hop behaviours need: s-elements and the service channel.
+const HOP_NEEDS: crate::registry::Requirements = crate::registry::Requirements {
+    selements: true,
+    home: false,
+    min_robots: 0,
+    service: true,
+    crew: false,
+};
+
+/// `to-source-snet`: [`SNetHop`] with [`Goal::HottestSElement`].
+pub const TO_SOURCE_DECL: BehaviourDecl = BehaviourDecl {
+    name: "to-source-snet",
+    summary: "Hop from s-clique to s-clique to the hottest s-element, localising by §3.1.3 fixes over the radio (§5.1 with the S-Net).",
+    params: &[],
+    requires: HOP_NEEDS,
+    build: |_| Box::new(SNetHop::with_goal(Goal::HottestSElement)),
+};
+
+/// `to-source-snet-gradient`: [`SNetHop`] with [`Goal::Gradient`].
+pub const GRADIENT_DECL: BehaviourDecl = BehaviourDecl {
+    name: "to-source-snet-gradient",
+    summary: "Localise in an s-clique and walk up the gradient its origin fits (X1000100; §4.1 with the S-Net).",
+    params: &[],
+    requires: HOP_NEEDS,
+    build: |_| Box::new(SNetHop::with_goal(Goal::Gradient)),
+};
+
+/// `go-to-clique-point`: [`SNetHop`] with [`Goal::CliquePoint`].
+pub const CLIQUE_POINT_DECL: BehaviourDecl = BehaviourDecl {
+    name: "go-to-clique-point",
+    summary: "Go to a point given in an s-clique's local frame (§4.1 \"go to a certain location\"); that origin must answer where the robot starts.",
+    params: &[
+        ParamDecl {
+            integer: true,
+            ..ParamDecl::real(
+                "origin",
+                "id",
+                "ID of the s-clique's origin s-element",
+                ParamDefault::Required,
+                0.0,
+                4_294_967_295.0,
+            )
+        },
+        ParamDecl::real(
+            "x",
+            "m",
+            "x of the point in that clique's local frame",
+            ParamDefault::Value(0.0),
+            -1e6,
+            1e6,
+        ),
+        ParamDecl::real(
+            "y",
+            "m",
+            "y of the point in that clique's local frame",
+            ParamDefault::Value(0.0),
+            -1e6,
+            1e6,
+        ),
+    ],
+    requires: HOP_NEEDS,
+    build: |c| {
+        Box::new(SNetHop::with_goal(Goal::CliquePoint {
+            origin: SElementId(c.params.get("origin") as u32),
+            point: Point::new(c.params.get("x"), c.params.get("y")),
+        }))
+    },
+};
+
 /// The S-Net hop behaviour (`to-source-snet`, `go-to-clique-point`,
 /// `to-source-snet-gradient`).
 pub struct SNetHop {
@@ -336,7 +406,24 @@ fn turn_left() -> Decision {
     }
 }
 
+/// The name of a hop phase (its variant).
+fn phase_name(p: &Phase) -> String {
+    let text = format!("{p:?}");
+    text.split([' ', '{', '(']).next().unwrap_or("").to_string()
+}
+
 impl Behaviour for SNetHop {
+    fn task(&self) -> String {
+        phase_name(&self.phase)
+    }
+
+    fn planned(&self) -> Vec<Point> {
+        match self.phase {
+            Phase::Go { at, .. } => vec![at],
+            _ => Vec::new(),
+        }
+    }
+
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         // Odometry is the pose estimate; ranges are measured from where the robot is.
         let odo = obs.position;

@@ -449,7 +449,7 @@ name = "w"
 time_step = 0.01
 time_limit = 10.0
 world = {{ min = [-5.0, -5.0], max = [5.0, 5.0]{extra_world} }}
-robots = [{{ {robot}, behaviour = "test" }}]
+robots = [{{ {robot}, behaviour = "to-source-onboard" }}]
 "#
         );
         Scenario::from_toml("w.toml", &text).unwrap_or_else(|e| panic!("{e}"))

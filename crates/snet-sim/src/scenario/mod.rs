@@ -36,7 +36,7 @@
 //! start = [0.0, 0.0]
 //! heading = 0.0         # rad
 //! behaviour = "to-source-onboard"
-//! params = { stop_temperature = 95.0 }   # per behaviour: see behaviour_parameters
+//! params = { stop_temperature = 95.0 }   # per behaviour: see `snet behaviours`
 //! odometry_noise = 0.0  # σ: each step's measured motion is the true one × (1 + σ·z)
 //!
 //! [home]                # optional: the beacon the on-board home sensors read
@@ -57,7 +57,7 @@ mod validate;
 
 pub use schema::{
     EnergySpec, HomeSpec, Obstacle, RadioSpec, RandomObstacles, RobotSpec, Scenario, SelementSpec,
-    SourceSpec, WorldSpec, behaviour_parameters,
+    SourceSpec, WorldSpec,
 };
 pub use validate::{ScenarioError, ScenarioIssue};
 

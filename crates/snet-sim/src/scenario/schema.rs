@@ -191,12 +191,13 @@ pub struct RobotSpec {
     /// Distance of the four on-board sensors from the centre, m.
     #[serde(default = "default_sensor_offset")]
     pub sensor_offset: f64,
-    /// Behaviour name (e.g. `to-source-onboard`, `to-source-snet`).
+    /// Behaviour name, one of the [`crate::registry::Registry`] the scenario is validated with.
     pub behaviour: String,
     /// Copies of this robot.
     #[serde(default = "default_count")]
     pub count: u32,
-    /// Behaviour parameters by name (see [`behaviour_parameters`] for the known ones).
+    /// Behaviour parameters by name: each behaviour declares its own, with unit, default and
+    /// valid range, in the [`crate::registry`] (`snet behaviours` lists them).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub params: BTreeMap<String, f64>,
     /// Odometry noise σ: each step's measured translation and rotation are the true ones times
@@ -207,35 +208,6 @@ pub struct RobotSpec {
 
 fn is_zero(x: &f64) -> bool {
     *x == 0.0
-}
-
-/// The parameters each built-in behaviour accepts, with their meaning; other behaviour names
-/// (planned ones in the shipped scenarios) accept none yet.
-#[must_use]
-pub fn behaviour_parameters(behaviour: &str) -> &'static [(&'static str, &'static str)] {
-    match behaviour {
-        "to-source-onboard" => &[(
-            "stop_temperature",
-            "mean reading at which the robot stops (default 0.95·C)",
-        )],
-        "go-to-source" => &[("tolerance", "arrival radius, m (default 0.1)")],
-        "to-home-onboard" => &[(
-            "stop_level",
-            "mean home-sensor reading at which the robot stops (default 0.95·H)",
-        )],
-        "go-to-clique-point" => &[
-            ("origin", "ID of the s-clique's origin s-element (required)"),
-            (
-                "x",
-                "x of the point in that clique's local frame, m (default 0)",
-            ),
-            (
-                "y",
-                "y of the point in that clique's local frame, m (default 0)",
-            ),
-        ],
-        _ => &[],
-    }
 }
 
 fn default_radius() -> f64 {

@@ -1,6 +1,7 @@
 //! Parsing and whole-scenario validation: every problem is reported, each with its field.
 
-use super::schema::{Obstacle, SCHEMA_VERSION, Scenario, behaviour_parameters};
+use super::schema::{Obstacle, SCHEMA_VERSION, Scenario};
+use crate::registry::Registry;
 use std::fmt;
 use thiserror::Error;
 
@@ -53,13 +54,23 @@ impl fmt::Display for IssueList<'_> {
 }
 
 impl Scenario {
-    /// Parses and validates `text`; `file` names it in every message.
+    /// Parses and validates `text` against snet's own behaviours; `file` names it in every
+    /// message.
     pub fn from_toml(file: &str, text: &str) -> Result<Self, ScenarioError> {
+        Self::from_toml_with(file, text, &Registry::builtin())
+    }
+
+    /// Parses and validates `text`, its robots' behaviours against `registry`.
+    pub fn from_toml_with(
+        file: &str,
+        text: &str,
+        registry: &Registry,
+    ) -> Result<Self, ScenarioError> {
         let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
             file: file.to_string(),
             message: e.to_string().trim_end().replace('\n', " | "),
         })?;
-        let issues = s.validate();
+        let issues = s.validate_with(registry);
         if issues.is_empty() {
             Ok(s)
         } else {
@@ -75,9 +86,16 @@ impl Scenario {
         toml::to_string(self)
     }
 
-    /// Every problem of the scenario (empty when it is valid).
+    /// Every problem of the scenario against snet's own behaviours (empty when it is valid).
     #[must_use]
     pub fn validate(&self) -> Vec<ScenarioIssue> {
+        self.validate_with(&Registry::builtin())
+    }
+
+    /// Every problem of the scenario, its robots' behaviours checked against `registry`
+    /// (names, parameters, requirements).
+    #[must_use]
+    pub fn validate_with(&self, registry: &Registry) -> Vec<ScenarioIssue> {
         let mut v = Checks::default();
         if self.version != SCHEMA_VERSION {
             v.push(
@@ -172,22 +190,6 @@ impl Scenario {
         for (k, r) in self.robots.iter().enumerate() {
             let f = |name: &str| format!("robots[{k}].{name}");
             v.non_negative(&f("odometry_noise"), r.odometry_noise);
-            if r.behaviour == "to-home-onboard" && self.home.is_none() {
-                v.push(
-                    &f("behaviour"),
-                    "to-home-onboard needs a [home] section".to_string(),
-                );
-            }
-            if r.behaviour == "go-to-clique-point" {
-                match r.params.get("origin") {
-                    None => v.push(&f("params.origin"), "is required".to_string()),
-                    Some(o) if !(o.fract() == 0.0 && (0.0..=65535.0).contains(o)) => v.push(
-                        &f("params.origin"),
-                        format!("{o} is no s-element ID (an integer 0–65535)"),
-                    ),
-                    Some(_) => {}
-                }
-            }
             v.positive(&f("radius"), r.radius);
             v.positive(&f("max_speed"), r.max_speed);
             v.positive(&f("max_turn_rate"), r.max_turn_rate);
@@ -198,31 +200,6 @@ impl Scenario {
             }
             if r.behaviour.trim().is_empty() {
                 v.push(&f("behaviour"), "is empty".to_string());
-            }
-            let known = behaviour_parameters(&r.behaviour);
-            for (name, value) in &r.params {
-                let field = f(&format!("params.{name}"));
-                if !known.iter().any(|(k, _)| k == name) {
-                    let allowed: Vec<&str> = known.iter().map(|(k, _)| *k).collect();
-                    v.push(
-                        &field,
-                        format!(
-                            "unknown parameter for behaviour {:?} (allowed: {})",
-                            r.behaviour,
-                            if allowed.is_empty() {
-                                "none".to_string()
-                            } else {
-                                allowed.join(", ")
-                            }
-                        ),
-                    );
-                } else if matches!(name.as_str(), "x" | "y") {
-                    // Coordinates in a local frame: any finite value.
-                    v.finite(&field, *value);
-                } else if name != "origin" {
-                    // `origin` is checked with its behaviour above.
-                    v.positive(&field, *value);
-                }
             }
             if !(r.start.iter().all(|x| x.is_finite()) && inside(&r.start)) {
                 v.push(&f("start"), "lies outside the world".to_string());
@@ -243,6 +220,7 @@ impl Scenario {
         v.positive("radio.period", radio.period);
         v.probability("radio.loss", radio.loss);
         v.probability("radio.bit_error_rate", radio.bit_error_rate);
+        v.issues.extend(registry.check(self));
         v.issues
     }
 }

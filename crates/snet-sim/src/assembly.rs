@@ -1,0 +1,264 @@
+//! The S-Net of a run, assembled from its scenario: the s-elements' layout and readings, the
+//! reference s-cliques ([`SNetView`]), the in-loop formation ([`FormationNet`]) and the
+//! robot service channel ([`ServiceNet`]), and the one event that advances them
+//! ([`SNetLayer::run_until`]).
+
+use crate::link::ServiceNet;
+use crate::programs::FormationNet;
+use crate::rng::{Purpose, stream};
+use crate::scenario::{RadioSpec, Scenario};
+use crate::sensors::TemperatureSensor;
+use crate::sim::SimError;
+use crate::snet_hop::SNetView;
+use snet_core::clique::CliqueFrame;
+use snet_core::field::SourceField;
+use snet_core::ids::{AgentId, SElementId};
+use snet_core::math::Point;
+use std::collections::BTreeMap;
+use std::rc::Rc;
+
+/// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
+/// outside every obstacle, from the run's s-element layout stream. `None` without s-elements
+/// (or with more than 2³² of them).
+pub fn selement_positions(s: &Scenario) -> Option<Vec<(SElementId, Point)>> {
+    use rand::RngExt;
+    let spec = s.selements.as_ref()?;
+    let obstacles: Vec<crate::scenario::Obstacle> = s
+        .world
+        .obstacles
+        .iter()
+        .copied()
+        .chain(crate::world::random_obstacles(s))
+        .collect();
+    let free = |p: &Point| {
+        obstacles.iter().all(|o| {
+            (p.x - o.center[0]).abs() > 0.5 * o.edge || (p.y - o.center[1]).abs() > 0.5 * o.edge
+        })
+    };
+    let mut positions: Vec<(SElementId, Point)> = Vec::new();
+    match (&spec.positions, spec.count) {
+        (Some(list), _) => {
+            for (i, q) in list.iter().enumerate() {
+                positions.push((SElementId(u32::try_from(i).ok()?), Point::new(q[0], q[1])));
+            }
+        }
+        (None, Some(n)) => {
+            let mut rng = stream(s.seed, None, Purpose::SElementLayout);
+            let (min, max) = (s.world.min, s.world.max);
+            let mut tries = 0u64;
+            while positions.len() < n as usize && tries < 1000 * u64::from(n) {
+                tries += 1;
+                let p = Point::new(
+                    min[0] + (max[0] - min[0]) * rng.random::<f64>(),
+                    min[1] + (max[1] - min[1]) * rng.random::<f64>(),
+                );
+                if free(&p) {
+                    positions.push((SElementId(u32::try_from(positions.len()).ok()?), p));
+                }
+            }
+        }
+        (None, None) => return None,
+    }
+    Some(positions)
+}
+
+/// The s-elements of [`selement_positions`], each reading the temperature once (eq. 2.2 with
+/// the scenario's noise), their ranges measured (with `ranging_sigma`) and the s-cliques
+/// formed by the core reference.
+fn snet_view(s: &Scenario, field: &SourceField) -> Option<SNetView> {
+    use snet_core::clique::{RangeTable, form_cliques};
+    let spec = s.selements.as_ref()?;
+    let positions = selement_positions(s)?;
+    let sensor = TemperatureSensor {
+        mean: 0.0,
+        variance: spec.noise_variance,
+    };
+    let readings = positions
+        .iter()
+        .map(|&(id, p)| {
+            let mut rng = stream(s.seed, Some(AgentId::SElement(id)), Purpose::Sensing);
+            (id, sensor.read(field, &p, &mut rng))
+        })
+        .collect();
+    let mut rng = stream(s.seed, None, Purpose::Ranging);
+    let table = RangeTable::measure(
+        &positions,
+        spec.broadcast_range,
+        spec.ranging_sigma,
+        &mut rng,
+    )
+    .ok()?;
+    Some(SNetView {
+        cliques: form_cliques(&table),
+        positions: positions.into_iter().collect(),
+        readings,
+        range: spec.broadcast_range,
+    })
+}
+
+/// What the service channel needs of the scenario.
+#[derive(Clone, Copy)]
+struct ServiceSpec {
+    radio: RadioSpec,
+    ranging_sigma: f64,
+    seed: u64,
+    energy_per_bit: f64,
+}
+
+/// The service channel over `view`'s s-elements and readings, origins with `frames` (by
+/// origin), started with the robots at `robots`.
+fn service_net(
+    view: &SNetView,
+    frames: &BTreeMap<SElementId, CliqueFrame>,
+    robots: &[Point],
+    spec: ServiceSpec,
+) -> ServiceNet {
+    let services = view
+        .positions
+        .iter()
+        .map(|(id, p)| {
+            let value = view.readings.get(id).copied().unwrap_or(0.0);
+            let svc =
+                crate::link::SElementService::new(*id, value, frames.get(id).cloned(), view.range);
+            (svc, *p)
+        })
+        .collect();
+    let mut net = ServiceNet::new(robots, services, spec.radio, spec.ranging_sigma, spec.seed)
+        .with_energy_per_bit(spec.energy_per_bit);
+    net.start(robots);
+    net
+}
+
+/// The s-element side of a run: what of the S-Net it needs, advanced by one `RunSElements`
+/// event per step.
+pub struct SNetLayer {
+    /// S-clique formation over the radio, when the scenario runs it in the loop.
+    formation: Option<FormationNet>,
+    /// The S-Net the robots use (built when a behaviour needs the service channel).
+    view: Option<Rc<SNetView>>,
+    /// The robot service channel.
+    service: Option<ServiceNet>,
+    spec: ServiceSpec,
+    service_periods: u64,
+    period: f64,
+}
+
+impl SNetLayer {
+    /// The layer of `s`; `service`: some behaviour needs the robot service channel; robots
+    /// start at `robots`.
+    pub fn build(
+        s: &Scenario,
+        field: &SourceField,
+        service: bool,
+        robots: &[Point],
+    ) -> Result<Self, SimError> {
+        let view = if service {
+            Some(Rc::new(snet_view(s, field).ok_or(SimError::NoLayout)?))
+        } else {
+            None
+        };
+        let formation = match &s.selements {
+            Some(spec) if spec.form_cliques_in_loop => {
+                let positions = selement_positions(s).ok_or(SimError::NoLayout)?;
+                Some(
+                    FormationNet::new(&positions, s.radio, spec.ranging_sigma, s.seed)
+                        .with_energy_per_bit(s.energy.radio_per_bit),
+                )
+            }
+            _ => None,
+        };
+        let spec = ServiceSpec {
+            radio: s.radio,
+            ranging_sigma: s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma),
+            seed: s.seed,
+            energy_per_bit: s.energy.radio_per_bit,
+        };
+        // With in-loop formation the services start once the formation is quiescent, from
+        // its frames; otherwise now, from the reference cliques.
+        let service = match (&view, &formation) {
+            (Some(v), None) => {
+                let frames = v
+                    .cliques
+                    .cliques()
+                    .iter()
+                    .filter_map(|c| Some((c.origin, c.frame.clone()?)))
+                    .collect();
+                Some(service_net(v, &frames, robots, spec))
+            }
+            _ => None,
+        };
+        Ok(Self {
+            formation,
+            view,
+            service,
+            spec,
+            service_periods: 0,
+            period: s.radio.period,
+        })
+    }
+
+    /// The layer has something to run each step.
+    #[must_use]
+    pub fn is_active(&self) -> bool {
+        self.formation.is_some() || self.view.is_some()
+    }
+
+    /// Runs every radio period that starts before `end` (s): the formation's, then the
+    /// service channel's with the robots at `robots`.
+    pub fn run_until(&mut self, end: f64, robots: &[Point]) {
+        if let Some(net) = &mut self.formation {
+            while (net.periods() as f64) * self.period < end - 1e-12 {
+                net.run_period();
+            }
+        }
+        let Some(view) = &self.view else {
+            return;
+        };
+        if let (None, Some(f)) = (&self.service, &self.formation)
+            && f.quiescent()
+        {
+            let frames = f
+                .programs()
+                .iter()
+                .filter_map(|p| Some((p.id(), p.frame()?)))
+                .collect();
+            self.service = Some(service_net(view, &frames, robots, self.spec));
+            self.service_periods = f.periods();
+        }
+        if let Some(net) = &mut self.service {
+            while (self.service_periods as f64) * self.period < end - 1e-12 {
+                net.run_period(robots);
+                self.service_periods += 1;
+            }
+        }
+    }
+
+    /// The in-loop formation, if the scenario runs it.
+    #[must_use]
+    pub fn formation(&self) -> Option<&FormationNet> {
+        self.formation.as_ref()
+    }
+
+    /// The service channel, once open.
+    #[must_use]
+    pub fn service(&self) -> Option<&ServiceNet> {
+        self.service.as_ref()
+    }
+
+    /// The S-Net view and robot `i`'s service link, borrowed together.
+    pub fn view_and_link(
+        &mut self,
+        i: usize,
+    ) -> (Option<&SNetView>, Option<&mut crate::link::RobotLink>) {
+        (
+            self.view.as_deref(),
+            self.service.as_mut().and_then(|n| n.link(i)),
+        )
+    }
+
+    /// The S-Net the robots use.
+    #[must_use]
+    pub fn view(&self) -> Option<&SNetView> {
+        self.view.as_deref()
+    }
+}

@@ -1,0 +1,300 @@
+//! The robot-to-robot channel (§2.2, the last robot table: "robot communicates with robots";
+//! §4.2 and §5.2: robots "communicate with each other to get the distances").
+//!
+//! A [`Radio`] with the scenario's range, bandwidth, loss and bit errors (its own loss and
+//! bit-error streams, [`Purpose::CrewRadio`]) whose agents are the robots. A behaviour sets
+//! its robot's *beacon*, a cooperation message (`0000111`: the IDs of two cooperating robots
+//! and the sender's distances to them); the channel sends it at once when its content changed
+//! and every [`BEACON_PERIODS`] periods otherwise (the robot's radio keeps beaconing after its
+//! task is done, so teammates can still range to it). A receiver measures its range to the
+//! sender at reception (true distance plus the scenario's ranging noise) and keeps the latest
+//! message of each sender ([`Heard`]).
+//!
+//! Decision: a slot of the cooperation message that names no robot yet (a robot that has heard
+//! fewer than two teammates) carries the sender's own ID and distance 0.
+
+use crate::radio::{Radio, RadioCounters};
+use crate::rng::{AgentRng, Purpose, stream};
+use crate::scenario::RadioSpec;
+use rand::RngExt;
+use snet_core::ids::{AgentId, RobotId};
+use snet_core::math::Point;
+use snet_core::protocol::{Distance, Message, RobotCommand};
+use std::collections::BTreeMap;
+
+/// A beacon whose content did not change is sent again every this many periods.
+pub const BEACON_PERIODS: u64 = 5;
+
+/// The latest cooperation message of one teammate, with the range measured at its reception.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Heard {
+    /// The first robot it names (the sender itself: none yet).
+    pub first: RobotId,
+    /// The second robot it names.
+    pub second: RobotId,
+    /// The sender's distance to the first, m.
+    pub distance_first: f64,
+    /// The sender's distance to the second, m.
+    pub distance_second: f64,
+    /// The receiver's measured range to the sender, m.
+    pub range: f64,
+    /// The channel period it arrived in.
+    pub period: u64,
+}
+
+impl Heard {
+    /// The pairs `(other, distance)` this message reports (placeholders left out).
+    pub fn reports(&self, sender: RobotId) -> impl Iterator<Item = (RobotId, f64)> {
+        [
+            (self.first, self.distance_first),
+            (self.second, self.distance_second),
+        ]
+        .into_iter()
+        .filter(move |(r, _)| *r != sender)
+    }
+}
+
+/// What a robot's beacon says.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beacon {
+    /// First cooperating robot and the distance to it, m.
+    pub first: (RobotId, f64),
+    /// Second cooperating robot and the distance to it, m.
+    pub second: (RobotId, f64),
+}
+
+/// One robot's side of the channel.
+pub struct CrewLink {
+    id: RobotId,
+    periods: u64,
+    beacon: Option<Beacon>,
+    changed: bool,
+    heard: BTreeMap<RobotId, Heard>,
+    ranging_sigma: f64,
+    rng: Option<Box<AgentRng>>,
+}
+
+impl CrewLink {
+    /// This robot's ID.
+    #[must_use]
+    pub fn id(&self) -> RobotId {
+        self.id
+    }
+
+    /// Completed channel periods.
+    #[must_use]
+    pub fn periods(&self) -> u64 {
+        self.periods
+    }
+
+    /// Sets the beacon: sent at once when it names other robots than the last one did;
+    /// new distances to the same robots go out with the next regular beacon.
+    pub fn set_beacon(&mut self, b: Beacon) {
+        let names = |x: &Beacon| (x.first.0, x.second.0);
+        if self.beacon.map(|o| names(&o)) != Some(names(&b)) {
+            self.changed = true;
+        }
+        self.beacon = Some(b);
+    }
+
+    /// The beacon now set.
+    #[must_use]
+    pub fn beacon(&self) -> Option<Beacon> {
+        self.beacon
+    }
+
+    /// The latest message of each teammate heard.
+    #[must_use]
+    pub fn heard(&self) -> &BTreeMap<RobotId, Heard> {
+        &self.heard
+    }
+
+    fn outbox(&mut self) -> Option<Message> {
+        let b = self.beacon?;
+        let due = (self.periods + u64::from(self.id.0)).is_multiple_of(BEACON_PERIODS);
+        if !(self.changed || due) {
+            return None;
+        }
+        let new = self.changed;
+        self.changed = false;
+        let d = |m: f64| Distance::from_metres(m.clamp(0.0, 65.0)).unwrap_or(Distance(0));
+        Some(Message::Robot {
+            new,
+            sender: self.id,
+            command: RobotCommand::Cooperation {
+                first: b.first.0,
+                second: b.second.0,
+                distance_first: d(b.first.1),
+                distance_second: d(b.second.1),
+            },
+        })
+    }
+
+    fn on_receive(&mut self, m: &Message, true_distance: f64) {
+        let Message::Robot {
+            sender,
+            command:
+                RobotCommand::Cooperation {
+                    first,
+                    second,
+                    distance_first,
+                    distance_second,
+                },
+            ..
+        } = m
+        else {
+            return;
+        };
+        let mut range = true_distance;
+        if let Some(rng) = self.rng.as_deref_mut() {
+            let z: f64 = rng.sample(rand_distr::StandardNormal);
+            range = (range + self.ranging_sigma * z).max(1e-3);
+        }
+        self.heard.insert(
+            *sender,
+            Heard {
+                first: *first,
+                second: *second,
+                distance_first: distance_first.metres(),
+                distance_second: distance_second.metres(),
+                range,
+                period: self.periods,
+            },
+        );
+    }
+}
+
+/// The channel: every robot's link on one radio.
+pub struct CrewNet {
+    radio: Radio,
+    links: Vec<CrewLink>,
+    agents: Vec<(AgentId, Point)>,
+}
+
+impl CrewNet {
+    /// `robots` robots (IDs 0…) on a radio with `spec`; ranging noise `ranging_sigma` (m);
+    /// streams of `seed`.
+    #[must_use]
+    pub fn new(robots: usize, spec: RadioSpec, ranging_sigma: f64, seed: u64) -> Self {
+        let ids: Vec<RobotId> = (0..robots)
+            .map(|i| RobotId(u16::try_from(i).unwrap_or(u16::MAX)))
+            .collect();
+        Self {
+            radio: Radio::new(spec, seed).with_streams(Purpose::CrewRadio),
+            links: ids
+                .iter()
+                .map(|&id| CrewLink {
+                    id,
+                    periods: 0,
+                    beacon: None,
+                    changed: false,
+                    heard: BTreeMap::new(),
+                    ranging_sigma,
+                    rng: (ranging_sigma > 0.0).then(|| {
+                        Box::new(stream(seed, Some(AgentId::Robot(id)), Purpose::CrewRanging))
+                    }),
+                })
+                .collect(),
+            agents: ids
+                .iter()
+                .map(|&id| (AgentId::Robot(id), Point::origin()))
+                .collect(),
+        }
+    }
+
+    /// The same channel counting `joules` per bit sent.
+    #[must_use]
+    pub fn with_energy_per_bit(mut self, joules: f64) -> Self {
+        self.radio = self.radio.with_energy_per_bit(joules);
+        self
+    }
+
+    /// Robot `i`'s link.
+    pub fn link(&mut self, i: usize) -> Option<&mut CrewLink> {
+        self.links.get_mut(i)
+    }
+
+    /// Robot `i`'s link, to read.
+    #[must_use]
+    pub fn link_ref(&self, i: usize) -> Option<&CrewLink> {
+        self.links.get(i)
+    }
+
+    /// Counters of one robot on this channel.
+    #[must_use]
+    pub fn counters(&self, agent: AgentId) -> RadioCounters {
+        self.radio.counters(agent)
+    }
+
+    /// Counters summed over the channel.
+    #[must_use]
+    pub fn totals(&self) -> RadioCounters {
+        self.radio.totals()
+    }
+
+    /// One period with the robots at `robots` (true positions, robot order).
+    pub fn run_period(&mut self, robots: &[Point]) {
+        for (slot, p) in self.agents.iter_mut().zip(robots) {
+            slot.1 = *p;
+        }
+        let outbox: Vec<Message> = self.links.iter_mut().filter_map(CrewLink::outbox).collect();
+        for r in self.radio.period(&self.agents, outbox) {
+            let (Some(&(_, pf)), Some(&(_, pt))) =
+                (self.agents.get(r.from_index), self.agents.get(r.to_index))
+            else {
+                continue;
+            };
+            if let Some(link) = self.links.get_mut(r.to_index) {
+                link.on_receive(&r.message, (pt - pf).norm());
+            }
+        }
+        for l in &mut self.links {
+            l.periods += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three robots in a 3-4-5 triangle: each hears the others' beacons with the exact
+    /// ranges and their reported distances (1 mm resolution).
+    #[test]
+    fn beacons_carry_distances_and_ranges() {
+        let at = [
+            Point::new(0.0, 0.0),
+            Point::new(0.3, 0.0),
+            Point::new(0.0, 0.4),
+        ];
+        let mut net = CrewNet::new(3, RadioSpec::default(), 0.0, 1);
+        let b = |a: u16, da: f64, c: u16, dc: f64| Beacon {
+            first: (RobotId(a), da),
+            second: (RobotId(c), dc),
+        };
+        if let Some(l) = net.link(0) {
+            l.set_beacon(b(1, 0.3, 2, 0.4));
+        }
+        if let Some(l) = net.link(1) {
+            l.set_beacon(b(0, 0.3, 2, 0.5));
+        }
+        for _ in 0..3 {
+            net.run_period(&at);
+        }
+        let heard = net
+            .link_ref(2)
+            .map(CrewLink::heard)
+            .cloned()
+            .unwrap_or_default();
+        assert_eq!(heard.len(), 2);
+        let h1 = heard[&RobotId(1)];
+        assert!((h1.range - 0.5).abs() < 1e-12);
+        assert!((h1.distance_second - 0.5).abs() < 1e-9);
+        assert_eq!(
+            h1.reports(RobotId(1)).map(|x| x.0).collect::<Vec<_>>(),
+            vec![RobotId(0), RobotId(2)]
+        );
+        let t = net.totals();
+        assert!(t.sent >= 2 && t.delivered >= 4, "{t:?}");
+    }
+}

@@ -1,0 +1,170 @@
+//! The measures of chapter 5: per robot (time, distance, final distance, contacts, energy,
+//! messages) and per run (totals, the radio of every channel, and for teams the evenness of
+//! the §5.2 surround).
+
+use snet_core::math::Point;
+
+/// Metrics of one robot (chapter 5).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RobotMetrics {
+    /// The behaviour finished before the time limit.
+    pub finished: bool,
+    /// Time used, s (the time limit if unfinished).
+    pub time: f64,
+    /// Distance travelled, m.
+    pub distance: f64,
+    /// Final distance to the nearest source, m.
+    pub final_distance: f64,
+    /// Contact onsets with obstacles, walls or robots.
+    pub collisions: u64,
+    /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.
+    pub motion_energy: f64,
+    /// Messages the robot put on the air (service and robot-to-robot channels).
+    pub messages: u64,
+    /// Bits the robot put on the air.
+    pub bits: u64,
+    /// Radio energy, J: bits × the scenario's `energy.radio_per_bit`.
+    pub radio_energy: f64,
+}
+
+/// Success radius of the go-to-source tasks, m: a robot that ends within it of the source
+/// succeeded (§5.1: it goes "to a place close to the temperature source").
+pub const SUCCESS_RADIUS: f64 = 0.5;
+
+impl RobotMetrics {
+    /// Finished within [`SUCCESS_RADIUS`] of the source.
+    #[must_use]
+    pub fn success(&self) -> bool {
+        self.finished && self.final_distance <= SUCCESS_RADIUS
+    }
+}
+
+/// How evenly a team surrounds a point (§5.2 "surround … evenly").
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Evenness {
+    /// The polygon's side lengths (robots in angular order around their centroid):
+    /// (longest − shortest) / mean. 0 for a regular polygon.
+    pub side_spread: f64,
+    /// The angular gaps between robots seen from the source: (largest − smallest) / (2π/N).
+    /// 0 when the robots are evenly spread around the source.
+    pub angle_spread: f64,
+    /// Mean side length, m.
+    pub mean_side: f64,
+}
+
+/// Sorted angles of `points` around `c`.
+fn angles_around(points: &[Point], c: Point) -> Vec<f64> {
+    let mut a: Vec<f64> = points
+        .iter()
+        .map(|p| (p.y - c.y).atan2(p.x - c.x))
+        .collect();
+    a.sort_by(f64::total_cmp);
+    a
+}
+
+/// The evenness of `points` (N ≥ 3) around `source`; `None` for fewer points.
+#[must_use]
+pub fn evenness(points: &[Point], source: Point) -> Option<Evenness> {
+    let n = points.len();
+    if n < 3 {
+        return None;
+    }
+    let centroid = Point::from(
+        points
+            .iter()
+            .map(|p| p.coords)
+            .sum::<snet_core::math::Vector>()
+            / n as f64,
+    );
+    let mut order: Vec<(f64, Point)> = points
+        .iter()
+        .map(|p| ((p.y - centroid.y).atan2(p.x - centroid.x), *p))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let sides: Vec<f64> = (0..n)
+        .map(|k| (order[(k + 1) % n].1 - order[k].1).norm())
+        .collect();
+    let mean = sides.iter().sum::<f64>() / n as f64;
+    let (lo, hi) = sides.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+        (lo.min(*s), hi.max(*s))
+    });
+    let a = angles_around(points, source);
+    let gaps: Vec<f64> = (0..n)
+        .map(|k| {
+            if k + 1 < n {
+                a[k + 1] - a[k]
+            } else {
+                a[0] + std::f64::consts::TAU - a[n - 1]
+            }
+        })
+        .collect();
+    let (glo, ghi) = gaps.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+        (lo.min(*s), hi.max(*s))
+    });
+    Some(Evenness {
+        side_spread: if mean > 0.0 { (hi - lo) / mean } else { 0.0 },
+        angle_spread: (ghi - glo) / (std::f64::consts::TAU / n as f64),
+        mean_side: mean,
+    })
+}
+
+/// Metrics of a whole run: the robots' totals and the radio (chapter 5's measures plus the
+/// cost side of §5.3).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunMetrics {
+    /// Robots in the run.
+    pub robots: usize,
+    /// Robots that succeeded ([`RobotMetrics::success`]).
+    pub successes: usize,
+    /// Simulated time so far, s.
+    pub time: f64,
+    /// Distance travelled by all robots, m.
+    pub distance: f64,
+    /// Energy of motion of all robots, J.
+    pub motion_energy: f64,
+    /// Radio counters of every channel together: the in-loop formation channel
+    /// (`selements.form_cliques_in_loop`), the robot service channel ([`crate::link`]) and
+    /// the robot-to-robot channel ([`crate::crew`]); zero when the run has none.
+    pub radio: crate::radio::RadioCounters,
+    /// The robot-to-robot channel alone.
+    pub crew_radio: crate::radio::RadioCounters,
+    /// Motion plus radio energy, J.
+    pub energy: f64,
+    /// The robots' final evenness around the first source (runs of ≥ 3 robots).
+    pub evenness: Option<Evenness>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_regular_polygon_around_its_centre_is_perfectly_even() {
+        for n in 3..8 {
+            let pts: Vec<Point> = (0..n)
+                .map(|k| {
+                    let a = 0.3 + std::f64::consts::TAU * k as f64 / n as f64;
+                    Point::new(3.0 + 0.7 * a.cos(), 2.0 + 0.7 * a.sin())
+                })
+                .collect();
+            let e = evenness(&pts, Point::new(3.0, 2.0)).unwrap_or_else(|| panic!("n {n}"));
+            assert!(e.side_spread < 1e-12 && e.angle_spread < 1e-12, "{e:?}");
+            let side = 2.0 * 0.7 * (std::f64::consts::PI / n as f64).sin();
+            approx::assert_relative_eq!(e.mean_side, side, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn an_isosceles_triangle_has_the_closed_form_spread() {
+        // Sides 1, 1, 1.2: spread (1.2 − 1) / (3.2 / 3).
+        let h = (1.0f64 - 0.36).sqrt();
+        let pts = [
+            Point::new(-0.6, 0.0),
+            Point::new(0.6, 0.0),
+            Point::new(0.0, h),
+        ];
+        let e = evenness(&pts, Point::new(0.0, 0.3)).unwrap_or_else(|| panic!("3 points"));
+        approx::assert_relative_eq!(e.side_spread, 0.2 / (3.2 / 3.0), epsilon = 1e-12);
+        assert!(evenness(&pts[..2], Point::origin()).is_none());
+    }
+}

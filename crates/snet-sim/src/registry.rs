@@ -1,0 +1,423 @@
+//! The behaviour registry: each robot behaviour is declared once — name, summary, parameters
+//! (unit, default, valid range), requirements and constructor — and scenario validation,
+//! [`crate::sim::Simulation`], `snet behaviours` and the schema docs all read that
+//! declaration.
+//!
+//! The registry is open: a library user declares a [`BehaviourDecl`] for their own
+//! [`Behaviour`] implementation, adds it with [`Registry::register`], and runs scenarios that
+//! name it through [`crate::scenario::Scenario::from_toml_with`] and
+//! [`crate::sim::Simulation::with_registry`] (see `crates/snet-sim/examples/custom_behaviour.rs`).
+
+use crate::behaviour::Behaviour;
+use crate::scenario::{RobotSpec, Scenario, ScenarioIssue};
+use snet_core::field::SourceField;
+use snet_core::ids::RobotId;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use thiserror::Error;
+
+/// A parameter's default.
+#[derive(Clone, Copy, Debug)]
+pub enum ParamDefault {
+    /// This value.
+    Value(f64),
+    /// Computed from the scenario (`text` says how, for help and docs).
+    Derived {
+        /// How, in words (e.g. "0.95·C of the strongest source").
+        text: &'static str,
+        /// The computation.
+        of: fn(&Scenario) -> f64,
+    },
+    /// No default: the scenario must give it.
+    Required,
+}
+
+/// One behaviour parameter.
+#[derive(Clone, Copy, Debug)]
+pub struct ParamDecl {
+    /// Name in the scenario's `params` table.
+    pub name: &'static str,
+    /// Unit (`"m"`, `"s"`, `"1"` for a pure number, `"id"` for an integer ID).
+    pub unit: &'static str,
+    /// What it means.
+    pub summary: &'static str,
+    /// Its default.
+    pub default: ParamDefault,
+    /// Smallest valid value (inclusive).
+    pub min: f64,
+    /// Largest valid value (inclusive).
+    pub max: f64,
+    /// Only whole numbers are valid.
+    pub integer: bool,
+}
+
+impl ParamDecl {
+    /// A real parameter in `[min, max]` with a default.
+    #[must_use]
+    pub const fn real(
+        name: &'static str,
+        unit: &'static str,
+        summary: &'static str,
+        default: ParamDefault,
+        min: f64,
+        max: f64,
+    ) -> Self {
+        Self {
+            name,
+            unit,
+            summary,
+            default,
+            min,
+            max,
+            integer: false,
+        }
+    }
+
+    /// Why `value` is invalid, if it is.
+    #[must_use]
+    pub fn check(&self, value: f64) -> Option<String> {
+        if !value.is_finite() || value < self.min || value > self.max {
+            return Some(format!(
+                "{value} is outside the valid range [{}, {}] {}",
+                self.min, self.max, self.unit
+            ));
+        }
+        if self.integer && value.fract() != 0.0 {
+            return Some(format!("{value} is not a whole number"));
+        }
+        None
+    }
+
+    fn default_text(&self) -> String {
+        match self.default {
+            ParamDefault::Value(v) => format!("{v}"),
+            ParamDefault::Derived { text, .. } => text.to_string(),
+            ParamDefault::Required => "required".to_string(),
+        }
+    }
+}
+
+/// What a behaviour needs of its scenario.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Requirements {
+    /// A `[selements]` section.
+    pub selements: bool,
+    /// A `[home]` section.
+    pub home: bool,
+    /// At least this many robots run the behaviour (0: no minimum).
+    pub min_robots: u32,
+    /// The robots talk to the s-elements over the service channel ([`crate::link`]).
+    pub service: bool,
+    /// The robots talk to each other over the robot-to-robot channel ([`crate::crew`]).
+    pub crew: bool,
+}
+
+/// The parameters of one robot, every declared one resolved (given or default).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Params {
+    values: BTreeMap<&'static str, f64>,
+}
+
+impl Params {
+    /// The value of `name` (0 for a name the declaration lacks: validation rejects those).
+    #[must_use]
+    pub fn get(&self, name: &str) -> f64 {
+        self.values.get(name).copied().unwrap_or(0.0)
+    }
+}
+
+/// What a constructor gets: the scenario, the robot's spec, its resolved parameters and its
+/// place in the team.
+pub struct BuildContext<'a> {
+    /// The whole scenario.
+    pub scenario: &'a Scenario,
+    /// The robot's spec.
+    pub spec: &'a RobotSpec,
+    /// Its parameters.
+    pub params: &'a Params,
+    /// The robot's ID (robots are numbered in spec order, copies consecutively).
+    pub robot: RobotId,
+    /// How many robots of the scenario run this behaviour (its team).
+    pub team: usize,
+    /// The scenario's source field.
+    pub field: &'a SourceField,
+}
+
+/// The declaration of one behaviour.
+#[derive(Clone, Copy, Debug)]
+pub struct BehaviourDecl {
+    /// Name used in scenarios (`robots[k].behaviour`).
+    pub name: &'static str,
+    /// One line: what it does and which thesis section it follows.
+    pub summary: &'static str,
+    /// Its parameters.
+    pub params: &'static [ParamDecl],
+    /// What it needs.
+    pub requires: Requirements,
+    /// Builds one robot's behaviour.
+    pub build: fn(&BuildContext<'_>) -> Box<dyn Behaviour>,
+}
+
+/// A registry that cannot take a declaration.
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RegistryError {
+    /// A behaviour of that name is already registered.
+    #[error("behaviour {0:?} is already registered")]
+    Duplicate(String),
+    /// The name is empty or not kebab-case ASCII.
+    #[error("behaviour name {0:?} must be non-empty lowercase ASCII, digits and '-'")]
+    BadName(String),
+}
+
+/// The behaviours a build knows, by name.
+#[derive(Clone, Debug, Default)]
+pub struct Registry {
+    decls: BTreeMap<&'static str, BehaviourDecl>,
+}
+
+impl Registry {
+    /// No behaviours.
+    #[must_use]
+    pub fn empty() -> Self {
+        Self::default()
+    }
+
+    /// snet's own behaviours.
+    #[must_use]
+    pub fn builtin() -> Self {
+        let mut r = Self::empty();
+        for d in [
+            crate::behaviour::ONBOARD_DECL,
+            crate::behaviour::TO_HOME_DECL,
+            crate::behaviour::GO_TO_SOURCE_DECL,
+            crate::snet_hop::TO_SOURCE_DECL,
+            crate::snet_hop::GRADIENT_DECL,
+            crate::snet_hop::CLIQUE_POINT_DECL,
+            crate::surround::SURROUND_SNET_DECL,
+            crate::surround::SURROUND_ONBOARD_DECL,
+        ] {
+            // The built-in names are distinct and well-formed (tested).
+            let _ = r.register(d);
+        }
+        r
+    }
+
+    /// Adds `decl`.
+    pub fn register(&mut self, decl: BehaviourDecl) -> Result<(), RegistryError> {
+        let ok = !decl.name.is_empty()
+            && decl
+                .name
+                .bytes()
+                .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-');
+        if !ok {
+            return Err(RegistryError::BadName(decl.name.to_string()));
+        }
+        if self.decls.contains_key(decl.name) {
+            return Err(RegistryError::Duplicate(decl.name.to_string()));
+        }
+        self.decls.insert(decl.name, decl);
+        Ok(())
+    }
+
+    /// The declaration of `name`.
+    #[must_use]
+    pub fn get(&self, name: &str) -> Option<&BehaviourDecl> {
+        self.decls.get(name)
+    }
+
+    /// Every declaration, by name.
+    pub fn iter(&self) -> impl Iterator<Item = &BehaviourDecl> {
+        self.decls.values()
+    }
+
+    /// The known names, comma-separated (for error messages).
+    #[must_use]
+    pub fn names(&self) -> String {
+        self.decls.keys().copied().collect::<Vec<_>>().join(", ")
+    }
+
+    /// Robot `k`'s parameters resolved against `decl`: given values, else defaults.
+    /// (`Required` parameters that are missing resolve to 0; validation reports them.)
+    #[must_use]
+    pub fn resolve(decl: &BehaviourDecl, s: &Scenario, spec: &RobotSpec) -> Params {
+        let values = decl
+            .params
+            .iter()
+            .map(|p| {
+                let v = spec.params.get(p.name).copied().unwrap_or(match p.default {
+                    ParamDefault::Value(v) => v,
+                    ParamDefault::Derived { of, .. } => of(s),
+                    ParamDefault::Required => 0.0,
+                });
+                (p.name, v)
+            })
+            .collect();
+        Params { values }
+    }
+
+    /// The problems of `s`'s robots against this registry: unknown behaviours, unknown,
+    /// missing or out-of-range parameters, unmet requirements.
+    #[must_use]
+    pub fn check(&self, s: &Scenario) -> Vec<ScenarioIssue> {
+        let mut issues = Vec::new();
+        let mut push = |field: String, reason: String| issues.push(ScenarioIssue { field, reason });
+        for (k, r) in s.robots.iter().enumerate() {
+            let f = |name: &str| format!("robots[{k}].{name}");
+            let Some(decl) = self.get(&r.behaviour) else {
+                push(
+                    f("behaviour"),
+                    format!(
+                        "unknown behaviour {:?} (known: {})",
+                        r.behaviour,
+                        self.names()
+                    ),
+                );
+                continue;
+            };
+            let need = decl.requires;
+            if need.selements && s.selements.is_none() {
+                push(
+                    f("behaviour"),
+                    format!("{} needs a [selements] section", decl.name),
+                );
+            }
+            if need.home && s.home.is_none() {
+                push(
+                    f("behaviour"),
+                    format!("{} needs a [home] section", decl.name),
+                );
+            }
+            let team: u64 = s
+                .robots
+                .iter()
+                .filter(|o| o.behaviour == r.behaviour)
+                .map(|o| u64::from(o.count))
+                .sum();
+            if team < u64::from(need.min_robots) {
+                push(
+                    f("behaviour"),
+                    format!(
+                        "{} needs at least {} robots running it, the scenario has {team}",
+                        decl.name, need.min_robots
+                    ),
+                );
+            }
+            for (name, value) in &r.params {
+                let field = f(&format!("params.{name}"));
+                match decl.params.iter().find(|p| p.name == name) {
+                    None => {
+                        let allowed: Vec<&str> = decl.params.iter().map(|p| p.name).collect();
+                        push(
+                            field,
+                            format!(
+                                "unknown parameter for behaviour {:?} (allowed: {})",
+                                r.behaviour,
+                                if allowed.is_empty() {
+                                    "none".to_string()
+                                } else {
+                                    allowed.join(", ")
+                                }
+                            ),
+                        );
+                    }
+                    Some(p) => {
+                        if let Some(reason) = p.check(*value) {
+                            push(field, reason);
+                        }
+                    }
+                }
+            }
+            for p in decl.params {
+                if matches!(p.default, ParamDefault::Required) && !r.params.contains_key(p.name) {
+                    push(f(&format!("params.{}", p.name)), "is required".to_string());
+                }
+            }
+        }
+        issues
+    }
+
+    /// Help text: every behaviour with its summary, requirements and parameters (what
+    /// `snet behaviours` prints, and the table in `scenarios/README.md`).
+    #[must_use]
+    pub fn help_markdown(&self) -> String {
+        let mut out = String::new();
+        for d in self.iter() {
+            let _ = writeln!(out, "### `{}`\n\n{}\n", d.name, d.summary);
+            let mut needs = Vec::new();
+            if d.requires.selements {
+                needs.push("`[selements]`".to_string());
+            }
+            if d.requires.home {
+                needs.push("`[home]`".to_string());
+            }
+            if d.requires.min_robots > 1 {
+                needs.push(format!("≥ {} robots", d.requires.min_robots));
+            }
+            if !needs.is_empty() {
+                let _ = writeln!(out, "Needs: {}.\n", needs.join(", "));
+            }
+            if d.params.is_empty() {
+                let _ = writeln!(out, "No parameters.\n");
+                continue;
+            }
+            let _ = writeln!(
+                out,
+                "| parameter | unit | default | valid | meaning |\n|---|---|---|---|---|"
+            );
+            for p in d.params {
+                let _ = writeln!(
+                    out,
+                    "| `{}` | {} | {} | [{}, {}]{} | {} |",
+                    p.name,
+                    p.unit,
+                    p.default_text(),
+                    p.min,
+                    p.max,
+                    if p.integer { ", whole" } else { "" },
+                    p.summary
+                );
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_names_are_distinct_and_registered() {
+        let r = Registry::builtin();
+        assert_eq!(r.iter().count(), 8, "{}", r.names());
+        let mut again = r.clone();
+        let any = *r.iter().next().unwrap_or_else(|| panic!("empty"));
+        assert_eq!(
+            again.register(any),
+            Err(RegistryError::Duplicate(any.name.to_string()))
+        );
+        let bad = BehaviourDecl {
+            name: "Bad Name",
+            ..any
+        };
+        assert!(matches!(
+            again.register(bad),
+            Err(RegistryError::BadName(_))
+        ));
+    }
+
+    #[test]
+    fn parameter_ranges_are_checked() {
+        let p = ParamDecl {
+            integer: true,
+            ..ParamDecl::real("n", "1", "a count", ParamDefault::Value(1.0), 0.0, 10.0)
+        };
+        assert!(p.check(3.0).is_none());
+        assert!(p.check(3.5).is_some());
+        assert!(p.check(-1.0).is_some());
+        assert!(p.check(f64::NAN).is_some());
+        assert!(p.check(11.0).is_some());
+    }
+}

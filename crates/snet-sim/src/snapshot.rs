@@ -1,0 +1,231 @@
+//! [`Snapshot`]: one plain-data view of a simulation step, taken on demand
+//! ([`crate::sim::Simulation::snapshot`]). Everything a trace writer or a viewer draws is here,
+//! in world coordinates (m, rad), with no simulator types: the CLI's trace writer and the
+//! viewer read only this.
+
+use crate::radio::RadioCounters;
+
+/// A pose: position (m) and heading (rad).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PoseSnap {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// Heading, rad, in (−π, π].
+    pub heading: f64,
+}
+
+/// One robot.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RobotSnap {
+    /// Robot ID.
+    pub id: u16,
+    /// Its behaviour's name.
+    pub behaviour: String,
+    /// Disc radius, m.
+    pub radius: f64,
+    /// The true pose.
+    pub pose: PoseSnap,
+    /// The pose estimate the behaviour sees (odometry, or the true pose without noise).
+    pub estimate: PoseSnap,
+    /// The trail point of this step (the true position), m.
+    pub trail_point: [f64; 2],
+    /// The behaviour's task state in words (e.g. its phase).
+    pub task: String,
+    /// The task is over.
+    pub done: bool,
+    /// The behaviour's planned path ahead (world frame estimate), possibly empty.
+    pub planned: Vec<[f64; 2]>,
+}
+
+/// One s-element and its layers.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SElementSnap {
+    /// S-element ID.
+    pub id: u32,
+    /// Position, m.
+    pub position: [f64; 2],
+    /// Its temperature reading (eq. 2.2), when the run has sensed one.
+    pub reading: Option<f64>,
+    /// Its reaction–diffusion pattern bit, when the run grows a pattern.
+    pub pattern: Option<bool>,
+    /// Its arrival time T of the distributed Eikonal, when the run computes one.
+    pub arrival: Option<f64>,
+    /// The origin of the s-clique it belongs to (the first, by clique order), if any.
+    pub clique: Option<u32>,
+    /// It is an s-clique origin.
+    pub origin: bool,
+}
+
+/// One s-clique: its origin and range.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CliqueSnap {
+    /// Origin ID.
+    pub origin: u32,
+    /// Origin position, m.
+    pub position: [f64; 2],
+    /// Radio range of the origin (the clique's extent), m.
+    pub range: f64,
+    /// Members.
+    pub members: usize,
+}
+
+/// A square obstacle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ObstacleSnap {
+    /// Centre, m.
+    pub center: [f64; 2],
+    /// Edge, m.
+    pub edge: f64,
+}
+
+/// A source.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SourceSnap {
+    /// Position, m.
+    pub position: [f64; 2],
+    /// Current intensity C.
+    pub intensity: f64,
+}
+
+/// Radio counters per channel.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RadioSnap {
+    /// In-loop s-clique formation.
+    pub formation: RadioCounters,
+    /// Robot ↔ s-element service channel.
+    pub service: RadioCounters,
+    /// Robot ↔ robot channel.
+    pub crew: RadioCounters,
+}
+
+/// One step of a run as plain data.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Snapshot {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// World corners, m.
+    pub world: ([f64; 2], [f64; 2]),
+    /// Robots, by ID.
+    pub robots: Vec<RobotSnap>,
+    /// S-elements, by ID.
+    pub selements: Vec<SElementSnap>,
+    /// S-clique origins and ranges.
+    pub cliques: Vec<CliqueSnap>,
+    /// Obstacles (explicit and random).
+    pub obstacles: Vec<ObstacleSnap>,
+    /// Sources with their current intensity.
+    pub sources: Vec<SourceSnap>,
+    /// Radio counters.
+    pub radio: RadioSnap,
+}
+
+fn pose_of(p: &crate::world::Place) -> PoseSnap {
+    PoseSnap {
+        x: p.x,
+        y: p.y,
+        heading: p.heading(),
+    }
+}
+
+/// The snapshot of `sim` now.
+pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
+    let robots = sim
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(i, r)| RobotSnap {
+            id: u16::try_from(i).unwrap_or(u16::MAX),
+            behaviour: r.name.to_string(),
+            radius: r.radius,
+            pose: pose_of(&r.pose),
+            estimate: pose_of(&r.estimate),
+            trail_point: [r.pose.x, r.pose.y],
+            task: r.behaviour.task(),
+            done: r.metrics.finished,
+            planned: r.behaviour.planned().iter().map(|p| [p.x, p.y]).collect(),
+        })
+        .collect();
+    let mut selements = Vec::new();
+    let mut cliques = Vec::new();
+    if let Some(view) = sim.snet.view() {
+        let mut clique_of = std::collections::BTreeMap::new();
+        for c in view.cliques.cliques() {
+            for m in &c.members {
+                clique_of.entry(*m).or_insert(c.origin.0);
+            }
+            if let Some(p) = view.positions.get(&c.origin) {
+                cliques.push(CliqueSnap {
+                    origin: c.origin.0,
+                    position: [p.x, p.y],
+                    range: view.range,
+                    members: c.members.len(),
+                });
+            }
+        }
+        selements = view
+            .positions
+            .iter()
+            .map(|(id, p)| SElementSnap {
+                id: id.0,
+                position: [p.x, p.y],
+                reading: view.readings.get(id).copied(),
+                pattern: None,
+                arrival: None,
+                clique: clique_of.get(id).copied(),
+                origin: cliques.iter().any(|c| c.origin == id.0),
+            })
+            .collect();
+    } else if let Some(f) = sim.snet.formation() {
+        selements = f
+            .programs()
+            .iter()
+            .zip(f.positions())
+            .map(|(prog, p)| SElementSnap {
+                id: prog.id().0,
+                position: [p.x, p.y],
+                origin: prog.is_origin(),
+                ..SElementSnap::default()
+            })
+            .collect();
+        selements.sort_by_key(|e| e.id);
+    }
+    let radio = RadioSnap {
+        formation: sim
+            .snet
+            .formation()
+            .map(|f| f.radio().totals())
+            .unwrap_or_default(),
+        service: sim.snet.service().map(|n| n.totals()).unwrap_or_default(),
+        crew: sim.crew.as_ref().map(|n| n.totals()).unwrap_or_default(),
+    };
+    Snapshot {
+        time: sim.time(),
+        step: sim.step,
+        world: sim.world_box,
+        robots,
+        selements,
+        cliques,
+        obstacles: sim
+            .obstacles
+            .iter()
+            .map(|o| ObstacleSnap {
+                center: o.center,
+                edge: o.edge,
+            })
+            .collect(),
+        sources: sim
+            .field
+            .sources()
+            .iter()
+            .map(|s| SourceSnap {
+                position: [s.position().x, s.position().y],
+                intensity: s.intensity(),
+            })
+            .collect(),
+        radio,
+    }
+}

@@ -1,0 +1,56 @@
+//! §5.2: robots surround a source together, with and without the S-Net (`surround-snet`,
+//! `surround-onboard`), over the robot-to-robot channel.
+
+use snet_sim::metrics::Evenness;
+use snet_sim::scenario::Scenario;
+use snet_sim::sim::Simulation;
+use std::path::Path;
+
+fn load(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Runs `s` and returns its evenness, the time and the crew channel's messages.
+fn surround(s: &Scenario) -> (Evenness, snet_sim::metrics::RunMetrics) {
+    let mut sim = Simulation::new(s).unwrap_or_else(|e| panic!("{e}"));
+    let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+    let run = sim.run_metrics();
+    let snap = sim.snapshot();
+    let tasks: Vec<String> = snap.robots.iter().map(|r| r.task.clone()).collect();
+    assert!(
+        robots.iter().all(|m| m.finished),
+        "{}: not all done at {} s: {tasks:?} {robots:?}",
+        s.name,
+        run.time
+    );
+    let e = run.evenness.unwrap_or_else(|| panic!("no evenness"));
+    eprintln!(
+        "{} seed {}: {e:?} time {:.2} crew {:?}",
+        s.name, s.seed, run.time, run.crew_radio
+    );
+    (e, run)
+}
+
+#[test]
+fn three_robots_form_an_equilateral_triangle_with_the_snet() {
+    let s = load("thesis-5.2-snet.toml");
+    let (e, run) = surround(&s);
+    assert!(e.side_spread <= 0.10, "{e:?}");
+    // The cooperation messages are counted on the robot-to-robot radio.
+    assert!(
+        run.crew_radio.sent >= 3 && run.crew_radio.delivered >= 6,
+        "{run:?}"
+    );
+}
+
+#[test]
+fn three_robots_spread_evenly_on_an_isotherm_without_the_snet() {
+    let s = load("thesis-5.2-onboard.toml");
+    let (e, run) = surround(&s);
+    assert!(e.side_spread <= 0.10, "{e:?}");
+    assert!(run.crew_radio.sent >= 3, "{run:?}");
+}
