@@ -29,8 +29,12 @@ fn surround(s: &Scenario) -> (Evenness, snet_sim::metrics::RunMetrics) {
     );
     let e = run.evenness.unwrap_or_else(|| panic!("no evenness"));
     eprintln!(
-        "{} seed {}: {e:?} time {:.2} crew {:?}",
-        s.name, s.seed, run.time, run.crew_radio
+        "{} seed {}: {e:?} time {:.2} crew {:?} collisions {:?}",
+        s.name,
+        s.seed,
+        run.time,
+        run.crew_radio,
+        robots.iter().map(|m| m.collisions).collect::<Vec<_>>()
     );
     (e, run)
 }
@@ -53,4 +57,21 @@ fn three_robots_spread_evenly_on_an_isotherm_without_the_snet() {
     let (e, run) = surround(&s);
     assert!(e.side_spread <= 0.10, "{e:?}");
     assert!(run.crew_radio.sent >= 3, "{run:?}");
+}
+
+/// snet's extension for N > 3: five S-Net robots end as a regular pentagon.
+#[test]
+fn five_robots_form_a_regular_pentagon_with_the_snet() {
+    let mut s = load("thesis-5.2-snet.toml");
+    let template = s.robots[0].clone();
+    for (start, heading) in [([4.5, 3.5], 3.5), ([4.5, -1.5], 2.0)] {
+        let mut r = template.clone();
+        r.start = start;
+        r.heading = heading;
+        s.robots.push(r);
+    }
+    assert!(s.validate().is_empty(), "{:?}", s.validate());
+    let (e, run) = surround(&s);
+    assert_eq!(run.robots, 5);
+    assert!(e.side_spread <= 0.10, "{e:?}");
 }

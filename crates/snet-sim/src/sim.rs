@@ -432,6 +432,8 @@ impl Simulation {
         if d.done {
             r.metrics.finished = true;
             r.metrics.time = t;
+            // Decision: a robot whose task is over brakes; others cannot push it away.
+            self.world.park(i)?;
         }
         Ok(())
     }

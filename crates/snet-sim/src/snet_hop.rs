@@ -289,7 +289,16 @@ pub struct SNetHop {
     step: f64,
     /// Exploration legs driven.
     explored: u32,
+    /// The Go phase's goal being tracked, the closest the robot came to it, and when.
+    progress: Option<(Point, f64, f64)>,
 }
+
+/// A robot in the Go phase that came no closer to its goal by [`PROGRESS`] for this long is
+/// blocked (by another robot or an obstacle) and checks its arrival where it is, s.
+pub const STALL: f64 = 1.0;
+
+/// The progress that counts in the Go phase, m.
+pub const PROGRESS: f64 = 0.01;
 
 /// Surveys in a row without a usable answer after which the robot is lost.
 pub const SURVEYS: u32 = 3;
@@ -320,6 +329,7 @@ impl SNetHop {
             last_direction: None,
             step: GRADIENT_STEP,
             explored: 0,
+            progress: None,
         }
     }
 
@@ -597,7 +607,16 @@ impl Behaviour for SNetHop {
                         tolerance: 0.05,
                     };
                     let d = go.decide(obs, &mut crate::behaviour::NoSenses);
-                    if !d.done {
+                    let dist = (at - odo).norm();
+                    let (best, since) = match self.progress {
+                        Some((p, best, since)) if p == at && dist > best - PROGRESS => {
+                            (best, since)
+                        }
+                        _ => (dist, obs.time),
+                    };
+                    self.progress = Some((at, best, since));
+                    let stalled = obs.time - since >= STALL;
+                    if !d.done && !stalled {
                         return d;
                     }
                     self.phase = Phase::Check { f, target, q, t };

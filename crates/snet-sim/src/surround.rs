@@ -10,9 +10,12 @@
 //! - **With the S-Net** ([`SurroundSNet`], `surround-snet`): each robot goes to the hottest
 //!   s-element by s-clique hops ([`SNetHop`]); it has arrived when its hop is done, or when
 //!   it is within `gather_radius` of its hop's target and hears a teammate that has arrived.
-//!   It then backs off to `gather_radius` from that s-element. The two robots closest to
+//!   It then backs off to `gather_radius` from that s-element; a robot that comes within
+//!   `spacing` of a waiting teammate near its goal waits where it is (so the robots, discs,
+//!   wait apart and the polygon is not a cluster of touching robots). The two robots closest to
 //!   each other hold (§4.2). Each other robot localises the two holders in its odometry frame
-//!   by ranging to their beacons from three poses (a leg back, a quarter turn, a leg back —
+//!   by ranging to their beacons from three poses (a leg, a quarter turn, a leg, forward
+//!   while there is room before the holders, else backward —
 //!   the §3.1.2 exploration with robots as anchors), computes the two points that make an
 //!   equilateral triangle with them and goes to the nearer one. *snet's extension* for
 //!   N > 3: the movers go to the vertices of the regular N-gon with the holders' pair as one
@@ -57,7 +60,7 @@ pub const SEGMENT: f64 = 0.3;
 pub const CALM: f64 = 1.0;
 
 /// Arrival tolerance of the S-Net mover at its vertex, m.
-pub const VERTEX_TOLERANCE: f64 = 0.02;
+pub const VERTEX_TOLERANCE: f64 = 0.01;
 
 /// Pairwise distances reported in the beacons `heard` (sender → message) and in this robot's
 /// own `mine`: the mean of the reports of each unordered pair, keyed `(lower, higher)`.
@@ -182,20 +185,31 @@ const fn needs(selements: bool) -> Requirements {
 pub const SURROUND_SNET_DECL: BehaviourDecl = BehaviourDecl {
     name: "surround-snet",
     summary: "Reach the hottest s-element by s-clique hops, then the two closest robots hold and the others complete an equilateral triangle (N > 3: a regular polygon, snet's extension) with them (§4.2, §5.2 with the S-Net).",
-    params: &[ParamDecl::real(
-        "gather_radius",
-        "m",
-        "distance from the hottest s-element at which a robot waits for its teammates",
-        ParamDefault::Value(0.75),
-        0.2,
-        10.0,
-    )],
+    params: &[
+        ParamDecl::real(
+            "gather_radius",
+            "m",
+            "distance from the hottest s-element at which a robot waits for its teammates",
+            ParamDefault::Value(0.75),
+            0.2,
+            10.0,
+        ),
+        ParamDecl::real(
+            "spacing",
+            "m",
+            "an arriving robot waits where it comes this close to a waiting teammate",
+            ParamDefault::Value(0.6),
+            0.25,
+            10.0,
+        ),
+    ],
     requires: needs(true),
     build: |c| {
         Box::new(SurroundSNet::new(
             c.robot,
             c.team,
             c.params.get("gather_radius"),
+            c.params.get("spacing"),
         ))
     },
 };
@@ -287,7 +301,7 @@ pub enum SNetPhase {
 pub enum LocaliseStep {
     /// Stopped since this channel period: waiting for fresh ranges.
     Wait(u64),
-    /// Backing along a leg from this odometry point, since this time.
+    /// Driving a leg from this odometry point, since this time.
     Leg(Point, f64),
     /// Turning a quarter turn counter-clockwise to this heading.
     Turn(f64),
@@ -298,6 +312,9 @@ pub struct SurroundSNet {
     me: RobotId,
     team: usize,
     gather_radius: f64,
+    spacing: f64,
+    /// The localisation legs go forward (else backward).
+    forward: bool,
     hop: SNetHop,
     phase: SNetPhase,
     settle: Settle,
@@ -308,11 +325,13 @@ pub struct SurroundSNet {
 impl SurroundSNet {
     /// Robot `me` of a team of `team`.
     #[must_use]
-    pub fn new(me: RobotId, team: usize, gather_radius: f64) -> Self {
+    pub fn new(me: RobotId, team: usize, gather_radius: f64, spacing: f64) -> Self {
         Self {
             me,
             team,
             gather_radius,
+            spacing,
+            forward: false,
             hop: SNetHop::with_goal(Goal::HottestSElement),
             phase: SNetPhase::Approach,
             settle: Settle::default(),
@@ -422,11 +441,26 @@ impl Behaviour for SurroundSNet {
                         .is_some_and(|g| (g - odo).norm() <= self.gather_radius);
                     let going = matches!(self.hop.phase(), HopPhase::Go { .. });
                     // A teammate that arrived waits at the gather radius of the same
-                    // s-element: within two gather radii of this robot.
-                    let reach = 2.0 * self.gather_radius + 0.2;
+                    // s-element: if this robot's goal is that s-element, the teammate is
+                    // within (distance to the goal + gather radius) of it, plus a slack.
+                    let to_goal = self.last_goal.map_or(f64::INFINITY, |g| (g - odo).norm());
+                    let reach = to_goal + self.gather_radius + 0.3;
                     let teammate_arrived = senses
                         .crew()
                         .is_some_and(|c| c.heard().values().any(|h| h.range <= reach));
+                    // Within `spacing` of a teammate that waits: wait here, so that the
+                    // robots wait at least `spacing` apart.
+                    let spaced = going
+                        && to_goal <= self.gather_radius + self.spacing
+                        && senses
+                            .crew()
+                            .is_some_and(|c| c.heard().values().any(|h| h.range <= self.spacing));
+                    if spaced {
+                        self.phase = SNetPhase::Gathered {
+                            target: self.last_goal.unwrap_or(odo),
+                        };
+                        continue;
+                    }
                     if d.done || (going && near_goal && teammate_arrived) {
                         let target = self.last_goal.unwrap_or(odo);
                         self.phase = SNetPhase::BackOff {
@@ -484,6 +518,10 @@ impl Behaviour for SurroundSNet {
                                 return stop(false);
                             };
                             samples.push((odo, ra, rb));
+                            // Legs go forward (towards the s-element the robot faced) while
+                            // there is room before the holders, else backward, so that the
+                            // holders stay in radio range.
+                            self.forward = ra.min(rb) > self.spacing + LEG;
                             match samples.len() {
                                 1 => LocaliseStep::Leg(odo, obs.time),
                                 2 => {
@@ -504,11 +542,13 @@ impl Behaviour for SurroundSNet {
                                     samples,
                                     step,
                                 };
+                                let go = if self.forward {
+                                    Primitive::GoForward
+                                } else {
+                                    Primitive::GoBackward
+                                };
                                 return Decision {
-                                    primitives: Primitives::of([
-                                        Primitive::StopTurn,
-                                        Primitive::GoBackward,
-                                    ]),
+                                    primitives: Primitives::of([Primitive::StopTurn, go]),
                                     done: false,
                                 };
                             }

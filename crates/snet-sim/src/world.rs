@@ -98,6 +98,8 @@ struct Robot {
     go: f32,
     /// −1, 0 or 1 times the maximum rotational speed.
     turn: f32,
+    /// Parked: its task is over and it brakes (an immovable disc).
+    parked: bool,
 }
 
 /// The rapier world of one run.
@@ -202,6 +204,7 @@ impl World {
                     max_turn: spec.max_turn_rate as f32,
                     go: 0.0,
                     turn: 0.0,
+                    parked: false,
                 });
             }
         }
@@ -248,10 +251,25 @@ impl World {
         Ok(())
     }
 
+    /// Parks robot `i`: its task is over and it brakes, so other robots cannot push it (its
+    /// disc becomes a fixed body; contacts with it still count).
+    pub fn park(&mut self, i: usize) -> Result<(), WorldError> {
+        let r = self.robots.get_mut(i).ok_or(WorldError::NoRobot(i))?;
+        if !r.parked {
+            r.parked = true;
+            (r.go, r.turn) = (0.0, 0.0);
+            let body = &mut self.bodies[r.body];
+            body.set_linvel(Vector::new(0.0, 0.0), true);
+            body.set_angvel(0.0, true);
+            body.set_body_type(RigidBodyType::Fixed, true);
+        }
+        Ok(())
+    }
+
     /// Advances one fixed time step: every robot's velocity is set from its primitives (along
     /// its current heading), then rapier resolves contacts.
     pub fn step(&mut self) {
-        for r in &self.robots {
+        for r in self.robots.iter().filter(|r| !r.parked) {
             let body = &mut self.bodies[r.body];
             let rot = body.rotation();
             let v = Vector::new(rot.cos(), rot.sin()) * (r.go * r.max_speed);
