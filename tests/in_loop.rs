@@ -2,8 +2,9 @@
 //! in-loop network elects exactly what the standalone formation run elects on the same
 //! layout, seed and radio, and falls silent once formed.
 
+use snet_core::clique::program::SCHEDULE_END;
 use snet_sim::assembly::selement_positions;
-use snet_sim::programs::{FormationNet, SCHEDULE_END};
+use snet_sim::programs::FormationNet;
 use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
 use std::path::Path;

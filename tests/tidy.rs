@@ -293,3 +293,142 @@ fn snet_core_library_code_is_pure() {
     }
     assert!(bad.is_empty(), "snet-core library code uses {bad:#?}");
 }
+
+/// Code lines (comments dropped) of the library sources under `dir`, test modules stripped.
+fn library_code_under(dir: &str) -> Vec<(PathBuf, String)> {
+    let mut files = Vec::new();
+    walk(&root().join(dir), &[".rs"], &mut files);
+    files
+        .into_iter()
+        .filter(|p| p.file_name().is_some_and(|n| n != "tests.rs"))
+        .map(|p| {
+            let code: Vec<String> = strip_test_modules(&read(&p))
+                .lines()
+                .filter(|l| !l.trim_start().starts_with("//"))
+                .map(str::to_string)
+                .collect();
+            (p, code.join("\n"))
+        })
+        .collect()
+}
+
+#[test]
+fn no_snet_sim_file_passes_600_lines() {
+    let mut files = Vec::new();
+    walk(&root().join("crates/snet-sim"), &[".rs"], &mut files);
+    assert!(files.len() > 20, "{}", files.len());
+    let long: Vec<String> = files
+        .iter()
+        .filter_map(|p| {
+            let n = read(p).lines().count();
+            (n > 600).then(|| format!("{}: {n} lines", p.display()))
+        })
+        .collect();
+    assert!(long.is_empty(), "split by concept: {long:#?}");
+}
+
+/// rapier (and parry) types appear only in snet-sim's world module; the benches' bare-rapier
+/// baseline (`benches/src/world.rs`, the peer of `peers world`) is the one exception.
+#[test]
+fn rapier_is_used_only_in_the_world_module() {
+    let world = root().join("crates/snet-sim/src/world");
+    // This file names them as the strings it looks for.
+    let this = root().join("tests/tidy.rs");
+    let mut bad = Vec::new();
+    for dir in ["crates", "tests"] {
+        let mut files = Vec::new();
+        walk(&root().join(dir), &[".rs"], &mut files);
+        for p in files
+            .iter()
+            .filter(|p| !p.starts_with(&world) && **p != this)
+        {
+            for (k, line) in read(p).lines().enumerate() {
+                let code = line.trim_start();
+                if !code.starts_with("//")
+                    && (code.contains("rapier2d") || code.contains("parry2d"))
+                {
+                    bad.push(format!("{}:{}", p.display(), k + 1));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "rapier outside the world module: {bad:#?}");
+    for manifest in [
+        "crates/snet-core",
+        "crates/snet-cli",
+        "crates/snet-viewer",
+        "tests",
+    ] {
+        let text = read(&root().join(manifest).join("Cargo.toml"));
+        assert!(
+            !text.contains("rapier2d") && !text.contains("parry2d"),
+            "{manifest}/Cargo.toml depends on rapier or parry"
+        );
+    }
+}
+
+/// snet-sim takes a parsed scenario and returns data: it opens no file and prints nothing.
+#[test]
+fn snet_sim_opens_no_file_and_prints_nothing() {
+    let forbidden = [
+        "std::fs",
+        "File::",
+        "OpenOptions",
+        "println!",
+        "eprintln!",
+        "print!(",
+        "eprint!(",
+        "dbg!",
+        "stdout(",
+        "stderr(",
+        "std::env",
+        "std::process",
+    ];
+    let files = library_code_under("crates/snet-sim/src");
+    assert!(files.len() > 20, "{}", files.len());
+    let mut bad = Vec::new();
+    for (p, code) in &files {
+        for f in forbidden {
+            if code.contains(f) {
+                bad.push(format!("{}: {f}", p.display()));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "snet-sim library code uses {bad:#?}");
+}
+
+/// Library crates return typed errors (`thiserror`); only the CLI uses `anyhow`.
+#[test]
+fn only_the_cli_uses_anyhow() {
+    let mut bad = Vec::new();
+    for krate in ["crates/snet-core", "crates/snet-sim", "crates/snet-viewer"] {
+        if read(&root().join(krate).join("Cargo.toml")).contains("anyhow") {
+            bad.push(format!("{krate}/Cargo.toml"));
+        }
+        for (p, code) in library_code_under(&format!("{krate}/src")) {
+            if code.contains("anyhow") {
+                bad.push(p.display().to_string());
+            }
+        }
+    }
+    assert!(bad.is_empty(), "anyhow outside the CLI: {bad:#?}");
+    assert!(read(&root().join("crates/snet-cli/Cargo.toml")).contains("anyhow"));
+}
+
+/// The behaviour section of `scenarios/README.md` is the registry's help text, so the schema
+/// docs cannot drift from the declarations.
+#[test]
+fn the_scenario_docs_list_the_registry() {
+    let text = read(&root().join("scenarios/README.md"));
+    let (begin, end) = ("<!-- behaviours:begin -->\n", "<!-- behaviours:end -->");
+    let a = text.find(begin).map(|i| i + begin.len());
+    let b = text.find(end);
+    let (Some(a), Some(b)) = (a, b) else {
+        panic!("scenarios/README.md lacks the behaviours markers");
+    };
+    let want = snet_sim::registry::Registry::builtin().help_markdown();
+    assert!(
+        text[a..b] == want,
+        "scenarios/README.md: regenerate the behaviours section with `snet behaviours`:\n{want}"
+    );
+}

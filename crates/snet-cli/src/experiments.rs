@@ -20,15 +20,23 @@ fn simulate(s: &Scenario) -> Result<Vec<RobotMetrics>> {
     Ok(sim.run()?)
 }
 
-/// Runs `s` recording robot 0's path (every 5th step), and draws it with the S-Net.
+/// Runs `s` recording every robot's path from the simulator's [`Snapshot`] (every 5th
+/// step), and draws it with the S-Net of the last snapshot.
+///
+/// [`Snapshot`]: snet_sim::snapshot::Snapshot
 fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
     let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
-    let mut path = Vec::new();
+    let mut paths: Vec<Vec<[f64; 2]>> = Vec::new();
     let mut k = 0u64;
+    let mut record = |snap: &snet_sim::snapshot::Snapshot| {
+        paths.resize(snap.robots.len(), Vec::new());
+        for (path, r) in paths.iter_mut().zip(&snap.robots) {
+            path.push(r.trail_point);
+        }
+    };
     loop {
         if k.is_multiple_of(5) {
-            let p = sim.pose(0)?;
-            path.push([p.x, p.y]);
+            record(&sim.snapshot());
         }
         if sim.over() {
             break;
@@ -36,28 +44,16 @@ fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
         sim.step()?;
         k += 1;
     }
-    let p = sim.pose(0)?;
-    path.push([p.x, p.y]);
-    let (selements, origins, range) = match sim.snet_view() {
-        Some(v) => {
-            let at = |id| v.positions.get(id).map(|p| [p.x, p.y]);
-            (
-                v.positions.values().map(|p| [p.x, p.y]).collect(),
-                v.cliques
-                    .cliques()
-                    .iter()
-                    .filter_map(|c| at(&c.origin))
-                    .collect(),
-                v.range,
-            )
-        }
-        None => (Vec::new(), Vec::new(), 0.0),
-    };
-    let sources: Vec<[f64; 2]> = s.sources.iter().map(|x| x.position).collect();
+    let last = sim.snapshot();
+    record(&last);
+    let selements: Vec<[f64; 2]> = last.selements.iter().map(|e| e.position).collect();
+    let origins: Vec<[f64; 2]> = last.cliques.iter().map(|c| c.position).collect();
+    let range = last.cliques.first().map_or(0.0, |c| c.range);
+    let sources: Vec<[f64; 2]> = last.sources.iter().map(|x| x.position).collect();
     Ok(crate::svg::trace(&crate::svg::Trace {
         title,
-        world: (s.world.min, s.world.max),
-        path: &path,
+        world: last.world,
+        paths: &paths,
         sources: &sources,
         selements: &selements,
         origins: &origins,

@@ -11,6 +11,9 @@
 //!   SVG figures: seed 1's trace per configuration and the mean times with their intervals.
 //!   An interrupted run resumes: rows already in the CSV are kept and not run again.
 //!
+//! - `snet behaviours`: every robot behaviour of this build with its summary, requirements
+//!   and parameters (unit, default, valid range), read from the behaviour registry.
+//!
 //! Errors name the file, the field and the reason; the exit status is 1 on any error.
 
 mod experiments;
@@ -64,6 +67,9 @@ enum Command {
         #[arg(long, default_value = "snet-out")]
         out: PathBuf,
     },
+    /// List the robot behaviours this build knows, with their parameters (units, defaults,
+    /// valid ranges) and requirements.
+    Behaviours,
     /// Reproduce the thesis experiments this build supports, with their defaults.
     Reproduce {
         /// Seeds 1..=N per configuration (the thesis uses ten).
@@ -127,6 +133,13 @@ fn main() -> ExitCode {
         } => parse_values(&values)
             .and_then(|values| experiments::sweep(&scenario, &param, &values, seeds, &out)),
         Command::Reproduce { seeds, out } => experiments::reproduce(seeds, &out),
+        Command::Behaviours => {
+            print!(
+                "{}",
+                snet_sim::registry::Registry::builtin().help_markdown()
+            );
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

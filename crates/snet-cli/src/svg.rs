@@ -10,8 +10,8 @@ pub struct Trace<'a> {
     pub title: &'a str,
     /// World rectangle `[min, max]`.
     pub world: ([f64; 2], [f64; 2]),
-    /// The robot's path.
-    pub path: &'a [[f64; 2]],
+    /// Each robot's path.
+    pub paths: &'a [Vec<[f64; 2]>],
     /// Sources.
     pub sources: &'a [[f64; 2]],
     /// S-elements.
@@ -84,9 +84,8 @@ pub fn trace(t: &Trace) -> String {
             r##"<circle cx="{cx:.1}" cy="{cy:.1}" r="3.5" fill="#1f77b4"/>"##
         );
     }
-    if !t.path.is_empty() {
-        let pts: Vec<String> = t
-            .path
+    for path in t.paths.iter().filter(|p| !p.is_empty()) {
+        let pts: Vec<String> = path
             .iter()
             .map(|&p| {
                 let (x, y) = px(p);

@@ -193,3 +193,36 @@ fn sweep_writes_rows_summary_and_figures_and_names_bad_parameters() {
         assert!(err.contains(message), "{param} {values}: {err}");
     }
 }
+
+/// `snet behaviours` prints the registry; a scenario naming a behaviour this build lacks fails
+/// `snet run` before any run, naming the file, the field and the known behaviours.
+#[test]
+fn behaviours_are_listed_and_a_missing_one_is_a_named_error() {
+    let out = succeed(snet().arg("behaviours"));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for name in [
+        "surround-snet",
+        "surround-onboard",
+        "to-source-snet",
+        "go-to-clique-point",
+    ] {
+        assert!(text.contains(&format!("### `{name}`")), "{name}: {text}");
+    }
+    assert!(text.contains("| `gather_radius` | m | 0.75 |"), "{text}");
+    let dir = scratch("missing");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let file = dir.join("missing.toml");
+    std::fs::write(
+        &file,
+        "version = 1\nname = \"missing\"\ntime_limit = 5.0\nworld = { min = [0.0, 0.0], max = [4.0, 4.0] }\nrobots = [{ start = [1.0, 1.0], behaviour = \"flock\" }]\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let out = output(snet().arg("run").arg(&file).arg("--out").arg(&dir));
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("missing.toml: robots[0].behaviour: unknown behaviour \"flock\" (known: go-to-clique-point,"),
+        "{err}"
+    );
+    assert!(!dir.join("missing.csv").exists(), "a run started");
+}

@@ -9,13 +9,26 @@ use crate::rng::{Purpose, stream};
 use crate::scenario::{RadioSpec, Scenario};
 use crate::sensors::TemperatureSensor;
 use crate::sim::SimError;
-use crate::snet_hop::SNetView;
-use snet_core::clique::CliqueFrame;
+use snet_core::clique::{CliqueFrame, CliqueSet};
 use snet_core::field::SourceField;
 use snet_core::ids::{AgentId, SElementId};
 use snet_core::math::Point;
 use std::collections::BTreeMap;
 use std::rc::Rc;
+
+/// The S-Net of a run as the simulation builds it: the s-cliques (from the s-elements'
+/// measured ranges), the s-elements' true positions and their readings. The s-elements serve
+/// it to robots over the radio ([`crate::link`]); robots never read it directly.
+pub struct SNetView {
+    /// The cliques.
+    pub cliques: CliqueSet,
+    /// True positions (world frame).
+    pub positions: BTreeMap<SElementId, Point>,
+    /// Each s-element's temperature reading.
+    pub readings: BTreeMap<SElementId, f64>,
+    /// Radio range, m.
+    pub range: f64,
+}
 
 /// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
 /// outside every obstacle, from the run's s-element layout stream. `None` without s-elements

@@ -3,15 +3,22 @@
 //! carries the real encoded messages of `snet_core::protocol`, s-element programs and robot
 //! behaviours, and the metrics of chapter 5.
 //!
-//! So far this crate holds the [`scenario`] schema and its validation, the rapier2d [`world`]
-//! (robots as discs driven by the §2.1 primitives, square obstacles, arena walls), the §2.4
-//! [`events`] list, the §2.1 temperature [`sensors`], the §2.2 [`radio`] medium, per-agent
-//! random streams ([`rng`]), [`behaviour`]s (on-board gradient ascent, go-to) and the
-//! [`sim`]ulation loop with per-robot metrics, the s-clique formation [`programs`] over the
-//! radio (also inside the loop), and the S-Net robot of §5.1 ([`snet_hop`]), which also goes to
-//! points given in an s-clique's frame. Robots see an odometry pose estimate (with noise if
-//! asked) and measure ranges from their true pose; four on-board home sensors read a home
-//! beacon. Message-level robot exchanges and the §5.2/§5.3 behaviours are still to come.
+//! Modules:
+//! - [`scenario`]: the versioned TOML schema and its validation (`file: field: reason`).
+//! - [`registry`]: the behaviour registry — one declaration per behaviour (parameters with
+//!   units, defaults and ranges, requirements, constructor), open to library users.
+//! - [`sim`]: the §2.4 loop ([`sim::Simulation`]); [`events`]: its event list.
+//! - [`world`]: the rapier2d world of §2.1 (disc robots, square obstacles, walls, rays).
+//! - [`sensors`]: eq. 2.2 readings and the on-board gradient; [`rng`]: per-agent streams.
+//! - [`radio`]: one §2.2 radio channel on real encoded bytes (range, bandwidth, loss, bit
+//!   errors, CRC, resends, counters).
+//! - [`programs`]: s-clique formation (snet-core's node program) driven over the radio.
+//! - [`assembly`]: the S-Net of a run (layout, readings, cliques, formation, service channel).
+//! - [`link`]: robots ↔ s-elements (survey, §3.1.3 fixes, the X1000100 gradient).
+//! - [`crew`]: robots ↔ robots (the §2.2 cooperation message).
+//! - [`behaviour`]: the [`behaviour::Behaviour`] trait and the on-board behaviours;
+//!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net.
+//! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;

@@ -372,8 +372,8 @@ impl Registry {
                     p.name,
                     p.unit,
                     p.default_text(),
-                    p.min,
-                    p.max,
+                    number(p.min),
+                    number(p.max),
                     if p.integer { ", whole" } else { "" },
                     p.summary
                 );
@@ -381,6 +381,15 @@ impl Registry {
             out.push('\n');
         }
         out
+    }
+}
+
+/// A bound as text: plain, or in exponent form from 10¹⁰ on.
+fn number(x: f64) -> String {
+    if x.abs() >= 1e10 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 

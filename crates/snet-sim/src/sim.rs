@@ -33,10 +33,10 @@ pub enum SimError {
     /// The world could not be built.
     #[error(transparent)]
     World(#[from] WorldError),
-    /// The robots' behaviours do not fit the scenario or the registry (unknown behaviour,
-    /// bad parameter, unmet requirement): every problem as `field: reason`.
+    /// The scenario does not validate against the registry (e.g. an unknown behaviour, a bad
+    /// parameter, an unmet requirement): every problem as `field: reason`.
     #[error("{0}")]
-    Behaviours(String),
+    Invalid(String),
     /// The s-elements could not be laid out (no free room).
     #[error("selements: cannot lay out the s-elements (no free room)")]
     NoLayout,
@@ -124,7 +124,7 @@ pub struct Simulation {
 /// service link and its robot-to-robot link.
 struct RobotSenses<'a> {
     at: Point,
-    view: Option<&'a crate::snet_hop::SNetView>,
+    view: Option<&'a crate::assembly::SNetView>,
     sigma: f64,
     rng: Option<&'a mut AgentRng>,
     link: Option<&'a mut crate::link::RobotLink>,
@@ -165,13 +165,13 @@ impl Simulation {
     /// Builds the run, taking each robot's behaviour from `registry` (its declaration's
     /// parameters, defaults and constructor).
     pub fn with_registry(s: &Scenario, registry: &Registry) -> Result<Self, SimError> {
-        let issues = registry.check(s);
+        let issues = s.validate_with(registry);
         if !issues.is_empty() {
             let text: Vec<String> = issues
                 .iter()
                 .map(|i| format!("{}: {}", i.field, i.reason))
                 .collect();
-            return Err(SimError::Behaviours(text.join("; ")));
+            return Err(SimError::Invalid(text.join("; ")));
         }
         let world = World::new(s)?;
         let sources = s
@@ -330,7 +330,7 @@ impl Simulation {
     /// The S-Net the S-Net robots use (s-element positions, readings and the reference
     /// cliques), if any robot uses one.
     #[must_use]
-    pub fn snet_view(&self) -> Option<&crate::snet_hop::SNetView> {
+    pub fn snet_view(&self) -> Option<&crate::assembly::SNetView> {
         self.snet.view()
     }
 

@@ -56,6 +56,7 @@
 
 mod formation;
 mod graph;
+pub mod program;
 mod range_table;
 
 pub use formation::{CliqueFrame, CliqueSet, Election, SClique, clique_frame, form_cliques};

@@ -268,3 +268,86 @@ impl Default for RadioSpec {
         }
     }
 }
+
+impl Scenario {
+    /// A scenario with every optional field at its default: seed 0, time step 0.01 s, no
+    /// sources, s-elements, robots or home, the default radio and energy model. Add what the
+    /// run needs, then [`Scenario::validate_with`] it.
+    #[must_use]
+    pub fn new(name: &str, min: [f64; 2], max: [f64; 2], time_limit: f64) -> Self {
+        Self {
+            version: SCHEMA_VERSION,
+            name: name.to_string(),
+            description: String::new(),
+            seed: 0,
+            time_step: default_time_step(),
+            time_limit,
+            world: WorldSpec {
+                min,
+                max,
+                obstacles: Vec::new(),
+                random_obstacles: None,
+            },
+            sources: Vec::new(),
+            selements: None,
+            robots: Vec::new(),
+            radio: RadioSpec::default(),
+            home: None,
+            energy: EnergySpec::default(),
+        }
+    }
+}
+
+impl SourceSpec {
+    /// A source of intensity `intensity` at `position` that does not decay.
+    #[must_use]
+    pub fn new(position: [f64; 2], intensity: f64) -> Self {
+        Self {
+            position,
+            intensity,
+            decay_per_visit: 0.0,
+        }
+    }
+}
+
+impl SelementSpec {
+    /// `count` s-elements laid out at random, broadcast range `broadcast_range` m, no noise.
+    #[must_use]
+    pub fn random(count: u32, broadcast_range: f64) -> Self {
+        Self {
+            count: Some(count),
+            positions: None,
+            broadcast_range,
+            noise_variance: 0.0,
+            ranging_sigma: 0.0,
+            form_cliques_in_loop: false,
+        }
+    }
+}
+
+impl RobotSpec {
+    /// One robot at `start` running `behaviour`, every other field at its default (heading
+    /// 0, radius 0.1 m, 1 m/s, π rad/s, sensors 5 cm out, no parameters, exact odometry).
+    #[must_use]
+    pub fn new(start: [f64; 2], behaviour: &str) -> Self {
+        Self {
+            start,
+            heading: 0.0,
+            radius: default_radius(),
+            max_speed: default_speed(),
+            max_turn_rate: default_turn(),
+            sensor_offset: default_sensor_offset(),
+            behaviour: behaviour.to_string(),
+            count: default_count(),
+            params: BTreeMap::new(),
+            odometry_noise: 0.0,
+        }
+    }
+
+    /// The same robot with behaviour parameter `name` set to `value`.
+    #[must_use]
+    pub fn with_param(mut self, name: &str, value: f64) -> Self {
+        self.params.insert(name.to_string(), value);
+        self
+    }
+}

@@ -96,6 +96,15 @@ impl Scenario {
     /// (names, parameters, requirements).
     #[must_use]
     pub fn validate_with(&self, registry: &Registry) -> Vec<ScenarioIssue> {
+        let mut issues = self.validate_world();
+        issues.extend(registry.check(self));
+        issues
+    }
+
+    /// Every problem of the scenario except its robots' behaviours (which only a
+    /// [`Registry`] can judge): what a [`crate::world::World`] needs.
+    #[must_use]
+    pub fn validate_world(&self) -> Vec<ScenarioIssue> {
         let mut v = Checks::default();
         if self.version != SCHEMA_VERSION {
             v.push(
@@ -220,7 +229,6 @@ impl Scenario {
         v.positive("radio.period", radio.period);
         v.probability("radio.loss", radio.loss);
         v.probability("radio.bit_error_rate", radio.bit_error_rate);
-        v.issues.extend(registry.check(self));
         v.issues
     }
 }

@@ -1,0 +1,317 @@
+//! The s-clique formation node program (§2.2, §3.1): one s-element's state and its
+//! `on_period` / `on_receive` rules, with no radio, clock or randomness of its own (the
+//! caller passes the period and the measured ranges). `snet_sim::programs` drives it over
+//! the simulator's radio; the sequence of messages:
+//!
+//! 1. **Ranging** (periods `0 … RANGING_PERIODS − 1`): every s-element broadcasts a range request
+//!    (X1000001) in period 0; each s-element that hears one answers with a range response
+//!    (X1000010) carrying the distance it measured, one response per period. Every response
+//!    is overheard by the responder's neighbours, so each s-element learns the distances to its
+//!    neighbours and between pairs of them.
+//! 2. **Election** (from period `RANGING_PERIODS`): the lowest-ID rule of
+//!    [`crate::clique`]: a candidate whose smaller-ID neighbours have all decided, none as
+//!    origin, asserts it is an origin (X1000011); a candidate that hears a neighbour's
+//!    assertion joins it and says so with the snet extension "clique member" (X1000101).
+//! 3. **Frames** (from period `RANGING_PERIODS + ELECTION_PERIODS`): each origin builds its
+//!    local frame from the distances it heard, with [`clique_frame`], and
+//!    lists the s-elements it locates (extension "located", X1000110).
+//! 4. **Rule 2**: a member that no list names but that could build a frame announces it is
+//!    eligible (extension X1000111); once every smaller-ID eligible neighbour has decided, it
+//!    becomes an origin itself and publishes its own list; an eligible s-element that a list
+//!    names joins that clique instead.
+//!
+//! Decided s-elements repeat their assertion, list or membership every period, so losses
+//! delay the election but do not stall it. The phases follow a fixed schedule of periods.
+
+use super::{CliqueFrame, RangeTable, clique_frame};
+use crate::ids::SElementId;
+use crate::protocol::{Distance, Message, SElementCommand};
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
+
+/// Periods reserved for ranging before the election starts.
+pub const RANGING_PERIODS: u64 = 64;
+
+/// Periods of the rule-1 election; origins then publish their frames.
+pub const ELECTION_PERIODS: u64 = 128;
+
+/// Periods for the frames' "located" lists to arrive before rule-2 candidates announce
+/// themselves, and again before they decide.
+pub const RULE2_SETTLE: u64 = 16;
+
+/// Periods a decided s-element keeps renewing its announcement after its status last changed,
+/// once the schedule is over; then it falls silent (the network is formed, and a silent radio
+/// saves the s-element's energy, §2.3).
+pub const RENEWALS: u64 = 32;
+
+/// The end of the formation schedule (ranging, election, rule-2 settling), in periods.
+pub const SCHEDULE_END: u64 = RANGING_PERIODS + ELECTION_PERIODS + 2 * RULE2_SETTLE;
+
+/// Where an s-element stands in the election.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Status {
+    /// Not decided yet.
+    Candidate,
+    /// Asserted itself origin (by rule 1, or by rule 2 when `rule2`).
+    Origin {
+        /// Elected by rule 2.
+        rule2: bool,
+    },
+    /// Joined the clique of this origin.
+    Member(SElementId),
+    /// Located in no frame but able to build one: a rule-2 candidate.
+    Eligible,
+}
+
+/// One s-element's clique-formation program.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CliqueProgram {
+    id: SElementId,
+    status: Status,
+    neighbours: BTreeSet<SElementId>,
+    decided: BTreeMap<SElementId, Status>,
+    heard: BTreeMap<(SElementId, SElementId), (f64, u32)>,
+    pending: VecDeque<(SElementId, f64)>,
+    /// The origin whose "located" list named this s-element, if any.
+    located_by: Option<SElementId>,
+    /// Neighbours that announced rule-2 eligibility, and whether they have decided since.
+    eligible: BTreeMap<SElementId, bool>,
+    frame: Option<CliqueFrame>,
+    /// The latest period seen, and the period of the last status change.
+    now: u64,
+    changed_at: u64,
+}
+
+impl CliqueProgram {
+    /// A fresh program for s-element `id`.
+    #[must_use]
+    pub fn new(id: SElementId) -> Self {
+        Self {
+            id,
+            status: Status::Candidate,
+            neighbours: BTreeSet::new(),
+            decided: BTreeMap::new(),
+            heard: BTreeMap::new(),
+            pending: VecDeque::new(),
+            located_by: None,
+            eligible: BTreeMap::new(),
+            frame: None,
+            now: 0,
+            changed_at: 0,
+        }
+    }
+
+    /// Decided, past the schedule and [`RENEWALS`] periods after its last change: it sends
+    /// nothing more unless something changes.
+    #[must_use]
+    pub fn is_quiet(&self, period: u64) -> bool {
+        matches!(self.status, Status::Origin { .. } | Status::Member(_))
+            && period >= SCHEDULE_END
+            && period > self.changed_at + RENEWALS
+    }
+
+    fn set_status(&mut self, status: Status) {
+        if status != self.status {
+            self.status = status;
+            self.changed_at = self.now;
+        }
+    }
+
+    /// The election status.
+    #[must_use]
+    pub fn status(&self) -> Status {
+        self.status
+    }
+
+    /// The s-element this program runs on.
+    #[must_use]
+    pub fn id(&self) -> SElementId {
+        self.id
+    }
+
+    /// Whether this s-element is an origin (by either rule).
+    #[must_use]
+    pub fn is_origin(&self) -> bool {
+        matches!(self.status, Status::Origin { .. })
+    }
+
+    /// The s-elements heard so far (its radio neighbours).
+    pub fn neighbours(&self) -> impl Iterator<Item = SElementId> + '_ {
+        self.neighbours.iter().copied()
+    }
+
+    fn record(&mut self, a: SElementId, b: SElementId, d: f64) {
+        let key = (a.min(b), a.max(b));
+        let e = self.heard.entry(key).or_insert((0.0, 0));
+        e.0 += d;
+        e.1 += 1;
+    }
+
+    fn become_origin(&mut self, rule2: bool) {
+        self.set_status(Status::Origin { rule2 });
+    }
+
+    fn located_list(&mut self) -> Vec<SElementId> {
+        if self.frame.is_none() {
+            self.frame = self.local_table().and_then(|t| clique_frame(&t, self.id));
+        }
+        self.frame
+            .as_ref()
+            .map(|f| f.coordinates.keys().copied().collect())
+            .unwrap_or_default()
+    }
+
+    /// The message for `period`, if any (at most one new message per period, §2.2).
+    pub fn on_period(&mut self, period: u64) -> Option<Message> {
+        self.now = period;
+        let frames_at = RANGING_PERIODS + ELECTION_PERIODS;
+        let id = self.id;
+        let msg = |command| Message::SElement {
+            new: true,
+            sender: id,
+            command,
+        };
+        if period == 0 {
+            return Some(msg(SElementCommand::RangeRequest));
+        }
+        if period < RANGING_PERIODS {
+            let (asked, d) = self.pending.pop_front()?;
+            let distance = Distance::from_metres(d).ok()?;
+            return Some(msg(SElementCommand::RangeResponse { asked, distance }));
+        }
+        // Rule 1: no smaller-ID neighbour undecided, none of them an origin.
+        if self.status == Status::Candidate {
+            let smaller_undecided = self
+                .neighbours
+                .range(..self.id)
+                .any(|n| !self.decided.contains_key(n));
+            if !smaller_undecided {
+                self.become_origin(false);
+            }
+        }
+        if period >= frames_at + RULE2_SETTLE {
+            if let (Status::Member(_), None) = (self.status, self.located_by) {
+                let capable = self
+                    .local_table()
+                    .and_then(|t| clique_frame(&t, self.id))
+                    .is_some();
+                if capable {
+                    self.set_status(Status::Eligible);
+                }
+            }
+            if self.status == Status::Eligible {
+                if let Some(k) = self.located_by {
+                    self.set_status(Status::Member(k));
+                } else if period >= frames_at + 2 * RULE2_SETTLE
+                    && self.eligible.range(..self.id).all(|(_, &done)| done)
+                {
+                    self.become_origin(true);
+                }
+            }
+        }
+        // Decided s-elements renew their announcement every period (§2.2), so a lost one is
+        // heard the next time, until the network is formed.
+        if self.is_quiet(period) {
+            return None;
+        }
+        let command = match self.status {
+            Status::Candidate => return None,
+            Status::Eligible => SElementCommand::Eligible,
+            Status::Origin { .. } if period >= frames_at => {
+                let members = self.located_list();
+                SElementCommand::Located { members }
+            }
+            Status::Origin { .. } => SElementCommand::OriginAssertion,
+            Status::Member(origin) => SElementCommand::Member {
+                origin: self.located_by.unwrap_or(origin),
+            },
+        };
+        Some(msg(command))
+    }
+
+    /// Handles a received message; `measured` is the distance (m) this s-element measured to
+    /// the sender when it heard it (the ranging chirp).
+    pub fn on_receive(&mut self, m: &Message, measured: f64) {
+        let Message::SElement {
+            sender, command, ..
+        } = m
+        else {
+            return;
+        };
+        let from = *sender;
+        match command {
+            SElementCommand::RangeRequest => {
+                // What it reports is what it knows: the measurement at the wire's 1 mm
+                // resolution, so every s-element's table holds the same values.
+                let Ok(d) = Distance::from_metres(measured) else {
+                    return;
+                };
+                self.neighbours.insert(from);
+                self.record(self.id, from, d.metres());
+                self.pending.push_back((from, d.metres()));
+            }
+            SElementCommand::RangeResponse { asked, distance } => {
+                self.neighbours.insert(from);
+                self.record(from, *asked, distance.metres());
+            }
+            SElementCommand::OriginAssertion => self.heard_origin(from),
+            SElementCommand::Located { members } => {
+                self.heard_origin(from);
+                if let Some(done) = self.eligible.get_mut(&from) {
+                    *done = true;
+                }
+                if members.contains(&self.id) && self.located_by.is_none() {
+                    self.located_by = Some(from);
+                }
+            }
+            SElementCommand::Member { origin } => {
+                self.decided.insert(from, Status::Member(*origin));
+                if let Some(done) = self.eligible.get_mut(&from) {
+                    *done = true;
+                }
+            }
+            SElementCommand::Eligible => {
+                self.eligible.entry(from).or_insert(false);
+            }
+            // The robot service's messages (crate::link) do not concern formation.
+            SElementCommand::Reset
+            | SElementCommand::Gradient { .. }
+            | SElementCommand::Reading { .. }
+            | SElementCommand::Frame { .. } => {}
+        }
+    }
+
+    fn heard_origin(&mut self, from: SElementId) {
+        self.decided.insert(from, Status::Origin { rule2: false });
+        if self.status == Status::Candidate {
+            self.set_status(Status::Member(from));
+        }
+    }
+
+    /// The distances this s-element has heard among itself and its neighbours, as a table.
+    #[must_use]
+    pub fn local_table(&self) -> Option<RangeTable> {
+        let ids: Vec<SElementId> = std::iter::once(self.id)
+            .chain(self.neighbours.iter().copied())
+            .collect();
+        let mut t = RangeTable::new(ids).ok()?;
+        for (&(a, b), &(sum, n)) in &self.heard {
+            if (a == self.id || self.neighbours.contains(&a))
+                && (b == self.id || self.neighbours.contains(&b))
+            {
+                t.insert(a, b, sum / f64::from(n)).ok()?;
+            }
+        }
+        Some(t)
+    }
+
+    /// The local frame, when this s-element is an origin.
+    #[must_use]
+    pub fn frame(&self) -> Option<CliqueFrame> {
+        if !self.is_origin() {
+            return None;
+        }
+        self.frame
+            .clone()
+            .or_else(|| clique_frame(&self.local_table()?, self.id))
+    }
+}

@@ -1,0 +1,226 @@
+//! Tests of [`super`].
+use super::*;
+use rand::SeedableRng;
+use snet_core::ids::SElementId;
+use snet_core::protocol::SElementCommand;
+
+fn spec(loss: f64, ber: f64, bandwidth: f64) -> RadioSpec {
+    RadioSpec {
+        range: 2.0,
+        bandwidth,
+        loss,
+        bit_error_rate: ber,
+        period: 0.01,
+    }
+}
+
+fn layout(n: u16, seed: u64) -> Vec<(AgentId, Point)> {
+    let mut rng = AgentRng::seed_from_u64(seed);
+    (0..n)
+        .map(|i| {
+            (
+                AgentId::SElement(SElementId(u32::from(i))),
+                Point::new(10.0 * rng.random::<f64>(), 10.0 * rng.random::<f64>()),
+            )
+        })
+        .collect()
+}
+
+fn request(i: u16) -> Message {
+    Message::SElement {
+        new: true,
+        sender: SElementId(u32::from(i)),
+        command: SElementCommand::RangeRequest,
+    }
+}
+
+fn everyone(n: u16) -> Vec<Message> {
+    (0..n).map(request).collect()
+}
+
+#[test]
+fn perfect_radio_reaches_exactly_the_agents_in_range() {
+    let pos = layout(60, 1);
+    let mut radio = Radio::new(spec(0.0, 0.0, 1e6), 9);
+    let rx = radio.period(&pos, everyone(60));
+    let mut expected = 0;
+    for (a, pa) in &pos {
+        for (b, pb) in &pos {
+            if a != b && (pa - pb).norm() < 2.0 {
+                expected += 1;
+                assert!(
+                    rx.iter().any(|r| r.to == *b && r.message.sender() == *a),
+                    "{a} → {b}"
+                );
+            }
+        }
+    }
+    assert_eq!(rx.len(), expected);
+    let t = radio.totals();
+    assert_eq!(
+        (t.sent, t.delivered, t.lost, t.dropped),
+        (60, expected as u64, 0, 0)
+    );
+    assert_eq!(t.bits, 60 * 40);
+}
+
+#[test]
+fn loss_probability_is_honoured() {
+    let pos = layout(40, 2);
+    let mut radio = Radio::new(spec(0.3, 0.0, 1e6), 3);
+    for _ in 0..200 {
+        radio.period(&pos, everyone(40));
+    }
+    let t = radio.totals();
+    let share = t.lost as f64 / (t.lost + t.delivered) as f64;
+    assert!(
+        (share - 0.3).abs() < 0.02,
+        "lost share {share} of {}",
+        t.lost + t.delivered
+    );
+}
+
+#[test]
+fn bit_errors_hit_the_real_bytes_and_the_crc_catches_them() {
+    let pos = layout(40, 4);
+    let ber = 0.005;
+    let mut radio = Radio::new(spec(0.0, ber, 1e6), 5);
+    for _ in 0..200 {
+        radio.period(&pos, everyone(40));
+    }
+    let t = radio.totals();
+    let receptions = (t.delivered + t.corrupted_detected + t.corrupted_undetected) as f64;
+    let corrupted = (t.corrupted_detected + t.corrupted_undetected) as f64 / receptions;
+    // A 40-bit message survives with probability (1 − BER)⁴⁰.
+    let expect = 1.0 - (1.0 - ber).powi(40);
+    assert!(
+        (corrupted - expect).abs() < 0.02,
+        "corrupted {corrupted}, expected {expect}"
+    );
+    // Single flips are always detected; undetected ones need ≥ 2 flips and a CRC collision.
+    assert!(t.corrupted_undetected * 100 < t.corrupted_detected, "{t:?}");
+}
+
+#[test]
+fn bandwidth_queues_then_drops() {
+    let pos = layout(2, 6);
+    // 100 bits per 0.01 s period: two 40-bit messages.
+    let mut radio = Radio::new(spec(0.0, 0.0, 10_000.0), 7);
+    let burst: Vec<Message> = (0..7).map(|_| request(0)).collect();
+    radio.period(&pos, burst);
+    let c = radio.counters(AgentId::SElement(SElementId(0)));
+    assert_eq!(
+        (c.sent, c.dropped),
+        (2, 3),
+        "the queue keeps 4, the budget sends 2"
+    );
+    radio.period(&pos, vec![]);
+    let c = radio.counters(AgentId::SElement(SElementId(0)));
+    assert_eq!((c.sent, c.dropped), (4, 3), "the other 2 go next period");
+    radio.period(&pos, vec![]);
+    assert_eq!(radio.counters(AgentId::SElement(SElementId(0))).sent, 4);
+}
+
+#[test]
+fn a_message_longer_than_one_budget_goes_out_later() {
+    use snet_core::ids::RobotId;
+    use snet_core::protocol::{Coord, RobotCommand};
+    let pos = vec![
+        (AgentId::Robot(RobotId(0)), Point::new(0.0, 0.0)),
+        (AgentId::SElement(SElementId(1)), Point::new(1.0, 0.0)),
+    ];
+    // 9600 bit/s and 0.01 s periods: 96 bits per period; talk-to-origin is 17 bytes.
+    let mut radio = Radio::new(spec(0.0, 0.0, 9600.0), 1);
+    let m = Message::Robot {
+        new: true,
+        sender: RobotId(0),
+        command: RobotCommand::TalkToOrigin {
+            first: (SElementId(1), Coord(1), Coord(2)),
+            second: (SElementId(2), Coord(3), Coord(4)),
+        },
+    };
+    assert!(
+        radio.period(&pos, vec![m.clone()]).is_empty(),
+        "136 bits do not fit 96"
+    );
+    let rx = radio.period(&pos, vec![]);
+    assert_eq!(rx.len(), 1, "sent with two periods' budget");
+    assert_eq!(*rx[0].message, m);
+    assert_eq!(radio.totals().sent, 1);
+}
+
+#[test]
+fn same_seed_same_receptions() {
+    let pos = layout(30, 8);
+    let run = || {
+        let mut radio = Radio::new(spec(0.2, 0.01, 1e6), 11);
+        (0..20)
+            .flat_map(|_| radio.period(&pos, everyone(30)))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(), run());
+}
+
+/// The gap sampling flips each bit independently with probability `ber`: the flip count
+/// matches `n·ber` and every bit position is hit about equally often.
+#[test]
+fn bit_flips_are_independent_with_the_given_rate() {
+    let mut rng = stream(9, None, Purpose::Radio);
+    let bytes = [0u8; 10];
+    let (trials, ber) = (20_000, 0.01);
+    let mut per_bit = [0u32; 80];
+    let mut clean = 0;
+    for _ in 0..trials {
+        match flip_bits(&bytes, ber, &mut rng) {
+            None => clean += 1,
+            Some(rx) => {
+                for (k, hit) in per_bit.iter_mut().enumerate() {
+                    *hit += u32::from(rx[k / 8] >> (k % 8) & 1);
+                }
+            }
+        }
+    }
+    let total: u32 = per_bit.iter().sum();
+    let expected = f64::from(trials) * 80.0 * ber; // 16 000
+    assert!(
+        (f64::from(total) - expected).abs() < 4.0 * expected.sqrt(),
+        "{total}"
+    );
+    let per = expected / 80.0; // 200 per bit
+    assert!(
+        per_bit
+            .iter()
+            .all(|&h| (f64::from(h) - per).abs() < 5.0 * per.sqrt())
+    );
+    let p_clean = (1.0 - ber).powi(80);
+    assert!((f64::from(clean) / f64::from(trials) - p_clean).abs() < 0.01);
+    assert_eq!(flip_bits(&bytes, 0.0, &mut rng), None);
+    assert_eq!(flip_bits(&bytes, 1.0, &mut rng), Some(vec![0xff; 10]));
+}
+
+/// The agent list may change between periods: an agent that is absent keeps its counters
+/// and its waiting message, which goes out once it is back.
+#[test]
+fn agents_that_leave_keep_their_state_and_send_when_back() {
+    let mut radio = Radio::new(spec(0.0, 0.0, 1e6), 1);
+    let all = layout(80, 4);
+    let r = radio.period(&all, vec![request(3)]);
+    assert!(!r.is_empty());
+    let sent = radio.counters(AgentId::SElement(SElementId(3))).sent;
+    assert_eq!(sent, 1);
+    // Agent 3 leaves; a message it hands over waits.
+    let without: Vec<_> = all
+        .iter()
+        .copied()
+        .filter(|(a, _)| *a != AgentId::SElement(SElementId(3)))
+        .collect();
+    assert!(radio.period(&without, vec![request(3)]).is_empty());
+    assert!(!radio.is_idle());
+    assert_eq!(radio.counters(AgentId::SElement(SElementId(3))).sent, 1);
+    // Back: the waiting message goes out without a new one.
+    let back = radio.period(&all, vec![]);
+    assert_eq!(back.len(), r.len());
+    assert_eq!(radio.counters(AgentId::SElement(SElementId(3))).sent, 2);
+    assert!(radio.is_idle());
+    assert_eq!(radio.totals().sent, 2);
+}
