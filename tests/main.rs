@@ -2,6 +2,7 @@
 
 mod behaviours; // home sensors, clique-frame goals, parameters, odometry noise
 mod determinism; // golden size + FNV-1a digest of a noisy run, reruns byte-identical
+mod faults; // loss and bit errors on every channel: named outcomes, reception accounting
 mod in_loop; // s-clique formation over the radio inside the simulation loop
 mod link; // robot ↔ s-element messages: the §3.1.3 fix and the X1000100 gradient
 mod scenarios; // every shipped scenario file parses, validates and round-trips

@@ -8,12 +8,12 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
 
 /// The CSV header.
-pub const HEADER: &str = "config,seed,robot,success,finished,time_s,distance_m,final_distance_m,collisions,motion_energy_j,messages,bits,radio_energy_j";
+pub const HEADER: &str = "config,seed,robot,success,finished,time_s,distance_m,final_distance_m,collisions,motion_energy_j,messages,bits,radio_energy_j,outcome";
 
 /// One robot's metrics in one run of configuration `config` with `seed`.
 pub fn format(config: &str, seed: u64, robot: usize, m: &RobotMetrics) -> String {
     format!(
-        "{config},{seed},{robot},{},{},{:.4},{:.4},{:.4},{},{:.4},{},{},{:.6e}",
+        "{config},{seed},{robot},{},{},{:.4},{:.4},{:.4},{},{:.4},{},{},{:.6e},{}",
         u8::from(m.success()),
         u8::from(m.finished),
         m.time,
@@ -23,7 +23,8 @@ pub fn format(config: &str, seed: u64, robot: usize, m: &RobotMetrics) -> String
         m.motion_energy,
         m.messages,
         m.bits,
-        m.radio_energy
+        m.radio_energy,
+        m.outcome.name()
     )
 }
 

@@ -3,6 +3,7 @@
 //! "go to the source without the S-Net" and [`GoTo`] drives to a location given in the world
 //! frame from the robot's own pose estimate.
 
+use crate::metrics::Outcome;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use crate::world::{Primitive, TurnDirection};
 use snet_core::ids::SElementId;
@@ -114,6 +115,13 @@ pub trait Behaviour {
     /// The path the behaviour plans ahead, in its pose-estimate frame (empty by default).
     fn planned(&self) -> Vec<Point> {
         Vec::new()
+    }
+
+    /// What its state means if the time runs out now (asked only while it is not done):
+    /// still working ([`Outcome::TimeLimit`], the default), given up, or waiting for a radio
+    /// that does not answer.
+    fn unfinished(&self) -> Outcome {
+        Outcome::TimeLimit
     }
 }
 

@@ -4,11 +4,41 @@
 
 use snet_core::math::Point;
 
+/// How a robot's task ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Outcome {
+    /// The behaviour finished its task (reached its goal, holds its place…).
+    Done,
+    /// Still working normally when the time ran out.
+    #[default]
+    TimeLimit,
+    /// The behaviour gave up (e.g. the S-Net hop found no clique to fix itself in).
+    Lost,
+    /// Still waiting for answers or teammates when the time ran out: the radio did not
+    /// bring them (loss, corruption, range).
+    LostContact,
+}
+
+impl Outcome {
+    /// The outcome's name in results (`done`, `time-limit`, `lost`, `lost-contact`).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Done => "done",
+            Self::TimeLimit => "time-limit",
+            Self::Lost => "lost",
+            Self::LostContact => "lost-contact",
+        }
+    }
+}
+
 /// Metrics of one robot (chapter 5).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RobotMetrics {
     /// The behaviour finished before the time limit.
     pub finished: bool,
+    /// How the task ended ([`Outcome::Done`] exactly when `finished`).
+    pub outcome: Outcome,
     /// Time used, s (the time limit if unfinished).
     pub time: f64,
     /// Distance travelled, m.

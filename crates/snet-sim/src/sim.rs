@@ -471,8 +471,11 @@ impl Simulation {
                     c.add(&net.counters(agent));
                 }
                 (m.messages, m.bits, m.radio_energy) = (c.sent, c.bits, c.energy);
-                if !m.finished {
+                if m.finished {
+                    m.outcome = crate::metrics::Outcome::Done;
+                } else {
                     m.time = self.limit;
+                    m.outcome = r.behaviour.unfinished();
                 }
                 m.final_distance = self
                     .field

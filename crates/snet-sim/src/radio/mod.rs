@@ -39,6 +39,10 @@ pub const ENERGY_PER_BIT: f64 = 1e-7;
 pub struct RadioCounters {
     /// Messages put on the air.
     pub sent: u64,
+    /// Receptions attempted: for each message sent, every agent in range of the sender.
+    /// Each ends delivered, lost or corrupted:
+    /// `receptions = delivered + lost + corrupted_detected + corrupted_undetected`.
+    pub receptions: u64,
     /// Receptions that decoded to the message sent.
     pub delivered: u64,
     /// Receptions lost.
@@ -59,6 +63,7 @@ impl RadioCounters {
     /// Adds `o`'s counts to these.
     pub fn add(&mut self, o: &RadioCounters) {
         self.sent += o.sent;
+        self.receptions += o.receptions;
         self.delivered += o.delivered;
         self.lost += o.lost;
         self.corrupted_detected += o.corrupted_detected;
@@ -337,6 +342,7 @@ impl Radio {
                     if to == from {
                         continue;
                     }
+                    c.receptions += 1;
                     if spec.loss > 0.0 && rng.random::<f64>() < spec.loss {
                         c.lost += 1;
                         continue;

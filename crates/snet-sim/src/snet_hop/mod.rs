@@ -269,6 +269,22 @@ impl Behaviour for SNetHop {
         }
     }
 
+    fn unfinished(&self) -> crate::metrics::Outcome {
+        use crate::metrics::Outcome;
+        match self.phase {
+            Phase::Lost => Outcome::Lost,
+            // Waiting on the service channel's answers.
+            Phase::Start
+            | Phase::Fix1 { .. }
+            | Phase::Fix2 { .. }
+            | Phase::Fix3 { .. }
+            | Phase::Check { .. }
+            | Phase::Ask { .. }
+            | Phase::Last { .. } => Outcome::LostContact,
+            _ => Outcome::TimeLimit,
+        }
+    }
+
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         // Odometry is the pose estimate; ranges are measured from where the robot is.
         let odo = obs.position;

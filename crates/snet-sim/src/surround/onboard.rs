@@ -85,6 +85,13 @@ impl Behaviour for SurroundOnboard {
         variant(&format!("{:?}", self.phase))
     }
 
+    fn unfinished(&self) -> crate::metrics::Outcome {
+        match self.phase {
+            OnboardPhase::Gathered => crate::metrics::Outcome::LostContact,
+            _ => crate::metrics::Outcome::TimeLimit,
+        }
+    }
+
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         loop {
             match self.phase {

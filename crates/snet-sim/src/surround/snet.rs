@@ -168,6 +168,19 @@ impl Behaviour for SurroundSNet {
         }
     }
 
+    fn unfinished(&self) -> crate::metrics::Outcome {
+        use crate::metrics::Outcome;
+        match &self.phase {
+            SNetPhase::Approach => self.hop.unfinished(),
+            SNetPhase::Gathered { .. } | SNetPhase::Assign { .. } => Outcome::LostContact,
+            SNetPhase::Localise {
+                step: LocaliseStep::Wait(_),
+                ..
+            } => Outcome::LostContact,
+            _ => Outcome::TimeLimit,
+        }
+    }
+
     fn planned(&self) -> Vec<Point> {
         match &self.phase {
             SNetPhase::Approach => self.hop.planned(),
