@@ -24,7 +24,7 @@ fn simulate(s: &Scenario) -> Result<Vec<RobotMetrics>> {
 /// step), and draws it with the S-Net of the last snapshot.
 ///
 /// [`Snapshot`]: snet_sim::snapshot::Snapshot
-fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
+pub(crate) fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
     let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
     let mut paths: Vec<Vec<[f64; 2]>> = Vec::new();
     let mut k = 0u64;
@@ -128,11 +128,11 @@ const CONFIGS: [Config; 4] = [
 
 /// Mean and 90 % interval of one measure.
 #[derive(Serialize)]
-struct Estimate {
-    mean: f64,
+pub(crate) struct Estimate {
+    pub(crate) mean: f64,
     std_dev: f64,
-    ci90_low: f64,
-    ci90_high: f64,
+    pub(crate) ci90_low: f64,
+    pub(crate) ci90_high: f64,
 }
 
 #[derive(Serialize)]
@@ -145,7 +145,7 @@ struct ConfigSummary {
     final_distance_m: Estimate,
 }
 
-fn estimate(xs: &[f64]) -> Result<Estimate> {
+pub(crate) fn estimate(xs: &[f64]) -> Result<Estimate> {
     let s = Summary::of(xs)?;
     let (lo, hi) = if xs.len() >= 2 {
         let ci = s.confidence_interval(0.90)?;
@@ -210,7 +210,7 @@ pub const SWEEP_PARAMETERS: [&str; 5] = [
     "robots.max_speed",
 ];
 
-fn set_parameter(s: &mut Scenario, file: &Path, param: &str, value: f64) -> Result<()> {
+pub(crate) fn set_parameter(s: &mut Scenario, file: &Path, param: &str, value: f64) -> Result<()> {
     let need_selements = || {
         anyhow::anyhow!(
             "{}: --param {param}: the scenario has no [selements] section",
@@ -268,13 +268,13 @@ fn set_parameter(s: &mut Scenario, file: &Path, param: &str, value: f64) -> Resu
 
 /// Progress of a batch of runs on stderr: a bar with the run under way and the time left when
 /// stderr is a terminal, one `[k/total] run` line per run otherwise (logs, CI).
-struct Progress {
+pub(crate) struct Progress {
     bar: Option<indicatif::ProgressBar>,
     total: u64,
 }
 
 impl Progress {
-    fn new(total: u64) -> Self {
+    pub(crate) fn new(total: u64) -> Self {
         use std::io::IsTerminal;
         let bar = std::io::stderr().is_terminal().then(|| {
             let b = indicatif::ProgressBar::new(total);
@@ -288,7 +288,7 @@ impl Progress {
         Self { bar, total }
     }
 
-    fn start(&self, k: u64, what: &str) {
+    pub(crate) fn start(&self, k: u64, what: &str) {
         match &self.bar {
             Some(b) => b.set_message(what.to_string()),
             None => eprintln!("[{k}/{}] {what}", self.total),
@@ -296,13 +296,13 @@ impl Progress {
     }
 
     /// One more run done (or found done already).
-    fn advance(&self) {
+    pub(crate) fn advance(&self) {
         if let Some(b) = &self.bar {
             b.inc(1);
         }
     }
 
-    fn finish(&self) {
+    pub(crate) fn finish(&self) {
         if let Some(b) = &self.bar {
             b.finish_and_clear();
         }
@@ -422,7 +422,8 @@ pub fn sweep(path: &Path, param: &str, values: &[f64], seeds: u64, out: &Path) -
     Ok(())
 }
 
-/// `snet reproduce`: §5.1 both ways, clean and with noise variance 10, seeds `1..=seeds`.
+/// `snet reproduce`: §5.1 both ways, clean and with noise variance 10, then §5.2
+/// ([`crate::thesis_5_2`]), seeds `1..=seeds`.
 pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
     anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
@@ -487,11 +488,12 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
         .with_context(|| format!("{}: cannot write", json.display()))?;
     print_summaries(&summaries);
     eprintln!(
-        "wrote {}, {} and {} figures; not reproduced yet: §5.2 (surround) and §5.3 (back and \
-         forth), whose behaviours this build lacks",
+        "wrote {}, {} and {} figures",
         csv.display(),
         json.display(),
         written.len()
     );
+    crate::thesis_5_2::reproduce(seeds, out)?;
+    eprintln!("not reproduced yet: §5.3 (back and forth), whose behaviours this build lacks");
     Ok(())
 }

@@ -19,6 +19,7 @@
 mod experiments;
 mod rows;
 mod svg;
+mod thesis_5_2;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};

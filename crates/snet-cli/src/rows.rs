@@ -32,6 +32,12 @@ pub fn format(config: &str, seed: u64, robot: usize, m: &RobotMetrics) -> String
 /// the next run starts), and an append handle with the header in place. A last line without
 /// its newline (a write cut short) is dropped, so that run is done again.
 pub fn open_resumable(path: &Path) -> Result<(Vec<(String, u64)>, File)> {
+    open_resumable_with(path, HEADER)
+}
+
+/// As [`open_resumable`] for rows under `header` (whose first two columns are config and
+/// seed).
+pub fn open_resumable_with(path: &Path, header: &str) -> Result<(Vec<(String, u64)>, File)> {
     let mut done = Vec::new();
     let mut keep = String::new();
     if path.exists() {
@@ -50,7 +56,7 @@ pub fn open_resumable(path: &Path) -> Result<(Vec<(String, u64)>, File)> {
                 lines.push(line);
             }
         }
-        if lines.first().map(|l| l.trim_end()) == Some(HEADER) {
+        if lines.first().map(|l| l.trim_end()) == Some(header) {
             for (k, line) in lines.iter().enumerate().skip(1) {
                 let mut cols = line.trim_end().split(',');
                 let (Some(config), Some(seed)) = (cols.next(), cols.next()) else {
@@ -71,7 +77,7 @@ pub fn open_resumable(path: &Path) -> Result<(Vec<(String, u64)>, File)> {
         }
     }
     if keep.is_empty() {
-        keep = format!("{HEADER}\n");
+        keep = format!("{header}\n");
     }
     std::fs::write(path, &keep).with_context(|| format!("{}: cannot write", path.display()))?;
     let f = OpenOptions::new()

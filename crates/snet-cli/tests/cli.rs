@@ -46,6 +46,20 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     let json = read(a.join("thesis-5.1-summary.json"));
     assert_eq!(csv, read(b.join("thesis-5.1.csv")));
     assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
+    let csv52 = read(a.join("thesis-5.2.csv"));
+    assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
+    assert_eq!(String::from_utf8_lossy(&csv52).lines().count(), 1 + 2 * 15 * 2);
+    assert_eq!(
+        read(a.join("thesis-5.2-summary.json")),
+        read(b.join("thesis-5.2-summary.json"))
+    );
+    for fig in [
+        "thesis-5.2-snet-trace.svg",
+        "thesis-5.2-onboard-selements.noise_variance-time.svg",
+    ] {
+        assert_eq!(read(a.join(fig)), read(b.join(fig)), "{fig}");
+    }
     for fig in [
         "thesis-5.1-time.svg",
         "thesis-5.1-snet-clean-trace.svg",
@@ -94,6 +108,20 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     );
     assert_eq!(csv, read(b.join("thesis-5.1.csv")));
     assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
+    let csv52 = read(a.join("thesis-5.2.csv"));
+    assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
+    assert_eq!(String::from_utf8_lossy(&csv52).lines().count(), 1 + 2 * 15 * 2);
+    assert_eq!(
+        read(a.join("thesis-5.2-summary.json")),
+        read(b.join("thesis-5.2-summary.json"))
+    );
+    for fig in [
+        "thesis-5.2-snet-trace.svg",
+        "thesis-5.2-onboard-selements.noise_variance-time.svg",
+    ] {
+        assert_eq!(read(a.join(fig)), read(b.join(fig)), "{fig}");
+    }
 }
 
 #[test]

@@ -25,6 +25,9 @@ use std::collections::BTreeMap;
 /// A beacon whose content did not change is sent again every this many periods.
 pub const BEACON_PERIODS: u64 = 5;
 
+/// A message older than this many periods is stale for [`CrewLink::recent`].
+pub const FRESH_PERIODS: u64 = 4 * BEACON_PERIODS;
+
 /// The latest cooperation message of one teammate, with the range measured at its reception.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Heard {
@@ -107,6 +110,16 @@ impl CrewLink {
     #[must_use]
     pub fn heard(&self) -> &BTreeMap<RobotId, Heard> {
         &self.heard
+    }
+
+    /// The teammates heard within the last [`FRESH_PERIODS`] periods (a teammate that moved
+    /// out of range, or whose beacons are lost, drops out).
+    pub fn recent(&self) -> impl Iterator<Item = (RobotId, &Heard)> {
+        let now = self.periods;
+        self.heard
+            .iter()
+            .filter(move |(_, h)| h.period + FRESH_PERIODS >= now)
+            .map(|(r, h)| (*r, h))
     }
 
     fn outbox(&mut self) -> Option<Message> {

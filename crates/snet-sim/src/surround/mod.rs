@@ -94,9 +94,10 @@ pub fn pair_table(
         .collect()
 }
 
-/// The two teammates nearest by measured range, `(id, range)`, nearest first.
+/// The two teammates nearest by measured range, `(id, range)`, nearest first, among those
+/// heard recently.
 pub(crate) fn nearest_two(crew: &CrewLink) -> Option<((RobotId, f64), (RobotId, f64))> {
-    let mut v: Vec<(RobotId, f64)> = crew.heard().iter().map(|(r, h)| (*r, h.range)).collect();
+    let mut v: Vec<(RobotId, f64)> = crew.recent().map(|(r, h)| (r, h.range)).collect();
     v.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
     match v.as_slice() {
         [a, b, ..] => Some((*a, *b)),
@@ -248,6 +249,7 @@ pub const SURROUND_ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
             c.team,
             c.params.get("level"),
             c.params.get("tolerance"),
+            c.scenario.radio.range,
         ))
     },
 };

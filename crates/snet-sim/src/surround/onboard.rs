@@ -30,7 +30,9 @@ pub enum OnboardPhase {
     Done,
 }
 
-/// `surround-onboard`: see the module docs.
+/// `surround-onboard`: see the module docs. A mover that hears only one of its two nearest
+/// teammates takes the other to be one radio range away (it is at least that far), which moves
+/// it back towards it.
 pub struct SurroundOnboard {
     me: RobotId,
     team: usize,
@@ -38,13 +40,17 @@ pub struct SurroundOnboard {
     tolerance: f64,
     phase: OnboardPhase,
     settle: Settle,
+    /// A spreading robot hears two teammates recently.
+    in_contact: bool,
+    /// The radio range, m: a teammate not heard lately is at least this far.
+    radio_range: f64,
 }
 
 impl SurroundOnboard {
     /// Robot `me` of a team of `team`, spreading on the isotherm `level`, balanced within
     /// `tolerance`.
     #[must_use]
-    pub fn new(me: RobotId, team: usize, level: f64, tolerance: f64) -> Self {
+    pub fn new(me: RobotId, team: usize, level: f64, tolerance: f64, radio_range: f64) -> Self {
         Self {
             me,
             team,
@@ -52,6 +58,8 @@ impl SurroundOnboard {
             tolerance,
             phase: OnboardPhase::Climb,
             settle: Settle::default(),
+            in_contact: true,
+            radio_range,
         }
     }
 
@@ -88,6 +96,7 @@ impl Behaviour for SurroundOnboard {
     fn unfinished(&self) -> crate::metrics::Outcome {
         match self.phase {
             OnboardPhase::Gathered => crate::metrics::Outcome::LostContact,
+            OnboardPhase::Spread { .. } if !self.in_contact => crate::metrics::Outcome::LostContact,
             _ => crate::metrics::Outcome::TimeLimit,
         }
     }
@@ -142,7 +151,16 @@ impl Behaviour for SurroundOnboard {
                     let Some(crew) = senses.crew() else {
                         return stop(false);
                     };
-                    let Some(((n1, r1), (n2, r2))) = nearest_two(crew) else {
+                    // A teammate not heard lately is at least the radio range away.
+                    let near = nearest_two(crew).or_else(|| {
+                        let (r1, h1) = crew
+                            .recent()
+                            .min_by(|a, b| a.1.range.total_cmp(&b.1.range))?;
+                        let other = crew.heard().keys().find(|k| **k != r1)?;
+                        Some(((r1, h1.range), (*other, self.radio_range)))
+                    });
+                    self.in_contact = near.is_some();
+                    let Some(((n1, r1), (n2, r2))) = near else {
                         return stop(false);
                     };
                     crew.set_beacon(Beacon {
@@ -150,11 +168,15 @@ impl Behaviour for SurroundOnboard {
                         second: (n1.max(n2), if n1 < n2 { r2 } else { r1 }),
                     });
                     let mine = self.balanced(r1, r2);
+                    // Every other mover, heard recently, reports itself balanced.
+                    let movers = crew.heard().keys().filter(|s| **s != holder).count();
                     let others = crew
-                        .heard()
-                        .iter()
-                        .filter(|(s, _)| **s != holder)
-                        .all(|(_, h)| self.balanced(h.distance_first, h.distance_second));
+                        .recent()
+                        .filter(|(s, h)| {
+                            *s != holder && self.balanced(h.distance_first, h.distance_second)
+                        })
+                        .count()
+                        == movers;
                     calm_since = match (mine && others, calm_since) {
                         (true, None) => Some(obs.time),
                         (true, s) => s,

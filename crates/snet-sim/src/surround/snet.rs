@@ -218,8 +218,7 @@ impl Behaviour for SurroundSNet {
                         .is_some_and(|c| c.heard().values().any(|h| h.range <= reach));
                     // Within `spacing` of a teammate that waits: wait here, so that the
                     // robots wait at least `spacing` apart.
-                    let spaced = going
-                        && to_goal <= self.gather_radius + self.spacing
+                    let spaced = to_goal <= self.gather_radius + self.spacing
                         && senses
                             .crew()
                             .is_some_and(|c| c.heard().values().any(|h| h.range <= self.spacing));
@@ -240,7 +239,15 @@ impl Behaviour for SurroundSNet {
                     return d;
                 }
                 SNetPhase::BackOff { target, since } => {
-                    if (odo - target).norm() < self.gather_radius && obs.time - since < LEG_TIMEOUT
+                    // Back off to the gather radius, but not into a waiting teammate: with
+                    // one in range, wait here.
+                    let crowded = senses.crew().is_some_and(|c| {
+                        c.recent()
+                            .any(|(_, h)| h.range < self.gather_radius + self.spacing)
+                    });
+                    if (odo - target).norm() < self.gather_radius
+                        && obs.time - since < LEG_TIMEOUT
+                        && !crowded
                     {
                         return Decision {
                             primitives: Primitives::of([

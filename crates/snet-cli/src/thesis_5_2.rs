@@ -1,0 +1,234 @@
+//! §5.2 in `snet reproduce`: three robots surround the source, with the S-Net
+//! (`surround-snet`) and without (`surround-onboard`), against the number of s-elements, the
+//! broadcast range and the noise variance (the thesis's sweeps, figures 5.22–5.27), seeds
+//! `1..=N` per point.
+//!
+//! Output in the reproduce folder: `thesis-5.2.csv` (one row per run: robots done, the time
+//! the last robot finished, mean distance and final distance per robot, the evenness of the
+//! final polygon and the robots' radio), `thesis-5.2-summary.json` (per point: runs,
+//! successes — every robot done and the polygon's sides equal within 10 % — and means with
+//! 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
+//! final distance, and seed 1's traces of both modes.
+
+use crate::experiments::{Estimate, Progress, estimate, set_parameter, trace_figure};
+use crate::rows;
+use anyhow::{Context, Result};
+use serde::Serialize;
+use snet_sim::scenario::Scenario;
+use snet_sim::sim::Simulation;
+use std::path::Path;
+
+/// The run-row header of `thesis-5.2.csv`.
+pub const HEADER: &str = "config,seed,robots,done,time_s,distance_m,final_distance_m,side_spread,angle_spread,mean_side_m,crew_messages,messages,bits";
+
+/// A surround succeeds when every robot is done and the polygon's sides are equal within
+/// this share of their mean (the §5.2 "evenly" of the integration tests).
+pub const EVEN: f64 = 0.10;
+
+const MODES: [(&str, &str, &str); 2] = [
+    (
+        "snet",
+        "scenarios/thesis-5.2-snet.toml",
+        include_str!("../../../scenarios/thesis-5.2-snet.toml"),
+    ),
+    (
+        "onboard",
+        "scenarios/thesis-5.2-onboard.toml",
+        include_str!("../../../scenarios/thesis-5.2-onboard.toml"),
+    ),
+];
+
+/// The thesis's §5.2 sweeps: s-elements 100–300, range 1–2.5 m, noise variance 0–25.
+const SWEEPS: [(&str, &[f64]); 3] = [
+    ("selements.count", &[100.0, 150.0, 200.0, 250.0, 300.0]),
+    ("selements.broadcast_range", &[1.0, 1.5, 2.0, 2.5]),
+    (
+        "selements.noise_variance",
+        &[0.0, 5.0, 10.0, 15.0, 20.0, 25.0],
+    ),
+];
+
+/// One run's row.
+fn run_row(config: &str, s: &Scenario) -> Result<String> {
+    let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
+    let robots = sim.run()?;
+    let run = sim.run_metrics();
+    let n = robots.len().max(1) as f64;
+    let done = robots.iter().filter(|m| m.finished).count();
+    let time = robots.iter().map(|m| m.time).fold(0.0, f64::max);
+    let distance = robots.iter().map(|m| m.distance).sum::<f64>() / n;
+    let last = robots.iter().map(|m| m.final_distance).sum::<f64>() / n;
+    let e = run.evenness.unwrap_or_default();
+    let (messages, bits) = robots
+        .iter()
+        .fold((0, 0), |(m, b), r| (m + r.messages, b + r.bits));
+    Ok(format!(
+        "{config},{},{},{done},{time:.4},{distance:.4},{last:.4},{:.5},{:.5},{:.4},{},{messages},{bits}",
+        s.seed,
+        robots.len(),
+        e.side_spread,
+        e.angle_spread,
+        e.mean_side,
+        run.crew_radio.sent
+    ))
+}
+
+/// Per point: the estimates of `thesis-5.2-summary.json`.
+#[derive(Serialize)]
+struct PointSummary {
+    config: String,
+    runs: usize,
+    successes: usize,
+    time_s: Estimate,
+    distance_m: Estimate,
+    final_distance_m: Estimate,
+    side_spread: Estimate,
+    angle_spread: Estimate,
+}
+
+fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
+    let text =
+        std::fs::read_to_string(csv).with_context(|| format!("{}: cannot read", csv.display()))?;
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| c.first() == Some(&config))
+        .filter(|c| {
+            c.get(1)
+                .and_then(|s| s.parse::<u64>().ok())
+                .is_some_and(|s| s <= seeds)
+        })
+        .collect();
+    let col = |i: usize| -> Result<Vec<f64>> {
+        rows.iter()
+            .map(|r| {
+                r.get(i)
+                    .and_then(|v| v.parse::<f64>().ok())
+                    .with_context(|| format!("{}: malformed row {r:?}", csv.display()))
+            })
+            .collect()
+    };
+    let (robots, done, spread) = (col(2)?, col(3)?, col(7)?);
+    let successes = (0..rows.len())
+        .filter(|&k| done[k] == robots[k] && spread[k] <= EVEN)
+        .count();
+    Ok(PointSummary {
+        config: config.to_string(),
+        runs: rows.len(),
+        successes,
+        time_s: estimate(&col(4)?)?,
+        distance_m: estimate(&col(5)?)?,
+        final_distance_m: estimate(&col(6)?)?,
+        side_spread: estimate(&spread)?,
+        angle_spread: estimate(&col(8)?)?,
+    })
+}
+
+/// Runs every missing `(point, seed)`, then writes the summary, the figures and the traces.
+pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
+    let csv = out.join("thesis-5.2.csv");
+    let (done, mut f) = rows::open_resumable_with(&csv, HEADER)?;
+    // Every point of every sweep, checked before the first run.
+    let mut points = Vec::new();
+    for (mode, file, text) in MODES {
+        let base = Scenario::from_toml(file, text)?;
+        for (param, values) in SWEEPS {
+            for &v in values {
+                let mut s = base.clone();
+                set_parameter(&mut s, Path::new(file), param, v)?;
+                points.push((mode, param, v, format!("5.2-{mode}-{param}={v}"), s));
+            }
+        }
+    }
+    let bar = Progress::new(points.len() as u64 * seeds);
+    let mut k = 0;
+    for (_, _, _, config, s) in &points {
+        for seed in 1..=seeds {
+            k += 1;
+            if !done.contains(&(config.clone(), seed)) {
+                bar.start(k, &format!("{config} seed {seed}"));
+                let mut s = s.clone();
+                s.seed = seed;
+                rows::append(&mut f, &csv, &[run_row(config, &s)?])?;
+            }
+            bar.advance();
+        }
+    }
+    bar.finish();
+    let mut summaries = Vec::new();
+    for (_, _, _, config, _) in &points {
+        summaries.push(summarise(&csv, config, seeds)?);
+    }
+    let mut figures = 0;
+    type Pick = fn(&PointSummary) -> &Estimate;
+    let measures: [(&str, &str, Pick); 3] = [
+        ("time", "s", |s| &s.time_s),
+        ("distance", "m", |s| &s.distance_m),
+        ("final-distance", "m", |s| &s.final_distance_m),
+    ];
+    for (mode, _, _) in MODES {
+        for (param, _) in SWEEPS {
+            let series: Vec<(f64, &PointSummary)> = points
+                .iter()
+                .zip(&summaries)
+                .filter(|((m, p, ..), _)| *m == mode && *p == param)
+                .map(|((_, _, v, ..), s)| (*v, s))
+                .collect();
+            for (what, unit, pick) in measures {
+                let pts: Vec<crate::svg::Point> = series
+                    .iter()
+                    .map(|(x, s)| crate::svg::Point {
+                        x: *x,
+                        mean: pick(s).mean,
+                        low: pick(s).ci90_low,
+                        high: pick(s).ci90_high,
+                    })
+                    .collect();
+                let svg = crate::svg::line(
+                    &format!(
+                        "§5.2 {mode}: {what} vs {param}, mean and 90 % interval over {seeds} seeds"
+                    ),
+                    param,
+                    unit,
+                    &pts,
+                );
+                let p = out.join(format!("thesis-5.2-{mode}-{param}-{what}.svg"));
+                std::fs::write(&p, svg)
+                    .with_context(|| format!("{}: cannot write", p.display()))?;
+                figures += 1;
+            }
+        }
+    }
+    for (mode, file, text) in MODES {
+        let mut s = Scenario::from_toml(file, text)?;
+        s.seed = 1;
+        let svg = trace_figure(&s, &format!("thesis 5.2-{mode} (seed 1)"))?;
+        let p = out.join(format!("thesis-5.2-{mode}-trace.svg"));
+        std::fs::write(&p, svg).with_context(|| format!("{}: cannot write", p.display()))?;
+        figures += 1;
+    }
+    let json = out.join("thesis-5.2-summary.json");
+    let body = serde_json::to_string_pretty(&summaries)?;
+    std::fs::write(&json, body + "\n")
+        .with_context(|| format!("{}: cannot write", json.display()))?;
+    for s in &summaries {
+        println!(
+            "{:<44} {:>2}/{} even  time {:6.2} s [{:.2}, {:.2}]  final {:.3} m  sides ±{:.3}",
+            s.config,
+            s.successes,
+            s.runs,
+            s.time_s.mean,
+            s.time_s.ci90_low,
+            s.time_s.ci90_high,
+            s.final_distance_m.mean,
+            s.side_spread.mean
+        );
+    }
+    eprintln!(
+        "wrote {}, {} and {figures} figures",
+        csv.display(),
+        json.display()
+    );
+    Ok(())
+}
