@@ -49,7 +49,10 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
     let csv52 = read(a.join("thesis-5.2.csv"));
     assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
-    assert_eq!(String::from_utf8_lossy(&csv52).lines().count(), 1 + 2 * 15 * 2);
+    assert_eq!(
+        String::from_utf8_lossy(&csv52).lines().count(),
+        1 + 2 * 15 * 2
+    );
     assert_eq!(
         read(a.join("thesis-5.2-summary.json")),
         read(b.join("thesis-5.2-summary.json"))
@@ -111,7 +114,10 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
     let csv52 = read(a.join("thesis-5.2.csv"));
     assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
-    assert_eq!(String::from_utf8_lossy(&csv52).lines().count(), 1 + 2 * 15 * 2);
+    assert_eq!(
+        String::from_utf8_lossy(&csv52).lines().count(),
+        1 + 2 * 15 * 2
+    );
     assert_eq!(
         read(a.join("thesis-5.2-summary.json")),
         read(b.join("thesis-5.2-summary.json"))

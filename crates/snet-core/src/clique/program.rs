@@ -276,6 +276,7 @@ impl CliqueProgram {
             SElementCommand::Reset
             | SElementCommand::Gradient { .. }
             | SElementCommand::Reading { .. }
+            | SElementCommand::Arrival { .. }
             | SElementCommand::Frame { .. } => {}
         }
     }

@@ -2,7 +2,7 @@
 
 use super::OVERHEAD_BYTES;
 use super::crc::crc8;
-use super::fixed::{Coord, Distance, GradientComponent, Reading};
+use super::fixed::{ArrivalTime, Coord, Distance, GradientComponent, Reading};
 use super::message::{Message, RobotCommand, SElementCommand};
 use crate::ids::{RobotId, SElementId};
 use thiserror::Error;
@@ -236,6 +236,7 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
         SElementCommand::Located { members } => put_id_list(out, members, w),
         SElementCommand::Eligible => {}
         SElementCommand::Reading { value } => puti16(out, value.0),
+        SElementCommand::Arrival { time } => out.extend_from_slice(&time.0.to_le_bytes()),
         SElementCommand::Frame { hottest, anchors } => {
             w.put(out, hottest.0);
             puti16(out, hottest.1.0);
@@ -399,6 +400,12 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 expect_len(2)?;
                 SElementCommand::Reading {
                     value: Reading(f.i16()),
+                }
+            }
+            10 => {
+                expect_len(4)?;
+                SElementCommand::Arrival {
+                    time: ArrivalTime(f.u32()),
                 }
             }
             9 => {

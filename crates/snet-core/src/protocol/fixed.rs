@@ -112,6 +112,37 @@ impl GradientComponent {
 
 /// A sensed value (temperature, concentration): `i16` steps of 0.02 units (±655.34).
 ///
+/// An arrival time of the distributed Eikonal (§3.3.1): `u32` in units of 0.1 ms, range
+/// 0–429 496.7295 s (snet extension "arrival", X1001010).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct ArrivalTime(pub u32);
+
+impl ArrivalTime {
+    /// Seconds per step.
+    pub const STEP: f64 = 1e-4;
+
+    /// Rounds `seconds` to the nearest step.
+    pub fn from_seconds(seconds: f64) -> Result<Self, FixedPointError> {
+        let q = (seconds / Self::STEP).round();
+        if q.is_nan() || q < 0.0 || q > f64::from(u32::MAX) {
+            return Err(FixedPointError {
+                what: "arrival time",
+                value: seconds,
+                min: 0.0,
+                max: f64::from(u32::MAX) * Self::STEP,
+            });
+        }
+        // In 0..=u32::MAX after the check, so the cast is exact.
+        Ok(Self(q as u32))
+    }
+
+    /// The time, s.
+    #[must_use]
+    pub fn seconds(self) -> f64 {
+        f64::from(self.0) * Self::STEP
+    }
+}
+
 /// The thesis sends no readings (§2.2); snet's reading and frame messages need one. Readings
 /// beyond the range saturate ([`Reading::saturating`]) rather than fail: an s-element next to
 /// a very strong source still reports "as hot as can be said".
@@ -183,6 +214,14 @@ mod tests {
         assert!(Coord::from_metres(f64::NAN).is_err());
         assert!(Distance::from_metres(f64::INFINITY).is_err());
         assert_eq!(Reading::from_value(100.009).expect("ok"), Reading(5000));
+        assert_eq!(
+            ArrivalTime::from_seconds(1.23456).expect("ok"),
+            ArrivalTime(12346)
+        );
+        assert_relative_eq!(ArrivalTime(12346).seconds(), 1.2346, epsilon = 1e-12);
+        assert!(ArrivalTime::from_seconds(-0.1).is_err());
+        assert!(ArrivalTime::from_seconds(f64::INFINITY).is_err());
+        assert!(ArrivalTime::from_seconds(5e5).is_err());
         assert!(Reading::from_value(700.0).is_err());
         assert_eq!(Reading::saturating(700.0), Reading(i16::MAX));
         assert_eq!(Reading::saturating(-1e9), Reading(i16::MIN));

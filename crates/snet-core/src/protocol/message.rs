@@ -1,7 +1,7 @@
 //! The messages of thesis §2.2, as typed values. The sender kind is part of the type: a robot
 //! can only send [`RobotCommand`]s and an s-element only [`SElementCommand`]s.
 
-use super::fixed::{Coord, Distance, GradientComponent, Reading};
+use super::fixed::{ArrivalTime, Coord, Distance, GradientComponent, Reading};
 use crate::ids::{AgentId, RobotId, SElementId};
 
 /// Commands sent by a robot (to s-elements, or to robots for [`RobotCommand::Cooperation`]).
@@ -103,6 +103,12 @@ pub enum SElementCommand {
         hottest: (SElementId, Coord, Coord, Reading),
         /// Anchors and their (x, y).
         anchors: Vec<(SElementId, Coord, Coord)>,
+    },
+    /// `1001010` (snet extension): the sender's arrival time `T` of the distributed Eikonal
+    /// (§3.3.1: "it then passes the value on"), broadcast each time it drops.
+    Arrival {
+        /// The arrival time.
+        time: ArrivalTime,
     },
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
@@ -265,6 +271,7 @@ impl SElementCommand {
             Self::Eligible => 7,
             Self::Reading { .. } => 8,
             Self::Frame { .. } => 9,
+            Self::Arrival { .. } => 10,
         }
     }
 
@@ -311,6 +318,7 @@ impl SElementCommand {
             Self::Eligible => 0,
             Self::Reading { .. } => 2,
             Self::Frame { anchors, .. } => 9 + 6 * anchors.len(),
+            Self::Arrival { .. } => 4,
         }
     }
 }

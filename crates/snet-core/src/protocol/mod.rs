@@ -51,7 +51,8 @@
 //! "Reading" and "frame" serve the robots (`snet_sim::link`): the thesis's "talk to origin"
 //! is for getting "information of s-elements in local frame" but its table gives no reply,
 //! so an origin answers "is anybody there" with a frame message, and every other s-element
-//! (and any s-element a robot talks to) with its reading.
+//! (and any s-element a robot talks to) with its reading. "Arrival" (X1001010) carries an
+//! s-element's arrival time of the distributed Eikonal to its neighbours (§3.3.1).
 //!
 //! # Fixed point
 //!
@@ -60,7 +61,8 @@
 //! - distances ([`Distance`]): `u16` millimetres, resolution 1 mm, range 0–65.535 m;
 //! - gradients ([`GradientComponent`]): `i16` in units of 0.02 temperature units per metre,
 //!   range ±655.34 per m (the steepest slope of eq. 2.1 is `0.385·C`, so C ≤ 1700);
-//! - readings ([`Reading`]): `i16` in units of 0.02, range ±655.34 (saturating).
+//! - readings ([`Reading`]): `i16` in units of 0.02, range ±655.34 (saturating);
+//! - arrival times ([`ArrivalTime`]): `u32` in units of 0.1 ms, range 0–429 496.7295 s.
 //!
 //! Values are rounded to the nearest step; out-of-range or NaN values are an error when the
 //! fixed-point value is made, so an encoded message always holds exactly what it says.
@@ -81,7 +83,7 @@ mod message;
 
 pub use codec::{DecodeError, EncodeError, decode, encode, encode_into};
 pub use crc::crc8;
-pub use fixed::{Coord, Distance, FixedPointError, GradientComponent, Reading};
+pub use fixed::{ArrivalTime, Coord, Distance, FixedPointError, GradientComponent, Reading};
 pub use message::{Message, RobotCommand, SElementCommand};
 
 /// Bytes around the fields: header, two ID bytes, command byte, CRC byte.

@@ -52,6 +52,16 @@ fn golden() -> Vec<(Message, Vec<u8>)> {
             hex("C0 09 00 44 03 00 19 00 CE FF 30"),
         ),
         (
+            Message::SElement {
+                new: true,
+                sender: SElementId(9),
+                command: SElementCommand::Arrival {
+                    time: ArrivalTime::from_seconds(12.3456).expect("in range"),
+                },
+            },
+            hex("C0 09 00 4A 40 E2 01 00 D5"),
+        ),
+        (
             Message::Robot {
                 new: true,
                 sender: RobotId(1),
@@ -157,6 +167,9 @@ fn every_command() -> Vec<Message> {
             y: Coord(-5),
         }),
         s(SElementCommand::Reading { value: Reading(-5) }),
+        s(SElementCommand::Arrival {
+            time: ArrivalTime(u32::MAX),
+        }),
         s(SElementCommand::Frame {
             hottest: (
                 SElementId(65535),
@@ -323,8 +336,8 @@ fn typed_errors() {
         })
     ));
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 4A"))),
-        Err(DecodeError::UnknownCommand(0x4A))
+        decode(&sealed(&hex("C0 02 01 4B"))),
+        Err(DecodeError::UnknownCommand(0x4B))
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 08"))),
@@ -518,6 +531,9 @@ fn arb_message() -> impl Strategy<Value = Message> {
         proptest::collection::vec(sid(), 0..=255)
             .prop_map(|members| SElementCommand::Located { members }),
         any::<i16>().prop_map(|v| SElementCommand::Reading { value: Reading(v) }),
+        any::<u32>().prop_map(|t| SElementCommand::Arrival {
+            time: ArrivalTime(t)
+        }),
         (
             (sid(), arb_coord(), arb_coord(), any::<i16>()),
             proptest::collection::vec((sid(), arb_coord(), arb_coord()), 0..=255)
