@@ -5,6 +5,7 @@ mod determinism; // golden size + FNV-1a digest of a noisy run, reruns byte-iden
 mod faults; // loss and bit errors on every channel: named outcomes, reception accounting
 mod in_loop; // s-clique formation over the radio inside the simulation loop
 mod link; // robot ↔ s-element messages: the §3.1.3 fix and the X1000100 gradient
+mod paths; // §3.3: the distributed Eikonal over the radio, paths around a wall and along a road
 mod scenarios; // every shipped scenario file parses, validates and round-trips
 mod surround; // §5.2: surround a source with and without the S-Net (robot-to-robot channel)
 mod thesis_5_1; // §5.1 on-board gradient ascent, without and with sensor noise

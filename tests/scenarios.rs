@@ -33,7 +33,7 @@ fn load(name: &str) -> Scenario {
 #[test]
 fn every_shipped_scenario_is_valid_and_round_trips() {
     let files = scenario_files();
-    assert_eq!(files.len(), 4, "{files:?}");
+    assert_eq!(files.len(), 6, "{files:?}");
     for f in files {
         let name = f
             .file_name()
@@ -77,7 +77,7 @@ fn planned_scenarios_fail_validation_naming_the_missing_behaviour() {
         let err = err.unwrap_or_else(|| panic!("{} validated", f.display()));
         assert!(
             err.contains("p.toml: robots[0].behaviour: unknown behaviour")
-                && err.contains("known: go-to-clique-point, go-to-source"),
+                && err.contains("known: follow-path-snet, go-to-clique-point, go-to-source"),
             "{err}"
         );
     }

@@ -79,6 +79,7 @@ pub fn scenario(n: usize) -> Scenario {
             max: [h, h],
             obstacles,
             random_obstacles: None,
+            regions: Vec::new(),
         },
         sources: vec![SourceSpec {
             position: [0.0, 0.0],
@@ -97,5 +98,6 @@ pub fn scenario(n: usize) -> Scenario {
         radio: RadioSpec::default(),
         home: None,
         energy: Default::default(),
+        path: None,
     }
 }

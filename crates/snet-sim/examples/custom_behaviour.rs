@@ -83,6 +83,7 @@ const RUN_AND_TUMBLE: BehaviourDecl = BehaviourDecl {
         min_robots: 0,
         service: false,
         crew: false,
+        path: false,
     },
     build: |c| {
         Box::new(RunAndTumble {

@@ -28,6 +28,8 @@ pub struct SNetView {
     pub readings: BTreeMap<SElementId, f64>,
     /// Radio range, m.
     pub range: f64,
+    /// The measured ranges the cliques were formed from (line of sight only).
+    pub ranges: snet_core::clique::RangeTable,
 }
 
 /// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
@@ -94,18 +96,33 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<SNetView> {
         })
         .collect();
     let mut rng = stream(s.seed, None, Purpose::Ranging);
-    let table = RangeTable::measure(
+    let mut table = RangeTable::measure(
         &positions,
         spec.broadcast_range,
         spec.ranging_sigma,
         &mut rng,
     )
     .ok()?;
+    // Ranging needs line of sight ([`crate::terrain`]): drop the pairs a wall separates.
+    let terrain = crate::terrain::Terrain::of(s);
+    if !terrain.obstacles().is_empty() {
+        let at: BTreeMap<SElementId, Point> = positions.iter().copied().collect();
+        let mut sighted = RangeTable::new(positions.iter().map(|p| p.0)).ok()?;
+        for &(a, pa) in &positions {
+            for (b, d) in table.neighbours(a) {
+                if a < b && at.get(&b).is_some_and(|pb| terrain.line_of_sight(pa, *pb)) {
+                    sighted.insert(a, b, d).ok()?;
+                }
+            }
+        }
+        table = sighted;
+    }
     Some(SNetView {
         cliques: form_cliques(&table),
         positions: positions.into_iter().collect(),
         readings,
         range: spec.broadcast_range,
+        ranges: table,
     })
 }
 
@@ -118,10 +135,12 @@ struct ServiceSpec {
     energy_per_bit: f64,
 }
 
-/// The service channel over `view`'s s-elements and readings, origins with `frames` (by
-/// origin), started with the robots at `robots`.
+/// The service channel over `view`'s s-elements serving `values` (their readings, or `−T`
+/// on a constrained-path run), origins with `frames` (by origin), started with the robots at
+/// `robots`.
 fn service_net(
     view: &SNetView,
+    values: &BTreeMap<SElementId, f64>,
     frames: &BTreeMap<SElementId, CliqueFrame>,
     robots: &[Point],
     spec: ServiceSpec,
@@ -130,7 +149,7 @@ fn service_net(
         .positions
         .iter()
         .map(|(id, p)| {
-            let value = view.readings.get(id).copied().unwrap_or(0.0);
+            let value = values.get(id).copied().unwrap_or(f64::NEG_INFINITY);
             let svc =
                 crate::link::SElementService::new(*id, value, frames.get(id).cloned(), view.range);
             (svc, *p)
@@ -151,6 +170,8 @@ pub struct SNetLayer {
     view: Option<Rc<SNetView>>,
     /// The robot service channel.
     service: Option<ServiceNet>,
+    /// The distributed Eikonal from the `[path]` target, on a constrained-path run.
+    eikonal: Option<crate::eikonal_net::EikonalNet>,
     spec: ServiceSpec,
     service_periods: u64,
     period: f64,
@@ -163,12 +184,27 @@ impl SNetLayer {
         s: &Scenario,
         field: &SourceField,
         service: bool,
+        path_speed: Option<f64>,
         robots: &[Point],
     ) -> Result<Self, SimError> {
         let view = if service {
             Some(Rc::new(snet_view(s, field).ok_or(SimError::NoLayout)?))
         } else {
             None
+        };
+        let eikonal = match (&view, s.path, path_speed) {
+            (Some(v), Some(p), Some(speed)) => Some(
+                crate::eikonal_net::EikonalNet::new(
+                    v,
+                    &crate::terrain::Terrain::of(s),
+                    Point::new(p.target[0], p.target[1]),
+                    speed,
+                    s.radio,
+                    s.seed,
+                )?
+                .with_energy_per_bit(s.energy.radio_per_bit),
+            ),
+            _ => None,
         };
         let formation = match &s.selements {
             Some(spec) if spec.form_cliques_in_loop => {
@@ -188,15 +224,15 @@ impl SNetLayer {
         };
         // With in-loop formation the services start once the formation is quiescent, from
         // its frames; otherwise now, from the reference cliques.
-        let service = match (&view, &formation) {
-            (Some(v), None) => {
+        let service = match (&view, &formation, &eikonal) {
+            (Some(v), None, None) => {
                 let frames = v
                     .cliques
                     .cliques()
                     .iter()
                     .filter_map(|c| Some((c.origin, c.frame.clone()?)))
                     .collect();
-                Some(service_net(v, &frames, robots, spec))
+                Some(service_net(v, &v.readings, &frames, robots, spec))
             }
             _ => None,
         };
@@ -204,6 +240,7 @@ impl SNetLayer {
             formation,
             view,
             service,
+            eikonal,
             spec,
             service_periods: 0,
             period: s.radio.period,
@@ -213,7 +250,7 @@ impl SNetLayer {
     /// The layer has something to run each step.
     #[must_use]
     pub fn is_active(&self) -> bool {
-        self.formation.is_some() || self.view.is_some()
+        self.formation.is_some() || self.view.is_some() || self.eikonal.is_some()
     }
 
     /// Runs every radio period that starts before `end` (s): the formation's, then the
@@ -224,19 +261,45 @@ impl SNetLayer {
                 net.run_period();
             }
         }
+        if let Some(net) = &mut self.eikonal {
+            while !net.quiescent() && (net.periods() as f64) * self.period < end - 1e-12 {
+                net.run_period();
+            }
+        }
         let Some(view) = &self.view else {
             return;
         };
-        if let (None, Some(f)) = (&self.service, &self.formation)
-            && f.quiescent()
-        {
-            let frames = f
-                .programs()
-                .iter()
-                .filter_map(|p| Some((p.id(), p.frame()?)))
-                .collect();
-            self.service = Some(service_net(view, &frames, robots, self.spec));
-            self.service_periods = f.periods();
+        // The service opens once the S-Net's own computations are over: the in-loop
+        // formation and the distributed Eikonal, where the run has them.
+        let formed = self.formation.as_ref().is_none_or(FormationNet::quiescent);
+        let solved = self
+            .eikonal
+            .as_ref()
+            .is_none_or(crate::eikonal_net::EikonalNet::quiescent);
+        if self.service.is_none() && formed && solved {
+            let frames = match &self.formation {
+                Some(f) => f
+                    .programs()
+                    .iter()
+                    .filter_map(|p| Some((p.id(), p.frame()?)))
+                    .collect(),
+                None => view
+                    .cliques
+                    .cliques()
+                    .iter()
+                    .filter_map(|c| Some((c.origin, c.frame.clone()?)))
+                    .collect(),
+            };
+            let values = match &self.eikonal {
+                Some(e) => e.values().map(|(id, t)| (id, -t)).collect(),
+                None => view.readings.clone(),
+            };
+            self.service = Some(service_net(view, &values, &frames, robots, self.spec));
+            self.service_periods = self
+                .formation
+                .as_ref()
+                .map_or(0, FormationNet::periods)
+                .max(self.eikonal.as_ref().map_or(0, |e| e.periods()));
         }
         if let Some(net) = &mut self.service {
             while (self.service_periods as f64) * self.period < end - 1e-12 {
@@ -267,6 +330,12 @@ impl SNetLayer {
             self.view.as_deref(),
             self.service.as_mut().and_then(|n| n.link(i)),
         )
+    }
+
+    /// The distributed Eikonal, on a constrained-path run.
+    #[must_use]
+    pub fn eikonal(&self) -> Option<&crate::eikonal_net::EikonalNet> {
+        self.eikonal.as_ref()
     }
 
     /// The S-Net the robots use.

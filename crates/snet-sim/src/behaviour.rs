@@ -285,6 +285,7 @@ pub const ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
         min_robots: 0,
         service: false,
         crew: false,
+        path: false,
     },
     build: |c| {
         Box::new(OnboardGradient {
@@ -314,6 +315,7 @@ pub const TO_HOME_DECL: BehaviourDecl = BehaviourDecl {
         min_robots: 0,
         service: false,
         crew: false,
+        path: false,
     },
     build: |c| {
         Box::new(ToHome {
@@ -340,6 +342,7 @@ pub const GO_TO_SOURCE_DECL: BehaviourDecl = BehaviourDecl {
         min_robots: 0,
         service: false,
         crew: false,
+        path: false,
     },
     build: |c| {
         let target = c

@@ -18,6 +18,8 @@
 //! - [`crew`]: robots ↔ robots (the §2.2 cooperation message).
 //! - [`behaviour`]: the [`behaviour::Behaviour`] trait and the on-board behaviours;
 //!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net.
+//! - [`terrain`]: obstacles and speed regions as a speed map, line of sight, the grid
+//!   fast-marching reference path; [`eikonal_net`]: the distributed Eikonal over the radio.
 //! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
 //!
 //! ```
@@ -49,7 +51,13 @@
 //!     seed: 42,
 //!     time_step: 0.01,
 //!     time_limit: 15.0,
-//!     world: WorldSpec { min: [-2.0, -2.0], max: [5.0, 4.0], obstacles: vec![], random_obstacles: None },
+//!     world: WorldSpec {
+//!         min: [-2.0, -2.0],
+//!         max: [5.0, 4.0],
+//!         obstacles: vec![],
+//!         random_obstacles: None,
+//!         regions: vec![],
+//!     },
 //!     sources: vec![SourceSpec { position: [3.0, 2.0], intensity: 100.0, decay_per_visit: 0.0 }],
 //!     selements: None,
 //!     robots: vec![RobotSpec {
@@ -67,6 +75,7 @@
 //!     radio: RadioSpec::default(),
 //!     home: None,
 //!     energy: EnergySpec::default(),
+//!     path: None,
 //! };
 //! assert!(scenario.validate().is_empty());
 //! let metrics = Simulation::new(&scenario)?.run()?;
@@ -80,6 +89,7 @@
 pub mod assembly;
 pub mod behaviour;
 pub mod crew;
+pub mod eikonal_net;
 pub mod events;
 pub mod link;
 pub mod metrics;
@@ -93,4 +103,5 @@ pub mod sim;
 pub mod snapshot;
 pub mod snet_hop;
 pub mod surround;
+pub mod terrain;
 pub mod world;

@@ -110,6 +110,9 @@ pub struct Requirements {
     pub service: bool,
     /// The robots talk to each other over the robot-to-robot channel ([`crate::crew`]).
     pub crew: bool,
+    /// A `[path]` section: the s-elements compute the arrival time from its target
+    /// ([`crate::eikonal_net`]) and serve `−T` in place of their readings.
+    pub path: bool,
 }
 
 /// The parameters of one robot, every declared one resolved (given or default).
@@ -194,6 +197,7 @@ impl Registry {
             crate::snet_hop::TO_SOURCE_DECL,
             crate::snet_hop::GRADIENT_DECL,
             crate::snet_hop::CLIQUE_POINT_DECL,
+            crate::snet_hop::FOLLOW_PATH_DECL,
             crate::surround::SURROUND_SNET_DECL,
             crate::surround::SURROUND_ONBOARD_DECL,
         ] {
@@ -282,6 +286,25 @@ impl Registry {
                     format!("{} needs a [selements] section", decl.name),
                 );
             }
+            if need.path && s.path.is_none() {
+                push(
+                    f("behaviour"),
+                    format!("{} needs a [path] section", decl.name),
+                );
+            }
+            let serves_path = s
+                .robots
+                .iter()
+                .any(|o| self.get(&o.behaviour).is_some_and(|d| d.requires.path));
+            if need.service && !need.path && serves_path {
+                push(
+                    f("behaviour"),
+                    format!(
+                        "{} needs the s-elements' readings, but in this run they serve the arrival time of [path]",
+                        decl.name
+                    ),
+                );
+            }
             if need.home && s.home.is_none() {
                 push(
                     f("behaviour"),
@@ -351,6 +374,9 @@ impl Registry {
             if d.requires.home {
                 needs.push("`[home]`".to_string());
             }
+            if d.requires.path {
+                needs.push("`[path]`".to_string());
+            }
             if d.requires.min_robots > 1 {
                 needs.push(format!("≥ {} robots", d.requires.min_robots));
             }
@@ -400,7 +426,7 @@ mod tests {
     #[test]
     fn builtin_names_are_distinct_and_registered() {
         let r = Registry::builtin();
-        assert_eq!(r.iter().count(), 8, "{}", r.names());
+        assert_eq!(r.iter().count(), 9, "{}", r.names());
         let mut again = r.clone();
         let any = *r.iter().next().unwrap_or_else(|| panic!("empty"));
         assert_eq!(

@@ -32,6 +32,8 @@ pub enum Purpose {
     CrewRadio,
     /// Range-measurement noise between robots ([`crate::crew`]).
     CrewRanging,
+    /// Loss and bit errors on the distributed Eikonal's channel ([`crate::eikonal_net`]).
+    EikonalRadio,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

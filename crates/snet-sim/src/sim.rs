@@ -43,6 +43,9 @@ pub enum SimError {
     /// A source of the scenario is invalid.
     #[error("sources: {0}")]
     Source(#[from] snet_core::field::FieldError),
+    /// The distributed Eikonal of `[path]` cannot be set up (e.g. no s-element at all).
+    #[error("path: {0}")]
+    Eikonal(#[from] snet_core::eikonal::EikonalError),
 }
 
 pub(crate) struct RobotState {
@@ -115,6 +118,8 @@ pub struct Simulation {
     /// The home beacon as a one-source field.
     pub(crate) home: Option<SourceField>,
     pub(crate) motion_per_metre: f64,
+    /// The `[path]` target on a constrained-path run: final distances are measured to it.
+    pub(crate) goal: Option<Point>,
     /// For snapshots.
     pub(crate) world_box: ([f64; 2], [f64; 2]),
     pub(crate) obstacles: Vec<crate::scenario::Obstacle>,
@@ -184,6 +189,7 @@ impl Simulation {
         let mut robots = Vec::new();
         let mut events = EventList::new();
         let (mut service, mut crew) = (false, false);
+        let mut path_speed: Option<f64> = None;
         for spec in &s.robots {
             // `check` above found every behaviour.
             let Some(decl) = registry.get(&spec.behaviour) else {
@@ -191,6 +197,9 @@ impl Simulation {
             };
             service |= decl.requires.service;
             crew |= decl.requires.crew;
+            if decl.requires.path && path_speed.is_none() {
+                path_speed = Some(spec.max_speed);
+            }
             let params = Registry::resolve(decl, s, spec);
             let team = s
                 .robots
@@ -251,7 +260,7 @@ impl Simulation {
             r.estimate = p;
         }
         let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
-        let snet = SNetLayer::build(s, &field, service, &at)?;
+        let snet = SNetLayer::build(s, &field, service, path_speed, &at)?;
         if snet.is_active() {
             events.add(Event {
                 agent: AgentId::SElement(SElementId(0)),
@@ -290,6 +299,9 @@ impl Simulation {
                 None => None,
             },
             motion_per_metre: s.energy.motion_per_metre,
+            goal: path_speed
+                .and(s.path)
+                .map(|p| Point::new(p.target[0], p.target[1])),
             world_box: (s.world.min, s.world.max),
             obstacles: s
                 .world
@@ -477,12 +489,15 @@ impl Simulation {
                     m.time = self.limit;
                     m.outcome = r.behaviour.unfinished();
                 }
-                m.final_distance = self
-                    .field
-                    .sources()
-                    .iter()
-                    .map(|s| (s.position() - r.last).norm())
-                    .fold(f64::INFINITY, f64::min);
+                m.final_distance = match self.goal {
+                    Some(g) => (g - r.last).norm(),
+                    None => self
+                        .field
+                        .sources()
+                        .iter()
+                        .map(|s| (s.position() - r.last).norm())
+                        .fold(f64::INFINITY, f64::min),
+                };
                 m
             })
             .collect()
@@ -499,6 +514,9 @@ impl Simulation {
             .unwrap_or_default();
         if let Some(net) = self.snet.service() {
             radio.add(&net.totals());
+        }
+        if let Some(net) = self.snet.eikonal() {
+            radio.add(&net.radio().totals());
         }
         let crew_radio = self.crew.as_ref().map(CrewNet::totals).unwrap_or_default();
         radio.add(&crew_radio);

@@ -98,6 +98,8 @@ pub struct RadioSnap {
     pub service: RadioCounters,
     /// Robot ↔ robot channel.
     pub crew: RadioCounters,
+    /// The distributed Eikonal's channel.
+    pub eikonal: RadioCounters,
 }
 
 /// One step of a run as plain data.
@@ -166,6 +168,11 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
                 });
             }
         }
+        let arrival: std::collections::BTreeMap<_, _> = sim
+            .snet
+            .eikonal()
+            .map(|e| e.values().filter(|(_, t)| t.is_finite()).collect())
+            .unwrap_or_default();
         selements = view
             .positions
             .iter()
@@ -174,7 +181,7 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
                 position: [p.x, p.y],
                 reading: view.readings.get(id).copied(),
                 pattern: None,
-                arrival: None,
+                arrival: arrival.get(id).copied(),
                 clique: clique_of.get(id).copied(),
                 origin: cliques.iter().any(|c| c.origin == id.0),
             })
@@ -201,6 +208,11 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
             .unwrap_or_default(),
         service: sim.snet.service().map(|n| n.totals()).unwrap_or_default(),
         crew: sim.crew.as_ref().map(|n| n.totals()).unwrap_or_default(),
+        eikonal: sim
+            .snet
+            .eikonal()
+            .map(|e| e.radio().totals())
+            .unwrap_or_default(),
     };
     Snapshot {
         time: sim.time(),

@@ -206,6 +206,12 @@ impl EikonalNetwork {
         &self.nodes
     }
 
+    /// The nodes, to run them elsewhere (over a simulated radio).
+    #[must_use]
+    pub fn into_nodes(self) -> Vec<EikonalNode> {
+        self.nodes
+    }
+
     /// Arrival times (s), one per node.
     #[must_use]
     pub fn values(&self) -> Vec<f64> {

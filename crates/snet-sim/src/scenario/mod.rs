@@ -19,6 +19,7 @@
 //! max = [8.0, 6.0]      # upper-right corner, m
 //! obstacles = [{ center = [5.0, 0.0], edge = 0.5 }]   # squares, may overlap
 //! random_obstacles = { count = 0, edge = 0.5 }
+//! regions = [{ min = [1.0, 2.0], max = [6.0, 3.0], speed = 3.0 }]   # road (> 1), mud (< 1)
 //!
 //! [[sources]]
 //! position = [3.0, 2.0]
@@ -43,6 +44,10 @@
 //! position = [0.0, 0.0]
 //! intensity = 100.0
 //!
+//! [path]                # optional: a constrained-path task (§3.3, §4.1)
+//! target = [6.0, 0.0]
+//! obstacle_speed = 0.001   # the thesis's F = ε inside obstacles
+//!
 //! [energy]              # nominal: §2.3 gives no figures
 //! motion_per_metre = 1.0   # J/m
 //! radio_per_bit = 1e-7     # J/bit
@@ -56,8 +61,8 @@ mod schema;
 mod validate;
 
 pub use schema::{
-    EnergySpec, HomeSpec, Obstacle, RadioSpec, RandomObstacles, RobotSpec, Scenario, SelementSpec,
-    SourceSpec, WorldSpec,
+    EnergySpec, HomeSpec, Obstacle, PathSpec, RadioSpec, RandomObstacles, RobotSpec, Scenario,
+    SelementSpec, SourceSpec, SpeedRegion, WorldSpec,
 };
 pub use validate::{ScenarioError, ScenarioIssue};
 

@@ -45,6 +45,38 @@ pub struct Scenario {
     /// The energy model of the metrics.
     #[serde(default)]
     pub energy: EnergySpec,
+    /// A constrained-path task (§3.3, §4.1): the s-elements compute the arrival time from
+    /// its target.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<PathSpec>,
+}
+
+/// The target of a constrained-path run and the speed the Eikonal gives obstacles.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathSpec {
+    /// Target, m.
+    pub target: [f64; 2],
+    /// Speed factor inside obstacles, the thesis's `F = ε` (0 < ε ≤ 1).
+    #[serde(default = "default_obstacle_speed")]
+    pub obstacle_speed: f64,
+}
+
+fn default_obstacle_speed() -> f64 {
+    1e-3
+}
+
+/// An axis-aligned region where robots move at `speed` times their maximum speed (fig. 3.9:
+/// a faster road, slower mud). Where regions overlap, the last one listed counts.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedRegion {
+    /// Lower-left corner, m.
+    pub min: [f64; 2],
+    /// Upper-right corner, m.
+    pub max: [f64; 2],
+    /// Speed factor (> 0; 1 is the open floor).
+    pub speed: f64,
 }
 
 /// Home: a beacon whose signal the robots' four on-board home sensors read like temperature,
@@ -110,6 +142,9 @@ pub struct WorldSpec {
     /// Squares placed uniformly at random, with the run seed.
     #[serde(default)]
     pub random_obstacles: Option<RandomObstacles>,
+    /// Regions of other speeds (terrain).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub regions: Vec<SpeedRegion>,
 }
 
 /// An axis-aligned square obstacle.
@@ -287,6 +322,7 @@ impl Scenario {
                 max,
                 obstacles: Vec::new(),
                 random_obstacles: None,
+                regions: Vec::new(),
             },
             sources: Vec::new(),
             selements: None,
@@ -294,6 +330,7 @@ impl Scenario {
             radio: RadioSpec::default(),
             home: None,
             energy: EnergySpec::default(),
+            path: None,
         }
     }
 }

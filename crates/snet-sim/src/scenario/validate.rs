@@ -151,6 +151,32 @@ impl Scenario {
         if let Some(r) = &w.random_obstacles {
             v.positive("world.random_obstacles.edge", r.edge);
         }
+        for (k, r) in w.regions.iter().enumerate() {
+            v.positive(&format!("world.regions[{k}].speed"), r.speed);
+            if !(r.max[0] > r.min[0] && r.max[1] > r.min[1]) {
+                v.push(
+                    &format!("world.regions[{k}]"),
+                    "max must exceed min on both axes".to_string(),
+                );
+            }
+        }
+        if let Some(p) = &self.path {
+            if !(p.target.iter().all(|x| x.is_finite()) && inside(&p.target)) {
+                v.push("path.target", "lies outside the world".to_string());
+            } else if let Some(j) = w
+                .obstacles
+                .iter()
+                .position(|o| disc_hits_square(p.target, 1e-9, o))
+            {
+                v.push("path.target", format!("lies in world.obstacles[{j}]"));
+            }
+            if !(p.obstacle_speed > 0.0 && p.obstacle_speed <= 1.0) {
+                v.push(
+                    "path.obstacle_speed",
+                    format!("{} must be in (0, 1]", p.obstacle_speed),
+                );
+            }
+        }
         for (k, s) in self.sources.iter().enumerate() {
             if !(s.position.iter().all(|x| x.is_finite()) && inside(&s.position)) {
                 v.push(

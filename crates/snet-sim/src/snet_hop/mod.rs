@@ -45,6 +45,7 @@ const HOP_NEEDS: crate::registry::Requirements = crate::registry::Requirements {
     min_robots: 0,
     service: true,
     crew: false,
+    path: false,
 };
 
 /// `to-source-snet`: [`SNetHop`] with [`Goal::HottestSElement`].
@@ -63,6 +64,18 @@ pub const GRADIENT_DECL: BehaviourDecl = BehaviourDecl {
     params: &[],
     requires: HOP_NEEDS,
     build: |_| Box::new(SNetHop::with_goal(Goal::Gradient)),
+};
+
+/// `follow-path-snet`: [`SNetHop`] with [`Goal::HottestSElement`] on the s-elements' `−T`.
+pub const FOLLOW_PATH_DECL: BehaviourDecl = BehaviourDecl {
+    name: "follow-path-snet",
+    summary: "Descend the arrival time T that the s-elements compute from the [path] target by the distributed Eikonal over the radio, s-clique to s-clique (§3.3, §4.1 \"go along constrained path\").",
+    params: &[],
+    requires: crate::registry::Requirements {
+        path: true,
+        ..HOP_NEEDS
+    },
+    build: |_| Box::new(SNetHop::with_goal(Goal::HottestSElement)),
 };
 
 /// `go-to-clique-point`: [`SNetHop`] with [`Goal::CliquePoint`].

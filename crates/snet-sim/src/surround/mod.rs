@@ -181,6 +181,7 @@ const fn needs(selements: bool) -> Requirements {
         min_robots: 3,
         service: selements,
         crew: true,
+        path: false,
     }
 }
 

@@ -118,6 +118,8 @@ pub struct World {
     robots: Vec<Robot>,
     /// The fixed body that carries the obstacles and walls.
     ground: RigidBodyHandle,
+    /// Regions of other speeds (none: every robot moves at its maximum speed).
+    terrain: Option<crate::terrain::Terrain>,
     /// Scratch of the contact pass, per robot.
     touching: Vec<bool>,
     deepest: Vec<f64>,
@@ -226,6 +228,7 @@ impl World {
             params,
             robots,
             ground,
+            terrain: (!s.world.regions.is_empty()).then(|| crate::terrain::Terrain::of(s)),
             touching: Vec::new(),
             deepest: Vec::new(),
         })
@@ -272,7 +275,12 @@ impl World {
         for r in self.robots.iter().filter(|r| !r.parked) {
             let body = &mut self.bodies[r.body];
             let rot = body.rotation();
-            let v = Vector::new(rot.cos(), rot.sin()) * (r.go * r.max_speed);
+            // The floor's speed factor where the robot is (fig. 3.9: road, mud).
+            let floor = self.terrain.as_ref().map_or(1.0, |t| {
+                let p = body.translation();
+                t.floor_speed(snet_core::math::Point::new(f64::from(p.x), f64::from(p.y))) as f32
+            });
+            let v = Vector::new(rot.cos(), rot.sin()) * (r.go * r.max_speed * floor);
             body.set_linvel(v, true);
             body.set_angvel(r.turn * r.max_turn, true);
         }
