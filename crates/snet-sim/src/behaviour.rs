@@ -126,7 +126,7 @@ pub trait Behaviour {
 }
 
 /// Heading error below which a robot drives instead of turning, rad.
-const ALIGNED: f64 = 0.2;
+pub const ALIGNED: f64 = 0.2;
 
 /// The signed angle from `heading` to `desired`, wrapped into [−π, π) (rad).
 #[must_use]

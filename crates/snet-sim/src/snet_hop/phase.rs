@@ -16,7 +16,7 @@ pub enum Phase {
         /// The clique (its origin's answer).
         f: FrameInfo,
     },
-    /// Driving the first leg (until odometry has covered [`LEG`]).
+    /// Driving the first leg (until odometry has covered [`super::LEG`]).
     Leg1 {
         /// The clique.
         f: FrameInfo,
@@ -99,7 +99,7 @@ pub enum Phase {
         /// Heading to reach, rad.
         heading: f64,
     },
-    /// …and drive a leg, then ask again (a square spiral, legs growing by [`EXPLORE`]).
+    /// …and drive a leg, then ask again (a square spiral, legs growing by [`super::EXPLORE`]).
     Explore {
         /// Odometry at the start of the leg.
         from: Point,
@@ -152,8 +152,8 @@ pub enum Goal {
     },
     /// Up the gradient the origins give (`X1000100`, `to-source-snet-gradient`; §4.1 "with
     /// the S-Nets, the robot will obtain the gradient information from the scattered
-    /// s-elements"): steps of [`GRADIENT_STEP`] along it; each time the gradient turns back
+    /// s-elements"): steps of [`super::GRADIENT_STEP`] along it; each time the gradient turns back
     /// (the walk passed the maximum) the step halves, and the walk ends when it would be
-    /// shorter than [`MIN_GRADIENT_STEP`].
+    /// shorter than [`super::MIN_GRADIENT_STEP`].
     Gradient,
 }
