@@ -13,7 +13,7 @@
 use crate::assembly::SNetLayer;
 use crate::behaviour::{Behaviour, Observation, Senses};
 use crate::crew::CrewNet;
-use crate::events::{Event, EventKind, EventList, TimeCode};
+use crate::events::{Event, EventKind, EventList};
 use crate::metrics::{RobotMetrics, RunMetrics};
 use crate::registry::{BuildContext, Registry};
 use crate::rng::AgentRng;
@@ -220,7 +220,6 @@ impl Simulation {
                 events.add(Event {
                     agent: AgentId::Robot(id),
                     kind: EventKind::RunRobots,
-                    time: TimeCode::EveryStep,
                 });
                 let origin = crate::world::Place {
                     x: 0.0,
@@ -265,7 +264,6 @@ impl Simulation {
             events.add(Event {
                 agent: AgentId::SElement(SElementId(0)),
                 kind: EventKind::RunSElements,
-                time: TimeCode::EveryStep,
             });
         }
         let ranging_sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
@@ -273,7 +271,6 @@ impl Simulation {
             events.add(Event {
                 agent: AgentId::Robot(RobotId(0)),
                 kind: EventKind::Broadcast,
-                time: TimeCode::EveryStep,
             });
             CrewNet::new(robots.len(), s.radio, ranging_sigma, s.seed)
                 .with_energy_per_bit(s.energy.radio_per_bit)
@@ -362,7 +359,8 @@ impl Simulation {
     pub fn step(&mut self) -> Result<(), SimError> {
         let t = self.time();
         let end = (self.step + 1) as f64 * self.dt;
-        for e in self.events.due(self.step) {
+        let due: Vec<Event> = self.events.due().collect();
+        for e in due {
             match e.kind {
                 EventKind::RunSElements => {
                     let at = self.positions();
@@ -382,8 +380,6 @@ impl Simulation {
                         self.run_robot(usize::from(i), t)?;
                     }
                 }
-                // Primitives are applied by the robot that decides them.
-                _ => {}
             }
         }
         self.world.step();
