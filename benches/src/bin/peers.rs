@@ -1,7 +1,8 @@
 //! Prints snet's kernels in the peer format `name size median_seconds` (stdout) with derived
 //! rates and accuracies as `#` comments (stderr), to compare with `shared/peers/run_all.sh`
 //! output via `compare.py`. Single-threaded. Run: `cargo run --release -p snet-benches --bin peers
-//! [trilat] [multilat] [fmm] [fmm-accuracy] [rd] [world]` (no argument: all sections).
+//! [trilat] [multilat] [fmm] [fmm-accuracy] [rd] [world] [snapshot]` (no argument: all
+//! sections but the large ones).
 
 use nalgebra::Point2;
 use rand::SeedableRng;
@@ -287,6 +288,43 @@ fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
     Ok(())
 }
 
+/// One [`snet_sim::snapshot::Snapshot`] of a run with `n` s-elements (2.5 per m², range 1 m,
+/// reference cliques) and one S-Net robot: its cost, and per s-element.
+fn snapshot() -> Result<(), String> {
+    for n in [1_000u32, 10_000] {
+        let side = (f64::from(n) / 2.5).sqrt();
+        let mut s = snet_sim::scenario::Scenario::new("snapshot", [0.0, 0.0], [side, side], 10.0);
+        s.seed = 1;
+        s.sources.push(snet_sim::scenario::SourceSpec::new(
+            [0.5 * side, 0.5 * side],
+            100.0,
+        ));
+        s.selements = Some(snet_sim::scenario::SelementSpec::random(n, 1.0));
+        s.radio.range = 1.0;
+        s.robots.push(snet_sim::scenario::RobotSpec::new(
+            [1.0, 1.0],
+            "to-source-snet",
+        ));
+        let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
+        for _ in 0..10 {
+            sim.step().map_err(|e| e.to_string())?;
+        }
+        let t = median_seconds(21, || {
+            black_box(sim.snapshot());
+        });
+        let snap = sim.snapshot();
+        emit("snet_snapshot", n as usize, t);
+        note(&format!(
+            "snet_snapshot s={n}: {:.3} ms, {:.0} ns per s-element ({} s-elements, {} cliques)",
+            t * 1e3,
+            t * 1e9 / f64::from(n),
+            snap.selements.len(),
+            snap.cliques.len()
+        ));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     note("snet peers: single thread");
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -311,6 +349,7 @@ fn main() -> ExitCode {
         ("formation", formation),
         ("formation-large", formation_large),
         ("world-large", world_large),
+        ("snapshot", snapshot),
     ] {
         if want(name) && result.is_ok() {
             result = f();

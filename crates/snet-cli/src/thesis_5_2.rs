@@ -6,8 +6,8 @@
 //! Output in the reproduce folder: `thesis-5.2.csv` (one row per run: robots done, the time
 //! the last robot finished, mean distance and final distance per robot, the evenness of the
 //! final polygon and the robots' radio), `thesis-5.2-summary.json` (per point: runs,
-//! successes — every robot done and the polygon's sides equal within 10 % — and means with
-//! 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
+//! successes — every robot done and the polygon's sides equal within 10 % —, how many of
+//! those also surround the source ([`AROUND`]), and means with 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
 //! final distance, and seed 1's traces of both modes.
 
 use crate::experiments::{Estimate, Progress, estimate, set_parameter, trace_figure};
@@ -24,6 +24,11 @@ pub const HEADER: &str = "config,seed,robots,done,time_s,distance_m,final_distan
 /// A surround succeeds when every robot is done and the polygon's sides are equal within
 /// this share of their mean (the §5.2 "evenly" of the integration tests).
 pub const EVEN: f64 = 0.10;
+
+/// A run also *surrounds the source* when, seen from the source, the largest angular gap
+/// between robots exceeds the smallest by at most this share of an even gap (2π/N): an
+/// equilateral triangle off to one side of the source is even but does not surround it.
+pub const AROUND: f64 = 0.5;
 
 const MODES: [(&str, &str, &str); 2] = [
     (
@@ -79,6 +84,7 @@ struct PointSummary {
     config: String,
     runs: usize,
     successes: usize,
+    surrounding: usize,
     time_s: Estimate,
     distance_m: Estimate,
     final_distance_m: Estimate,
@@ -109,14 +115,18 @@ fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
             })
             .collect()
     };
-    let (robots, done, spread) = (col(2)?, col(3)?, col(7)?);
+    let (robots, done, spread, angles) = (col(2)?, col(3)?, col(7)?, col(8)?);
     let successes = (0..rows.len())
         .filter(|&k| done[k] == robots[k] && spread[k] <= EVEN)
+        .count();
+    let surrounding = (0..rows.len())
+        .filter(|&k| done[k] == robots[k] && spread[k] <= EVEN && angles[k] <= AROUND)
         .count();
     Ok(PointSummary {
         config: config.to_string(),
         runs: rows.len(),
         successes,
+        surrounding,
         time_s: estimate(&col(4)?)?,
         distance_m: estimate(&col(5)?)?,
         final_distance_m: estimate(&col(6)?)?,
@@ -214,9 +224,11 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
         .with_context(|| format!("{}: cannot write", json.display()))?;
     for s in &summaries {
         println!(
-            "{:<44} {:>2}/{} even  time {:6.2} s [{:.2}, {:.2}]  final {:.3} m  sides ±{:.3}",
+            "{:<44} {:>2}/{} even {:>2}/{} around  time {:6.2} s [{:.2}, {:.2}]  final {:.3} m  sides ±{:.3}",
             s.config,
             s.successes,
+            s.runs,
+            s.surrounding,
             s.runs,
             s.time_s.mean,
             s.time_s.ci90_low,

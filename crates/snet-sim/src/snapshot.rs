@@ -168,6 +168,7 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
                 });
             }
         }
+        let origins: std::collections::BTreeSet<u32> = cliques.iter().map(|c| c.origin).collect();
         let arrival: std::collections::BTreeMap<_, _> = sim
             .snet
             .eikonal()
@@ -183,7 +184,7 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
                 pattern: None,
                 arrival: arrival.get(id).copied(),
                 clique: clique_of.get(id).copied(),
-                origin: cliques.iter().any(|c| c.origin == id.0),
+                origin: origins.contains(&id.0),
             })
             .collect();
     } else if let Some(f) = sim.snet.formation() {
