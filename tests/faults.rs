@@ -1,4 +1,4 @@
-//! Faults on every channel: under message loss 0–50 % and bit error rates up to 10⁻³ each
+//! Faults on every channel (formation, service, robot-to-robot, Eikonal): under message loss 0–50 % and bit error rates up to 10⁻³ each
 //! behaviour succeeds or ends with a named outcome, nothing panics, and on every channel each
 //! attempted reception is delivered, lost or corrupted.
 
@@ -26,13 +26,14 @@ fn balanced(c: &RadioCounters, what: &str) {
 }
 
 /// The loss × BER grid (4 × 3) over `seeds`, for the S-Net and on-board scenarios of §5.1
-/// and §5.2: outcome counts per cell, robot by robot.
+/// and §5.2 and the constrained path round a wall: outcome counts per cell, robot by robot.
 fn sweep(seeds: u64) -> BTreeMap<(String, String, String), BTreeMap<Outcome, u32>> {
     let mut table = BTreeMap::new();
     for file in [
         "thesis-5.1-snet.toml",
         "thesis-5.2-snet.toml",
         "thesis-5.2-onboard.toml",
+        "path-wall.toml",
     ] {
         let base = load(file);
         for loss in [0.0, 0.1, 0.3, 0.5] {
@@ -56,6 +57,9 @@ fn sweep(seeds: u64) -> BTreeMap<(String, String, String), BTreeMap<Outcome, u32
                     if let Some(n) = sim.crew() {
                         balanced(&n.totals(), &format!("{what} crew"));
                     }
+                    if let Some(e) = sim.eikonal() {
+                        balanced(&e.radio().totals(), &format!("{what} eikonal"));
+                    }
                     if let Some(f) = sim.formation() {
                         balanced(&f.radio().totals(), &format!("{what} formation"));
                     }
@@ -77,7 +81,12 @@ fn every_behaviour_ends_with_a_named_outcome_under_loss_and_bit_errors() {
         eprintln!("{name} loss {loss} ber {ber}: {}", row.join(", "));
     }
     // On a clean radio the S-Net robots reach their goals.
-    for name in ["thesis-5.1-snet", "thesis-5.2-snet", "thesis-5.2-onboard"] {
+    for name in [
+        "thesis-5.1-snet",
+        "thesis-5.2-snet",
+        "thesis-5.2-onboard",
+        "path-wall",
+    ] {
         let clean = &table[&(name.to_string(), "0".to_string(), "0e0".to_string())];
         assert!(
             clean.get(&Outcome::Done).copied().unwrap_or(0) >= 1,

@@ -330,6 +330,12 @@ impl Simulation {
         self.snet.service()
     }
 
+    /// The distributed Eikonal of a constrained-path run.
+    #[must_use]
+    pub fn eikonal(&self) -> Option<&crate::eikonal_net::EikonalNet> {
+        self.snet.eikonal()
+    }
+
     /// The robot-to-robot channel, when a behaviour uses it.
     #[must_use]
     pub fn crew(&self) -> Option<&CrewNet> {

@@ -137,12 +137,13 @@ pub struct SNetHop {
     step: f64,
     /// Exploration legs driven.
     explored: u32,
-    /// The Go phase's goal being tracked, the closest the robot came to it, and when.
+    /// The motion being tracked (a goal, or a leg's start), its best progress, and when.
     progress: Option<(Point, f64, f64)>,
 }
 
 /// A robot in the Go phase that came no closer to its goal by [`PROGRESS`] for this long is
-/// blocked (by another robot or an obstacle) and checks its arrival where it is, s.
+/// blocked (by another robot or an obstacle) and checks its arrival where it is; a blocked
+/// leg ends where it is, s.
 pub const STALL: f64 = 1.0;
 
 /// The progress that counts in the Go phase, m.
@@ -221,6 +222,19 @@ impl SNetHop {
         self.silent = 0;
         Phase::ExploreTurn {
             heading: obs.heading() + std::f64::consts::FRAC_PI_2,
+        }
+    }
+
+    /// Whether the motion keyed by `key` has been stalled for [`STALL`]: `metric` (smaller is
+    /// better: the distance to a goal, or minus the distance covered) improved by less than
+    /// [`PROGRESS`] since then.
+    fn stalled(&mut self, key: Point, metric: f64, time: f64) -> bool {
+        match self.progress {
+            Some((k, best, since)) if k == key && metric > best - PROGRESS => time - since >= STALL,
+            _ => {
+                self.progress = Some((key, metric, time));
+                false
+            }
         }
     }
 
@@ -361,14 +375,19 @@ impl Behaviour for SNetHop {
                     return drive();
                 }
                 Phase::Explore { from, length } => {
-                    if (odo - from).norm() < length {
+                    let covered = (odo - from).norm();
+                    if covered < length && !self.stalled(from, -covered, obs.time) {
                         return drive();
                     }
                     self.phase = Phase::Start;
                     return stop(false);
                 }
                 Phase::Leg1 { f, fix } => {
-                    if (odo - fix.1).norm() < LEG {
+                    // A leg blocked by a wall or a robot ends where it is; a leg too short
+                    // for the fixes makes the localisation fail and the hop start again,
+                    // a quarter turn further round.
+                    let covered = (odo - fix.1).norm();
+                    if covered < LEG && !self.stalled(fix.1, -covered, obs.time) {
                         return drive();
                     }
                     self.phase = Phase::Fix2 { f, fix };
@@ -399,7 +418,8 @@ impl Behaviour for SNetHop {
                     return drive();
                 }
                 Phase::Leg2 { f, fixes, from } => {
-                    if (odo - from).norm() < LEG {
+                    let covered = (odo - from).norm();
+                    if covered < LEG && !self.stalled(from, -covered, obs.time) {
                         return drive();
                     }
                     self.phase = Phase::Fix3 { f, fixes };
@@ -471,15 +491,7 @@ impl Behaviour for SNetHop {
                         tolerance: 0.05,
                     };
                     let d = go.decide(obs, &mut crate::behaviour::NoSenses);
-                    let dist = (at - odo).norm();
-                    let (best, since) = match self.progress {
-                        Some((p, best, since)) if p == at && dist > best - PROGRESS => {
-                            (best, since)
-                        }
-                        _ => (dist, obs.time),
-                    };
-                    self.progress = Some((at, best, since));
-                    let stalled = obs.time - since >= STALL;
+                    let stalled = self.stalled(at, (at - odo).norm(), obs.time);
                     if !d.done && !stalled {
                         return d;
                     }
