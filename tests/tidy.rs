@@ -397,6 +397,37 @@ fn snet_sim_opens_no_file_and_prints_nothing() {
     assert!(bad.is_empty(), "snet-sim library code uses {bad:#?}");
 }
 
+/// Every random draw of snet-sim comes from a per-agent stream of `crates/snet-sim/src/rng.rs`:
+/// no other file seeds a generator or asks the OS or a thread for randomness.
+#[test]
+fn snet_sim_draws_only_from_its_agent_streams() {
+    let mut bad = Vec::new();
+    for (p, code) in library_code_under("crates/snet-sim/src") {
+        let is_rng = p.ends_with("crates/snet-sim/src/rng.rs");
+        for f in [
+            "thread_rng",
+            "rand::rng(",
+            "OsRng",
+            "from_os_rng",
+            "from_entropy",
+            "getrandom",
+        ] {
+            if code.contains(f) {
+                bad.push(format!("{}: {f}", p.display()));
+            }
+        }
+        for f in ["seed_from_u64", "from_seed"] {
+            if !is_rng && code.contains(f) {
+                bad.push(format!("{}: {f}", p.display()));
+            }
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "randomness outside the agent streams: {bad:#?}"
+    );
+}
+
 /// Library crates return typed errors (`thiserror`); only the CLI uses `anyhow`.
 #[test]
 fn only_the_cli_uses_anyhow() {
