@@ -18,22 +18,26 @@ fn load(name: &str) -> Scenario {
     Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Runs `s` and returns the robot's metrics and the chain of s-elements it went to (its
-/// planned goal points, from the snapshots), the start first.
-fn follow(s: &Scenario) -> (snet_sim::metrics::RobotMetrics, Vec<Point>) {
+/// Runs `s` and returns the robot's metrics, the chain of s-elements it went to (its planned
+/// goal points, from the snapshots; the start first) and its true trail.
+fn follow(s: &Scenario) -> (snet_sim::metrics::RobotMetrics, Vec<Point>, Vec<Point>) {
     let mut sim = Simulation::new(s).unwrap_or_else(|e| panic!("{e}"));
     let start = s.robots[0].start;
     let mut chain = vec![Point::new(start[0], start[1])];
+    let mut trail = Vec::new();
     while !sim.over() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
-        if let Some(p) = sim.snapshot().robots[0].planned.first() {
+        let snap = sim.snapshot();
+        let r = &snap.robots[0];
+        trail.push(Point::new(r.trail_point[0], r.trail_point[1]));
+        if let Some(p) = r.planned.first() {
             let p = Point::new(p[0], p[1]);
             if chain.last() != Some(&p) {
                 chain.push(p);
             }
         }
     }
-    (sim.robot_metrics()[0], chain)
+    (sim.robot_metrics()[0], chain, trail)
 }
 
 fn length(points: &[Point]) -> f64 {
@@ -96,19 +100,19 @@ fn the_radio_network_equals_the_core_driver() {
     );
 }
 
-/// Around a wall: the robot reaches the target; the S-Net's path (the s-elements it went to)
-/// against the grid fast-marching path of the disc robot's map.
+/// Around a wall, seeds 1–5 (the stochastic part is the s-element layout): the robot reaches
+/// the target, and the S-Net's path (start, the s-elements it went to, the target) against the
+/// grid fast-marching path of the disc robot's map. Each seed's ratio is printed; the test
+/// holds the median of those that arrived to the 5 % and each one to 20 %.
 #[test]
 fn a_robot_goes_around_a_wall_down_the_arrival_time() {
-    let s = load("path-wall.toml");
-    let (m, chain) = follow(&s);
-    assert!(m.finished && m.final_distance <= 0.5, "{m:?}");
+    let base = load("path-wall.toml");
     let target = Point::new(6.0, 0.0);
-    let mut path = chain.clone();
-    path.push(target);
-    let start = chain[0];
-    let disc = grid_reference(&s, start, target, 1.0, 0.1, 0.05).unwrap_or_else(|e| panic!("{e}"));
-    let point = grid_reference(&s, start, target, 1.0, 0.0, 0.05).unwrap_or_else(|e| panic!("{e}"));
+    let start = Point::new(base.robots[0].start[0], base.robots[0].start[1]);
+    let disc =
+        grid_reference(&base, start, target, 1.0, 0.1, 0.05).unwrap_or_else(|e| panic!("{e}"));
+    let point =
+        grid_reference(&base, start, target, 1.0, 0.0, 0.05).unwrap_or_else(|e| panic!("{e}"));
     // The point robot's geodesic touches the wall's top corner (3, 1.5): two straight legs.
     let corner = 2.0 * (3.0f64.powi(2) + 1.5f64.powi(2)).sqrt();
     assert!(
@@ -116,25 +120,46 @@ fn a_robot_goes_around_a_wall_down_the_arrival_time() {
         "{}",
         point.length
     );
-    let ratio = length(&path) / disc.length;
-    eprintln!(
-        "wall: S-Net path {:.3} m over {} s-elements, grid (disc) {:.3} m, point {:.3} m, ratio {ratio:.3}; robot drove {:.3} m in {:.2} s, {} contacts",
-        length(&path),
-        chain.len() - 1,
-        disc.length,
-        point.length,
-        m.distance,
-        m.time,
-        m.collisions
-    );
-    // It passes above the wall (a leg between two s-elements of one clique may graze the
-    // corner: the robot slides along it, a contact the metrics count).
-    assert!(
-        path.iter().any(|p| p.y > 1.5 && (p.x - 3.0).abs() < 0.6),
-        "{path:?}"
-    );
-    // Measured 1.064 (seed 1): the goal of 1.05 is not met; this bounds regressions.
-    assert!(ratio <= 1.10, "{ratio}");
+    let mut ratios = Vec::new();
+    for seed in 1..=5 {
+        let mut s = base.clone();
+        s.seed = seed;
+        let (m, chain, trail) = follow(&s);
+        let mut path = chain.clone();
+        path.push(target);
+        let ratio = length(&path) / disc.length;
+        eprintln!(
+            "wall seed {seed}: {} at {:.2} m from the target; S-Net path {:.3} m over {} s-elements, grid (disc) {:.3} m, point {:.3} m, ratio {ratio:.3}; robot drove {:.3} m in {:.2} s, {} contacts",
+            m.outcome.name(),
+            m.final_distance,
+            length(&path),
+            chain.len() - 1,
+            disc.length,
+            point.length,
+            m.distance,
+            m.time,
+            m.collisions
+        );
+        if m.finished && m.final_distance <= 0.5 {
+            // The robot passed over the wall's top (a leg between two s-elements of one
+            // clique may cut the corner: the robot slides along the wall, a contact the
+            // metrics count) and never entered it.
+            assert!(
+                trail.iter().any(|p| p.y > 1.5 && (p.x - 3.0).abs() <= 0.25),
+                "seed {seed}"
+            );
+            let terrain = Terrain::of(&s);
+            assert!(trail.iter().all(|p| !terrain.blocked(*p)), "seed {seed}");
+            assert!(ratio <= 1.20, "seed {seed}: {ratio}");
+            ratios.push(ratio);
+        }
+    }
+    assert!(ratios.len() >= 4, "{ratios:?}");
+    ratios.sort_by(f64::total_cmp);
+    let n = ratios.len();
+    let median = 0.5 * (ratios[(n - 1) / 2] + ratios[n / 2]);
+    eprintln!("wall: median ratio {median:.3} over {n} arrivals");
+    assert!(median <= 1.05, "{ratios:?}");
 }
 
 /// With mud on the straight line and a road beside it, the S-Net's path takes the road, and
@@ -142,7 +167,7 @@ fn a_robot_goes_around_a_wall_down_the_arrival_time() {
 #[test]
 fn a_faster_road_is_taken_when_it_is_quicker() {
     let s = load("path-road.toml");
-    let (m, chain) = follow(&s);
+    let (m, chain, _) = follow(&s);
     assert!(m.finished && m.final_distance <= 0.5, "{m:?}");
     let target = Point::new(6.0, 0.0);
     let mut path = chain.clone();
