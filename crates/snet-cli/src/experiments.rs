@@ -201,71 +201,6 @@ fn summarise(csv: &Path, configs: &[String], seeds: u64) -> Result<Vec<ConfigSum
     Ok(summaries)
 }
 
-/// The parameters `snet sweep` can vary, and how each is set on a scenario.
-pub const SWEEP_PARAMETERS: [&str; 5] = [
-    "selements.count",
-    "selements.broadcast_range",
-    "selements.noise_variance",
-    "radio.loss",
-    "robots.max_speed",
-];
-
-pub(crate) fn set_parameter(s: &mut Scenario, file: &Path, param: &str, value: f64) -> Result<()> {
-    let need_selements = || {
-        anyhow::anyhow!(
-            "{}: --param {param}: the scenario has no [selements] section",
-            file.display()
-        )
-    };
-    match param {
-        "selements.count" => {
-            anyhow::ensure!(
-                value >= 1.0 && value.fract() == 0.0,
-                "--values: {value} is no s-element count"
-            );
-            let e = s.selements.as_mut().ok_or_else(need_selements)?;
-            e.count = Some(value as u32);
-            e.positions = None;
-        }
-        "selements.broadcast_range" => {
-            s.selements
-                .as_mut()
-                .ok_or_else(need_selements)?
-                .broadcast_range = value;
-            s.radio.range = value;
-        }
-        "selements.noise_variance" => {
-            s.selements
-                .as_mut()
-                .ok_or_else(need_selements)?
-                .noise_variance = value;
-        }
-        "radio.loss" => s.radio.loss = value,
-        "robots.max_speed" => {
-            for r in &mut s.robots {
-                r.max_speed = value;
-            }
-        }
-        other => anyhow::bail!(
-            "--param: unknown parameter {other:?} (known: {})",
-            SWEEP_PARAMETERS.join(", ")
-        ),
-    }
-    // The changed scenario must still be valid (e.g. a loss above 1).
-    let issues = s.validate();
-    anyhow::ensure!(
-        issues.is_empty(),
-        "{} with {param} = {value}: {}",
-        file.display(),
-        issues
-            .iter()
-            .map(|i| format!("{}: {}", i.field, i.reason))
-            .collect::<Vec<_>>()
-            .join("; ")
-    );
-    Ok(())
-}
-
 /// Progress of a batch of runs on stderr: a bar with the run under way and the time left when
 /// stderr is a terminal, one `[k/total] run` line per run otherwise (logs, CI).
 pub(crate) struct Progress {
@@ -359,67 +294,6 @@ fn print_summaries(summaries: &[ConfigSummary]) {
             s.final_distance_m.mean
         );
     }
-}
-
-/// Picks one measure of a summary.
-type Measure = fn(&ConfigSummary) -> &Estimate;
-
-/// `snet sweep`: the scenario at `path` with `param` set to each of `values`, seeds
-/// `1..=seeds` each; rows, a summary per value and three figures (time, distance, final
-/// distance against the value, means with 90 % intervals).
-pub fn sweep(path: &Path, param: &str, values: &[f64], seeds: u64, out: &Path) -> Result<()> {
-    anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
-    anyhow::ensure!(!values.is_empty(), "--values: give at least one value");
-    let base = load(path)?;
-    // Check every value before the first run.
-    let mut scenarios = Vec::new();
-    for &v in values {
-        let mut s = base.clone();
-        set_parameter(&mut s, path, param, v)?;
-        scenarios.push((format!("{param}={v}"), s));
-    }
-    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
-    let stem = format!("{}-sweep-{param}", base.name);
-    let csv = out.join(format!("{stem}.csv"));
-    let (done, mut f) = rows::open_resumable(&csv)?;
-    run_missing(&scenarios, seeds, &done, &mut f, &csv)?;
-    let names: Vec<String> = scenarios.iter().map(|(c, _)| c.clone()).collect();
-    let summaries = summarise(&csv, &names, seeds)?;
-    let json = out.join(format!("{stem}-summary.json"));
-    let body = serde_json::to_string_pretty(&summaries)?;
-    std::fs::write(&json, body + "\n")
-        .with_context(|| format!("{}: cannot write", json.display()))?;
-    let figures: [(&str, &str, Measure); 3] = [
-        ("time", "s", |s| &s.time_s),
-        ("distance", "m", |s| &s.distance_m),
-        ("final-distance", "m", |s| &s.final_distance_m),
-    ];
-    for (what, unit, pick) in figures {
-        let points: Vec<crate::svg::Point> = values
-            .iter()
-            .zip(&summaries)
-            .map(|(&x, s)| crate::svg::Point {
-                x,
-                mean: pick(s).mean,
-                low: pick(s).ci90_low,
-                high: pick(s).ci90_high,
-            })
-            .collect();
-        let svg = crate::svg::line(
-            &format!(
-                "{}: {what} vs {param}, mean and 90 % interval over {seeds} seeds",
-                base.name
-            ),
-            param,
-            unit,
-            &points,
-        );
-        let p = out.join(format!("{stem}-{what}.svg"));
-        std::fs::write(&p, svg).with_context(|| format!("{}: cannot write", p.display()))?;
-    }
-    print_summaries(&summaries);
-    eprintln!("wrote {}, {} and 3 figures", csv.display(), json.display());
-    Ok(())
 }
 
 /// `snet reproduce`: §5.1 both ways, clean and with noise variance 10, then §5.2

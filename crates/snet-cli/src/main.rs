@@ -2,9 +2,10 @@
 //!
 //! - `snet run <scenario.toml> [--seeds A..B] [--out DIR]`: runs a scenario for each seed and
 //!   writes one row per robot and seed to `DIR/<name>.csv` (and prints it).
-//! - `snet sweep <scenario.toml> --param P --values a,b,c [--seeds N] [--out DIR]`: one
-//!   parameter over values, seeds `1..=N` each (thesis figures 5.3–5.15 are such sweeps): rows,
-//!   a summary per value and SVG line charts of time, distance and final distance; resumable.
+//! - `snet sweep <scenario.toml> --vary PATH=a,b,c [--vary …] [--seeds N] [--jobs N]
+//!   [--shard K/N] [--out DIR]`: a factorial campaign over any numeric fields ([`campaign`]):
+//!   `runs.csv`, `summary.csv`, `design.json`; parallel, resumable, shardable.
+//! - `snet merge DIR… --out DIR`: joins the shards of one sweep.
 //! - `snet reproduce [--seeds N] [--out DIR]`: the thesis experiments this build can run (§5.1
 //!   both ways, without and with noise variance 10), over seeds `1..=N`; per-run rows in
 //!   `DIR/thesis-5.1.csv`, means with 90 % Student-t intervals in `DIR/thesis-5.1-summary.json`,
@@ -16,6 +17,7 @@
 //!
 //! Errors name the file, the field and the reason; the exit status is 1 on any error.
 
+mod campaign;
 mod experiments;
 mod rows;
 mod svg;
@@ -50,22 +52,38 @@ enum Command {
         #[arg(long, default_value = "snet-out")]
         out: PathBuf,
     },
-    /// Sweep one parameter of a scenario over values, several seeds each.
+    /// A factorial campaign: every combination of the varied fields, several replications
+    /// each, on all cores; rows, per-cell summaries and the design in --out (resumable).
     Sweep {
         /// The scenario (TOML, schema version 1).
         scenario: PathBuf,
-        /// The parameter: selements.count, selements.broadcast_range (also the radio range),
-        /// selements.noise_variance, radio.loss or robots.max_speed.
-        #[arg(long)]
-        param: String,
-        /// Comma-separated values.
-        #[arg(long)]
-        values: String,
-        /// Seeds 1..=N per value.
+        /// A factor: `PATH=a,b,c` or `PATH=START:STOP:STEP`, PATH any numeric scenario field
+        /// by its TOML path (`radio.bandwidth`, `robots[0].max_speed`, `robots[*].max_speed`).
+        /// Repeat for the full factorial.
+        #[arg(long, required = true)]
+        vary: Vec<String>,
+        /// Replications per cell (seeds derive from the master seed and the replication).
         #[arg(long, default_value_t = 10)]
         seeds: u64,
+        /// Master seed (default: the scenario's seed).
+        #[arg(long)]
+        master_seed: Option<u64>,
+        /// Threads running simulations (the files do not depend on it).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Run only shard K of N (`K/N`), for job arrays; join them with `snet merge`.
+        #[arg(long)]
+        shard: Option<String>,
         /// Output folder.
         #[arg(long, default_value = "snet-out")]
+        out: PathBuf,
+    },
+    /// Join the shard folders of one sweep into the files one machine would have written.
+    Merge {
+        /// The shard folders.
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
         out: PathBuf,
     },
     /// List the robot behaviours this build knows, with their parameters (units, defaults,
@@ -100,19 +118,6 @@ fn parse_seeds(text: &str) -> Result<Vec<u64>> {
     }
 }
 
-fn parse_values(text: &str) -> Result<Vec<f64>> {
-    text.split(',')
-        .map(|v| {
-            let x: f64 = v
-                .trim()
-                .parse()
-                .with_context(|| format!("--values: {v:?} is not a number"))?;
-            anyhow::ensure!(x.is_finite(), "--values: {v:?} is not finite");
-            Ok(x)
-        })
-        .collect()
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -127,12 +132,29 @@ fn main() -> ExitCode {
             .and_then(|seeds| experiments::run_file(&scenario, seeds, &out)),
         Command::Sweep {
             scenario,
-            param,
-            values,
+            vary,
             seeds,
+            master_seed,
+            jobs,
+            shard,
             out,
-        } => parse_values(&values)
-            .and_then(|values| experiments::sweep(&scenario, &param, &values, seeds, &out)),
+        } => (|| {
+            let factors = vary
+                .iter()
+                .map(|v| campaign::parse_factor(v))
+                .collect::<Result<Vec<_>>>()?;
+            let shard = shard.as_deref().map(campaign::parse_shard).transpose()?;
+            campaign::sweep(&campaign::SweepArgs {
+                scenario,
+                factors,
+                seeds,
+                master_seed,
+                jobs,
+                shard,
+                out,
+            })
+        })(),
+        Command::Merge { dirs, out } => campaign::merge(&dirs, &out),
         Command::Reproduce { seeds, out } => experiments::reproduce(seeds, &out),
         Command::Behaviours => {
             print!(

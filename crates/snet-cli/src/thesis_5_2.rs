@@ -10,7 +10,7 @@
 //! those also surround the source ([`AROUND`]), and means with 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
 //! final distance, and seed 1's traces of both modes.
 
-use crate::experiments::{Estimate, Progress, estimate, set_parameter, trace_figure};
+use crate::experiments::{Estimate, Progress, estimate, trace_figure};
 use crate::rows;
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -145,8 +145,9 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
         let base = Scenario::from_toml(file, text)?;
         for (param, values) in SWEEPS {
             for &v in values {
-                let mut s = base.clone();
-                set_parameter(&mut s, Path::new(file), param, v)?;
+                let s = base
+                    .with_number(param, v, &snet_sim::registry::Registry::builtin())
+                    .map_err(|i| anyhow::anyhow!("{file}: {}: {}", i.field, i.reason))?;
                 points.push((mode, param, v, format!("5.2-{mode}-{param}={v}"), s));
             }
         }

@@ -169,62 +169,151 @@ fn run_writes_one_row_per_robot_and_seed() {
     assert_eq!(String::from_utf8_lossy(&out.stdout), csv);
 }
 
+fn sweep_cmd(scenario: &PathBuf, out: &PathBuf, extra: &[&str]) -> Command {
+    let mut c = snet();
+    c.arg("sweep").arg(scenario).args([
+        "--vary",
+        "robots[0].max_speed=0.5,1",
+        "--vary",
+        "selements.noise_variance=0:10:10",
+        "--seeds",
+        "3",
+    ]);
+    c.args(extra).arg("--out").arg(out);
+    c
+}
+
+/// A factorial sweep over two paths: the same bytes with 1 and 2 threads, two shards merged
+/// give the single run's bytes, a cut journal resumes to the same bytes, bad factors are named.
 #[test]
-fn sweep_writes_rows_summary_and_figures_and_names_bad_parameters() {
-    let (a, b) = (scratch("sweep-a"), scratch("sweep-b"));
+fn sweeps_are_factorial_parallel_shardable_and_resumable() {
     let scenario =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-snet.toml");
-    for dir in [&a, &b] {
-        succeed(
-            snet()
-                .arg("sweep")
-                .arg(&scenario)
-                .args([
-                    "--param",
-                    "selements.count",
-                    "--values",
-                    "100,300",
-                    "--seeds",
-                    "2",
-                    "--out",
-                ])
-                .arg(dir),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-onboard.toml");
+    let dirs: Vec<PathBuf> = ["j1", "j2", "s1", "s2", "merged", "cut"]
+        .iter()
+        .map(|n| scratch(&format!("sweep-{n}")))
+        .collect();
+    succeed(&mut sweep_cmd(&scenario, &dirs[0], &["--jobs", "1"]));
+    succeed(&mut sweep_cmd(&scenario, &dirs[1], &["--jobs", "2"]));
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    for f in ["runs.csv", "summary.csv", "design.json"] {
+        assert_eq!(
+            read(dirs[0].join(f)),
+            read(dirs[1].join(f)),
+            "{f}: jobs 1 vs 2"
         );
     }
-    let stem = "thesis-5.1-snet-sweep-selements.count";
-    for suffix in [
-        ".csv",
-        "-summary.json",
-        "-time.svg",
-        "-distance.svg",
-        "-final-distance.svg",
-    ] {
-        let read = |d: &PathBuf| {
-            std::fs::read(d.join(format!("{stem}{suffix}")))
-                .unwrap_or_else(|e| panic!("{suffix}: {e}"))
-        };
-        assert_eq!(read(&a), read(&b), "{suffix} differs between runs");
+    let runs = String::from_utf8(read(dirs[0].join("runs.csv"))).unwrap_or_default();
+    let lines: Vec<&str> = runs.lines().collect();
+    assert_eq!(lines.len(), 1 + 2 * 2 * 3, "{runs}");
+    assert!(
+        lines[0].starts_with(
+            "run,cell,replication,seed,robots[0].max_speed,selements.noise_variance,robots,done,"
+        ),
+        "{}",
+        lines[0]
+    );
+    // Cell 1 = (0.5, 10): run 3 is its first replication, with replication 0's seed.
+    let cols = |l: &str| l.split(',').map(str::to_string).collect::<Vec<_>>();
+    let (r0, r3) = (cols(lines[1]), cols(lines[4]));
+    assert_eq!(
+        (r3[0].as_str(), r3[1].as_str(), r3[2].as_str()),
+        ("3", "1", "0")
+    );
+    assert_eq!(r0[3], r3[3], "common random numbers");
+    assert_eq!((r3[4].as_str(), r3[5].as_str()), ("0.5", "10"));
+    let summary = String::from_utf8(read(dirs[0].join("summary.csv"))).unwrap_or_default();
+    assert_eq!(summary.lines().count(), 1 + 4, "{summary}");
+    assert!(
+        summary
+            .lines()
+            .next()
+            .is_some_and(|h| h.contains(",n,robots_mean,"))
+    );
+    // Shards 1/2 and 2/2, merged.
+    succeed(&mut sweep_cmd(&scenario, &dirs[2], &["--shard", "1/2"]));
+    succeed(&mut sweep_cmd(
+        &scenario,
+        &dirs[3],
+        &["--shard", "2/2", "--jobs", "2"],
+    ));
+    succeed(
+        snet()
+            .arg("merge")
+            .arg(&dirs[2])
+            .arg(&dirs[3])
+            .arg("--out")
+            .arg(&dirs[4]),
+    );
+    for f in ["runs.csv", "summary.csv", "design.json"] {
+        assert_eq!(
+            read(dirs[0].join(f)),
+            read(dirs[4].join(f)),
+            "{f}: merged shards"
+        );
     }
-    let csv =
-        std::fs::read_to_string(a.join(format!("{stem}.csv"))).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
-    assert!(csv.contains("\nselements.count=300,2,0,"), "{csv}");
-    for (param, values, message) in [
-        ("foo", "1", "unknown parameter \"foo\""),
-        ("radio.loss", "0.5,2", "radio.loss: 2 is not a probability"),
-        ("selements.count", "1.5", "1.5 is no s-element count"),
-        ("radio.loss", "x", "--values: \"x\" is not a number"),
+    // One shard alone is not the whole design; another design is refused.
+    let out = output(snet().arg("merge").arg(&dirs[2]).arg("--out").arg(&dirs[4]));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("runs are in no shard"));
+    let other = scratch("sweep-other");
+    succeed(
+        snet()
+            .arg("sweep")
+            .arg(&scenario)
+            .args(["--vary", "radio.range=1,2", "--seeds", "1", "--out"])
+            .arg(&other),
+    );
+    let out = output(
+        snet()
+            .arg("merge")
+            .arg(&dirs[2])
+            .arg(&other)
+            .arg("--out")
+            .arg(&dirs[4]),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("another design"));
+    // Interrupted: a journal with the header, five runs and half a line; the rerun ends with
+    // the same bytes and runs only the seven missing runs.
+    std::fs::create_dir_all(&dirs[5]).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::copy(dirs[0].join("design.json"), dirs[5].join("design.json"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let cut = format!("{}\n{}", lines[..6].join("\n"), &lines[6][..12]);
+    std::fs::write(dirs[5].join("runs.journal.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
+    let out = succeed(&mut sweep_cmd(&scenario, &dirs[5], &["--jobs", "2"]));
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(log.matches("] run ").count(), 7, "{log}");
+    assert_eq!(
+        read(dirs[0].join("runs.csv")),
+        read(dirs[5].join("runs.csv"))
+    );
+    assert!(!dirs[5].join("runs.journal.csv").exists());
+    // Bad factors: named before any run.
+    for (vary, message) in [
+        ("radio.bandwith=1", "radio.bandwith: no field \"bandwith\""),
+        (
+            "radio.loss=0.5,2",
+            "radio.loss: 2 makes the scenario invalid: radio.loss",
+        ),
+        ("selements.count=1.5", "not a whole number"),
+        ("radio.loss=x", "\"x\" is not a number"),
+        ("robots[3].max_speed=1", "index 3 is out of range"),
     ] {
+        let dir = scratch("sweep-bad");
         let out = output(
             snet()
                 .arg("sweep")
                 .arg(&scenario)
-                .args(["--param", param, "--values", values, "--out"])
-                .arg(&a),
+                .args(["--vary", vary, "--out"])
+                .arg(&dir),
         );
         assert_eq!(out.status.code(), Some(1));
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(message), "{param} {values}: {err}");
+        assert!(err.contains(message), "{vary}: {err}");
+        assert!(!dir.join("runs.csv").exists());
+    }
+    for d in dirs.iter().chain([&other]) {
+        let _ = std::fs::remove_dir_all(d);
     }
 }
 

@@ -57,9 +57,11 @@
 //! bandwidth = 9600.0    # bit/s
 //! ```
 
+mod fields;
 mod schema;
 mod validate;
 
+pub use fields::COUPLED;
 pub use schema::{
     EnergySpec, HomeSpec, Obstacle, PathSpec, RadioSpec, RandomObstacles, RobotSpec, Scenario,
     SelementSpec, SourceSpec, SpeedRegion, WorldSpec,

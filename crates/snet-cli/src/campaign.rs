@@ -1,0 +1,720 @@
+//! `snet sweep` and `snet merge`: factorial campaigns over any numeric scenario field.
+//!
+//! A design is the base scenario (its hash), the snet version, the factors (`--vary PATH=…`,
+//! each a TOML path of [`Scenario::with_number`] and its values), the replications and the
+//! master seed. Cells are the full factorial, the first factor varying slowest; run `r` of
+//! cell `c` has id `c·R + r` and seed [`run_seed`]`(master, r)`: every cell sees the same
+//! random streams at a replication (common random numbers). Every cell is built and validated
+//! before the first run.
+//!
+//! Files in the output folder: `design.json`; `runs.csv`, one row per run sorted by run id
+//! (key, the cell's values under their paths, the run's metrics, one serde row type
+//! [`RunResult`] for writing and reading by column name); `summary.csv`, per cell n, mean,
+//! variance and the 90 % Student-t interval of every metric. While a sweep runs, finished runs
+//! are appended to `runs.journal.csv` and flushed; an interrupted sweep resumes from it. Runs
+//! go to a rayon pool of `--jobs` threads; the files do not depend on the thread count.
+//! `--shard K/N` runs the runs whose id is `K − 1` modulo `N`; `snet merge` joins the shards
+//! of one design into the bytes one machine writes.
+
+use crate::experiments::Progress;
+use anyhow::{Context, Result, bail, ensure};
+use serde::{Deserialize, Serialize};
+use snet_sim::registry::Registry;
+use snet_sim::scenario::Scenario;
+use snet_sim::sim::Simulation;
+use std::collections::BTreeMap;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One factor: a scenario path and its values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Factor {
+    /// The TOML path.
+    pub path: String,
+    /// Its values, in order.
+    pub values: Vec<f64>,
+}
+
+/// Parses `PATH=a,b,c` or `PATH=START:STOP:STEP` (STOP included when it falls on the grid).
+pub fn parse_factor(text: &str) -> Result<Factor> {
+    let (path, spec) = text
+        .split_once('=')
+        .with_context(|| format!("--vary {text:?}: write PATH=a,b,c or PATH=START:STOP:STEP"))?;
+    let num = |s: &str| -> Result<f64> {
+        let x: f64 = s
+            .trim()
+            .parse()
+            .with_context(|| format!("--vary {text:?}: {s:?} is not a number"))?;
+        ensure!(x.is_finite(), "--vary {text:?}: {s:?} is not finite");
+        Ok(x)
+    };
+    let values = if spec.contains(':') {
+        let parts: Vec<&str> = spec.split(':').collect();
+        let [a, b, step] = parts[..] else {
+            bail!("--vary {text:?}: a range is START:STOP:STEP");
+        };
+        let (a, b, step) = (num(a)?, num(b)?, num(step)?);
+        ensure!(step > 0.0, "--vary {text:?}: the step must be > 0");
+        ensure!(b >= a, "--vary {text:?}: STOP is below START");
+        let n = ((b - a) / step + 1e-9).floor() as u64;
+        ensure!(n < 100_000, "--vary {text:?}: {} values is too many", n + 1);
+        // Values as a + k·step, rounded to 12 significant digits so 0.1 steps print cleanly.
+        (0..=n)
+            .map(|k| {
+                let x = a + k as f64 * step;
+                format!("{x:.12e}").parse().unwrap_or(x)
+            })
+            .collect()
+    } else {
+        spec.split(',').map(num).collect::<Result<Vec<f64>>>()?
+    };
+    ensure!(!values.is_empty(), "--vary {text:?}: no values");
+    let path = path.trim().to_string();
+    ensure!(!path.is_empty(), "--vary {text:?}: no path");
+    Ok(Factor { path, values })
+}
+
+/// The seed of replication `r` under `master` (SplitMix64 of both): the same for every cell.
+#[must_use]
+pub fn run_seed(master: u64, r: u64) -> u64 {
+    let mut z = master ^ r.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// FNV-1a 64 of `bytes`, as 16 hex digits.
+fn fnv(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h = (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// What a campaign runs; equal designs make mergeable shards.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    /// The base scenario's name.
+    pub scenario: String,
+    /// FNV-1a 64 of its canonical TOML.
+    pub scenario_hash: String,
+    /// The snet version that ran it.
+    pub snet_version: String,
+    /// The master seed of the run seeds.
+    pub master_seed: u64,
+    /// Replications per cell.
+    pub replications: u64,
+    /// The factors, slowest first.
+    pub factors: Vec<Factor>,
+    /// Cells × replications.
+    pub runs: u64,
+}
+
+/// `design.json`: the design, and the shard this folder holds (none: all of it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct DesignFile {
+    design: Design,
+    shard: Option<(u64, u64)>,
+}
+
+impl Design {
+    fn cells(&self) -> u64 {
+        self.factors.iter().map(|f| f.values.len() as u64).product()
+    }
+
+    /// The values of cell `c`, one per factor.
+    fn cell_values(&self, c: u64) -> Vec<f64> {
+        let mut rest = c;
+        let mut out = vec![0.0; self.factors.len()];
+        for (k, f) in self.factors.iter().enumerate().rev() {
+            let n = f.values.len() as u64;
+            out[k] = f.values[(rest % n) as usize];
+            rest /= n;
+        }
+        out
+    }
+}
+
+/// A run's identity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct RunKey {
+    /// Run id: `cell · replications + replication`.
+    pub run: u64,
+    /// Cell index.
+    pub cell: u64,
+    /// Replication index.
+    pub replication: u64,
+    /// The run's seed.
+    pub seed: u64,
+}
+
+/// A run's metrics: the one row type `runs.csv` is written from and read into.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Robots in the run.
+    pub robots: u64,
+    /// Robots done ([`snet_sim::metrics::Outcome::Done`]).
+    pub done: u64,
+    /// Robots that succeeded (done within the success radius of a source).
+    pub successes: u64,
+    /// Robots still working at the time limit.
+    pub time_limit: u64,
+    /// Robots that gave up.
+    pub lost: u64,
+    /// Robots waiting for a radio that did not answer.
+    pub lost_contact: u64,
+    /// When the last robot finished (the time limit if one did not), s.
+    pub time_s: f64,
+    /// Mean time per robot, s.
+    pub mean_time_s: f64,
+    /// Mean distance travelled per robot, m.
+    pub distance_m: f64,
+    /// Mean final distance per robot, m.
+    pub final_distance_m: f64,
+    /// Contact onsets, all robots.
+    pub collisions: u64,
+    /// Radio messages, every channel.
+    pub messages: u64,
+    /// Radio bits, every channel.
+    pub bits: u64,
+    /// Motion and radio energy, J.
+    pub energy_j: f64,
+    /// The final polygon's side spread (runs of ≥ 3 robots).
+    pub side_spread: Option<f64>,
+    /// The angular spread seen from the source (runs of ≥ 3 robots).
+    pub angle_spread: Option<f64>,
+}
+
+impl RunResult {
+    /// The metrics `summary.csv` summarises, by column name.
+    fn measures(&self) -> [(&'static str, Option<f64>); 16] {
+        let f = |x: u64| Some(x as f64);
+        [
+            ("robots", f(self.robots)),
+            ("done", f(self.done)),
+            ("successes", f(self.successes)),
+            ("time_limit", f(self.time_limit)),
+            ("lost", f(self.lost)),
+            ("lost_contact", f(self.lost_contact)),
+            ("time_s", Some(self.time_s)),
+            ("mean_time_s", Some(self.mean_time_s)),
+            ("distance_m", Some(self.distance_m)),
+            ("final_distance_m", Some(self.final_distance_m)),
+            ("collisions", f(self.collisions)),
+            ("messages", f(self.messages)),
+            ("bits", f(self.bits)),
+            ("energy_j", Some(self.energy_j)),
+            ("side_spread", self.side_spread),
+            ("angle_spread", self.angle_spread),
+        ]
+    }
+}
+
+fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
+    use snet_sim::metrics::Outcome;
+    let mut sim = Simulation::with_registry(s, registry)?;
+    let robots = sim.run()?;
+    let run = sim.run_metrics();
+    let n = robots.len().max(1) as f64;
+    let count = |o: Outcome| robots.iter().filter(|m| m.outcome == o).count() as u64;
+    Ok(RunResult {
+        robots: robots.len() as u64,
+        done: count(Outcome::Done),
+        successes: robots.iter().filter(|m| m.success()).count() as u64,
+        time_limit: count(Outcome::TimeLimit),
+        lost: count(Outcome::Lost),
+        lost_contact: count(Outcome::LostContact),
+        time_s: robots.iter().map(|m| m.time).fold(0.0, f64::max),
+        mean_time_s: robots.iter().map(|m| m.time).sum::<f64>() / n,
+        distance_m: robots.iter().map(|m| m.distance).sum::<f64>() / n,
+        final_distance_m: robots.iter().map(|m| m.final_distance).sum::<f64>() / n,
+        collisions: robots.iter().map(|m| m.collisions).sum(),
+        messages: run.radio.sent,
+        bits: run.radio.bits,
+        energy_j: run.energy,
+        side_spread: run.evenness.map(|e| e.side_spread),
+        angle_spread: run.evenness.map(|e| e.angle_spread),
+    })
+}
+
+const KEY_COLUMNS: [&str; 4] = ["run", "cell", "replication", "seed"];
+const RESULT_COLUMNS: [&str; 16] = [
+    "robots",
+    "done",
+    "successes",
+    "time_limit",
+    "lost",
+    "lost_contact",
+    "time_s",
+    "mean_time_s",
+    "distance_m",
+    "final_distance_m",
+    "collisions",
+    "messages",
+    "bits",
+    "energy_j",
+    "side_spread",
+    "angle_spread",
+];
+
+fn header(design: &Design) -> Vec<String> {
+    KEY_COLUMNS
+        .iter()
+        .map(|s| (*s).to_string())
+        .chain(design.factors.iter().map(|f| f.path.clone()))
+        .chain(RESULT_COLUMNS.iter().map(|s| (*s).to_string()))
+        .collect()
+}
+
+/// Writes one row (no header) to `w`.
+fn write_row<W: std::io::Write>(
+    w: &mut csv::Writer<W>,
+    design: &Design,
+    key: &RunKey,
+    result: &RunResult,
+) -> Result<()> {
+    for v in [key.run, key.cell, key.replication, key.seed] {
+        w.write_field(v.to_string())?;
+    }
+    for v in design.cell_values(key.cell) {
+        w.write_field(format!("{v}"))?;
+    }
+    w.serialize(result)?;
+    Ok(())
+}
+
+/// The rows of a `runs.csv` or journal at `path` (none if absent). A last line without its
+/// newline (a write cut short) is ignored, so that run is done again.
+fn read_rows(path: &Path, design: &Design) -> Result<BTreeMap<u64, (RunKey, RunResult)>> {
+    let mut rows = BTreeMap::new();
+    if !path.exists() {
+        return Ok(rows);
+    }
+    let mut text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    match text.rfind('\n') {
+        Some(end) => text.truncate(end + 1),
+        None => text.clear(),
+    }
+    let mut r = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let headers = r
+        .headers()
+        .with_context(|| format!("{}: no header", path.display()))?
+        .clone();
+    let want = header(design);
+    ensure!(
+        headers.iter().eq(want.iter().map(String::as_str)),
+        "{}: the columns are not this design's ({})",
+        path.display(),
+        want.join(",")
+    );
+    for (k, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: row {}", path.display(), k + 2))?;
+        let key: RunKey = rec
+            .deserialize(Some(&headers))
+            .with_context(|| format!("{}: row {}: key", path.display(), k + 2))?;
+        let result: RunResult = rec
+            .deserialize(Some(&headers))
+            .with_context(|| format!("{}: row {}: metrics", path.display(), k + 2))?;
+        rows.insert(key.run, (key, result));
+    }
+    Ok(rows)
+}
+
+/// Writes `runs.csv` and `summary.csv` of `rows` (sorted by run id) into `out`, atomically.
+fn write_results(
+    out: &Path,
+    design: &Design,
+    rows: &BTreeMap<u64, (RunKey, RunResult)>,
+) -> Result<()> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    w.write_record(header(design))?;
+    for (key, result) in rows.values() {
+        write_row(&mut w, design, key, result)?;
+    }
+    let bytes = w.into_inner().context("runs.csv: buffer")?;
+    write_atomic(&out.join("runs.csv"), &bytes)?;
+    // Per cell: n, then mean, variance, 90 % interval of every metric.
+    let mut by_cell: BTreeMap<u64, Vec<&RunResult>> = BTreeMap::new();
+    for (key, result) in rows.values() {
+        by_cell.entry(key.cell).or_default().push(result);
+    }
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    let mut head: Vec<String> = vec!["cell".into()];
+    head.extend(design.factors.iter().map(|f| f.path.clone()));
+    head.push("n".into());
+    for m in RESULT_COLUMNS {
+        for s in ["mean", "variance", "ci90_low", "ci90_high"] {
+            head.push(format!("{m}_{s}"));
+        }
+    }
+    w.write_record(&head)?;
+    for (cell, results) in &by_cell {
+        let mut rec: Vec<String> = vec![cell.to_string()];
+        rec.extend(design.cell_values(*cell).iter().map(|v| format!("{v}")));
+        rec.push(results.len().to_string());
+        for (k, _) in RESULT_COLUMNS.iter().enumerate() {
+            let xs: Vec<f64> = results.iter().filter_map(|r| r.measures()[k].1).collect();
+            match snet_core::stats::Summary::of(&xs) {
+                Ok(s) => {
+                    let (lo, hi) = s
+                        .confidence_interval(0.90)
+                        .map_or((s.mean, s.mean), |c| (c.lower(), c.upper()));
+                    for v in [s.mean, s.variance, lo, hi] {
+                        rec.push(format!("{v}"));
+                    }
+                }
+                Err(_) => rec.extend(std::iter::repeat_n(String::new(), 4)),
+            }
+        }
+        w.write_record(&rec)?;
+    }
+    let bytes = w.into_inner().context("summary.csv: buffer")?;
+    write_atomic(&out.join("summary.csv"), &bytes)
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes).with_context(|| format!("{}: cannot write", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn write_design(out: &Path, file: &DesignFile) -> Result<()> {
+    let body = serde_json::to_string_pretty(file)? + "\n";
+    write_atomic(&out.join("design.json"), body.as_bytes())
+}
+
+fn read_design(dir: &Path) -> Result<DesignFile> {
+    let p = dir.join("design.json");
+    let text =
+        std::fs::read_to_string(&p).with_context(|| format!("{}: cannot read", p.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not a design", p.display()))
+}
+
+/// Options of `snet sweep`.
+pub struct SweepArgs {
+    /// The scenario file.
+    pub scenario: PathBuf,
+    /// The factors.
+    pub factors: Vec<Factor>,
+    /// Replications per cell.
+    pub seeds: u64,
+    /// The master seed (default: the scenario's seed).
+    pub master_seed: Option<u64>,
+    /// Threads.
+    pub jobs: usize,
+    /// `(K, N)`: this process runs shard K of N.
+    pub shard: Option<(u64, u64)>,
+    /// Output folder.
+    pub out: PathBuf,
+}
+
+/// Parses `K/N` (1 ≤ K ≤ N).
+pub fn parse_shard(text: &str) -> Result<(u64, u64)> {
+    let (k, n) = text
+        .split_once('/')
+        .with_context(|| format!("--shard {text:?}: write K/N"))?;
+    let k: u64 = k
+        .trim()
+        .parse()
+        .with_context(|| format!("--shard {text:?}: K"))?;
+    let n: u64 = n
+        .trim()
+        .parse()
+        .with_context(|| format!("--shard {text:?}: N"))?;
+    ensure!(
+        n >= 1 && (1..=n).contains(&k),
+        "--shard {text:?}: need 1 ≤ K ≤ N"
+    );
+    Ok((k, n))
+}
+
+/// `snet sweep`.
+pub fn sweep(a: &SweepArgs) -> Result<()> {
+    ensure!(a.seeds >= 1, "--seeds: at least 1");
+    ensure!(!a.factors.is_empty(), "--vary: give at least one factor");
+    ensure!(a.jobs >= 1, "--jobs: at least 1");
+    let file = a.scenario.display().to_string();
+    let text =
+        std::fs::read_to_string(&a.scenario).with_context(|| format!("{file}: cannot read"))?;
+    let registry = Registry::builtin();
+    let base = Scenario::from_toml_with(&file, &text, &registry)?;
+    let design = Design {
+        scenario: base.name.clone(),
+        scenario_hash: fnv(base.to_toml()?.as_bytes()),
+        snet_version: env!("CARGO_PKG_VERSION").to_string(),
+        master_seed: a.master_seed.unwrap_or(base.seed),
+        replications: a.seeds,
+        factors: a.factors.clone(),
+        runs: 0,
+    };
+    let design = Design {
+        runs: design.cells() * a.seeds,
+        ..design
+    };
+    ensure!(
+        design.runs <= 10_000_000,
+        "the design has {} runs (limit 10 000 000)",
+        design.runs
+    );
+    // Every cell, built and validated before the first run.
+    let mut cells = Vec::new();
+    for c in 0..design.cells() {
+        let mut s = base.clone();
+        for (f, v) in design.factors.iter().zip(design.cell_values(c)) {
+            s = s
+                .with_number(&f.path, v, &registry)
+                .map_err(|i| anyhow::anyhow!("{file}: --vary {}: {}", i.field, i.reason))?;
+        }
+        cells.push(s);
+    }
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("{}: cannot create", a.out.display()))?;
+    let df = DesignFile {
+        design: design.clone(),
+        shard: a.shard,
+    };
+    if a.out.join("design.json").exists() {
+        let old = read_design(&a.out)?;
+        ensure!(
+            old == df,
+            "{}: holds another design (scenario, version, factors, seeds or shard differ); use another --out",
+            a.out.display()
+        );
+    }
+    write_design(&a.out, &df)?;
+    let journal = a.out.join("runs.journal.csv");
+    let mut rows = read_rows(&a.out.join("runs.csv"), &design)?;
+    rows.extend(read_rows(&journal, &design)?);
+    let mine = |run: u64| a.shard.is_none_or(|(k, n)| run % n == k - 1);
+    let pending: Vec<RunKey> = (0..design.runs)
+        .filter(|&run| mine(run) && !rows.contains_key(&run))
+        .map(|run| {
+            let (cell, replication) = (run / a.seeds, run % a.seeds);
+            RunKey {
+                run,
+                cell,
+                replication,
+                seed: run_seed(design.master_seed, replication),
+            }
+        })
+        .collect();
+    let total = (0..design.runs).filter(|&r| mine(r)).count() as u64;
+    let bar = Progress::new(total);
+    for _ in 0..(total - pending.len() as u64) {
+        bar.advance();
+    }
+    // The journal: header once, then each finished run appended and flushed.
+    let fresh = !journal.exists() || std::fs::metadata(&journal).map_or(true, |m| m.len() == 0);
+    let mut jf = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&journal)
+        .with_context(|| format!("{}: cannot append", journal.display()))?;
+    if fresh {
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(Vec::new());
+        w.write_record(header(&design))?;
+        jf.write_all(&w.into_inner().context("journal header")?)?;
+    } else {
+        // A cut-short last line is dropped by the reader; end it so appends start clean.
+        let text = std::fs::read(&journal)?;
+        if text.last().is_some_and(|&b| b != b'\n') {
+            let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            std::fs::write(&journal, &text[..keep])?;
+            jf = std::fs::OpenOptions::new().append(true).open(&journal)?;
+        }
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs)
+        .build()
+        .context("--jobs: cannot start the threads")?;
+    let (tx, rx) = std::sync::mpsc::channel::<Result<(RunKey, RunResult)>>();
+    let mut failure = None;
+    std::thread::scope(|scope| {
+        let cells = &cells;
+        let pending = &pending;
+        let registry = &registry;
+        scope.spawn(move || {
+            pool.install(|| {
+                use rayon::prelude::*;
+                pending.par_iter().for_each_with(tx, |tx, key| {
+                    let mut s = cells[key.cell as usize].clone();
+                    s.seed = key.seed;
+                    let r = simulate(&s, registry)
+                        .with_context(|| {
+                            format!("run {} (cell {}, seed {})", key.run, key.cell, key.seed)
+                        })
+                        .map(|res| (*key, res));
+                    let _ = tx.send(r);
+                });
+            });
+        });
+        let mut k = total - pending.len() as u64;
+        for r in rx {
+            match r {
+                Ok((key, result)) => {
+                    k += 1;
+                    bar.start(k, &format!("run {} (cell {})", key.run, key.cell));
+                    let mut w = csv::WriterBuilder::new()
+                        .has_headers(false)
+                        .from_writer(Vec::new());
+                    let line = write_row(&mut w, &design, &key, &result)
+                        .and_then(|()| w.into_inner().context("row buffer"));
+                    match line.and_then(|b| {
+                        jf.write_all(&b)
+                            .and_then(|()| jf.flush())
+                            .context("journal")
+                    }) {
+                        Ok(()) => {
+                            rows.insert(key.run, (key, result));
+                            bar.advance();
+                        }
+                        Err(e) => failure = failure.take().or(Some(e)),
+                    }
+                }
+                Err(e) => failure = failure.take().or(Some(e)),
+            }
+        }
+    });
+    bar.finish();
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    write_results(&a.out, &design, &rows)?;
+    std::fs::remove_file(&journal)
+        .with_context(|| format!("{}: cannot remove", journal.display()))?;
+    eprintln!(
+        "wrote {} ({} runs of {}), summary.csv and design.json",
+        a.out.join("runs.csv").display(),
+        rows.len(),
+        design.runs
+    );
+    Ok(())
+}
+
+/// `snet merge`: the shards in `dirs` (one design) joined into `out`.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
+    ensure!(!dirs.is_empty(), "merge: name the shard folders");
+    let mut design: Option<Design> = None;
+    let mut rows = BTreeMap::new();
+    for d in dirs {
+        let f = read_design(d)?;
+        match &design {
+            None => design = Some(f.design.clone()),
+            Some(first) => ensure!(
+                *first == f.design,
+                "{}: another design than {} (scenario, version, factors or seeds differ)",
+                d.display(),
+                dirs[0].display()
+            ),
+        }
+        ensure!(
+            !d.join("runs.journal.csv").exists(),
+            "{}: an unfinished shard (runs.journal.csv); run its sweep again to finish it",
+            d.display()
+        );
+        let Some(first) = &design else { continue };
+        for (run, row) in read_rows(&d.join("runs.csv"), first)? {
+            if let Some(old) = rows.insert(run, row.clone()) {
+                ensure!(
+                    old == row,
+                    "{}: run {run} differs from another shard's",
+                    d.display()
+                );
+            }
+        }
+    }
+    let Some(design) = design else {
+        bail!("merge: no design");
+    };
+    let missing = (0..design.runs).filter(|r| !rows.contains_key(r)).count();
+    ensure!(
+        missing == 0,
+        "merge: {missing} of {} runs are in no shard",
+        design.runs
+    );
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
+    write_design(
+        out,
+        &DesignFile {
+            design: design.clone(),
+            shard: None,
+        },
+    )?;
+    write_results(out, &design, &rows)?;
+    eprintln!(
+        "merged {} shards: {} runs into {}",
+        dirs.len(),
+        rows.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn factors_parse_lists_and_ranges() {
+        let f = parse_factor("radio.bandwidth=1200,9600").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            (f.path.as_str(), f.values),
+            ("radio.bandwidth", vec![1200.0, 9600.0])
+        );
+        let f = parse_factor("selements.noise_variance=0:1:0.25").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(f.values, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+        let f = parse_factor("x=0:0.3:0.1").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(f.values, vec![0.0, 0.1, 0.2, 0.3]);
+        for bad in [
+            "radio.bandwidth",
+            "a=1:2",
+            "a=2:1:1",
+            "a=0:1:0",
+            "a=x",
+            "=1",
+            "a=1,nan",
+        ] {
+            assert!(parse_factor(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn cells_enumerate_the_factorial_slowest_first() {
+        let d = Design {
+            scenario: "s".into(),
+            scenario_hash: String::new(),
+            snet_version: String::new(),
+            master_seed: 1,
+            replications: 2,
+            factors: vec![
+                Factor {
+                    path: "a".into(),
+                    values: vec![1.0, 2.0],
+                },
+                Factor {
+                    path: "b".into(),
+                    values: vec![10.0, 20.0, 30.0],
+                },
+            ],
+            runs: 12,
+        };
+        assert_eq!(d.cells(), 6);
+        assert_eq!(d.cell_values(0), vec![1.0, 10.0]);
+        assert_eq!(d.cell_values(2), vec![1.0, 30.0]);
+        assert_eq!(d.cell_values(3), vec![2.0, 10.0]);
+        // Common random numbers: the seed depends on the replication only.
+        assert_ne!(run_seed(1, 0), run_seed(1, 1));
+        assert_ne!(run_seed(1, 0), run_seed(2, 0));
+        assert_eq!(parse_shard("2/3").ok(), Some((2, 3)));
+        assert!(parse_shard("0/3").is_err() && parse_shard("4/3").is_err());
+    }
+}
