@@ -84,15 +84,6 @@ pub fn run_seed(master: u64, r: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// FNV-1a 64 of `bytes`, as 16 hex digits.
-fn fnv(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h = (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
 /// What a campaign runs; equal designs make mergeable shards.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Design {
@@ -447,7 +438,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     let base = Scenario::from_toml_with(&file, &text, &registry)?;
     let design = Design {
         scenario: base.name.clone(),
-        scenario_hash: fnv(base.to_toml()?.as_bytes()),
+        scenario_hash: crate::record::fnv(base.to_toml()?.as_bytes()),
         snet_version: env!("CARGO_PKG_VERSION").to_string(),
         master_seed: a.master_seed.unwrap_or(base.seed),
         replications: a.seeds,

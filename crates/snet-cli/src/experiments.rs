@@ -9,7 +9,7 @@ use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
 use std::path::Path;
 
-fn load(path: &Path) -> Result<Scenario> {
+pub(crate) fn load(path: &Path) -> Result<Scenario> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read", path.display()))?;
     Ok(Scenario::from_toml(&path.display().to_string(), &text)?)
@@ -214,7 +214,7 @@ impl Progress {
         let bar = std::io::stderr().is_terminal().then(|| {
             let b = indicatif::ProgressBar::new(total);
             if let Ok(style) = indicatif::ProgressStyle::with_template(
-                "{bar:30} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left: {msg}",
+                "{bar:30} {pos}/{len} runs, {per_sec}, {elapsed} elapsed, ~{eta} left: {msg}",
             ) {
                 b.set_style(style);
             }

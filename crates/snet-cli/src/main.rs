@@ -1,7 +1,8 @@
 //! `snet`, the command line of the S-Net toolkit.
 //!
 //! - `snet run <scenario.toml> [--seeds A..B] [--out DIR]`: runs a scenario for each seed and
-//!   writes one row per robot and seed to `DIR/<name>.csv` (and prints it).
+//!   writes one row per robot and seed to `DIR/<name>.csv` (and prints it); with `--seed N`
+//!   one run recorded in full: `DIR/metrics.json` and `DIR/trace.csv` ([`record`]).
 //! - `snet sweep <scenario.toml> --vary PATH=a,b,c [--vary …] [--seeds N] [--jobs N]
 //!   [--shard K/N] [--out DIR]`: a factorial campaign over any numeric fields ([`campaign`]):
 //!   `runs.csv`, `summary.csv`, `design.json`; parallel, resumable, shardable.
@@ -19,6 +20,7 @@
 
 mod campaign;
 mod experiments;
+mod record;
 mod rows;
 mod svg;
 mod thesis_5_2;
@@ -46,8 +48,12 @@ enum Command {
         /// The scenario (TOML, schema version 1).
         scenario: PathBuf,
         /// Seeds as `A..B` (inclusive) or one number; default: the scenario's seed.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "seed")]
         seeds: Option<String>,
+        /// One run with this seed, recorded in full: `--out/metrics.json` (every metric) and
+        /// `--out/trace.csv` (every step's true and estimated poses).
+        #[arg(long)]
+        seed: Option<u64>,
         /// Output folder.
         #[arg(long, default_value = "snet-out")]
         out: PathBuf,
@@ -124,6 +130,16 @@ fn main() -> ExitCode {
         Command::Run {
             scenario,
             seeds,
+            seed: Some(seed),
+            out,
+        } => {
+            let _ = seeds;
+            experiments::load(&scenario).and_then(|s| record::record(&s, seed, &out))
+        }
+        Command::Run {
+            scenario,
+            seeds,
+            seed: None,
             out,
         } => seeds
             .as_deref()

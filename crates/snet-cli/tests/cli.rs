@@ -349,3 +349,164 @@ fn behaviours_are_listed_and_a_missing_one_is_a_named_error() {
     );
     assert!(!dir.join("missing.csv").exists(), "a run started");
 }
+
+/// `snet run --seed N --out DIR`: `metrics.json` (seed, version, scenario hash, every metric)
+/// and `trace.csv` (one row per robot and step, from the snapshots), the same bytes twice.
+#[test]
+fn a_recorded_run_writes_metrics_and_trace() {
+    let scenario =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.2-onboard.toml");
+    let (a, b) = (scratch("record-a"), scratch("record-b"));
+    for d in [&a, &b] {
+        succeed(
+            snet()
+                .arg("run")
+                .arg(&scenario)
+                .args(["--seed", "4", "--out"])
+                .arg(d),
+        );
+    }
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    for f in ["metrics.json", "trace.csv"] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
+    }
+    let json = String::from_utf8(read(a.join("metrics.json"))).unwrap_or_default();
+    for key in [
+        "\"seed\": 4",
+        "\"snet_version\"",
+        "\"scenario_hash\"",
+        "\"outcome\": \"done\"",
+        "\"evenness\"",
+    ] {
+        assert!(json.contains(key), "{key}: {json}");
+    }
+    let trace = String::from_utf8(read(a.join("trace.csv"))).unwrap_or_default();
+    let lines: Vec<&str> = trace.lines().collect();
+    assert_eq!(
+        lines[0],
+        "time_s,agent,x_m,y_m,heading_rad,est_x_m,est_y_m,est_heading_rad"
+    );
+    assert_eq!((lines.len() - 1) % 3, 0, "three robots a step");
+    assert!(
+        lines[2].starts_with("0.0000,robot-1,1.000000,0.000000,"),
+        "{}",
+        lines[2]
+    );
+    for d in [&a, &b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// A sweep killed with SIGKILL at five moments and resumed each time ends with the bytes of an
+/// uninterrupted sweep: no row lost, none duplicated, no half row kept.
+#[test]
+fn a_sweep_killed_and_resumed_ends_with_the_same_bytes() {
+    let scenario =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-snet.toml");
+    let (whole, killed) = (scratch("kill-whole"), scratch("kill-killed"));
+    let args = |out: &PathBuf| {
+        let mut c = snet();
+        c.arg("sweep")
+            .arg(&scenario)
+            .args([
+                "--vary",
+                "selements.count=100:300:100",
+                "--seeds",
+                "100",
+                "--jobs",
+                "2",
+                "--out",
+            ])
+            .arg(out);
+        c
+    };
+    succeed(&mut args(&whole));
+    // Kill each attempt once its journal has grown by this many rows (polling it), resuming
+    // each time from what is on disk: kills land mid-sweep at varying points.
+    let rows = |p: &PathBuf| {
+        std::fs::read(p.join("runs.journal.csv"))
+            .map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count())
+    };
+    let mut interrupted = 0;
+    for grow in [15usize, 40, 25, 60, 10] {
+        let before = rows(&killed);
+        let mut child = args(&killed)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap_or_else(|e| panic!("{e}"));
+        let start = std::time::Instant::now();
+        while rows(&killed) < before + grow
+            && child.try_wait().ok().flatten().is_none()
+            && start.elapsed() < std::time::Duration::from_secs(60)
+        {
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        let _ = child.kill();
+        let _ = child.wait();
+        // Killed mid-sweep: the journal is there and runs.csv not yet.
+        if killed.join("runs.journal.csv").exists() && !killed.join("runs.csv").exists() {
+            interrupted += 1;
+        }
+    }
+    assert!(
+        interrupted >= 4,
+        "only {interrupted} kills hit a running sweep"
+    );
+    succeed(&mut args(&killed));
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    for f in ["runs.csv", "summary.csv", "design.json"] {
+        assert_eq!(read(whole.join(f)), read(killed.join(f)), "{f}");
+    }
+    for d in [&whole, &killed] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// The Slurm job-array script, run as two separate processes (the array's tasks), then
+/// merged: the bytes of one machine's sweep.
+#[test]
+fn the_slurm_script_runs_shards_that_merge() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let scenario = root.join("scenarios/thesis-5.1-onboard.toml");
+    let (single, array, merged) = (
+        scratch("slurm-single"),
+        scratch("slurm-array"),
+        scratch("slurm-merged"),
+    );
+    let vary = ["--vary", "robots[0].max_speed=0.5:1.5:0.5", "--seeds", "2"];
+    succeed(
+        snet()
+            .arg("sweep")
+            .arg(&scenario)
+            .args(vary)
+            .arg("--out")
+            .arg(&single),
+    );
+    for k in ["1", "2"] {
+        succeed(
+            Command::new("bash")
+                .arg(root.join("scripts/slurm-sweep.sh"))
+                .arg(&scenario)
+                .arg(&array)
+                .args(vary)
+                .env("SNET", env!("CARGO_BIN_EXE_snet"))
+                .env("SLURM_ARRAY_TASK_ID", k)
+                .env("SLURM_ARRAY_TASK_COUNT", "2"),
+        );
+    }
+    succeed(
+        snet()
+            .arg("merge")
+            .arg(array.join("shard-1"))
+            .arg(array.join("shard-2"))
+            .arg("--out")
+            .arg(&merged),
+    );
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    for f in ["runs.csv", "summary.csv", "design.json"] {
+        assert_eq!(read(single.join(f)), read(merged.join(f)), "{f}");
+    }
+    for d in [&single, &array, &merged] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

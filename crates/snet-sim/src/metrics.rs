@@ -2,10 +2,12 @@
 //! messages) and per run (totals, the radio of every channel, and for teams the evenness of
 //! the §5.2 surround).
 
+use serde::Serialize;
 use snet_core::math::Point;
 
 /// How a robot's task ended.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Outcome {
     /// The behaviour finished its task (reached its goal, holds its place…).
     Done,
@@ -33,7 +35,7 @@ impl Outcome {
 }
 
 /// Metrics of one robot (chapter 5).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct RobotMetrics {
     /// The behaviour finished before the time limit.
     pub finished: bool,
@@ -70,7 +72,7 @@ impl RobotMetrics {
 }
 
 /// How evenly a team surrounds a point (§5.2 "surround … evenly").
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Evenness {
     /// The polygon's side lengths (robots in angular order around their centroid):
     /// (longest − shortest) / mean. 0 for a regular polygon.
@@ -140,7 +142,7 @@ pub fn evenness(points: &[Point], source: Point) -> Option<Evenness> {
 
 /// Metrics of a whole run: the robots' totals and the radio (chapter 5's measures plus the
 /// cost side of §5.3).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct RunMetrics {
     /// Robots in the run.
     pub robots: usize,

@@ -35,7 +35,7 @@ pub const MAX_RESENDS: u8 = 3;
 pub const ENERGY_PER_BIT: f64 = 1e-7;
 
 /// Counters of one agent or of the whole run.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct RadioCounters {
     /// Messages put on the air.
     pub sent: u64,

@@ -1,0 +1,90 @@
+//! `snet run SCENARIO --seed N --out DIR`: one run recorded in full — `DIR/metrics.json` (the
+//! seed, the snet version, the scenario's name and hash, every robot's and the run's metrics)
+//! and `DIR/trace.csv` (every step: time, agent, true and estimated pose), both read from the
+//! simulator's [`snet_sim::snapshot::Snapshot`].
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+use snet_sim::metrics::{RobotMetrics, RunMetrics};
+use snet_sim::scenario::Scenario;
+use snet_sim::sim::Simulation;
+use std::io::Write as _;
+use std::path::Path;
+
+#[derive(Serialize)]
+struct Record<'a> {
+    seed: u64,
+    snet_version: &'a str,
+    scenario: &'a str,
+    scenario_hash: String,
+    robots: Vec<RobotMetrics>,
+    run: RunMetrics,
+}
+
+/// FNV-1a 64 of `bytes`, as 16 hex digits (the scenario hash of `design.json` too).
+pub fn fnv(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h = (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// Runs `s` with `seed`, writing `metrics.json` and `trace.csv` into `out`.
+pub fn record(s: &Scenario, seed: u64, out: &Path) -> Result<()> {
+    let mut s = s.clone();
+    s.seed = seed;
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let trace_path = out.join("trace.csv");
+    let file = std::fs::File::create(&trace_path)
+        .with_context(|| format!("{}: cannot write", trace_path.display()))?;
+    let mut trace = std::io::BufWriter::new(file);
+    let io = |e: std::io::Error| anyhow::anyhow!("{}: cannot write: {e}", trace_path.display());
+    writeln!(
+        trace,
+        "time_s,agent,x_m,y_m,heading_rad,est_x_m,est_y_m,est_heading_rad"
+    )
+    .map_err(io)?;
+    let mut sim = Simulation::new(&s).with_context(|| format!("scenario {:?}", s.name))?;
+    write_rows(&mut trace, &sim.snapshot()).map_err(io)?;
+    while !sim.over() {
+        sim.step()?;
+        write_rows(&mut trace, &sim.snapshot()).map_err(io)?;
+    }
+    trace.flush().map_err(io)?;
+    let record = Record {
+        seed,
+        snet_version: env!("CARGO_PKG_VERSION"),
+        scenario: &s.name,
+        scenario_hash: fnv(s.to_toml()?.as_bytes()),
+        robots: sim.robot_metrics(),
+        run: sim.run_metrics(),
+    };
+    let json = out.join("metrics.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&record)? + "\n")
+        .with_context(|| format!("{}: cannot write", json.display()))?;
+    eprintln!("wrote {} and {}", json.display(), trace_path.display());
+    Ok(())
+}
+
+/// One trace row per robot of `snap`.
+fn write_rows(
+    w: &mut impl std::io::Write,
+    snap: &snet_sim::snapshot::Snapshot,
+) -> std::io::Result<()> {
+    for r in &snap.robots {
+        writeln!(
+            w,
+            "{:.4},robot-{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+            snap.time,
+            r.id,
+            r.pose.x,
+            r.pose.y,
+            r.pose.heading,
+            r.estimate.x,
+            r.estimate.y,
+            r.estimate.heading
+        )?;
+    }
+    Ok(())
+}
