@@ -432,8 +432,8 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     ensure!(!a.factors.is_empty(), "--vary: give at least one factor");
     ensure!(a.jobs >= 1, "--jobs: at least 1");
     let file = a.scenario.display().to_string();
-    let text =
-        std::fs::read_to_string(&a.scenario).with_context(|| format!("{file}: cannot read"))?;
+    let text = std::fs::read_to_string(&a.scenario)
+        .map_err(|e| crate::InputError(format!("{file}: cannot read: {e}")))?;
     let registry = Registry::builtin();
     let base = Scenario::from_toml_with(&file, &text, &registry)?;
     let design = Design {
@@ -459,9 +459,9 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     for c in 0..design.cells() {
         let mut s = base.clone();
         for (f, v) in design.factors.iter().zip(design.cell_values(c)) {
-            s = s
-                .with_number(&f.path, v, &registry)
-                .map_err(|i| anyhow::anyhow!("{file}: --vary {}: {}", i.field, i.reason))?;
+            s = s.with_number(&f.path, v, &registry).map_err(|i| {
+                crate::InputError(format!("{file}: --vary {}: {}", i.field, i.reason))
+            })?;
         }
         cells.push(s);
     }
@@ -473,11 +473,13 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     };
     if a.out.join("design.json").exists() {
         let old = read_design(&a.out)?;
-        ensure!(
-            old == df,
-            "{}: holds another design (scenario, version, factors, seeds or shard differ); use another --out",
-            a.out.display()
-        );
+        if old != df {
+            return Err(crate::InputError(format!(
+                "{}: holds another design (scenario, version, factors, seeds or shard differ); use another --out",
+                a.out.display()
+            ))
+            .into());
+        }
     }
     write_design(&a.out, &df)?;
     let journal = a.out.join("runs.journal.csv");
@@ -600,12 +602,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
         let f = read_design(d)?;
         match &design {
             None => design = Some(f.design.clone()),
-            Some(first) => ensure!(
-                *first == f.design,
-                "{}: another design than {} (scenario, version, factors or seeds differ)",
-                d.display(),
-                dirs[0].display()
-            ),
+            Some(first) => {
+                if *first != f.design {
+                    return Err(crate::InputError(format!(
+                        "{}: another design than {} (scenario, version, factors or seeds differ)",
+                        d.display(),
+                        dirs[0].display()
+                    ))
+                    .into());
+                }
+            }
         }
         ensure!(
             !d.join("runs.journal.csv").exists(),

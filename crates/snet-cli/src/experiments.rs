@@ -11,7 +11,7 @@ use std::path::Path;
 
 pub(crate) fn load(path: &Path) -> Result<Scenario> {
     let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
+        .map_err(|e| crate::InputError(format!("{}: cannot read: {e}", path.display())))?;
     Ok(Scenario::from_toml(&path.display().to_string(), &text)?)
 }
 
@@ -68,7 +68,7 @@ pub fn run_file(path: &Path, seeds: Option<Vec<u64>>, out: &Path) -> Result<()> 
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
     let csv = out.join(format!("{}.csv", scenario.name));
     let (done, mut f) = rows::open_resumable(&csv)?;
-    println!("{}", rows::HEADER);
+    crate::say(&format!("{}\n", rows::HEADER))?;
     for seed in seeds {
         if done.contains(&(scenario.name.clone(), seed)) {
             eprintln!("{}: seed {seed} already done", csv.display());
@@ -83,7 +83,7 @@ pub fn run_file(path: &Path, seeds: Option<Vec<u64>>, out: &Path) -> Result<()> 
             .map(|(i, m)| rows::format(&s.name, seed, i, m))
             .collect();
         for l in &lines {
-            println!("{l}");
+            crate::say(&format!("{l}\n"))?;
         }
         rows::append(&mut f, &csv, &lines)?;
     }
@@ -279,11 +279,11 @@ fn run_missing(
     Ok(())
 }
 
-fn print_summaries(summaries: &[ConfigSummary]) {
+fn print_summaries(summaries: &[ConfigSummary]) -> Result<()> {
     let width = summaries.iter().map(|s| s.config.len()).max().unwrap_or(0) + 2;
     for s in summaries {
-        println!(
-            "{:<width$} {}/{} succeed  time {:.2} s [{:.2}, {:.2}]  distance {:.2} m  final {:.3} m",
+        crate::say(&format!(
+            "{:<width$} {}/{} succeed  time {:.2} s [{:.2}, {:.2}]  distance {:.2} m  final {:.3} m\n",
             s.config,
             s.successes,
             s.runs,
@@ -292,8 +292,9 @@ fn print_summaries(summaries: &[ConfigSummary]) {
             s.time_s.ci90_high,
             s.distance_m.mean,
             s.final_distance_m.mean
-        );
+        ))?;
     }
+    Ok(())
 }
 
 /// `snet reproduce`: §5.1 both ways, clean and with noise variance 10, then §5.2
@@ -360,7 +361,7 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
     let body = serde_json::to_string_pretty(&summaries)?;
     std::fs::write(&json, body + "\n")
         .with_context(|| format!("{}: cannot write", json.display()))?;
-    print_summaries(&summaries);
+    print_summaries(&summaries)?;
     eprintln!(
         "wrote {}, {} and {} figures",
         csv.display(),

@@ -16,7 +16,11 @@
 //! - `snet behaviours`: every robot behaviour of this build with its summary, requirements
 //!   and parameters (unit, default, valid range), read from the behaviour registry.
 //!
-//! Errors name the file, the field and the reason; the exit status is 1 on any error.
+//! - `snet validate FILE…`: every problem of every scenario file.
+//!
+//! Errors name the file, the field and the reason, with their causes. Exit status: 0 done (also
+//! when the reader of stdout went away, `snet … | head`), 1 a run failed, 2 a usage or input
+//! error (a bad scenario, file or value).
 
 mod campaign;
 mod experiments;
@@ -92,6 +96,12 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Validate scenario files: every problem of every file, with its field.
+    Validate {
+        /// The scenario files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
     /// List the robot behaviours this build knows, with their parameters (units, defaults,
     /// valid ranges) and requirements.
     Behaviours,
@@ -143,7 +153,7 @@ fn main() -> ExitCode {
             out,
         } => seeds
             .as_deref()
-            .map(parse_seeds)
+            .map(|t| parse_seeds(t).map_err(input))
             .transpose()
             .and_then(|seeds| experiments::run_file(&scenario, seeds, &out)),
         Command::Sweep {
@@ -157,9 +167,12 @@ fn main() -> ExitCode {
         } => (|| {
             let factors = vary
                 .iter()
-                .map(|v| campaign::parse_factor(v))
+                .map(|v| campaign::parse_factor(v).map_err(input))
                 .collect::<Result<Vec<_>>>()?;
-            let shard = shard.as_deref().map(campaign::parse_shard).transpose()?;
+            let shard = shard
+                .as_deref()
+                .map(|t| campaign::parse_shard(t).map_err(input))
+                .transpose()?;
             campaign::sweep(&campaign::SweepArgs {
                 scenario,
                 factors,
@@ -172,19 +185,81 @@ fn main() -> ExitCode {
         })(),
         Command::Merge { dirs, out } => campaign::merge(&dirs, &out),
         Command::Reproduce { seeds, out } => experiments::reproduce(seeds, &out),
-        Command::Behaviours => {
-            print!(
-                "{}",
-                snet_sim::registry::Registry::builtin().help_markdown()
-            );
-            Ok(())
-        }
+        Command::Behaviours => say(&snet_sim::registry::Registry::builtin().help_markdown()),
+        Command::Validate { files } => validate(&files),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // `snet … | head`: the reader went away; stop quietly.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("snet: {e:#}");
-            ExitCode::FAILURE
+            // 2: the input is wrong (a scenario, a value); 1: a run failed.
+            let input = e
+                .chain()
+                .any(|c| c.is::<snet_sim::scenario::ScenarioError>() || c.is::<InputError>());
+            ExitCode::from(if input { 2 } else { 1 })
         }
     }
+}
+
+/// `e` marked as an error in what the user gave.
+pub fn input(e: anyhow::Error) -> anyhow::Error {
+    InputError(format!("{e:#}")).into()
+}
+
+/// An error in what the user gave (exit status 2).
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Writes `text` to stdout (a closed pipe is an error `main` ends quietly on).
+pub fn say(text: &str) -> Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+/// `snet validate`: every file, every problem; exit 2 when any file is invalid.
+fn validate(files: &[PathBuf]) -> Result<()> {
+    let mut bad = 0;
+    for f in files {
+        let name = f.display().to_string();
+        let verdict = std::fs::read_to_string(f)
+            .map_err(|e| format!("{name}: cannot read: {e}"))
+            .and_then(|text| {
+                snet_sim::scenario::Scenario::from_toml(&name, &text).map_err(|e| e.to_string())
+            });
+        match verdict {
+            Ok(s) => say(&format!(
+                "{name}: ok ({}, {} robots)\n",
+                s.name,
+                s.robots.len()
+            ))?,
+            Err(e) => {
+                bad += 1;
+                eprintln!("{e}");
+            }
+        }
+    }
+    if bad > 0 {
+        return Err(InputError(format!("{bad} of {} files are invalid", files.len())).into());
+    }
+    Ok(())
 }

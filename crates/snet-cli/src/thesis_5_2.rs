@@ -224,8 +224,8 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
     std::fs::write(&json, body + "\n")
         .with_context(|| format!("{}: cannot write", json.display()))?;
     for s in &summaries {
-        println!(
-            "{:<44} {:>2}/{} even {:>2}/{} around  time {:6.2} s [{:.2}, {:.2}]  final {:.3} m  sides ±{:.3}",
+        crate::say(&format!(
+            "{:<44} {:>2}/{} even {:>2}/{} around  time {:6.2} s [{:.2}, {:.2}]  final {:.3} m  sides ±{:.3}\n",
             s.config,
             s.successes,
             s.runs,
@@ -236,7 +236,7 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
             s.time_s.ci90_high,
             s.final_distance_m.mean,
             s.side_spread.mean
-        );
+        ))?;
     }
     eprintln!(
         "wrote {}, {} and {figures} figures",

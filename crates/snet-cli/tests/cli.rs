@@ -141,14 +141,15 @@ fn bad_scenarios_are_named_errors() {
     )
     .unwrap_or_else(|e| panic!("{e}"));
     let out = output(snet().arg("run").arg(&bad).arg("--out").arg(&dir));
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2), "an input error");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml: time_limit:"), "{err}");
     let missing = output(snet().args(["run", "/nonexistent/s.toml"]));
-    assert_eq!(missing.status.code(), Some(1));
+    assert_eq!(missing.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/s.toml: cannot read"));
     let seeds = output(snet().args(["run", "x.toml", "--seeds", "3..1"]));
     assert!(String::from_utf8_lossy(&seeds.stderr).contains("--seeds: empty range 3..1"));
+    assert_eq!(seeds.status.code(), Some(2));
 }
 
 #[test]
@@ -271,7 +272,7 @@ fn sweeps_are_factorial_parallel_shardable_and_resumable() {
             .arg("--out")
             .arg(&dirs[4]),
     );
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("another design"));
     // Interrupted: a journal with the header, five runs and half a line; the rerun ends with
     // the same bytes and runs only the seven missing runs.
@@ -307,7 +308,7 @@ fn sweeps_are_factorial_parallel_shardable_and_resumable() {
                 .args(["--vary", vary, "--out"])
                 .arg(&dir),
         );
-        assert_eq!(out.status.code(), Some(1));
+        assert_eq!(out.status.code(), Some(2));
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(message), "{vary}: {err}");
         assert!(!dir.join("runs.csv").exists());
@@ -509,4 +510,71 @@ fn the_slurm_script_runs_shards_that_merge() {
     for d in [&single, &array, &merged] {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+/// `snet validate` reports every problem of every file and exits 2; a good file says ok.
+#[test]
+fn validate_reports_every_problem_of_every_file() {
+    let dir = scratch("validate");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "version = 1\nname = \"bad\"\ntime_limit = -1.0\nworld = { min = [0.0, 0.0], max = [4.0, 4.0] }\nradio = { loss = 2.0 }\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let good =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.2-snet.toml");
+    let out = output(
+        snet()
+            .arg("validate")
+            .arg(&good)
+            .arg(&bad)
+            .arg(dir.join("missing.toml")),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let (so, se) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(
+        so.contains("thesis-5.2-snet.toml: ok (thesis-5.2-snet, 3 robots)"),
+        "{so}"
+    );
+    for needle in [
+        "bad.toml: time_limit: -1 must be finite and > 0",
+        "bad.toml: radio.loss: 2 is not a probability",
+        "missing.toml: cannot read",
+        "2 of 3 files are invalid",
+    ] {
+        assert!(se.contains(needle), "{needle}: {se}");
+    }
+    assert_eq!(
+        succeed(snet().arg("validate").arg(&good)).status.code(),
+        Some(0)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `snet … | head`: when the reader is gone the command stops quietly, status 0.
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    // The reader closes its end at once; snet starts 0.2 s later and writes into a pipe no one
+    // reads (EPIPE).
+    let script = format!(
+        "(sleep 0.2; exec '{}' behaviours) 2>err | (exec 0<&-; sleep 1); echo ${{PIPESTATUS[0]}}",
+        env!("CARGO_BIN_EXE_snet")
+    );
+    let dir = scratch("pipe");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let out = output(
+        Command::new("bash")
+            .arg("-c")
+            .arg(&script)
+            .current_dir(&dir),
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "0");
+    let err = std::fs::read_to_string(dir.join("err")).unwrap_or_default();
+    assert!(err.is_empty(), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

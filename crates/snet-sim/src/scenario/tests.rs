@@ -160,3 +160,28 @@ fn behaviour_parameters_are_checked() {
         .to_string();
     assert!(msg.contains("allowed: none"), "{msg}");
 }
+
+#[test]
+fn names_that_could_escape_the_output_folder_or_break_csv_are_refused() {
+    let base = "version = 1\ntime_limit = 5.0\nworld = { min = [0.0, 0.0], max = [4.0, 4.0] }\n";
+    for bad in [
+        "../up",
+        "/abs",
+        "a,b",
+        "q\\\"uote",
+        "",
+        ".hidden",
+        "nul\\u0000",
+    ] {
+        let text = format!("name = \"{bad}\"\n{base}");
+        let err = Scenario::from_toml("n.toml", &text)
+            .err()
+            .map(|e| e.to_string());
+        assert!(
+            err.as_deref().is_some_and(|e| e.contains("n.toml: name:")),
+            "{bad:?}: {err:?}"
+        );
+    }
+    let ok = format!("name = \"thesis-5.1_snet.v2\"\n{base}");
+    assert!(Scenario::from_toml("n.toml", &ok).is_ok());
+}

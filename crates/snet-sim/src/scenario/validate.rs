@@ -115,6 +115,21 @@ impl Scenario {
                 ),
             );
         }
+        // The name becomes part of file names and CSV fields: a plain word only.
+        let plain = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
+        if self.name.is_empty()
+            || self.name.len() > 100
+            || self.name.starts_with('.')
+            || !self.name.chars().all(plain)
+        {
+            v.push(
+                "name",
+                format!(
+                    "{:?}: use 1–100 of A–Z a–z 0–9 - _ . (not starting with '.'): it names output files",
+                    self.name
+                ),
+            );
+        }
         v.positive("time_step", self.time_step);
         v.positive("time_limit", self.time_limit);
         if self.time_limit.is_finite()
