@@ -6,6 +6,7 @@ mod faults; // loss and bit errors on every channel: named outcomes, reception a
 mod in_loop; // s-clique formation over the radio inside the simulation loop
 mod link; // robot ↔ s-element messages: the §3.1.3 fix and the X1000100 gradient
 mod paths; // §3.3: the distributed Eikonal over the radio, paths around a wall and along a road
+mod robustness; // random mutations of the shipped scenarios: a named error or a run, never a panic
 mod scenarios; // every shipped scenario file parses, validates and round-trips
 mod surround; // §5.2: surround a source with and without the S-Net (robot-to-robot channel)
 mod thesis_5_1; // §5.1 on-board gradient ascent, without and with sensor noise

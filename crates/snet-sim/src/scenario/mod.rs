@@ -66,7 +66,10 @@ pub use schema::{
     EnergySpec, HomeSpec, Obstacle, PathSpec, RadioSpec, RandomObstacles, RobotSpec, Scenario,
     SelementSpec, SourceSpec, SpeedRegion, WorldSpec,
 };
-pub use validate::{ScenarioError, ScenarioIssue};
+pub use validate::{
+    MAX_COORDINATE, MAX_RANDOM_OBSTACLES, MAX_ROBOTS, MAX_SELEMENTS, MAX_STEPS, ScenarioError,
+    ScenarioIssue,
+};
 
 #[cfg(test)]
 mod tests;

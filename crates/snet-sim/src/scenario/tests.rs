@@ -185,3 +185,95 @@ fn names_that_could_escape_the_output_folder_or_break_csv_are_refused() {
     let ok = format!("name = \"thesis-5.1_snet.v2\"\n{base}");
     assert!(Scenario::from_toml("n.toml", &ok).is_ok());
 }
+
+/// Sizes, geometry and precision limits are named errors before anything is allocated.
+#[test]
+fn limits_and_impossible_geometry_are_named() {
+    let with = |extra: &str, world: &str, robot: &str| {
+        let text = format!(
+            "version = 1\nname = \"l\"\ntime_limit = 5.0\nworld = {{ {world} }}\n{extra}\nrobots = [{{ {robot}, behaviour = \"to-source-onboard\" }}]\n"
+        );
+        match Scenario::from_toml("l.toml", &text) {
+            Ok(_) => String::new(),
+            Err(e) => e.to_string(),
+        }
+    };
+    let w = "min = [0.0, 0.0], max = [10.0, 10.0]";
+    let r = "start = [5.0, 5.0]";
+    for (extra, world, robot, needle) in [
+        (
+            "selements = { count = 4000000000, broadcast_range = 1.0 }",
+            w,
+            r,
+            "selements.count: 4000000000 is more than the limit 10000000",
+        ),
+        (
+            "",
+            "min = [0.0, 0.0], max = [10.0, 10.0], random_obstacles = { count = 4000000000, edge = 1.0 }",
+            r,
+            "world.random_obstacles.count: 4000000000 is more than the limit 100000",
+        ),
+        (
+            "",
+            "min = [0.0, 0.0], max = [10.0, 10.0], random_obstacles = { count = 50, edge = 20.0 }",
+            r,
+            "world.random_obstacles.edge: 20 m is as large as the world",
+        ),
+        (
+            "",
+            w,
+            "start = [5.0, 5.0], count = 70000",
+            "robots: 70000 robots is more than the limit 65535",
+        ),
+        (
+            "",
+            w,
+            "start = [5.0, 5.0], radius = 6.0",
+            "robots[0].start: the robot (radius 6 m, 1 copy) does not fit",
+        ),
+        (
+            "",
+            w,
+            "start = [0.05, 5.0]",
+            "robots[0].start: the robot (radius 0.1 m, 1 copy) does not fit",
+        ),
+        (
+            "",
+            w,
+            "start = [5.0, 9.0], count = 8",
+            "does not fit inside the world's walls",
+        ),
+        (
+            "",
+            "min = [0.0, 0.0], max = [20000.0, 10.0]",
+            r,
+            "world.max[0]: 20000 m is beyond ±8192 m",
+        ),
+        (
+            "time_step = 1e-9",
+            w,
+            r,
+            "time_limit: 5 s is more than 1e9 steps",
+        ),
+        (
+            "sources = [{ position = [2.0, 2.0], intensity = 1.0 }]",
+            "min = [0.0, 0.0], max = [10.0, 10.0], obstacles = [{ center = [2.0, 2.0], edge = 1.0 }]",
+            r,
+            "sources[0].position: lies inside world.obstacles[0]",
+        ),
+    ] {
+        let err = with(extra, world, robot);
+        assert!(err.contains(needle), "{needle}: {err:?}");
+    }
+    // Random obstacles that cannot all be placed clear of the robots: a named shortfall.
+    let crowded = with(
+        "",
+        "min = [0.0, 0.0], max = [2.0, 2.0], random_obstacles = { count = 3, edge = 1.9 }",
+        "start = [1.0, 1.0]",
+    );
+    assert!(
+        crowded.contains("can be placed clear of the robots"),
+        "{crowded}"
+    );
+    assert_eq!(with("", w, r), "");
+}

@@ -5,6 +5,22 @@ use crate::registry::Registry;
 use std::fmt;
 use thiserror::Error;
 
+/// The most s-elements a scenario may ask for (refused before anything is allocated).
+pub const MAX_SELEMENTS: u64 = 10_000_000;
+
+/// The most random obstacles a scenario may ask for.
+pub const MAX_RANDOM_OBSTACLES: u32 = 100_000;
+
+/// The most robots of a scenario (robot IDs are 16 bits, §2.2).
+pub const MAX_ROBOTS: u64 = 65_535;
+
+/// The most fixed steps of a run (`time_limit / time_step`).
+pub const MAX_STEPS: f64 = 1e9;
+
+/// World coordinates must stay within ±this (m): rapier's `f32` positions keep about 1 mm
+/// resolution there (2¹³ m, a 2⁻¹⁰ m step), finer than a step's motion at 1 m/s and 0.01 s.
+pub const MAX_COORDINATE: f64 = 8192.0;
+
 /// One problem in a scenario: the dotted path of the field and what is wrong with it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ScenarioIssue {
@@ -151,6 +167,25 @@ impl Scenario {
         if !(w.max[0] > w.min[0] && w.max[1] > w.min[1]) {
             v.push("world", "max must exceed min on both axes".to_string());
         }
+        for (k, x) in w.min.iter().chain(&w.max).enumerate() {
+            if x.abs() > MAX_COORDINATE {
+                v.push(
+                    &format!("world.{}[{}]", if k < 2 { "min" } else { "max" }, k % 2),
+                    format!(
+                        "{x} m is beyond ±{MAX_COORDINATE} m, where the physics' f32 positions lose millimetre precision"
+                    ),
+                );
+            }
+        }
+        if self.time_step > 0.0 && self.time_limit / self.time_step > MAX_STEPS {
+            v.push(
+                "time_limit",
+                format!(
+                    "{} s is more than {MAX_STEPS:e} steps of {} s",
+                    self.time_limit, self.time_step
+                ),
+            );
+        }
         let inside = |p: &[f64; 2]| {
             p[0] >= w.min[0] && p[0] <= w.max[0] && p[1] >= w.min[1] && p[1] <= w.max[1]
         };
@@ -165,6 +200,31 @@ impl Scenario {
         }
         if let Some(r) = &w.random_obstacles {
             v.positive("world.random_obstacles.edge", r.edge);
+            let side = (w.max[0] - w.min[0]).min(w.max[1] - w.min[1]);
+            if r.count > MAX_RANDOM_OBSTACLES {
+                v.push(
+                    "world.random_obstacles.count",
+                    format!("{} is more than the limit {MAX_RANDOM_OBSTACLES}", r.count),
+                );
+            } else if r.edge.is_finite() && r.edge > 0.0 && r.edge < side {
+                // Placement is seeded and bounded: try it, so a crowd that cannot be placed
+                // is a named error, never a silent shortfall.
+                let placed = crate::world::random_obstacles(self).len();
+                if placed < r.count as usize {
+                    v.push(
+                        "world.random_obstacles.count",
+                        format!(
+                            "only {placed} of {} obstacles of edge {} m can be placed clear of the robots",
+                            r.count, r.edge
+                        ),
+                    );
+                }
+            } else if r.edge >= side {
+                v.push(
+                    "world.random_obstacles.edge",
+                    format!("{} m is as large as the world ({side} m)", r.edge),
+                );
+            }
         }
         for (k, r) in w.regions.iter().enumerate() {
             v.positive(&format!("world.regions[{k}].speed"), r.speed);
@@ -223,6 +283,10 @@ impl Scenario {
                         }
                     }
                 }
+                (Some(n), None) if u64::from(*n) > MAX_SELEMENTS => v.push(
+                    "selements.count",
+                    format!("{n} is more than the limit {MAX_SELEMENTS}"),
+                ),
                 (Some(_), None) => {}
             }
             v.positive("selements.broadcast_range", e.broadcast_range);
@@ -237,8 +301,47 @@ impl Scenario {
         }
         v.non_negative("energy.motion_per_metre", self.energy.motion_per_metre);
         v.non_negative("energy.radio_per_bit", self.energy.radio_per_bit);
+        let robots: u64 = self.robots.iter().map(|r| u64::from(r.count)).sum();
+        if robots > MAX_ROBOTS {
+            v.push(
+                "robots",
+                format!("{robots} robots is more than the limit {MAX_ROBOTS} (16-bit robot IDs)"),
+            );
+        }
+        for (k, src) in self.sources.iter().enumerate() {
+            if let Some(j) = w
+                .obstacles
+                .iter()
+                .position(|o| disc_hits_square(src.position, 1e-9, o))
+            {
+                v.push(
+                    &format!("sources[{k}].position"),
+                    format!("lies inside world.obstacles[{j}]"),
+                );
+            }
+        }
         for (k, r) in self.robots.iter().enumerate() {
             let f = |name: &str| format!("robots[{k}].{name}");
+            // The disc (and its copies, one diameter apart along +y) inside the walls.
+            let top = r.start[1] + 2.0 * r.radius * f64::from(r.count.saturating_sub(1));
+            if r.radius.is_finite()
+                && r.radius > 0.0
+                && r.start.iter().all(|x| x.is_finite())
+                && (r.start[0] - r.radius < w.min[0]
+                    || r.start[0] + r.radius > w.max[0]
+                    || r.start[1] - r.radius < w.min[1]
+                    || top + r.radius > w.max[1])
+            {
+                v.push(
+                    &f("start"),
+                    format!(
+                        "the robot (radius {} m, {} cop{}) does not fit inside the world's walls there",
+                        r.radius,
+                        r.count,
+                        if r.count == 1 { "y" } else { "ies" }
+                    ),
+                );
+            }
             v.non_negative(&f("odometry_noise"), r.odometry_noise);
             v.positive(&f("radius"), r.radius);
             v.positive(&f("max_speed"), r.max_speed);
