@@ -20,11 +20,12 @@ fn simulate(s: &Scenario) -> Result<Vec<RobotMetrics>> {
     Ok(sim.run()?)
 }
 
-/// Runs `s` recording every robot's path from the simulator's [`Snapshot`] (every 5th
-/// step), and draws it with the S-Net of the last snapshot.
+/// Every robot's path (every 5th step) and the last [`Snapshot`] of a run of `s`.
 ///
 /// [`Snapshot`]: snet_sim::snapshot::Snapshot
-pub(crate) fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
+pub(crate) fn trace_data(
+    s: &Scenario,
+) -> Result<(Vec<Vec<[f64; 2]>>, snet_sim::snapshot::Snapshot)> {
     let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
     let mut paths: Vec<Vec<[f64; 2]>> = Vec::new();
     let mut k = 0u64;
@@ -46,6 +47,12 @@ pub(crate) fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
     }
     let last = sim.snapshot();
     record(&last);
+    Ok((paths, last))
+}
+
+/// The §5.1 trace figure (hand-written SVG) of a run of `s`.
+pub(crate) fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
+    let (paths, last) = trace_data(s)?;
     let selements: Vec<[f64; 2]> = last.selements.iter().map(|e| e.position).collect();
     let origins: Vec<[f64; 2]> = last.cliques.iter().map(|c| c.position).collect();
     let range = last.cliques.first().map_or(0.0, |c| c.range);
@@ -59,6 +66,29 @@ pub(crate) fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
         origins: &origins,
         range,
     }))
+}
+
+/// A trace figure in the thesis's style with plotters: `stem.png` and `stem.svg`.
+pub(crate) fn trace_plot(s: &Scenario, title: &str, stem: &Path) -> Result<()> {
+    let (paths, last) = trace_data(s)?;
+    let selements: Vec<[f64; 2]> = last.selements.iter().map(|e| e.position).collect();
+    let origins: Vec<([f64; 2], f64)> =
+        last.cliques.iter().map(|c| (c.position, c.range)).collect();
+    let sources: Vec<[f64; 2]> = last.sources.iter().map(|x| x.position).collect();
+    let obstacles: Vec<([f64; 2], f64)> =
+        last.obstacles.iter().map(|o| (o.center, o.edge)).collect();
+    crate::plots::trace(
+        stem,
+        &crate::plots::Trace {
+            title,
+            world: last.world,
+            sources: &sources,
+            obstacles: &obstacles,
+            selements: &selements,
+            origins: &origins,
+            paths: &paths,
+        },
+    )
 }
 
 /// `snet run`: the scenario at `path` for each seed, rows into `out/<name>.csv`.

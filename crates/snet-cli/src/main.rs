@@ -24,6 +24,7 @@
 
 mod campaign;
 mod experiments;
+mod plots;
 mod record;
 mod rows;
 mod svg;

@@ -10,7 +10,7 @@
 //! those also surround the source ([`AROUND`]), and means with 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
 //! final distance, and seed 1's traces of both modes.
 
-use crate::experiments::{Estimate, Progress, estimate, trace_figure};
+use crate::experiments::{Estimate, Progress, estimate, trace_plot};
 use crate::rows;
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -174,50 +174,56 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
     let mut figures = 0;
     type Pick = fn(&PointSummary) -> &Estimate;
     let measures: [(&str, &str, Pick); 3] = [
-        ("time", "s", |s| &s.time_s),
-        ("distance", "m", |s| &s.distance_m),
-        ("final-distance", "m", |s| &s.final_distance_m),
+        ("time", "time (s)", |s| &s.time_s),
+        ("distance", "distance travelled per robot (m)", |s| {
+            &s.distance_m
+        }),
+        ("final-distance", "final distance to the source (m)", |s| {
+            &s.final_distance_m
+        }),
     ];
-    for (mode, _, _) in MODES {
-        for (param, _) in SWEEPS {
-            let series: Vec<(f64, &PointSummary)> = points
+    for (param, _) in SWEEPS {
+        for (what, y_label, pick) in measures {
+            let series: Vec<crate::plots::Series<'_>> = MODES
                 .iter()
-                .zip(&summaries)
-                .filter(|((m, p, ..), _)| *m == mode && *p == param)
-                .map(|((_, _, v, ..), s)| (*v, s))
+                .map(|(mode, _, _)| crate::plots::Series {
+                    name: if *mode == "snet" {
+                        "with the S-Net"
+                    } else {
+                        "on-board sensors"
+                    },
+                    points: points
+                        .iter()
+                        .zip(&summaries)
+                        .filter(|((m, p, ..), _)| m == mode && *p == param)
+                        .map(|((_, _, v, ..), s)| crate::plots::Point {
+                            x: *v,
+                            mean: pick(s).mean,
+                            low: pick(s).ci90_low,
+                            high: pick(s).ci90_high,
+                        })
+                        .collect(),
+                })
                 .collect();
-            for (what, unit, pick) in measures {
-                let pts: Vec<crate::svg::Point> = series
-                    .iter()
-                    .map(|(x, s)| crate::svg::Point {
-                        x: *x,
-                        mean: pick(s).mean,
-                        low: pick(s).ci90_low,
-                        high: pick(s).ci90_high,
-                    })
-                    .collect();
-                let svg = crate::svg::line(
-                    &format!(
-                        "§5.2 {mode}: {what} vs {param}, mean and 90 % interval over {seeds} seeds"
-                    ),
-                    param,
-                    unit,
-                    &pts,
-                );
-                let p = out.join(format!("thesis-5.2-{mode}-{param}-{what}.svg"));
-                std::fs::write(&p, svg)
-                    .with_context(|| format!("{}: cannot write", p.display()))?;
-                figures += 1;
-            }
+            crate::plots::line(
+                &out.join(format!("thesis-5.2-{param}-{what}")),
+                &format!("§5.2 surround: {what} vs {param} (mean, 90 % interval, {seeds} seeds)"),
+                param,
+                y_label,
+                &series,
+            )?;
+            figures += 2;
         }
     }
     for (mode, file, text) in MODES {
         let mut s = Scenario::from_toml(file, text)?;
         s.seed = 1;
-        let svg = trace_figure(&s, &format!("thesis 5.2-{mode} (seed 1)"))?;
-        let p = out.join(format!("thesis-5.2-{mode}-trace.svg"));
-        std::fs::write(&p, svg).with_context(|| format!("{}: cannot write", p.display()))?;
-        figures += 1;
+        trace_plot(
+            &s,
+            &format!("§5.2 {mode}, seed 1"),
+            &out.join(format!("thesis-5.2-{mode}-trace")),
+        )?;
+        figures += 2;
     }
     let json = out.join("thesis-5.2-summary.json");
     let body = serde_json::to_string_pretty(&summaries)?;

@@ -59,9 +59,16 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     );
     for fig in [
         "thesis-5.2-snet-trace.svg",
-        "thesis-5.2-onboard-selements.noise_variance-time.svg",
+        "thesis-5.2-snet-trace.png",
+        "thesis-5.2-selements.noise_variance-time.svg",
+        "thesis-5.2-selements.noise_variance-time.png",
     ] {
-        assert_eq!(read(a.join(fig)), read(b.join(fig)), "{fig}");
+        let bytes = read(a.join(fig));
+        assert!(
+            bytes.starts_with(b"\x89PNG") || bytes.starts_with(b"<svg"),
+            "{fig}"
+        );
+        assert_eq!(bytes, read(b.join(fig)), "{fig}");
     }
     for fig in [
         "thesis-5.1-time.svg",
@@ -124,9 +131,16 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     );
     for fig in [
         "thesis-5.2-snet-trace.svg",
-        "thesis-5.2-onboard-selements.noise_variance-time.svg",
+        "thesis-5.2-snet-trace.png",
+        "thesis-5.2-selements.noise_variance-time.svg",
+        "thesis-5.2-selements.noise_variance-time.png",
     ] {
-        assert_eq!(read(a.join(fig)), read(b.join(fig)), "{fig}");
+        let bytes = read(a.join(fig));
+        assert!(
+            bytes.starts_with(b"\x89PNG") || bytes.starts_with(b"<svg"),
+            "{fig}"
+        );
+        assert_eq!(bytes, read(b.join(fig)), "{fig}");
     }
 }
 
