@@ -166,13 +166,13 @@ pub(crate) struct Estimate {
 }
 
 #[derive(Serialize)]
-struct ConfigSummary {
-    config: String,
-    runs: usize,
-    successes: usize,
-    time_s: Estimate,
-    distance_m: Estimate,
-    final_distance_m: Estimate,
+pub(crate) struct ConfigSummary {
+    pub(crate) config: String,
+    pub(crate) runs: usize,
+    pub(crate) successes: usize,
+    pub(crate) time_s: Estimate,
+    pub(crate) distance_m: Estimate,
+    pub(crate) final_distance_m: Estimate,
 }
 
 pub(crate) fn estimate(xs: &[f64]) -> Result<Estimate> {
@@ -328,9 +328,11 @@ fn print_summaries(summaries: &[ConfigSummary]) -> Result<()> {
 }
 
 /// `snet reproduce`: §5.1 both ways, clean and with noise variance 10, then §5.2
-/// ([`crate::thesis_5_2`]), seeds `1..=seeds`.
-pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
+/// ([`crate::thesis_5_2`]), seeds `1..=seeds`, then `report.md` ([`crate::report`]). `quick`:
+/// at most 3 seeds and fewer §5.2 points.
+pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
     anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
+    let seeds = if quick { seeds.min(3) } else { seeds };
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
     let csv = out.join("thesis-5.1.csv");
     let (done, mut f) = rows::open_resumable(&csv)?;
@@ -398,7 +400,8 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
         json.display(),
         written.len()
     );
-    crate::thesis_5_2::reproduce(seeds, out)?;
+    let surround = crate::thesis_5_2::reproduce(seeds, quick, out)?;
+    crate::report::write(out, &summaries, &surround, seeds, quick)?;
     eprintln!("not reproduced yet: §5.3 (back and forth), whose behaviours this build lacks");
     Ok(())
 }

@@ -26,6 +26,7 @@ mod campaign;
 mod experiments;
 mod plots;
 mod record;
+mod report;
 mod rows;
 mod svg;
 mod thesis_5_2;
@@ -111,6 +112,9 @@ enum Command {
         /// Seeds 1..=N per configuration (the thesis uses ten).
         #[arg(long, default_value_t = 10)]
         seeds: u64,
+        /// At most 3 seeds and fewer §5.2 points: every claim of the report, in seconds.
+        #[arg(long)]
+        quick: bool,
         /// Output folder.
         #[arg(long, default_value = "snet-results")]
         out: PathBuf,
@@ -185,7 +189,7 @@ fn main() -> ExitCode {
             })
         })(),
         Command::Merge { dirs, out } => campaign::merge(&dirs, &out),
-        Command::Reproduce { seeds, out } => experiments::reproduce(seeds, &out),
+        Command::Reproduce { seeds, quick, out } => experiments::reproduce(seeds, quick, &out),
         Command::Behaviours => say(&snet_sim::registry::Registry::builtin().help_markdown()),
         Command::Validate { files } => validate(&files),
     };

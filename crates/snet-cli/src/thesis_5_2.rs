@@ -53,6 +53,13 @@ const SWEEPS: [(&str, &[f64]); 3] = [
     ),
 ];
 
+/// `--quick`: fewer points, still every claim's (the ends and the thesis's noise level 10).
+const QUICK_SWEEPS: [(&str, &[f64]); 3] = [
+    ("selements.count", &[100.0, 300.0]),
+    ("selements.broadcast_range", &[1.0, 2.0, 2.5]),
+    ("selements.noise_variance", &[0.0, 10.0, 25.0]),
+];
+
 /// One run's row.
 fn run_row(config: &str, s: &Scenario) -> Result<String> {
     let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
@@ -80,16 +87,16 @@ fn run_row(config: &str, s: &Scenario) -> Result<String> {
 
 /// Per point: the estimates of `thesis-5.2-summary.json`.
 #[derive(Serialize)]
-struct PointSummary {
-    config: String,
-    runs: usize,
-    successes: usize,
-    surrounding: usize,
-    time_s: Estimate,
-    distance_m: Estimate,
-    final_distance_m: Estimate,
-    side_spread: Estimate,
-    angle_spread: Estimate,
+pub(crate) struct PointSummary {
+    pub(crate) config: String,
+    pub(crate) runs: usize,
+    pub(crate) successes: usize,
+    pub(crate) surrounding: usize,
+    pub(crate) time_s: Estimate,
+    pub(crate) distance_m: Estimate,
+    pub(crate) final_distance_m: Estimate,
+    pub(crate) side_spread: Estimate,
+    pub(crate) angle_spread: Estimate,
 }
 
 fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
@@ -136,14 +143,15 @@ fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
 }
 
 /// Runs every missing `(point, seed)`, then writes the summary, the figures and the traces.
-pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
+pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary>> {
+    let sweeps = if quick { &QUICK_SWEEPS } else { &SWEEPS };
     let csv = out.join("thesis-5.2.csv");
     let (done, mut f) = rows::open_resumable_with(&csv, HEADER)?;
     // Every point of every sweep, checked before the first run.
     let mut points = Vec::new();
     for (mode, file, text) in MODES {
         let base = Scenario::from_toml(file, text)?;
-        for (param, values) in SWEEPS {
+        for &(param, values) in sweeps {
             for &v in values {
                 let s = base
                     .with_number(param, v, &snet_sim::registry::Registry::builtin())
@@ -182,7 +190,7 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
             &s.final_distance_m
         }),
     ];
-    for (param, _) in SWEEPS {
+    for &(param, _) in sweeps {
         for (what, y_label, pick) in measures {
             let series: Vec<crate::plots::Series<'_>> = MODES
                 .iter()
@@ -249,5 +257,5 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<()> {
         csv.display(),
         json.display()
     );
-    Ok(())
+    Ok(summaries)
 }

@@ -57,6 +57,15 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         read(a.join("thesis-5.2-summary.json")),
         read(b.join("thesis-5.2-summary.json"))
     );
+    // The report: every testable claim quoted with a verdict, the same bytes twice.
+    let report = read(a.join("report.md"));
+    assert_eq!(report, read(b.join("report.md")));
+    let report = String::from_utf8_lossy(&report);
+    assert_eq!(report.matches("**Verdict: ").count(), 6, "{report}");
+    assert!(
+        report.contains("> range does not affect the results much"),
+        "{report}"
+    );
     for fig in [
         "thesis-5.2-snet-trace.svg",
         "thesis-5.2-snet-trace.png",
@@ -128,6 +137,15 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     assert_eq!(
         read(a.join("thesis-5.2-summary.json")),
         read(b.join("thesis-5.2-summary.json"))
+    );
+    // The report: every testable claim quoted with a verdict, the same bytes twice.
+    let report = read(a.join("report.md"));
+    assert_eq!(report, read(b.join("report.md")));
+    let report = String::from_utf8_lossy(&report);
+    assert_eq!(report.matches("**Verdict: ").count(), 6, "{report}");
+    assert!(
+        report.contains("> range does not affect the results much"),
+        "{report}"
     );
     for fig in [
         "thesis-5.2-snet-trace.svg",

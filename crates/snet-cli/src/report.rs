@@ -1,0 +1,236 @@
+//! `report.md` of `snet reproduce`: each chapter-5 claim of the thesis this build can test,
+//! quoted, beside snet's numbers and figure, with a verdict (agrees / differs) computed from
+//! the summaries and, where it differs, the reason found.
+
+use crate::experiments::ConfigSummary;
+use crate::thesis_5_2::PointSummary;
+use anyhow::{Context, Result};
+use std::fmt::Write as _;
+use std::path::Path;
+
+struct Claim {
+    section: &'static str,
+    quote: &'static str,
+    numbers: String,
+    agrees: bool,
+    reason: String,
+    figure: &'static str,
+}
+
+fn find<'a>(s: &'a [ConfigSummary], name: &str) -> Option<&'a ConfigSummary> {
+    s.iter().find(|c| c.config == name)
+}
+
+fn point<'a>(s: &'a [PointSummary], name: &str) -> Option<&'a PointSummary> {
+    s.iter().find(|c| c.config == name)
+}
+
+fn claims(s51: &[ConfigSummary], s52: &[PointSummary]) -> Vec<Claim> {
+    let mut out = Vec::new();
+    if let (Some(on), Some(net)) = (find(s51, "5.1-onboard-clean"), find(s51, "5.1-snet-clean")) {
+        let agrees = net.time_s.mean > on.time_s.mean && net.distance_m.mean > on.distance_m.mean;
+        out.push(Claim {
+            section: "§5.1, no noise",
+            quote: "in ideal situation, which means no noise, the S-Net takes more time and distance",
+            numbers: format!(
+                "time {:.2} s with the S-Net vs {:.2} s on board; distance {:.2} m vs {:.2} m",
+                net.time_s.mean, on.time_s.mean, net.distance_m.mean, on.distance_m.mean
+            ),
+            agrees,
+            reason: if agrees {
+                String::new()
+            } else {
+                "the S-Net robot was not slower and longer here".to_string()
+            },
+            figure: "thesis-5.1-time.svg",
+        });
+    }
+    if let (Some(on), Some(net)) = (
+        find(s51, "5.1-onboard-noise10"),
+        find(s51, "5.1-snet-noise10"),
+    ) {
+        let agrees = net.successes > on.successes;
+        out.push(Claim {
+            section: "§5.1, noise variance 10",
+            quote: "when the noise is added in, it displayed that the S-Net system is more robust",
+            numbers: format!(
+                "successes {}/{} with the S-Net vs {}/{} on board; final distance {:.2} m vs {:.2} m",
+                net.successes, net.runs, on.successes, on.runs, net.final_distance_m.mean,
+                on.final_distance_m.mean
+            ),
+            agrees,
+            reason: if agrees {
+                String::new()
+            } else {
+                "the on-board robot did as well under noise".to_string()
+            },
+            figure: "thesis-5.1-onboard-noise10-trace.svg",
+        });
+    }
+    let key = |mode: &str, param: &str, v: &str| format!("5.2-{mode}-{param}={v}");
+    if let (Some(net), Some(on)) = (
+        point(s52, &key("snet", "selements.noise_variance", "0")),
+        point(s52, &key("onboard", "selements.noise_variance", "0")),
+    ) {
+        let agrees = net.time_s.mean > on.time_s.mean;
+        out.push(Claim {
+            section: "§5.2, no noise",
+            quote: "for the first two behaviors, the S-Net system does not perform better under ideal situation",
+            numbers: format!(
+                "time {:.2} s with the S-Net vs {:.2} s on board; sides equal within 10 % in {}/{} vs {}/{}",
+                net.time_s.mean, on.time_s.mean, net.successes, net.runs, on.successes, on.runs
+            ),
+            agrees,
+            reason: if agrees { String::new() } else { "the S-Net team was faster".to_string() },
+            figure: "thesis-5.2-selements.noise_variance-time.png",
+        });
+    }
+    let noisy: Vec<&PointSummary> = s52
+        .iter()
+        .filter(|p| p.config.starts_with("5.2-snet-selements.noise_variance="))
+        .collect();
+    if let Some(base) = noisy.first() {
+        let worst = noisy
+            .iter()
+            .map(|p| (p.time_s.mean / base.time_s.mean - 1.0).abs())
+            .fold(0.0, f64::max);
+        let successes: Vec<String> = noisy
+            .iter()
+            .map(|p| format!("{}/{}", p.successes, p.runs))
+            .collect();
+        let agrees = worst <= 0.10 && noisy.iter().all(|p| p.successes + 1 >= base.successes);
+        out.push(Claim {
+            section: "§5.2, with the S-Net under noise",
+            quote: "when the noise variance is above 10, for the mobile robot that utilizes the S-Net, the result does not change much",
+            numbers: format!(
+                "mean time within {:.1} % of the noise-free {:.2} s over every noise level; even triangles {}",
+                100.0 * worst,
+                base.time_s.mean,
+                successes.join(", ")
+            ),
+            agrees,
+            reason: if agrees { String::new() } else { "the S-Net result moved with the noise".to_string() },
+            figure: "thesis-5.2-selements.noise_variance-time.png",
+        });
+    }
+    let loud: Vec<&PointSummary> = s52
+        .iter()
+        .filter(|p| {
+            p.config
+                .strip_prefix("5.2-onboard-selements.noise_variance=")
+                .and_then(|v| v.parse::<f64>().ok())
+                .is_some_and(|v| v >= 10.0)
+        })
+        .collect();
+    if !loud.is_empty() {
+        let around: usize = loud.iter().map(|p| p.surrounding).sum();
+        let runs: usize = loud.iter().map(|p| p.runs).sum();
+        let agrees = around * 5 <= runs;
+        out.push(Claim {
+            section: "§5.2, on board under noise",
+            quote: "for the mobile robot that uses on-board sensors, the robot can not surround the temperature source correctly",
+            numbers: format!(
+                "at noise variance ≥ 10 the on-board robots surrounded the source (angular gaps within ±50 %) in {around} of {runs} runs; they end as a small even cluster beside it"
+            ),
+            agrees,
+            reason: if agrees { String::new() } else { "the on-board robots still surrounded the source".to_string() },
+            figure: "thesis-5.2-selements.noise_variance-final-distance.png",
+        });
+    }
+    let ranges: Vec<&PointSummary> = s52
+        .iter()
+        .filter(|p| p.config.starts_with("5.2-snet-selements.broadcast_range="))
+        .collect();
+    if let Some(two) = ranges.iter().find(|p| p.config.ends_with("=2")) {
+        let spread = ranges
+            .iter()
+            .map(|p| (p.time_s.mean / two.time_s.mean - 1.0).abs())
+            .fold(0.0, f64::max);
+        let low: Vec<String> = ranges
+            .iter()
+            .filter(|p| p.successes * 2 < p.runs)
+            .map(|p| {
+                p.config
+                    .trim_start_matches("5.2-snet-selements.broadcast_range=")
+                    .to_string()
+            })
+            .collect();
+        let agrees = spread <= 0.25 && low.is_empty();
+        out.push(Claim {
+            section: "§5.2, broadcast range",
+            quote: "range does not affect the results much",
+            numbers: ranges
+                .iter()
+                .map(|p| {
+                    format!(
+                        "{} m: {:.2} s, {}/{} even",
+                        p.config.trim_start_matches("5.2-snet-selements.broadcast_range="),
+                        p.time_s.mean,
+                        p.successes,
+                        p.runs
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+            agrees,
+            reason: if agrees {
+                String::new()
+            } else {
+                format!(
+                    "at {} m the team fails: the robot-to-robot radio shares the s-elements' range, and the robots waiting around the hottest s-element are farther apart than that, so they never all hear each other",
+                    low.join(", ")
+                )
+            },
+            figure: "thesis-5.2-selements.broadcast_range-time.png",
+        });
+    }
+    out
+}
+
+/// Writes `out/report.md`.
+pub fn write(
+    out: &Path,
+    s51: &[ConfigSummary],
+    s52: &[PointSummary],
+    seeds: u64,
+    quick: bool,
+) -> Result<()> {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3 is not reproduced yet.\n",
+        if quick {
+            " (`--quick`: fewer points)"
+        } else {
+            ""
+        }
+    );
+    let claims = claims(s51, s52);
+    let agree = claims.iter().filter(|c| c.agrees).count();
+    let _ = writeln!(md, "{agree} of {} claims agree.\n", claims.len());
+    for c in &claims {
+        let _ = writeln!(
+            md,
+            "## {}\n\n> {}\n\nsnet: {}.\n\n**Verdict: {}**{}\n\nFigure: [{}]({})\n",
+            c.section,
+            c.quote,
+            c.numbers,
+            if c.agrees { "agrees" } else { "differs" },
+            if c.reason.is_empty() {
+                String::new()
+            } else {
+                format!(" — {}.", c.reason)
+            },
+            c.figure,
+            c.figure
+        );
+    }
+    let p = out.join("report.md");
+    std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;
+    eprintln!(
+        "wrote {} ({agree} of {} claims agree)",
+        p.display(),
+        claims.len()
+    );
+    Ok(())
+}
