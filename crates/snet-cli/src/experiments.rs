@@ -50,24 +50,6 @@ pub(crate) fn trace_data(
     Ok((paths, last))
 }
 
-/// The §5.1 trace figure (hand-written SVG) of a run of `s`.
-pub(crate) fn trace_figure(s: &Scenario, title: &str) -> Result<String> {
-    let (paths, last) = trace_data(s)?;
-    let selements: Vec<[f64; 2]> = last.selements.iter().map(|e| e.position).collect();
-    let origins: Vec<[f64; 2]> = last.cliques.iter().map(|c| c.position).collect();
-    let range = last.cliques.first().map_or(0.0, |c| c.range);
-    let sources: Vec<[f64; 2]> = last.sources.iter().map(|x| x.position).collect();
-    Ok(crate::svg::trace(&crate::svg::Trace {
-        title,
-        world: last.world,
-        paths: &paths,
-        sources: &sources,
-        selements: &selements,
-        origins: &origins,
-        range,
-    }))
-}
-
 /// A trace figure in the thesis's style with plotters: `stem.png` and `stem.svg`.
 pub(crate) fn trace_plot(s: &Scenario, title: &str, stem: &Path) -> Result<()> {
     let (paths, last) = trace_data(s)?;
@@ -349,46 +331,43 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
     let names: Vec<String> = CONFIGS.iter().map(|c| c.name.to_string()).collect();
     let summaries = summarise(&csv, &names, seeds)?;
     // Figures: seed 1's trace of every configuration, and the mean times with intervals.
-    let mut written = Vec::new();
+    let mut written = 0;
     for (name, base) in &scenarios {
         let mut s = base.clone();
         s.seed = 1;
-        let svg = trace_figure(&s, &format!("thesis {name} (seed 1)"))?;
-        let path = out.join(format!("thesis-{name}-trace.svg"));
-        std::fs::write(&path, svg).with_context(|| format!("{}: cannot write", path.display()))?;
-        written.push(path);
+        trace_plot(
+            &s,
+            &format!("§5.1 {name}, seed 1"),
+            &out.join(format!("thesis-{name}-trace")),
+        )?;
+        written += 2;
     }
-    let labels: Vec<String> = summaries
+    let bars: Vec<(String, crate::plots::Point)> = summaries
         .iter()
         .map(|s| {
-            format!(
-                "{} ({}/{})",
-                s.config.trim_start_matches("5.1-"),
-                s.successes,
-                s.runs
+            (
+                format!(
+                    "{} ({}/{})",
+                    s.config.trim_start_matches("5.1-"),
+                    s.successes,
+                    s.runs
+                ),
+                crate::plots::Point {
+                    x: 0.0,
+                    mean: s.time_s.mean,
+                    low: s.time_s.ci90_low,
+                    high: s.time_s.ci90_high,
+                },
             )
         })
         .collect();
-    let time_bars: Vec<crate::svg::Bar> = summaries
-        .iter()
-        .zip(&labels)
-        .map(|(s, label)| crate::svg::Bar {
-            label,
-            mean: s.time_s.mean,
-            low: s.time_s.ci90_low,
-            high: s.time_s.ci90_high,
-        })
-        .collect();
-    let path = out.join("thesis-5.1-time.svg");
-    let svg = crate::svg::bars(
-        &format!(
-            "§5.1 time to finish (time limit if unfinished), mean and 90 % interval over {seeds} seeds; (successes/runs)"
-        ),
-        "s",
-        &time_bars,
-    );
-    std::fs::write(&path, svg).with_context(|| format!("{}: cannot write", path.display()))?;
-    written.push(path);
+    crate::plots::bars(
+        &out.join("thesis-5.1-time"),
+        &format!("§5.1 time to finish (limit if unfinished), mean, 90 % interval, {seeds} seeds"),
+        "time (s); bars: (successes/runs)",
+        &bars,
+    )?;
+    written += 2;
     let json = out.join("thesis-5.1-summary.json");
     let body = serde_json::to_string_pretty(&summaries)?;
     std::fs::write(&json, body + "\n")
@@ -398,7 +377,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
         "wrote {}, {} and {} figures",
         csv.display(),
         json.display(),
-        written.len()
+        written
     );
     let surround = crate::thesis_5_2::reproduce(seeds, quick, out)?;
     crate::report::write(out, &summaries, &surround, seeds, quick)?;

@@ -28,7 +28,6 @@ mod plots;
 mod record;
 mod report;
 mod rows;
-mod svg;
 mod thesis_5_2;
 
 use anyhow::{Context, Result, bail};

@@ -314,3 +314,81 @@ pub fn trace(stem: &Path, t: &Trace<'_>) -> Result<()> {
     let root = SVGBackend::new(&svg, (w, h)).into_drawing_area();
     trace_on(&root, t)
 }
+
+fn bars_on<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    y_label: &str,
+    bars: &[(String, Point)],
+) -> Result<()> {
+    root.fill(&WHITE).map_err(err)?;
+    let n = bars.len() as i32;
+    let top = bars
+        .iter()
+        .map(|b| b.1.high.max(b.1.mean))
+        .fold(0.0, f64::max);
+    let top = if top > 0.0 { 1.15 * top } else { 1.0 };
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 17))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d((0..n).into_segmented(), 0.0..top)
+        .map_err(err)?;
+    let label = |v: &SegmentValue<i32>| match v {
+        SegmentValue::CenterOf(i) => bars
+            .get(usize::try_from(*i).unwrap_or(usize::MAX))
+            .map_or(String::new(), |b| b.0.clone()),
+        _ => String::new(),
+    };
+    chart
+        .configure_mesh()
+        .y_desc(y_label)
+        .x_labels(bars.len())
+        .x_label_formatter(&label)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series(bars.iter().enumerate().map(|(i, b)| {
+            let i = i as i32;
+            let c = PALETTE[usize::try_from(i).unwrap_or(0) % PALETTE.len()];
+            let mut r = Rectangle::new(
+                [
+                    (SegmentValue::Exact(i), 0.0),
+                    (SegmentValue::Exact(i + 1), b.1.mean),
+                ],
+                c.mix(0.7).filled(),
+            );
+            r.set_margin(0, 0, 18, 18);
+            r
+        }))
+        .map_err(err)?;
+    chart
+        .draw_series(bars.iter().enumerate().map(|(i, b)| {
+            let x = SegmentValue::CenterOf(i as i32);
+            PathElement::new(
+                vec![(x.clone(), b.1.low), (x, b.1.high)],
+                BLACK.stroke_width(2),
+            )
+        }))
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// A bar chart of means with 90 % error bars, one labelled bar each: `stem.png`, `stem.svg`.
+pub fn bars(stem: &Path, title: &str, y_label: &str, bars: &[(String, Point)]) -> Result<()> {
+    fonts()?;
+    let size = (820, 480);
+    {
+        let png = with_ext(stem, "png");
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        bars_on(&root, title, y_label, bars)?;
+    }
+    let svg = with_ext(stem, "svg");
+    let root = SVGBackend::new(&svg, size).into_drawing_area();
+    bars_on(&root, title, y_label, bars)
+}

@@ -42,7 +42,7 @@ fn claims(s51: &[ConfigSummary], s52: &[PointSummary]) -> Vec<Claim> {
             } else {
                 "the S-Net robot was not slower and longer here".to_string()
             },
-            figure: "thesis-5.1-time.svg",
+            figure: "thesis-5.1-time.png",
         });
     }
     if let (Some(on), Some(net)) = (
@@ -64,7 +64,7 @@ fn claims(s51: &[ConfigSummary], s52: &[PointSummary]) -> Vec<Claim> {
             } else {
                 "the on-board robot did as well under noise".to_string()
             },
-            figure: "thesis-5.1-onboard-noise10-trace.svg",
+            figure: "thesis-5.1-onboard-noise10-trace.png",
         });
     }
     let key = |mode: &str, param: &str, v: &str| format!("5.2-{mode}-{param}={v}");

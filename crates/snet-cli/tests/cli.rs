@@ -81,21 +81,23 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     }
     for fig in [
         "thesis-5.1-time.svg",
+        "thesis-5.1-time.png",
         "thesis-5.1-snet-clean-trace.svg",
+        "thesis-5.1-snet-clean-trace.png",
         "thesis-5.1-onboard-noise10-trace.svg",
     ] {
-        let svg = read(a.join(fig));
+        let bytes = read(a.join(fig));
         assert!(
-            svg.starts_with(b"<svg ") && svg.ends_with(b"</svg>\n"),
+            bytes.starts_with(b"<svg") || bytes.starts_with(b"\x89PNG"),
             "{fig}"
         );
-        assert_eq!(svg, read(b.join(fig)), "{fig} differs between runs");
+        assert_eq!(bytes, read(b.join(fig)), "{fig} differs between runs");
     }
     let snet_trace =
         String::from_utf8(read(a.join("thesis-5.1-snet-clean-trace.svg"))).unwrap_or_default();
     assert!(
-        snet_trace.contains("<polyline") && snet_trace.matches("fill=\"#777\"").count() == 200,
-        "path and 200 s-elements"
+        snet_trace.contains("<polyline") && snet_trace.matches("<circle").count() >= 200,
+        "a path and at least the 200 s-elements"
     );
     let text = String::from_utf8(csv.clone()).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(text.lines().count(), 1 + 4 * 2, "{text}");
