@@ -82,3 +82,37 @@ fn planned_scenarios_fail_validation_naming_the_missing_behaviour() {
         );
     }
 }
+
+/// `snet schema`'s JSON Schema accepts every shipped scenario (TOML read as JSON) and rejects
+/// a misspelt key, a wrong type and a missing required key.
+#[test]
+fn the_json_schema_accepts_every_shipped_scenario() {
+    let schema =
+        serde_json::to_value(snet_sim::scenario::json_schema()).unwrap_or_else(|e| panic!("{e}"));
+    let validator = jsonschema::validator_for(&schema).unwrap_or_else(|e| panic!("{e}"));
+    let as_json = |text: &str| -> serde_json::Value {
+        let v: toml::Value = toml::from_str(text).unwrap_or_else(|e| panic!("{e}"));
+        serde_json::to_value(v).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let mut files = scenario_files();
+    files.extend(scenario_files_in("planned"));
+    assert!(files.len() >= 8, "{files:?}");
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap_or_else(|e| panic!("{e}"));
+        let errors: Vec<String> = validator
+            .iter_errors(&as_json(&text))
+            .map(|e| e.to_string())
+            .collect();
+        assert!(errors.is_empty(), "{}: {errors:?}", f.display());
+    }
+    let base = "version = 1\nname = \"s\"\ntime_limit = 5.0\nworld = { min = [0.0, 0.0], max = [4.0, 4.0] }\n";
+    assert!(validator.is_valid(&as_json(base)));
+    for bad in [
+        format!("{base}radio = {{ bandwith = 9600.0 }}\n"),
+        format!("{base}seed = \"one\"\n"),
+        base.replace("time_limit = 5.0\n", ""),
+        base.replace("max = [4.0, 4.0]", "max = [4.0]"),
+    ] {
+        assert!(!validator.is_valid(&as_json(&bad)), "{bad}");
+    }
+}

@@ -17,6 +17,7 @@
 //!   and parameters (unit, default, valid range), read from the behaviour registry.
 //!
 //! - `snet validate FILE…`: every problem of every scenario file.
+//! - `snet schema`: the JSON Schema of the scenario format.
 //!
 //! Errors name the file, the field and the reason, with their causes. Exit status: 0 done (also
 //! when the reader of stdout went away, `snet … | head`), 1 a run failed, 2 a usage or input
@@ -97,6 +98,8 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Print the JSON Schema of the scenario format (for TOML editors: taplo, Even Better TOML).
+    Schema,
     /// Validate scenario files: every problem of every file, with its field.
     Validate {
         /// The scenario files.
@@ -191,6 +194,9 @@ fn main() -> ExitCode {
         Command::Reproduce { seeds, quick, out } => experiments::reproduce(seeds, quick, &out),
         Command::Behaviours => say(&snet_sim::registry::Registry::builtin().help_markdown()),
         Command::Validate { files } => validate(&files),
+        Command::Schema => serde_json::to_string_pretty(&snet_sim::scenario::json_schema())
+            .map_err(anyhow::Error::from)
+            .and_then(|text| say(&(text + "\n"))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

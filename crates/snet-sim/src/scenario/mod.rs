@@ -71,5 +71,14 @@ pub use validate::{
     ScenarioIssue,
 };
 
+/// The JSON Schema (draft 2020-12) of the scenario format, from the serde types: TOML editors
+/// (taplo, Even Better TOML) complete and check scenario files with it. It says the shape
+/// (keys, types, defaults, which keys are unknown); [`Scenario::validate`] says the rest
+/// (ranges, geometry, behaviours).
+#[must_use]
+pub fn json_schema() -> schemars::Schema {
+    schemars::schema_for!(Scenario)
+}
+
 #[cfg(test)]
 mod tests;

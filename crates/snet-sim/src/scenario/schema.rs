@@ -1,5 +1,6 @@
 //! The serde types of scenario schema version 1.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -7,7 +8,7 @@ use std::collections::BTreeMap;
 pub const SCHEMA_VERSION: u32 = 1;
 
 /// A whole scenario (see the module docs for the TOML layout).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Schema version; must be 1.
@@ -52,7 +53,7 @@ pub struct Scenario {
 }
 
 /// The target of a constrained-path run and the speed the Eikonal gives obstacles.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PathSpec {
     /// Target, m.
@@ -68,7 +69,7 @@ fn default_obstacle_speed() -> f64 {
 
 /// An axis-aligned region where robots move at `speed` times their maximum speed (fig. 3.9:
 /// a faster road, slower mud). Where regions overlap, the last one listed counts.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpeedRegion {
     /// Lower-left corner, m.
@@ -81,7 +82,7 @@ pub struct SpeedRegion {
 
 /// Home: a beacon whose signal the robots' four on-board home sensors read like temperature,
 /// `H/√(r² + 1)` (the form of eq. 2.1), with the robots' sensing noise.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HomeSpec {
     /// Position, m.
@@ -97,7 +98,7 @@ fn default_home_intensity() -> f64 {
 
 /// Energy per unit of work (§2.3 names power requirements but gives no figures: the defaults
 /// are nominal).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EnergySpec {
     /// Motion, J per metre travelled.
@@ -129,7 +130,7 @@ fn default_time_step() -> f64 {
 }
 
 /// The rectangular world and its obstacles.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WorldSpec {
     /// Lower-left corner, m.
@@ -148,7 +149,7 @@ pub struct WorldSpec {
 }
 
 /// An axis-aligned square obstacle.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Centre, m.
@@ -158,7 +159,7 @@ pub struct Obstacle {
 }
 
 /// Randomly placed square obstacles.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RandomObstacles {
     /// How many.
@@ -168,7 +169,7 @@ pub struct RandomObstacles {
 }
 
 /// A source of eq. (2.1).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SourceSpec {
     /// Position, m.
@@ -181,7 +182,7 @@ pub struct SourceSpec {
 }
 
 /// The s-elements: a random layout of `count`, or explicit `positions`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SelementSpec {
     /// Number placed uniformly at random in the world (outside obstacles).
@@ -206,7 +207,7 @@ pub struct SelementSpec {
 }
 
 /// One robot (or `count` identical ones side by side).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
     /// Start position, m.
@@ -262,7 +263,7 @@ fn default_count() -> u32 {
 }
 
 /// The radio medium of §2.2.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RadioSpec {
     /// Range, m.
