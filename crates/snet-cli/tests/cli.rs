@@ -612,3 +612,50 @@ fn a_closed_stdout_pipe_ends_quietly() {
     assert!(err.is_empty(), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The README's GNU parallel line (four shards as separate processes, then `snet merge`) gives
+/// the bytes of one machine's sweep. `.ci/run` installs GNU parallel; without it (and outside
+/// CI) the test says so and stops, in CI it fails.
+#[test]
+fn the_gnu_parallel_line_of_the_readme_runs_shards_that_merge() {
+    if Command::new("parallel").arg("--version").output().is_err() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must install GNU parallel"
+        );
+        eprintln!("GNU parallel is not installed: not run");
+        return;
+    }
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap_or_default();
+    assert!(
+        readme.contains("--seeds 10 --shard {}/4 --out shard-{} ::: 1 2 3 4"),
+        "the README's parallel line changed"
+    );
+    let dir = scratch("parallel");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let snet = env!("CARGO_BIN_EXE_snet");
+    let scenario = root.join("scenarios/thesis-5.1-onboard.toml");
+    let script = format!(
+        "parallel '{snet}' sweep '{}' --vary robots[0].max_speed=0.5:2:0.5 --seeds 10 --shard {{}}/4 --out shard-{{}} ::: 1 2 3 4 \
+         && '{snet}' merge shard-1 shard-2 shard-3 shard-4 --out sweep \
+         && '{snet}' sweep '{}' --vary robots[0].max_speed=0.5:2:0.5 --seeds 10 --out single",
+        scenario.display(),
+        scenario.display()
+    );
+    succeed(
+        Command::new("bash")
+            .arg("-c")
+            .arg(&script)
+            .current_dir(&dir),
+    );
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    for f in ["runs.csv", "summary.csv", "design.json"] {
+        assert_eq!(
+            read(dir.join("sweep").join(f)),
+            read(dir.join("single").join(f)),
+            "{f}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
