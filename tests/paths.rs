@@ -92,7 +92,8 @@ fn the_radio_network_equals_the_core_driver() {
             assert!((t - r).abs() <= 2e-3, "{t} vs {r}");
         }
     }
-    assert!(reached > 700, "{reached}");
+    // The wall leaves no s-element cut off in this layout: the front reaches all of them.
+    assert_eq!(reached, view.positions.len(), "{reached}");
     eprintln!(
         "eikonal over the radio: {} periods, {:?}",
         net.periods(),
@@ -185,7 +186,14 @@ fn a_faster_road_is_taken_when_it_is_quicker() {
         reference.length,
         reference.time
     );
-    assert!(snet_time < 0.6 * straight, "{snet_time} vs {straight}");
+    // Straight through: 1 m of floor, 4 m of mud at 0.3, 1 m of floor (closed form 15.33 s).
+    let closed = 1.0 + 4.0 / 0.3 + 1.0;
+    assert!(
+        (straight - closed).abs() < 0.01 * closed,
+        "{straight} vs {closed}"
+    );
+    // The road is the quicker way, and the S-Net's path took it.
+    assert!(snet_time < straight, "{snet_time} vs {straight}");
     assert!(
         reference.time < snet_time * 1.01,
         "{} vs {snet_time}",

@@ -77,14 +77,7 @@ const RUN_AND_TUMBLE: BehaviourDecl = BehaviourDecl {
             10.0,
         ),
     ],
-    requires: Requirements {
-        selements: false,
-        home: false,
-        min_robots: 0,
-        service: false,
-        crew: false,
-        path: false,
-    },
+    requires: Requirements::NONE,
     build: |c| {
         Box::new(RunAndTumble {
             stop_level: c.params.get("stop_level"),

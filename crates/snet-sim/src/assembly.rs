@@ -38,18 +38,9 @@ pub struct SNetView {
 pub fn selement_positions(s: &Scenario) -> Option<Vec<(SElementId, Point)>> {
     use rand::RngExt;
     let spec = s.selements.as_ref()?;
-    let obstacles: Vec<crate::scenario::Obstacle> = s
-        .world
-        .obstacles
-        .iter()
-        .copied()
-        .chain(crate::world::random_obstacles(s))
-        .collect();
-    let free = |p: &Point| {
-        obstacles.iter().all(|o| {
-            (p.x - o.center[0]).abs() > 0.5 * o.edge || (p.y - o.center[1]).abs() > 0.5 * o.edge
-        })
-    };
+    // Outside every obstacle, the explicit and the random ones.
+    let terrain = crate::terrain::Terrain::of(s);
+    let free = |p: &Point| !terrain.blocked(*p);
     let mut positions: Vec<(SElementId, Point)> = Vec::new();
     match (&spec.positions, spec.count) {
         (Some(list), _) => {

@@ -279,14 +279,7 @@ pub const ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
         0.0,
         1e12,
     )],
-    requires: Requirements {
-        selements: false,
-        home: false,
-        min_robots: 0,
-        service: false,
-        crew: false,
-        path: false,
-    },
+    requires: Requirements::NONE,
     build: |c| {
         Box::new(OnboardGradient {
             stop_temperature: c.params.get("stop_temperature"),
@@ -310,12 +303,8 @@ pub const TO_HOME_DECL: BehaviourDecl = BehaviourDecl {
         1e12,
     )],
     requires: Requirements {
-        selements: false,
         home: true,
-        min_robots: 0,
-        service: false,
-        crew: false,
-        path: false,
+        ..Requirements::NONE
     },
     build: |c| {
         Box::new(ToHome {
@@ -336,14 +325,7 @@ pub const GO_TO_SOURCE_DECL: BehaviourDecl = BehaviourDecl {
         0.001,
         1000.0,
     )],
-    requires: Requirements {
-        selements: false,
-        home: false,
-        min_robots: 0,
-        service: false,
-        crew: false,
-        path: false,
-    },
+    requires: Requirements::NONE,
     build: |c| {
         let target = c
             .field

@@ -115,6 +115,18 @@ pub struct Requirements {
     pub path: bool,
 }
 
+impl Requirements {
+    /// Nothing beyond a world and a robot.
+    pub const NONE: Self = Self {
+        selements: false,
+        home: false,
+        min_robots: 0,
+        service: false,
+        crew: false,
+        path: false,
+    };
+}
+
 /// The parameters of one robot, every declared one resolved (given or default).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Params {

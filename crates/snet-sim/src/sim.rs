@@ -300,13 +300,7 @@ impl Simulation {
                 .and(s.path)
                 .map(|p| Point::new(p.target[0], p.target[1])),
             world_box: (s.world.min, s.world.max),
-            obstacles: s
-                .world
-                .obstacles
-                .iter()
-                .copied()
-                .chain(crate::world::random_obstacles(s))
-                .collect(),
+            obstacles: crate::terrain::Terrain::of(s).obstacles().to_vec(),
         })
     }
 

@@ -41,11 +41,8 @@ pub const MIN_GRADIENT_STEP: f64 = 0.07;
 /// What the S-Net hop behaviours need: s-elements and the service channel.
 const HOP_NEEDS: crate::registry::Requirements = crate::registry::Requirements {
     selements: true,
-    home: false,
-    min_robots: 0,
     service: true,
-    crew: false,
-    path: false,
+    ..crate::registry::Requirements::NONE
 };
 
 /// `to-source-snet`: [`SNetHop`] with [`Goal::HottestSElement`].
