@@ -175,32 +175,54 @@ pub(crate) fn estimate(xs: &[f64]) -> Result<Estimate> {
     })
 }
 
-/// Per configuration, the runs with seeds `1..=seeds` in the CSV at `csv`, summarised.
-fn summarise(csv: &Path, configs: &[String], seeds: u64) -> Result<Vec<ConfigSummary>> {
-    let text =
-        std::fs::read_to_string(csv).with_context(|| format!("{}: cannot read", csv.display()))?;
-    let mut summaries = Vec::new();
-    for c in configs {
-        let rows: Vec<Vec<&str>> = text
+/// The rows of one configuration in a results CSV (config and seed its first two columns),
+/// seeds `1..=seeds`, with their numeric columns by index.
+pub(crate) struct Rows<'a> {
+    rows: Vec<Vec<&'a str>>,
+    file: &'a Path,
+}
+
+impl<'a> Rows<'a> {
+    pub(crate) fn of(text: &'a str, file: &'a Path, config: &str, seeds: u64) -> Self {
+        let rows = text
             .lines()
             .skip(1)
             .map(|l| l.split(',').collect::<Vec<_>>())
-            .filter(|cols| cols.first() == Some(&c.as_str()))
+            .filter(|cols| cols.first() == Some(&config))
             .filter(|cols| {
                 cols.get(1)
                     .and_then(|s| s.parse::<u64>().ok())
                     .is_some_and(|s| s <= seeds)
             })
             .collect();
-        let col = |i: usize| -> Result<Vec<f64>> {
-            rows.iter()
-                .map(|r| {
-                    r.get(i)
-                        .and_then(|v| v.parse::<f64>().ok())
-                        .with_context(|| format!("{}: malformed row {r:?}", csv.display()))
-                })
-                .collect()
-        };
+        Self { rows, file }
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Column `i` of every row as numbers (a malformed row is a named error).
+    pub(crate) fn col(&self, i: usize) -> Result<Vec<f64>> {
+        self.rows
+            .iter()
+            .map(|r| {
+                r.get(i)
+                    .and_then(|v| v.parse::<f64>().ok())
+                    .with_context(|| format!("{}: malformed row {r:?}", self.file.display()))
+            })
+            .collect()
+    }
+}
+
+/// Per configuration, the runs with seeds `1..=seeds` in the CSV at `csv`, summarised.
+fn summarise(csv: &Path, configs: &[String], seeds: u64) -> Result<Vec<ConfigSummary>> {
+    let text =
+        std::fs::read_to_string(csv).with_context(|| format!("{}: cannot read", csv.display()))?;
+    let mut summaries = Vec::new();
+    for c in configs {
+        let rows = Rows::of(&text, csv, c, seeds);
+        let col = |i: usize| rows.col(i);
         summaries.push(ConfigSummary {
             config: c.clone(),
             runs: rows.len(),

@@ -55,6 +55,18 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(23, 190, 207),
 ];
 
+/// Draws `$draw(&root)` into `$stem.png` and then `$stem.svg`, `$size` pixels.
+macro_rules! png_and_svg {
+    ($stem:expr, $size:expr, $draw:expr) => {{
+        {
+            let png = with_ext($stem, "png");
+            $draw(&BitMapBackend::new(&png, $size).into_drawing_area())?;
+        }
+        let svg = with_ext($stem, "svg");
+        $draw(&SVGBackend::new(&svg, $size).into_drawing_area())
+    }};
+}
+
 /// `stem` + `.ext` (stems may hold dots, e.g. `selements.count`).
 fn with_ext(stem: &Path, ext: &str) -> std::path::PathBuf {
     let mut s = stem.as_os_str().to_owned();
@@ -158,15 +170,9 @@ pub fn line(
     series: &[Series<'_>],
 ) -> Result<()> {
     fonts()?;
-    let size = (820, 520);
-    {
-        let png = with_ext(stem, "png");
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        line_on(&root, title, x_label, y_label, series)?;
-    }
-    let svg = with_ext(stem, "svg");
-    let root = SVGBackend::new(&svg, size).into_drawing_area();
-    line_on(&root, title, x_label, y_label, series)
+    png_and_svg!(stem, (820, 520), |root| line_on(
+        root, title, x_label, y_label, series
+    ))
 }
 
 /// What a trace figure draws (world frame, m).
@@ -305,14 +311,7 @@ pub fn trace(stem: &Path, t: &Trace<'_>) -> Result<()> {
     let ([x0, y0], [x1, y1]) = t.world;
     let w = 760u32;
     let h = ((f64::from(w) - 60.0) * (y1 - y0) / (x1 - x0) + 90.0).clamp(240.0, 1400.0) as u32;
-    {
-        let png = with_ext(stem, "png");
-        let root = BitMapBackend::new(&png, (w, h)).into_drawing_area();
-        trace_on(&root, t)?;
-    }
-    let svg = with_ext(stem, "svg");
-    let root = SVGBackend::new(&svg, (w, h)).into_drawing_area();
-    trace_on(&root, t)
+    png_and_svg!(stem, (w, h), |root| trace_on(root, t))
 }
 
 fn bars_on<DB: DrawingBackend>(
@@ -382,13 +381,5 @@ fn bars_on<DB: DrawingBackend>(
 /// A bar chart of means with 90 % error bars, one labelled bar each: `stem.png`, `stem.svg`.
 pub fn bars(stem: &Path, title: &str, y_label: &str, bars: &[(String, Point)]) -> Result<()> {
     fonts()?;
-    let size = (820, 480);
-    {
-        let png = with_ext(stem, "png");
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        bars_on(&root, title, y_label, bars)?;
-    }
-    let svg = with_ext(stem, "svg");
-    let root = SVGBackend::new(&svg, size).into_drawing_area();
-    bars_on(&root, title, y_label, bars)
+    png_and_svg!(stem, (820, 480), |root| bars_on(root, title, y_label, bars))
 }

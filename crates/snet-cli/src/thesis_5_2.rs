@@ -102,26 +102,8 @@ pub(crate) struct PointSummary {
 fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
     let text =
         std::fs::read_to_string(csv).with_context(|| format!("{}: cannot read", csv.display()))?;
-    let rows: Vec<Vec<&str>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect::<Vec<_>>())
-        .filter(|c| c.first() == Some(&config))
-        .filter(|c| {
-            c.get(1)
-                .and_then(|s| s.parse::<u64>().ok())
-                .is_some_and(|s| s <= seeds)
-        })
-        .collect();
-    let col = |i: usize| -> Result<Vec<f64>> {
-        rows.iter()
-            .map(|r| {
-                r.get(i)
-                    .and_then(|v| v.parse::<f64>().ok())
-                    .with_context(|| format!("{}: malformed row {r:?}", csv.display()))
-            })
-            .collect()
-    };
+    let rows = crate::experiments::Rows::of(&text, csv, config, seeds);
+    let col = |i: usize| rows.col(i);
     let (robots, done, spread, angles) = (col(2)?, col(3)?, col(7)?, col(8)?);
     let successes = (0..rows.len())
         .filter(|&k| done[k] == robots[k] && spread[k] <= EVEN)
