@@ -152,3 +152,32 @@ fn the_gradient_walk_reaches_the_source() {
         assert!(m.messages > 0);
     }
 }
+
+/// The time split (issue 10): its parts add up to the robot's time (each step counted once);
+/// the S-Net robot waits for radio answers and the on-board robot never does (it has no
+/// radio); the on-board robot's time is all motion (moving and turning), since it never stops
+/// before it is done.
+#[test]
+fn the_time_split_adds_up_and_tells_the_modes_apart() {
+    let dt = scenario().time_step;
+    for seed in 1..=3u64 {
+        for (mode, m) in [
+            ("S-Net", run_snet(10.0, seed)),
+            ("on-board", run(0.0, seed)),
+        ] {
+            let s = m.split;
+            eprintln!("{mode} seed {seed}: time {:.3} s = {s:?}", m.time);
+            assert!(
+                (s.total() - m.time).abs() <= dt + 1e-9,
+                "{mode} seed {seed}: parts {} vs time {}",
+                s.total(),
+                m.time
+            );
+            if mode == "S-Net" {
+                assert!(s.waiting > 0.0 && s.moving > 0.0, "{s:?}");
+            } else {
+                assert_eq!(s.waiting + s.exploring + s.idle, 0.0, "{s:?}");
+            }
+        }
+    }
+}

@@ -1,10 +1,9 @@
 //! Running scenario files and the thesis experiments.
 
-use crate::rows;
+use crate::rows::{self, RobotRow};
 use anyhow::{Context, Result};
 use serde::Serialize;
 use snet_core::stats::Summary;
-use snet_sim::metrics::RobotMetrics;
 use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
 use std::path::Path;
@@ -15,9 +14,16 @@ pub(crate) fn load(path: &Path) -> Result<Scenario> {
     Ok(Scenario::from_toml(&path.display().to_string(), &text)?)
 }
 
-fn simulate(s: &Scenario) -> Result<Vec<RobotMetrics>> {
+/// One run of `s`: every robot's row under `config`.
+pub(crate) fn robot_rows(config: &str, s: &Scenario) -> Result<Vec<RobotRow>> {
     let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
-    Ok(sim.run()?)
+    let metrics = sim.run()?;
+    let cliques = sim.snapshot().cliques.len();
+    Ok(metrics
+        .iter()
+        .enumerate()
+        .map(|(i, m)| RobotRow::of(config, s.seed, i, m, cliques))
+        .collect())
 }
 
 /// Every robot's path (every 5th step) and the last [`Snapshot`] of a run of `s`.
@@ -79,8 +85,8 @@ pub fn run_file(path: &Path, seeds: Option<Vec<u64>>, out: &Path) -> Result<()> 
     let seeds = seeds.unwrap_or_else(|| vec![scenario.seed]);
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
     let csv = out.join(format!("{}.csv", scenario.name));
-    let (done, mut f) = rows::open_resumable(&csv)?;
-    crate::say(&format!("{}\n", rows::HEADER))?;
+    let (done, mut f) = rows::open_resumable::<RobotRow>(&csv)?;
+    crate::say(&format!("{}\n", rows::header::<RobotRow>()?))?;
     for seed in seeds {
         if done.contains(&(scenario.name.clone(), seed)) {
             eprintln!("{}: seed {seed} already done", csv.display());
@@ -88,16 +94,11 @@ pub fn run_file(path: &Path, seeds: Option<Vec<u64>>, out: &Path) -> Result<()> 
         }
         let mut s = scenario.clone();
         s.seed = seed;
-        let metrics = simulate(&s)?;
-        let lines: Vec<String> = metrics
-            .iter()
-            .enumerate()
-            .map(|(i, m)| rows::format(&s.name, seed, i, m))
-            .collect();
-        for l in &lines {
+        let robots = robot_rows(&s.name, &s)?;
+        for l in rows::lines(&robots)? {
             crate::say(&format!("{l}\n"))?;
         }
-        rows::append(&mut f, &csv, &lines)?;
+        rows::append(&mut f, &csv, &robots)?;
     }
     eprintln!("wrote {}", csv.display());
     Ok(())
@@ -155,6 +156,18 @@ pub(crate) struct ConfigSummary {
     pub(crate) time_s: Estimate,
     pub(crate) distance_m: Estimate,
     pub(crate) final_distance_m: Estimate,
+    /// Where the robots' time went.
+    pub(crate) split: Split,
+}
+
+/// The means of a configuration's time split ([`snet_sim::metrics::TimeSplit`]).
+#[derive(Serialize)]
+pub(crate) struct Split {
+    pub(crate) moving_s: Estimate,
+    pub(crate) turning_s: Estimate,
+    pub(crate) waiting_s: Estimate,
+    pub(crate) exploring_s: Estimate,
+    pub(crate) idle_s: Estimate,
 }
 
 pub(crate) fn estimate(xs: &[f64]) -> Result<Estimate> {
@@ -175,61 +188,26 @@ pub(crate) fn estimate(xs: &[f64]) -> Result<Estimate> {
     })
 }
 
-/// The rows of one configuration in a results CSV (config and seed its first two columns),
-/// seeds `1..=seeds`, with their numeric columns by index.
-pub(crate) struct Rows<'a> {
-    rows: Vec<Vec<&'a str>>,
-    file: &'a Path,
-}
-
-impl<'a> Rows<'a> {
-    pub(crate) fn of(text: &'a str, file: &'a Path, config: &str, seeds: u64) -> Self {
-        let rows = text
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').collect::<Vec<_>>())
-            .filter(|cols| cols.first() == Some(&config))
-            .filter(|cols| {
-                cols.get(1)
-                    .and_then(|s| s.parse::<u64>().ok())
-                    .is_some_and(|s| s <= seeds)
-            })
-            .collect();
-        Self { rows, file }
-    }
-
-    pub(crate) fn len(&self) -> usize {
-        self.rows.len()
-    }
-
-    /// Column `i` of every row as numbers (a malformed row is a named error).
-    pub(crate) fn col(&self, i: usize) -> Result<Vec<f64>> {
-        self.rows
-            .iter()
-            .map(|r| {
-                r.get(i)
-                    .and_then(|v| v.parse::<f64>().ok())
-                    .with_context(|| format!("{}: malformed row {r:?}", self.file.display()))
-            })
-            .collect()
-    }
-}
-
 /// Per configuration, the runs with seeds `1..=seeds` in the CSV at `csv`, summarised.
 fn summarise(csv: &Path, configs: &[String], seeds: u64) -> Result<Vec<ConfigSummary>> {
-    let text =
-        std::fs::read_to_string(csv).with_context(|| format!("{}: cannot read", csv.display()))?;
     let mut summaries = Vec::new();
     for c in configs {
-        let rows = Rows::of(&text, csv, c, seeds);
-        let col = |i: usize| rows.col(i);
+        let rows: Vec<RobotRow> = rows::read(csv, c, seeds)?;
+        let col = |f: fn(&RobotRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
         summaries.push(ConfigSummary {
             config: c.clone(),
             runs: rows.len(),
-            successes: col(3)?.iter().filter(|&&x| x == 1.0).count(),
-            time_s: estimate(&col(5)?)?,
-            distance_m: estimate(&col(6)?)?,
-            final_distance_m: estimate(&col(7)?)?,
+            successes: rows.iter().filter(|r| r.success == 1).count(),
+            time_s: estimate(&col(|r| r.time_s))?,
+            distance_m: estimate(&col(|r| r.distance_m))?,
+            final_distance_m: estimate(&col(|r| r.final_distance_m))?,
+            split: Split {
+                moving_s: estimate(&col(|r| r.moving_s))?,
+                turning_s: estimate(&col(|r| r.turning_s))?,
+                waiting_s: estimate(&col(|r| r.waiting_s))?,
+                exploring_s: estimate(&col(|r| r.exploring_s))?,
+                idle_s: estimate(&col(|r| r.idle_s))?,
+            },
         });
     }
     Ok(summaries)
@@ -278,6 +256,73 @@ impl Progress {
     }
 }
 
+/// One point of a one-factor-at-a-time sweep of a thesis experiment: a mode's scenario with
+/// `param` set to `value`, its rows under `config`.
+pub(crate) struct SweepPoint {
+    pub(crate) mode: &'static str,
+    pub(crate) param: &'static str,
+    pub(crate) value: f64,
+    pub(crate) config: String,
+    pub(crate) scenario: Scenario,
+}
+
+/// Every point of every sweep of every mode `(mode, file, text)`, configs named
+/// `{prefix}-{mode}-{param}={value}`, each checked (the field exists, the value is valid)
+/// before the first run.
+pub(crate) fn sweep_points(
+    prefix: &str,
+    modes: &[(&'static str, &'static str, &'static str)],
+    sweeps: &[(&'static str, &[f64])],
+) -> Result<Vec<SweepPoint>> {
+    let registry = snet_sim::registry::Registry::builtin();
+    let mut points = Vec::new();
+    for &(mode, file, text) in modes {
+        let base = Scenario::from_toml(file, text)?;
+        for &(param, values) in sweeps {
+            for &value in values {
+                let scenario = base
+                    .with_number(param, value, &registry)
+                    .map_err(|i| anyhow::anyhow!("{file}: {}: {}", i.field, i.reason))?;
+                points.push(SweepPoint {
+                    mode,
+                    param,
+                    value,
+                    config: format!("{prefix}-{mode}-{param}={value}"),
+                    scenario,
+                });
+            }
+        }
+    }
+    Ok(points)
+}
+
+/// Runs every `(point, seed)` with seeds `1..=seeds` not yet in `csv` (rows of type `T`,
+/// appended as each run ends, so an interrupted reproduce resumes).
+pub(crate) fn run_points<T: rows::Row>(
+    points: &[SweepPoint],
+    seeds: u64,
+    csv: &Path,
+    run: impl Fn(&str, &Scenario) -> Result<Vec<T>>,
+) -> Result<()> {
+    let (done, mut f) = rows::open_resumable::<T>(csv)?;
+    let bar = Progress::new(points.len() as u64 * seeds);
+    let mut k = 0;
+    for p in points {
+        for seed in 1..=seeds {
+            k += 1;
+            if !done.contains(&(p.config.clone(), seed)) {
+                bar.start(k, &format!("{} seed {seed}", p.config));
+                let mut s = p.scenario.clone();
+                s.seed = seed;
+                rows::append(&mut f, csv, &run(&p.config, &s)?)?;
+            }
+            bar.advance();
+        }
+    }
+    bar.finish();
+    Ok(())
+}
+
 /// Runs every `(configuration, seed)` of `scenarios` × `1..=seeds` not in `done`, appending
 /// each run's rows to `csv` as soon as it ends.
 fn run_missing(
@@ -300,12 +345,7 @@ fn run_missing(
             bar.start(k, &format!("{config} seed {seed}"));
             let mut s = scenario.clone();
             s.seed = seed;
-            let lines: Vec<String> = simulate(&s)?
-                .iter()
-                .enumerate()
-                .map(|(i, m)| rows::format(config, seed, i, m))
-                .collect();
-            rows::append(f, csv, &lines)?;
+            rows::append(f, csv, &robot_rows(config, &s)?)?;
             bar.advance();
         }
     }
@@ -317,13 +357,18 @@ fn print_summaries(summaries: &[ConfigSummary]) -> Result<()> {
     let width = summaries.iter().map(|s| s.config.len()).max().unwrap_or(0) + 2;
     for s in summaries {
         crate::say(&format!(
-            "{:<width$} {}/{} succeed  time {:.2} s [{:.2}, {:.2}]  distance {:.2} m  final {:.3} m\n",
+            "{:<width$} {}/{} succeed  time {:.2} s [{:.2}, {:.2}] = moving {:.2} + turning {:.2} + waiting {:.2} + exploring {:.2} + idle {:.2}  distance {:.2} m  final {:.3} m\n",
             s.config,
             s.successes,
             s.runs,
             s.time_s.mean,
             s.time_s.ci90_low,
             s.time_s.ci90_high,
+            s.split.moving_s.mean,
+            s.split.turning_s.mean,
+            s.split.waiting_s.mean,
+            s.split.exploring_s.mean,
+            s.split.idle_s.mean,
             s.distance_m.mean,
             s.final_distance_m.mean
         ))?;
@@ -339,7 +384,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
     let seeds = if quick { seeds.min(3) } else { seeds };
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
     let csv = out.join("thesis-5.1.csv");
-    let (done, mut f) = rows::open_resumable(&csv)?;
+    let (done, mut f) = rows::open_resumable::<RobotRow>(&csv)?;
     let mut scenarios = Vec::new();
     for c in &CONFIGS {
         let mut base = Scenario::from_toml(c.file, c.text)?;
@@ -401,8 +446,9 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
         json.display(),
         written
     );
+    let sweeps = crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?;
     let surround = crate::thesis_5_2::reproduce(seeds, quick, out)?;
-    crate::report::write(out, &summaries, &surround, seeds, quick)?;
+    crate::report::write(out, &summaries, &sweeps, &surround, seeds, quick)?;
     eprintln!("not reproduced yet: §5.3 (back and forth), whose behaviours this build lacks");
     Ok(())
 }

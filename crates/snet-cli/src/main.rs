@@ -7,11 +7,13 @@
 //!   [--shard K/N] [--out DIR]`: a factorial campaign over any numeric fields ([`campaign`]):
 //!   `runs.csv`, `summary.csv`, `design.json`; parallel, resumable, shardable.
 //! - `snet merge DIR… --out DIR`: joins the shards of one sweep.
-//! - `snet reproduce [--seeds N] [--out DIR]`: the thesis experiments this build can run (§5.1
-//!   both ways, without and with noise variance 10), over seeds `1..=N`; per-run rows in
-//!   `DIR/thesis-5.1.csv`, means with 90 % Student-t intervals in `DIR/thesis-5.1-summary.json`,
-//!   SVG figures: seed 1's trace per configuration and the mean times with their intervals.
-//!   An interrupted run resumes: rows already in the CSV are kept and not run again.
+//! - `snet reproduce [--seeds N] [--quick] [--out DIR]`: the thesis experiments this build can
+//!   run, over seeds `1..=N`: §5.1 both ways, without and with noise variance 10
+//!   ([`experiments`]: `thesis-5.1.csv`, `thesis-5.1-summary.json`, traces, mean times); the
+//!   §5.1 S-Net robot against the s-element count, radio bandwidth and period with its time
+//!   split ([`thesis_5_1_sweeps`]); §5.2 both ways ([`thesis_5_2`]); `report.md`
+//!   ([`report`]). Rows are serde types read back by column name ([`rows`]); an interrupted
+//!   run resumes: rows already in a CSV are kept and not run again.
 //!
 //! - `snet behaviours`: every robot behaviour of this build with its summary, requirements
 //!   and parameters (unit, default, valid range), read from the behaviour registry.
@@ -29,6 +31,7 @@ mod plots;
 mod record;
 mod report;
 mod rows;
+mod thesis_5_1_sweeps;
 mod thesis_5_2;
 
 use anyhow::{Context, Result, bail};

@@ -3,6 +3,7 @@
 //! the summaries and, where it differs, the reason found.
 
 use crate::experiments::ConfigSummary;
+use crate::thesis_5_1_sweeps::SweepSummary;
 use crate::thesis_5_2::PointSummary;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
@@ -25,7 +26,105 @@ fn point<'a>(s: &'a [PointSummary], name: &str) -> Option<&'a PointSummary> {
     s.iter().find(|c| c.config == name)
 }
 
-fn claims(s51: &[ConfigSummary], s52: &[PointSummary]) -> Vec<Claim> {
+/// The §5.1 S-Net sweep points of `param`, in the order run.
+fn swept<'a>(s: &'a [SweepSummary], param: &str) -> Vec<&'a SweepSummary> {
+    s.iter().filter(|p| p.param == param).collect()
+}
+
+/// The §5.1 claims on the number of s-elements (figs 5.3–5.5), from the ends of the sweep.
+fn count_claims(sweeps: &[SweepSummary], out: &mut Vec<Claim>) {
+    let counts = swept(sweeps, "selements.count");
+    let (Some(lo), Some(hi)) = (counts.first(), counts.last()) else {
+        return;
+    };
+    if counts.len() < 2 {
+        return;
+    }
+    let agrees = hi.time_s.mean > lo.time_s.mean && hi.distance_m.mean > lo.distance_m.mean;
+    out.push(Claim {
+        section: "§5.1, number of s-elements: time and distance",
+        quote: "more s-elements will cause an increase in both time used and distance traveled by the robot",
+        numbers: format!(
+            "{} → {} s-elements: time {:.2} → {:.2} s (moving {:.2} → {:.2} s, waiting {:.2} → {:.2} s), distance {:.2} → {:.2} m, s-cliques formed {:.1} → {:.1}, successes {}/{} → {}/{}",
+            lo.value, hi.value, lo.time_s.mean, hi.time_s.mean, lo.moving_s.mean, hi.moving_s.mean,
+            lo.waiting_s.mean, hi.waiting_s.mean, lo.distance_m.mean, hi.distance_m.mean,
+            lo.cliques.mean, hi.cliques.mean, lo.successes, lo.runs, hi.successes, hi.runs
+        ),
+        agrees,
+        reason: if agrees {
+            String::new()
+        } else {
+            format!(
+                "the thesis explains its rise by more s-cliques, hence more frame transformations and a more zigzag path; in snet's election (the lowest-ID rule) every s-element within range of an origin joins it, so origins lie more than a broadcast range apart and their number is set by the area and the range, not by the density ({:.1} → {:.1}): the robot makes no more hops, and a denser layout puts the hottest s-element nearer the source, so the path gets shorter. Its radio wait does not grow either: every s-element in range answers a survey, but each has its own bandwidth budget per period (snet's radio has no shared-medium contention), so the answers arrive within the same round trip",
+                lo.cliques.mean, hi.cliques.mean
+            )
+        },
+        figure: "thesis-5.1-selements.count-time-split.png",
+    });
+    // "Dramatically" is not quantified in the thesis's text; snet's stated threshold is a fall
+    // of at least a third over the sweep.
+    let agrees = hi.final_distance_m.mean <= lo.final_distance_m.mean * (2.0 / 3.0);
+    out.push(Claim {
+        section: "§5.1, number of s-elements: final distance",
+        quote: "when the number of s-elements increases, the final distance of the robot from the temperature source decreases dramatically",
+        numbers: format!(
+            "final distance {:.3} m [{:.3}, {:.3}] at {} s-elements vs {:.3} m [{:.3}, {:.3}] at {} (verdict: agrees when it falls by at least a third)",
+            lo.final_distance_m.mean, lo.final_distance_m.ci90_low, lo.final_distance_m.ci90_high, lo.value,
+            hi.final_distance_m.mean, hi.final_distance_m.ci90_low, hi.final_distance_m.ci90_high, hi.value
+        ),
+        agrees,
+        reason: if agrees {
+            String::new()
+        } else {
+            "the robot did not end much nearer the source with more s-elements".to_string()
+        },
+        figure: "thesis-5.1-selements.count-time-split.png",
+    });
+}
+
+/// How much of the §5.1 S-Net time is the radio (not a thesis claim: the thesis gives no
+/// bandwidth): the time and its waiting part at both ends of the bandwidth and period sweeps.
+fn radio_section(sweeps: &[SweepSummary]) -> String {
+    let mut md = String::from("## How much of the §5.1 S-Net time is the radio
+
+The thesis gives no radio bandwidth; snet ships 9600 bit/s and a period of 0.01 s. The S-Net robot (noise-free) against each, with its time split into moving, turning, waiting for radio answers and exploring:
+
+| parameter | value | time s | moving s | turning s | waiting s | exploring s | successes |\n|---|---|---|---|---|---|---|---|\n");
+    for p in sweeps.iter().filter(|p| p.param.starts_with("radio.")) {
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {}/{} |",
+            p.param,
+            p.value,
+            p.time_s.mean,
+            p.moving_s.mean,
+            p.turning_s.mean,
+            p.waiting_s.mean,
+            p.exploring_s.mean,
+            p.successes,
+            p.runs
+        );
+    }
+    for param in ["radio.bandwidth", "radio.period"] {
+        let v = swept(sweeps, param);
+        if let (Some(a), Some(b)) = (v.first(), v.last()) {
+            let _ = writeln!(
+                md,
+                "\n`{param}` {} → {}: time {:.2} → {:.2} s, of which waiting {:.2} → {:.2} s; moving and turning change by {:+.2} s. Figure: [thesis-5.1-{param}-time-split.png](thesis-5.1-{param}-time-split.png)",
+                a.value,
+                b.value,
+                a.time_s.mean,
+                b.time_s.mean,
+                a.waiting_s.mean,
+                b.waiting_s.mean,
+                (b.moving_s.mean + b.turning_s.mean) - (a.moving_s.mean + a.turning_s.mean)
+            );
+        }
+    }
+    md
+}
+
+fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) -> Vec<Claim> {
     let mut out = Vec::new();
     if let (Some(on), Some(net)) = (find(s51, "5.1-onboard-clean"), find(s51, "5.1-snet-clean")) {
         let agrees = net.time_s.mean > on.time_s.mean && net.distance_m.mean > on.distance_m.mean;
@@ -67,6 +166,7 @@ fn claims(s51: &[ConfigSummary], s52: &[PointSummary]) -> Vec<Claim> {
             figure: "thesis-5.1-onboard-noise10-trace.png",
         });
     }
+    count_claims(sweeps, &mut out);
     let key = |mode: &str, param: &str, v: &str| format!("5.2-{mode}-{param}={v}");
     if let (Some(net), Some(on)) = (
         point(s52, &key("snet", "selements.noise_variance", "0")),
@@ -191,6 +291,7 @@ fn claims(s51: &[ConfigSummary], s52: &[PointSummary]) -> Vec<Claim> {
 pub fn write(
     out: &Path,
     s51: &[ConfigSummary],
+    sweeps: &[SweepSummary],
     s52: &[PointSummary],
     seeds: u64,
     quick: bool,
@@ -198,14 +299,14 @@ pub fn write(
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3 is not reproduced yet.\n",
+        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1-summary.json`, `thesis-5.1-sweeps-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3 is not reproduced yet.\n",
         if quick {
             " (`--quick`: fewer points)"
         } else {
             ""
         }
     );
-    let claims = claims(s51, s52);
+    let claims = claims(s51, sweeps, s52);
     let agree = claims.iter().filter(|c| c.agrees).count();
     let _ = writeln!(md, "{agree} of {} claims agree.\n", claims.len());
     for c in &claims {
@@ -225,6 +326,7 @@ pub fn write(
             c.figure
         );
     }
+    md.push_str(&radio_section(sweeps));
     let p = out.join("report.md");
     std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;
     eprintln!(

@@ -10,16 +10,13 @@
 //! those also surround the source ([`AROUND`]), and means with 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
 //! final distance, and seed 1's traces of both modes.
 
-use crate::experiments::{Estimate, Progress, estimate, trace_plot};
-use crate::rows;
+use crate::experiments::{Estimate, estimate, run_points, sweep_points, trace_plot};
+use crate::rows::{self, r4};
 use anyhow::{Context, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
 use std::path::Path;
-
-/// The run-row header of `thesis-5.2.csv`.
-pub const HEADER: &str = "config,seed,robots,done,time_s,distance_m,final_distance_m,side_spread,angle_spread,mean_side_m,crew_messages,messages,bits";
 
 /// A surround succeeds when every robot is done and the polygon's sides are equal within
 /// this share of their mean (the §5.2 "evenly" of the integration tests).
@@ -60,29 +57,66 @@ const QUICK_SWEEPS: [(&str, &[f64]); 3] = [
     ("selements.noise_variance", &[0.0, 10.0, 25.0]),
 ];
 
+/// One run of `thesis-5.2.csv`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub(crate) struct SurroundRow {
+    config: String,
+    seed: u64,
+    robots: usize,
+    done: usize,
+    /// When the last robot finished (the limit if one did not), s.
+    time_s: f64,
+    /// Mean distance travelled per robot, m.
+    distance_m: f64,
+    /// Mean final distance to the source per robot, m.
+    final_distance_m: f64,
+    side_spread: f64,
+    angle_spread: f64,
+    mean_side_m: f64,
+    crew_messages: u64,
+    messages: u64,
+    bits: u64,
+}
+
+impl rows::Row for SurroundRow {
+    fn config(&self) -> &str {
+        &self.config
+    }
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+}
+
+impl SurroundRow {
+    /// All robots done and the polygon even ([`EVEN`]).
+    fn even(&self) -> bool {
+        self.done == self.robots && self.side_spread <= EVEN
+    }
+}
+
 /// One run's row.
-fn run_row(config: &str, s: &Scenario) -> Result<String> {
+fn run_row(config: &str, s: &Scenario) -> Result<SurroundRow> {
     let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
     let robots = sim.run()?;
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;
-    let done = robots.iter().filter(|m| m.finished).count();
-    let time = robots.iter().map(|m| m.time).fold(0.0, f64::max);
-    let distance = robots.iter().map(|m| m.distance).sum::<f64>() / n;
-    let last = robots.iter().map(|m| m.final_distance).sum::<f64>() / n;
     let e = run.evenness.unwrap_or_default();
-    let (messages, bits) = robots
-        .iter()
-        .fold((0, 0), |(m, b), r| (m + r.messages, b + r.bits));
-    Ok(format!(
-        "{config},{},{},{done},{time:.4},{distance:.4},{last:.4},{:.5},{:.5},{:.4},{},{messages},{bits}",
-        s.seed,
-        robots.len(),
-        e.side_spread,
-        e.angle_spread,
-        e.mean_side,
-        run.crew_radio.sent
-    ))
+    let r5 = |x: f64| (x * 1e5).round() / 1e5;
+    Ok(SurroundRow {
+        config: config.to_string(),
+        seed: s.seed,
+        robots: robots.len(),
+        done: robots.iter().filter(|m| m.finished).count(),
+        time_s: r4(robots.iter().map(|m| m.time).fold(0.0, f64::max)),
+        distance_m: r4(robots.iter().map(|m| m.distance).sum::<f64>() / n),
+        final_distance_m: r4(robots.iter().map(|m| m.final_distance).sum::<f64>() / n),
+        side_spread: r5(e.side_spread),
+        angle_spread: r5(e.angle_spread),
+        mean_side_m: r4(e.mean_side),
+        crew_messages: run.crew_radio.sent,
+        messages: robots.iter().map(|r| r.messages).sum(),
+        bits: robots.iter().map(|r| r.bits).sum(),
+    })
 }
 
 /// Per point: the estimates of `thesis-5.2-summary.json`.
@@ -100,27 +134,21 @@ pub(crate) struct PointSummary {
 }
 
 fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
-    let text =
-        std::fs::read_to_string(csv).with_context(|| format!("{}: cannot read", csv.display()))?;
-    let rows = crate::experiments::Rows::of(&text, csv, config, seeds);
-    let col = |i: usize| rows.col(i);
-    let (robots, done, spread, angles) = (col(2)?, col(3)?, col(7)?, col(8)?);
-    let successes = (0..rows.len())
-        .filter(|&k| done[k] == robots[k] && spread[k] <= EVEN)
-        .count();
-    let surrounding = (0..rows.len())
-        .filter(|&k| done[k] == robots[k] && spread[k] <= EVEN && angles[k] <= AROUND)
-        .count();
+    let rows: Vec<SurroundRow> = rows::read(csv, config, seeds)?;
+    let col = |f: fn(&SurroundRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
     Ok(PointSummary {
         config: config.to_string(),
         runs: rows.len(),
-        successes,
-        surrounding,
-        time_s: estimate(&col(4)?)?,
-        distance_m: estimate(&col(5)?)?,
-        final_distance_m: estimate(&col(6)?)?,
-        side_spread: estimate(&spread)?,
-        angle_spread: estimate(&col(8)?)?,
+        successes: rows.iter().filter(|r| r.even()).count(),
+        surrounding: rows
+            .iter()
+            .filter(|r| r.even() && r.angle_spread <= AROUND)
+            .count(),
+        time_s: estimate(&col(|r| r.time_s))?,
+        distance_m: estimate(&col(|r| r.distance_m))?,
+        final_distance_m: estimate(&col(|r| r.final_distance_m))?,
+        side_spread: estimate(&col(|r| r.side_spread))?,
+        angle_spread: estimate(&col(|r| r.angle_spread))?,
     })
 }
 
@@ -128,38 +156,13 @@ fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
 pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary>> {
     let sweeps = if quick { &QUICK_SWEEPS } else { &SWEEPS };
     let csv = out.join("thesis-5.2.csv");
-    let (done, mut f) = rows::open_resumable_with(&csv, HEADER)?;
-    // Every point of every sweep, checked before the first run.
-    let mut points = Vec::new();
-    for (mode, file, text) in MODES {
-        let base = Scenario::from_toml(file, text)?;
-        for &(param, values) in sweeps {
-            for &v in values {
-                let s = base
-                    .with_number(param, v, &snet_sim::registry::Registry::builtin())
-                    .map_err(|i| anyhow::anyhow!("{file}: {}: {}", i.field, i.reason))?;
-                points.push((mode, param, v, format!("5.2-{mode}-{param}={v}"), s));
-            }
-        }
-    }
-    let bar = Progress::new(points.len() as u64 * seeds);
-    let mut k = 0;
-    for (_, _, _, config, s) in &points {
-        for seed in 1..=seeds {
-            k += 1;
-            if !done.contains(&(config.clone(), seed)) {
-                bar.start(k, &format!("{config} seed {seed}"));
-                let mut s = s.clone();
-                s.seed = seed;
-                rows::append(&mut f, &csv, &[run_row(config, &s)?])?;
-            }
-            bar.advance();
-        }
-    }
-    bar.finish();
+    let points = sweep_points("5.2", &MODES, sweeps)?;
+    run_points(&points, seeds, &csv, |config, s| {
+        Ok(vec![run_row(config, s)?])
+    })?;
     let mut summaries = Vec::new();
-    for (_, _, _, config, _) in &points {
-        summaries.push(summarise(&csv, config, seeds)?);
+    for p in &points {
+        summaries.push(summarise(&csv, &p.config, seeds)?);
     }
     let mut figures = 0;
     type Pick = fn(&PointSummary) -> &Estimate;
@@ -185,9 +188,9 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
                     points: points
                         .iter()
                         .zip(&summaries)
-                        .filter(|((m, p, ..), _)| m == mode && *p == param)
-                        .map(|((_, _, v, ..), s)| crate::plots::Point {
-                            x: *v,
+                        .filter(|(p, _)| p.mode == *mode && p.param == param)
+                        .map(|(p, s)| crate::plots::Point {
+                            x: p.value,
                             mean: pick(s).mean,
                             low: pick(s).ci90_low,
                             high: pick(s).ci90_high,

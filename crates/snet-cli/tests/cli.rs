@@ -61,7 +61,45 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     let report = read(a.join("report.md"));
     assert_eq!(report, read(b.join("report.md")));
     let report = String::from_utf8_lossy(&report);
-    assert_eq!(report.matches("**Verdict: ").count(), 6, "{report}");
+    assert_eq!(report.matches("**Verdict: ").count(), 8, "{report}");
+    assert!(
+        report.contains("## How much of the §5.1 S-Net time is the radio"),
+        "{report}"
+    );
+    // §5.1 sweeps: one row per run, (5 counts + 6 bandwidths + 5 periods) × 2 seeds; each
+    // robot's time is the sum of its parts (within the 4-decimal rounding of the rows).
+    let sweeps = read(a.join("thesis-5.1-sweeps.csv"));
+    assert_eq!(sweeps, read(b.join("thesis-5.1-sweeps.csv")));
+    let sweeps = String::from_utf8_lossy(&sweeps);
+    assert_eq!(sweeps.lines().count(), 1 + 16 * 2, "{sweeps}");
+    let head: Vec<&str> = sweeps
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .collect();
+    let col = |name: &str| {
+        head.iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    for line in sweeps.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        let parts: f64 = [
+            "moving_s",
+            "turning_s",
+            "waiting_s",
+            "exploring_s",
+            "idle_s",
+        ]
+        .iter()
+        .map(|c| v[col(c)])
+        .sum();
+        assert!((parts - v[col("time_s")]).abs() <= 0.011, "{line}");
+    }
     assert!(
         report.contains("> range does not affect the results much"),
         "{report}"
@@ -144,7 +182,45 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     let report = read(a.join("report.md"));
     assert_eq!(report, read(b.join("report.md")));
     let report = String::from_utf8_lossy(&report);
-    assert_eq!(report.matches("**Verdict: ").count(), 6, "{report}");
+    assert_eq!(report.matches("**Verdict: ").count(), 8, "{report}");
+    assert!(
+        report.contains("## How much of the §5.1 S-Net time is the radio"),
+        "{report}"
+    );
+    // §5.1 sweeps: one row per run, (5 counts + 6 bandwidths + 5 periods) × 2 seeds; each
+    // robot's time is the sum of its parts (within the 4-decimal rounding of the rows).
+    let sweeps = read(a.join("thesis-5.1-sweeps.csv"));
+    assert_eq!(sweeps, read(b.join("thesis-5.1-sweeps.csv")));
+    let sweeps = String::from_utf8_lossy(&sweeps);
+    assert_eq!(sweeps.lines().count(), 1 + 16 * 2, "{sweeps}");
+    let head: Vec<&str> = sweeps
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .collect();
+    let col = |name: &str| {
+        head.iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    for line in sweeps.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        let parts: f64 = [
+            "moving_s",
+            "turning_s",
+            "waiting_s",
+            "exploring_s",
+            "idle_s",
+        ]
+        .iter()
+        .map(|c| v[col(c)])
+        .sum();
+        assert!((parts - v[col("time_s")]).abs() <= 0.011, "{line}");
+    }
     assert!(
         report.contains("> range does not affect the results much"),
         "{report}"

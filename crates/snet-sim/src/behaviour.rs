@@ -3,7 +3,7 @@
 //! "go to the source without the S-Net" and [`GoTo`] drives to a location given in the world
 //! frame from the robot's own pose estimate.
 
-use crate::metrics::Outcome;
+use crate::metrics::{Activity, Outcome};
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use crate::world::{Primitive, TurnDirection};
 use snet_core::ids::SElementId;
@@ -122,6 +122,13 @@ pub trait Behaviour {
     /// that does not answer.
     fn unfinished(&self) -> Outcome {
         Outcome::TimeLimit
+    }
+
+    /// What the robot does until its next decision, when its commanded motion alone does not
+    /// say it (waiting for the radio, exploring); `None` (the default) lets the simulator
+    /// read it from the held primitives ([`Activity::of_motion`]).
+    fn activity(&self) -> Option<Activity> {
+        None
     }
 }
 

@@ -34,6 +34,74 @@ impl Outcome {
     }
 }
 
+/// What a robot is doing during one step, for the split of its time (issue 10: where the
+/// S-Net robot's time goes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Activity {
+    /// Driving (forward or backward, turning or not) toward a goal.
+    Moving,
+    /// Turning on the spot.
+    Turning,
+    /// Standing, waiting for answers on the radio (the S-Net service, teammates).
+    Waiting,
+    /// Searching for s-elements or cliques that answer (the S-Net hop's exploration legs).
+    Exploring,
+    /// Standing for any other reason (a controller that stops).
+    Idle,
+}
+
+impl Activity {
+    /// The activity a robot's commanded motion shows: forward speed `go` and turn rate
+    /// `turn` (signs of the held primitives).
+    #[must_use]
+    pub fn of_motion(go: f64, turn: f64) -> Self {
+        if go != 0.0 {
+            Self::Moving
+        } else if turn != 0.0 {
+            Self::Turning
+        } else {
+            Self::Idle
+        }
+    }
+}
+
+/// A robot's time split by [`Activity`], s: the parts add up to [`RobotMetrics::time`]
+/// (each step's length is counted once, for what the robot does during it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct TimeSplit {
+    /// Time moving, s.
+    pub moving: f64,
+    /// Time turning on the spot, s.
+    pub turning: f64,
+    /// Time waiting for radio answers, s.
+    pub waiting: f64,
+    /// Time exploring, s.
+    pub exploring: f64,
+    /// Time standing otherwise, s.
+    pub idle: f64,
+}
+
+impl TimeSplit {
+    /// Counts `dt` seconds of `activity`.
+    pub fn add(&mut self, activity: Activity, dt: f64) {
+        let slot = match activity {
+            Activity::Moving => &mut self.moving,
+            Activity::Turning => &mut self.turning,
+            Activity::Waiting => &mut self.waiting,
+            Activity::Exploring => &mut self.exploring,
+            Activity::Idle => &mut self.idle,
+        };
+        *slot += dt;
+    }
+
+    /// The sum of the parts, s.
+    #[must_use]
+    pub fn total(&self) -> f64 {
+        self.moving + self.turning + self.waiting + self.exploring + self.idle
+    }
+}
+
 /// Metrics of one robot (chapter 5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct RobotMetrics {
@@ -57,6 +125,8 @@ pub struct RobotMetrics {
     pub bits: u64,
     /// Radio energy, J: bits × the scenario's `energy.radio_per_bit`.
     pub radio_energy: f64,
+    /// Where the time went (its parts add up to `time`).
+    pub split: TimeSplit,
 }
 
 /// Success radius of the go-to-source tasks, m: a robot that ends within it of the source

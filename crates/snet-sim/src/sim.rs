@@ -442,6 +442,12 @@ impl Simulation {
             r.metrics.time = t;
             // Decision: a robot whose task is over brakes; others cannot push it away.
             self.world.park(i)?;
+        } else {
+            let (go, turn) = self.world.held(i)?;
+            let motion = crate::metrics::Activity::of_motion(go, turn);
+            r.metrics
+                .split
+                .add(r.behaviour.activity().unwrap_or(motion), self.dt);
         }
         Ok(())
     }

@@ -59,11 +59,21 @@ pub struct RunResult {
     pub side_spread: Option<f64>,
     /// The angular spread seen from the source (runs of ≥ 3 robots).
     pub angle_spread: Option<f64>,
+    /// Mean time per robot moving, s ([`snet_sim::metrics::TimeSplit`]).
+    pub moving_s: f64,
+    /// Mean time per robot turning on the spot, s.
+    pub turning_s: f64,
+    /// Mean time per robot waiting for radio answers, s.
+    pub waiting_s: f64,
+    /// Mean time per robot exploring, s.
+    pub exploring_s: f64,
+    /// Mean time per robot standing otherwise, s.
+    pub idle_s: f64,
 }
 
 impl RunResult {
     /// The metrics `summary.csv` summarises, in the order of [`RESULT_COLUMNS`].
-    fn measures(&self) -> [Option<f64>; 16] {
+    fn measures(&self) -> [Option<f64>; 21] {
         let f = |x: u64| Some(x as f64);
         [
             f(self.robots),
@@ -82,6 +92,11 @@ impl RunResult {
             Some(self.energy_j),
             self.side_spread,
             self.angle_spread,
+            Some(self.moving_s),
+            Some(self.turning_s),
+            Some(self.waiting_s),
+            Some(self.exploring_s),
+            Some(self.idle_s),
         ]
     }
 }
@@ -110,12 +125,17 @@ pub(super) fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
         energy_j: run.energy,
         side_spread: run.evenness.map(|e| e.side_spread),
         angle_spread: run.evenness.map(|e| e.angle_spread),
+        moving_s: robots.iter().map(|m| m.split.moving).sum::<f64>() / n,
+        turning_s: robots.iter().map(|m| m.split.turning).sum::<f64>() / n,
+        waiting_s: robots.iter().map(|m| m.split.waiting).sum::<f64>() / n,
+        exploring_s: robots.iter().map(|m| m.split.exploring).sum::<f64>() / n,
+        idle_s: robots.iter().map(|m| m.split.idle).sum::<f64>() / n,
     })
 }
 
 const KEY_COLUMNS: [&str; 4] = ["run", "cell", "replication", "seed"];
 /// The metric columns, as [`RunResult`]'s serde field names (a test checks they agree).
-const RESULT_COLUMNS: [&str; 16] = [
+const RESULT_COLUMNS: [&str; 21] = [
     "robots",
     "done",
     "successes",
@@ -132,6 +152,11 @@ const RESULT_COLUMNS: [&str; 16] = [
     "energy_j",
     "side_spread",
     "angle_spread",
+    "moving_s",
+    "turning_s",
+    "waiting_s",
+    "exploring_s",
+    "idle_s",
 ];
 
 pub(super) fn header(design: &Design) -> Vec<String> {
@@ -287,6 +312,11 @@ mod tests {
             energy_j: 7.0,
             side_spread: Some(0.1),
             angle_spread: None,
+            moving_s: 0.75,
+            turning_s: 0.25,
+            waiting_s: 0.125,
+            exploring_s: 0.0,
+            idle_s: 0.5,
         };
         let mut w = csv::WriterBuilder::new()
             .has_headers(false)

@@ -293,6 +293,21 @@ impl Behaviour for SNetHop {
         }
     }
 
+    fn activity(&self) -> Option<crate::metrics::Activity> {
+        use crate::metrics::Activity;
+        match self.phase {
+            Phase::Start
+            | Phase::Fix1 { .. }
+            | Phase::Fix2 { .. }
+            | Phase::Fix3 { .. }
+            | Phase::Check { .. }
+            | Phase::Ask { .. }
+            | Phase::Last { .. } => Some(Activity::Waiting),
+            Phase::ExploreTurn { .. } | Phase::Explore { .. } => Some(Activity::Exploring),
+            _ => None,
+        }
+    }
+
     fn unfinished(&self) -> crate::metrics::Outcome {
         use crate::metrics::Outcome;
         match self.phase {

@@ -181,6 +181,21 @@ impl Behaviour for SurroundSNet {
         }
     }
 
+    fn activity(&self) -> Option<crate::metrics::Activity> {
+        use crate::metrics::Activity;
+        match &self.phase {
+            SNetPhase::Approach => self.hop.activity(),
+            // Waiting for teammates' beacons (the same states as `unfinished`'s lost contact).
+            SNetPhase::Gathered { .. }
+            | SNetPhase::Assign { .. }
+            | SNetPhase::Localise {
+                step: LocaliseStep::Wait(_),
+                ..
+            } => Some(Activity::Waiting),
+            _ => None,
+        }
+    }
+
     fn planned(&self) -> Vec<Point> {
         match &self.phase {
             SNetPhase::Approach => self.hop.planned(),

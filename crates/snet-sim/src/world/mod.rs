@@ -254,6 +254,12 @@ impl World {
         Ok(())
     }
 
+    /// Robot `i`'s held motion: (forward −1/0/1, turn −1/0/1), as its primitives set them.
+    pub fn held(&self, i: usize) -> Result<(f64, f64), WorldError> {
+        let r = self.robots.get(i).ok_or(WorldError::NoRobot(i))?;
+        Ok((f64::from(r.go), f64::from(r.turn)))
+    }
+
     /// Parks robot `i`: its task is over and it brakes, so other robots cannot push it (its
     /// disc becomes a fixed body; contacts with it still count).
     pub fn park(&mut self, i: usize) -> Result<(), WorldError> {
