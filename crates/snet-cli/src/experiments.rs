@@ -446,9 +446,10 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
         json.display(),
         written
     );
+    let chapter3 = crate::chapter3::reproduce(out)?;
     let sweeps = crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?;
     let surround = crate::thesis_5_2::reproduce(seeds, quick, out)?;
-    crate::report::write(out, &summaries, &sweeps, &surround, seeds, quick)?;
+    crate::report::write(out, &chapter3, &summaries, &sweeps, &surround, seeds, quick)?;
     eprintln!("not reproduced yet: §5.3 (back and forth), whose behaviours this build lacks");
     Ok(())
 }

@@ -26,6 +26,7 @@
 //! error (a bad scenario, file or value).
 
 mod campaign;
+mod chapter3;
 mod experiments;
 mod plots;
 mod record;

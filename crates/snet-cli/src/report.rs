@@ -124,6 +124,36 @@ The thesis gives no radio bandwidth; snet ships 9600 bit/s and a period of 0.01 
     md
 }
 
+/// The chapter-3 figures (no chapter-5 claims: what the algorithms draw).
+fn chapter3_section(c: &crate::chapter3::Chapter3) -> String {
+    let mut md = format!(
+        "\n## Chapter 3 figures\n\nPatterns (§3.2, figs 3.4–3.8): [chapter3-patterns.png](chapter3-patterns.png). Murray's Thomas parameters grow fastest at wavelength {:.2}; share of set bits per panel:\n\n",
+        c.wavelength
+    );
+    for p in &c.patterns {
+        let _ = writeln!(md, "- {}: {} sites, {:.3} set", p.name, p.sites, p.ones);
+    }
+    for g in &c.growth {
+        let _ = writeln!(
+            md,
+            "- reaction–diffusion on the {}: {} steps of {:.5}, spread of u {:.2} (the 1 % start: 0.377)",
+            g.layout, g.steps, g.dt, g.u_spread
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nLevel-set paths (§3.3, figs 3.9–3.12): [chapter3-paths.png](chapter3-paths.png)\n"
+    );
+    for p in &c.paths {
+        let _ = writeln!(
+            md,
+            "- `{}`: shortest path {:.2} m taking {:.2} s (straight line {:.2} m)",
+            p.scenario, p.length_m, p.time_s, p.straight_m
+        );
+    }
+    md
+}
+
 fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) -> Vec<Claim> {
     let mut out = Vec::new();
     if let (Some(on), Some(net)) = (find(s51, "5.1-onboard-clean"), find(s51, "5.1-snet-clean")) {
@@ -290,6 +320,7 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
 /// Writes `out/report.md`.
 pub fn write(
     out: &Path,
+    chapter3: &crate::chapter3::Chapter3,
     s51: &[ConfigSummary],
     sweeps: &[SweepSummary],
     s52: &[PointSummary],
@@ -327,6 +358,7 @@ pub fn write(
         );
     }
     md.push_str(&radio_section(sweeps));
+    md.push_str(&chapter3_section(chapter3));
     let p = out.join("report.md");
     std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;
     eprintln!(

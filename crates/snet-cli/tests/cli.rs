@@ -104,6 +104,41 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         report.contains("> range does not affect the results much"),
         "{report}"
     );
+    // Chapter 3: both figures the same bytes twice; the numbers against their closed forms.
+    for fig in [
+        "chapter3-patterns.png",
+        "chapter3-patterns.svg",
+        "chapter3-paths.png",
+        "chapter3-paths.svg",
+        "chapter3-summary.json",
+    ] {
+        assert_eq!(read(a.join(fig)), read(b.join(fig)), "{fig}");
+    }
+    let ch3: serde_json::Value = serde_json::from_slice(&read(a.join("chapter3-summary.json")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let ones = |k: usize| ch3["patterns"][k]["ones"].as_f64().unwrap_or(f64::NAN);
+    // 4 × 4 boxes of 50 × 50 cells: exactly half set; 5 m stripes across a 50 m square: half
+    // within the cut-off corners' share.
+    assert_eq!(ones(0), 0.5, "{ch3}");
+    assert!((ones(1) - 0.5).abs() < 0.02, "{ch3}");
+    // The grown patterns: u spread far beyond the 1 % start (0.377), both bits present.
+    for g in 0..2 {
+        let spread = ch3["growth"][g]["u_spread"].as_f64().unwrap_or(0.0);
+        assert!(spread > 10.0 * 0.377, "{ch3}");
+    }
+    for k in [2, 5] {
+        assert!(ones(k) > 0.1 && ones(k) < 0.9, "{ch3}");
+    }
+    // Paths: never shorter than the straight line (both go round something).
+    for p in 0..2 {
+        let (len, straight) = (
+            ch3["paths"][p]["length_m"].as_f64().unwrap_or(0.0),
+            ch3["paths"][p]["straight_m"]
+                .as_f64()
+                .unwrap_or(f64::INFINITY),
+        );
+        assert!(len >= straight, "{ch3}");
+    }
     for fig in [
         "thesis-5.2-snet-trace.svg",
         "thesis-5.2-snet-trace.png",

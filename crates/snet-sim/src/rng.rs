@@ -34,6 +34,8 @@ pub enum Purpose {
     CrewRanging,
     /// Loss and bit errors on the distributed Eikonal's channel ([`crate::eikonal_net`]).
     EikonalRadio,
+    /// The small random start of a reaction–diffusion pattern (§3.2).
+    Pattern,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

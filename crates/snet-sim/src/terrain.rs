@@ -139,17 +139,31 @@ pub struct PathReference {
 /// Errors of the reference path.
 pub type ReferenceError = snet_core::eikonal::EikonalError;
 
-/// The reference path of `s` from `start` to `target` on a grid of cell `h` m over the world,
-/// for a disc robot of radius `clearance` m: its centre's map, every obstacle grown by the
-/// radius (the configuration space of the disc; 0 gives the point robot's map).
-pub fn grid_reference(
+/// The arrival time `T` from a target on a grid over the world (§3.3, figs 3.9–3.11): the
+/// speed map `F` of every cell centre (m/s) and `T` (s), both row-major over
+/// [`Grid`] (x fastest), cell `(0, 0)` at the world's `min` corner.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArrivalField {
+    /// The grid (its coordinates start at the world's `min` corner).
+    pub grid: Grid,
+    /// The world's `min` corner, m.
+    pub min: Point,
+    /// `F` per cell, m/s.
+    pub speed: Vec<f64>,
+    /// `T` per cell, s.
+    pub arrival: Vec<f64>,
+}
+
+/// `T` from `target` over `s`'s world on a grid of cell `h` m, at `max_speed` × the speed
+/// factor, for a disc robot of radius `clearance` m: its centre's map, every obstacle grown by
+/// the radius (the configuration space of the disc; 0 gives the point robot's map).
+pub fn arrival_field(
     s: &Scenario,
-    start: Point,
     target: Point,
     max_speed: f64,
     clearance: f64,
     h: f64,
-) -> Result<PathReference, ReferenceError> {
+) -> Result<ArrivalField, ReferenceError> {
     let mut terrain = Terrain::of(s);
     for o in &mut terrain.obstacles {
         o.edge += 2.0 * clearance;
@@ -170,15 +184,40 @@ pub fn grid_reference(
         x: target.x - min[0],
         y: target.y - min[1],
     };
-    let t = fm.solve(&speed, None, &[seed], Order::Second)?.to_vec();
-    let local = extract_path(&grid, &t, (start.x - min[0], start.y - min[1]), 0.5 * h)?;
+    let arrival = fm.solve(&speed, None, &[seed], Order::Second)?.to_vec();
+    Ok(ArrivalField {
+        grid,
+        min: Point::new(min[0], min[1]),
+        speed,
+        arrival,
+    })
+}
+
+/// The reference path of `s` from `start` to `target` on a grid of cell `h` m over the world,
+/// for a disc robot of radius `clearance` m: down the [`arrival_field`] from `start`.
+pub fn grid_reference(
+    s: &Scenario,
+    start: Point,
+    target: Point,
+    max_speed: f64,
+    clearance: f64,
+    h: f64,
+) -> Result<PathReference, ReferenceError> {
+    let f = arrival_field(s, target, max_speed, clearance, h)?;
+    let (grid, min) = (&f.grid, f.min);
+    let local = extract_path(
+        grid,
+        &f.arrival,
+        (start.x - min.x, start.y - min.y),
+        0.5 * h,
+    )?;
     let mut points: Vec<Point> = local
         .iter()
-        .map(|&(x, y)| Point::new(x + min[0], y + min[1]))
+        .map(|&(x, y)| Point::new(x + min.x, y + min.y))
         .collect();
     points.push(target);
     let length = points.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-    let time = snet_core::eikonal::value_at(&grid, &t, start.x - min[0], start.y - min[1])
+    let time = snet_core::eikonal::value_at(grid, &f.arrival, start.x - min.x, start.y - min.y)
         .unwrap_or(f64::INFINITY);
     Ok(PathReference {
         points,

@@ -1,7 +1,7 @@
 //! Figures with plotters, each as PNG and SVG: line charts of means with 90 % error bars
 //! (axes with ticks, labels and units, a legend per series), and traces in the thesis's style
 //! (figs 5.1–5.2, 5.20–5.21): isotherms of eq. (2.1), s-elements, s-clique origins and ranges,
-//! obstacles, sources and the robots' paths. Text is drawn with the bundled DejaVu Sans
+//! obstacles, sources and the robots' paths; map figures of chapter 3 in [`maps`]. Text is drawn with the bundled DejaVu Sans
 //! (`crates/snet-cli/assets/`, its licence beside it) through ab_glyph, so figures need no
 //! system fonts and the same data give the same bytes.
 
@@ -10,7 +10,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// Registers the bundled font once per process.
 fn fonts() -> Result<()> {
@@ -66,6 +66,8 @@ macro_rules! png_and_svg {
         $draw(&SVGBackend::new(&svg, $size).into_drawing_area())
     }};
 }
+
+pub mod maps;
 
 /// `stem` + `.ext` (stems may hold dots, e.g. `selements.count`).
 fn with_ext(stem: &Path, ext: &str) -> std::path::PathBuf {
