@@ -15,16 +15,15 @@ use crate::behaviour::{Behaviour, Observation, Senses};
 use crate::crew::CrewNet;
 use crate::events::{Event, EventKind, EventList};
 use crate::metrics::{RobotMetrics, RunMetrics};
-use crate::registry::{BuildContext, Registry};
 use crate::rng::AgentRng;
-use crate::rng::{Purpose, stream};
-use crate::scenario::Scenario;
 use crate::sensors::{TemperatureSensor, onboard_positions};
 use crate::world::{World, WorldError};
-use snet_core::field::{Source, SourceField};
+use snet_core::field::SourceField;
 use snet_core::ids::{AgentId, RobotId, SElementId};
 use snet_core::math::Point;
 use thiserror::Error;
+
+mod build;
 
 /// A simulation that cannot be built.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -162,148 +161,6 @@ impl Senses for RobotSenses<'_> {
 }
 
 impl Simulation {
-    /// Builds the run with snet's own behaviours ([`Registry::builtin`]).
-    pub fn new(s: &Scenario) -> Result<Self, SimError> {
-        Self::with_registry(s, &Registry::builtin())
-    }
-
-    /// Builds the run, taking each robot's behaviour from `registry` (its declaration's
-    /// parameters, defaults and constructor).
-    pub fn with_registry(s: &Scenario, registry: &Registry) -> Result<Self, SimError> {
-        let issues = s.validate_with(registry);
-        if !issues.is_empty() {
-            let text: Vec<String> = issues
-                .iter()
-                .map(|i| format!("{}: {}", i.field, i.reason))
-                .collect();
-            return Err(SimError::Invalid(text.join("; ")));
-        }
-        let world = World::new(s)?;
-        let sources = s
-            .sources
-            .iter()
-            .map(|x| Source::new(Point::new(x.position[0], x.position[1]), x.intensity))
-            .collect::<Result<Vec<_>, _>>()?;
-        let field = SourceField::new(sources);
-        let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
-        let mut robots = Vec::new();
-        let mut events = EventList::new();
-        let (mut service, mut crew) = (false, false);
-        let mut path_speed: Option<f64> = None;
-        for spec in &s.robots {
-            // `check` above found every behaviour.
-            let Some(decl) = registry.get(&spec.behaviour) else {
-                continue;
-            };
-            service |= decl.requires.service;
-            crew |= decl.requires.crew;
-            if decl.requires.path && path_speed.is_none() {
-                path_speed = Some(spec.max_speed);
-            }
-            let params = Registry::resolve(decl, s, spec);
-            let team = s
-                .robots
-                .iter()
-                .filter(|o| o.behaviour == spec.behaviour)
-                .map(|o| o.count as usize)
-                .sum();
-            for _ in 0..spec.count {
-                let id = RobotId(u16::try_from(robots.len()).unwrap_or(u16::MAX));
-                let behaviour = (decl.build)(&BuildContext {
-                    scenario: s,
-                    spec,
-                    params: &params,
-                    robot: id,
-                    team,
-                    field: &field,
-                });
-                events.add(Event {
-                    agent: AgentId::Robot(id),
-                    kind: EventKind::RunRobots,
-                });
-                let origin = crate::world::Place {
-                    x: 0.0,
-                    y: 0.0,
-                    unit: snet_core::math::Vector::new(1.0, 0.0),
-                };
-                let agent = Some(AgentId::Robot(id));
-                robots.push(RobotState {
-                    pose: origin,
-                    estimate: origin,
-                    odometry_noise: spec.odometry_noise,
-                    odometry_rng: (spec.odometry_noise > 0.0)
-                        .then(|| Box::new(stream(s.seed, agent, Purpose::Odometry))),
-                    ranging_rng: s
-                        .selements
-                        .as_ref()
-                        .is_some_and(|e| e.ranging_sigma > 0.0)
-                        .then(|| Box::new(stream(s.seed, agent, Purpose::Ranging))),
-                    behaviour,
-                    name: decl.name,
-                    radius: spec.radius,
-                    sensor: TemperatureSensor {
-                        mean: 0.0,
-                        variance,
-                    },
-                    offset: spec.sensor_offset,
-                    rng: stream(s.seed, agent, Purpose::Sensing),
-                    metrics: RobotMetrics::default(),
-                    last: Point::new(spec.start[0], spec.start[1]),
-                });
-            }
-        }
-        for (i, r) in robots.iter_mut().enumerate() {
-            let p = world.place(i)?;
-            r.last = Point::new(p.x, p.y);
-            r.pose = p;
-            r.estimate = p;
-        }
-        let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
-        let snet = SNetLayer::build(s, &field, service, path_speed, &at)?;
-        if snet.is_active() {
-            events.add(Event {
-                agent: AgentId::SElement(SElementId(0)),
-                kind: EventKind::RunSElements,
-            });
-        }
-        let ranging_sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
-        let crew = crew.then(|| {
-            events.add(Event {
-                agent: AgentId::Robot(RobotId(0)),
-                kind: EventKind::Broadcast,
-            });
-            CrewNet::new(robots.len(), s.radio, ranging_sigma, s.seed)
-                .with_energy_per_bit(s.energy.radio_per_bit)
-        });
-        Ok(Self {
-            world,
-            field,
-            events,
-            robots,
-            step: 0,
-            dt: s.time_step,
-            limit: s.time_limit,
-            period: s.radio.period,
-            snet,
-            crew,
-            crew_periods: 0,
-            ranging_sigma,
-            home: match s.home {
-                Some(h) => Some(SourceField::new(vec![Source::new(
-                    Point::new(h.position[0], h.position[1]),
-                    h.intensity,
-                )?])),
-                None => None,
-            },
-            motion_per_metre: s.energy.motion_per_metre,
-            goal: path_speed
-                .and(s.path)
-                .map(|p| Point::new(p.target[0], p.target[1])),
-            world_box: (s.world.min, s.world.max),
-            obstacles: crate::terrain::Terrain::of(s).obstacles().to_vec(),
-        })
-    }
-
     /// Simulated time, s.
     #[must_use]
     pub fn time(&self) -> f64 {
@@ -552,6 +409,7 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::{Purpose, stream};
     use crate::world::Place;
 
     fn pose(x: f64, heading: f64) -> Place {
