@@ -8,6 +8,7 @@ mod link; // robot ↔ s-element messages: the §3.1.3 fix and the X1000100 grad
 mod paths; // §3.3: the distributed Eikonal over the radio, paths around a wall and along a road
 mod robustness; // random mutations of the shipped scenarios: a named error or a run, never a panic
 mod scenarios; // every shipped scenario file parses, validates and round-trips
+mod shuttle; // §5.3: back and forth between Home and a source that visits lower
 mod surround; // §5.2: surround a source with and without the S-Net (robot-to-robot channel)
 mod thesis_5_1; // §5.1 on-board gradient ascent, without and with sensor noise
 mod tidy; // repository rules: module docs, ARCHITECTURE.md paths, snet-core purity

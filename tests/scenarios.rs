@@ -33,7 +33,7 @@ fn load(name: &str) -> Scenario {
 #[test]
 fn every_shipped_scenario_is_valid_and_round_trips() {
     let files = scenario_files();
-    assert_eq!(files.len(), 6, "{files:?}");
+    assert_eq!(files.len(), 7, "{files:?}");
     for f in files {
         let name = f
             .file_name()
@@ -63,12 +63,12 @@ fn thesis_constants() {
     assert_eq!(s.robots[2].heading, std::f64::consts::FRAC_PI_2);
 }
 
-/// The §5.3 files name behaviours this build lacks (the back-and-forth issue adds them): they
-/// wait in `scenarios/planned/` and fail validation naming the field and the known behaviours.
+/// The §5.3 S-Net file names a behaviour this build lacks: it waits in `scenarios/planned/`
+/// and fails validation naming the field and the known behaviours.
 #[test]
 fn planned_scenarios_fail_validation_naming_the_missing_behaviour() {
     let files = scenario_files_in("planned");
-    assert_eq!(files.len(), 2, "{files:?}");
+    assert_eq!(files.len(), 1, "{files:?}");
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let err = Scenario::from_toml("p.toml", &text)
@@ -77,7 +77,7 @@ fn planned_scenarios_fail_validation_naming_the_missing_behaviour() {
         let err = err.unwrap_or_else(|| panic!("{} validated", f.display()));
         assert!(
             err.contains("p.toml: robots[0].behaviour: unknown behaviour")
-                && err.contains("known: follow-path-snet, go-to-clique-point, go-to-source"),
+                && err.contains("known: back-and-forth-onboard, follow-path-snet, go-to-clique-point"),
             "{err}"
         );
     }

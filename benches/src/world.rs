@@ -64,6 +64,7 @@ pub fn scenario(n: usize) -> Scenario {
                 count: 1,
                 params: Default::default(),
                 odometry_noise: 0.0,
+                spacing: None,
             });
         }
     }

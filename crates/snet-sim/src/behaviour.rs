@@ -130,6 +130,24 @@ pub trait Behaviour {
     fn activity(&self) -> Option<Activity> {
         None
     }
+
+    /// Source arrivals so far (§4.2: each lowers the source by its `decay_per_visit`; the
+    /// simulator applies it). 0 for behaviours that do not shuttle.
+    fn visits(&self) -> u32 {
+        0
+    }
+
+    /// Round trips completed so far (Home → source → Home).
+    fn trips(&self) -> u32 {
+        0
+    }
+
+    /// When done, the robot docks (leaves the arena where it stands, [`crate::world::World::dock`],
+    /// and its robot-to-robot radio falls silent) instead of parking as a fixed disc: for
+    /// robots whose task ends at a place others still need, such as Home.
+    fn docks(&self) -> bool {
+        false
+    }
 }
 
 /// Heading error below which a robot drives instead of turning, rad.

@@ -112,6 +112,13 @@ impl CrewLink {
         &self.heard
     }
 
+    /// Stops beaconing (the robot docked: teammates stop hearing it once its last message is
+    /// stale).
+    pub fn silence(&mut self) {
+        self.beacon = None;
+        self.changed = false;
+    }
+
     /// The teammates heard within the last [`FRESH_PERIODS`] periods (a teammate that moved
     /// out of range, or whose beacons are lost, drops out).
     pub fn recent(&self) -> impl Iterator<Item = (RobotId, &Heard)> {

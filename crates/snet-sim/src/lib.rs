@@ -17,7 +17,8 @@
 //! - [`link`]: robots ↔ s-elements (survey, §3.1.3 fixes, the X1000100 gradient).
 //! - [`crew`]: robots ↔ robots (the §2.2 cooperation message).
 //! - [`behaviour`]: the [`behaviour::Behaviour`] trait and the on-board behaviours;
-//!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net.
+//!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net;
+//!   [`shuttle`]: §5.3 back and forth.
 //! - [`terrain`]: obstacles and speed regions as a speed map, line of sight, the grid
 //!   fast-marching reference path; [`eikonal_net`]: the distributed Eikonal over the radio.
 //! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
@@ -71,6 +72,7 @@
 //!         count: 1,
 //!         params: Default::default(),
 //!         odometry_noise: 0.0,
+//!         spacing: None,
 //!     }],
 //!     radio: RadioSpec::default(),
 //!     home: None,
@@ -99,6 +101,7 @@ pub mod registry;
 pub mod rng;
 pub mod scenario;
 pub mod sensors;
+pub mod shuttle;
 pub mod sim;
 pub mod snapshot;
 pub mod snet_hop;

@@ -117,6 +117,13 @@ pub struct RobotMetrics {
     pub final_distance: f64,
     /// Contact onsets with obstacles, walls or robots.
     pub collisions: u64,
+    /// Of those, onsets of contact with other robots.
+    pub robot_contacts: u64,
+    /// Source visits the behaviour reported ([`crate::behaviour::Behaviour::visits`]); each
+    /// lowered the source by its `decay_per_visit`.
+    pub visits: u32,
+    /// Round trips completed ([`crate::behaviour::Behaviour::trips`]).
+    pub trips: u32,
     /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.
     pub motion_energy: f64,
     /// Messages the robot put on the air (service and robot-to-robot channels).

@@ -73,6 +73,22 @@ impl ParamDecl {
         }
     }
 
+    /// A whole-number parameter in `[min, max]` with a default (a count).
+    #[must_use]
+    pub const fn whole(
+        name: &'static str,
+        unit: &'static str,
+        summary: &'static str,
+        default: ParamDefault,
+        min: f64,
+        max: f64,
+    ) -> Self {
+        Self {
+            integer: true,
+            ..Self::real(name, unit, summary, default, min, max)
+        }
+    }
+
     /// Why `value` is invalid, if it is.
     #[must_use]
     pub fn check(&self, value: f64) -> Option<String> {
@@ -212,6 +228,7 @@ impl Registry {
             crate::snet_hop::FOLLOW_PATH_DECL,
             crate::surround::SURROUND_SNET_DECL,
             crate::surround::SURROUND_ONBOARD_DECL,
+            crate::shuttle::onboard::BACK_AND_FORTH_ONBOARD_DECL,
         ] {
             // The built-in names are distinct and well-formed (tested).
             let _ = r.register(d);

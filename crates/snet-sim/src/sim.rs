@@ -68,6 +68,17 @@ pub(crate) struct RobotState {
     pub(crate) last: Point,
 }
 
+/// A robot's state is its visits as well: each new one lowers the source it reached.
+impl RobotState {
+    /// New source visits its behaviour reported since the last call.
+    fn new_visits(&mut self) -> u32 {
+        let v = self.behaviour.visits();
+        let new = v.saturating_sub(self.metrics.visits);
+        self.metrics.visits = v;
+        new
+    }
+}
+
 /// The odometry estimate after a step from true pose `a` to `b`: exact without noise; else
 /// the step's translation (in the robot frame at `a`) and rotation, each times `1 + σ·z`,
 /// integrated onto `est`.
@@ -122,6 +133,8 @@ pub struct Simulation {
     /// For snapshots.
     pub(crate) world_box: ([f64; 2], [f64; 2]),
     pub(crate) obstacles: Vec<crate::scenario::Obstacle>,
+    /// Each source's `decay_per_visit`, in the field's order.
+    pub(crate) decay_per_visit: Vec<f64>,
 }
 
 /// A robot's [`Senses`]: ranges from its true position to the S-Net's s-elements, its
@@ -298,8 +311,25 @@ impl Simulation {
             r.metrics.finished = true;
             r.metrics.time = t;
             // Decision: a robot whose task is over brakes; others cannot push it away.
-            self.world.park(i)?;
-        } else {
+            if r.behaviour.docks() {
+                self.world.dock(i)?;
+                if let Some(link) = self.crew.as_mut().and_then(|n| n.link(i)) {
+                    link.silence();
+                }
+            } else {
+                self.world.park(i)?;
+            }
+        }
+        for _ in 0..r.new_visits() {
+            // §4.2: each arrival lowers the source the robot reached.
+            if let Some(k) = self.field.dominant(&centre) {
+                let amount = self.decay_per_visit.get(k).copied().unwrap_or(0.0);
+                if let Some(src) = self.field.sources_mut().get_mut(k) {
+                    src.deplete(amount)?;
+                }
+            }
+        }
+        if !d.done {
             let (go, turn) = self.world.held(i)?;
             let motion = crate::metrics::Activity::of_motion(go, turn);
             r.metrics
@@ -332,6 +362,8 @@ impl Simulation {
             .map(|(i, r)| {
                 let mut m = r.metrics;
                 m.collisions = self.world.collisions(i).unwrap_or(0);
+                m.robot_contacts = self.world.robot_contacts(i).unwrap_or(0);
+                m.trips = r.behaviour.trips();
                 m.motion_energy = m.distance * self.motion_per_metre;
                 let agent = AgentId::Robot(RobotId(u16::try_from(i).unwrap_or(u16::MAX)));
                 let mut c = crate::radio::RadioCounters::default();

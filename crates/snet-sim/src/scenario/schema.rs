@@ -232,6 +232,10 @@ pub struct RobotSpec {
     /// Copies of this robot.
     #[serde(default = "default_count")]
     pub count: u32,
+    /// Distance between the copies' centres, m: copy `k` starts at `start + (0, k·spacing)`
+    /// (default: one diameter, side by side).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
     /// Behaviour parameters by name: each behaviour declares its own, with unit, default and
     /// valid range, in the [`crate::registry`] (`snet behaviours` lists them).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
@@ -240,6 +244,14 @@ pub struct RobotSpec {
     /// `1 + σ·z`, `z ~ N(0, 1)`; the behaviour sees the pose integrated from them (0: exact).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub odometry_noise: f64,
+}
+
+impl RobotSpec {
+    /// The distance between the copies' centres, m ([`Self::spacing`], else one diameter).
+    #[must_use]
+    pub fn copy_spacing(&self) -> f64 {
+        self.spacing.unwrap_or(2.0 * self.radius)
+    }
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -379,6 +391,7 @@ impl RobotSpec {
             count: default_count(),
             params: BTreeMap::new(),
             odometry_noise: 0.0,
+            spacing: None,
         }
     }
 

@@ -322,8 +322,19 @@ impl Scenario {
         }
         for (k, r) in self.robots.iter().enumerate() {
             let f = |name: &str| format!("robots[{k}].{name}");
-            // The disc (and its copies, one diameter apart along +y) inside the walls.
-            let top = r.start[1] + 2.0 * r.radius * f64::from(r.count.saturating_sub(1));
+            // The disc (and its copies, `copy_spacing` apart along +y) inside the walls.
+            let top = r.start[1] + r.copy_spacing() * f64::from(r.count.saturating_sub(1));
+            if let Some(d) = r.spacing
+                && !(d.is_finite() && d >= 2.0 * r.radius)
+            {
+                v.push(
+                    &f("spacing"),
+                    format!(
+                        "{d} m is less than one diameter ({} m): the copies would overlap",
+                        2.0 * r.radius
+                    ),
+                );
+            }
             if r.radius.is_finite()
                 && r.radius > 0.0
                 && r.start.iter().all(|x| x.is_finite())

@@ -156,6 +156,7 @@ impl Simulation {
                 .map(|p| Point::new(p.target[0], p.target[1])),
             world_box: (s.world.min, s.world.max),
             obstacles: crate::terrain::Terrain::of(s).obstacles().to_vec(),
+            decay_per_visit: s.sources.iter().map(|x| x.decay_per_visit).collect(),
         })
     }
 }

@@ -88,6 +88,10 @@ struct Robot {
     touching: bool,
     /// Contact onsets so far.
     collisions: u64,
+    /// In contact with another robot at the end of the last step.
+    touching_robot: bool,
+    /// Onsets of contact with other robots so far.
+    robot_contacts: u64,
     /// Steps whose end state was infeasible and was rolled back.
     rollbacks: u64,
     /// Pose at the end of the last feasible step.
@@ -122,6 +126,8 @@ pub struct World {
     terrain: Option<crate::terrain::Terrain>,
     /// Scratch of the contact pass, per robot.
     touching: Vec<bool>,
+    /// Scratch of [`Self::check_contacts`]: robot `i` touches another robot.
+    touching_robots: Vec<bool>,
     deepest: Vec<f64>,
 }
 
@@ -175,7 +181,7 @@ impl World {
         let mut robots = Vec::new();
         for spec in &s.robots {
             for k in 0..spec.count {
-                let y = spec.start[1] + 2.0 * spec.radius * f64::from(k);
+                let y = spec.start[1] + spec.copy_spacing() * f64::from(k);
                 let body = bodies.insert(
                     RigidBodyBuilder::dynamic()
                         .translation(Vector::new(spec.start[0] as f32, y as f32))
@@ -197,6 +203,8 @@ impl World {
                     body,
                     touching: false,
                     collisions: 0,
+                    touching_robot: false,
+                    robot_contacts: 0,
                     rollbacks: 0,
                     last_feasible: (
                         Vector::new(spec.start[0] as f32, y as f32),
@@ -230,6 +238,7 @@ impl World {
             ground,
             terrain: (!s.world.regions.is_empty()).then(|| crate::terrain::Terrain::of(s)),
             touching: Vec::new(),
+            touching_robots: Vec::new(),
             deepest: Vec::new(),
         })
     }
@@ -271,6 +280,21 @@ impl World {
             body.set_linvel(Vector::new(0.0, 0.0), true);
             body.set_angvel(0.0, true);
             body.set_body_type(RigidBodyType::Fixed, true);
+        }
+        Ok(())
+    }
+
+    /// Docks robot `i`: its task is over and it leaves the arena where it stands (a robot
+    /// entering its Home station): its disc no longer takes part in the physics, so it blocks
+    /// nobody; its position stays for the metrics.
+    pub fn dock(&mut self, i: usize) -> Result<(), WorldError> {
+        self.park(i)?;
+        let r = self.robots.get(i).ok_or(WorldError::NoRobot(i))?;
+        let handles: Vec<ColliderHandle> = self.bodies[r.body].colliders().to_vec();
+        for h in handles {
+            if let Some(c) = self.colliders.get_mut(h) {
+                c.set_enabled(false);
+            }
         }
         Ok(())
     }
@@ -318,6 +342,8 @@ impl World {
         let n = self.robots.len();
         self.touching.clear();
         self.touching.resize(n, false);
+        self.touching_robots.clear();
+        self.touching_robots.resize(n, false);
         self.deepest.clear();
         self.deepest.resize(n, 0.0);
         let robot_of = |c: ColliderHandle| -> Option<usize> {
@@ -338,6 +364,9 @@ impl World {
                     continue;
                 };
                 self.touching[i] = true;
+                if robot_of(other).is_some() {
+                    self.touching_robots[i] = true;
+                }
                 if fixed(other) {
                     for m in pair.manifolds() {
                         for p in &m.points {
@@ -353,6 +382,11 @@ impl World {
                 r.collisions += 1;
             }
             r.touching = touching;
+            let robot = self.touching_robots[i];
+            if robot && !r.touching_robot {
+                r.robot_contacts += 1;
+            }
+            r.touching_robot = robot;
             let body = &mut self.bodies[r.body];
             if self.deepest[i] > PENETRATION_TOLERANCE {
                 let (t0, a0) = r.last_feasible;
@@ -372,6 +406,14 @@ impl World {
         self.robots
             .get(i)
             .map(|r| r.collisions)
+            .ok_or(WorldError::NoRobot(i))
+    }
+
+    /// Onsets of robot `i`'s contacts with other robots so far (part of [`Self::collisions`]).
+    pub fn robot_contacts(&self, i: usize) -> Result<u64, WorldError> {
+        self.robots
+            .get(i)
+            .map(|r| r.robot_contacts)
             .ok_or(WorldError::NoRobot(i))
     }
 
