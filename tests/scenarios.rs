@@ -33,7 +33,7 @@ fn load(name: &str) -> Scenario {
 #[test]
 fn every_shipped_scenario_is_valid_and_round_trips() {
     let files = scenario_files();
-    assert_eq!(files.len(), 7, "{files:?}");
+    assert_eq!(files.len(), 8, "{files:?}");
     for f in files {
         let name = f
             .file_name()
@@ -63,26 +63,6 @@ fn thesis_constants() {
     assert_eq!(s.robots[2].heading, std::f64::consts::FRAC_PI_2);
 }
 
-/// The §5.3 S-Net file names a behaviour this build lacks: it waits in `scenarios/planned/`
-/// and fails validation naming the field and the known behaviours.
-#[test]
-fn planned_scenarios_fail_validation_naming_the_missing_behaviour() {
-    let files = scenario_files_in("planned");
-    assert_eq!(files.len(), 1, "{files:?}");
-    for f in files {
-        let text = std::fs::read_to_string(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
-        let err = Scenario::from_toml("p.toml", &text)
-            .err()
-            .map(|e| e.to_string());
-        let err = err.unwrap_or_else(|| panic!("{} validated", f.display()));
-        assert!(
-            err.contains("p.toml: robots[0].behaviour: unknown behaviour")
-                && err.contains("known: back-and-forth-onboard, follow-path-snet, go-to-clique-point"),
-            "{err}"
-        );
-    }
-}
-
 /// `snet schema`'s JSON Schema accepts every shipped scenario (TOML read as JSON) and rejects
 /// a misspelt key, a wrong type and a missing required key.
 #[test]
@@ -94,8 +74,7 @@ fn the_json_schema_accepts_every_shipped_scenario() {
         let v: toml::Value = toml::from_str(text).unwrap_or_else(|e| panic!("{e}"));
         serde_json::to_value(v).unwrap_or_else(|e| panic!("{e}"))
     };
-    let mut files = scenario_files();
-    files.extend(scenario_files_in("planned"));
+    let files = scenario_files();
     assert!(files.len() >= 8, "{files:?}");
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap_or_else(|e| panic!("{e}"));

@@ -25,7 +25,7 @@ fn one_onboard_robot_completes_three_trips() {
     let m = sim.run().unwrap_or_else(|e| panic!("{e}"))[0];
     eprintln!("one on-board robot, 3 trips: {m:?}");
     assert!(m.finished && m.trips == 3 && m.visits == 3, "{m:?}");
-    let leg = (40.0f64).hypot(46.0);
+    let leg = (15.6f64).hypot(17.9);
     let ideal = 3.0 * 2.0 * leg / 10.0;
     assert!(
         m.time >= ideal && m.time <= 2.0 * ideal,
@@ -52,4 +52,141 @@ fn each_visit_lowers_the_source() {
     assert_eq!(visits, 6, "{robots:?}");
     assert!(robots.iter().all(|m| m.finished && m.trips == 3));
     approx::assert_relative_eq!(left, 100.0 - 7.5 * f64::from(visits), epsilon = 1e-9);
+}
+
+/// The §5.3 stripes on a dense layout (3 000 s-elements): every s-element within half a
+/// stripe (less 1 cm) of the Home → hottest line is white, and the stripes across that line,
+/// measured from the s-elements' bits along its normal, are 5 m wide within 20 %.
+#[test]
+fn the_white_stripe_holds_the_home_source_line_and_stripes_are_5_m() {
+    let mut s = load("thesis-5.3-snet.toml");
+    if let Some(e) = s.selements.as_mut() {
+        e.count = Some(3000);
+    }
+    let sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    let snap = sim.snapshot();
+    let (home, hot) = {
+        let pattern = snap
+            .selements
+            .iter()
+            .filter(|e| e.pattern.is_some())
+            .count();
+        assert_eq!(pattern, snap.selements.len(), "every s-element has a bit");
+        let p = snet_sim::assembly::home_point(
+            &s,
+            &snet_core::field::SourceField::new(vec![
+                snet_core::field::Source::new(snet_core::math::Point::new(10.0, 20.0), 100.0)
+                    .unwrap_or_else(|e| panic!("{e}")),
+            ]),
+        )
+        .unwrap_or_else(|| panic!("no Home"));
+        let hottest = snap
+            .selements
+            .iter()
+            .max_by(|a, b| {
+                a.reading
+                    .unwrap_or(0.0)
+                    .total_cmp(&b.reading.unwrap_or(0.0))
+            })
+            .map(|e| e.position)
+            .unwrap_or_default();
+        ([p.x, p.y], hottest)
+    };
+    // The robots start at Home.
+    let r0 = snap.robots[0].pose;
+    assert!(
+        (r0.x - home[0]).hypot(r0.y - home[1]) < 1e-3,
+        "{r0:?} vs {home:?}"
+    );
+    let (ux, uy) = (hot[0] - home[0], hot[1] - home[1]);
+    let len = ux.hypot(uy);
+    let (ux, uy) = (ux / len, uy / len);
+    // Signed offset from the line (left normal) and position along it.
+    let offset = |p: [f64; 2]| -uy * (p[0] - home[0]) + ux * (p[1] - home[1]);
+    let along = |p: [f64; 2]| ux * (p[0] - home[0]) + uy * (p[1] - home[1]);
+    let on_line: Vec<_> = snap
+        .selements
+        .iter()
+        .filter(|e| offset(e.position).abs() < 2.49 && (0.0..=len).contains(&along(e.position)))
+        .collect();
+    assert!(on_line.len() > 100, "{}", on_line.len());
+    assert!(on_line.iter().all(|e| e.pattern == Some(true)));
+    // Widths: sort the s-elements near the line's middle by offset; a boundary lies midway
+    // between neighbours of different bits; interior stripes are boundary to boundary.
+    let mut band: Vec<(f64, bool)> = snap
+        .selements
+        .iter()
+        .filter(|e| (along(e.position) - 0.5 * len).abs() < 3.0)
+        .map(|e| (offset(e.position), e.pattern == Some(true)))
+        .collect();
+    band.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let edges: Vec<f64> = band
+        .windows(2)
+        .filter(|w| w[0].1 != w[1].1)
+        .map(|w| 0.5 * (w[0].0 + w[1].0))
+        .collect();
+    assert!(edges.len() >= 3, "{edges:?}");
+    for w in edges.windows(2) {
+        let width = w[1] - w[0];
+        assert!((width - 5.0).abs() <= 1.0, "stripe {width} m: {edges:?}");
+    }
+}
+
+/// With the S-Net, 1, 2 and 3 robots complete 2 round trips with no robot–robot contact in
+/// at least 4 of seeds 1–5 (the thesis too reports layouts where robots get lost: "caused by
+/// some particular distributions of s-elements"); every robot ends done or with a named
+/// outcome.
+#[test]
+fn snet_robots_complete_their_trips_without_contact() {
+    for n in 1..=3u32 {
+        let mut clean = 0;
+        for seed in 1..=5u64 {
+            let mut s = load("thesis-5.3-snet.toml");
+            s.seed = seed;
+            s.robots[0].count = n;
+            let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+            let m = sim.run().unwrap_or_else(|e| panic!("{e}"));
+            let ok = m
+                .iter()
+                .all(|r| r.finished && r.trips == 2 && r.robot_contacts == 0);
+            eprintln!(
+                "{n} robots, seed {seed}: {}",
+                m.iter()
+                    .map(|r| format!(
+                        "{} {:.2} s, {} trips, {} contacts",
+                        r.outcome.name(),
+                        r.time,
+                        r.trips,
+                        r.robot_contacts
+                    ))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            );
+            clean += usize::from(ok);
+        }
+        assert!(clean >= 4, "{n} robots: {clean}/5 clean runs");
+    }
+}
+
+/// Faults: with loss 0.3 and bit-error rate 10⁻³ on every channel the S-Net robots complete a
+/// trip or end with a named outcome; nothing panics.
+#[test]
+fn snet_robots_under_loss_and_bit_errors() {
+    for seed in 1..=3u64 {
+        let mut s = load("thesis-5.3-snet.toml");
+        s.seed = seed;
+        s.radio.loss = 0.3;
+        s.radio.bit_error_rate = 1e-3;
+        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+        let m = sim.run().unwrap_or_else(|e| panic!("{e}"));
+        for r in &m {
+            eprintln!(
+                "seed {seed}: {} after {:.2} s, {} trips",
+                r.outcome.name(),
+                r.time,
+                r.trips
+            );
+            assert!(r.trips >= 1 || r.outcome.name() != "done", "{r:?}");
+        }
+    }
 }

@@ -18,6 +18,7 @@ pub fn scenario_with_selements(n: usize, s: u32) -> Scenario {
     sc.name = format!("world-step-{n}-{s}");
     sc.selements = Some(SelementSpec {
         count: Some(s),
+        area: None,
         positions: None,
         broadcast_range: 1.0,
         noise_variance: 1.0,
@@ -89,6 +90,7 @@ pub fn scenario(n: usize) -> Scenario {
         }],
         selements: Some(SelementSpec {
             count: Some(1),
+            area: None,
             positions: None,
             broadcast_range: 2.0,
             noise_variance: 1.0,
@@ -100,5 +102,6 @@ pub fn scenario(n: usize) -> Scenario {
         home: None,
         energy: Default::default(),
         path: None,
+        stripes: None,
     }
 }

@@ -490,7 +490,7 @@ fn behaviours_are_listed_and_a_missing_one_is_a_named_error() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("missing.toml: robots[0].behaviour: unknown behaviour \"flock\" (known: back-and-forth-onboard, follow-path-snet,"),
+        err.contains("missing.toml: robots[0].behaviour: unknown behaviour \"flock\" (known: back-and-forth-onboard, back-and-forth-snet,"),
         "{err}"
     );
     assert!(!dir.join("missing.csv").exists(), "a run started");

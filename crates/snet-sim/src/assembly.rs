@@ -30,6 +30,8 @@ pub struct SNetView {
     pub range: f64,
     /// The measured ranges the cliques were formed from (line of sight only).
     pub ranges: snet_core::clique::RangeTable,
+    /// Home and the stripe pattern, on a run with `[stripes]`.
+    pub stripes: Option<crate::stripes::StripePattern>,
 }
 
 /// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
@@ -50,7 +52,7 @@ pub fn selement_positions(s: &Scenario) -> Option<Vec<(SElementId, Point)>> {
         }
         (None, Some(n)) => {
             let mut rng = stream(s.seed, None, Purpose::SElementLayout);
-            let (min, max) = (s.world.min, s.world.max);
+            let [min, max] = spec.area.unwrap_or([s.world.min, s.world.max]);
             let mut tries = 0u64;
             while positions.len() < n as usize && tries < 1000 * u64::from(n) {
                 tries += 1;
@@ -108,13 +110,24 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<SNetView> {
         }
         table = sighted;
     }
-    Some(SNetView {
+    let mut view = SNetView {
         cliques: form_cliques(&table),
         positions: positions.into_iter().collect(),
         readings,
         range: spec.broadcast_range,
         ranges: table,
-    })
+        stripes: None,
+    };
+    if let Some(st) = s.stripes {
+        view.stripes = crate::stripes::StripePattern::of(&view, st.width);
+    }
+    Some(view)
+}
+
+/// Home of a run with `[stripes]` ([`crate::stripes`]): where its robots start.
+#[must_use]
+pub fn home_point(s: &Scenario, field: &SourceField) -> Option<Point> {
+    snet_view(s, field)?.stripes.map(|p| p.home_at)
 }
 
 /// What the service channel needs of the scenario.

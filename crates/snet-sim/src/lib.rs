@@ -18,7 +18,7 @@
 //! - [`crew`]: robots ↔ robots (the §2.2 cooperation message).
 //! - [`behaviour`]: the [`behaviour::Behaviour`] trait and the on-board behaviours;
 //!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net;
-//!   [`shuttle`]: §5.3 back and forth.
+//!   [`shuttle`]: §5.3 back and forth; [`stripes`]: Home and its stripe pattern.
 //! - [`terrain`]: obstacles and speed regions as a speed map, line of sight, the grid
 //!   fast-marching reference path; [`eikonal_net`]: the distributed Eikonal over the radio.
 //! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
@@ -78,6 +78,7 @@
 //!     home: None,
 //!     energy: EnergySpec::default(),
 //!     path: None,
+//!     stripes: None,
 //! };
 //! assert!(scenario.validate().is_empty());
 //! let metrics = Simulation::new(&scenario)?.run()?;
@@ -105,6 +106,7 @@ pub mod shuttle;
 pub mod sim;
 pub mod snapshot;
 pub mod snet_hop;
+pub mod stripes;
 pub mod surround;
 pub mod terrain;
 pub mod world;

@@ -129,6 +129,9 @@ pub struct Requirements {
     /// A `[path]` section: the s-elements compute the arrival time from its target
     /// ([`crate::eikonal_net`]) and serve `−T` in place of their readings.
     pub path: bool,
+    /// A `[stripes]` section: the s-elements find Home and hold the stripe pattern
+    /// ([`crate::stripes`]); the robots start at Home (their `start` is replaced).
+    pub stripes: bool,
 }
 
 impl Requirements {
@@ -140,6 +143,7 @@ impl Requirements {
         service: false,
         crew: false,
         path: false,
+        stripes: false,
     };
 }
 
@@ -229,6 +233,7 @@ impl Registry {
             crate::surround::SURROUND_SNET_DECL,
             crate::surround::SURROUND_ONBOARD_DECL,
             crate::shuttle::onboard::BACK_AND_FORTH_ONBOARD_DECL,
+            crate::shuttle::snet::BACK_AND_FORTH_SNET_DECL,
         ] {
             // The built-in names are distinct and well-formed (tested).
             let _ = r.register(d);
@@ -334,6 +339,12 @@ impl Registry {
                     ),
                 );
             }
+            if need.stripes && s.stripes.is_none() {
+                push(
+                    f("behaviour"),
+                    format!("{} needs a [stripes] section", decl.name),
+                );
+            }
             if need.home && s.home.is_none() {
                 push(
                     f("behaviour"),
@@ -405,6 +416,9 @@ impl Registry {
             }
             if d.requires.path {
                 needs.push("`[path]`".to_string());
+            }
+            if d.requires.stripes {
+                needs.push("`[stripes]` (robots start at Home)".to_string());
             }
             if d.requires.min_robots > 1 {
                 needs.push(format!("≥ {} robots", d.requires.min_robots));

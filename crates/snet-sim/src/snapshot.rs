@@ -48,7 +48,7 @@ pub struct SElementSnap {
     pub position: [f64; 2],
     /// Its temperature reading (eq. 2.2), when the run has sensed one.
     pub reading: Option<f64>,
-    /// Its reaction–diffusion pattern bit, when the run grows a pattern.
+    /// Its pattern bit (`true` white), when the run has a pattern (`[stripes]`).
     pub pattern: Option<bool>,
     /// Its arrival time T of the distributed Eikonal, when the run computes one.
     pub arrival: Option<f64>,
@@ -181,7 +181,10 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
                 id: id.0,
                 position: [p.x, p.y],
                 reading: view.readings.get(id).copied(),
-                pattern: None,
+                pattern: view
+                    .stripes
+                    .as_ref()
+                    .and_then(|st| st.bits.get(id).copied()),
                 arrival: arrival.get(id).copied(),
                 clique: clique_of.get(id).copied(),
                 origin: origins.contains(&id.0),

@@ -64,7 +64,7 @@ mod validate;
 pub use fields::COUPLED;
 pub use schema::{
     EnergySpec, HomeSpec, Obstacle, PathSpec, RadioSpec, RandomObstacles, RobotSpec, Scenario,
-    SelementSpec, SourceSpec, SpeedRegion, WorldSpec,
+    SelementSpec, SourceSpec, SpeedRegion, StripeSpec, WorldSpec,
 };
 pub use validate::{
     MAX_COORDINATE, MAX_RANDOM_OBSTACLES, MAX_ROBOTS, MAX_SELEMENTS, MAX_STEPS, ScenarioError,

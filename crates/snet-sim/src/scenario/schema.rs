@@ -50,6 +50,19 @@ pub struct Scenario {
     /// its target.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<PathSpec>,
+    /// The §5.3 stripe pattern (§3.2, §4.2): Home is the origin of the s-clique that senses
+    /// the lowest temperature, and the s-elements take stripes along the Home → hottest
+    /// s-element line, the line in the middle of a white stripe.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stripes: Option<StripeSpec>,
+}
+
+/// The stripe pattern of a back-and-forth run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StripeSpec {
+    /// Width of one stripe, m (§5.3: 5 m).
+    pub width: f64,
 }
 
 /// The target of a constrained-path run and the speed the Eikonal gives obstacles.
@@ -185,9 +198,12 @@ pub struct SourceSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SelementSpec {
-    /// Number placed uniformly at random in the world (outside obstacles).
+    /// Number placed uniformly at random in the world, or in `area` (outside obstacles).
     #[serde(default)]
     pub count: Option<u32>,
+    /// The rectangle `[min, max]` (m) the random layout covers (default: the whole world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub area: Option<[[f64; 2]; 2]>,
     /// Explicit positions, m.
     #[serde(default)]
     pub positions: Option<Vec<[f64; 2]>>,
@@ -344,6 +360,7 @@ impl Scenario {
             home: None,
             energy: EnergySpec::default(),
             path: None,
+            stripes: None,
         }
     }
 }
@@ -366,6 +383,7 @@ impl SelementSpec {
     pub fn random(count: u32, broadcast_range: f64) -> Self {
         Self {
             count: Some(count),
+            area: None,
             positions: None,
             broadcast_range,
             noise_variance: 0.0,

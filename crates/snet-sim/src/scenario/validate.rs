@@ -252,6 +252,15 @@ impl Scenario {
                 );
             }
         }
+        if let Some(st) = &self.stripes {
+            v.positive("stripes.width", st.width);
+            if self.selements.is_none() {
+                v.push(
+                    "stripes",
+                    "needs [selements]: the s-elements hold the pattern".to_string(),
+                );
+            }
+        }
         for (k, s) in self.sources.iter().enumerate() {
             if !(s.position.iter().all(|x| x.is_finite()) && inside(&s.position)) {
                 v.push(
@@ -263,6 +272,18 @@ impl Scenario {
             v.non_negative(&format!("sources[{k}].decay_per_visit"), s.decay_per_visit);
         }
         if let Some(e) = &self.selements {
+            if let Some([lo, hi]) = e.area
+                && !(lo.iter().chain(&hi).all(|x| x.is_finite())
+                    && inside(&lo)
+                    && inside(&hi)
+                    && lo[0] < hi[0]
+                    && lo[1] < hi[1])
+            {
+                v.push(
+                    "selements.area",
+                    "must be [min, max] with min < max, both inside the world".to_string(),
+                );
+            }
             match (&e.count, &e.positions) {
                 (Some(_), Some(_)) => v.push(
                     "selements",

@@ -2,6 +2,7 @@
 //! number of round trips; each arrival at the source is a *visit* that lowers it by its
 //! `decay_per_visit` (the simulator applies it, [`crate::behaviour::Behaviour::visits`]).
 //!
+//! - `back-and-forth-snet` ([`snet::BackAndForthSNet`]): with the S-Net, on its stripes.
 //! - `back-and-forth-onboard` ([`onboard::BackAndForthOnboard`]): no S-Net. Out by on-board
 //!   gradient ascent, back by the four on-board Home sensors; on a predicted collision with a
 //!   teammate the robot turns right, drives on a little and rejoins its track (§5.3: "they make
@@ -18,6 +19,7 @@
 //! below the clearance (two radii and a margin), a collision is predicted.
 
 pub mod onboard;
+pub mod snet;
 
 use crate::crew::{Beacon, CrewLink};
 use crate::registry::{ParamDecl, ParamDefault};
@@ -64,24 +66,27 @@ impl Watch {
     }
 
     /// Beacons this robot (a cooperation message naming only itself: shuttling robots do
-    /// not pair up) and tells whether a collision is predicted: a teammate heard closing in
-    /// whose range, extrapolated over [`HORIZON`], falls below the clearance.
-    pub fn predicted(&mut self, me: RobotId, crew: &mut CrewLink) -> bool {
+    /// not pair up) and returns the teammates it predicts a collision with: heard closing in,
+    /// their range extrapolated over [`HORIZON`] below the clearance.
+    pub fn predicted(&mut self, me: RobotId, crew: &mut CrewLink) -> Vec<RobotId> {
         if crew.beacon().is_none() {
             crew.set_beacon(Beacon {
                 first: (me, 0.0),
                 second: (me, 0.0),
             });
         }
-        let mut hit = false;
+        let mut hit = Vec::new();
         for (id, h) in crew.recent() {
-            match self.last.get(&id) {
+            let closing = match self.last.get(&id) {
                 Some(&(r0, p0)) if h.period > p0 => {
                     let rate = (r0 - h.range) / ((h.period - p0) as f64 * self.period);
-                    hit |= rate > 0.0 && h.range - rate * HORIZON < self.clearance;
+                    rate > 0.0 && h.range - rate * HORIZON < self.clearance
                 }
                 Some(_) => continue,
-                None => hit |= h.range < self.clearance,
+                None => h.range < self.clearance,
+            };
+            if closing {
+                hit.push(id);
             }
             self.last.insert(id, (h.range, h.period));
         }

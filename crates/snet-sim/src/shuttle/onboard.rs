@@ -97,7 +97,7 @@ impl Behaviour for BackAndForthOnboard {
         }
         let predicted = senses
             .crew()
-            .is_some_and(|c| self.watch.predicted(self.me, c));
+            .is_some_and(|c| !self.watch.predicted(self.me, c).is_empty());
         if let Some(since) = self.avoiding {
             let dt = obs.time - since;
             if dt < AVOID_TURN {

@@ -33,13 +33,15 @@ impl Simulation {
                 .collect();
             return Err(SimError::Invalid(text.join("; ")));
         }
-        let world = World::new(s)?;
         let sources = s
             .sources
             .iter()
             .map(|x| Source::new(Point::new(x.position[0], x.position[1]), x.intensity))
             .collect::<Result<Vec<_>, _>>()?;
         let field = SourceField::new(sources);
+        let at_home = at_home(s, registry, &field)?;
+        let s = at_home.as_ref().unwrap_or(s);
+        let world = World::new(s)?;
         let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
         let mut robots = Vec::new();
         let mut events = EventList::new();
@@ -159,4 +161,46 @@ impl Simulation {
             decay_per_visit: s.sources.iter().map(|x| x.decay_per_visit).collect(),
         })
     }
+}
+
+/// `s` with the robots whose behaviour needs `[stripes]` moved to Home, their copies queued
+/// from it one `spacing` apart away from the first source (so departing robots do not pass
+/// the queue), or `None` when no robot needs it.
+fn at_home(
+    s: &Scenario,
+    registry: &Registry,
+    field: &SourceField,
+) -> Result<Option<Scenario>, SimError> {
+    let needs = |r: &crate::scenario::RobotSpec| {
+        registry
+            .get(&r.behaviour)
+            .is_some_and(|d| d.requires.stripes)
+    };
+    if !s.robots.iter().any(needs) {
+        return Ok(None);
+    }
+    let home = crate::assembly::home_point(s, field).ok_or(SimError::NoLayout)?;
+    let away = field
+        .sources()
+        .first()
+        .map(|src| home - src.position())
+        .filter(|v| v.norm() > 0.0)
+        .map_or(snet_core::math::Vector::new(0.0, 1.0), |v| v / v.norm());
+    let mut moved = s.clone();
+    moved.robots.clear();
+    for r in &s.robots {
+        if !needs(r) {
+            moved.robots.push(r.clone());
+            continue;
+        }
+        for k in 0..r.count {
+            let at = home + away * (r.copy_spacing() * f64::from(k));
+            moved.robots.push(crate::scenario::RobotSpec {
+                start: [at.x, at.y],
+                count: 1,
+                ..r.clone()
+            });
+        }
+    }
+    Ok(Some(moved))
 }

@@ -182,6 +182,7 @@ const fn needs(selements: bool) -> Requirements {
         service: selements,
         crew: true,
         path: false,
+        stripes: false,
     }
 }
 

@@ -1,0 +1,275 @@
+//! `back-and-forth-snet`: the §5.3 robots with the S-Net (see [`super`]).
+//!
+//! The robots start at Home, the origin of the coldest s-clique ([`crate::stripes`]; the
+//! copies queue at it). The first trip out is the S-Net gradient walk of §4.1 ([`SNetHop`] with
+//! [`Goal::Gradient`]: up the gradient the origins fit to their members' readings), which ends
+//! at the source, on the Home → hottest line in the middle of the white stripe; there the robot
+//! knows that line in its own odometry frame (Home is where it started). Decision: the walk,
+//! not the clique hop to the hottest s-element: in the §5.3 layouts the hop stopped at a local
+//! maximum of the clique graph in most runs, the walk reached the source in 18 of 20. From then on it drives the stripes' lanes: out along the white
+//! stripe's centre line, back along the centre of the black stripe on its right (one stripe
+//! width to the side), crossing over at both ends. On a predicted collision ([`Watch`]) with a
+//! teammate of smaller ID the robot slows down (stops) until the prediction clears.
+
+use super::{TRIPS, Watch};
+use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses, steer};
+use crate::metrics::Outcome;
+use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
+use crate::snet_hop::{Goal, SNetHop};
+use crate::world::Primitive;
+use snet_core::ids::RobotId;
+use snet_core::math::{Point, Vector};
+
+/// Arrival radius at a lane's end points, m.
+pub const WAYPOINT: f64 = 0.3;
+/// How long a slowed robot waits before it checks again, s.
+pub const SLOW: f64 = 0.05;
+/// Time between departures from Home, s.
+pub const STAGGER: f64 = 3.0;
+
+/// Where a shuttling S-Net robot is going.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SNetLeg {
+    /// The first trip out, up the S-Net's gradient.
+    Discover,
+    /// Out along the white lane.
+    Out,
+    /// Back: to the black lane, along it, then over to Home (waypoint index 0–2).
+    Back(usize),
+}
+
+/// `back-and-forth-snet`.
+pub struct BackAndForthSNet {
+    me: RobotId,
+    trips_wanted: u32,
+    width: f64,
+    lost_after: f64,
+    stagger: f64,
+    hop: SNetHop,
+    leg: SNetLeg,
+    home: Option<Point>,
+    source: Option<Point>,
+    watch: Watch,
+    slow_until: f64,
+    visits: u32,
+    trips: u32,
+    done: bool,
+    /// Time of the last visit or return Home, s.
+    progress: f64,
+    lost: bool,
+}
+
+impl BackAndForthSNet {
+    /// Robot `me` of `radius` m on a channel of `period` s, for `trips` round trips on
+    /// stripes `width` m wide; it counts as lost after `lost_after` s without a visit or a
+    /// return Home.
+    #[must_use]
+    pub fn new(
+        me: RobotId,
+        trips: u32,
+        width: f64,
+        lost_after: f64,
+        period: f64,
+        radius: f64,
+    ) -> Self {
+        Self {
+            me,
+            trips_wanted: trips,
+            width,
+            lost_after,
+            stagger: STAGGER,
+            hop: SNetHop::with_goal(Goal::Gradient),
+            leg: SNetLeg::Discover,
+            home: None,
+            source: None,
+            watch: Watch::new(period, radius),
+            slow_until: f64::NEG_INFINITY,
+            visits: 0,
+            trips: 0,
+            done: false,
+            progress: 0.0,
+            lost: false,
+        }
+    }
+
+    /// The current leg.
+    #[must_use]
+    pub fn leg(&self) -> SNetLeg {
+        self.leg
+    }
+
+    /// The lane end points: Home and the source in odometry, and the black lane's offset
+    /// (one stripe width to the right of the out direction).
+    fn lanes(&self) -> Option<(Point, Point, Vector)> {
+        let (h, s) = (self.home?, self.source?);
+        let u = s - h;
+        let u = if u.norm() > 0.0 {
+            u / u.norm()
+        } else {
+            Vector::new(1.0, 0.0)
+        };
+        Some((h, s, Vector::new(u.y, -u.x) * self.width))
+    }
+
+    fn target(&self) -> Option<Point> {
+        let (h, s, right) = self.lanes()?;
+        match self.leg {
+            SNetLeg::Discover => None,
+            SNetLeg::Out => Some(s),
+            SNetLeg::Back(0) => Some(s + right),
+            SNetLeg::Back(1) => Some(h + right),
+            SNetLeg::Back(_) => Some(h),
+        }
+    }
+}
+
+fn halt(done: bool) -> Decision {
+    Decision {
+        primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
+        done,
+    }
+}
+
+impl Behaviour for BackAndForthSNet {
+    fn task(&self) -> String {
+        match self.leg {
+            SNetLeg::Discover => format!("Discover/{}", self.hop.task()),
+            SNetLeg::Out => format!("Out {}", self.trips + 1),
+            SNetLeg::Back(k) => format!("Back {} ({k})", self.trips + 1),
+        }
+    }
+
+    fn planned(&self) -> Vec<Point> {
+        match self.leg {
+            SNetLeg::Discover => self.hop.planned(),
+            _ => self.target().into_iter().collect(),
+        }
+    }
+
+    fn activity(&self) -> Option<crate::metrics::Activity> {
+        match self.leg {
+            SNetLeg::Discover => self.hop.activity(),
+            _ => None,
+        }
+    }
+
+    fn unfinished(&self) -> Outcome {
+        if self.lost {
+            Outcome::Lost
+        } else if self.leg == SNetLeg::Discover {
+            self.hop.unfinished()
+        } else {
+            Outcome::TimeLimit
+        }
+    }
+
+    fn visits(&self) -> u32 {
+        self.visits
+    }
+
+    fn trips(&self) -> u32 {
+        self.trips
+    }
+
+    fn docks(&self) -> bool {
+        true
+    }
+
+    fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
+        if self.done {
+            return halt(true);
+        }
+        self.home.get_or_insert(obs.position);
+        // Departures from Home one `stagger` apart, in ID order (§5.3: the robots leave Home
+        // one after another), so the first trip's walks do not start side by side.
+        if self.leg == SNetLeg::Discover && obs.time < f64::from(self.me.0) * self.stagger {
+            self.progress = obs.time;
+            return halt(false);
+        }
+        if obs.time - self.progress > self.lost_after {
+            // Lost control: no visit and no return Home for `lost_after` seconds.
+            self.lost = true;
+        }
+        let me = self.me;
+        let yield_to = senses
+            .crew()
+            .map_or(Vec::new(), |c| self.watch.predicted(me, c));
+        if yield_to.iter().any(|r| r.0 < me.0) {
+            self.slow_until = obs.time + SLOW;
+        }
+        if obs.time < self.slow_until {
+            return halt(false);
+        }
+        if self.leg == SNetLeg::Discover {
+            let d = self.hop.decide(obs, senses);
+            if !d.done {
+                return d;
+            }
+            self.source = Some(obs.position);
+            self.visits += 1;
+            self.progress = obs.time;
+            self.leg = SNetLeg::Back(0);
+        }
+        let Some(target) = self.target() else {
+            return halt(false);
+        };
+        if (target - obs.position).norm() > WAYPOINT {
+            return Decision {
+                primitives: steer(obs.heading_unit, target - obs.position),
+                done: false,
+            };
+        }
+        self.leg = match self.leg {
+            SNetLeg::Out => {
+                self.visits += 1;
+                self.progress = obs.time;
+                SNetLeg::Back(0)
+            }
+            SNetLeg::Back(k) if k < 2 => SNetLeg::Back(k + 1),
+            _ => {
+                self.trips += 1;
+                self.progress = obs.time;
+                if self.trips >= self.trips_wanted {
+                    self.done = true;
+                    return halt(true);
+                }
+                SNetLeg::Out
+            }
+        };
+        halt(false)
+    }
+}
+
+/// `back-and-forth-snet`: [`BackAndForthSNet`].
+pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
+    name: "back-and-forth-snet",
+    summary: "Shuttle between Home (the coldest s-clique's origin) and the source: the first trip out up the S-Net's gradient, then out along the white stripe and back along the black one, slowing down on a predicted collision (§4.2, §5.3 with the S-Net).",
+    params: &[
+        TRIPS,
+        ParamDecl::real(
+            "lost_after",
+            "s",
+            "time without a visit or a return Home after which the robot has lost control",
+            ParamDefault::Value(60.0),
+            1.0,
+            1e6,
+        ),
+    ],
+    requires: Requirements {
+        selements: true,
+        service: true,
+        crew: true,
+        stripes: true,
+        ..Requirements::NONE
+    },
+    build: |c| {
+        Box::new(BackAndForthSNet::new(
+            c.robot,
+            c.params.get("trips") as u32,
+            c.scenario.stripes.map_or(5.0, |s| s.width),
+            c.params.get("lost_after"),
+            c.scenario.radio.period,
+            c.spec.radius,
+        ))
+    },
+};

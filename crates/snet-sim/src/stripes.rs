@@ -1,0 +1,90 @@
+//! The §5.3 stripe pattern on the s-elements (§3.2, §4.2).
+//!
+//! *Home* is the origin of the s-clique that senses the lowest temperature (§5.3: "this
+//! provides the longest path to the maximum temperature s-element"); the pattern is the
+//! analytic stripe of §3.2 ([`snet_core::rd::patterns::Stripes`]) along the line from Home to
+//! the hottest s-element, that line in the middle of a white stripe (bit 1), black stripes
+//! (bit 0) alternating beside it, each `width` wide.
+//!
+//! Decision: this is the thesis's option (b), each s-element's bit from its position relative
+//! to Home and the line; snet computes it from the s-elements' positions in the world frame,
+//! which is Home's frame up to a rigid motion. Home and the hottest s-element are the minimum
+//! and maximum that a flood over the s-element graph converges to; the flood itself and the
+//! reaction–diffusion option (a) are not run over the radio here.
+
+use crate::assembly::SNetView;
+use snet_core::ids::SElementId;
+use snet_core::math::{Point, Vector};
+use snet_core::rd::patterns::{Pattern, Stripes};
+use std::collections::BTreeMap;
+
+/// The pattern of one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StripePattern {
+    /// Home: the origin of the coldest s-clique.
+    pub home: SElementId,
+    /// Home's position (world frame), m.
+    pub home_at: Point,
+    /// The hottest s-element.
+    pub hottest: SElementId,
+    /// Its position (world frame), m.
+    pub hottest_at: Point,
+    /// Stripe width, m.
+    pub width: f64,
+    /// Each s-element's bit: `true` white (1), `false` black (0).
+    pub bits: BTreeMap<SElementId, bool>,
+}
+
+impl StripePattern {
+    /// The pattern on `view`'s s-elements with stripes `width` m wide; `None` without
+    /// cliques or readings.
+    #[must_use]
+    pub fn of(view: &SNetView, width: f64) -> Option<Self> {
+        let reading = |id: &SElementId| view.readings.get(id).copied().unwrap_or(f64::NAN);
+        let home = view
+            .cliques
+            .cliques()
+            .iter()
+            .map(|c| c.origin)
+            .min_by(|a, b| reading(a).total_cmp(&reading(b)).then(a.cmp(b)))?;
+        let hottest = view
+            .readings
+            .iter()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(a.0)))
+            .map(|(id, _)| *id)?;
+        let home_at = *view.positions.get(&home)?;
+        let hottest_at = *view.positions.get(&hottest)?;
+        let stripes = Self::stripes(home_at, hottest_at, width);
+        let bits = view
+            .positions
+            .iter()
+            .map(|(id, p)| (*id, stripes.bit(p)))
+            .collect();
+        Some(Self {
+            home,
+            home_at,
+            hottest,
+            hottest_at,
+            width,
+            bits,
+        })
+    }
+
+    /// The analytic stripes along `home → hottest`: the normal `n` is the line's left normal
+    /// and the white stripe spans offsets `[−w/2, w/2)` from the line.
+    #[must_use]
+    pub fn stripes(home: Point, hottest: Point, width: f64) -> Stripes {
+        let u = hottest - home;
+        let u = if u.norm() > 0.0 {
+            u / u.norm()
+        } else {
+            Vector::new(1.0, 0.0)
+        };
+        let n = Vector::new(-u.y, u.x);
+        Stripes {
+            direction: n.y.atan2(n.x),
+            width,
+            phase: n.dot(&home.coords) - 0.5 * width,
+        }
+    }
+}
