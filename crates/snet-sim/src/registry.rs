@@ -469,7 +469,7 @@ mod tests {
     #[test]
     fn builtin_names_are_distinct_and_registered() {
         let r = Registry::builtin();
-        assert_eq!(r.iter().count(), 9, "{}", r.names());
+        assert_eq!(r.iter().count(), 11, "{}", r.names());
         let mut again = r.clone();
         let any = *r.iter().next().unwrap_or_else(|| panic!("empty"));
         assert_eq!(
