@@ -60,6 +60,7 @@ pub(crate) fn trace_data(
 pub(crate) fn trace_plot(s: &Scenario, title: &str, stem: &Path) -> Result<()> {
     let (paths, last) = trace_data(s)?;
     let selements: Vec<[f64; 2]> = last.selements.iter().map(|e| e.position).collect();
+    let bits: Option<Vec<bool>> = last.selements.iter().map(|e| e.pattern).collect();
     let origins: Vec<([f64; 2], f64)> =
         last.cliques.iter().map(|c| (c.position, c.range)).collect();
     let sources: Vec<[f64; 2]> = last.sources.iter().map(|x| x.position).collect();
@@ -73,6 +74,7 @@ pub(crate) fn trace_plot(s: &Scenario, title: &str, stem: &Path) -> Result<()> {
             sources: &sources,
             obstacles: &obstacles,
             selements: &selements,
+            bits: bits.as_deref().filter(|b| !b.is_empty()),
             origins: &origins,
             paths: &paths,
         },
@@ -379,10 +381,66 @@ fn print_summaries(summaries: &[ConfigSummary]) -> Result<()> {
 /// `snet reproduce`: §5.1 both ways, clean and with noise variance 10, then §5.2
 /// ([`crate::thesis_5_2`]), seeds `1..=seeds`, then `report.md` ([`crate::report`]). `quick`:
 /// at most 3 seeds and fewer §5.2 points.
-pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
+/// The parts of `snet reproduce`, for `--only`.
+pub const PARTS: [&str; 5] = ["chapter3", "5.1", "5.1-sweeps", "5.2", "5.3"];
+
+/// `snet reproduce`: the parts in `only` (every part when empty) over seeds `1..=seeds`,
+/// then `report.md` with the claims of the parts that ran.
+pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result<()> {
     anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
+    for p in only {
+        if !PARTS.contains(&p.as_str()) {
+            return Err(crate::InputError(format!(
+                "--only: unknown part {p:?} (parts: {})",
+                PARTS.join(", ")
+            ))
+            .into());
+        }
+    }
+    let run = |part: &str| only.is_empty() || only.iter().any(|p| p == part);
     let seeds = if quick { seeds.min(3) } else { seeds };
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let chapter3 = if run("chapter3") {
+        Some(crate::chapter3::reproduce(out)?)
+    } else {
+        None
+    };
+    let summaries = if run("5.1") {
+        reproduce_5_1(seeds, out)?
+    } else {
+        Vec::new()
+    };
+    let sweeps = if run("5.1-sweeps") {
+        crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?
+    } else {
+        Vec::new()
+    };
+    let surround = if run("5.2") {
+        crate::thesis_5_2::reproduce(seeds, quick, out)?
+    } else {
+        Vec::new()
+    };
+    let shuttle = if run("5.3") {
+        Some(crate::thesis_5_3::reproduce(seeds, quick, out)?)
+    } else {
+        None
+    };
+    crate::report::write(
+        out,
+        &crate::report::Results {
+            chapter3: chapter3.as_ref(),
+            s51: &summaries,
+            sweeps: &sweeps,
+            s52: &surround,
+            s53: shuttle.as_ref(),
+        },
+        seeds,
+        quick,
+    )
+}
+
+/// §5.1 both ways, clean and with noise variance 10: rows, summary, traces, mean times.
+fn reproduce_5_1(seeds: u64, out: &Path) -> Result<Vec<ConfigSummary>> {
     let csv = out.join("thesis-5.1.csv");
     let (done, mut f) = rows::open_resumable::<RobotRow>(&csv)?;
     let mut scenarios = Vec::new();
@@ -446,10 +504,5 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<()> {
         json.display(),
         written
     );
-    let chapter3 = crate::chapter3::reproduce(out)?;
-    let sweeps = crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?;
-    let surround = crate::thesis_5_2::reproduce(seeds, quick, out)?;
-    crate::report::write(out, &chapter3, &summaries, &sweeps, &surround, seeds, quick)?;
-    eprintln!("not reproduced yet: §5.3 (back and forth), whose behaviours this build lacks");
-    Ok(())
+    Ok(summaries)
 }

@@ -31,9 +31,11 @@ mod experiments;
 mod plots;
 mod record;
 mod report;
+mod report_5_3;
 mod rows;
 mod thesis_5_1_sweeps;
 mod thesis_5_2;
+mod thesis_5_3;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
@@ -115,12 +117,15 @@ enum Command {
     Behaviours,
     /// Reproduce the thesis experiments this build supports, with their defaults.
     Reproduce {
-        /// Seeds 1..=N per configuration (the thesis uses ten).
-        #[arg(long, default_value_t = 10)]
+        /// Seeds 1..=N per configuration and per §5.3 cell (the thesis's §5.3 uses twelve).
+        #[arg(long, default_value_t = thesis_5_3::REPLICATIONS)]
         seeds: u64,
-        /// At most 3 seeds and fewer §5.2 points: every claim of the report, in seconds.
+        /// At most 3 seeds and fewer points: every claim of the report, in seconds.
         #[arg(long)]
         quick: bool,
+        /// Only these parts (comma-separated: chapter3, 5.1, 5.1-sweeps, 5.2, 5.3; default all).
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
         /// Output folder.
         #[arg(long, default_value = "snet-results")]
         out: PathBuf,
@@ -195,7 +200,12 @@ fn main() -> ExitCode {
             })
         })(),
         Command::Merge { dirs, out } => campaign::merge(&dirs, &out),
-        Command::Reproduce { seeds, quick, out } => experiments::reproduce(seeds, quick, &out),
+        Command::Reproduce {
+            seeds,
+            quick,
+            only,
+            out,
+        } => experiments::reproduce(seeds, quick, &only, &out),
         Command::Behaviours => say(&snet_sim::registry::Registry::builtin().help_markdown()),
         Command::Validate { files } => validate(&files),
         Command::Schema => serde_json::to_string_pretty(&snet_sim::scenario::json_schema())

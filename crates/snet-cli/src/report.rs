@@ -9,13 +9,13 @@ use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
 
-struct Claim {
-    section: &'static str,
-    quote: &'static str,
-    numbers: String,
-    agrees: bool,
-    reason: String,
-    figure: &'static str,
+pub(crate) struct Claim {
+    pub(crate) section: &'static str,
+    pub(crate) quote: &'static str,
+    pub(crate) numbers: String,
+    pub(crate) agrees: bool,
+    pub(crate) reason: String,
+    pub(crate) figure: &'static str,
 }
 
 fn find<'a>(s: &'a [ConfigSummary], name: &str) -> Option<&'a ConfigSummary> {
@@ -317,27 +317,32 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
     out
 }
 
+/// Everything `snet reproduce` measured.
+pub struct Results<'a> {
+    pub(crate) chapter3: Option<&'a crate::chapter3::Chapter3>,
+    pub(crate) s51: &'a [ConfigSummary],
+    pub(crate) sweeps: &'a [SweepSummary],
+    pub(crate) s52: &'a [PointSummary],
+    pub(crate) s53: Option<&'a crate::thesis_5_3::Shuttle>,
+}
+
 /// Writes `out/report.md`.
-pub fn write(
-    out: &Path,
-    chapter3: &crate::chapter3::Chapter3,
-    s51: &[ConfigSummary],
-    sweeps: &[SweepSummary],
-    s52: &[PointSummary],
-    seeds: u64,
-    quick: bool,
-) -> Result<()> {
+pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()> {
+    let (chapter3, s51, sweeps, s52) = (r.chapter3, r.s51, r.sweeps, r.s52);
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1-summary.json`, `thesis-5.1-sweeps-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3 is not reproduced yet.\n",
+        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1-summary.json`, `thesis-5.1-sweeps-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3: `thesis-5.3-summary.json` and `thesis-5.3-tables.md`.\n",
         if quick {
             " (`--quick`: fewer points)"
         } else {
             ""
         }
     );
-    let claims = claims(s51, sweeps, s52);
+    let mut claims = claims(s51, sweeps, s52);
+    if let Some(s53) = r.s53 {
+        crate::report_5_3::claims(s53, &mut claims);
+    }
     let agree = claims.iter().filter(|c| c.agrees).count();
     let _ = writeln!(md, "{agree} of {} claims agree.\n", claims.len());
     for c in &claims {
@@ -357,8 +362,12 @@ pub fn write(
             c.figure
         );
     }
-    md.push_str(&radio_section(sweeps));
-    md.push_str(&chapter3_section(chapter3));
+    if !sweeps.is_empty() {
+        md.push_str(&radio_section(sweeps));
+    }
+    if let Some(c) = chapter3 {
+        md.push_str(&chapter3_section(c));
+    }
     let p = out.join("report.md");
     std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;
     eprintln!(

@@ -30,12 +30,15 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// Every part of `snet reproduce` but §5.3 (its own test runs it `--quick`).
+const PARTS: &str = "chapter3,5.1,5.1-sweeps,5.2";
+
 #[test]
 fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     let (a, b) = (scratch("a"), scratch("b"));
     for dir in [&a, &b] {
         let st = snet()
-            .args(["reproduce", "--seeds", "2", "--out"])
+            .args(["reproduce", "--seeds", "2", "--only", PARTS, "--out"])
             .arg(dir)
             .status()
             .unwrap_or_else(|e| panic!("{e}"));
@@ -192,7 +195,11 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         &lines[4][..10]
     );
     std::fs::write(b.join("thesis-5.1.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
-    let out = output(snet().args(["reproduce", "--seeds", "2", "--out"]).arg(&b));
+    let out = output(
+        snet()
+            .args(["reproduce", "--seeds", "2", "--only", PARTS, "--out"])
+            .arg(&b),
+    );
     assert!(out.status.success());
     let log = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
@@ -769,4 +776,52 @@ fn the_gnu_parallel_line_of_the_readme_runs_shards_that_merge() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `snet reproduce --quick --only 5.3`: the §5.3 rows, the four tables, the traces and the
+/// cost curves, the same bytes twice; a run cut short is completed, not repeated; an unknown
+/// part is a usage error.
+#[test]
+fn reproduce_5_3_quick_is_byte_identical_and_resumes() {
+    let (a, b) = (scratch("53a"), scratch("53b"));
+    for dir in [&a, &b] {
+        succeed(
+            snet()
+                .args(["reproduce", "--quick", "--only", "5.3", "--out"])
+                .arg(dir),
+        );
+    }
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    for f in [
+        "thesis-5.3.csv",
+        "thesis-5.3-summary.json",
+        "thesis-5.3-tables.md",
+        "thesis-5.3-time-snet.csv",
+        "thesis-5.3-distance-onboard.csv",
+        "thesis-5.3-snet-trace.png",
+        "thesis-5.3-onboard-noise-trace.svg",
+        "thesis-5.3-cost-linear.png",
+        "report.md",
+    ] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
+    }
+    // 2 modes × robots {1, 3} × trips {1, 3} × 3 seeds.
+    let text = String::from_utf8_lossy(&read(a.join("thesis-5.3.csv"))).to_string();
+    assert_eq!(text.lines().count(), 1 + 2 * 2 * 2 * 3, "{text}");
+    let tables = String::from_utf8_lossy(&read(a.join("thesis-5.3-tables.md"))).to_string();
+    assert_eq!(tables.matches("### ").count(), 4, "{tables}");
+    let report = String::from_utf8_lossy(&read(a.join("report.md"))).to_string();
+    assert_eq!(report.matches("**Verdict: ").count(), 4, "{report}");
+    // Cut the last row in half: only that run is done again, the bytes come back.
+    let cut = &text[..text.len() - 10];
+    std::fs::write(b.join("thesis-5.3.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
+    succeed(
+        snet()
+            .args(["reproduce", "--quick", "--only", "5.3", "--out"])
+            .arg(&b),
+    );
+    assert_eq!(text.as_bytes(), read(b.join("thesis-5.3.csv")).as_slice());
+    let out = output(snet().args(["reproduce", "--only", "5.4", "--out"]).arg(&b));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--only: unknown part \"5.4\""));
 }

@@ -189,6 +189,8 @@ pub struct Trace<'a> {
     pub obstacles: &'a [([f64; 2], f64)],
     /// S-elements.
     pub selements: &'a [[f64; 2]],
+    /// Their pattern bits, when the run has a pattern (white stripe drawn gold, black dark).
+    pub bits: Option<&'a [bool]>,
     /// S-clique origins and their range.
     pub origins: &'a [([f64; 2], f64)],
     /// Each robot's path.
@@ -254,13 +256,36 @@ fn trace_on<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &Trace<'_>) ->
                 .map(|&(p, r)| Circle::new((p[0], p[1]), px(r), blue.mix(0.15))),
         )
         .map_err(err)?;
-    chart
-        .draw_series(
-            t.selements
-                .iter()
-                .map(|p| Circle::new((p[0], p[1]), 2, grey.filled())),
-        )
-        .map_err(err)?;
+    match t.bits {
+        Some(bits) => {
+            let (white, black) = (RGBColor(230, 170, 20), RGBColor(40, 40, 40));
+            for (bit, label, c) in [
+                (true, "s-element, white stripe (1)", white),
+                (false, "s-element, black stripe (0)", black),
+            ] {
+                chart
+                    .draw_series(
+                        t.selements
+                            .iter()
+                            .zip(bits)
+                            .filter(|(_, b)| **b == bit)
+                            .map(move |(p, _)| Circle::new((p[0], p[1]), 2, c.filled())),
+                    )
+                    .map_err(err)?
+                    .label(label)
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 2, c.filled()));
+            }
+        }
+        None => {
+            chart
+                .draw_series(
+                    t.selements
+                        .iter()
+                        .map(|p| Circle::new((p[0], p[1]), 2, grey.filled())),
+                )
+                .map_err(err)?;
+        }
+    }
     chart
         .draw_series(
             t.origins

@@ -25,7 +25,9 @@ pub const WAYPOINT: f64 = 0.3;
 /// How long a slowed robot waits before it checks again, s.
 pub const SLOW: f64 = 0.05;
 /// Time between departures from Home, s.
-pub const STAGGER: f64 = 3.0;
+pub const STAGGER: f64 = 5.0;
+/// The lanes end this far before the source the first trip found, m.
+pub const SHORT: f64 = 1.0;
 
 /// Where a shuttling S-Net robot is going.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,6 +43,7 @@ pub enum SNetLeg {
 /// `back-and-forth-snet`.
 pub struct BackAndForthSNet {
     me: RobotId,
+    team: usize,
     trips_wanted: u32,
     width: f64,
     lost_after: f64,
@@ -60,12 +63,13 @@ pub struct BackAndForthSNet {
 }
 
 impl BackAndForthSNet {
-    /// Robot `me` of `radius` m on a channel of `period` s, for `trips` round trips on
-    /// stripes `width` m wide; it counts as lost after `lost_after` s without a visit or a
-    /// return Home.
+    /// Robot `me` of a team of `team`, of `radius` m on a channel of `period` s, for `trips`
+    /// round trips on stripes `width` m wide; it counts as lost after `lost_after` s without a
+    /// visit or a return Home.
     #[must_use]
     pub fn new(
         me: RobotId,
+        team: usize,
         trips: u32,
         width: f64,
         lost_after: f64,
@@ -74,6 +78,7 @@ impl BackAndForthSNet {
     ) -> Self {
         Self {
             me,
+            team,
             trips_wanted: trips,
             width,
             lost_after,
@@ -108,7 +113,9 @@ impl BackAndForthSNet {
         } else {
             Vector::new(1.0, 0.0)
         };
-        Some((h, s, Vector::new(u.y, -u.x) * self.width))
+        // The lanes turn `SHORT` before the point the first trip found, where teammates on
+        // their first trip gather.
+        Some((h, s - u * SHORT, Vector::new(u.y, -u.x) * self.width))
     }
 
     fn target(&self) -> Option<Point> {
@@ -180,9 +187,11 @@ impl Behaviour for BackAndForthSNet {
             return halt(true);
         }
         self.home.get_or_insert(obs.position);
-        // Departures from Home one `stagger` apart, in ID order (§5.3: the robots leave Home
-        // one after another), so the first trip's walks do not start side by side.
-        if self.leg == SNetLeg::Discover && obs.time < f64::from(self.me.0) * self.stagger {
+        // Departures from Home one `stagger` apart, the front of the queue first (the
+        // simulator queues the team from Home towards the source, the highest ID in front;
+        // §5.3: the robots leave Home one after another), so no robot passes a waiting one.
+        let place = self.team.saturating_sub(1 + usize::from(self.me.0)) as f64;
+        if self.leg == SNetLeg::Discover && obs.time < place * self.stagger {
             self.progress = obs.time;
             return halt(false);
         }
@@ -265,6 +274,7 @@ pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
     build: |c| {
         Box::new(BackAndForthSNet::new(
             c.robot,
+            c.team,
             c.params.get("trips") as u32,
             c.scenario.stripes.map_or(5.0, |s| s.width),
             c.params.get("lost_after"),

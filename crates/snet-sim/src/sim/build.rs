@@ -164,8 +164,9 @@ impl Simulation {
 }
 
 /// `s` with the robots whose behaviour needs `[stripes]` moved to Home, their copies queued
-/// from it one `spacing` apart away from the first source (so departing robots do not pass
-/// the queue), or `None` when no robot needs it.
+/// from it one `spacing` apart towards the first source (on the white stripe, inside the
+/// S-Net; the front of the queue, the highest index, leaves first), or `None` when no robot
+/// needs it.
 fn at_home(
     s: &Scenario,
     registry: &Registry,
@@ -180,10 +181,10 @@ fn at_home(
         return Ok(None);
     }
     let home = crate::assembly::home_point(s, field).ok_or(SimError::NoLayout)?;
-    let away = field
+    let toward = field
         .sources()
         .first()
-        .map(|src| home - src.position())
+        .map(|src| src.position() - home)
         .filter(|v| v.norm() > 0.0)
         .map_or(snet_core::math::Vector::new(0.0, 1.0), |v| v / v.norm());
     let mut moved = s.clone();
@@ -194,7 +195,7 @@ fn at_home(
             continue;
         }
         for k in 0..r.count {
-            let at = home + away * (r.copy_spacing() * f64::from(k));
+            let at = home + toward * (r.copy_spacing() * f64::from(k));
             moved.robots.push(crate::scenario::RobotSpec {
                 start: [at.x, at.y],
                 count: 1,
