@@ -150,3 +150,43 @@ fn answers_arrive_despite_losses() {
         "{totals:?}"
     );
 }
+
+/// "Is Home around" (§4.2): every s-element in range that holds a stripe pattern answers
+/// with the snet message "stripe" — its bit and its Home membership — and the robot sees the
+/// answers nearest first with its measured ranges.
+#[test]
+fn s_elements_answer_is_home_around_with_their_stripe_bits() {
+    let positions: Vec<(SElementId, Point)> = (0..6u32)
+        .map(|k| (SElementId(k), Point::new(0.3 * f64::from(k), 0.0)))
+        .collect();
+    let services = positions
+        .iter()
+        .map(|(id, p)| {
+            let s =
+                SElementService::new(*id, 10.0, None, 1.0).with_stripe(id.0 % 2 == 0, id.0 == 4);
+            (s, *p)
+        })
+        .collect();
+    let spec = RadioSpec {
+        range: 1.0,
+        bandwidth: 9600.0,
+        loss: 0.0,
+        bit_error_rate: 0.0,
+        period: 0.01,
+    };
+    let robot = Point::new(1.2, 0.1);
+    let mut net = ServiceNet::new(&[robot], services, spec, 0.0, 3);
+    net.start(&[robot]);
+    let answers = await_ready(&mut net, robot, |n| {
+        n.link(0).map_or(Poll::Pending, |l| l.stripes_around())
+    });
+    // In range (1 m) of (1.2, 0.1): s-elements 1–5 (0.10–0.91 m away; s-element 0 is 1.20 m).
+    let ids: Vec<u32> = answers.iter().map(|a| a.id.0).collect();
+    assert_eq!(ids, vec![4, 3, 5, 2, 1], "{answers:?}");
+    for a in &answers {
+        assert_eq!(a.white, a.id.0 % 2 == 0);
+        assert_eq!(a.home, a.id.0 == 4);
+        let p = positions[a.id.0 as usize].1;
+        assert!((a.range - (p - robot).norm()).abs() < 1e-9, "{a:?}");
+    }
+}

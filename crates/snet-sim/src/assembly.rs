@@ -149,13 +149,29 @@ fn service_net(
     robots: &[Point],
     spec: ServiceSpec,
 ) -> ServiceNet {
+    // Home's s-clique, on a `[stripes]` run.
+    let home: std::collections::BTreeSet<SElementId> = view
+        .stripes
+        .as_ref()
+        .and_then(|st| {
+            let c = view
+                .cliques
+                .cliques()
+                .iter()
+                .find(|c| c.origin == st.home)?;
+            Some(c.members.iter().copied().chain([st.home]).collect())
+        })
+        .unwrap_or_default();
     let services = view
         .positions
         .iter()
         .map(|(id, p)| {
             let value = values.get(id).copied().unwrap_or(f64::NEG_INFINITY);
-            let svc =
+            let mut svc =
                 crate::link::SElementService::new(*id, value, frames.get(id).cloned(), view.range);
+            if let Some(white) = view.stripes.as_ref().and_then(|st| st.bits.get(id)) {
+                svc = svc.with_stripe(*white, home.contains(id));
+            }
             (svc, *p)
         })
         .collect();

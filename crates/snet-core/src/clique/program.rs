@@ -277,6 +277,7 @@ impl CliqueProgram {
             | SElementCommand::Gradient { .. }
             | SElementCommand::Reading { .. }
             | SElementCommand::Arrival { .. }
+            | SElementCommand::Stripe { .. }
             | SElementCommand::Frame { .. } => {}
         }
     }

@@ -66,6 +66,14 @@ pub enum DecodeError {
     /// encoder sets it only when one does not, so each message has one encoding).
     #[error("wide s-element IDs flagged, but every s-element ID fits 16 bits")]
     NotWide,
+    /// A flag byte has bits set that no flag uses (each message has one encoding).
+    #[error("command {command:#04x}: flag byte {flags:#04x} has unused bits set")]
+    BadFlags {
+        /// Command byte.
+        command: u8,
+        /// The flag byte.
+        flags: u8,
+    },
     /// The fields are shorter or longer than the command needs.
     #[error("command {command:#04x} needs {expected} field bytes, got {got}")]
     FieldLength {
@@ -237,6 +245,9 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
         SElementCommand::Eligible => {}
         SElementCommand::Reading { value } => puti16(out, value.0),
         SElementCommand::Arrival { time } => out.extend_from_slice(&time.0.to_le_bytes()),
+        SElementCommand::Stripe { white, home } => {
+            out.push(u8::from(*white) | (u8::from(*home) << 1))
+        }
         SElementCommand::Frame { hottest, anchors } => {
             w.put(out, hottest.0);
             puti16(out, hottest.1.0);
@@ -406,6 +417,17 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 expect_len(4)?;
                 SElementCommand::Arrival {
                     time: ArrivalTime(f.u32()),
+                }
+            }
+            11 => {
+                expect_len(1)?;
+                let flags = fields.first().copied().unwrap_or(0);
+                if flags > 3 {
+                    return Err(DecodeError::BadFlags { command, flags });
+                }
+                SElementCommand::Stripe {
+                    white: flags & 1 != 0,
+                    home: flags & 2 != 0,
                 }
             }
             9 => {

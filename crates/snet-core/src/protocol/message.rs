@@ -110,6 +110,14 @@ pub enum SElementCommand {
         /// The arrival time.
         time: ArrivalTime,
     },
+    /// `1001011` (snet extension): an s-element's answer to a robot's "is Home around"
+    /// (`0000101`, §4.2): its stripe-pattern bit and whether it belongs to Home's s-clique.
+    Stripe {
+        /// The pattern bit: white (1) or black (0).
+        white: bool,
+        /// The sender is Home's origin or one of its members.
+        home: bool,
+    },
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
         /// The robot addressed.
@@ -272,6 +280,7 @@ impl SElementCommand {
             Self::Reading { .. } => 8,
             Self::Frame { .. } => 9,
             Self::Arrival { .. } => 10,
+            Self::Stripe { .. } => 11,
         }
     }
 
@@ -319,6 +328,7 @@ impl SElementCommand {
             Self::Reading { .. } => 2,
             Self::Frame { anchors, .. } => 9 + 6 * anchors.len(),
             Self::Arrival { .. } => 4,
+            Self::Stripe { .. } => 1,
         }
     }
 }

@@ -52,7 +52,9 @@
 //! is for getting "information of s-elements in local frame" but its table gives no reply,
 //! so an origin answers "is anybody there" with a frame message, and every other s-element
 //! (and any s-element a robot talks to) with its reading. "Arrival" (X1001010) carries an
-//! s-element's arrival time of the distributed Eikonal to its neighbours (§3.3.1).
+//! s-element's arrival time of the distributed Eikonal to its neighbours (§3.3.1). "Stripe"
+//! (X1001011) answers a robot's "is Home around": the sender's pattern bit (flag bit 0) and
+//! whether it belongs to Home's s-clique (flag bit 1), one byte.
 //!
 //! # Fixed point
 //!

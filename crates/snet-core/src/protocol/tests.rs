@@ -62,6 +62,17 @@ fn golden() -> Vec<(Message, Vec<u8>)> {
             hex("C0 09 00 4A 40 E2 01 00 D5"),
         ),
         (
+            Message::SElement {
+                new: true,
+                sender: SElementId(9),
+                command: SElementCommand::Stripe {
+                    white: true,
+                    home: true,
+                },
+            },
+            hex("C0 09 00 4B 03 3C"),
+        ),
+        (
             Message::Robot {
                 new: true,
                 sender: RobotId(1),
@@ -336,8 +347,16 @@ fn typed_errors() {
         })
     ));
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 4B"))),
-        Err(DecodeError::UnknownCommand(0x4B))
+        decode(&sealed(&hex("C0 02 01 4C"))),
+        Err(DecodeError::UnknownCommand(0x4C))
+    ));
+    // "Stripe": a flag byte with unused bits set has no meaning.
+    assert!(matches!(
+        decode(&sealed(&hex("C0 02 01 4B 04"))),
+        Err(DecodeError::BadFlags {
+            command: 0x4B,
+            flags: 4
+        })
     ));
     assert!(matches!(
         decode(&sealed(&hex("80 02 01 08"))),
@@ -534,6 +553,8 @@ fn arb_message() -> impl Strategy<Value = Message> {
         any::<u32>().prop_map(|t| SElementCommand::Arrival {
             time: ArrivalTime(t)
         }),
+        (any::<bool>(), any::<bool>())
+            .prop_map(|(white, home)| SElementCommand::Stripe { white, home }),
         (
             (sid(), arb_coord(), arb_coord(), any::<i16>()),
             proptest::collection::vec((sid(), arb_coord(), arb_coord()), 0..=255)

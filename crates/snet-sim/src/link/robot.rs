@@ -47,8 +47,22 @@ pub const SLACK: u64 = 2;
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Ask {
     Survey,
+    Stripes,
     Fix(SElementId, SElementId),
     Gradient(SElementId, Coord, Coord),
+}
+
+/// One s-element's answer to "is Home around", with the range the robot measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StripeAnswer {
+    /// The s-element.
+    pub id: SElementId,
+    /// Its pattern bit: white (1).
+    pub white: bool,
+    /// It belongs to Home's s-clique.
+    pub home: bool,
+    /// Measured range, m.
+    pub range: f64,
 }
 
 /// One robot's radio client.
@@ -66,6 +80,8 @@ pub struct RobotLink {
     ranges: BTreeMap<SElementId, (f64, u64)>,
     frames: BTreeMap<SElementId, (FrameInfo, u64)>,
     gradients: BTreeMap<SElementId, (Vector, u64)>,
+    /// Latest stripe answer of each s-element: (white, home), and the period it arrived in.
+    stripes: BTreeMap<SElementId, ((bool, bool), u64)>,
     pub(super) ranging_sigma: f64,
     pub(super) rng: Option<Box<AgentRng>>,
 }
@@ -85,6 +101,7 @@ impl RobotLink {
             ranges: BTreeMap::new(),
             frames: BTreeMap::new(),
             gradients: BTreeMap::new(),
+            stripes: BTreeMap::new(),
             ranging_sigma: 0.0,
             rng: None,
         }
@@ -133,6 +150,9 @@ impl RobotLink {
                     ),
                 };
                 self.frames.insert(*sender, (info, now));
+            }
+            SElementCommand::Stripe { white, home } => {
+                self.stripes.insert(*sender, ((*white, *home), now));
             }
             SElementCommand::Gradient { robot, gx, gy } if *robot == self.id => {
                 self.gradients
@@ -185,6 +205,35 @@ impl RobotLink {
                 .map(|(f, _)| *f)
                 .collect(),
         )
+    }
+
+    /// "Is Home around" (`X0000101`, §4.2): every s-element in range that holds a stripe
+    /// pattern answers with its bit and whether it belongs to Home's s-clique; the answers of
+    /// one short round trip, nearest first ([`StripeAnswer`]).
+    pub fn stripes_around(&mut self) -> Poll<Vec<StripeAnswer>> {
+        let Some((Ask::Stripes, sent, _)) = self.asking else {
+            self.ask(Ask::Stripes, || RobotCommand::IsHomeAround, 0);
+            return Poll::Pending;
+        };
+        if self.periods < sent + self.short_trip + SLACK {
+            return Poll::Pending;
+        }
+        self.asking = None;
+        let mut out: Vec<StripeAnswer> = self
+            .stripes
+            .iter()
+            .filter(|(_, (_, at))| *at >= sent)
+            .filter_map(|(id, ((white, home), _))| {
+                Some(StripeAnswer {
+                    id: *id,
+                    white: *white,
+                    home: *home,
+                    range: self.ranges.get(id)?.0,
+                })
+            })
+            .collect();
+        out.sort_by(|a, b| a.range.total_cmp(&b.range).then(a.id.cmp(&b.id)));
+        Poll::Ready(out)
     }
 
     /// The robot's position in `frame`'s local frame: it talks to the origin and the anchors

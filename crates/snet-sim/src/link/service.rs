@@ -27,6 +27,8 @@ pub struct SElementService {
     /// Replies owed, oldest first; one goes out per period.
     replies: VecDeque<SElementCommand>,
     announced: u64,
+    /// The pattern bit and Home membership, on a `[stripes]` run.
+    stripe: Option<(bool, bool)>,
     /// The located members a robot ranges to beside the origin.
     anchors: Vec<SElementId>,
 }
@@ -92,7 +94,16 @@ impl SElementService {
             bandwidth: 0.25 * range,
             replies: VecDeque::new(),
             announced: 0,
+            stripe: None,
         }
+    }
+
+    /// This s-element holds a stripe pattern (§5.3): its bit (`true` white) and whether it
+    /// belongs to Home's s-clique; it then answers "is Home around".
+    #[must_use]
+    pub fn with_stripe(mut self, white: bool, home: bool) -> Self {
+        self.stripe = Some((white, home));
+        self
     }
 
     /// This s-element's ID.
@@ -178,6 +189,11 @@ impl SElementService {
                 self.owe(SElementCommand::Reading {
                     value: self.reading,
                 });
+            }
+            RobotCommand::IsHomeAround => {
+                if let Some((white, home)) = self.stripe {
+                    self.owe(SElementCommand::Stripe { white, home });
+                }
             }
             RobotCommand::LocalPosition { origin, x, y } if *origin == self.id => {
                 if let Some((gx, gy)) = self.gradient_at(Point::new(x.metres(), y.metres())) {

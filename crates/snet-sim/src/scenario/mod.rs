@@ -67,8 +67,8 @@ pub use schema::{
     SelementSpec, SourceSpec, SpeedRegion, StripeSpec, WorldSpec,
 };
 pub use validate::{
-    MAX_COORDINATE, MAX_RANDOM_OBSTACLES, MAX_ROBOTS, MAX_SELEMENTS, MAX_STEPS, ScenarioError,
-    ScenarioIssue,
+    MAX_COORDINATE, MAX_NEIGHBOURS, MAX_RANDOM_OBSTACLES, MAX_ROBOTS, MAX_SELEMENTS, MAX_STEPS,
+    ScenarioError, ScenarioIssue,
 };
 
 /// The JSON Schema (draft 2020-12) of the scenario format, from the serde types: TOML editors

@@ -208,6 +208,12 @@ fn limits_and_impossible_geometry_are_named() {
             "selements.count: 4000000000 is more than the limit 10000000",
         ),
         (
+            "selements = { count = 800, broadcast_range = 1e300 }",
+            w,
+            r,
+            "selements.broadcast_range: 1e300 m gives each of the 800 s-elements about 799 radio neighbours, more than the limit 250",
+        ),
+        (
             "",
             "min = [0.0, 0.0], max = [10.0, 10.0], random_obstacles = { count = 4000000000, edge = 1.0 }",
             r,

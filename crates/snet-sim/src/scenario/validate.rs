@@ -17,6 +17,12 @@ pub const MAX_ROBOTS: u64 = 65_535;
 /// The most fixed steps of a run (`time_limit / time_step`).
 pub const MAX_STEPS: f64 = 1e9;
 
+/// The most radio neighbours an s-element may expect on average (`n·πr²/area`, at most
+/// `n − 1`): formation, the Eikonal and RD work per neighbour pair, so a broadcast range
+/// that links every s-element to every other makes a run quadratic or worse in `n`. The
+/// shipped scenarios and the reproduce sweeps expect at most 140.
+pub const MAX_NEIGHBOURS: f64 = 250.0;
+
 /// World coordinates must stay within ±this (m): rapier's `f32` positions keep about 1 mm
 /// resolution there (2¹³ m, a 2⁻¹⁰ m step), finer than a step's motion at 1 m/s and 0.01 s.
 pub const MAX_COORDINATE: f64 = 8192.0;
@@ -311,6 +317,25 @@ impl Scenario {
                 (Some(_), None) => {}
             }
             v.positive("selements.broadcast_range", e.broadcast_range);
+            let n = e
+                .positions
+                .as_ref()
+                .map_or(e.count.map_or(0.0, f64::from), |p| p.len() as f64);
+            let [lo, hi] = e.area.unwrap_or([w.min, w.max]);
+            let area = ((hi[0] - lo[0]) * (hi[1] - lo[1])).abs();
+            let r = e.broadcast_range;
+            if n > 1.0 && area.is_finite() && area > 0.0 && r.is_finite() && r > 0.0 {
+                let expected = (n * std::f64::consts::PI * r * r / area).min(n - 1.0);
+                if expected > MAX_NEIGHBOURS {
+                    v.push(
+                        "selements.broadcast_range",
+                        format!(
+                            "{} m gives each of the {n} s-elements about {expected:.0} radio neighbours, more than the limit {MAX_NEIGHBOURS}",
+                            if r >= 1e6 { format!("{r:e}") } else { format!("{r}") }
+                        ),
+                    );
+                }
+            }
             v.non_negative("selements.noise_variance", e.noise_variance);
             v.non_negative("selements.ranging_sigma", e.ranging_sigma);
         }

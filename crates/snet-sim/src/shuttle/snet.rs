@@ -13,6 +13,7 @@
 
 use super::{TRIPS, Watch};
 use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses, steer};
+use crate::link::Poll;
 use crate::metrics::Outcome;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use crate::snet_hop::{Goal, SNetHop};
@@ -28,6 +29,8 @@ pub const SLOW: f64 = 0.05;
 pub const STAGGER: f64 = 5.0;
 /// The lanes end this far before the source the first trip found, m.
 pub const SHORT: f64 = 1.0;
+/// Times the black lane moves half a stripe further when the pattern says white there.
+pub const CORRECTIONS: u32 = 2;
 
 /// Where a shuttling S-Net robot is going.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,6 +62,10 @@ pub struct BackAndForthSNet {
     done: bool,
     /// Time of the last visit or return Home, s.
     progress: f64,
+    /// The black lane's offset to the right of the out lane, in stripe widths (1 at first;
+    /// [`Self::check_lane`] moves it).
+    black: f64,
+    corrections: u32,
     lost: bool,
 }
 
@@ -93,6 +100,8 @@ impl BackAndForthSNet {
             trips: 0,
             done: false,
             progress: 0.0,
+            black: 1.0,
+            corrections: 0,
             lost: false,
         }
     }
@@ -120,6 +129,7 @@ impl BackAndForthSNet {
 
     fn target(&self) -> Option<Point> {
         let (h, s, right) = self.lanes()?;
+        let right = right * self.black;
         match self.leg {
             SNetLeg::Discover => None,
             SNetLeg::Out => Some(s),
@@ -127,6 +137,26 @@ impl BackAndForthSNet {
             SNetLeg::Back(1) => Some(h + right),
             SNetLeg::Back(_) => Some(h),
         }
+    }
+
+    /// At the black lane's near end: asks the s-elements around for their bits ("is Home
+    /// around"); if the nearest one is white the robot is not in the black stripe yet and the
+    /// lane moves half a stripe further right (at most [`CORRECTIONS`] times). `Some(true)`
+    /// once the lane is settled, `None` while the answers are on their way.
+    fn check_lane(&mut self, senses: &mut dyn Senses) -> Option<bool> {
+        let Some(link) = senses.link() else {
+            return Some(true);
+        };
+        let Poll::Ready(answers) = link.stripes_around() else {
+            return None;
+        };
+        let nearest_white = answers.first().is_some_and(|a| a.white);
+        if nearest_white && self.corrections < CORRECTIONS {
+            self.corrections += 1;
+            self.black += 0.5;
+            return Some(false);
+        }
+        Some(true)
     }
 }
 
@@ -234,7 +264,12 @@ impl Behaviour for BackAndForthSNet {
                 self.progress = obs.time;
                 SNetLeg::Back(0)
             }
-            SNetLeg::Back(k) if k < 2 => SNetLeg::Back(k + 1),
+            SNetLeg::Back(0) => match self.check_lane(senses) {
+                None => return halt(false),
+                Some(false) => SNetLeg::Back(0),
+                Some(true) => SNetLeg::Back(1),
+            },
+            SNetLeg::Back(1) => SNetLeg::Back(2),
             _ => {
                 self.trips += 1;
                 self.progress = obs.time;
