@@ -190,3 +190,47 @@ fn snet_robots_under_loss_and_bit_errors() {
         }
     }
 }
+
+/// Home is found over the radio: the flood's Home (where the robots start) is the origin with
+/// the lowest reading on the wire's fixed point (ties: the smaller ID), on a lossless radio
+/// and with loss 0.3; the flood's messages are on the run's radio counters before the first
+/// step.
+#[test]
+fn the_flood_finds_home_over_the_radio() {
+    for loss in [0.0, 0.3] {
+        for seed in 1..=3u64 {
+            let mut s = load("thesis-5.3-snet.toml");
+            s.seed = seed;
+            s.radio.loss = loss;
+            let sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+            let snap = sim.snapshot();
+            let origins: std::collections::BTreeSet<u32> =
+                snap.cliques.iter().map(|c| c.origin).collect();
+            let home = snap
+                .selements
+                .iter()
+                .filter(|e| origins.contains(&e.id))
+                .min_by_key(|e| {
+                    (
+                        snet_core::protocol::Reading::saturating(e.reading.unwrap_or(0.0)),
+                        e.id,
+                    )
+                })
+                .unwrap_or_else(|| panic!("no origin"));
+            let r0 = snap.robots[0].pose;
+            assert!(
+                (r0.x - home.position[0]).hypot(r0.y - home.position[1]) < 1e-3,
+                "loss {loss} seed {seed}: robots at ({}, {}), coldest origin {:?}",
+                r0.x,
+                r0.y,
+                home.position
+            );
+            let radio = sim.run_metrics().radio;
+            eprintln!(
+                "loss {loss} seed {seed}: flood {} messages, {} bits",
+                radio.sent, radio.bits
+            );
+            assert!(radio.sent > 0);
+        }
+    }
+}

@@ -14,6 +14,7 @@
 //! | [`protocol`] | §2.2 | the message layout and its byte codec with a CRC-8 parity trailer |
 //! | [`stats`] | §5.1 | mean, sample variance and Student-t confidence intervals |
 //! | [`cost`] | §5.3 | the system cost model `C = N_r·C_r + N_s·C_s + a_t·tᵏ + a_d·dᵏ` |
+//! | [`flood`] | §5.3 | Home (the coldest s-clique's origin) and the hottest s-element by flooding extremes |
 //!
 //! Points are [`math::Point`] (`nalgebra::Point2<f64>`) in metres; every function says in which
 //! frame its points are expressed (world, or the local frame of an s-clique).
@@ -41,6 +42,7 @@ pub mod clique;
 pub mod cost;
 pub mod eikonal;
 pub mod field;
+pub mod flood;
 pub mod frames;
 pub mod gradient;
 pub mod ids;

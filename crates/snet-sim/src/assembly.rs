@@ -119,7 +119,13 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<SNetView> {
         stripes: None,
     };
     if let Some(st) = s.stripes {
-        view.stripes = crate::stripes::StripePattern::of(&view, st.width);
+        view.stripes = crate::stripes::StripePattern::of(
+            &view,
+            st.width,
+            s.radio,
+            s.seed,
+            s.energy.radio_per_bit,
+        );
     }
     Some(view)
 }

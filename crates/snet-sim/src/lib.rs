@@ -18,7 +18,8 @@
 //! - [`crew`]: robots ↔ robots (the §2.2 cooperation message).
 //! - [`behaviour`]: the [`behaviour::Behaviour`] trait and the on-board behaviours;
 //!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net;
-//!   [`shuttle`]: §5.3 back and forth; [`stripes`]: Home and its stripe pattern.
+//!   [`shuttle`]: §5.3 back and forth; [`stripes`]: Home and its stripe pattern;
+//!   [`home_net`]: the flood that finds Home over the radio.
 //! - [`terrain`]: obstacles and speed regions as a speed map, line of sight, the grid
 //!   fast-marching reference path; [`eikonal_net`]: the distributed Eikonal over the radio.
 //! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
@@ -94,6 +95,7 @@ pub mod behaviour;
 pub mod crew;
 pub mod eikonal_net;
 pub mod events;
+pub mod home_net;
 pub mod link;
 pub mod metrics;
 pub mod programs;

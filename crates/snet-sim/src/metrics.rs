@@ -232,8 +232,9 @@ pub struct RunMetrics {
     /// Energy of motion of all robots, J.
     pub motion_energy: f64,
     /// Radio counters of every channel together: the in-loop formation channel
-    /// (`selements.form_cliques_in_loop`), the robot service channel ([`crate::link`]) and
-    /// the robot-to-robot channel ([`crate::crew`]); zero when the run has none.
+    /// (`selements.form_cliques_in_loop`), the robot service channel ([`crate::link`]), the
+    /// robot-to-robot channel ([`crate::crew`]), the distributed Eikonal and the flood that
+    /// finds Home ([`crate::home_net`]); zero when the run has none.
     pub radio: crate::radio::RadioCounters,
     /// The robot-to-robot channel alone.
     pub crew_radio: crate::radio::RadioCounters,

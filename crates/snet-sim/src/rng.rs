@@ -36,6 +36,8 @@ pub enum Purpose {
     EikonalRadio,
     /// The small random start of a reaction–diffusion pattern (§3.2).
     Pattern,
+    /// Loss and bit errors on the flood that finds Home ([`crate::home_net`]).
+    HomeRadio,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

@@ -409,6 +409,9 @@ impl Simulation {
         if let Some(net) = self.snet.eikonal() {
             radio.add(&net.radio().totals());
         }
+        if let Some(st) = self.snet.view().and_then(|v| v.stripes.as_ref()) {
+            radio.add(&st.flood.0);
+        }
         let crew_radio = self.crew.as_ref().map(CrewNet::totals).unwrap_or_default();
         radio.add(&crew_radio);
         let motion_energy: f64 = robots.iter().map(|m| m.motion_energy).sum();

@@ -6,11 +6,12 @@
 //! the hottest s-element, that line in the middle of a white stripe (bit 1), black stripes
 //! (bit 0) alternating beside it, each `width` wide.
 //!
-//! Decision: this is the thesis's option (b), each s-element's bit from its position relative
-//! to Home and the line; snet computes it from the s-elements' positions in the world frame,
-//! which is Home's frame up to a rigid motion. Home and the hottest s-element are the minimum
-//! and maximum that a flood over the s-element graph converges to; the flood itself and the
-//! reaction–diffusion option (a) are not run over the radio here.
+//! The s-elements find Home and the hottest s-element by flooding extremes over the radio
+//! ([`crate::home_net`]) before the robots start. Decision: the pattern is the thesis's
+//! option (b), each s-element's bit from its position relative to Home and the line; snet
+//! computes it from the s-elements' positions in the world frame, which is Home's frame up to
+//! a rigid motion (the frame chaining over the clique graph is not simulated), and the
+//! reaction–diffusion option (a) is not run.
 
 use crate::assembly::SNetView;
 use snet_core::ids::SElementId;
@@ -33,25 +34,28 @@ pub struct StripePattern {
     pub width: f64,
     /// Each s-element's bit: `true` white (1), `false` black (0).
     pub bits: BTreeMap<SElementId, bool>,
+    /// The flood's radio counters and the periods it ran.
+    pub flood: (crate::radio::RadioCounters, u64),
 }
 
 impl StripePattern {
-    /// The pattern on `view`'s s-elements with stripes `width` m wide; `None` without
-    /// cliques or readings.
+    /// The pattern on `view`'s s-elements with stripes `width` m wide, Home and the hottest
+    /// s-element found by the flood over a radio with `spec` (streams of `seed`, `joules` per
+    /// bit); `None` when no s-element learnt of an origin.
     #[must_use]
-    pub fn of(view: &SNetView, width: f64) -> Option<Self> {
-        let reading = |id: &SElementId| view.readings.get(id).copied().unwrap_or(f64::NAN);
-        let home = view
-            .cliques
-            .cliques()
-            .iter()
-            .map(|c| c.origin)
-            .min_by(|a, b| reading(a).total_cmp(&reading(b)).then(a.cmp(b)))?;
-        let hottest = view
-            .readings
-            .iter()
-            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(a.0)))
-            .map(|(id, _)| *id)?;
+    pub fn of(
+        view: &SNetView,
+        width: f64,
+        spec: crate::scenario::RadioSpec,
+        seed: u64,
+        joules: f64,
+    ) -> Option<Self> {
+        let mut net = crate::home_net::HomeNet::new(view, spec, seed).with_energy_per_bit(joules);
+        // Bounded: a flood over n s-elements settles within n periods plus its renewals.
+        let bound = view.positions.len() as u64
+            + crate::home_net::RENEW_PERIODS * (crate::home_net::RENEWALS + 2);
+        net.run_to_quiescence(bound);
+        let (home, hottest) = net.result()?;
         let home_at = *view.positions.get(&home)?;
         let hottest_at = *view.positions.get(&hottest)?;
         let stripes = Self::stripes(home_at, hottest_at, width);
@@ -67,6 +71,7 @@ impl StripePattern {
             hottest_at,
             width,
             bits,
+            flood: (net.radio().totals(), net.periods()),
         })
     }
 

@@ -278,6 +278,7 @@ impl CliqueProgram {
             | SElementCommand::Reading { .. }
             | SElementCommand::Arrival { .. }
             | SElementCommand::Stripe { .. }
+            | SElementCommand::Extremes { .. }
             | SElementCommand::Frame { .. } => {}
         }
     }

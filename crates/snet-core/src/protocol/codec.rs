@@ -246,7 +246,13 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
         SElementCommand::Reading { value } => puti16(out, value.0),
         SElementCommand::Arrival { time } => out.extend_from_slice(&time.0.to_le_bytes()),
         SElementCommand::Stripe { white, home } => {
-            out.push(u8::from(*white) | (u8::from(*home) << 1))
+            out.push(u8::from(*white) | (u8::from(*home) << 1));
+        }
+        SElementCommand::Extremes { coldest, hottest } => {
+            w.put(out, coldest.0);
+            puti16(out, coldest.1.0);
+            w.put(out, hottest.0);
+            puti16(out, hottest.1.0);
         }
         SElementCommand::Frame { hottest, anchors } => {
             w.put(out, hottest.0);
@@ -418,6 +424,12 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 SElementCommand::Arrival {
                     time: ArrivalTime(f.u32()),
                 }
+            }
+            12 => {
+                expect_len(2 * w.0 + 4)?;
+                let coldest = (f.sid(w), Reading(f.i16()));
+                let hottest = (f.sid(w), Reading(f.i16()));
+                SElementCommand::Extremes { coldest, hottest }
             }
             11 => {
                 expect_len(1)?;

@@ -118,6 +118,14 @@ pub enum SElementCommand {
         /// The sender is Home's origin or one of its members.
         home: bool,
     },
+    /// `1001100` (snet extension): the extremes the sender knows ([`crate::flood`]): the
+    /// coldest origin and the hottest s-element, each with its reading.
+    Extremes {
+        /// The coldest origin and its reading.
+        coldest: (SElementId, Reading),
+        /// The hottest s-element and its reading.
+        hottest: (SElementId, Reading),
+    },
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
         /// The robot addressed.
@@ -281,6 +289,7 @@ impl SElementCommand {
             Self::Frame { .. } => 9,
             Self::Arrival { .. } => 10,
             Self::Stripe { .. } => 11,
+            Self::Extremes { .. } => 12,
         }
     }
 
@@ -304,6 +313,7 @@ impl SElementCommand {
                 .max()
                 .unwrap_or(0)
                 .max(hottest.0.0),
+            Self::Extremes { coldest, hottest } => coldest.0.0.max(hottest.0.0),
             _ => 0,
         }
     }
@@ -313,6 +323,7 @@ impl SElementCommand {
             Self::RangeResponse { .. } | Self::Member { .. } => 1,
             Self::Located { members } => members.len(),
             Self::Frame { anchors, .. } => 1 + anchors.len(),
+            Self::Extremes { .. } => 2,
             _ => 0,
         }
     }
@@ -329,6 +340,7 @@ impl SElementCommand {
             Self::Frame { anchors, .. } => 9 + 6 * anchors.len(),
             Self::Arrival { .. } => 4,
             Self::Stripe { .. } => 1,
+            Self::Extremes { .. } => 8,
         }
     }
 }

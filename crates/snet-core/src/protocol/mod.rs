@@ -54,7 +54,8 @@
 //! (and any s-element a robot talks to) with its reading. "Arrival" (X1001010) carries an
 //! s-element's arrival time of the distributed Eikonal to its neighbours (§3.3.1). "Stripe"
 //! (X1001011) answers a robot's "is Home around": the sender's pattern bit (flag bit 0) and
-//! whether it belongs to Home's s-clique (flag bit 1), one byte.
+//! whether it belongs to Home's s-clique (flag bit 1), one byte. "Extremes" (X1001100) floods
+//! the coldest origin and the hottest s-element with their readings (`snet_core::flood`).
 //!
 //! # Fixed point
 //!

@@ -73,6 +73,17 @@ fn golden() -> Vec<(Message, Vec<u8>)> {
             hex("C0 09 00 4B 03 3C"),
         ),
         (
+            Message::SElement {
+                new: true,
+                sender: SElementId(9),
+                command: SElementCommand::Extremes {
+                    coldest: (SElementId(3), Reading(-5)),
+                    hottest: (SElementId(7), Reading(300)),
+                },
+            },
+            hex("C0 09 00 4C 03 00 FB FF 07 00 2C 01 80"),
+        ),
+        (
             Message::Robot {
                 new: true,
                 sender: RobotId(1),
@@ -347,8 +358,8 @@ fn typed_errors() {
         })
     ));
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 4C"))),
-        Err(DecodeError::UnknownCommand(0x4C))
+        decode(&sealed(&hex("C0 02 01 4D"))),
+        Err(DecodeError::UnknownCommand(0x4D))
     ));
     // "Stripe": a flag byte with unused bits set has no meaning.
     assert!(matches!(
@@ -555,6 +566,12 @@ fn arb_message() -> impl Strategy<Value = Message> {
         }),
         (any::<bool>(), any::<bool>())
             .prop_map(|(white, home)| SElementCommand::Stripe { white, home }),
+        (sid(), any::<i16>(), sid(), any::<i16>()).prop_map(|(c, cr, h, hr)| {
+            SElementCommand::Extremes {
+                coldest: (c, Reading(cr)),
+                hottest: (h, Reading(hr)),
+            }
+        }),
         (
             (sid(), arb_coord(), arb_coord(), any::<i16>()),
             proptest::collection::vec((sid(), arb_coord(), arb_coord()), 0..=255)
