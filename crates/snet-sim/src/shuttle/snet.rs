@@ -5,8 +5,9 @@
 //! [`Goal::Gradient`]: up the gradient the origins fit to their members' readings), which ends
 //! at the source, on the Home → hottest line in the middle of the white stripe; there the robot
 //! knows that line in its own odometry frame (Home is where it started). Decision: the walk,
-//! not the clique hop to the hottest s-element: in the §5.3 layouts the hop stopped at a local
-//! maximum of the clique graph in most runs, the walk reached the source in 18 of 20. From then on it drives the stripes' lanes: out along the white
+//! not the clique hop to the hottest s-element: in the shipped §5.3 layout (seeds 1–20) the hop
+//! reached the source in 11 of 20 layouts (the others stopped at a local maximum of the clique
+//! graph), the walk in 18 of 20. From then on it drives the stripes' lanes: out along the white
 //! stripe's centre line, back along the centre of the black stripe on its right (one stripe
 //! width to the side), crossing over at both ends. On a predicted collision ([`Watch`]) with a
 //! teammate of smaller ID the robot slows down (stops) until the prediction clears.
