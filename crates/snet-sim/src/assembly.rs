@@ -136,6 +136,14 @@ pub fn home_point(s: &Scenario, field: &SourceField) -> Option<Point> {
     snet_view(s, field)?.stripes.map(|p| p.home_at)
 }
 
+/// The S-Net view of `s` and its Home, on a run with `[stripes]`.
+#[must_use]
+pub fn home_view(s: &Scenario, field: &SourceField) -> Option<(Rc<SNetView>, Point)> {
+    let view = snet_view(s, field)?;
+    let home = view.stripes.as_ref()?.home_at;
+    Some((Rc::new(view), home))
+}
+
 /// What the service channel needs of the scenario.
 #[derive(Clone, Copy)]
 struct ServiceSpec {
@@ -213,10 +221,23 @@ impl SNetLayer {
         path_speed: Option<f64>,
         robots: &[Point],
     ) -> Result<Self, SimError> {
-        let view = if service {
-            Some(Rc::new(snet_view(s, field).ok_or(SimError::NoLayout)?))
-        } else {
-            None
+        Self::build_with(s, field, service, path_speed, robots, None)
+    }
+
+    /// As [`Self::build`], reusing `view` when given (it must be `s`'s, as [`home_view`]
+    /// builds it).
+    pub fn build_with(
+        s: &Scenario,
+        field: &SourceField,
+        service: bool,
+        path_speed: Option<f64>,
+        robots: &[Point],
+        view: Option<Rc<SNetView>>,
+    ) -> Result<Self, SimError> {
+        let view = match (service, view) {
+            (false, _) => None,
+            (true, Some(v)) => Some(v),
+            (true, None) => Some(Rc::new(snet_view(s, field).ok_or(SimError::NoLayout)?)),
         };
         let eikonal = match (&view, s.path, path_speed) {
             (Some(v), Some(p), Some(speed)) => Some(

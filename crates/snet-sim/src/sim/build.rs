@@ -39,7 +39,7 @@ impl Simulation {
             .map(|x| Source::new(Point::new(x.position[0], x.position[1]), x.intensity))
             .collect::<Result<Vec<_>, _>>()?;
         let field = SourceField::new(sources);
-        let at_home = at_home(s, registry, &field)?;
+        let (at_home, view) = at_home(s, registry, &field)?.unzip();
         let s = at_home.as_ref().unwrap_or(s);
         let world = World::new(s)?;
         let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
@@ -116,7 +116,10 @@ impl Simulation {
             r.estimate = p;
         }
         let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
-        let snet = SNetLayer::build(s, &field, service, path_speed, &at)?;
+        // The view built to find Home is the layer's own, unless random obstacles (drawn
+        // clear of the robots' starts, which moved to Home) make the moved scenario's differ.
+        let view = view.filter(|_| s.world.random_obstacles.is_none());
+        let snet = SNetLayer::build_with(s, &field, service, path_speed, &at, view)?;
         if snet.is_active() {
             events.add(Event {
                 agent: AgentId::SElement(SElementId(0)),
@@ -165,13 +168,13 @@ impl Simulation {
 
 /// `s` with the robots whose behaviour needs `[stripes]` moved to Home, their copies queued
 /// from it one `spacing` apart towards the first source (on the white stripe, inside the
-/// S-Net; the front of the queue, the highest index, leaves first), or `None` when no robot
-/// needs it.
+/// S-Net; the front of the queue, the highest index, leaves first), with the S-Net view that
+/// found Home; `None` when no robot needs it.
 fn at_home(
     s: &Scenario,
     registry: &Registry,
     field: &SourceField,
-) -> Result<Option<Scenario>, SimError> {
+) -> Result<Option<(Scenario, std::rc::Rc<crate::assembly::SNetView>)>, SimError> {
     let needs = |r: &crate::scenario::RobotSpec| {
         registry
             .get(&r.behaviour)
@@ -180,7 +183,7 @@ fn at_home(
     if !s.robots.iter().any(needs) {
         return Ok(None);
     }
-    let home = crate::assembly::home_point(s, field).ok_or(SimError::NoLayout)?;
+    let (view, home) = crate::assembly::home_view(s, field).ok_or(SimError::NoLayout)?;
     let toward = field
         .sources()
         .first()
@@ -203,5 +206,5 @@ fn at_home(
             });
         }
     }
-    Ok(Some(moved))
+    Ok(Some((moved, view)))
 }
