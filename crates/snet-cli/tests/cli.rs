@@ -1,7 +1,7 @@
 //! The `snet` binary end to end: reproducible bytes, resuming an interrupted sweep, and named
 //! errors for bad input.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn snet() -> Command {
@@ -30,25 +30,11 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// Every part of `snet reproduce` but §5.3 (its own test runs it `--quick`).
-const PARTS: &str = "chapter3,5.1,5.1-sweeps,5.2";
-
-#[test]
-fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
-    let (a, b) = (scratch("a"), scratch("b"));
-    for dir in [&a, &b] {
-        let st = snet()
-            .args(["reproduce", "--seeds", "2", "--only", PARTS, "--out"])
-            .arg(dir)
-            .status()
-            .unwrap_or_else(|e| panic!("{e}"));
-        assert!(st.success());
-    }
+/// The §5.2 rows and summary, the report (8 verdicts without §5.3, the radio section, the
+/// range claim) and the §5.1 sweep rows (each robot's time the sum of its parts) of two
+/// reproduce folders: the same bytes, the expected shapes.
+fn same_outputs(a: &Path, b: &Path) {
     let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    let csv = read(a.join("thesis-5.1.csv"));
-    let json = read(a.join("thesis-5.1-summary.json"));
-    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
-    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
     // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
     let csv52 = read(a.join("thesis-5.2.csv"));
     assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
@@ -107,6 +93,28 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         report.contains("> range does not affect the results much"),
         "{report}"
     );
+}
+
+/// Every part of `snet reproduce` but §5.3 (its own test runs it `--quick`).
+const PARTS: &str = "chapter3,5.1,5.1-sweeps,5.2";
+
+#[test]
+fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
+    let (a, b) = (scratch("a"), scratch("b"));
+    for dir in [&a, &b] {
+        let st = snet()
+            .args(["reproduce", "--seeds", "2", "--only", PARTS, "--out"])
+            .arg(dir)
+            .status()
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(st.success());
+    }
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let csv = read(a.join("thesis-5.1.csv"));
+    let json = read(a.join("thesis-5.1-summary.json"));
+    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
+    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    same_outputs(&a, &b);
     // Chapter 3: both figures the same bytes twice; the numbers against their closed forms.
     for fig in [
         "chapter3-patterns.png",
@@ -209,64 +217,7 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     );
     assert_eq!(csv, read(b.join("thesis-5.1.csv")));
     assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
-    // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
-    let csv52 = read(a.join("thesis-5.2.csv"));
-    assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
-    assert_eq!(
-        String::from_utf8_lossy(&csv52).lines().count(),
-        1 + 2 * 15 * 2
-    );
-    assert_eq!(
-        read(a.join("thesis-5.2-summary.json")),
-        read(b.join("thesis-5.2-summary.json"))
-    );
-    // The report: every testable claim quoted with a verdict, the same bytes twice.
-    let report = read(a.join("report.md"));
-    assert_eq!(report, read(b.join("report.md")));
-    let report = String::from_utf8_lossy(&report);
-    assert_eq!(report.matches("**Verdict: ").count(), 8, "{report}");
-    assert!(
-        report.contains("## How much of the §5.1 S-Net time is the radio"),
-        "{report}"
-    );
-    // §5.1 sweeps: one row per run, (5 counts + 6 bandwidths + 5 periods) × 2 seeds; each
-    // robot's time is the sum of its parts (within the 4-decimal rounding of the rows).
-    let sweeps = read(a.join("thesis-5.1-sweeps.csv"));
-    assert_eq!(sweeps, read(b.join("thesis-5.1-sweeps.csv")));
-    let sweeps = String::from_utf8_lossy(&sweeps);
-    assert_eq!(sweeps.lines().count(), 1 + 16 * 2, "{sweeps}");
-    let head: Vec<&str> = sweeps
-        .lines()
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .collect();
-    let col = |name: &str| {
-        head.iter()
-            .position(|h| *h == name)
-            .unwrap_or_else(|| panic!("no column {name}"))
-    };
-    for line in sweeps.lines().skip(1) {
-        let v: Vec<f64> = line
-            .split(',')
-            .map(|x| x.parse().unwrap_or(f64::NAN))
-            .collect();
-        let parts: f64 = [
-            "moving_s",
-            "turning_s",
-            "waiting_s",
-            "exploring_s",
-            "idle_s",
-        ]
-        .iter()
-        .map(|c| v[col(c)])
-        .sum();
-        assert!((parts - v[col("time_s")]).abs() <= 0.011, "{line}");
-    }
-    assert!(
-        report.contains("> range does not affect the results much"),
-        "{report}"
-    );
+    same_outputs(&a, &b);
     for fig in [
         "thesis-5.2-snet-trace.svg",
         "thesis-5.2-snet-trace.png",

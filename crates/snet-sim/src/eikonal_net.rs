@@ -14,6 +14,7 @@
 
 use crate::assembly::SNetView;
 use crate::radio::Radio;
+use crate::renewals::Renewals;
 use crate::rng::Purpose;
 use crate::scenario::RadioSpec;
 use crate::terrain::Terrain;
@@ -34,9 +35,8 @@ pub struct EikonalNet {
     nodes: Vec<EikonalNode>,
     agents: Vec<(AgentId, Point)>,
     radio: Radio,
-    /// Per node: the period of its last change (`None`: never reached), and whether it has a
-    /// new value to send.
-    changed: Vec<(Option<u64>, bool)>,
+    /// When each node sends.
+    sends: Renewals,
     periods: u64,
 }
 
@@ -72,7 +72,7 @@ impl EikonalNet {
             .map(|(_, p)| max_speed * terrain.speed(*p))
             .collect();
         let mut nodes = EikonalNetwork::new(&neighbours, &speed)?.into_nodes();
-        let mut changed = vec![(None, false); nodes.len()];
+        let mut sends = Renewals::new(nodes.len(), RENEW_PERIODS, RENEWALS);
         let near: Vec<usize> = (0..agents.len())
             .filter(|&i| {
                 let p = agents[i].1;
@@ -97,14 +97,14 @@ impl EikonalNet {
         for i in seeds {
             let t = (agents[i].1 - target).norm() / speed[i];
             if nodes[i].set_source(t) {
-                changed[i] = (Some(0), true);
+                sends.mark(i, 0);
             }
         }
         Ok(Self {
             nodes,
             agents,
             radio: Radio::new(spec, seed).with_streams(Purpose::EikonalRadio),
-            changed,
+            sends,
             periods: 0,
         })
     }
@@ -121,16 +121,7 @@ impl EikonalNet {
     pub fn run_period(&mut self) {
         let now = self.periods;
         let mut outbox = Vec::new();
-        for (i, (at, fresh)) in self.changed.iter_mut().enumerate() {
-            let Some(at) = *at else { continue };
-            let age = now.saturating_sub(at);
-            let renew =
-                age > 0 && age.is_multiple_of(RENEW_PERIODS) && age / RENEW_PERIODS <= RENEWALS;
-            if !(*fresh || renew) {
-                continue;
-            }
-            let new = *fresh;
-            *fresh = false;
+        for (i, new) in self.sends.due(now) {
             let (Some((AgentId::SElement(id), _)), Some(node)) =
                 (self.agents.get(i), self.nodes.get(i))
             else {
@@ -156,7 +147,7 @@ impl EikonalNet {
             if let Some(node) = self.nodes.get_mut(r.to_index)
                 && node.on_message(r.from_index, time.seconds())
             {
-                self.changed[r.to_index] = (Some(now), true);
+                self.sends.mark(r.to_index, now);
             }
         }
         self.periods += 1;
@@ -165,11 +156,7 @@ impl EikonalNet {
     /// Nothing left to send: every value is final and its renewals are over.
     #[must_use]
     pub fn quiescent(&self) -> bool {
-        let now = self.periods;
-        self.radio.is_idle()
-            && self.changed.iter().all(|(at, fresh)| {
-                !fresh && at.is_none_or(|a| now.saturating_sub(a) > RENEW_PERIODS * RENEWALS)
-            })
+        self.radio.is_idle() && self.sends.settled(self.periods)
     }
 
     /// Periods run.

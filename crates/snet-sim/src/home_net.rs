@@ -12,6 +12,7 @@
 
 use crate::assembly::SNetView;
 use crate::radio::Radio;
+use crate::renewals::Renewals;
 use crate::rng::Purpose;
 use crate::scenario::RadioSpec;
 use snet_core::flood::ExtremesNode;
@@ -31,8 +32,8 @@ pub struct HomeNet {
     nodes: Vec<ExtremesNode>,
     agents: Vec<(AgentId, Point)>,
     radio: Radio,
-    /// Per node: the period of its last change, and whether it has a new pair to send.
-    changed: Vec<(u64, bool)>,
+    /// When each node sends.
+    sends: Renewals,
     periods: u64,
 }
 
@@ -56,12 +57,16 @@ impl HomeNet {
                 ExtremesNode::new(*id, r, origins.contains(id))
             })
             .collect();
-        let n = agents.len();
+        // Every node has its pair from the start.
+        let mut sends = Renewals::new(agents.len(), RENEW_PERIODS, RENEWALS);
+        for i in 0..agents.len() {
+            sends.mark(i, 0);
+        }
         Self {
             nodes,
             agents,
             radio: Radio::new(spec, seed).with_streams(Purpose::HomeRadio),
-            changed: vec![(0, true); n],
+            sends,
             periods: 0,
         }
     }
@@ -77,15 +82,7 @@ impl HomeNet {
     pub fn run_period(&mut self) {
         let now = self.periods;
         let mut outbox = Vec::new();
-        for (i, (at, fresh)) in self.changed.iter_mut().enumerate() {
-            let age = now.saturating_sub(*at);
-            let renew =
-                age > 0 && age.is_multiple_of(RENEW_PERIODS) && age / RENEW_PERIODS <= RENEWALS;
-            if !(*fresh || renew) {
-                continue;
-            }
-            let new = *fresh;
-            *fresh = false;
+        for (i, new) in self.sends.due(now) {
             let (Some((AgentId::SElement(id), _)), Some(node)) =
                 (self.agents.get(i), self.nodes.get(i))
             else {
@@ -115,7 +112,7 @@ impl HomeNet {
             if let Some(node) = self.nodes.get_mut(r.to_index)
                 && node.on_message(Some((coldest.1, coldest.0)), (hottest.1, hottest.0))
             {
-                self.changed[r.to_index] = (now, true);
+                self.sends.mark(r.to_index, now);
             }
         }
         self.periods += 1;
@@ -124,12 +121,7 @@ impl HomeNet {
     /// Nothing left to send.
     #[must_use]
     pub fn quiescent(&self) -> bool {
-        let now = self.periods;
-        self.radio.is_idle()
-            && self
-                .changed
-                .iter()
-                .all(|(at, fresh)| !fresh && now.saturating_sub(*at) > RENEW_PERIODS * RENEWALS)
+        self.radio.is_idle() && self.sends.settled(self.periods)
     }
 
     /// Runs periods until quiescent or `max_periods`.

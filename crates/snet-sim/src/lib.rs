@@ -19,7 +19,8 @@
 //! - [`behaviour`]: the [`behaviour::Behaviour`] trait and the on-board behaviours;
 //!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net;
 //!   [`shuttle`]: §5.3 back and forth; [`stripes`]: Home and its stripe pattern;
-//!   [`home_net`]: the flood that finds Home over the radio.
+//!   [`home_net`]: the flood that finds Home over the radio; [`renewals`]: when the nodes of
+//!   such floods send.
 //! - [`terrain`]: obstacles and speed regions as a speed map, line of sight, the grid
 //!   fast-marching reference path; [`eikonal_net`]: the distributed Eikonal over the radio.
 //! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
@@ -101,6 +102,7 @@ pub mod metrics;
 pub mod programs;
 pub mod radio;
 pub mod registry;
+pub mod renewals;
 pub mod rng;
 pub mod scenario;
 pub mod sensors;
