@@ -4,18 +4,10 @@
 
 use snet_sim::metrics::Outcome;
 use snet_sim::radio::RadioCounters;
-use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
 use std::collections::BTreeMap;
-use std::path::Path;
 
-fn load(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios")
-        .join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
-}
+use crate::common::load;
 
 fn balanced(c: &RadioCounters, what: &str) {
     assert_eq!(

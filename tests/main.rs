@@ -1,6 +1,7 @@
 //! The integration-test binary of the snet workspace. One module per concern:
 
 mod behaviours; // home sensors, clique-frame goals, parameters, odometry noise
+mod common; // helpers the tests share (loading a shipped scenario)
 mod determinism; // golden size + FNV-1a digest of a noisy run, reruns byte-identical
 mod faults; // loss and bit errors on every channel: named outcomes, reception accounting
 mod in_loop; // s-clique formation over the radio inside the simulation loop

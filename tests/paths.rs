@@ -8,15 +8,8 @@ use snet_sim::eikonal_net::EikonalNet;
 use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
 use snet_sim::terrain::{Terrain, grid_reference};
-use std::path::Path;
 
-fn load(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios")
-        .join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
-}
+use crate::common::load;
 
 /// Runs `s` and returns the robot's metrics, the chain of s-elements it went to (its planned
 /// goal points, from the snapshots; the start first) and its true trail.

@@ -22,13 +22,7 @@ fn scenario_files() -> Vec<PathBuf> {
     scenario_files_in("")
 }
 
-fn load(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios")
-        .join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
-}
+use crate::common::load;
 
 #[test]
 fn every_shipped_scenario_is_valid_and_round_trips() {

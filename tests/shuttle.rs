@@ -1,17 +1,9 @@
 //! §5.3: robots shuttle between Home and the source (`back-and-forth-onboard`), each visit
 //! lowering the source.
 
-use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
-use std::path::Path;
 
-fn load(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios")
-        .join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
-}
+use crate::common::load;
 
 /// Without the S-Net a single robot completes 3 round trips; each takes at least the
 /// straight-line round trip at full speed (2 · |source − Home| / 10 m/s) and, on a clear

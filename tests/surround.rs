@@ -4,15 +4,8 @@
 use snet_sim::metrics::Evenness;
 use snet_sim::scenario::Scenario;
 use snet_sim::sim::Simulation;
-use std::path::Path;
 
-fn load(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios")
-        .join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
-}
+use crate::common::load;
 
 /// Runs `s` and returns its evenness, the time and the crew channel's messages.
 fn surround(s: &Scenario) -> (Evenness, snet_sim::metrics::RunMetrics) {
