@@ -93,4 +93,6 @@ pub use message::{Message, RobotCommand, SElementCommand};
 pub const OVERHEAD_BYTES: usize = 5;
 
 #[cfg(test)]
+mod properties;
+#[cfg(test)]
 mod tests;
