@@ -24,7 +24,11 @@ fn one_onboard_robot_completes_three_trips() {
         "{} s vs {ideal} s",
         m.time
     );
-    assert!(m.distance >= 3.0 * 2.0 * leg - 3.0, "{m:?}");
+    // Each leg may start and end short of its ends: Home is reached where the mean Home
+    // reading is 0.9 H (r = √(1/0.9² − 1) = 0.484 m), the source where r/(r² + 1) < 0.3
+    // (r < 0.334 m): 6 legs, each at least L − 0.818 m.
+    let short = (1.0f64 / 0.81 - 1.0).sqrt() + (1.0 - 0.64f64.sqrt()) / 0.6;
+    assert!(m.distance >= 6.0 * (leg - short), "{m:?}");
     assert_eq!(m.robot_contacts, 0);
 }
 

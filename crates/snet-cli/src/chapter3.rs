@@ -393,8 +393,7 @@ pub fn reproduce(out: &Path) -> Result<Chapter3> {
         paths,
     };
     let json = out.join("chapter3-summary.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n")
-        .with_context(|| format!("{}: cannot write", json.display()))?;
+    crate::experiments::write_json(&json, &summary)?;
     for p in &summary.patterns {
         crate::say(&format!(
             "{:<34} {:>6} sites, {:.3} set\n",

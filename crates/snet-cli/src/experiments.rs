@@ -192,9 +192,10 @@ pub(crate) fn estimate(xs: &[f64]) -> Result<Estimate> {
 
 /// Per configuration, the runs with seeds `1..=seeds` in the CSV at `csv`, summarised.
 fn summarise(csv: &Path, configs: &[String], seeds: u64) -> Result<Vec<ConfigSummary>> {
+    let all = rows::read_all::<RobotRow>(csv, seeds)?;
     let mut summaries = Vec::new();
     for c in configs {
-        let rows: Vec<RobotRow> = rows::read(csv, c, seeds)?;
+        let rows = rows::of(&all, c);
         let col = |f: fn(&RobotRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
         summaries.push(ConfigSummary {
             config: c.clone(),
@@ -256,6 +257,13 @@ impl Progress {
             b.finish_and_clear();
         }
     }
+}
+
+/// Writes `value` as pretty JSON with a final newline to `path` (fixed field order: the same
+/// values give the same bytes).
+pub(crate) fn write_json<T: Serialize + ?Sized>(path: &Path, value: &T) -> Result<()> {
+    let body = serde_json::to_string_pretty(value)?;
+    std::fs::write(path, body + "\n").with_context(|| format!("{}: cannot write", path.display()))
 }
 
 /// One point of a one-factor-at-a-time sweep of a thesis experiment: a mode's scenario with
@@ -494,9 +502,7 @@ fn reproduce_5_1(seeds: u64, out: &Path) -> Result<Vec<ConfigSummary>> {
     )?;
     written += 2;
     let json = out.join("thesis-5.1-summary.json");
-    let body = serde_json::to_string_pretty(&summaries)?;
-    std::fs::write(&json, body + "\n")
-        .with_context(|| format!("{}: cannot write", json.display()))?;
+    write_json(&json, &summaries)?;
     print_summaries(&summaries)?;
     eprintln!(
         "wrote {}, {} and {} figures",

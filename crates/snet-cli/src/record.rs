@@ -61,8 +61,7 @@ pub fn record(s: &Scenario, seed: u64, out: &Path) -> Result<()> {
         run: sim.run_metrics(),
     };
     let json = out.join("metrics.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&record)? + "\n")
-        .with_context(|| format!("{}: cannot write", json.display()))?;
+    crate::experiments::write_json(&json, &record)?;
     eprintln!("wrote {} and {}", json.display(), trace_path.display());
     Ok(())
 }

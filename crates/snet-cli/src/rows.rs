@@ -7,6 +7,7 @@ use anyhow::{Context, Result};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use snet_sim::metrics::RobotMetrics;
+use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
@@ -131,19 +132,24 @@ pub fn lines<T: Row>(rows: &[T]) -> Result<Vec<String>> {
         .collect())
 }
 
-/// The rows of configuration `config` with seeds `1..=seeds` in the CSV at `path`, read by
-/// column name (a malformed row is an error naming the file and row).
-pub fn read<T: Row>(path: &Path, config: &str, seeds: u64) -> Result<Vec<T>> {
+/// Every row with a seed in `1..=seeds` of the CSV at `path`, read once by column name and
+/// grouped by configuration (a malformed row is an error naming the file and row).
+pub fn read_all<T: Row>(path: &Path, seeds: u64) -> Result<BTreeMap<String, Vec<T>>> {
     let mut r =
         csv::Reader::from_path(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    let mut rows = Vec::new();
+    let mut rows: BTreeMap<String, Vec<T>> = BTreeMap::new();
     for (k, rec) in r.deserialize::<T>().enumerate() {
         let row = rec.with_context(|| format!("{}: row {}", path.display(), k + 2))?;
-        if row.config() == config && row.seed() <= seeds {
-            rows.push(row);
+        if row.seed() <= seeds {
+            rows.entry(row.config().to_string()).or_default().push(row);
         }
     }
     Ok(rows)
+}
+
+/// The rows of `config` in rows grouped by [`read_all`] (none if it has none).
+pub fn of<'a, T>(rows: &'a BTreeMap<String, Vec<T>>, config: &str) -> &'a [T] {
+    rows.get(config).map_or(&[], Vec::as_slice)
 }
 
 /// The `(config, seed)` pairs already complete in `path` (every row of a run is written before
@@ -226,13 +232,10 @@ mod tests {
         append(&mut f, &path, std::slice::from_ref(&row)).unwrap_or_else(|e| panic!("{e}"));
         let (done, _) = open_resumable::<RobotRow>(&path).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(done, vec![("c".to_string(), 2)]);
-        let back: Vec<RobotRow> = read(&path, "c", 2).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(back, vec![row]);
-        assert!(
-            read::<RobotRow>(&path, "c", 1)
-                .unwrap_or_default()
-                .is_empty()
-        );
+        let back = read_all::<RobotRow>(&path, 2).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(of(&back, "c"), std::slice::from_ref(&row));
+        let early = read_all::<RobotRow>(&path, 1).unwrap_or_else(|e| panic!("{e}"));
+        assert!(of(&early, "c").is_empty());
         std::fs::remove_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
     }
 }

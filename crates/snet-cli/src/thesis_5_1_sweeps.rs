@@ -11,7 +11,7 @@
 
 use crate::experiments::{Estimate, estimate, robot_rows, run_points, sweep_points};
 use crate::rows::{self, RobotRow};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::Serialize;
 use std::path::Path;
 
@@ -57,8 +57,7 @@ pub(crate) struct SweepSummary {
     pub(crate) cliques: Estimate,
 }
 
-fn summarise(csv: &Path, p: &crate::experiments::SweepPoint, seeds: u64) -> Result<SweepSummary> {
-    let rows: Vec<RobotRow> = rows::read(csv, &p.config, seeds)?;
+fn summarise(rows: &[RobotRow], p: &crate::experiments::SweepPoint) -> Result<SweepSummary> {
     let col = |f: fn(&RobotRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
     Ok(SweepSummary {
         config: p.config.clone(),
@@ -94,8 +93,9 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<SweepSummary
     let points = sweep_points("5.1", &MODES, sweeps)?;
     run_points(&points, seeds, &csv, robot_rows)?;
     let mut summaries = Vec::new();
+    let all = rows::read_all::<RobotRow>(&csv, seeds)?;
     for p in &points {
-        summaries.push(summarise(&csv, p, seeds)?);
+        summaries.push(summarise(rows::of(&all, &p.config), p)?);
     }
     type Pick = fn(&SweepSummary) -> &Estimate;
     let parts: [(&str, Pick); 5] = [
@@ -133,9 +133,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<SweepSummary
         figures += 2;
     }
     let json = out.join("thesis-5.1-sweeps-summary.json");
-    let body = serde_json::to_string_pretty(&summaries)?;
-    std::fs::write(&json, body + "\n")
-        .with_context(|| format!("{}: cannot write", json.display()))?;
+    crate::experiments::write_json(&json, &summaries)?;
     for s in &summaries {
         crate::say(&format!(
             "{:<34} {:>2}/{} succeed  time {:5.2} s = moving {:.2} + turning {:.2} + waiting {:.2} + exploring {:.2}  distance {:.2} m  final {:.3} m  cliques {:.1}\n",

@@ -133,8 +133,7 @@ pub(crate) struct PointSummary {
     pub(crate) angle_spread: Estimate,
 }
 
-fn summarise(csv: &Path, config: &str, seeds: u64) -> Result<PointSummary> {
-    let rows: Vec<SurroundRow> = rows::read(csv, config, seeds)?;
+fn summarise(rows: &[SurroundRow], config: &str) -> Result<PointSummary> {
     let col = |f: fn(&SurroundRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
     Ok(PointSummary {
         config: config.to_string(),
@@ -160,9 +159,10 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
     run_points(&points, seeds, &csv, |config, s| {
         Ok(vec![run_row(config, s)?])
     })?;
+    let all = rows::read_all::<SurroundRow>(&csv, seeds)?;
     let mut summaries = Vec::new();
     for p in &points {
-        summaries.push(summarise(&csv, &p.config, seeds)?);
+        summaries.push(summarise(rows::of(&all, &p.config), &p.config)?);
     }
     let mut figures = 0;
     type Pick = fn(&PointSummary) -> &Estimate;
@@ -219,9 +219,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
         figures += 2;
     }
     let json = out.join("thesis-5.2-summary.json");
-    let body = serde_json::to_string_pretty(&summaries)?;
-    std::fs::write(&json, body + "\n")
-        .with_context(|| format!("{}: cannot write", json.display()))?;
+    crate::experiments::write_json(&json, &summaries)?;
     for s in &summaries {
         crate::say(&format!(
             "{:<44} {:>2}/{} even {:>2}/{} around  time {:6.2} s [{:.2}, {:.2}]  final {:.3} m  sides ±{:.3}\n",

@@ -236,8 +236,9 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
         started.elapsed().as_secs_f64()
     );
     let mut summaries = Vec::new();
+    let by_config = rows::read_all::<ShuttleRow>(&csv, reps)?;
     for c in &all {
-        let rs: Vec<ShuttleRow> = rows::read(&csv, &c.config, reps)?;
+        let rs = rows::of(&by_config, &c.config);
         let col = |f: fn(&ShuttleRow) -> f64| -> Vec<f64> { rs.iter().map(f).collect() };
         let robot_runs: u32 = rs.iter().map(|r| r.robots).sum();
         summaries.push(CellSummary {
@@ -336,8 +337,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
     let p = out.join("thesis-5.3-tables.md");
     std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;
     let json = out.join("thesis-5.3-summary.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&shuttle.cells)? + "\n")
-        .with_context(|| format!("{}: cannot write", json.display()))?;
+    crate::experiments::write_json(&json, &shuttle.cells)?;
     // Traces: 2 robots × 2 trips, clean and noisy.
     for (mode, file, text) in MODES {
         for (tag, variance) in [

@@ -128,8 +128,10 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     let ch3: serde_json::Value = serde_json::from_slice(&read(a.join("chapter3-summary.json")))
         .unwrap_or_else(|e| panic!("{e}"));
     let ones = |k: usize| ch3["patterns"][k]["ones"].as_f64().unwrap_or(f64::NAN);
-    // 4 × 4 boxes of 50 × 50 cells: exactly half set; 5 m stripes across a 50 m square: half
-    // within the cut-off corners' share.
+    // 4 × 4 boxes of 50 × 50 cells: exactly half set. 5 m stripes at 45° across a 50 m
+    // square: whole stripe pairs are half set; what is left over lies in the two corners
+    // beyond the last whole pair, each within a triangle of area w² = 25 m², so the share is
+    // 0.5 within 2 · 25 / 2500 = 0.02.
     assert_eq!(ones(0), 0.5, "{ch3}");
     assert!((ones(1) - 0.5).abs() < 0.02, "{ch3}");
     // The grown patterns: u spread far beyond the 1 % start (0.377), both bits present.

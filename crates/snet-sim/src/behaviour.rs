@@ -72,6 +72,17 @@ pub struct Decision {
     pub done: bool,
 }
 
+impl Decision {
+    /// Stop moving and turning ([`halt`]); `done`: the task is over.
+    #[must_use]
+    pub fn stop(done: bool) -> Self {
+        Self {
+            primitives: halt(),
+            done,
+        }
+    }
+}
+
 /// Measurements a behaviour takes on demand, from the robot's *true* pose (the observation
 /// holds only the pose estimate).
 pub trait Senses {
@@ -215,10 +226,7 @@ impl Behaviour for OnboardGradient {
     fn decide(&mut self, obs: &Observation, _senses: &mut dyn Senses) -> Decision {
         let mean = obs.onboard.iter().sum::<f64>() / 4.0;
         if mean >= self.stop_temperature {
-            return Decision {
-                primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-                done: true,
-            };
+            return Decision::stop(true);
         }
         let g: Vector =
             crate::sensors::onboard_gradient(obs.onboard, obs.heading_unit, obs.sensor_offset);
@@ -241,10 +249,7 @@ pub struct ToHome {
 impl Behaviour for ToHome {
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         let Some(home) = obs.home else {
-            return Decision {
-                primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-                done: false,
-            };
+            return Decision::stop(false);
         };
         let mut towards = OnboardGradient {
             stop_temperature: self.stop_level,
@@ -272,10 +277,7 @@ impl Behaviour for GoTo {
     fn decide(&mut self, obs: &Observation, _senses: &mut dyn Senses) -> Decision {
         let d = self.target - obs.position;
         if d.norm() <= self.tolerance {
-            return Decision {
-                primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-                done: true,
-            };
+            return Decision::stop(true);
         }
         Decision {
             primitives: steer(obs.heading_unit, d),

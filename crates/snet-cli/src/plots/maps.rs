@@ -217,7 +217,9 @@ mod tests {
         for s in &segs {
             for q in s {
                 let r = (q[0] - c[0]).hypot(q[1] - c[1]);
-                assert!((r - 2.5).abs() < 0.01 * h.max(1.0), "{q:?} at {r}");
+                // Linear interpolation of r along a cell edge errs by at most h²/(8r)
+                // (|r''| ≤ 1/r) = 5e-4 m here; 1 cm is that with a 20× margin.
+                assert!((r - 2.5).abs() < 0.01, "{q:?} at {r}");
             }
         }
         assert!(contour(n, n, [0.0, 0.0], h, &values, 100.0).is_empty());

@@ -90,10 +90,7 @@ impl Behaviour for BackAndForthOnboard {
 
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         if self.done {
-            return decision(
-                Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-                true,
-            );
+            return Decision::stop(true);
         }
         let predicted = senses
             .crew()
@@ -144,19 +141,13 @@ impl Behaviour for BackAndForthOnboard {
             Leg::Back => {}
         }
         let Some(home) = obs.home else {
-            return decision(
-                Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-                false,
-            );
+            return Decision::stop(false);
         };
         if home.iter().sum::<f64>() / 4.0 >= self.home_level {
             self.trips += 1;
             if self.trips >= self.trips_wanted {
                 self.done = true;
-                return decision(
-                    Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-                    true,
-                );
+                return Decision::stop(true);
             }
             self.leg = Leg::Out { peaked: false };
             let g = onboard_gradient(obs.onboard, obs.heading_unit, obs.sensor_offset);

@@ -13,12 +13,11 @@
 //! teammate of smaller ID the robot slows down (stops) until the prediction clears.
 
 use super::{TRIPS, Watch};
-use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses, steer};
+use crate::behaviour::{Behaviour, Decision, Observation, Senses, steer};
 use crate::link::Poll;
 use crate::metrics::Outcome;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use crate::snet_hop::{Goal, SNetHop};
-use crate::world::Primitive;
 use snet_core::ids::RobotId;
 use snet_core::math::{Point, Vector};
 
@@ -161,13 +160,6 @@ impl BackAndForthSNet {
     }
 }
 
-fn halt(done: bool) -> Decision {
-    Decision {
-        primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-        done,
-    }
-}
-
 impl Behaviour for BackAndForthSNet {
     fn task(&self) -> String {
         match self.leg {
@@ -215,7 +207,7 @@ impl Behaviour for BackAndForthSNet {
 
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         if self.done {
-            return halt(true);
+            return Decision::stop(true);
         }
         self.home.get_or_insert(obs.position);
         // Departures from Home one `stagger` apart, the front of the queue first (the
@@ -224,7 +216,7 @@ impl Behaviour for BackAndForthSNet {
         let place = self.team.saturating_sub(1 + usize::from(self.me.0)) as f64;
         if self.leg == SNetLeg::Discover && obs.time < place * self.stagger {
             self.progress = obs.time;
-            return halt(false);
+            return Decision::stop(false);
         }
         if obs.time - self.progress > self.lost_after {
             // Lost control: no visit and no return Home for `lost_after` seconds.
@@ -238,7 +230,7 @@ impl Behaviour for BackAndForthSNet {
             self.slow_until = obs.time + SLOW;
         }
         if obs.time < self.slow_until {
-            return halt(false);
+            return Decision::stop(false);
         }
         if self.leg == SNetLeg::Discover {
             let d = self.hop.decide(obs, senses);
@@ -251,7 +243,7 @@ impl Behaviour for BackAndForthSNet {
             self.leg = SNetLeg::Back(0);
         }
         let Some(target) = self.target() else {
-            return halt(false);
+            return Decision::stop(false);
         };
         if (target - obs.position).norm() > WAYPOINT {
             return Decision {
@@ -266,7 +258,7 @@ impl Behaviour for BackAndForthSNet {
                 SNetLeg::Back(0)
             }
             SNetLeg::Back(0) => match self.check_lane(senses) {
-                None => return halt(false),
+                None => return Decision::stop(false),
                 Some(false) => SNetLeg::Back(0),
                 Some(true) => SNetLeg::Back(1),
             },
@@ -276,12 +268,12 @@ impl Behaviour for BackAndForthSNet {
                 self.progress = obs.time;
                 if self.trips >= self.trips_wanted {
                     self.done = true;
-                    return halt(true);
+                    return Decision::stop(true);
                 }
                 SNetLeg::Out
             }
         };
-        halt(false)
+        Decision::stop(false)
     }
 }
 

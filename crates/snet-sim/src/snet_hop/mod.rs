@@ -252,10 +252,7 @@ use crate::behaviour::{Behaviour, Decision, Observation, Primitives};
 use crate::world::{Primitive, TurnDirection};
 
 fn stop(done: bool) -> Decision {
-    Decision {
-        primitives: Primitives::of([Primitive::StopGo, Primitive::StopTurn]),
-        done,
-    }
+    Decision::stop(done)
 }
 
 fn drive() -> Decision {

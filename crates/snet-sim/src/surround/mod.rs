@@ -39,7 +39,7 @@ mod snet;
 pub use onboard::{OnboardPhase, SurroundOnboard, closest_to_others};
 pub use snet::{LocaliseStep, SNetPhase, SurroundSNet};
 
-use crate::behaviour::{Decision, halt};
+use crate::behaviour::Decision;
 use crate::crew::{Beacon, CrewLink};
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use snet_core::ids::RobotId;
@@ -163,10 +163,7 @@ impl Settle {
 }
 
 pub(crate) fn stop(done: bool) -> Decision {
-    Decision {
-        primitives: halt(),
-        done,
-    }
+    Decision::stop(done)
 }
 
 pub(crate) fn perp(v: Vector) -> Vector {
