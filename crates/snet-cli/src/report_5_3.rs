@@ -109,7 +109,7 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
             String::new()
         } else {
             if cn < co {
-                "fewer contacts, but fewer S-Net robots completed their trips: robots that lost control on their first trip, the S-Net gradient walk, among teammates walking to the same source (the walk's radio fixes and explorations take 10–25 s, longer than the 5 s between departures)".to_string()
+                "fewer contacts, but fewer S-Net robots completed their trips: robots that lost control on their first trip, the S-Net gradient walk, among teammates walking to the same source (the walk's radio fixes and explorations take 10–23 s, longer than the 5 s between departures)".to_string()
             } else {
                 "the S-Net robots touched each other as often: their lanes meet at Home and near the source, where the first trip's gradient walks bring them together".to_string()
             }
