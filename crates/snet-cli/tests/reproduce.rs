@@ -1,0 +1,260 @@
+//! `snet reproduce` end to end: the same bytes twice, resuming after an interruption, the
+//! report's verdicts and the chapter-3, §5.1–§5.3 outputs against their closed forms.
+
+mod common;
+
+use common::{output, scratch, snet, succeed};
+use std::path::{Path, PathBuf};
+
+/// The §5.2 rows and summary, the report (8 verdicts without §5.3, the radio section, the
+/// range claim) and the §5.1 sweep rows (each robot's time the sum of its parts) of two
+/// reproduce folders: the same bytes, the expected shapes.
+fn same_outputs(a: &Path, b: &Path) {
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
+    let csv52 = read(a.join("thesis-5.2.csv"));
+    assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
+    assert_eq!(
+        String::from_utf8_lossy(&csv52).lines().count(),
+        1 + 2 * 15 * 2
+    );
+    assert_eq!(
+        read(a.join("thesis-5.2-summary.json")),
+        read(b.join("thesis-5.2-summary.json"))
+    );
+    // The report: every testable claim quoted with a verdict, the same bytes twice.
+    let report = read(a.join("report.md"));
+    assert_eq!(report, read(b.join("report.md")));
+    let report = String::from_utf8_lossy(&report);
+    assert_eq!(report.matches("**Verdict: ").count(), 8, "{report}");
+    assert!(
+        report.contains("## How much of the §5.1 S-Net time is the radio"),
+        "{report}"
+    );
+    // §5.1 sweeps: one row per run, (5 counts + 6 bandwidths + 5 periods) × 2 seeds; each
+    // robot's time is the sum of its parts (within the 4-decimal rounding of the rows).
+    let sweeps = read(a.join("thesis-5.1-sweeps.csv"));
+    assert_eq!(sweeps, read(b.join("thesis-5.1-sweeps.csv")));
+    let sweeps = String::from_utf8_lossy(&sweeps);
+    assert_eq!(sweeps.lines().count(), 1 + 16 * 2, "{sweeps}");
+    let head: Vec<&str> = sweeps
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .collect();
+    let col = |name: &str| {
+        head.iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    for line in sweeps.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        let parts: f64 = [
+            "moving_s",
+            "turning_s",
+            "waiting_s",
+            "exploring_s",
+            "idle_s",
+        ]
+        .iter()
+        .map(|c| v[col(c)])
+        .sum();
+        assert!((parts - v[col("time_s")]).abs() <= 0.011, "{line}");
+    }
+    assert!(
+        report.contains("> range does not affect the results much"),
+        "{report}"
+    );
+}
+
+/// Every part of `snet reproduce` but §5.3 (its own test runs it `--quick`).
+const PARTS: &str = "chapter3,5.1,5.1-sweeps,5.2";
+
+#[test]
+fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
+    let (a, b) = (scratch("a"), scratch("b"));
+    for dir in [&a, &b] {
+        let st = snet()
+            .args(["reproduce", "--seeds", "2", "--only", PARTS, "--out"])
+            .arg(dir)
+            .status()
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(st.success());
+    }
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let csv = read(a.join("thesis-5.1.csv"));
+    let json = read(a.join("thesis-5.1-summary.json"));
+    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
+    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    same_outputs(&a, &b);
+    // Chapter 3: both figures the same bytes twice; the numbers against their closed forms.
+    for fig in [
+        "chapter3-patterns.png",
+        "chapter3-patterns.svg",
+        "chapter3-paths.png",
+        "chapter3-paths.svg",
+        "chapter3-summary.json",
+    ] {
+        assert_eq!(read(a.join(fig)), read(b.join(fig)), "{fig}");
+    }
+    let ch3: serde_json::Value = serde_json::from_slice(&read(a.join("chapter3-summary.json")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let ones = |k: usize| ch3["patterns"][k]["ones"].as_f64().unwrap_or(f64::NAN);
+    // 4 × 4 boxes of 50 × 50 cells: exactly half set. 5 m stripes at 45° across a 50 m
+    // square: whole stripe pairs are half set; what is left over lies in the two corners
+    // beyond the last whole pair, each within a triangle of area w² = 25 m², so the share is
+    // 0.5 within 2 · 25 / 2500 = 0.02.
+    assert_eq!(ones(0), 0.5, "{ch3}");
+    assert!((ones(1) - 0.5).abs() < 0.02, "{ch3}");
+    // The grown patterns: u spread far beyond the 1 % start (0.377), both bits present.
+    for g in 0..2 {
+        let spread = ch3["growth"][g]["u_spread"].as_f64().unwrap_or(0.0);
+        assert!(spread > 10.0 * 0.377, "{ch3}");
+    }
+    for k in [2, 5] {
+        assert!(ones(k) > 0.1 && ones(k) < 0.9, "{ch3}");
+    }
+    // Paths: never shorter than the straight line (both go round something).
+    for p in 0..2 {
+        let (len, straight) = (
+            ch3["paths"][p]["length_m"].as_f64().unwrap_or(0.0),
+            ch3["paths"][p]["straight_m"]
+                .as_f64()
+                .unwrap_or(f64::INFINITY),
+        );
+        assert!(len >= straight, "{ch3}");
+    }
+    for fig in [
+        "thesis-5.2-snet-trace.svg",
+        "thesis-5.2-snet-trace.png",
+        "thesis-5.2-selements.noise_variance-time.svg",
+        "thesis-5.2-selements.noise_variance-time.png",
+    ] {
+        let bytes = read(a.join(fig));
+        assert!(
+            bytes.starts_with(b"\x89PNG") || bytes.starts_with(b"<svg"),
+            "{fig}"
+        );
+        assert_eq!(bytes, read(b.join(fig)), "{fig}");
+    }
+    for fig in [
+        "thesis-5.1-time.svg",
+        "thesis-5.1-time.png",
+        "thesis-5.1-snet-clean-trace.svg",
+        "thesis-5.1-snet-clean-trace.png",
+        "thesis-5.1-onboard-noise10-trace.svg",
+    ] {
+        let bytes = read(a.join(fig));
+        assert!(
+            bytes.starts_with(b"<svg") || bytes.starts_with(b"\x89PNG"),
+            "{fig}"
+        );
+        assert_eq!(bytes, read(b.join(fig)), "{fig} differs between runs");
+    }
+    let snet_trace =
+        String::from_utf8(read(a.join("thesis-5.1-snet-clean-trace.svg"))).unwrap_or_default();
+    assert!(
+        snet_trace.contains("<polyline") && snet_trace.matches("<circle").count() >= 200,
+        "a path and at least the 200 s-elements"
+    );
+    let text = String::from_utf8(csv.clone()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(text.lines().count(), 1 + 4 * 2, "{text}");
+    // Noise-free on-board runs succeed (the §5.1 finding).
+    assert!(
+        text.lines()
+            .filter(|l| l.starts_with("5.1-onboard-clean,"))
+            .all(|l| l.split(',').nth(3) == Some("1"))
+    );
+
+    // Interrupt: keep the header, three runs and half a line; the rerun completes the rest.
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = format!(
+        "{}\n{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[2],
+        lines[3],
+        &lines[4][..10]
+    );
+    std::fs::write(b.join("thesis-5.1.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
+    let out = output(
+        snet()
+            .args(["reproduce", "--seeds", "2", "--only", PARTS, "--out"])
+            .arg(&b),
+    );
+    assert!(out.status.success());
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        log.matches("] 5.1-").count(),
+        5,
+        "only the missing runs ran: {log}"
+    );
+    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
+    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    same_outputs(&a, &b);
+    for fig in [
+        "thesis-5.2-snet-trace.svg",
+        "thesis-5.2-snet-trace.png",
+        "thesis-5.2-selements.noise_variance-time.svg",
+        "thesis-5.2-selements.noise_variance-time.png",
+    ] {
+        let bytes = read(a.join(fig));
+        assert!(
+            bytes.starts_with(b"\x89PNG") || bytes.starts_with(b"<svg"),
+            "{fig}"
+        );
+        assert_eq!(bytes, read(b.join(fig)), "{fig}");
+    }
+}
+
+/// `snet reproduce --quick --only 5.3`: the §5.3 rows, the four tables, the traces and the
+/// cost curves, the same bytes twice; a run cut short is completed, not repeated; an unknown
+/// part is a usage error.
+#[test]
+fn reproduce_5_3_quick_is_byte_identical_and_resumes() {
+    let (a, b) = (scratch("53a"), scratch("53b"));
+    for dir in [&a, &b] {
+        succeed(
+            snet()
+                .args(["reproduce", "--quick", "--only", "5.3", "--out"])
+                .arg(dir),
+        );
+    }
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    for f in [
+        "thesis-5.3.csv",
+        "thesis-5.3-summary.json",
+        "thesis-5.3-tables.md",
+        "thesis-5.3-time-snet.csv",
+        "thesis-5.3-distance-onboard.csv",
+        "thesis-5.3-snet-trace.png",
+        "thesis-5.3-onboard-noise-trace.svg",
+        "thesis-5.3-cost-linear.png",
+        "report.md",
+    ] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
+    }
+    // 2 modes × robots {1, 3} × trips {1, 3} × 3 seeds.
+    let text = String::from_utf8_lossy(&read(a.join("thesis-5.3.csv"))).to_string();
+    assert_eq!(text.lines().count(), 1 + 2 * 2 * 2 * 3, "{text}");
+    let tables = String::from_utf8_lossy(&read(a.join("thesis-5.3-tables.md"))).to_string();
+    assert_eq!(tables.matches("### ").count(), 4, "{tables}");
+    let report = String::from_utf8_lossy(&read(a.join("report.md"))).to_string();
+    assert_eq!(report.matches("**Verdict: ").count(), 4, "{report}");
+    // Cut the last row in half: only that run is done again, the bytes come back.
+    let cut = &text[..text.len() - 10];
+    std::fs::write(b.join("thesis-5.3.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
+    succeed(
+        snet()
+            .args(["reproduce", "--quick", "--only", "5.3", "--out"])
+            .arg(&b),
+    );
+    assert_eq!(text.as_bytes(), read(b.join("thesis-5.3.csv")).as_slice());
+    let out = output(snet().args(["reproduce", "--only", "5.4", "--out"]).arg(&b));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--only: unknown part \"5.4\""));
+}
