@@ -14,6 +14,7 @@
 //! | [`protocol`] | §2.2 | the message layout and its byte codec with a CRC-8 parity trailer |
 //! | [`stats`] | §5.1 | mean, sample variance and Student-t confidence intervals |
 //! | [`cost`] | §5.3 | the system cost model `C = N_r·C_r + N_s·C_s + a_t·tᵏ + a_d·dᵏ` |
+//! | [`levels`] | §3.3, figs 3.10–3.12 | contours of a sampled field by marching squares, the colour ramp of scalar layers |
 //! | [`flood`] | §5.3 | Home (the coldest s-clique's origin) and the hottest s-element by flooding extremes |
 //!
 //! Points are [`math::Point`] (`nalgebra::Point2<f64>`) in metres; every function says in which
@@ -46,6 +47,7 @@ pub mod flood;
 pub mod frames;
 pub mod gradient;
 pub mod ids;
+pub mod levels;
 pub mod math;
 pub mod protocol;
 pub mod rd;

@@ -252,6 +252,12 @@ impl CrewNet {
         self.radio.totals()
     }
 
+    /// The last period's receptions on this channel ([`Radio::air`]).
+    #[must_use]
+    pub fn air(&self) -> &[[Point; 2]] {
+        self.radio.air()
+    }
+
     /// One period with the robots at `robots` (true positions, robot order).
     pub fn run_period(&mut self, robots: &[Point]) {
         for (slot, p) in self.agents.iter_mut().zip(robots) {

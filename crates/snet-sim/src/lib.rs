@@ -24,6 +24,7 @@
 //! - [`terrain`]: obstacles and speed regions as a speed map, line of sight, the grid
 //!   fast-marching reference path; [`eikonal_net`]: the distributed Eikonal over the radio.
 //! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
+//! - [`digest`]: the golden trajectory digest the native and the browser runs share.
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -94,6 +95,7 @@
 pub mod assembly;
 pub mod behaviour;
 pub mod crew;
+pub mod digest;
 pub mod eikonal_net;
 pub mod events;
 pub mod home_net;

@@ -102,6 +102,31 @@ pub struct RadioSnap {
     pub eikonal: RadioCounters,
 }
 
+/// Which radio channel a message in flight is on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Channel {
+    /// In-loop s-clique formation.
+    #[default]
+    Formation,
+    /// Robot ↔ s-element service.
+    Service,
+    /// Robot ↔ robot.
+    Crew,
+    /// The distributed Eikonal.
+    Eikonal,
+}
+
+/// A message received in the last radio period: from the sender's to the receiver's position.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MessageSnap {
+    /// Its channel.
+    pub channel: Channel,
+    /// Sender position, m.
+    pub from: [f64; 2],
+    /// Receiver position, m.
+    pub to: [f64; 2],
+}
+
 /// One step of a run as plain data.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Snapshot {
@@ -123,6 +148,9 @@ pub struct Snapshot {
     pub sources: Vec<SourceSnap>,
     /// Radio counters.
     pub radio: RadioSnap,
+    /// Messages received in each channel's last radio period (at most
+    /// [`crate::radio::AIR_LIMIT`] a channel).
+    pub messages: Vec<MessageSnap>,
 }
 
 fn pose_of(p: &crate::world::Place) -> PoseSnap {
@@ -218,6 +246,26 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
             .map(|e| e.radio().totals())
             .unwrap_or_default(),
     };
+    let mut messages = Vec::new();
+    let mut air = |channel: Channel, pairs: &[[snet_core::math::Point; 2]]| {
+        messages.extend(pairs.iter().map(|[a, b]| MessageSnap {
+            channel,
+            from: [a.x, a.y],
+            to: [b.x, b.y],
+        }));
+    };
+    if let Some(f) = sim.snet.formation() {
+        air(Channel::Formation, f.radio().air());
+    }
+    if let Some(n) = sim.snet.service() {
+        air(Channel::Service, n.air());
+    }
+    if let Some(n) = sim.crew.as_ref() {
+        air(Channel::Crew, n.air());
+    }
+    if let Some(e) = sim.snet.eikonal() {
+        air(Channel::Eikonal, e.radio().air());
+    }
     Snapshot {
         time: sim.time(),
         step: sim.step,
@@ -243,5 +291,6 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
             })
             .collect(),
         radio,
+        messages,
     }
 }

@@ -150,6 +150,12 @@ impl ServiceNet {
         self.radio.totals()
     }
 
+    /// The last period's receptions on this channel ([`Radio::air`]).
+    #[must_use]
+    pub fn air(&self) -> &[[Point; 2]] {
+        self.radio.air()
+    }
+
     /// One period with the robots at `robots` (true positions, robot order): services and
     /// links hand over their messages, the radio delivers them, robots measure ranges.
     pub fn run_period(&mut self, robots: &[Point]) {

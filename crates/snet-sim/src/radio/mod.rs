@@ -108,7 +108,13 @@ pub struct Radio {
     energy_per_bit: f64,
     /// The purpose of the per-sender loss and bit-error streams (one per channel).
     purpose: Purpose,
+    /// Sender and receiver positions of the last period's receptions (at most [`AIR_LIMIT`]).
+    air: Vec<[Point; 2]>,
 }
+
+/// The most receptions of one period [`Radio::air`] keeps (a viewer draws them; a formation
+/// period at 100 000 s-elements has far more).
+pub const AIR_LIMIT: usize = 4096;
 
 /// One agent's side of the radio.
 #[derive(Default)]
@@ -136,6 +142,7 @@ impl Radio {
             pending: Vec::new(),
             energy_per_bit: ENERGY_PER_BIT,
             purpose: Purpose::Radio,
+            air: Vec::new(),
         }
     }
 
@@ -152,6 +159,13 @@ impl Radio {
     pub fn with_energy_per_bit(mut self, joules: f64) -> Self {
         self.energy_per_bit = joules;
         self
+    }
+
+    /// Sender and receiver positions (world frame) of the last period's receptions, the first
+    /// [`AIR_LIMIT`] of them; empty after a period in which nothing was received.
+    #[must_use]
+    pub fn air(&self) -> &[[Point; 2]] {
+        &self.air
     }
 
     /// Counters of one agent.
@@ -213,6 +227,7 @@ impl Radio {
         positions: &[(AgentId, Point)],
         outbox: Vec<Message>,
     ) -> Vec<Reception> {
+        self.air.clear();
         if outbox.is_empty() && self.is_idle() {
             return Vec::new();
         }
@@ -256,6 +271,7 @@ impl Radio {
         positions: &[(AgentId, Point)],
         outbox: Vec<(usize, Message)>,
     ) -> Vec<Reception> {
+        self.air.clear();
         if outbox.is_empty() && self.is_idle() {
             return Vec::new();
         }
@@ -401,6 +417,11 @@ impl Radio {
             }
         }
         self.pending = still;
+        self.air.extend(
+            out.iter()
+                .take(AIR_LIMIT)
+                .map(|r| [positions[r.from_index].1, positions[r.to_index].1]),
+        );
         out
     }
 }
