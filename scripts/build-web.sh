@@ -19,11 +19,11 @@ if [ "$have" != "$want" ]; then
   echo "build-web: installing wasm-bindgen-cli $want (found: ${have:-none})"
   cargo install wasm-bindgen-cli --version "$want"
 fi
-cargo build --release --target wasm32-unknown-unknown -p snet-viewer --lib
+cargo build --profile web --target wasm32-unknown-unknown -p snet-viewer --lib
 rm -rf "$out"
 mkdir -p "$out/pkg"
 wasm-bindgen --target web --no-typescript --out-dir "$out/pkg" \
-  target/wasm32-unknown-unknown/release/snet_viewer.wasm
+  target/wasm32-unknown-unknown/web/snet_viewer.wasm
 cp crates/snet-viewer/web/index.html "$out/"
 wasm=$(stat -c %s "$out/pkg/snet_viewer_bg.wasm")
 js=$(stat -c %s "$out/pkg/snet_viewer.js")

@@ -313,10 +313,12 @@ fn library_code_under(dir: &str) -> Vec<(PathBuf, String)> {
 }
 
 #[test]
-fn no_snet_sim_file_passes_600_lines() {
+fn no_source_file_passes_600_lines() {
     let mut files = Vec::new();
-    walk(&root().join("crates/snet-sim"), &[".rs"], &mut files);
-    assert!(files.len() > 20, "{}", files.len());
+    for dir in ["crates", "benches", "tests"] {
+        walk(&root().join(dir), &[".rs"], &mut files);
+    }
+    assert!(files.len() > 100, "{}", files.len());
     let long: Vec<String> = files
         .iter()
         .filter_map(|p| {
@@ -365,6 +367,69 @@ fn rapier_is_used_only_in_the_world_module() {
             "{manifest}/Cargo.toml depends on rapier or parry"
         );
     }
+}
+
+/// The viewer draws snapshots: of snet-sim it names only the snapshot, scenario and digest
+/// modules, and `sim` (the `Simulation` it steps) in `player.rs` alone.
+#[test]
+fn the_viewer_reads_only_snapshots() {
+    let src = root().join("crates/snet-viewer/src");
+    let mut files = Vec::new();
+    walk(&src, &[".rs"], &mut files);
+    assert!(files.len() > 10, "{}", files.len());
+    let mut bad = Vec::new();
+    let mut uses = 0;
+    for p in &files {
+        let player = p.ends_with("player.rs");
+        for (k, line) in read(p).lines().enumerate() {
+            if line.trim_start().starts_with("//") {
+                continue;
+            }
+            for (at, _) in line.match_indices("snet_sim::") {
+                uses += 1;
+                let module: String = line[at + "snet_sim::".len()..]
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                let ok = matches!(module.as_str(), "snapshot" | "scenario" | "digest")
+                    || (module == "sim" && player);
+                if !ok {
+                    bad.push(format!("{}:{}: snet_sim::{module}", p.display(), k + 1));
+                }
+            }
+        }
+    }
+    assert!(uses >= 5, "found only {uses} uses of snet_sim");
+    assert!(bad.is_empty(), "the viewer reads snapshots only: {bad:#?}");
+}
+
+/// Browser and window glue lives in one module: `platform.rs` (and `lib.rs`, gating modules).
+#[test]
+fn viewer_platform_code_is_in_platform_rs() {
+    let src = root().join("crates/snet-viewer/src");
+    let mut files = Vec::new();
+    walk(&src, &[".rs"], &mut files);
+    let mut seen = 0;
+    let mut bad = Vec::new();
+    for p in &files {
+        let allowed = p.ends_with("platform.rs") || p.ends_with("src/lib.rs");
+        for (k, line) in read(p).lines().enumerate() {
+            if ["target_arch = \"wasm32\"", "wasm_bindgen", "web_sys"]
+                .iter()
+                .any(|w| line.contains(w))
+            {
+                seen += 1;
+                if !allowed {
+                    bad.push(format!("{}:{}", p.display(), k + 1));
+                }
+            }
+        }
+    }
+    assert!(seen >= 3, "found the platform words only {seen} times");
+    assert!(
+        bad.is_empty(),
+        "platform code outside platform.rs: {bad:#?}"
+    );
 }
 
 /// snet-sim takes a parsed scenario and returns data: it opens no file and prints nothing.

@@ -5,4 +5,5 @@ pub mod fmm;
 pub mod rd;
 pub mod timing;
 pub mod trilat;
+pub mod viewer;
 pub mod world;

@@ -1,8 +1,8 @@
 //! Prints snet's kernels in the peer format `name size median_seconds` (stdout) with derived
 //! rates and accuracies as `#` comments (stderr), to compare with `shared/peers/run_all.sh`
 //! output via `compare.py`. Single-threaded. Run: `cargo run --release -p snet-benches --bin peers
-//! [trilat] [multilat] [fmm] [fmm-accuracy] [rd] [world] [snapshot]` (no argument: all
-//! sections but the large ones).
+//! [trilat] [multilat] [fmm] [fmm-accuracy] [rd] [world] [snapshot] [viewer]` (no argument:
+//! all sections but the large ones and `viewer`, which needs a wgpu adapter).
 
 use nalgebra::Point2;
 use rand::SeedableRng;
@@ -333,7 +333,7 @@ fn main() -> ExitCode {
         (args.is_empty()
             && !matches!(
                 s,
-                "world-robots" | "formation" | "formation-large" | "world-large"
+                "world-robots" | "formation" | "formation-large" | "world-large" | "viewer"
             ))
             || args.iter().any(|a| a == s)
     };
@@ -350,6 +350,9 @@ fn main() -> ExitCode {
         ("formation-large", formation_large),
         ("world-large", world_large),
         ("snapshot", snapshot),
+        ("viewer", || {
+            snet_benches::viewer::frame(100_000, 1_000, [1280, 800])
+        }),
     ] {
         if want(name) && result.is_ok() {
             result = f();

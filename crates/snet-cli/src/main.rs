@@ -18,6 +18,11 @@
 //! - `snet behaviours`: every robot behaviour of this build with its summary, requirements
 //!   and parameters (unit, default, valid range), read from the behaviour registry.
 //!
+//! - `snet render <scenario.toml> --out DIR [--every N] [--size WxH] [--layer L]`: the run
+//!   drawn offscreen by the viewer's renderer, on the software adapter where there is no GPU
+//!   ([`view`]): `DIR/frame-NNNNN.png` and `DIR/run.gif`.
+//! - `snet view [scenario.toml]`: starts the desktop viewer (`snet-viewer`).
+//!
 //! - `snet validate FILE…`: every problem of every scenario file.
 //! - `snet schema`: the JSON Schema of the scenario format.
 //!
@@ -36,6 +41,7 @@ mod rows;
 mod thesis_5_1_sweeps;
 mod thesis_5_2;
 mod thesis_5_3;
+mod view;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
@@ -103,6 +109,50 @@ enum Command {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Draw a run offscreen (no window, no GPU needed): numbered PNG frames and an animated
+    /// GIF in --out.
+    Render {
+        /// The scenario (TOML, schema version 1).
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "snet-render")]
+        out: PathBuf,
+        /// Steps between frames.
+        #[arg(long, default_value_t = 10)]
+        every: usize,
+        /// Seed (default: the scenario's seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Frame size in px, WIDTHxHEIGHT.
+        #[arg(long, default_value = "800x600")]
+        size: String,
+        /// S-element layer: clique, reading, pattern or arrival.
+        #[arg(long, default_value = "clique")]
+        layer: String,
+        /// At most this many frames.
+        #[arg(long, default_value_t = 10_000)]
+        max_frames: usize,
+        /// PNG frames only, no run.gif.
+        #[arg(long)]
+        no_gif: bool,
+        /// Draw the messages of each radio period.
+        #[arg(long)]
+        messages: bool,
+    },
+    /// Watch a scenario live in the desktop viewer (`snet-viewer`, built beside `snet`).
+    View {
+        /// The scenario; without it the viewer opens with its scenario menu.
+        scenario: Option<PathBuf>,
+        /// Seed (default: the scenario's seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// S-element layer: clique, reading, pattern or arrival.
+        #[arg(long)]
+        layer: Option<String>,
+        /// Start paused.
+        #[arg(long)]
+        paused: bool,
     },
     /// Print the JSON Schema of the scenario format (for TOML editors: taplo, Even Better TOML).
     Schema,
@@ -206,6 +256,45 @@ fn main() -> ExitCode {
             only,
             out,
         } => experiments::reproduce(seeds, quick, &only, &out),
+        Command::Render {
+            scenario,
+            out,
+            every,
+            seed,
+            size,
+            layer,
+            max_frames,
+            no_gif,
+            messages,
+        } => view::render(&view::RenderArgs {
+            scenario,
+            out,
+            every,
+            seed,
+            size,
+            layer,
+            max_frames,
+            gif: !no_gif,
+            messages,
+        }),
+        Command::View {
+            scenario,
+            seed,
+            layer,
+            paused,
+        } => {
+            let mut rest = Vec::new();
+            if let Some(s) = seed {
+                rest.extend(["--seed".to_string(), s.to_string()]);
+            }
+            if let Some(l) = layer {
+                rest.extend(["--layer".to_string(), l]);
+            }
+            if paused {
+                rest.push("--paused".into());
+            }
+            view::view(scenario.as_deref(), &rest)
+        }
         Command::Behaviours => say(&snet_sim::registry::Registry::builtin().help_markdown()),
         Command::Validate { files } => validate(&files),
         Command::Schema => serde_json::to_string_pretty(&snet_sim::scenario::json_schema())

@@ -437,7 +437,15 @@ impl Simulation {
     /// This step as plain data ([`crate::snapshot`]).
     #[must_use]
     pub fn snapshot(&self) -> crate::snapshot::Snapshot {
-        crate::snapshot::take(self)
+        crate::snapshot::take(self, true)
+    }
+
+    /// The parts of [`Simulation::snapshot`] that change every step: time, robots, radio
+    /// counters and messages; `selements` and `cliques` empty. Costs O(robots + messages),
+    /// not O(s-elements): what a viewer takes between the frames it draws.
+    #[must_use]
+    pub fn snapshot_moving(&self) -> crate::snapshot::Snapshot {
+        crate::snapshot::take(self, false)
     }
 }
 

@@ -4,6 +4,7 @@
 //! viewer read only this.
 
 use crate::radio::RadioCounters;
+use snet_core::ids::SElementId;
 
 /// A pose: position (m) and heading (rad).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -161,8 +162,90 @@ fn pose_of(p: &crate::world::Place) -> PoseSnap {
     }
 }
 
-/// The snapshot of `sim` now.
-pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
+/// The values of a sorted map read in key order: `seek(id)` is the value at `id`, for ids
+/// asked in increasing order (one pass over the map for all the s-elements, not a lookup each).
+struct Cursor<I: Iterator> {
+    items: std::iter::Peekable<I>,
+}
+
+impl<'a, V: Copy + 'a, I: Iterator<Item = (&'a SElementId, &'a V)>> Cursor<I> {
+    fn new(items: I) -> Self {
+        Self {
+            items: items.peekable(),
+        }
+    }
+
+    fn seek(&mut self, id: SElementId) -> Option<V> {
+        while self.items.next_if(|(k, _)| **k < id).is_some() {}
+        self.items.next_if(|(k, _)| **k == id).map(|(_, v)| *v)
+    }
+}
+
+/// The s-elements and s-clique origins of an assembled S-Net (`arrival`: the finite arrival
+/// times, any order). Linear in the s-elements and the clique memberships: the maps are walked
+/// in key order together, and membership is an array indexed by rank (by id where the ids are
+/// `0..n`, as a generated layout's are), so a viewer can take one every frame at 10⁵ s-elements.
+fn selements_of(
+    view: &crate::assembly::SNetView,
+    mut arrival: Vec<(SElementId, f64)>,
+) -> (Vec<SElementSnap>, Vec<CliqueSnap>) {
+    let ids: Vec<SElementId> = view.positions.keys().copied().collect();
+    let dense = ids.last().is_none_or(|l| l.0 as usize + 1 == ids.len());
+    let rank = |id: SElementId| {
+        if dense {
+            Some(id.0 as usize).filter(|&i| i < ids.len())
+        } else {
+            ids.binary_search(&id).ok()
+        }
+    };
+    let points: Vec<_> = view.positions.values().copied().collect();
+    // The first clique (in the set's order) an s-element belongs to; u32::MAX: none.
+    let mut clique_of = vec![u32::MAX; ids.len()];
+    let mut origin = vec![false; ids.len()];
+    let mut cliques = Vec::with_capacity(view.cliques.cliques().len());
+    for c in view.cliques.cliques() {
+        for m in &c.members {
+            if let Some(slot) = rank(*m).map(|i| &mut clique_of[i])
+                && *slot == u32::MAX
+            {
+                *slot = c.origin.0;
+            }
+        }
+        if let Some(i) = rank(c.origin) {
+            origin[i] = true;
+            cliques.push(CliqueSnap {
+                origin: c.origin.0,
+                position: [points[i].x, points[i].y],
+                range: view.range,
+                members: c.members.len(),
+            });
+        }
+    }
+    if !arrival.is_sorted_by_key(|(id, _)| *id) {
+        arrival.sort_by_key(|(id, _)| *id);
+    }
+    let mut readings = Cursor::new(view.readings.iter());
+    let mut bits = Cursor::new(view.stripes.iter().flat_map(|st| st.bits.iter()));
+    let mut times = Cursor::new(arrival.iter().map(|(id, t)| (id, t)));
+    let selements = ids
+        .iter()
+        .zip(&points)
+        .enumerate()
+        .map(|(i, (id, p))| SElementSnap {
+            id: id.0,
+            position: [p.x, p.y],
+            reading: readings.seek(*id),
+            pattern: bits.seek(*id),
+            arrival: times.seek(*id),
+            clique: Some(clique_of[i]).filter(|&c| c != u32::MAX),
+            origin: origin[i],
+        })
+        .collect();
+    (selements, cliques)
+}
+
+/// The snapshot of `sim` now; without the s-elements and s-cliques unless `selements`.
+pub(crate) fn take(sim: &crate::sim::Simulation, with_selements: bool) -> Snapshot {
     let robots = sim
         .robots
         .iter()
@@ -181,44 +264,16 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
         .collect();
     let mut selements = Vec::new();
     let mut cliques = Vec::new();
-    if let Some(view) = sim.snet.view() {
-        let mut clique_of = std::collections::BTreeMap::new();
-        for c in view.cliques.cliques() {
-            for m in &c.members {
-                clique_of.entry(*m).or_insert(c.origin.0);
-            }
-            if let Some(p) = view.positions.get(&c.origin) {
-                cliques.push(CliqueSnap {
-                    origin: c.origin.0,
-                    position: [p.x, p.y],
-                    range: view.range,
-                    members: c.members.len(),
-                });
-            }
-        }
-        let origins: std::collections::BTreeSet<u32> = cliques.iter().map(|c| c.origin).collect();
-        let arrival: std::collections::BTreeMap<_, _> = sim
+    let view = sim.snet.view().filter(|_| with_selements);
+    let formation = sim.snet.formation().filter(|_| with_selements);
+    if let Some(view) = view {
+        let arrival: Vec<(SElementId, f64)> = sim
             .snet
             .eikonal()
             .map(|e| e.values().filter(|(_, t)| t.is_finite()).collect())
             .unwrap_or_default();
-        selements = view
-            .positions
-            .iter()
-            .map(|(id, p)| SElementSnap {
-                id: id.0,
-                position: [p.x, p.y],
-                reading: view.readings.get(id).copied(),
-                pattern: view
-                    .stripes
-                    .as_ref()
-                    .and_then(|st| st.bits.get(id).copied()),
-                arrival: arrival.get(id).copied(),
-                clique: clique_of.get(id).copied(),
-                origin: origins.contains(&id.0),
-            })
-            .collect();
-    } else if let Some(f) = sim.snet.formation() {
+        (selements, cliques) = selements_of(view, arrival);
+    } else if let Some(f) = formation {
         selements = f
             .programs()
             .iter()
@@ -292,5 +347,81 @@ pub(crate) fn take(sim: &crate::sim::Simulation) -> Snapshot {
             .collect(),
         radio,
         messages,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{RobotSpec, Scenario, SelementSpec, SourceSpec};
+    use std::collections::{BTreeMap, BTreeSet};
+
+    /// The s-elements by lookups in the view's maps, one at a time (what `take` did before).
+    fn by_lookups(
+        view: &crate::assembly::SNetView,
+        arrival: &BTreeMap<SElementId, f64>,
+    ) -> Vec<SElementSnap> {
+        let mut clique_of = BTreeMap::new();
+        let mut origins = BTreeSet::new();
+        for c in view.cliques.cliques() {
+            for m in &c.members {
+                clique_of.entry(*m).or_insert(c.origin.0);
+            }
+            if view.positions.contains_key(&c.origin) {
+                origins.insert(c.origin.0);
+            }
+        }
+        view.positions
+            .iter()
+            .map(|(id, p)| SElementSnap {
+                id: id.0,
+                position: [p.x, p.y],
+                reading: view.readings.get(id).copied(),
+                pattern: view.stripes.as_ref().and_then(|s| s.bits.get(id).copied()),
+                arrival: arrival.get(id).copied(),
+                clique: clique_of.get(id).copied(),
+                origin: origins.contains(&id.0),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn one_pass_snapshot_equals_lookups_dense_and_sparse_ids() {
+        let mut s = Scenario::new("snapshot", [0.0, 0.0], [14.0, 14.0], 10.0);
+        s.seed = 3;
+        s.sources.push(SourceSpec::new([7.0, 7.0], 100.0));
+        s.selements = Some(SelementSpec::random(500, 1.0));
+        s.radio.range = 1.0;
+        s.robots.push(RobotSpec::new([1.0, 1.0], "to-source-snet"));
+        let sim = crate::sim::Simulation::new(&s).unwrap();
+        let view = sim.snet.view().unwrap();
+        assert!(view.cliques.cliques().len() > 20);
+        // Arrival times for every third s-element, given out of order.
+        let arrival: BTreeMap<SElementId, f64> = view
+            .positions
+            .keys()
+            .filter(|id| id.0 % 3 == 0)
+            .map(|id| (*id, f64::from(id.0) * 0.5))
+            .collect();
+        let shuffled: Vec<_> = arrival.iter().rev().map(|(k, v)| (*k, *v)).collect();
+        let (fast, cliques) = selements_of(view, shuffled);
+        assert_eq!(fast, by_lookups(view, &arrival));
+        assert_eq!(cliques.len(), fast.iter().filter(|e| e.origin).count());
+        assert!(fast.iter().all(|e| e.clique.is_some() || !e.origin));
+        // Ids not 0..n: every fifth s-element gone, and one far id.
+        let mut sparse = crate::assembly::SNetView {
+            cliques: view.cliques.clone(),
+            positions: view.positions.clone(),
+            readings: view.readings.clone(),
+            range: view.range,
+            ranges: view.ranges.clone(),
+            stripes: None,
+        };
+        sparse.positions.retain(|id, _| id.0 % 5 != 0);
+        sparse
+            .positions
+            .insert(SElementId(1_000_000), snet_core::math::Point::new(1.0, 2.0));
+        let (fast, _) = selements_of(&sparse, arrival.iter().map(|(k, v)| (*k, *v)).collect());
+        assert_eq!(fast, by_lookups(&sparse, &arrival));
     }
 }

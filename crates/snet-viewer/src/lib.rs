@@ -10,6 +10,7 @@
 //! | [`trails`] | robots' fading trails |
 //! | [`player`] | a running simulation for a viewer: steps by simulated time, trails, recent messages, errors |
 //! | [`offscreen`] | drawing into a texture and reading it back (native), PNG frames and GIF movies |
+//! | [`movie`] | a run drawn offscreen frame by frame (`snet render`) |
 //! | [`scenarios`] | the shipped scenario files, compiled in (the web viewer's menu) |
 //! | `app` | the interactive viewer (egui through eframe), feature `app` |
 //! | `platform` | the native window and the browser canvas: the only platform-specific code |
@@ -25,6 +26,8 @@ pub mod scenarios;
 pub mod scene;
 pub mod trails;
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod movie;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
 

@@ -137,8 +137,20 @@ impl Offscreen {
 
     /// Draws `scene` seen by `camera` and returns the pixels.
     pub fn render(&mut self, scene: &Scene, camera: &Camera) -> Result<RgbaImage, RenderError> {
+        self.upload(scene, camera);
+        self.draw(scene.background)
+    }
+
+    /// The CPU half of a frame: `scene`'s instances and `camera`'s uniform written to the
+    /// GPU buffers (what a window does every frame before drawing).
+    pub fn upload(&mut self, scene: &Scene, camera: &Camera) {
         self.renderer
             .prepare(&self.device, &self.queue, scene, camera, self.size);
+    }
+
+    /// Draws what [`Offscreen::upload`] wrote on `background`, waits for the adapter and
+    /// returns the pixels.
+    pub fn draw(&mut self, background: crate::scene::Rgba) -> Result<RgbaImage, RenderError> {
         let view = self
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
@@ -148,7 +160,7 @@ impl Offscreen {
                 label: Some("snet frame"),
             });
         {
-            let [r, g, b, a] = scene.background.map(|c| f64::from(c) / 255.0);
+            let [r, g, b, a] = background.map(|c| f64::from(c) / 255.0);
             // The clear colour is linear; the background is given in sRGB.
             let lin = |c: f64| {
                 if c <= 0.04045 {

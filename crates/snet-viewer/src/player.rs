@@ -79,19 +79,34 @@ impl Player {
 
     /// One step; a finished run stays where it is.
     pub fn step(&mut self) -> Result<(), PlayError> {
-        if self.sim.over() {
-            return Ok(());
+        self.steps(1).map(|_| ())
+    }
+
+    /// Up to `n` steps (fewer when the run ends); returns the steps taken. Between steps only
+    /// the moving parts are looked at (robots for the trails, messages); the full snapshot,
+    /// O(s-elements), is taken once at the end.
+    pub fn steps(&mut self, n: usize) -> Result<usize, PlayError> {
+        let mut taken = 0;
+        while taken < n && !self.sim.over() {
+            self.step_moving()?;
+            taken += 1;
         }
+        if taken > 0 {
+            self.refresh();
+        }
+        Ok(taken)
+    }
+
+    fn step_moving(&mut self) -> Result<(), PlayError> {
         self.sim.step().map_err(|source| PlayError::Sim {
             file: self.file.clone(),
             source,
         })?;
-        self.snapshot = self.sim.snapshot();
-        self.trails.push(&self.snapshot);
-        let now = self.snapshot.time;
-        if !self.snapshot.messages.is_empty() {
-            self.recent
-                .push_back((now, std::mem::take(&mut self.snapshot.messages)));
+        let moving = self.sim.snapshot_moving();
+        self.trails.push(&moving);
+        let now = moving.time;
+        if !moving.messages.is_empty() {
+            self.recent.push_back((now, moving.messages));
         }
         while self
             .recent
@@ -103,14 +118,23 @@ impl Player {
         Ok(())
     }
 
+    /// The full snapshot of now (its messages are in `recent` already).
+    fn refresh(&mut self) {
+        self.snapshot = self.sim.snapshot();
+        self.snapshot.messages = Vec::new();
+    }
+
     /// Steps until `seconds` more of simulated time have passed or `max_steps` were taken;
     /// returns the steps taken.
     pub fn advance(&mut self, seconds: f64, max_steps: usize) -> Result<usize, PlayError> {
         let until = self.snapshot.time + seconds;
         let mut n = 0;
-        while n < max_steps && !self.sim.over() && self.snapshot.time < until - 1e-12 {
-            self.step()?;
+        while n < max_steps && !self.sim.over() && self.sim.time() < until - 1e-12 {
+            self.step_moving()?;
             n += 1;
+        }
+        if n > 0 {
+            self.refresh();
         }
         Ok(n)
     }
@@ -196,6 +220,31 @@ mod tests {
         assert_eq!(p.snapshot().time, 0.0);
         p.advance(0.5, 10_000).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(p.snapshot(), &first);
+    }
+
+    /// Advancing many steps at once (moving parts between, one full snapshot at the end)
+    /// leaves the same snapshot, trails and messages as stepping one at a time.
+    #[test]
+    fn advancing_at_once_equals_stepping_one_by_one() {
+        // §5.2's robots talk to the s-elements and to each other all the time.
+        let mut a = shipped("thesis-5.2-snet.toml");
+        let mut b = shipped("thesis-5.2-snet.toml");
+        assert_eq!(a.advance(0.6, 10_000).unwrap_or_else(|e| panic!("{e}")), 60);
+        let mut heard = 0;
+        for _ in 0..60 {
+            b.step().unwrap_or_else(|e| panic!("{e}"));
+            heard += b.recent_messages().len();
+        }
+        assert!(heard > 0, "no messages in 60 steps");
+        assert_eq!(a.snapshot(), b.snapshot());
+        assert!(!a.snapshot().selements.is_empty());
+        let mut full = a.simulation().snapshot();
+        full.messages.clear();
+        assert_eq!(a.snapshot(), &full);
+        assert_eq!(a.recent_messages(), b.recent_messages());
+        for i in 0..a.trails().robots() {
+            assert!(a.trails().of(i).eq(b.trails().of(i)), "robot {i}'s trail");
+        }
     }
 
     /// A bad file is an error naming the file and the field, not a panic.
