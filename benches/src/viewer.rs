@@ -7,7 +7,7 @@ use crate::timing::{emit, median_seconds, note};
 use snet_sim::scenario::{RobotSpec, Scenario, SelementSpec, SourceSpec};
 use snet_viewer::camera::Camera;
 use snet_viewer::offscreen::Offscreen;
-use snet_viewer::scene::build::{Options, build};
+use snet_viewer::scene::build::{Options, SceneBuilder, build};
 use snet_viewer::scene::renderer::DRAW_CALLS;
 use snet_viewer::trails::Trails;
 use std::hint::black_box;
@@ -49,6 +49,11 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
         t0.elapsed().as_secs_f64()
     ));
     let n = selements as usize;
+    // The first snapshot of a run makes the view's s-element base; later ones copy it.
+    let first = Instant::now();
+    black_box(sim.snapshot());
+    let first = first.elapsed().as_secs_f64();
+    emit("snet_viewer_snapshot_first", n, first);
     let snapshot = median_seconds(21, || {
         black_box(sim.snapshot());
     });
@@ -59,10 +64,17 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
     emit("snet_viewer_moving", n, moving);
     let snap = sim.snapshot();
     let opts = Options::default();
+    // A window's builder keeps the isotherms while the sources stay (every frame here); a
+    // fresh build draws them too.
+    let mut builder = SceneBuilder::default();
     let scene_time = median_seconds(21, || {
-        black_box(build(&snap, &trails, &snap.messages, &opts));
+        black_box(builder.build(&snap, &trails, &snap.messages, &opts));
     });
     emit("snet_viewer_scene", n, scene_time);
+    let cold = median_seconds(5, || {
+        black_box(build(&snap, &trails, &snap.messages, &opts));
+    });
+    emit("snet_viewer_scene_fresh", n, cold);
     let scene = build(&snap, &trails, &snap.messages, &opts);
     let mut target = Offscreen::new(size).map_err(|e| e.to_string())?;
     let camera = Camera::fit(snap.world.0, snap.world.1, size);
@@ -80,13 +92,16 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
     emit("snet_viewer_frame", n, frame);
     let cpu = snapshot + scene_time + upload;
     note(&format!(
-        "viewer frame {selements} s-elements / {robots} robots: snapshot {:.2} ms (moving parts \
-         only {:.3} ms), scene {:.2} ms, upload {:.2} ms: CPU {:.2} ms per frame; {} discs, {} \
+        "viewer frame {selements} s-elements / {robots} robots: snapshot {:.2} ms (the run's first \
+         {:.2} ms; moving parts only {:.3} ms), scene {:.2} ms (fresh, isotherms drawn: {:.2} ms), upload {:.2} ms: \
+         CPU {:.2} ms per frame; {} discs, {} \
          strokes, {DRAW_CALLS} draw calls; frame {}x{} on {}: {:.1} ms (upload, draw, wait, \
          readback)",
         snapshot * 1e3,
+        first * 1e3,
         moving * 1e3,
         scene_time * 1e3,
+        cold * 1e3,
         upload * 1e3,
         cpu * 1e3,
         scene.discs.len(),

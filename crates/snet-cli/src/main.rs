@@ -112,34 +112,7 @@ enum Command {
     },
     /// Draw a run offscreen (no window, no GPU needed): numbered PNG frames and an animated
     /// GIF in --out.
-    Render {
-        /// The scenario (TOML, schema version 1).
-        scenario: PathBuf,
-        /// Output folder.
-        #[arg(long, default_value = "snet-render")]
-        out: PathBuf,
-        /// Steps between frames.
-        #[arg(long, default_value_t = 10)]
-        every: usize,
-        /// Seed (default: the scenario's seed).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Frame size in px, WIDTHxHEIGHT.
-        #[arg(long, default_value = "800x600")]
-        size: String,
-        /// S-element layer: clique, reading, pattern or arrival.
-        #[arg(long, default_value = "clique")]
-        layer: String,
-        /// At most this many frames.
-        #[arg(long, default_value_t = 10_000)]
-        max_frames: usize,
-        /// PNG frames only, no run.gif.
-        #[arg(long)]
-        no_gif: bool,
-        /// Draw the messages of each radio period.
-        #[arg(long)]
-        messages: bool,
-    },
+    Render(view::RenderArgs),
     /// Watch a scenario live in the desktop viewer (`snet-viewer`, built beside `snet`).
     View {
         /// The scenario; without it the viewer opens with its scenario menu.
@@ -256,27 +229,7 @@ fn main() -> ExitCode {
             only,
             out,
         } => experiments::reproduce(seeds, quick, &only, &out),
-        Command::Render {
-            scenario,
-            out,
-            every,
-            seed,
-            size,
-            layer,
-            max_frames,
-            no_gif,
-            messages,
-        } => view::render(&view::RenderArgs {
-            scenario,
-            out,
-            every,
-            seed,
-            size,
-            layer,
-            max_frames,
-            gif: !no_gif,
-            messages,
-        }),
+        Command::Render(args) => view::render(&args),
         Command::View {
             scenario,
             seed,

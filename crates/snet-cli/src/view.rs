@@ -9,15 +9,33 @@ use snet_viewer::scene::build::Options;
 use std::path::{Path, PathBuf};
 
 /// What `snet render` was asked.
+#[derive(clap::Args)]
 pub(crate) struct RenderArgs {
+    /// The scenario (TOML, schema version 1).
     pub scenario: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = "snet-render")]
     pub out: PathBuf,
+    /// Steps between frames.
+    #[arg(long, default_value_t = 10)]
     pub every: usize,
+    /// Seed (default: the scenario's seed).
+    #[arg(long)]
     pub seed: Option<u64>,
+    /// Frame size in px, WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600")]
     pub size: String,
+    /// S-element layer: clique, reading, pattern or arrival.
+    #[arg(long, default_value = "clique")]
     pub layer: String,
+    /// At most this many frames.
+    #[arg(long, default_value_t = 10_000)]
     pub max_frames: usize,
-    pub gif: bool,
+    /// PNG frames only, no run.gif.
+    #[arg(long)]
+    pub no_gif: bool,
+    /// Draw the messages of each radio period.
+    #[arg(long)]
     pub messages: bool,
 }
 
@@ -64,7 +82,7 @@ pub(crate) fn render(args: &RenderArgs) -> Result<()> {
         size,
         every: args.every,
         max_frames: args.max_frames,
-        gif: args.gif,
+        gif: !args.no_gif,
         options: Options {
             layer,
             messages: args.messages,
@@ -92,7 +110,7 @@ pub(crate) fn render(args: &RenderArgs) -> Result<()> {
         h = size[1],
         dir = args.out.display(),
         t = report.sim_time,
-        gif = if args.gif { ", run.gif" } else { "" },
+        gif = if args.no_gif { "" } else { ", run.gif" },
         adapter = report.adapter,
         fps = report.draw_fps(),
         draw = report.draw_seconds,
@@ -148,19 +166,19 @@ mod tests {
 
     #[test]
     fn sizes_parse_and_bad_ones_are_input_errors() {
-        assert_eq!(parse_size("800x600").unwrap(), [800, 600]);
-        assert_eq!(parse_size("64X48").unwrap(), [64, 48]);
+        assert_eq!(parse_size("800x600").ok(), Some([800, 600]));
+        assert_eq!(parse_size("64X48").ok(), Some([64, 48]));
         for bad in ["800", "x600", "800x", "0x10", "9000x10", "axb"] {
-            let e = parse_size(bad).unwrap_err();
+            let Err(e) = parse_size(bad) else {
+                panic!("{bad} parsed")
+            };
             assert!(e.is::<crate::InputError>(), "{bad}: {e}");
             assert!(e.to_string().contains("--size"), "{e}");
         }
         assert!(parse_layer("arrival").is_ok());
-        assert!(
-            parse_layer("nope")
-                .unwrap_err()
-                .to_string()
-                .contains("clique")
-        );
+        let Err(e) = parse_layer("nope") else {
+            panic!("nope parsed")
+        };
+        assert!(e.to_string().contains("clique"), "{e}");
     }
 }

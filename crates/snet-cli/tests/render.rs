@@ -20,9 +20,9 @@ fn render(out: &Path) -> String {
         "--size",
         "160x120",
         "--out",
-        out.to_str().unwrap(),
+        out.to_str().unwrap_or_default(),
     ]));
-    String::from_utf8(o.stdout).unwrap()
+    String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
 #[test]
@@ -35,28 +35,28 @@ fn render_writes_numbered_frames_and_a_gif_the_same_twice() {
     assert!(said.contains("adapter: "), "{said}");
     for k in 0..4 {
         let name = format!("frame-{k:05}.png");
-        let png = std::fs::read(a.join(&name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let png = read(&a.join(&name));
         assert_eq!(&png[1..4], b"PNG", "{name}");
         let img = image_size(&png);
         assert_eq!(img, (160, 120), "{name}");
-        assert_eq!(
-            png,
-            std::fs::read(b.join(&name)).unwrap(),
-            "{name} differs between runs"
-        );
+        assert_eq!(png, read(&b.join(&name)), "{name} differs between runs");
     }
     assert!(
         !a.join("frame-00004.png").exists(),
         "--max-frames 4 wrote a fifth frame"
     );
-    let gif = std::fs::read(a.join("run.gif")).unwrap();
+    let gif = read(&a.join("run.gif"));
     assert_eq!(&gif[..6], b"GIF89a");
-    assert_eq!(gif, std::fs::read(b.join("run.gif")).unwrap());
+    assert_eq!(gif, read(&b.join("run.gif")));
     // The run moves: the first and last frames differ.
     assert_ne!(
-        std::fs::read(a.join("frame-00000.png")).unwrap(),
-        std::fs::read(a.join("frame-00003.png")).unwrap()
+        read(&a.join("frame-00000.png")),
+        read(&a.join("frame-00003.png"))
     );
+}
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// Width and height from a PNG's IHDR.
@@ -75,7 +75,12 @@ fn bad_render_arguments_are_input_errors() {
         let out = scratch("render-bad");
         let o = output(
             snet()
-                .args(["render", SCENARIO, "--out", out.to_str().unwrap()])
+                .args([
+                    "render",
+                    SCENARIO,
+                    "--out",
+                    out.to_str().unwrap_or_default(),
+                ])
                 .args(&args),
         );
         assert_eq!(o.status.code(), Some(2), "{args:?}");

@@ -32,6 +32,9 @@ pub struct SNetView {
     pub ranges: snet_core::clique::RangeTable,
     /// Home and the stripe pattern, on a run with `[stripes]`.
     pub stripes: Option<crate::stripes::StripePattern>,
+    /// The s-element part of every [`crate::snapshot::Snapshot`] of this view but the arrival
+    /// times, made at the first (a view does not change once assembled).
+    pub(crate) snapshot_base: std::cell::OnceCell<crate::snapshot::SElementBase>,
 }
 
 /// Lays out the scenario's s-elements: explicit positions, or `count` uniform in the world
@@ -117,6 +120,7 @@ fn snet_view(s: &Scenario, field: &SourceField) -> Option<SNetView> {
         range: spec.broadcast_range,
         ranges: table,
         stripes: None,
+        snapshot_base: std::cell::OnceCell::new(),
     };
     if let Some(st) = s.stripes {
         view.stripes = crate::stripes::StripePattern::of(

@@ -181,15 +181,20 @@ impl<'a, V: Copy + 'a, I: Iterator<Item = (&'a SElementId, &'a V)>> Cursor<I> {
     }
 }
 
-/// The s-elements and s-clique origins of an assembled S-Net (`arrival`: the finite arrival
-/// times, any order). Linear in the s-elements and the clique memberships: the maps are walked
-/// in key order together, and membership is an array indexed by rank (by id where the ids are
-/// `0..n`, as a generated layout's are), so a viewer can take one every frame at 10⁵ s-elements.
-fn selements_of(
-    view: &crate::assembly::SNetView,
-    mut arrival: Vec<(SElementId, f64)>,
-) -> (Vec<SElementSnap>, Vec<CliqueSnap>) {
-    let ids: Vec<SElementId> = view.positions.keys().copied().collect();
+/// The s-elements and s-clique origins of an assembled S-Net, without arrival times: what
+/// does not change during a run, made once per view.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SElementBase {
+    selements: Vec<SElementSnap>,
+    cliques: Vec<CliqueSnap>,
+}
+
+/// Linear in the s-elements and the clique memberships: the maps are walked in key order
+/// together, and membership is an array indexed by rank (by id where the ids are `0..n`, as a
+/// generated layout's are).
+fn base_of(view: &crate::assembly::SNetView) -> SElementBase {
+    let (ids, points): (Vec<SElementId>, Vec<_>) =
+        view.positions.iter().map(|(id, p)| (*id, *p)).unzip();
     let dense = ids.last().is_none_or(|l| l.0 as usize + 1 == ids.len());
     let rank = |id: SElementId| {
         if dense {
@@ -198,7 +203,6 @@ fn selements_of(
             ids.binary_search(&id).ok()
         }
     };
-    let points: Vec<_> = view.positions.values().copied().collect();
     // The first clique (in the set's order) an s-element belongs to; u32::MAX: none.
     let mut clique_of = vec![u32::MAX; ids.len()];
     let mut origin = vec![false; ids.len()];
@@ -221,12 +225,8 @@ fn selements_of(
             });
         }
     }
-    if !arrival.is_sorted_by_key(|(id, _)| *id) {
-        arrival.sort_by_key(|(id, _)| *id);
-    }
     let mut readings = Cursor::new(view.readings.iter());
     let mut bits = Cursor::new(view.stripes.iter().flat_map(|st| st.bits.iter()));
-    let mut times = Cursor::new(arrival.iter().map(|(id, t)| (id, t)));
     let selements = ids
         .iter()
         .zip(&points)
@@ -236,12 +236,33 @@ fn selements_of(
             position: [p.x, p.y],
             reading: readings.seek(*id),
             pattern: bits.seek(*id),
-            arrival: times.seek(*id),
+            arrival: None,
             clique: Some(clique_of[i]).filter(|&c| c != u32::MAX),
             origin: origin[i],
         })
         .collect();
-    (selements, cliques)
+    SElementBase { selements, cliques }
+}
+
+/// The s-elements and s-clique origins of an assembled S-Net (`arrival`: the finite arrival
+/// times, any order): the view's [`SElementBase`] (made at the first call) with the arrival
+/// times filled in, so a viewer can take one every frame at 10⁵ s-elements.
+fn selements_of(
+    view: &crate::assembly::SNetView,
+    mut arrival: Vec<(SElementId, f64)>,
+) -> (Vec<SElementSnap>, Vec<CliqueSnap>) {
+    let base = view.snapshot_base.get_or_init(|| base_of(view));
+    let mut selements = base.selements.clone();
+    if !arrival.is_empty() {
+        if !arrival.is_sorted_by_key(|(id, _)| *id) {
+            arrival.sort_by_key(|(id, _)| *id);
+        }
+        let mut times = Cursor::new(arrival.iter().map(|(id, t)| (id, t)));
+        for e in &mut selements {
+            e.arrival = times.seek(SElementId(e.id));
+        }
+    }
+    (selements, base.cliques.clone())
 }
 
 /// The snapshot of `sim` now; without the s-elements and s-cliques unless `selements`.
@@ -291,14 +312,22 @@ pub(crate) fn take(sim: &crate::sim::Simulation, with_selements: bool) -> Snapsh
         formation: sim
             .snet
             .formation()
-            .map(|f| f.radio().totals())
+            .map(|f| f.radio().running_totals())
             .unwrap_or_default(),
-        service: sim.snet.service().map(|n| n.totals()).unwrap_or_default(),
-        crew: sim.crew.as_ref().map(|n| n.totals()).unwrap_or_default(),
+        service: sim
+            .snet
+            .service()
+            .map(|n| n.running_totals())
+            .unwrap_or_default(),
+        crew: sim
+            .crew
+            .as_ref()
+            .map(|n| n.running_totals())
+            .unwrap_or_default(),
         eikonal: sim
             .snet
             .eikonal()
-            .map(|e| e.radio().totals())
+            .map(|e| e.radio().running_totals())
             .unwrap_or_default(),
     };
     let mut messages = Vec::new();
@@ -393,8 +422,10 @@ mod tests {
         s.selements = Some(SelementSpec::random(500, 1.0));
         s.radio.range = 1.0;
         s.robots.push(RobotSpec::new([1.0, 1.0], "to-source-snet"));
-        let sim = crate::sim::Simulation::new(&s).unwrap();
-        let view = sim.snet.view().unwrap();
+        let sim = crate::sim::Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+        let Some(view) = sim.snet.view() else {
+            panic!("no S-Net view")
+        };
         assert!(view.cliques.cliques().len() > 20);
         // Arrival times for every third s-element, given out of order.
         let arrival: BTreeMap<SElementId, f64> = view
@@ -416,6 +447,7 @@ mod tests {
             range: view.range,
             ranges: view.ranges.clone(),
             stripes: None,
+            snapshot_base: std::cell::OnceCell::new(),
         };
         sparse.positions.retain(|id, _| id.0 % 5 != 0);
         sparse

@@ -6,7 +6,7 @@
 use crate::camera::Camera;
 use crate::offscreen::{Movie, Offscreen, RenderError};
 use crate::player::{PlayError, Player};
-use crate::scene::build::{Options, build};
+use crate::scene::build::{Options, SceneBuilder};
 use std::path::Path;
 use std::time::Instant;
 
@@ -83,9 +83,10 @@ pub fn record(
         step_seconds: 0.0,
         adapter: target.adapter().to_string(),
     };
+    let mut builder = SceneBuilder::default();
     loop {
         let t0 = Instant::now();
-        let scene = build(
+        let scene = builder.build(
             player.snapshot(),
             player.trails(),
             &player.recent_messages(),

@@ -150,6 +150,12 @@ impl ServiceNet {
         self.radio.totals()
     }
 
+    /// [`Radio::running_totals`]: the totals in O(1), for a viewer's every frame.
+    #[must_use]
+    pub fn running_totals(&self) -> RadioCounters {
+        self.radio.running_totals()
+    }
+
     /// The last period's receptions on this channel ([`Radio::air`]).
     #[must_use]
     pub fn air(&self) -> &[[Point; 2]] {

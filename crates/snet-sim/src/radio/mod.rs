@@ -72,6 +72,19 @@ impl RadioCounters {
         self.bits += o.bits;
         self.energy += o.energy;
     }
+
+    /// Adds what grew from `before` to `after` (counters of one agent, which only grow).
+    fn grow(&mut self, before: &RadioCounters, after: &RadioCounters) {
+        self.sent += after.sent - before.sent;
+        self.receptions += after.receptions - before.receptions;
+        self.delivered += after.delivered - before.delivered;
+        self.lost += after.lost - before.lost;
+        self.corrupted_detected += after.corrupted_detected - before.corrupted_detected;
+        self.corrupted_undetected += after.corrupted_undetected - before.corrupted_undetected;
+        self.dropped += after.dropped - before.dropped;
+        self.bits += after.bits - before.bits;
+        self.energy += after.energy - before.energy;
+    }
 }
 
 /// One received message.
@@ -110,6 +123,8 @@ pub struct Radio {
     purpose: Purpose,
     /// Sender and receiver positions of the last period's receptions (at most [`AIR_LIMIT`]).
     air: Vec<[Point; 2]>,
+    /// The sum of every agent's counters, kept as they grow ([`Radio::running_totals`]).
+    running: RadioCounters,
 }
 
 /// The most receptions of one period [`Radio::air`] keeps (a viewer draws them; a formation
@@ -143,6 +158,7 @@ impl Radio {
             energy_per_bit: ENERGY_PER_BIT,
             purpose: Purpose::Radio,
             air: Vec::new(),
+            running: RadioCounters::default(),
         }
     }
 
@@ -193,6 +209,14 @@ impl Radio {
             t.add(&a.counters);
         }
         t
+    }
+
+    /// [`Radio::totals`] in O(1), kept as the counters grow: the counts are equal to it, the
+    /// energy equal up to the order of the floating-point sum (what a viewer shows every frame;
+    /// metrics use [`Radio::totals`]).
+    #[must_use]
+    pub fn running_totals(&self) -> RadioCounters {
+        self.running
     }
 
     /// Aligns the state with this period's agent list (a no-op while it is unchanged).
@@ -311,6 +335,7 @@ impl Radio {
             while a.queue.len() > QUEUE_LIMIT {
                 a.queue.pop_front();
                 a.counters.dropped += 1;
+                self.running.dropped += 1;
             }
         }
         if added {
@@ -331,6 +356,7 @@ impl Radio {
         for i in senders {
             let (from, p) = positions[i];
             let a = &mut self.state[i];
+            let before = a.counters;
             // Budget this period plus what was saved while a long message waited: a message
             // longer than one period's budget goes out once enough has accumulated.
             let mut avail = budget + a.credit;
@@ -406,6 +432,7 @@ impl Radio {
                 a.queue.pop_back();
                 a.counters.dropped += 1;
             }
+            self.running.grow(&before, &a.counters);
             // Credit carries over only while something waits, and never beyond one budget plus
             // the longest waiting message (so an idle agent cannot save up a burst).
             match a.queue.front().map(|(b, _, _)| 8 * b.len() as u64) {

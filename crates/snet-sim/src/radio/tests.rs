@@ -224,3 +224,41 @@ fn agents_that_leave_keep_their_state_and_send_when_back() {
     assert!(radio.is_idle());
     assert_eq!(radio.totals().sent, 2);
 }
+
+/// The O(1) running totals count what the per-agent sum counts, on a run with losses, bit
+/// errors and resends, full queues (a narrow band) and agents leaving and coming back.
+#[test]
+fn running_totals_equal_the_sum_over_agents() {
+    let pos = layout(40, 7);
+    let mut radio = Radio::new(spec(0.1, 0.004, 6000.0), 9);
+    for k in 0..150 {
+        // Every third period the last ten agents are away; their messages wait.
+        let here = if k % 3 == 0 { &pos[..30] } else { &pos[..] };
+        radio.period(here, everyone(40));
+    }
+    let (t, r) = (radio.totals(), radio.running_totals());
+    assert!(
+        t.dropped > 0 && t.lost > 0 && t.corrupted_detected > 0,
+        "{t:?}"
+    );
+    assert_eq!(
+        (t.sent, t.receptions, t.delivered, t.lost),
+        (r.sent, r.receptions, r.delivered, r.lost)
+    );
+    assert_eq!(
+        (
+            t.corrupted_detected,
+            t.corrupted_undetected,
+            t.dropped,
+            t.bits
+        ),
+        (
+            r.corrupted_detected,
+            r.corrupted_undetected,
+            r.dropped,
+            r.bits
+        )
+    );
+    // Summed in another order: equal to a few ulps.
+    approx::assert_relative_eq!(t.energy, r.energy, max_relative = 1e-12);
+}

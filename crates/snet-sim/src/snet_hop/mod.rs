@@ -272,15 +272,9 @@ fn turn_left() -> Decision {
     }
 }
 
-/// The name of a hop phase (its variant).
-fn phase_name(p: &Phase) -> String {
-    let text = format!("{p:?}");
-    text.split([' ', '{', '(']).next().unwrap_or("").to_string()
-}
-
 impl Behaviour for SNetHop {
     fn task(&self) -> String {
-        phase_name(&self.phase)
+        self.phase.name().to_string()
     }
 
     fn planned(&self) -> Vec<Point> {

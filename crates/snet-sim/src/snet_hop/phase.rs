@@ -112,6 +112,30 @@ pub enum Phase {
     Lost,
 }
 
+impl Phase {
+    /// The variant's name (a robot's task in snapshots and traces).
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Phase::Start => "Start",
+            Phase::Fix1 { .. } => "Fix1",
+            Phase::Leg1 { .. } => "Leg1",
+            Phase::Fix2 { .. } => "Fix2",
+            Phase::Turn { .. } => "Turn",
+            Phase::Leg2 { .. } => "Leg2",
+            Phase::Fix3 { .. } => "Fix3",
+            Phase::Go { .. } => "Go",
+            Phase::Check { .. } => "Check",
+            Phase::Ask { .. } => "Ask",
+            Phase::Last { .. } => "Last",
+            Phase::ExploreTurn { .. } => "ExploreTurn",
+            Phase::Explore { .. } => "Explore",
+            Phase::Done => "Done",
+            Phase::Lost => "Lost",
+        }
+    }
+}
+
 /// The clique→odometry transform from three fixes `(clique point, odometry point)`: eq.
 /// (3.12)–(3.23) from the first two, for the frame as given and mirrored; the third fix picks
 /// the handedness (§3.1.2). Returns the map as a closure-ready pair `(pose, mirrored)`.
@@ -156,4 +180,34 @@ pub enum Goal {
     /// (the walk passed the maximum) the step halves, and the walk ends when it would be
     /// shorter than [`super::MIN_GRADIENT_STEP`].
     Gradient,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The name is the variant's, as `Debug` spells it.
+    #[test]
+    fn names_are_the_variants() {
+        let p = Point::new(1.0, 2.0);
+        for phase in [
+            Phase::Start,
+            Phase::ExploreTurn { heading: 1.0 },
+            Phase::Explore {
+                from: p,
+                length: 2.0,
+            },
+            Phase::Done,
+            Phase::Lost,
+        ] {
+            let debug = format!("{phase:?}");
+            assert!(
+                debug == phase.name()
+                    || debug.starts_with(&format!("{} ", phase.name()))
+                    || debug.starts_with(&format!("{}(", phase.name())),
+                "{debug} vs {}",
+                phase.name()
+            );
+        }
+    }
 }

@@ -4,7 +4,6 @@
 use super::ViewerApp;
 use crate::camera::Camera;
 use crate::scene::Scene;
-use crate::scene::build::build;
 use crate::scene::renderer::SceneRenderer;
 use std::sync::Arc;
 
@@ -87,7 +86,11 @@ pub(super) fn central(app: &mut ViewerApp, ui: &mut egui::Ui) {
                 camera.zoom_at(factor, px, size);
             }
         }
-        let scene = Arc::new(build(snap, p.trails(), &p.recent_messages(), &app.options));
+        let scene =
+            Arc::new(
+                app.builder
+                    .build(snap, p.trails(), &p.recent_messages(), &app.options),
+            );
         let [r, g, b, _] = scene.background;
         ui.painter()
             .rect_filled(rect, 0.0, egui::Color32::from_rgb(r, g, b));

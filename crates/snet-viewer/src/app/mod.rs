@@ -89,6 +89,8 @@ pub struct ViewerApp {
     note: Option<String>,
     /// The scene of the last frame (saved as PNG, recorded).
     scene: Arc<crate::scene::Scene>,
+    /// Builds each frame's scene, keeping the isotherms while the sources stay.
+    builder: crate::scene::build::SceneBuilder,
 }
 
 impl ViewerApp {
@@ -120,6 +122,7 @@ impl ViewerApp {
             files: crate::platform::Files::new(cc),
             note: None,
             scene: Arc::default(),
+            builder: crate::scene::build::SceneBuilder::default(),
         };
         if let Some((file, text)) = launch.scenario {
             app.load(&file, &text, launch.seed);

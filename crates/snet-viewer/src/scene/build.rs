@@ -51,14 +51,64 @@ const CONTOUR_SAMPLES: usize = 160;
 /// The instances of one frame.
 #[must_use]
 pub fn build(snap: &Snapshot, trails: &Trails, recent: &[MessageSnap], opts: &Options) -> Scene {
-    let mut scene = Scene {
-        background: palette::BACKGROUND,
-        ..Scene::default()
-    };
-    obstacles(snap, &mut scene);
-    if opts.isotherms {
-        isotherms(snap, &mut scene);
+    SceneBuilder::default().build(snap, trails, recent, opts)
+}
+
+/// Builds the scenes of one run frame after frame, keeping what did not change since the last:
+/// the isotherms (their 8 marching-squares passes over the field's samples), which depend on
+/// the world box and the sources only. Its scenes equal [`build`]'s.
+#[derive(Clone, Debug, Default)]
+pub struct SceneBuilder {
+    /// The world box and the sources (position, intensity) the isotherms were drawn for.
+    isotherms: Option<(IsothermKey, Vec<Segment>)>,
+}
+
+type IsothermKey = (([f64; 2], [f64; 2]), Vec<([f64; 2], f64)>);
+
+impl SceneBuilder {
+    /// The scene of `snap` (see [`build`]).
+    pub fn build(
+        &mut self,
+        snap: &Snapshot,
+        trails: &Trails,
+        recent: &[MessageSnap],
+        opts: &Options,
+    ) -> Scene {
+        let mut scene = Scene {
+            background: palette::BACKGROUND,
+            ..Scene::default()
+        };
+        obstacles(snap, &mut scene);
+        if opts.isotherms {
+            let key: IsothermKey = (
+                snap.world,
+                snap.sources
+                    .iter()
+                    .map(|s| (s.position, s.intensity))
+                    .collect(),
+            );
+            let fresh = self.isotherms.as_ref().is_none_or(|(k, _)| *k != key);
+            if fresh {
+                let mut lines = Scene::default();
+                isotherms(snap, &mut lines);
+                self.isotherms = Some((key, lines.under));
+            }
+            if let Some((_, lines)) = &self.isotherms {
+                scene.under.extend_from_slice(lines);
+            }
+        }
+        finish(snap, trails, recent, opts, scene)
     }
+}
+
+/// Everything after the isotherms, in drawing order.
+fn finish(
+    snap: &Snapshot,
+    trails: &Trails,
+    recent: &[MessageSnap],
+    opts: &Options,
+    mut scene: Scene,
+) -> Scene {
     if opts.arrival_contours {
         arrival_contours(snap, &mut scene);
     }
@@ -398,6 +448,29 @@ mod tests {
         );
         assert_eq!(plain.discs.len(), 100 + 2 + 2 + 2);
         assert_eq!(plain.over.len(), 1);
+    }
+
+    /// A builder's scenes equal fresh ones while the sources stay and after they change
+    /// (a decayed intensity, a moved source): the cached isotherms are redrawn.
+    #[test]
+    fn a_builder_redraws_the_isotherms_when_the_sources_change() {
+        let mut s = snap();
+        s.world = ([-10.0, -10.0], [26.0, 26.0]);
+        let trails = Trails::new(10);
+        let opts = Options::default();
+        let mut builder = SceneBuilder::default();
+        let first = builder.build(&s, &trails, &[], &opts);
+        assert_eq!(first, build(&s, &trails, &[], &opts));
+        assert_eq!(builder.build(&s, &trails, &[], &opts), first);
+        s.sources[0].intensity = 7.0;
+        let decayed = builder.build(&s, &trails, &[], &opts);
+        assert_ne!(decayed, first);
+        assert_eq!(decayed, build(&s, &trails, &[], &opts));
+        s.sources[0].position = [2.0, 3.0];
+        assert_eq!(
+            builder.build(&s, &trails, &[], &opts),
+            build(&s, &trails, &[], &opts)
+        );
     }
 
     /// Isotherm points lie where eq. 2.1 has the level's value: r = √((C/T)² − 1).
