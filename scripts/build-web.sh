@@ -22,7 +22,7 @@ fi
 cargo build --profile web --target wasm32-unknown-unknown -p snet-viewer --lib
 rm -rf "$out"
 mkdir -p "$out/pkg"
-wasm-bindgen --target web --no-typescript --out-dir "$out/pkg" \
+wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section --out-dir "$out/pkg" \
   target/wasm32-unknown-unknown/web/snet_viewer.wasm
 cp crates/snet-viewer/web/index.html "$out/"
 wasm=$(stat -c %s "$out/pkg/snet_viewer_bg.wasm")
