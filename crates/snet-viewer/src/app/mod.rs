@@ -1,6 +1,6 @@
 //! The interactive viewer: egui through eframe's wgpu backend, the scene drawn by
 //! [`crate::scene::renderer::SceneRenderer`] inside an egui paint callback. State and stepping
-//! live here; the side panel is [`controls`], the world view [`canvas`]. Platform specifics
+//! live here; the side panel is `controls`, the world view `canvas`. Platform specifics
 //! (native window, browser canvas, files) are in [`crate::platform`].
 
 mod canvas;
