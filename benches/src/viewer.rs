@@ -62,6 +62,11 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
         black_box(sim.snapshot_moving());
     });
     emit("snet_viewer_moving", n, moving);
+    // The window's metrics panel reads these once per frame too.
+    let metrics = median_seconds(21, || {
+        black_box((sim.run_metrics(), sim.robot_metrics()));
+    });
+    emit("snet_viewer_metrics", n, metrics);
     let snap = sim.snapshot();
     let opts = Options::default();
     // A window's builder keeps the isotherms while the sources stay (every frame here); a
@@ -78,9 +83,17 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
     let scene = build(&snap, &trails, &snap.messages, &opts);
     let mut target = Offscreen::new(size).map_err(|e| e.to_string())?;
     let camera = Camera::fit(snap.world.0, snap.world.1, size);
-    let upload = median_seconds(21, || target.upload(black_box(&scene), &camera));
-    emit("snet_viewer_upload", n, upload);
     let mut failed = None;
+    let upload = median_seconds(21, || {
+        target.upload(black_box(&scene), &camera);
+        if let Err(e) = target.flush() {
+            failed = Some(e.to_string());
+        }
+    });
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    emit("snet_viewer_upload", n, upload);
     let frame = median_seconds(11, || {
         if let Err(e) = target.render(&scene, &camera) {
             failed = Some(e.to_string());
@@ -94,7 +107,7 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
     note(&format!(
         "viewer frame {selements} s-elements / {robots} robots: snapshot {:.2} ms (the run's first \
          {:.2} ms; moving parts only {:.3} ms), scene {:.2} ms (fresh, isotherms drawn: {:.2} ms), upload {:.2} ms: \
-         CPU {:.2} ms per frame; {} discs, {} \
+         CPU {:.2} ms per frame (the window's metrics panel {:.2} ms more); {} discs, {} \
          strokes, {DRAW_CALLS} draw calls; frame {}x{} on {}: {:.1} ms (upload, draw, wait, \
          readback)",
         snapshot * 1e3,
@@ -104,6 +117,7 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
         cold * 1e3,
         upload * 1e3,
         cpu * 1e3,
+        metrics * 1e3,
         scene.discs.len(),
         scene.under.len() + scene.over.len(),
         size[0],

@@ -148,6 +148,17 @@ impl Offscreen {
             .prepare(&self.device, &self.queue, scene, camera, self.size);
     }
 
+    /// Hands the writes of [`Offscreen::upload`] to the adapter and waits until they are done
+    /// (a frame's submit does this; a benchmark of the upload alone needs it, or the writes
+    /// pile up in staging memory).
+    pub fn flush(&self) -> Result<(), RenderError> {
+        self.queue.submit([]);
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| RenderError::Readback(e.to_string()))
+    }
+
     /// Draws what [`Offscreen::upload`] wrote on `background`, waits for the adapter and
     /// returns the pixels.
     pub fn draw(&mut self, background: crate::scene::Rgba) -> Result<RgbaImage, RenderError> {

@@ -144,13 +144,48 @@ fn legend(app: &ViewerApp, ui: &mut egui::Ui) {
     swatch(ui, palette::MESSAGE, "message: sender to receiver");
 }
 
-fn metrics(app: &ViewerApp, ui: &mut egui::Ui) {
+/// The metrics panel's lines: made from the run's metrics (O(agents): every radio's counters)
+/// at most four times a wall-clock second while playing, at once when paused or stepped.
+#[derive(Clone, Debug, Default)]
+pub(super) struct MetricsText {
+    /// (step, wall time in s) they were made at.
+    made: Option<(u64, f64)>,
+    energy: String,
+    robots: Vec<(u16, String)>,
+}
+
+fn metrics(app: &mut ViewerApp, ui: &mut egui::Ui) {
     let Some(p) = &app.player else {
         return;
     };
-    let sim = p.simulation();
-    let run = sim.run_metrics();
     let s = p.snapshot();
+    let now = ui.ctx().input(|i| i.time);
+    let stale = app.metrics.made.is_none_or(|(step, at)| {
+        step != s.step && (now - at >= 0.25 || !app.playing || s.step < step)
+    });
+    if stale {
+        let sim = p.simulation();
+        let run = sim.run_metrics();
+        app.metrics = MetricsText {
+            made: Some((s.step, now)),
+            energy: format!(
+                "energy {:.2} J (motion {:.2} J)",
+                run.energy, run.motion_energy
+            ),
+            robots: s
+                .robots
+                .iter()
+                .zip(sim.robot_metrics())
+                .take(64)
+                .map(|(r, m)| {
+                    (
+                        r.id,
+                        format!("{} {}: {:.2} m, {}", r.id, r.behaviour, m.distance, r.task),
+                    )
+                })
+                .collect(),
+        };
+    }
     let radio = [
         s.radio.formation,
         s.radio.service,
@@ -166,19 +201,12 @@ fn metrics(app: &ViewerApp, ui: &mut egui::Ui) {
         s.robots.len()
     ));
     ui.label(format!("messages {sent}, bits {bits}"));
-    ui.label(format!(
-        "energy {:.2} J (motion {:.2} J)",
-        run.energy, run.motion_energy
-    ));
+    ui.label(&app.metrics.energy);
     egui::CollapsingHeader::new("robots")
         .default_open(s.robots.len() <= 8)
         .show(ui, |ui| {
-            for (r, m) in s.robots.iter().zip(sim.robot_metrics()).take(64) {
-                swatch(
-                    ui,
-                    palette::robot(r.id),
-                    &format!("{} {}: {:.2} m, {}", r.id, r.behaviour, m.distance, r.task),
-                );
+            for (id, text) in &app.metrics.robots {
+                swatch(ui, palette::robot(*id), text);
             }
         });
 }

@@ -91,6 +91,8 @@ pub struct ViewerApp {
     scene: Arc<crate::scene::Scene>,
     /// Builds each frame's scene, keeping the isotherms while the sources stay.
     builder: crate::scene::build::SceneBuilder,
+    /// The metrics panel's lines, remade a few times a second.
+    metrics: controls::MetricsText,
 }
 
 impl ViewerApp {
@@ -123,6 +125,7 @@ impl ViewerApp {
             note: None,
             scene: Arc::default(),
             builder: crate::scene::build::SceneBuilder::default(),
+            metrics: controls::MetricsText::default(),
         };
         if let Some((file, text)) = launch.scenario {
             app.load(&file, &text, launch.seed);
@@ -138,12 +141,15 @@ impl ViewerApp {
                 self.player = Some(p);
                 self.error = None;
                 self.camera = None;
+                self.metrics = controls::MetricsText::default();
+                self.builder = crate::scene::build::SceneBuilder::default();
             }
             Err(e) => self.error = Some(e.to_string()),
         }
     }
 
     fn restart(&mut self) {
+        self.metrics = controls::MetricsText::default();
         if let Some(p) = self.player.as_mut()
             && let Err(e) = p.restart(self.seed)
         {
