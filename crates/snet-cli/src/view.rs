@@ -137,9 +137,19 @@ fn viewer_binary() -> Option<PathBuf> {
 
 /// `snet view`: runs `snet-viewer` with the same arguments and returns when its window closes.
 pub(crate) fn view(scenario: Option<&Path>, rest: &[String]) -> Result<()> {
+    if cfg!(all(unix, not(target_os = "macos")))
+        && ["DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"]
+            .iter()
+            .all(|v| std::env::var_os(v).is_none())
+    {
+        bail!(
+            "no display (DISPLAY and WAYLAND_DISPLAY are unset); \
+             `snet render SCENARIO --out DIR` draws the run offscreen instead"
+        );
+    }
     let Some(binary) = viewer_binary() else {
         bail!(
-            "snet view: the desktop viewer `snet-viewer` is neither beside {} nor on PATH; \
+            "the desktop viewer `snet-viewer` is neither beside {} nor on PATH; \
              build it with `cargo build --release -p snet-viewer` (or run \
              `cargo run --release -p snet-viewer -- SCENARIO`)",
             std::env::current_exe().map_or_else(|_| "snet".into(), |p| p.display().to_string())

@@ -1,4 +1,5 @@
-//! `snet render`: a run drawn offscreen (the software adapter where there is no GPU).
+//! `snet render`: a run drawn offscreen (the software adapter where there is no GPU); `snet
+//! view` without a display.
 
 mod common;
 use common::{output, scratch, snet, succeed};
@@ -90,4 +91,24 @@ fn bad_render_arguments_are_input_errors() {
     let o = output(snet().args(["render", "no-such.toml"]));
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no-such.toml"));
+}
+
+/// Without a display `snet view` says so and points to `snet render`, whether or not the
+/// viewer is built.
+#[test]
+#[cfg(all(unix, not(target_os = "macos")))]
+fn view_without_a_display_points_to_render() {
+    let o = output(
+        snet()
+            .args(["view", SCENARIO])
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("WAYLAND_SOCKET"),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no display") && err.contains("snet render"),
+        "{err}"
+    );
 }
