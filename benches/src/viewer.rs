@@ -34,6 +34,20 @@ fn scenario(selements: u32, robots: usize) -> Scenario {
     s
 }
 
+/// [`median_seconds`] of a fallible `f`: its first error, if any run failed.
+fn median_ok<E: std::fmt::Display>(
+    reps: usize,
+    mut f: impl FnMut() -> Result<(), E>,
+) -> Result<f64, String> {
+    let mut failed = None;
+    let t = median_seconds(reps, || {
+        if let Err(e) = f() {
+            failed.get_or_insert_with(|| e.to_string());
+        }
+    });
+    failed.map_or(Ok(t), Err)
+}
+
 /// Prints `snet_viewer_{snapshot,moving,scene,upload,frame}` for the run above at `size` px.
 pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String> {
     let t0 = Instant::now();
@@ -83,25 +97,12 @@ pub fn frame(selements: u32, robots: usize, size: [u32; 2]) -> Result<(), String
     let scene = build(&snap, &trails, &snap.messages, &opts);
     let mut target = Offscreen::new(size).map_err(|e| e.to_string())?;
     let camera = Camera::fit(snap.world.0, snap.world.1, size);
-    let mut failed = None;
-    let upload = median_seconds(21, || {
+    let upload = median_ok(21, || {
         target.upload(black_box(&scene), &camera);
-        if let Err(e) = target.flush() {
-            failed = Some(e.to_string());
-        }
-    });
-    if let Some(e) = failed {
-        return Err(e);
-    }
+        target.flush()
+    })?;
     emit("snet_viewer_upload", n, upload);
-    let frame = median_seconds(11, || {
-        if let Err(e) = target.render(&scene, &camera) {
-            failed = Some(e.to_string());
-        }
-    });
-    if let Some(e) = failed {
-        return Err(e);
-    }
+    let frame = median_ok(11, || target.render(&scene, &camera).map(|_| ()))?;
     emit("snet_viewer_frame", n, frame);
     let cpu = snapshot + scene_time + upload;
     note(&format!(

@@ -86,8 +86,13 @@ impl Player {
     /// the moving parts are looked at (robots for the trails, messages); the full snapshot,
     /// O(s-elements), is taken once at the end.
     pub fn steps(&mut self, n: usize) -> Result<usize, PlayError> {
+        self.run(n, f64::INFINITY)
+    }
+
+    /// Steps until simulated time `until` or `max` steps, whichever comes first.
+    fn run(&mut self, max: usize, until: f64) -> Result<usize, PlayError> {
         let mut taken = 0;
-        while taken < n && !self.sim.over() {
+        while taken < max && !self.sim.over() && self.sim.time() < until - 1e-12 {
             self.step_moving()?;
             taken += 1;
         }
@@ -127,16 +132,7 @@ impl Player {
     /// Steps until `seconds` more of simulated time have passed or `max_steps` were taken;
     /// returns the steps taken.
     pub fn advance(&mut self, seconds: f64, max_steps: usize) -> Result<usize, PlayError> {
-        let until = self.snapshot.time + seconds;
-        let mut n = 0;
-        while n < max_steps && !self.sim.over() && self.sim.time() < until - 1e-12 {
-            self.step_moving()?;
-            n += 1;
-        }
-        if n > 0 {
-            self.refresh();
-        }
-        Ok(n)
+        self.run(max_steps, self.snapshot.time + seconds)
     }
 
     /// The latest snapshot (its `messages` moved into [`Player::recent_messages`]).

@@ -4,6 +4,7 @@
 use super::{Disc, Scene, Segment, f32x2};
 use crate::palette::{self, Colouring, Layer};
 use crate::trails::Trails;
+use snet_core::levels::contour;
 use snet_sim::snapshot::{MessageSnap, SElementSnap, Snapshot};
 
 /// What to draw.
@@ -312,7 +313,11 @@ fn isotherms(snap: &Snapshot, scene: &mut Scene) {
         .collect();
     for k in 2..=9 {
         let level = top * f64::from(k) / 10.0;
-        contour_segments(nx, ny, min, h, &values, level, palette::ISOTHERM, scene);
+        strokes(
+            contour(nx, ny, min, h, &values, level),
+            palette::ISOTHERM,
+            scene,
+        );
     }
 }
 
@@ -345,31 +350,22 @@ fn arrival_contours(snap: &Snapshot, scene: &mut Scene) {
         .collect();
     for k in 1..=8 {
         let level = range.min + (range.max - range.min) * f64::from(k) / 9.0;
-        contour_segments(nx, ny, min, h, &values, level, palette::CONTOUR, scene);
+        strokes(
+            contour(nx, ny, min, h, &values, level),
+            palette::CONTOUR,
+            scene,
+        );
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn contour_segments(
-    nx: usize,
-    ny: usize,
-    min: [f64; 2],
-    h: f64,
-    values: &[f64],
-    level: f64,
-    colour: crate::scene::Rgba,
-    scene: &mut Scene,
-) {
-    scene.under.extend(
-        snet_core::levels::contour(nx, ny, min, h, values, level)
-            .into_iter()
-            .map(|[a, b]| Segment {
-                a: f32x2(a),
-                b: f32x2(b),
-                width: THIN,
-                colour,
-            }),
-    );
+/// Contour segments (of [`snet_core::levels::contour`]) as thin strokes under the discs.
+fn strokes(lines: Vec<[[f64; 2]; 2]>, colour: crate::scene::Rgba, scene: &mut Scene) {
+    scene.under.extend(lines.into_iter().map(|[a, b]| Segment {
+        a: f32x2(a),
+        b: f32x2(b),
+        width: THIN,
+        colour,
+    }));
 }
 
 #[cfg(test)]
