@@ -89,8 +89,20 @@ fn multilat_crb() -> Result<(), String> {
     Ok(())
 }
 
+/// The sizes of a section: `PEERS_SIZES=2048,4096` (comma-separated) narrows `defaults`.
+fn sizes(defaults: &[usize]) -> Vec<usize> {
+    match std::env::var("PEERS_SIZES") {
+        Ok(v) => defaults
+            .iter()
+            .copied()
+            .filter(|n| v.split(',').any(|s| s.trim().parse() == Ok(*n)))
+            .collect(),
+        Err(_) => defaults.to_vec(),
+    }
+}
+
 fn fmm() -> Result<(), String> {
-    for n in [256usize, 1024, 2048, 4096] {
+    for n in sizes(&[256, 1024, 2048, 4096]) {
         let reps = match n {
             256 => 9,
             1024 => 5,
@@ -142,7 +154,7 @@ fn fmm_accuracy() -> Result<(), String> {
 }
 
 fn rd() -> Result<(), String> {
-    for n in [512usize, 1024, 2048] {
+    for n in sizes(&[512, 1024, 2048]) {
         // About 4M site updates per sample, as the peer does, but at least two steps so that
         // the two-step sweeps are what is timed (seconds per step = sample / steps).
         let inner = ((1usize << 22) / (n * n)).max(2);

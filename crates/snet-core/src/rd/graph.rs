@@ -7,40 +7,26 @@
 //! stable for `dt ≤ 1/(max(1, d)·maxᵢ Σⱼ wᵢⱼ)` (Gershgorin: the spectrum of L lies in
 //! `[−2·maxᵢ Σⱼ wᵢⱼ, 0]`).
 //!
-//! Layout (SELL-C, C = [`LANES`]): s-elements are taken in chunks of `C` consecutive ones; a
-//! chunk stores its neighbour lists column by column (`C` first neighbours, then `C` second
-//! ones, …), padded to its longest list with zero-weight self-edges, so one pass over a
-//! column updates `C` s-elements at once and the reaction term runs two s-elements per SIMD
-//! operation (`wide::f64x2`, SSE2 on x86-64). Sums keep the edge order of each list, so every
-//! value equals the node program's ([`RdNode`]) to the bit. Weights are stored as `f32`
-//! (7 significant digits of `1/d²`, far finer than any range measurement) and accumulated in
-//! `f64`.
+//! The Laplacian is stored in the sliced-ELLPACK layout of [`super::sell`] (which also runs
+//! the sweeps); weights are stored as `f32` (7 significant digits of `1/d²`, far finer than
+//! any range measurement) and accumulated in `f64`, and every value equals the node
+//! program's ([`RdNode`]) to the bit.
 
+use super::sell::{LANES, Layout, Stencil};
 use super::thomas::{EulerStep, RdError, Thomas};
 use rand::{Rng, RngExt};
-use wide::f64x2;
-
-/// S-elements per chunk of the sliced layout.
-pub const LANES: usize = 8;
 
 /// Sliced-ELLPACK graph Laplacian and the state of every s-element.
 pub struct GraphSolver {
     params: Thomas,
     /// Number of s-elements (the state is padded to whole chunks).
     n: usize,
-    /// Start of each chunk's columns in `index`/`weight` (`chunks + 1` entries).
-    chunk_start: Vec<u32>,
-    /// Neighbour index per slot (column-major within a chunk; padding points at the node).
-    index: Vec<u32>,
-    /// Weight per slot (0 for padding).
-    weight: Vec<f32>,
-    /// `Σⱼ wᵢⱼ` per node, summed in edge order in `f64` (as [`RdNode`] sums it).
-    diag: Vec<f64>,
+    layout: Layout,
     uv: Vec<[f64; 2]>,
     uv2: Vec<[f64; 2]>,
+    /// Scratch of the two-step sweeps.
+    ring: Vec<[f64; 2]>,
     limit: f64,
-    /// `maxᵢⱼ |i − j|` over the edges.
-    bandwidth: usize,
 }
 
 impl GraphSolver {
@@ -79,6 +65,7 @@ impl GraphSolver {
         diag.resize(padded, 0.0);
         let mut chunk_start = vec![0u32];
         let (mut index, mut weight) = (Vec::new(), Vec::new());
+        let (mut stencil, mut deltas) = (Vec::new(), Vec::new());
         for c in 0..padded / LANES {
             let lists = (0..LANES).map(|l| neighbours.get(c * LANES + l));
             let width = lists
@@ -100,6 +87,14 @@ impl GraphSolver {
                     }
                 }
             }
+            let start = *chunk_start.last().unwrap_or(&0) as usize;
+            stencil.push(Stencil::detect(
+                c,
+                &index[start..],
+                &weight[start..],
+                diag[c * LANES],
+                &mut deltas,
+            ));
             chunk_start
                 .push(u32::try_from(index.len()).map_err(|_| too_many("edges", index.len()))?);
         }
@@ -112,14 +107,19 @@ impl GraphSolver {
         Ok(Self {
             params,
             n,
-            chunk_start,
-            index,
-            weight,
-            diag,
+            layout: Layout {
+                chunk_start,
+                index,
+                weight,
+                stencil,
+                deltas,
+                diag,
+                bandwidth,
+            },
             uv: vec![[u0, v0]; padded],
             uv2: vec![[u0, v0]; padded],
+            ring: Vec::new(),
             limit,
-            bandwidth,
         })
     }
 
@@ -161,7 +161,16 @@ impl GraphSolver {
     /// s-elements in spatial order, e.g. row by row, to keep it small and the gathers local).
     #[must_use]
     pub fn bandwidth(&self) -> usize {
-        self.bandwidth
+        self.layout.bandwidth
+    }
+
+    /// The share of s-elements whose chunk runs as a stencil (one offset and one weight per
+    /// column instead of eight indices and eight weights): 1 − O(1/n) on an `n × n` grid graph
+    /// numbered row by row, 0 on an irregular layout.
+    #[must_use]
+    pub fn stencil_share(&self) -> f64 {
+        let st = &self.layout.stencil;
+        st.iter().filter(|s| s.is_some()).count() as f64 / st.len().max(1) as f64
     }
 
     /// Advances `steps` steps of `dt` (s); errors before any step when `dt` is beyond
@@ -174,53 +183,15 @@ impl GraphSolver {
             });
         }
         let p = EulerStep::new(&self.params, dt, 1.0);
-        for _ in 0..steps {
-            self.step(&p);
+        let mut left = steps;
+        while left >= 2 && self.layout.two_steps(&p, &mut self.uv, &mut self.ring) {
+            left -= 2;
+        }
+        for _ in 0..left {
+            self.layout.step(&p, &self.uv, &mut self.uv2);
+            std::mem::swap(&mut self.uv, &mut self.uv2);
         }
         Ok(())
-    }
-
-    /// One step of every chunk: the neighbour sums column by column, then eq. (3.26)'s
-    /// reaction and the Euler update two s-elements at a time, in exactly the operation order
-    /// of [`EulerStep::apply`].
-    fn step(&mut self, p: &EulerStep) {
-        let uv = &self.uv[..];
-        let one = f64x2::splat(1.0);
-        let (grho, k) = (f64x2::splat(p.grho), f64x2::splat(p.k));
-        let (a0, a1, su) = (f64x2::splat(p.a0), f64x2::splat(p.a1), f64x2::splat(p.su));
-        let (b0, b1, sv) = (f64x2::splat(p.b0), f64x2::splat(p.b1), f64x2::splat(p.sv));
-        for (c, out) in self.uv2.chunks_exact_mut(LANES).enumerate() {
-            let (a, b) = (
-                self.chunk_start[c] as usize,
-                self.chunk_start[c + 1] as usize,
-            );
-            let mut acc = [f64x2::ZERO; LANES];
-            for (col, w) in self.index[a..b]
-                .chunks_exact(LANES)
-                .zip(self.weight[a..b].chunks_exact(LANES))
-            {
-                for l in 0..LANES {
-                    acc[l] += f64x2::splat(f64::from(w[l])) * f64x2::from(uv[col[l] as usize]);
-                }
-            }
-            let own = &uv[c * LANES..(c + 1) * LANES];
-            let diag = &self.diag[c * LANES..(c + 1) * LANES];
-            for h in 0..LANES / 2 {
-                let (l0, l1) = (2 * h, 2 * h + 1);
-                let (s0, s1) = (acc[l0].to_array(), acc[l1].to_array());
-                let u = f64x2::from([own[l0][0], own[l1][0]]);
-                let v = f64x2::from([own[l0][1], own[l1][1]]);
-                let sw = f64x2::from([diag[l0], diag[l1]]);
-                let lu = f64x2::from([s0[0], s1[0]]) - sw * u;
-                let lv = f64x2::from([s0[1], s1[1]]) - sw * v;
-                let gh = grho * u * v / (one + u * (one + k * u));
-                let nu = (a0 + a1 * u - gh + su * lu).to_array();
-                let nv = (b0 + b1 * v - gh + sv * lv).to_array();
-                out[l0] = [nu[0], nv[0]];
-                out[l1] = [nu[1], nv[1]];
-            }
-        }
-        std::mem::swap(&mut self.uv, &mut self.uv2);
     }
 
     /// The same system as node-local programs, one per s-element, at the current state.
@@ -229,13 +200,11 @@ impl GraphSolver {
         (0..self.n)
             .map(|i| {
                 let (c, l) = (i / LANES, i % LANES);
-                let (a, b) = (
-                    self.chunk_start[c] as usize,
-                    self.chunk_start[c + 1] as usize,
-                );
+                let lay = &self.layout;
+                let (a, b) = (lay.chunk_start[c] as usize, lay.chunk_start[c + 1] as usize);
                 let neighbours: Vec<(usize, f32)> = (a + l..b)
                     .step_by(LANES)
-                    .map(|s| (self.index[s] as usize, self.weight[s]))
+                    .map(|s| (lay.index[s] as usize, lay.weight[s]))
                     .filter(|&(j, _)| j != i)
                     .collect();
                 let [u, v] = self.uv[i];

@@ -20,6 +20,7 @@
 mod graph;
 mod grid;
 pub mod patterns;
+mod sell;
 mod thomas;
 
 pub use graph::{GraphSolver, RdNode, run_rounds};

@@ -279,6 +279,35 @@ fn node_programs_equal_the_graph_solver() {
 }
 
 #[test]
+fn stencil_chunks_equal_the_node_programs_bitwise() {
+    // A 64 × 9 grid graph numbered row by row: the interior chunks run as stencils (one
+    // offset per column), the chunks at the left and right edges (lists of 3) as general
+    // ones; both must give the node programs' values to the bit.
+    let (nx, ny) = (64, 9);
+    let mut graph = GraphSolver::new(M, &grid_graph(nx, ny, 1.0)).expect("ok");
+    // Chunks of 8 per row: 6 of 8 are interior in every row.
+    assert_relative_eq!(graph.stencil_share(), 6.0 / 8.0);
+    graph.perturb(0.01, &mut ChaCha8Rng::seed_from_u64(21));
+    let mut nodes = graph.nodes();
+    let dt = 0.9 * graph.stability_limit();
+    // 31 steps: fifteen two-step sweeps and a single step.
+    graph.run(31, dt).expect("stable");
+    run_rounds(&mut nodes, &M, dt, 31).expect("stable");
+    for (k, (n, s)) in nodes.iter().zip(graph.state()).enumerate() {
+        assert_eq!(
+            (n.u.to_bits(), n.v.to_bits()),
+            (s[0].to_bits(), s[1].to_bits()),
+            "site {k}"
+        );
+    }
+    // One unequal weight makes its chunk general.
+    let mut uneven = grid_graph(nx, ny, 1.0);
+    uneven[100][0].1 = 1.25;
+    let g2 = GraphSolver::new(M, &uneven).expect("ok");
+    assert!(g2.stencil_share() < graph.stencil_share());
+}
+
+#[test]
 fn lost_messages_mean_zero_flux() {
     let mut graph = GraphSolver::new(M, &grid_graph(3, 1, 1.0)).expect("ok");
     graph

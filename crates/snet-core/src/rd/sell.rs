@@ -1,0 +1,288 @@
+//! The sliced-ELLPACK (SELL-C, C = [`LANES`]) layout of the graph Laplacian of
+//! [`super::GraphSolver`] and its explicit-Euler sweeps of eq. (3.25).
+//!
+//! S-elements are taken in chunks of `C` consecutive ones; a chunk stores its neighbour lists
+//! column by column (`C` first neighbours, then `C` second ones, …), padded to its longest
+//! list with zero-weight self-edges. A chunk whose columns are all shifts with one weight (the
+//! interior of a grid graph numbered row by row) is kept as a [`Stencil`]: one offset per
+//! column instead of `C` indices and `C` weights, its neighbours a contiguous run of the
+//! state. Sums keep each list's edge order, so every value equals the node program's
+//! ([`super::RdNode`]) to the bit.
+//!
+//! A step is memory-bound (a few flops per 16-byte state), so two steps run in one pass
+//! ([`Layout::two_steps`]): the first step's values go to a ring buffer a little wider than
+//! twice the layout's bandwidth (`maxᵢⱼ |i − j|`), which stays in cache, and the second step
+//! writes its values back into the state behind the first one's reads. That reads and writes
+//! the state once per two steps instead of reading it and writing a second array every step.
+
+use super::thomas::EulerStep;
+use wide::f64x2;
+
+/// S-elements per chunk of the sliced layout.
+pub const LANES: usize = 8;
+
+/// The neighbour lists in SELL-C form, with the row sums.
+pub(super) struct Layout {
+    /// Start of each chunk's columns in `index`/`weight` (`chunks + 1` entries).
+    pub(super) chunk_start: Vec<u32>,
+    /// Neighbour index per slot (column-major within a chunk; padding points at the node).
+    pub(super) index: Vec<u32>,
+    /// Weight per slot (0 for padding).
+    pub(super) weight: Vec<f32>,
+    /// Per chunk, its stencil form when it has one.
+    pub(super) stencil: Vec<Option<Stencil>>,
+    /// The column offsets `j − i` of the stencil chunks (ranges in [`Stencil::deltas`]).
+    pub(super) deltas: Vec<i32>,
+    /// `Σⱼ wᵢⱼ` per node, summed in edge order in `f64` (as the node program sums it).
+    pub(super) diag: Vec<f64>,
+    /// `maxᵢⱼ |i − j|` over the edges.
+    pub(super) bandwidth: usize,
+}
+
+/// A chunk whose every column is a shift: lane `l`'s neighbour in column `k` is s-element
+/// `base + l + δₖ`, all with one weight and no padding. It reads 4 bytes per column where a
+/// general chunk reads 64.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Stencil {
+    /// This chunk's `δₖ` in [`Layout::deltas`], as `start..end`.
+    deltas: (u32, u32),
+    weight: f32,
+    /// `Σₖ w` in `f64`, equal to every lane's `diag` (same terms, same order).
+    diag: f64,
+}
+
+impl Stencil {
+    /// The stencil form of chunk `c` from its slots (column-major) and lane 0's `Σ w`,
+    /// appending its offsets to `deltas`; `None` when some column is no shift, holds padding,
+    /// or the weights differ.
+    pub(super) fn detect(
+        c: usize,
+        index: &[u32],
+        weight: &[f32],
+        diag: f64,
+        deltas: &mut Vec<i32>,
+    ) -> Option<Self> {
+        let base = c * LANES;
+        let w0 = *weight.first()?;
+        let mut found = Vec::new();
+        for (col, w) in index.chunks_exact(LANES).zip(weight.chunks_exact(LANES)) {
+            let d = i64::from(col[0]) - base as i64;
+            let shift = col
+                .iter()
+                .enumerate()
+                .all(|(l, &j)| i64::from(j) - (base + l) as i64 == d);
+            let same = w.iter().all(|x| x.to_bits() == w0.to_bits());
+            if !(shift && same && w0 > 0.0 && d != 0) {
+                return None;
+            }
+            found.push(i32::try_from(d).ok()?);
+        }
+        let start = u32::try_from(deltas.len()).ok()?;
+        deltas.extend(found);
+        Some(Self {
+            deltas: (start, u32::try_from(deltas.len()).ok()?),
+            weight: w0,
+            diag,
+        })
+    }
+}
+
+/// Where a sweep reads the state of the step it takes.
+trait Source {
+    fn at(&self, i: usize) -> [f64; 2];
+    /// The `LANES` values from `i` on.
+    fn run(&self, i: usize) -> [[f64; 2]; LANES];
+}
+
+/// The state itself.
+struct Direct<'a>(&'a [[f64; 2]]);
+
+impl Source for Direct<'_> {
+    #[inline(always)]
+    fn at(&self, i: usize) -> [f64; 2] {
+        self.0[i]
+    }
+
+    #[inline(always)]
+    fn run(&self, i: usize) -> [[f64; 2]; LANES] {
+        let mut out = [[0.0; 2]; LANES];
+        out.copy_from_slice(&self.0[i..i + LANES]);
+        out
+    }
+}
+
+/// A ring buffer of `len` (a power of two) values: s-element `i` at `i & (len − 1)`.
+struct Ring<'a>(&'a [[f64; 2]]);
+
+impl Source for Ring<'_> {
+    #[inline(always)]
+    fn at(&self, i: usize) -> [f64; 2] {
+        self.0[i & (self.0.len() - 1)]
+    }
+
+    #[inline(always)]
+    fn run(&self, i: usize) -> [[f64; 2]; LANES] {
+        let start = i & (self.0.len() - 1);
+        match self.0.get(start..start + LANES) {
+            Some(s) => {
+                let mut out = [[0.0; 2]; LANES];
+                out.copy_from_slice(s);
+                out
+            }
+            None => std::array::from_fn(|l| self.at(i + l)),
+        }
+    }
+}
+
+/// [`EulerStep`]'s coefficients, splatted.
+struct Coefficients {
+    one: f64x2,
+    grho: f64x2,
+    k: f64x2,
+    a0: f64x2,
+    a1: f64x2,
+    su: f64x2,
+    b0: f64x2,
+    b1: f64x2,
+    sv: f64x2,
+}
+
+impl Coefficients {
+    fn new(p: &EulerStep) -> Self {
+        Self {
+            one: f64x2::splat(1.0),
+            grho: f64x2::splat(p.grho),
+            k: f64x2::splat(p.k),
+            a0: f64x2::splat(p.a0),
+            a1: f64x2::splat(p.a1),
+            su: f64x2::splat(p.su),
+            b0: f64x2::splat(p.b0),
+            b1: f64x2::splat(p.b1),
+            sv: f64x2::splat(p.sv),
+        }
+    }
+}
+
+impl Layout {
+    /// Number of chunks.
+    pub(super) fn chunks(&self) -> usize {
+        self.stencil.len()
+    }
+
+    /// The ring length two-step sweeps need, a power of two; `None` when it would not be
+    /// smaller than the state (a layout without spatial order), where single steps do as well.
+    fn ring_len(&self) -> Option<usize> {
+        let lag = self.lag();
+        let len = (lag * LANES + LANES + self.bandwidth + LANES).next_power_of_two();
+        (len < self.chunks() * LANES / 2).then_some(len)
+    }
+
+    /// How many chunks the second step of a two-step sweep runs behind the first: chunk
+    /// `c − lag` may be overwritten once chunk `c` is read (`lag·C ≥ bandwidth + C`).
+    fn lag(&self) -> usize {
+        self.bandwidth.div_ceil(LANES) + 1
+    }
+
+    /// One step of chunk `c` from `src`: the neighbour sums column by column, then eq. (3.26)'s
+    /// reaction and the Euler update two s-elements at a time, in exactly the operation order
+    /// of [`EulerStep::apply`].
+    #[inline(always)]
+    fn chunk(&self, co: &Coefficients, c: usize, src: &impl Source) -> [[f64; 2]; LANES] {
+        let mut acc = [f64x2::ZERO; LANES];
+        let diag;
+        let base = c * LANES;
+        match &self.stencil[c] {
+            Some(st) => {
+                let deltas = &self.deltas[st.deltas.0 as usize..st.deltas.1 as usize];
+                let w = f64x2::splat(f64::from(st.weight));
+                for &d in deltas {
+                    let run = src.run(base.wrapping_add_signed(d as isize));
+                    if st.weight == 1.0 {
+                        // Implicit unit weights: `1·x` is `x` to the bit, the product is skipped.
+                        for (acc, x) in acc.iter_mut().zip(run) {
+                            *acc += f64x2::from(x);
+                        }
+                    } else {
+                        for (acc, x) in acc.iter_mut().zip(run) {
+                            *acc += w * f64x2::from(x);
+                        }
+                    }
+                }
+                diag = [st.diag; LANES];
+            }
+            None => {
+                let (a, b) = (
+                    self.chunk_start[c] as usize,
+                    self.chunk_start[c + 1] as usize,
+                );
+                for (col, w) in self.index[a..b]
+                    .chunks_exact(LANES)
+                    .zip(self.weight[a..b].chunks_exact(LANES))
+                {
+                    for l in 0..LANES {
+                        acc[l] +=
+                            f64x2::splat(f64::from(w[l])) * f64x2::from(src.at(col[l] as usize));
+                    }
+                }
+                let mut d = [0.0; LANES];
+                d.copy_from_slice(&self.diag[base..base + LANES]);
+                diag = d;
+            }
+        }
+        let own = src.run(base);
+        let mut out = [[0.0; 2]; LANES];
+        for h in 0..LANES / 2 {
+            let (l0, l1) = (2 * h, 2 * h + 1);
+            let (s0, s1) = (acc[l0].to_array(), acc[l1].to_array());
+            let u = f64x2::from([own[l0][0], own[l1][0]]);
+            let v = f64x2::from([own[l0][1], own[l1][1]]);
+            let sw = f64x2::from([diag[l0], diag[l1]]);
+            let lu = f64x2::from([s0[0], s1[0]]) - sw * u;
+            let lv = f64x2::from([s0[1], s1[1]]) - sw * v;
+            let gh = co.grho * u * v / (co.one + u * (co.one + co.k * u));
+            let nu = (co.a0 + co.a1 * u - gh + co.su * lu).to_array();
+            let nv = (co.b0 + co.b1 * v - gh + co.sv * lv).to_array();
+            out[l0] = [nu[0], nv[0]];
+            out[l1] = [nu[1], nv[1]];
+        }
+        out
+    }
+
+    /// One step from `uv` into `next` (both padded to whole chunks).
+    pub(super) fn step(&self, p: &EulerStep, uv: &[[f64; 2]], next: &mut [[f64; 2]]) {
+        let co = Coefficients::new(p);
+        let src = Direct(uv);
+        for (c, out) in next.chunks_exact_mut(LANES).enumerate() {
+            out.copy_from_slice(&self.chunk(&co, c, &src));
+        }
+    }
+
+    /// Two steps of `p` in place on `uv`, with `ring` as scratch; `false` (and nothing done)
+    /// when the layout has no short enough ring ([`Self::ring_len`]).
+    pub(super) fn two_steps(
+        &self,
+        p: &EulerStep,
+        uv: &mut [[f64; 2]],
+        ring: &mut Vec<[f64; 2]>,
+    ) -> bool {
+        let Some(len) = self.ring_len() else {
+            return false;
+        };
+        ring.resize(len, [0.0; 2]);
+        let co = Coefficients::new(p);
+        let (chunks, lag) = (self.chunks(), self.lag());
+        let mask = len - 1;
+        for c in 0..chunks + lag {
+            if c < chunks {
+                let first = self.chunk(&co, c, &Direct(uv));
+                let at = (c * LANES) & mask;
+                ring[at..at + LANES].copy_from_slice(&first);
+            }
+            if let Some(b) = c.checked_sub(lag) {
+                let second = self.chunk(&co, b, &Ring(ring));
+                uv[b * LANES..(b + 1) * LANES].copy_from_slice(&second);
+            }
+        }
+        true
+    }
+}
