@@ -189,9 +189,8 @@ impl Layout {
     #[inline(always)]
     fn chunk(&self, co: &Coefficients, c: usize, src: &impl Source) -> [[f64; 2]; LANES] {
         let mut acc = [f64x2::ZERO; LANES];
-        let diag;
         let base = c * LANES;
-        match &self.stencil[c] {
+        let diag = match &self.stencil[c] {
             Some(st) => {
                 let deltas = &self.deltas[st.deltas.0 as usize..st.deltas.1 as usize];
                 let w = f64x2::splat(f64::from(st.weight));
@@ -208,7 +207,7 @@ impl Layout {
                         }
                     }
                 }
-                diag = [st.diag; LANES];
+                [st.diag; LANES]
             }
             None => {
                 let (a, b) = (
@@ -226,9 +225,9 @@ impl Layout {
                 }
                 let mut d = [0.0; LANES];
                 d.copy_from_slice(&self.diag[base..base + LANES]);
-                diag = d;
+                d
             }
-        }
+        };
         let own = src.run(base);
         let mut out = [[0.0; 2]; LANES];
         for h in 0..LANES / 2 {
