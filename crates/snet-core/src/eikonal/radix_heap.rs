@@ -1,11 +1,29 @@
 //! A monotone radix heap of `(key, cell)` pairs, keys being the bit patterns of non-negative
-//! `f64` travel times (which order like the times themselves).
+//! `f64` travel times (which order like the times themselves), with 16-way buckets.
+//!
+//! A key is filed by the highest 4-bit digit (nibble) in which it differs from the last key
+//! popped, `last`, and by its own value of that digit: bucket `(level, digit)`. Keys equal to
+//! `last` wait in a bucket of their own. Popping from an empty equal-bucket empties the lowest
+//! non-empty bucket, sets `last` to its smallest key and refiles its keys, all at lower levels.
+//! Every key is refiled at most once per level, 16 levels in all, where a binary radix heap
+//! refiles at most once per bit (at 2048² cells with obstacles the binary one moved 47
+//! million entries for 8.4 million pushes).
 
-/// Radix heap: bucket `b > 0` holds keys whose highest bit differing from `last` is `b − 1`.
+/// Levels: 64-bit keys in 4-bit digits.
+const LEVELS: usize = 16;
+
+/// Radix heap with 16-way buckets.
 pub(crate) struct RadixHeap {
     last: u64,
     len: usize,
+    /// Keys equal to `last`.
+    equal: Vec<(u64, u32)>,
+    /// `buckets[16·level + digit]`.
     buckets: Vec<Vec<(u64, u32)>>,
+    /// Bit `level` set when some bucket of that level is non-empty…
+    levels: u16,
+    /// …and, per level, bit `digit` when bucket `(level, digit)` is.
+    digits: [u16; LEVELS],
 }
 
 impl RadixHeap {
@@ -13,30 +31,44 @@ impl RadixHeap {
         Self {
             last: 0,
             len: 0,
-            buckets: (0..65).map(|_| Vec::new()).collect(),
+            equal: Vec::new(),
+            buckets: (0..16 * LEVELS).map(|_| Vec::new()).collect(),
+            levels: 0,
+            digits: [0; LEVELS],
         }
     }
 
     pub(crate) fn clear(&mut self) {
         self.last = 0;
         self.len = 0;
+        self.equal.clear();
         for b in &mut self.buckets {
             b.clear();
         }
+        self.levels = 0;
+        self.digits = [0; LEVELS];
     }
 
+    /// Files `(key, cell)`, `key ≥ last`.
     #[inline]
-    fn bucket(&self, key: u64) -> usize {
-        (64 - (key ^ self.last).leading_zeros()) as usize
+    fn file(&mut self, key: u64, cell: u32) {
+        let x = key ^ self.last;
+        if x == 0 {
+            self.equal.push((key, cell));
+            return;
+        }
+        let level = (63 - x.leading_zeros() as usize) / 4;
+        let digit = ((key >> (4 * level)) & 15) as usize;
+        self.buckets[16 * level + digit].push((key, cell));
+        self.levels |= 1 << level;
+        self.digits[level] |= 1 << digit;
     }
 
     /// Pushes `key`; a key below the last popped one (possible only through rounding in the
     /// second-order update) is queued as equal to it.
     #[inline]
     pub(crate) fn push(&mut self, key: u64, cell: u32) {
-        let key = key.max(self.last);
-        let b = self.bucket(key);
-        self.buckets[b].push((key, cell));
+        self.file(key.max(self.last), cell);
         self.len += 1;
     }
 
@@ -45,21 +77,24 @@ impl RadixHeap {
         if self.len == 0 {
             return None;
         }
-        if self.buckets[0].is_empty() {
-            let i = self.buckets.iter().position(|b| !b.is_empty())?;
-            let moved = std::mem::take(&mut self.buckets[i]);
+        if self.equal.is_empty() {
+            let level = self.levels.trailing_zeros() as usize;
+            let digit = self.digits.get(level)?.trailing_zeros() as usize;
+            let mut moved = std::mem::take(self.buckets.get_mut(16 * level + digit)?);
+            self.digits[level] &= !(1 << digit);
+            if self.digits[level] == 0 {
+                self.levels &= !(1 << level);
+            }
             self.last = moved.iter().map(|&(k, _)| k).min()?;
             for &(k, c) in &moved {
-                let b = self.bucket(k);
-                self.buckets[b].push((k, c));
+                self.file(k, c);
             }
             // Give the emptied bucket its allocation back.
-            let mut moved = moved;
             moved.clear();
-            self.buckets[i] = moved;
+            self.buckets[16 * level + digit] = moved;
         }
         self.len -= 1;
-        self.buckets[0].pop()
+        self.equal.pop()
     }
 }
 
@@ -89,5 +124,31 @@ mod tests {
             }
         }
         assert_eq!(popped, 200 + 499);
+    }
+
+    #[test]
+    fn equals_a_sort_with_ties_and_wide_ranges() {
+        // Keys over many binades and with repeats: the popped sequence is the sorted one.
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut keys: Vec<u64> = (0..5000)
+            .map(|_| {
+                let e = rng.random_range(-30i32..30);
+                let t = (rng.random_range(1u32..8) as f64) * 2f64.powi(e);
+                t.to_bits()
+            })
+            .collect();
+        let mut h = RadixHeap::new();
+        for (i, &k) in keys.iter().enumerate() {
+            h.push(k, i as u32);
+        }
+        let mut out = Vec::new();
+        while let Some((k, c)) = h.pop() {
+            assert_eq!(keys[c as usize], k);
+            out.push(k);
+        }
+        keys.sort_unstable();
+        assert_eq!(out, keys);
+        h.clear();
+        assert!(h.pop().is_none());
     }
 }
