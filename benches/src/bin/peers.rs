@@ -271,12 +271,17 @@ fn world_selements_at(sizes: &[(usize, u32)]) -> Result<(), String> {
 /// S-clique formation over the radio alone, on the world-step layouts (10 s-elements per
 /// robot's 4 m², range 1 m): seconds per radio period until quiescent.
 fn formation() -> Result<(), String> {
-    formation_at(&[(1000usize, 10_000u32), (3000, 30_000), (6553, 65_530)])
+    formation_at(&[
+        (1000usize, 10_000u32),
+        (3000, 30_000),
+        (6553, 65_530),
+        (10_000, 100_000),
+    ])
 }
 
-/// Formation beyond 16-bit IDs: 100 000 and 1 000 000 s-elements (four-byte IDs on the wire).
+/// Formation at 1 000 000 s-elements (four-byte IDs on the wire).
 fn formation_large() -> Result<(), String> {
-    formation_at(&[(10_000usize, 100_000u32), (100_000, 1_000_000)])
+    formation_at(&[(100_000usize, 1_000_000u32)])
 }
 
 fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
@@ -288,13 +293,25 @@ fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
         while !net.quiescent() && net.periods() < 2000 {
             net.run_period();
         }
-        let t = t0.elapsed().as_secs_f64() / net.periods() as f64;
+        let total = t0.elapsed().as_secs_f64();
+        let t = total / net.periods() as f64;
+        let radio = net.radio().totals();
+        let origins = net.programs().iter().filter(|p| p.is_origin()).count();
         emit("snet_formation_period", count as usize, t);
+        emit(
+            "snet_formation_reception",
+            count as usize,
+            total / radio.receptions.max(1) as f64,
+        );
         note(&format!(
-            "snet_formation_period s={count}: {:.2} ms per period over {} periods, {:.0} ns per s-element-period",
+            "snet_formation_period s={count}: {:.2} ms per period over {} periods, {:.0} ns per s-element-period; \
+             {} messages, {} receptions, {:.1} ns per reception, {origins} cliques",
             t * 1e3,
             net.periods(),
-            t / f64::from(count) * 1e9
+            t / f64::from(count) * 1e9,
+            radio.sent,
+            radio.receptions,
+            total / radio.receptions.max(1) as f64 * 1e9
         ));
     }
     Ok(())

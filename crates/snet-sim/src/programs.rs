@@ -32,6 +32,8 @@ pub struct FormationNet {
     ranging_sigma: f64,
     period: u64,
     quiescent: bool,
+    /// The last period's receptions, kept for their memory.
+    receptions: Vec<crate::radio::Reception>,
 }
 
 impl FormationNet {
@@ -67,6 +69,7 @@ impl FormationNet {
             ranging_sigma,
             period: 0,
             quiescent: false,
+            receptions: Vec::new(),
         }
     }
 
@@ -86,7 +89,10 @@ impl FormationNet {
             .filter_map(|(i, p)| Some((i, p.on_period(period)?)))
             .collect();
         let sent = !outbox.is_empty();
-        for r in self.radio.period_indexed(&self.agents, outbox) {
+        let mut receptions = std::mem::take(&mut self.receptions);
+        self.radio
+            .period_indexed_into(&self.agents, outbox, &mut receptions);
+        for r in &receptions {
             let Some(&(_, pf)) = self.agents.get(r.from_index) else {
                 continue;
             };
@@ -105,6 +111,8 @@ impl FormationNet {
                 p.on_receive(&r.message, d);
             }
         }
+        receptions.clear();
+        self.receptions = receptions;
         self.quiescent =
             !sent && self.radio.is_idle() && self.programs.iter().all(|p| p.is_quiet(period + 1));
     }

@@ -125,6 +125,8 @@ pub struct Radio {
     air: Vec<[Point; 2]>,
     /// The sum of every agent's counters, kept as they grow ([`Radio::running_totals`]).
     running: RadioCounters,
+    /// Receivers in range, kept while the agents stay put.
+    neighbours: neighbours::Neighbours,
 }
 
 /// The most receptions of one period [`Radio::air`] keeps (a viewer draws them; a formation
@@ -159,6 +161,7 @@ impl Radio {
             purpose: Purpose::Radio,
             air: Vec::new(),
             running: RadioCounters::default(),
+            neighbours: neighbours::Neighbours::default(),
         }
     }
 
@@ -283,7 +286,9 @@ impl Radio {
         };
         let indexed: Vec<(Option<usize>, Message)> =
             outbox.into_iter().map(|m| (find(m.sender()), m)).collect();
-        self.transmit(positions, indexed)
+        let mut out = Vec::new();
+        self.transmit(positions, indexed, &mut out);
+        out
     }
 
     /// As [`Radio::period`], with each message's sender given by its index in `positions`,
@@ -295,9 +300,24 @@ impl Radio {
         positions: &[(AgentId, Point)],
         outbox: Vec<(usize, Message)>,
     ) -> Vec<Reception> {
+        let mut out = Vec::new();
+        self.period_indexed_into(positions, outbox, &mut out);
+        out
+    }
+
+    /// As [`Radio::period_indexed`], the receptions written into `out` (cleared first): a
+    /// caller that keeps `out` between periods reuses its memory (a formation period at
+    /// 100 000 s-elements has about half a million receptions).
+    pub fn period_indexed_into(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        outbox: Vec<(usize, Message)>,
+        out: &mut Vec<Reception>,
+    ) {
         self.air.clear();
+        out.clear();
         if outbox.is_empty() && self.is_idle() {
-            return Vec::new();
+            return;
         }
         self.align(positions);
         let indexed = outbox
@@ -307,7 +327,7 @@ impl Radio {
                 (ok.then_some(i), m)
             })
             .collect();
-        self.transmit(positions, indexed)
+        self.transmit(positions, indexed, out);
     }
 
     /// Queues `outbox` (sender indices resolved), then sends within bandwidth and delivers.
@@ -315,7 +335,8 @@ impl Radio {
         &mut self,
         positions: &[(AgentId, Point)],
         outbox: Vec<(Option<usize>, Message)>,
-    ) -> Vec<Reception> {
+        out: &mut Vec<Reception>,
+    ) {
         let mut added = false;
         for (index, m) in outbox {
             let from = m.sender();
@@ -342,11 +363,10 @@ impl Radio {
             self.pending.sort_unstable();
             self.pending.dedup();
         }
-        let mut out = Vec::new();
         if self.pending.is_empty() {
-            return out;
+            return;
         }
-        let grid = Grid::new(positions, self.spec.range);
+        let lookup = self.neighbours.prepare(positions, self.spec.range);
         let budget = (self.spec.bandwidth * self.spec.period).floor() as u64;
         let senders = std::mem::take(&mut self.pending);
         let mut still = Vec::with_capacity(senders.len());
@@ -378,8 +398,8 @@ impl Radio {
                 c.bits += bits;
                 c.energy += bits as f64 * energy_per_bit;
                 let mut detected = false;
-                grid.within(positions, &p, spec.range, &mut near);
-                for &k in &near {
+                for &k in lookup.within(positions, i, &p, spec.range, &mut near) {
+                    let k = k as usize;
                     let to = positions[k].0;
                     if to == from {
                         continue;
@@ -449,7 +469,6 @@ impl Radio {
                 .take(AIR_LIMIT)
                 .map(|r| [positions[r.from_index].1, positions[r.to_index].1]),
         );
-        out
     }
 }
 
@@ -486,105 +505,7 @@ fn flip_bits(bytes: &[u8], ber: f64, rng: &mut AgentRng) -> Option<Vec<u8>> {
     }
 }
 
-/// Agents bucketed into a dense grid of square cells (side at least `range`, larger when the
-/// agents are sparse, so there are at most about 4 cells per agent): one counting sort to
-/// build, and each of a query's 3 × 3 cells is a contiguous slice.
-struct Grid {
-    origin: (f64, f64),
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    /// `start[c] .. start[c + 1]` are cell `c`'s entries in `items`.
-    start: Vec<usize>,
-    items: Vec<usize>,
-}
-
-impl Grid {
-    fn new(positions: &[(AgentId, Point)], range: f64) -> Self {
-        let (mut x0, mut y0, mut x1, mut y1) = (
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for (_, p) in positions {
-            x0 = x0.min(p.x);
-            y0 = y0.min(p.y);
-            x1 = x1.max(p.x);
-            y1 = y1.max(p.y);
-        }
-        if positions.is_empty()
-            || !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite())
-        {
-            return Self {
-                origin: (0.0, 0.0),
-                cell: range,
-                nx: 1,
-                ny: 1,
-                start: vec![0, 0],
-                items: Vec::new(),
-            };
-        }
-        // Cells no smaller than the range, and not many more than 4 per agent.
-        let area = ((x1 - x0) * (y1 - y0)).max(range * range);
-        let cell = range.max((area / (4.0 * positions.len() as f64)).sqrt());
-        let nx = ((x1 - x0) / cell).floor() as usize + 1;
-        let ny = ((y1 - y0) / cell).floor() as usize + 1;
-        let mut g = Self {
-            origin: (x0, y0),
-            cell,
-            nx,
-            ny,
-            start: vec![0; nx * ny + 1],
-            items: vec![0; positions.len()],
-        };
-        let cells: Vec<usize> = positions.iter().map(|(_, p)| g.cell_of(p)).collect();
-        for &c in &cells {
-            g.start[c + 1] += 1;
-        }
-        for c in 0..nx * ny {
-            g.start[c + 1] += g.start[c];
-        }
-        let mut fill = g.start.clone();
-        for (i, &c) in cells.iter().enumerate() {
-            g.items[fill[c]] = i;
-            fill[c] += 1;
-        }
-        g
-    }
-
-    fn coords(&self, p: &Point) -> (i64, i64) {
-        (
-            ((p.x - self.origin.0) / self.cell).floor() as i64,
-            ((p.y - self.origin.1) / self.cell).floor() as i64,
-        )
-    }
-
-    fn cell_of(&self, p: &Point) -> usize {
-        let (cx, cy) = self.coords(p);
-        let cx = cx.clamp(0, self.nx as i64 - 1) as usize;
-        let cy = cy.clamp(0, self.ny as i64 - 1) as usize;
-        cy * self.nx + cx
-    }
-
-    /// Indices of the agents strictly within `range` of `p`, ascending, into `out`.
-    fn within(&self, positions: &[(AgentId, Point)], p: &Point, range: f64, out: &mut Vec<usize>) {
-        let (cx, cy) = self.coords(p);
-        out.clear();
-        for y in (cy - 1).max(0)..=(cy + 1).min(self.ny as i64 - 1) {
-            for x in (cx - 1).max(0)..=(cx + 1).min(self.nx as i64 - 1) {
-                let c = y as usize * self.nx + x as usize;
-                out.extend(
-                    self.items[self.start[c]..self.start[c + 1]]
-                        .iter()
-                        .copied()
-                        .filter(|&i| (positions[i].1 - p).norm() < range),
-                );
-            }
-        }
-        out.sort_unstable();
-    }
-}
+mod neighbours;
 
 #[cfg(test)]
 mod tests;
