@@ -32,7 +32,8 @@ pub struct FormationNet {
     ranging_sigma: f64,
     period: u64,
     quiescent: bool,
-    /// The last period's receptions, kept for their memory.
+    /// The last period's messages and receptions, kept for their memory.
+    outbox: Vec<(usize, Message)>,
     receptions: Vec<crate::radio::Reception>,
 }
 
@@ -69,6 +70,7 @@ impl FormationNet {
             ranging_sigma,
             period: 0,
             quiescent: false,
+            outbox: Vec::new(),
             receptions: Vec::new(),
         }
     }
@@ -82,16 +84,18 @@ impl FormationNet {
         if self.quiescent {
             return;
         }
-        let outbox: Vec<(usize, Message)> = self
-            .programs
-            .iter_mut()
-            .enumerate()
-            .filter_map(|(i, p)| Some((i, p.on_period(period)?)))
-            .collect();
+        let mut outbox = std::mem::take(&mut self.outbox);
+        outbox.extend(
+            self.programs
+                .iter_mut()
+                .enumerate()
+                .filter_map(|(i, p)| Some((i, p.on_period(period)?))),
+        );
         let sent = !outbox.is_empty();
         let mut receptions = std::mem::take(&mut self.receptions);
         self.radio
-            .period_indexed_into(&self.agents, outbox, &mut receptions);
+            .period_indexed_into(&self.agents, &mut outbox, &mut receptions);
+        self.outbox = outbox;
         for r in &receptions {
             let Some(&(_, pf)) = self.agents.get(r.from_index) else {
                 continue;

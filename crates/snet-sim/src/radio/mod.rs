@@ -298,20 +298,21 @@ impl Radio {
     pub fn period_indexed(
         &mut self,
         positions: &[(AgentId, Point)],
-        outbox: Vec<(usize, Message)>,
+        mut outbox: Vec<(usize, Message)>,
     ) -> Vec<Reception> {
         let mut out = Vec::new();
-        self.period_indexed_into(positions, outbox, &mut out);
+        self.period_indexed_into(positions, &mut outbox, &mut out);
         out
     }
 
-    /// As [`Radio::period_indexed`], the receptions written into `out` (cleared first): a
-    /// caller that keeps `out` between periods reuses its memory (a formation period at
-    /// 100 000 s-elements has about half a million receptions).
+    /// As [`Radio::period_indexed`], taking the messages out of `outbox` (left empty) and
+    /// writing the receptions into `out` (cleared first): a caller that keeps both between
+    /// periods reuses their memory (a formation period at 100 000 s-elements sends about
+    /// 60 000 messages and has about half a million receptions).
     pub fn period_indexed_into(
         &mut self,
         positions: &[(AgentId, Point)],
-        outbox: Vec<(usize, Message)>,
+        outbox: &mut Vec<(usize, Message)>,
         out: &mut Vec<Reception>,
     ) {
         self.air.clear();
@@ -320,13 +321,10 @@ impl Radio {
             return;
         }
         self.align(positions);
-        let indexed = outbox
-            .into_iter()
-            .map(|(i, m)| {
-                let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
-                (ok.then_some(i), m)
-            })
-            .collect();
+        let indexed = outbox.drain(..).map(|(i, m)| {
+            let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
+            (ok.then_some(i), m)
+        });
         self.transmit(positions, indexed, out);
     }
 
@@ -334,7 +332,7 @@ impl Radio {
     fn transmit(
         &mut self,
         positions: &[(AgentId, Point)],
-        outbox: Vec<(Option<usize>, Message)>,
+        outbox: impl IntoIterator<Item = (Option<usize>, Message)>,
         out: &mut Vec<Reception>,
     ) {
         let mut added = false;
