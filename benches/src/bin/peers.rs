@@ -4,6 +4,10 @@
 //! [trilat] [multilat] [fmm] [fmm-accuracy] [rd] [world] [snapshot] [viewer]` (no argument:
 //! all sections but the large ones and `viewer`, which needs a wgpu adapter).
 
+/// The allocator of snet's binaries (ARCHITECTURE.md, "Allocator"), so that these figures are the CLI's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

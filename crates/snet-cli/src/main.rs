@@ -43,6 +43,11 @@ mod thesis_5_2;
 mod thesis_5_3;
 mod view;
 
+/// mimalloc: formation and the radio allocate small messages by the million, where glibc's
+/// malloc doubled the cost of a formation period (ARCHITECTURE.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;

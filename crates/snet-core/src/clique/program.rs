@@ -69,7 +69,9 @@ pub struct CliqueProgram {
     status: Status,
     neighbours: BTreeSet<SElementId>,
     decided: BTreeMap<SElementId, Status>,
-    heard: BTreeMap<(SElementId, SElementId), (f64, u32)>,
+    /// Every distance heard, `((smaller ID, larger ID), metres)` in arrival order; pairs heard
+    /// more than once are averaged in that order when a table is made ([`Self::local_table`]).
+    heard: Vec<((SElementId, SElementId), f64)>,
     pending: VecDeque<(SElementId, f64)>,
     /// The origin whose "located" list named this s-element, if any.
     located_by: Option<SElementId>,
@@ -90,7 +92,7 @@ impl CliqueProgram {
             status: Status::Candidate,
             neighbours: BTreeSet::new(),
             decided: BTreeMap::new(),
-            heard: BTreeMap::new(),
+            heard: Vec::new(),
             pending: VecDeque::new(),
             located_by: None,
             eligible: BTreeMap::new(),
@@ -140,10 +142,7 @@ impl CliqueProgram {
     }
 
     fn record(&mut self, a: SElementId, b: SElementId, d: f64) {
-        let key = (a.min(b), a.max(b));
-        let e = self.heard.entry(key).or_insert((0.0, 0));
-        e.0 += d;
-        e.1 += 1;
+        self.heard.push(((a.min(b), a.max(b)), d));
     }
 
     fn become_origin(&mut self, rule2: bool) {
@@ -297,12 +296,18 @@ impl CliqueProgram {
             .chain(self.neighbours.iter().copied())
             .collect();
         let mut t = RangeTable::new(ids).ok()?;
-        for (&(a, b), &(sum, n)) in &self.heard {
-            if (a == self.id || self.neighbours.contains(&a))
-                && (b == self.id || self.neighbours.contains(&b))
-            {
-                t.insert(a, b, sum / f64::from(n)).ok()?;
-            }
+        let known = |x: SElementId| x == self.id || self.neighbours.contains(&x);
+        let mut pairs: Vec<_> = self
+            .heard
+            .iter()
+            .filter(|((a, b), _)| known(*a) && known(*b))
+            .collect();
+        // A stable sort keeps each pair's arrival order: its sum is added up as it was heard.
+        pairs.sort_by_key(|(k, _)| *k);
+        for group in pairs.chunk_by(|x, y| x.0 == y.0) {
+            let (a, b) = group[0].0;
+            let sum = group.iter().fold(0.0, |s, (_, d)| s + d);
+            t.insert(a, b, sum / group.len() as f64).ok()?;
         }
         Some(t)
     }
