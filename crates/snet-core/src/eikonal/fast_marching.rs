@@ -58,6 +58,8 @@ pub struct FastMarcher {
     state: Vec<u8>,
     heap: RadixHeap,
     factors: Vec<Factor>,
+    /// The march's working cells (kept between solves: no fresh pages each time).
+    cells: Vec<Cell>,
 }
 
 /// A point seed as the factor `T₀ = slowness·|x − p|` of [`Order::FirstFactored`].
@@ -78,6 +80,7 @@ impl FastMarcher {
             state: vec![FAR; grid.len()],
             heap: RadixHeap::new(),
             factors: Vec::new(),
+            cells: Vec::new(),
         }
     }
 
@@ -321,17 +324,19 @@ impl FastMarcher {
         let g = self.grid;
         // Interleave time, 1/F² and state: one cache line then serves all three for four
         // cells, which is what the front's scattered accesses need.
-        let mut cells: Vec<Cell> = self
-            .t
-            .iter()
-            .zip(&self.state)
-            .zip(speed)
-            .map(|((&t, &state), &f)| Cell {
-                t,
-                rhs: (1.0 / (f * f)) as f32,
-                state,
-            })
-            .collect();
+        let mut cells = std::mem::take(&mut self.cells);
+        cells.clear();
+        cells.extend(
+            self.t
+                .iter()
+                .zip(&self.state)
+                .zip(speed)
+                .map(|((&t, &state), &f)| Cell {
+                    t,
+                    rhs: (1.0 / (f * f)) as f32,
+                    state,
+                }),
+        );
         let mut m = March {
             cells: &mut cells,
             heap: &mut self.heap,
@@ -361,6 +366,7 @@ impl FastMarcher {
             *t = c.t;
             *s = c.state;
         }
+        self.cells = cells;
     }
 }
 
