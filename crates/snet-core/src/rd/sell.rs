@@ -14,6 +14,11 @@
 //! twice the layout's bandwidth (`maxᵢⱼ |i − j|`), which stays in cache, and the second step
 //! writes its values back into the state behind the first one's reads. That reads and writes
 //! the state once per two steps instead of reading it and writing a second array every step.
+//!
+//! Each s-element's `[u, v]` stays one SSE2 vector from its neighbour sums to its new state:
+//! the Laplacian and the Euler update run in both lanes at once (the `u` lane with the `u`
+//! equation's coefficients, the `v` lane with the `v` equation's) and only the shared
+//! reaction term `h` of two s-elements is gathered into one vector, for one division.
 
 use super::thomas::EulerStep;
 use wide::f64x2;
@@ -134,17 +139,18 @@ impl Source for Ring<'_> {
     }
 }
 
-/// [`EulerStep`]'s coefficients, splatted.
+/// [`EulerStep`]'s coefficients for vectors of two s-elements' `[u, v, u', v']`: the `u`
+/// lanes take the `u` equation's, the `v` lanes the `v` equation's.
 struct Coefficients {
     one: f64x2,
     grho: f64x2,
     k: f64x2,
-    a0: f64x2,
-    a1: f64x2,
-    su: f64x2,
-    b0: f64x2,
-    b1: f64x2,
-    sv: f64x2,
+    /// `[a0, b0, a0, b0]`.
+    c0: f64x2,
+    /// `[a1, b1, a1, b1]`.
+    c1: f64x2,
+    /// `[su, sv, su, sv]`.
+    cs: f64x2,
 }
 
 impl Coefficients {
@@ -153,13 +159,31 @@ impl Coefficients {
             one: f64x2::splat(1.0),
             grho: f64x2::splat(p.grho),
             k: f64x2::splat(p.k),
-            a0: f64x2::splat(p.a0),
-            a1: f64x2::splat(p.a1),
-            su: f64x2::splat(p.su),
-            b0: f64x2::splat(p.b0),
-            b1: f64x2::splat(p.b1),
-            sv: f64x2::splat(p.sv),
+            c0: f64x2::from([p.a0, p.b0]),
+            c1: f64x2::from([p.a1, p.b1]),
+            cs: f64x2::from([p.su, p.sv]),
         }
+    }
+
+    /// Eq. (3.26)'s reaction and the Euler update of two s-elements, each a vector `[u, v]`
+    /// with neighbour sums `s` and row sum `w`, in exactly the operation order of
+    /// [`EulerStep::apply`] in every lane: `h = ((γρ·u)·v)/(1 + u·(1 + K·u))` of both
+    /// s-elements with one division, then added to both lanes of each.
+    #[inline(always)]
+    fn react(&self, x: [f64x2; 2], s: [f64x2; 2], w: [f64; 2]) -> [[f64; 2]; 2] {
+        let lane = |v: f64x2, k: usize| v.to_array()[k];
+        let gu = [self.grho * x[0], self.grho * x[1]];
+        let den = [
+            self.one + x[0] * (self.one + self.k * x[0]),
+            self.one + x[1] * (self.one + self.k * x[1]),
+        ];
+        let num = f64x2::from([lane(gu[0], 0), lane(gu[1], 0)])
+            * f64x2::from([lane(x[0], 1), lane(x[1], 1)]);
+        let gh = (num / f64x2::from([lane(den[0], 0), lane(den[1], 0)])).to_array();
+        std::array::from_fn(|i| {
+            let lap = s[i] - f64x2::splat(w[i]) * x[i];
+            (self.c0 + self.c1 * x[i] - f64x2::splat(gh[i]) + self.cs * lap).to_array()
+        })
     }
 }
 
@@ -196,15 +220,13 @@ impl Layout {
                 let w = f64x2::splat(f64::from(st.weight));
                 for &d in deltas {
                     let run = src.run(base.wrapping_add_signed(d as isize));
-                    if st.weight == 1.0 {
+                    for (acc, x) in acc.iter_mut().zip(run) {
                         // Implicit unit weights: `1·x` is `x` to the bit, the product is skipped.
-                        for (acc, x) in acc.iter_mut().zip(run) {
-                            *acc += f64x2::from(x);
-                        }
-                    } else {
-                        for (acc, x) in acc.iter_mut().zip(run) {
-                            *acc += w * f64x2::from(x);
-                        }
+                        *acc += if st.weight == 1.0 {
+                            f64x2::from(x)
+                        } else {
+                            w * f64x2::from(x)
+                        };
                     }
                 }
                 [st.diag; LANES]
@@ -231,18 +253,9 @@ impl Layout {
         let own = src.run(base);
         let mut out = [[0.0; 2]; LANES];
         for h in 0..LANES / 2 {
-            let (l0, l1) = (2 * h, 2 * h + 1);
-            let (s0, s1) = (acc[l0].to_array(), acc[l1].to_array());
-            let u = f64x2::from([own[l0][0], own[l1][0]]);
-            let v = f64x2::from([own[l0][1], own[l1][1]]);
-            let sw = f64x2::from([diag[l0], diag[l1]]);
-            let lu = f64x2::from([s0[0], s1[0]]) - sw * u;
-            let lv = f64x2::from([s0[1], s1[1]]) - sw * v;
-            let gh = co.grho * u * v / (co.one + u * (co.one + co.k * u));
-            let nu = (co.a0 + co.a1 * u - gh + co.su * lu).to_array();
-            let nv = (co.b0 + co.b1 * v - gh + co.sv * lv).to_array();
-            out[l0] = [nu[0], nv[0]];
-            out[l1] = [nu[1], nv[1]];
+            let (a, b) = (2 * h, 2 * h + 1);
+            let x = [f64x2::from(own[a]), f64x2::from(own[b])];
+            [out[a], out[b]] = co.react(x, [acc[a], acc[b]], [diag[a], diag[b]]);
         }
         out
     }
