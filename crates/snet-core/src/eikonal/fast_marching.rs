@@ -349,18 +349,18 @@ impl FastMarcher {
         };
         for i in 0..g.len() {
             if m.cells[i].state == KNOWN {
-                m.relax_neighbours(i);
+                m.relax_neighbours(i, i % g.nx(), i / g.nx());
             }
         }
         // Lazy deletion: a cell whose time dropped was pushed again with the smaller key, which
         // pops first; its older entries find it known and are skipped.
-        while let Some((_, c)) = m.heap.pop() {
-            let c = c as usize;
+        while let Some((_, c, iy)) = m.heap.pop() {
+            let (c, iy) = (c as usize, iy as usize);
             if m.cells[c].state == KNOWN {
                 continue;
             }
             m.cells[c].state = KNOWN;
-            m.relax_neighbours(c);
+            m.relax_neighbours(c, c - iy * g.nx(), iy);
         }
         for ((t, s), c) in self.t.iter_mut().zip(self.state.iter_mut()).zip(&cells) {
             *t = c.t;
@@ -392,11 +392,10 @@ struct March<'a> {
 }
 
 impl March<'_> {
+    /// Updates the neighbours of cell `c = (ix, iy)`, just accepted.
     #[inline]
-    fn relax_neighbours(&mut self, c: usize) {
+    fn relax_neighbours(&mut self, c: usize, ix: usize, iy: usize) {
         let (nx, ny) = (self.nx, self.ny);
-        // One division per accepted cell; the neighbours' coordinates follow from it.
-        let (ix, iy) = (c % nx, c / nx);
         let nb = [
             (ix > 0, c.wrapping_sub(1), ix.wrapping_sub(1), iy),
             (ix + 1 < nx, c + 1, ix + 1, iy),
@@ -412,7 +411,7 @@ impl March<'_> {
             if t < cell.t {
                 cell.t = t;
                 cell.state = TRIAL;
-                self.heap.push(t.max(0.0).to_bits(), n as u32);
+                self.heap.push(t.max(0.0).to_bits(), n as u32, niy as u32);
             }
         }
     }

@@ -1,4 +1,4 @@
-//! A monotone radix heap of `(key, cell)` pairs, keys being the bit patterns of non-negative
+//! A monotone radix heap of `(key, cell, row)` entries, keys being the bit patterns of non-negative
 //! `f64` travel times (which order like the times themselves), with 16-way buckets.
 //!
 //! A key is filed by the highest 4-bit digit (nibble) in which it differs from the last key
@@ -17,9 +17,9 @@ pub(crate) struct RadixHeap {
     last: u64,
     len: usize,
     /// Keys equal to `last`.
-    equal: Vec<(u64, u32)>,
+    equal: Vec<(u64, u32, u32)>,
     /// `buckets[16·level + digit]`.
-    buckets: Vec<Vec<(u64, u32)>>,
+    buckets: Vec<Vec<(u64, u32, u32)>>,
     /// Bit `level` set when some bucket of that level is non-empty…
     levels: u16,
     /// …and, per level, bit `digit` when bucket `(level, digit)` is.
@@ -51,29 +51,31 @@ impl RadixHeap {
 
     /// Files `(key, cell)`, `key ≥ last`.
     #[inline]
-    fn file(&mut self, key: u64, cell: u32) {
+    fn file(&mut self, key: u64, cell: u32, row: u32) {
         let x = key ^ self.last;
         if x == 0 {
-            self.equal.push((key, cell));
+            self.equal.push((key, cell, row));
             return;
         }
         let level = (63 - x.leading_zeros() as usize) / 4;
         let digit = ((key >> (4 * level)) & 15) as usize;
-        self.buckets[16 * level + digit].push((key, cell));
+        self.buckets[16 * level + digit].push((key, cell, row));
         self.levels |= 1 << level;
         self.digits[level] |= 1 << digit;
     }
 
-    /// Pushes `key`; a key below the last popped one (possible only through rounding in the
-    /// second-order update) is queued as equal to it.
+    /// Pushes `key` for `cell` in `row` (the row rides along in what would be padding, so
+    /// that the popper needs no division to find the cell's coordinates); a key below the
+    /// last popped one (possible only through rounding in the second-order update) is queued
+    /// as equal to it.
     #[inline]
-    pub(crate) fn push(&mut self, key: u64, cell: u32) {
-        self.file(key.max(self.last), cell);
+    pub(crate) fn push(&mut self, key: u64, cell: u32, row: u32) {
+        self.file(key.max(self.last), cell, row);
         self.len += 1;
     }
 
     /// Pops a pair with the smallest key.
-    pub(crate) fn pop(&mut self) -> Option<(u64, u32)> {
+    pub(crate) fn pop(&mut self) -> Option<(u64, u32, u32)> {
         if self.len == 0 {
             return None;
         }
@@ -85,9 +87,9 @@ impl RadixHeap {
             if self.digits[level] == 0 {
                 self.levels &= !(1 << level);
             }
-            self.last = moved.iter().map(|&(k, _)| k).min()?;
-            for &(k, c) in &moved {
-                self.file(k, c);
+            self.last = moved.iter().map(|&(k, _, _)| k).min()?;
+            for &(k, c, r) in &moved {
+                self.file(k, c, r);
             }
             // Give the emptied bucket its allocation back.
             moved.clear();
@@ -110,17 +112,17 @@ mod tests {
         let mut h = RadixHeap::new();
         let mut last = 0.0f64;
         for i in 0..200u32 {
-            h.push((rng.random::<f64>() * 10.0).to_bits(), i);
+            h.push((rng.random::<f64>() * 10.0).to_bits(), i, 0);
         }
         let mut popped = 0;
-        while let Some((k, _)) = h.pop() {
+        while let Some((k, _, _)) = h.pop() {
             let t = f64::from_bits(k);
             assert!(t >= last, "{t} after {last}");
             last = t;
             popped += 1;
             if popped < 500 {
                 // New keys never below the last popped one: the fast-marching pattern.
-                h.push((last + rng.random::<f64>()).to_bits(), 0);
+                h.push((last + rng.random::<f64>()).to_bits(), 0, 0);
             }
         }
         assert_eq!(popped, 200 + 499);
@@ -139,10 +141,10 @@ mod tests {
             .collect();
         let mut h = RadixHeap::new();
         for (i, &k) in keys.iter().enumerate() {
-            h.push(k, i as u32);
+            h.push(k, i as u32, 0);
         }
         let mut out = Vec::new();
-        while let Some((k, c)) = h.pop() {
+        while let Some((k, c, _)) = h.pop() {
             assert_eq!(keys[c as usize], k);
             out.push(k);
         }
