@@ -416,80 +416,72 @@ impl March<'_> {
         }
     }
 
-    /// The upwind term `(a, b)` along one axis, `a(T − b)²` being the squared difference:
-    /// `lo`/`hi` are the neighbour and the one beyond it on each side, when inside the grid.
-    #[inline]
-    fn axis_term(
-        &self,
-        lo: Option<(usize, Option<usize>)>,
-        hi: Option<(usize, Option<usize>)>,
-    ) -> Option<(f64, f64)> {
-        let pick = |side: Option<(usize, Option<usize>)>| {
-            let (n1, n2) = side?;
-            let c = self.cells[n1];
-            (c.state == KNOWN).then_some((c.t, n2))
-        };
-        let (t1, n2) = match (pick(lo), pick(hi)) {
-            (Some(a), Some(b)) => {
-                if a.0 <= b.0 {
-                    a
-                } else {
-                    b
-                }
-            }
-            (Some(a), None) | (None, Some(a)) => a,
-            (None, None) => return None,
-        };
-        if self.order == Order::Second
-            && let Some(n2) = n2
-        {
-            let c2 = self.cells[n2];
-            if c2.state == KNOWN && c2.t <= t1 {
-                return Some((2.25 * self.inv_h2, (4.0 * t1 - c2.t) / 3.0));
-            }
+    /// The time of cell `i` when it is inside the grid (`ok`) and known, else `∞`: a select,
+    /// not a branch, on the state (which neighbours are known follows no pattern a branch
+    /// predictor can learn).
+    #[inline(always)]
+    fn known_t(&self, ok: bool, i: usize) -> f64 {
+        if ok {
+            let c = self.cells[i];
+            if c.state == KNOWN { c.t } else { f64::INFINITY }
+        } else {
+            f64::INFINITY
         }
-        Some((self.inv_h2, t1))
+    }
+
+    /// The upwind term `(a, b)` along one axis, `a(T − b)²` being the squared difference:
+    /// `lo`/`hi` are the neighbour and the one beyond it on each side, each with whether it
+    /// lies inside the grid; `b = ∞` when neither neighbour is known. The lower side wins a
+    /// tie; second order where the cell beyond the chosen neighbour is known and not later.
+    #[inline(always)]
+    fn axis_term(&self, lo: [(bool, usize); 2], hi: [(bool, usize); 2]) -> (f64, f64) {
+        let tl = self.known_t(lo[0].0, lo[0].1);
+        let th = self.known_t(hi[0].0, hi[0].1);
+        let use_lo = tl <= th;
+        let t1 = if use_lo { tl } else { th };
+        if self.order == Order::Second && t1 < f64::INFINITY {
+            let (ok2, n2) = if use_lo { lo[1] } else { hi[1] };
+            let t2 = self.known_t(ok2, n2);
+            let second = t2 <= t1;
+            let a = if second { 2.25 * self.inv_h2 } else { self.inv_h2 };
+            let b = if second { (4.0 * t1 - t2) / 3.0 } else { t1 };
+            return (a, b);
+        }
+        (self.inv_h2, t1)
     }
 
     /// The arrival time at cell `c = (ix, iy)` from its known neighbours: the larger root of
     /// `Σ aₖ(T − bₖ)² = 1/F²` over the upwind axes (Sethian eq. 8.5), or the one-axis solution
-    /// when it does not reach the other axis's `b`.
+    /// when it does not reach the other axis's `b` (an axis with no known neighbour has
+    /// `b = ∞` and never does).
     #[inline]
     fn update(&self, c: usize, ix: usize, iy: usize) -> f64 {
         if self.order == Order::FirstFactored {
             return self.factored_update(c, ix, iy);
         }
         let (nx, ny) = (self.nx, self.ny);
-        let side =
-            |ok: bool, n1: usize, ok2: bool, n2: usize| ok.then_some((n1, ok2.then_some(n2)));
-        let x = self.axis_term(
-            side(ix > 0, c.wrapping_sub(1), ix > 1, c.wrapping_sub(2)),
-            side(ix + 1 < nx, c + 1, ix + 2 < nx, c + 2),
+        let (ax, bx) = self.axis_term(
+            [(ix > 0, c.wrapping_sub(1)), (ix > 1, c.wrapping_sub(2))],
+            [(ix + 1 < nx, c + 1), (ix + 2 < nx, c + 2)],
         );
-        let y = self.axis_term(
-            side(iy > 0, c.wrapping_sub(nx), iy > 1, c.wrapping_sub(2 * nx)),
-            side(iy + 1 < ny, c + nx, iy + 2 < ny, c + 2 * nx),
+        let (ay, by) = self.axis_term(
+            [(iy > 0, c.wrapping_sub(nx)), (iy > 1, c.wrapping_sub(2 * nx))],
+            [(iy + 1 < ny, c + nx), (iy + 2 < ny, c + 2 * nx)],
         );
         let rhs = f64::from(self.cells[c].rhs);
-        match (x, y) {
-            (Some((a, b)), None) | (None, Some((a, b))) => b + (rhs / a).sqrt(),
-            (Some(p), Some(q)) => {
-                let ((a1, b1), (a2, b2)) = if p.1 <= q.1 { (p, q) } else { (q, p) };
-                let single = b1 + (rhs / a1).sqrt();
-                if single <= b2 {
-                    return single;
-                }
-                // a₁(T − b₁)² + a₂(T − b₂)² = 1/F².
-                let sa = a1 + a2;
-                let sb = a1 * b1 + a2 * b2;
-                let sc = a1 * b1 * b1 + a2 * b2 * b2 - rhs;
-                let disc = sb * sb - sa * sc;
-                if disc < 0.0 {
-                    return single;
-                }
-                (sb + disc.sqrt()) / sa
-            }
-            (None, None) => f64::INFINITY,
+        let x_first = bx <= by;
+        let (a1, b1) = if x_first { (ax, bx) } else { (ay, by) };
+        let (a2, b2) = if x_first { (ay, by) } else { (ax, bx) };
+        let single = b1 + (rhs / a1).sqrt();
+        // a₁(T − b₁)² + a₂(T − b₂)² = 1/F².
+        let sa = a1 + a2;
+        let sb = a1 * b1 + a2 * b2;
+        let sc = a1 * b1 * b1 + a2 * b2 * b2 - rhs;
+        let disc = sb * sb - sa * sc;
+        if single <= b2 || disc < 0.0 {
+            single
+        } else {
+            (sb + disc.sqrt()) / sa
         }
     }
 
