@@ -75,7 +75,8 @@ pub fn scenario(n: usize) -> Scenario {
         description: "world-step benchmark".into(),
         seed: 1,
         time_step: 1.0 / 60.0,
-        time_limit: 1e9,
+        // Far beyond any bench run (the scenario check allows at most 1e9 steps).
+        time_limit: 1e6,
         world: WorldSpec {
             min: [-h, -h],
             max: [h, h],

@@ -443,7 +443,11 @@ impl March<'_> {
             let (ok2, n2) = if use_lo { lo[1] } else { hi[1] };
             let t2 = self.known_t(ok2, n2);
             let second = t2 <= t1;
-            let a = if second { 2.25 * self.inv_h2 } else { self.inv_h2 };
+            let a = if second {
+                2.25 * self.inv_h2
+            } else {
+                self.inv_h2
+            };
             let b = if second { (4.0 * t1 - t2) / 3.0 } else { t1 };
             return (a, b);
         }
@@ -465,7 +469,10 @@ impl March<'_> {
             [(ix + 1 < nx, c + 1), (ix + 2 < nx, c + 2)],
         );
         let (ay, by) = self.axis_term(
-            [(iy > 0, c.wrapping_sub(nx)), (iy > 1, c.wrapping_sub(2 * nx))],
+            [
+                (iy > 0, c.wrapping_sub(nx)),
+                (iy > 1, c.wrapping_sub(2 * nx)),
+            ],
             [(iy + 1 < ny, c + nx), (iy + 2 < ny, c + 2 * nx)],
         );
         let rhs = f64::from(self.cells[c].rhs);
