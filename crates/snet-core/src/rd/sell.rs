@@ -116,31 +116,30 @@ impl Source for Direct<'_> {
     }
 }
 
-/// A ring buffer of `len` (a power of two) values: s-element `i` at `i & (len − 1)`.
-struct Ring<'a>(&'a [[f64; 2]]);
+/// A ring buffer of `mask + 1` (a power of two) values, s-element `i` at `i & mask`, followed
+/// by a copy of its first [`LANES`] values so that every run of [`LANES`] is contiguous.
+struct Ring<'a> {
+    buf: &'a [[f64; 2]],
+    mask: usize,
+}
 
 impl Source for Ring<'_> {
     #[inline(always)]
     fn at(&self, i: usize) -> [f64; 2] {
-        self.0[i & (self.0.len() - 1)]
+        self.buf[i & self.mask]
     }
 
     #[inline(always)]
     fn run(&self, i: usize) -> [[f64; 2]; LANES] {
-        let start = i & (self.0.len() - 1);
-        match self.0.get(start..start + LANES) {
-            Some(s) => {
-                let mut out = [[0.0; 2]; LANES];
-                out.copy_from_slice(s);
-                out
-            }
-            None => std::array::from_fn(|l| self.at(i + l)),
-        }
+        let start = i & self.mask;
+        let mut out = [[0.0; 2]; LANES];
+        out.copy_from_slice(&self.buf[start..start + LANES]);
+        out
     }
 }
 
-/// [`EulerStep`]'s coefficients for vectors of two s-elements' `[u, v, u', v']`: the `u`
-/// lanes take the `u` equation's, the `v` lanes the `v` equation's.
+/// [`EulerStep`]'s coefficients for one s-element's `[u, v]`: the `u` lane takes the `u`
+/// equation's, the `v` lane the `v` equation's.
 struct Coefficients {
     one: f64x2,
     grho: f64x2,
@@ -280,7 +279,7 @@ impl Layout {
         let Some(len) = self.ring_len() else {
             return false;
         };
-        ring.resize(len, [0.0; 2]);
+        ring.resize(len + LANES, [0.0; 2]);
         let co = Coefficients::new(p);
         let (chunks, lag) = (self.chunks(), self.lag());
         let mask = len - 1;
@@ -289,9 +288,12 @@ impl Layout {
                 let first = self.chunk(&co, c, &Direct(uv));
                 let at = (c * LANES) & mask;
                 ring[at..at + LANES].copy_from_slice(&first);
+                if at == 0 {
+                    ring[len..len + LANES].copy_from_slice(&first);
+                }
             }
             if let Some(b) = c.checked_sub(lag) {
-                let second = self.chunk(&co, b, &Ring(ring));
+                let second = self.chunk(&co, b, &Ring { buf: ring, mask });
                 uv[b * LANES..(b + 1) * LANES].copy_from_slice(&second);
             }
         }
