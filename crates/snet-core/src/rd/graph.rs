@@ -183,15 +183,17 @@ impl GraphSolver {
             });
         }
         let p = EulerStep::new(&self.params, dt, 1.0);
-        let mut left = steps;
-        while left >= 2 && self.layout.two_steps(&p, &mut self.uv, &mut self.ring) {
-            left -= 2;
-        }
-        for _ in 0..left {
-            self.layout.step(&p, &self.uv, &mut self.uv2);
-            std::mem::swap(&mut self.uv, &mut self.uv2);
-        }
+        self.layout
+            .run(&p, steps, &mut self.uv, &mut self.uv2, &mut self.ring);
         Ok(())
+    }
+
+    /// [`Self::run`] with the SSE2 kernel on any CPU (tests compare it with the AVX one).
+    #[cfg(test)]
+    pub(crate) fn run_sse2(&mut self, steps: usize, dt: f64) {
+        let p = EulerStep::new(&self.params, dt, 1.0);
+        self.layout
+            .run_sse2(&p, steps, &mut self.uv, &mut self.uv2, &mut self.ring);
     }
 
     /// The same system as node-local programs, one per s-element, at the current state.

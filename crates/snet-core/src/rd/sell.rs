@@ -23,6 +23,9 @@
 use super::thomas::EulerStep;
 use wide::f64x2;
 
+#[cfg(target_arch = "x86_64")]
+mod avx;
+
 /// S-elements per chunk of the sliced layout.
 pub const LANES: usize = 8;
 
@@ -186,6 +189,34 @@ impl Coefficients {
     }
 }
 
+/// One step of one chunk: the new `[u, v]` of its `C` s-elements from `src`.
+trait Kernel {
+    fn chunk(&self, c: usize, src: &impl Source) -> [[f64; 2]; LANES];
+}
+
+/// The SSE2 kernel (every x86-64, and the portable `wide` fallback elsewhere).
+struct Sse2<'a> {
+    layout: &'a Layout,
+    co: Coefficients,
+}
+
+impl Kernel for Sse2<'_> {
+    /// The sums, then eq. (3.26)'s reaction and the Euler update, in exactly the operation
+    /// order of [`EulerStep::apply`].
+    #[inline(always)]
+    fn chunk(&self, c: usize, src: &impl Source) -> [[f64; 2]; LANES] {
+        let (acc, diag) = self.layout.sums(c, src);
+        let own = src.run(c * LANES);
+        let mut out = [[0.0; 2]; LANES];
+        for h in 0..LANES / 2 {
+            let (a, b) = (2 * h, 2 * h + 1);
+            let x = [f64x2::from(own[a]), f64x2::from(own[b])];
+            [out[a], out[b]] = self.co.react(x, [acc[a], acc[b]], [diag[a], diag[b]]);
+        }
+        out
+    }
+}
+
 impl Layout {
     /// Number of chunks.
     pub(super) fn chunks(&self) -> usize {
@@ -209,8 +240,10 @@ impl Layout {
     /// One step of chunk `c` from `src`: the neighbour sums column by column, then eq. (3.26)'s
     /// reaction and the Euler update two s-elements at a time, in exactly the operation order
     /// of [`EulerStep::apply`].
+    /// The neighbour sums of chunk `c` from `src` (column by column, each list in its edge
+    /// order; `C` lanes of `[Σ w·u, Σ w·v]` as 2-vectors) and the lanes' row sums.
     #[inline(always)]
-    fn chunk(&self, co: &Coefficients, c: usize, src: &impl Source) -> [[f64; 2]; LANES] {
+    fn sums(&self, c: usize, src: &impl Source) -> ([f64x2; LANES], [f64; LANES]) {
         let mut acc = [f64x2::ZERO; LANES];
         let base = c * LANES;
         let diag = match &self.stencil[c] {
@@ -249,43 +282,92 @@ impl Layout {
                 d
             }
         };
-        let own = src.run(base);
-        let mut out = [[0.0; 2]; LANES];
-        for h in 0..LANES / 2 {
-            let (a, b) = (2 * h, 2 * h + 1);
-            let x = [f64x2::from(own[a]), f64x2::from(own[b])];
-            [out[a], out[b]] = co.react(x, [acc[a], acc[b]], [diag[a], diag[b]]);
+        (acc, diag)
+    }
+
+    /// `steps` steps of `p` on `uv` (with `uv2` and `ring` as scratch; the result in `uv`),
+    /// with the widest kernel this CPU runs: AVX on x86-64 where present (two s-elements per
+    /// 256-bit operation), else SSE2. Both compute every value with the same operations in the
+    /// same order.
+    pub(super) fn run(
+        &self,
+        p: &EulerStep,
+        steps: usize,
+        uv: &mut Vec<[f64; 2]>,
+        uv2: &mut Vec<[f64; 2]>,
+        ring: &mut Vec<[f64; 2]>,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            let k = avx::Avx::new(simd, self, p);
+            return simd.vectorize(|| self.run_with(&k, steps, uv, uv2, ring));
         }
-        out
+        let k = Sse2 {
+            layout: self,
+            co: Coefficients::new(p),
+        };
+        self.run_with(&k, steps, uv, uv2, ring);
+    }
+
+    /// [`Self::run`] with the SSE2 kernel whatever the CPU (for the tests that compare the
+    /// kernels).
+    #[cfg(test)]
+    pub(super) fn run_sse2(
+        &self,
+        p: &EulerStep,
+        steps: usize,
+        uv: &mut Vec<[f64; 2]>,
+        uv2: &mut Vec<[f64; 2]>,
+        ring: &mut Vec<[f64; 2]>,
+    ) {
+        let k = Sse2 {
+            layout: self,
+            co: Coefficients::new(p),
+        };
+        self.run_with(&k, steps, uv, uv2, ring);
+    }
+
+    #[inline(always)]
+    fn run_with(
+        &self,
+        k: &impl Kernel,
+        steps: usize,
+        uv: &mut Vec<[f64; 2]>,
+        uv2: &mut Vec<[f64; 2]>,
+        ring: &mut Vec<[f64; 2]>,
+    ) {
+        let mut left = steps;
+        while left >= 2 && self.two_steps(k, uv, ring) {
+            left -= 2;
+        }
+        for _ in 0..left {
+            self.step(k, uv, uv2);
+            std::mem::swap(uv, uv2);
+        }
     }
 
     /// One step from `uv` into `next` (both padded to whole chunks).
-    pub(super) fn step(&self, p: &EulerStep, uv: &[[f64; 2]], next: &mut [[f64; 2]]) {
-        let co = Coefficients::new(p);
+    #[inline(always)]
+    fn step(&self, k: &impl Kernel, uv: &[[f64; 2]], next: &mut [[f64; 2]]) {
         let src = Direct(uv);
         for (c, out) in next.chunks_exact_mut(LANES).enumerate() {
-            out.copy_from_slice(&self.chunk(&co, c, &src));
+            out.copy_from_slice(&k.chunk(c, &src));
         }
     }
 
-    /// Two steps of `p` in place on `uv`, with `ring` as scratch; `false` (and nothing done)
-    /// when the layout has no short enough ring ([`Self::ring_len`]).
-    pub(super) fn two_steps(
-        &self,
-        p: &EulerStep,
-        uv: &mut [[f64; 2]],
-        ring: &mut Vec<[f64; 2]>,
-    ) -> bool {
+    /// Two steps in place on `uv`, with `ring` as scratch; `false` (and nothing done) when the
+    /// layout has no short enough ring ([`Self::ring_len`]).
+    #[inline(always)]
+    fn two_steps(&self, k: &impl Kernel, uv: &mut [[f64; 2]], ring: &mut Vec<[f64; 2]>) -> bool {
         let Some(len) = self.ring_len() else {
             return false;
         };
         ring.resize(len + LANES, [0.0; 2]);
-        let co = Coefficients::new(p);
         let (chunks, lag) = (self.chunks(), self.lag());
         let mask = len - 1;
         for c in 0..chunks + lag {
             if c < chunks {
-                let first = self.chunk(&co, c, &Direct(uv));
+                let first = k.chunk(c, &Direct(uv));
                 let at = (c * LANES) & mask;
                 ring[at..at + LANES].copy_from_slice(&first);
                 if at == 0 {
@@ -293,7 +375,7 @@ impl Layout {
                 }
             }
             if let Some(b) = c.checked_sub(lag) {
-                let second = self.chunk(&co, b, &Ring { buf: ring, mask });
+                let second = k.chunk(b, &Ring { buf: ring, mask });
                 uv[b * LANES..(b + 1) * LANES].copy_from_slice(&second);
             }
         }

@@ -300,6 +300,11 @@ fn stencil_chunks_equal_the_node_programs_bitwise() {
             "site {k}"
         );
     }
+    // The SSE2 kernel gives the same bits as the one this CPU ran (AVX on most x86-64).
+    let mut sse2 = GraphSolver::new(M, &grid_graph(nx, ny, 1.0)).expect("ok");
+    sse2.perturb(0.01, &mut ChaCha8Rng::seed_from_u64(21));
+    sse2.run_sse2(31, dt);
+    assert_eq!(sse2.state(), graph.state());
     // One unequal weight makes its chunk general.
     let mut uneven = grid_graph(nx, ny, 1.0);
     uneven[100][0].1 = 1.25;
