@@ -12,7 +12,7 @@
 //! any range measurement) and accumulated in `f64`, and every value equals the node
 //! program's ([`RdNode`]) to the bit.
 
-use super::sell::{LANES, Layout, Stencil};
+use super::sell::{Kernels, LANES, Layout, Stencil};
 use super::thomas::{EulerStep, RdError, Thomas};
 use rand::{Rng, RngExt};
 
@@ -183,8 +183,8 @@ impl GraphSolver {
             });
         }
         let p = EulerStep::new(&self.params, dt, 1.0);
-        self.layout
-            .run(&p, steps, &mut self.uv, &mut self.uv2, &mut self.ring);
+        let (uv, uv2, ring) = (&mut self.uv, &mut self.uv2, &mut self.ring);
+        self.layout.run(&p, steps, uv, uv2, ring, Kernels::Widest);
         Ok(())
     }
 
@@ -192,8 +192,8 @@ impl GraphSolver {
     #[cfg(test)]
     pub(crate) fn run_sse2(&mut self, steps: usize, dt: f64) {
         let p = EulerStep::new(&self.params, dt, 1.0);
-        self.layout
-            .run_sse2(&p, steps, &mut self.uv, &mut self.uv2, &mut self.ring);
+        let (uv, uv2, ring) = (&mut self.uv, &mut self.uv2, &mut self.ring);
+        self.layout.run(&p, steps, uv, uv2, ring, Kernels::Sse2);
     }
 
     /// The same system as node-local programs, one per s-element, at the current state.

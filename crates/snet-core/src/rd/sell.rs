@@ -189,6 +189,16 @@ impl Coefficients {
     }
 }
 
+/// Which kernels [`Layout::run`] may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Kernels {
+    /// The widest this CPU has.
+    Widest,
+    /// SSE2 on any CPU (the tests compare it with the widest).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Sse2,
+}
+
 /// One step of one chunk: the new `[u, v]` of its `C` s-elements from `src`.
 trait Kernel {
     fn chunk(&self, c: usize, src: &impl Source) -> [[f64; 2]; LANES];
@@ -285,10 +295,10 @@ impl Layout {
         (acc, diag)
     }
 
-    /// `steps` steps of `p` on `uv` (with `uv2` and `ring` as scratch; the result in `uv`),
-    /// with the widest kernel this CPU runs: AVX on x86-64 where present (two s-elements per
-    /// 256-bit operation), else SSE2. Both compute every value with the same operations in the
-    /// same order.
+    /// `steps` steps of `p` on `uv` (with `uv2` and `ring` as scratch; the result in `uv`).
+    /// [`Kernels::Widest`] takes the widest kernel this CPU runs: AVX on x86-64 where present
+    /// (two s-elements per 256-bit operation), else SSE2; both compute every value with the
+    /// same operations in the same order.
     pub(super) fn run(
         &self,
         p: &EulerStep,
@@ -296,30 +306,17 @@ impl Layout {
         uv: &mut Vec<[f64; 2]>,
         uv2: &mut Vec<[f64; 2]>,
         ring: &mut Vec<[f64; 2]>,
+        kernels: Kernels,
     ) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = pulp::x86::V3::try_new() {
+        if kernels == Kernels::Widest
+            && let Some(simd) = pulp::x86::V3::try_new()
+        {
             let k = avx::Avx::new(simd, self, p);
             return simd.vectorize(|| self.run_with(&k, steps, uv, uv2, ring));
         }
-        let k = Sse2 {
-            layout: self,
-            co: Coefficients::new(p),
-        };
-        self.run_with(&k, steps, uv, uv2, ring);
-    }
-
-    /// [`Self::run`] with the SSE2 kernel whatever the CPU (for the tests that compare the
-    /// kernels).
-    #[cfg(test)]
-    pub(super) fn run_sse2(
-        &self,
-        p: &EulerStep,
-        steps: usize,
-        uv: &mut Vec<[f64; 2]>,
-        uv2: &mut Vec<[f64; 2]>,
-        ring: &mut Vec<[f64; 2]>,
-    ) {
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = kernels;
         let k = Sse2 {
             layout: self,
             co: Coefficients::new(p),
