@@ -13,13 +13,13 @@ pub(super) struct Neighbours {
     range: f64,
     /// The lists for `last` once it held for two periods in a row: agent `i`'s receivers
     /// are `items[start[i]..start[i + 1]]`.
-    lists: Option<(Vec<u32>, Vec<u32>)>,
+    lists: Option<(Vec<usize>, Vec<u32>)>,
 }
 
 /// This period's way of finding receivers.
 pub(super) enum Lookup<'a> {
     /// The agents stayed: the kept lists.
-    Kept(&'a [u32], &'a [u32]),
+    Kept(&'a [usize], &'a [u32]),
     /// They moved: search the grid.
     Search(Grid),
 }
@@ -42,21 +42,18 @@ impl Neighbours {
             self.lists = None;
             return Lookup::Search(Grid::new(positions, range));
         }
-        if self.lists.is_none() {
+        let (start, items) = self.lists.get_or_insert_with(|| {
             let grid = Grid::new(positions, range);
-            let (mut start, mut items) = (vec![0u32], Vec::new());
+            let (mut start, mut items) = (vec![0], Vec::new());
             let mut near = Vec::new();
             for (_, p) in positions {
                 grid.within(positions, p, range, &mut near);
                 items.extend_from_slice(&near);
-                start.push(u32::try_from(items.len()).unwrap_or(u32::MAX));
+                start.push(items.len());
             }
-            self.lists = Some((start, items));
-        }
-        match &self.lists {
-            Some((start, items)) => Lookup::Kept(start, items),
-            None => Lookup::Search(Grid::new(positions, range)),
-        }
+            (start, items)
+        });
+        Lookup::Kept(start, items)
     }
 }
 
@@ -71,7 +68,7 @@ impl Lookup<'_> {
         buf: &'b mut Vec<u32>,
     ) -> &'b [u32] {
         match self {
-            Lookup::Kept(start, items) => &items[start[i] as usize..start[i + 1] as usize],
+            Lookup::Kept(start, items) => &items[start[i]..start[i + 1]],
             Lookup::Search(grid) => {
                 grid.within(positions, p, range, buf);
                 buf
@@ -208,6 +205,8 @@ mod tests {
         let first = nb.prepare(&pos, 1.0);
         assert!(matches!(first, Lookup::Search(_)));
         let searched = lists(&first, &pos);
+        // 400 agents on 144 m² within 1 m: about 1 + π·400/144 ≈ 9.7 each away from the
+        // border, ≈ 3 900 in all; half of that says the search found real neighbourhoods.
         assert!(searched.iter().map(Vec::len).sum::<usize>() > 2000);
         for _ in 0..2 {
             let again = nb.prepare(&pos, 1.0);

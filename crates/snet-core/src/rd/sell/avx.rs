@@ -50,6 +50,9 @@ impl Kernel for Avx<'_> {
         let av = self.simd.avx;
         let lay = self.layout;
         let base = c * LANES;
+        // The neighbour sums again, in 256-bit operations: taking the SSE2 kernel's
+        // `Layout::sums` and pairing its 2-vectors cost 12 % (0.652 against 0.579 ms per step
+        // at 512², Intel Xeon, alternating runs).
         let mut acc = [av._mm256_setzero_pd(); PAIRS];
         let diag = match &lay.stencil[c] {
             Some(st) => {
