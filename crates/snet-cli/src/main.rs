@@ -43,8 +43,8 @@ mod thesis_5_2;
 mod thesis_5_3;
 mod view;
 
-/// mimalloc: formation and the radio allocate small messages by the million, where glibc's
-/// malloc doubled the cost of a formation period (ARCHITECTURE.md, "Allocator").
+/// mimalloc: formation and the radio allocate small messages by the million; with glibc's
+/// malloc a reception cost 1.6–2.5× as much (ARCHITECTURE.md, "Allocator").
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
