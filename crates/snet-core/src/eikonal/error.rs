@@ -7,7 +7,9 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum EikonalError {
     /// Grid dimensions or spacing are invalid.
-    #[error("grid {nx}×{ny} with spacing {h}: need nx, ny ≥ 1, nx·ny < 2³², h finite and > 0")]
+    #[error(
+        "grid {nx}×{ny} with spacing {h}: need nx, ny ≥ 1, (nx + 4)·(ny + 4) < 2³², h finite and > 0"
+    )]
     BadGrid {
         /// Cells along x.
         nx: usize,

@@ -12,9 +12,10 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// Checks `nx, ny ≥ 1`, `nx·ny < 2³²` and `h` finite and > 0.
+    /// Checks `nx, ny ≥ 1`, `(nx + 4)·(ny + 4) < 2³²` (the march pads the grid with two
+    /// cells on each side and numbers cells with `u32`) and `h` finite and > 0.
     pub fn new(nx: usize, ny: usize, h: f64) -> Result<Self, EikonalError> {
-        let cells = nx.saturating_mul(ny);
+        let cells = nx.saturating_add(4).saturating_mul(ny.saturating_add(4));
         if nx == 0 || ny == 0 || cells >= u32::MAX as usize || !(h.is_finite() && h > 0.0) {
             return Err(EikonalError::BadGrid { nx, ny, h });
         }

@@ -13,12 +13,15 @@
 //!
 //! The priority queue is a radix heap on the bit patterns of the non-negative travel times
 //! (the values popped by fast marching never decrease, which a radix heap needs): pushes are
-//! O(1) and pops amortised O(log C), with no per-cell allocation.
+//! O(1) and pops amortised O(log C), with no per-cell allocation; a time that drops within
+//! its bucket keeps its entry (decrease-key in place). The march runs on a copy of the grid
+//! padded by two blocked cells per side, so the second-order stencil needs no edge tests.
 
 pub mod distributed;
 mod error;
 mod fast_marching;
 mod grid;
+mod march;
 mod path;
 mod radix_heap;
 

@@ -1,5 +1,6 @@
-//! A monotone radix heap of `(key, cell, row)` entries, keys being the bit patterns of non-negative
-//! `f64` travel times (which order like the times themselves), with 16-way buckets.
+//! A monotone radix heap of cells keyed by the bit patterns of their non-negative `f64`
+//! travel times (which order like the times themselves), with 16-way buckets and decrease-key
+//! in place.
 //!
 //! A key is filed by the highest 4-bit digit (nibble) in which it differs from the last key
 //! popped, `last`, and by its own value of that digit: bucket `(level, digit)`. Keys equal to
@@ -8,18 +9,23 @@
 //! Every key is refiled at most once per level, 16 levels in all, where a binary radix heap
 //! refiles at most once per bit (at 2048² cells with obstacles the binary one moved 47
 //! million entries for 8.4 million pushes).
+//!
+//! Entries are bare cell numbers: a cell's key is read from the caller (`key_of`) when its
+//! bucket is emptied, so a key that drops within its bucket needs no new entry
+//! ([`RadixHeap::files_apart`]). A key that drops to a lower bucket is pushed again; the entry
+//! it leaves behind is found settled (`key_of` gives `None`) when its bucket is emptied, since
+//! every key below that bucket has been popped by then, and is dropped there.
 
 /// Levels: 64-bit keys in 4-bit digits.
 const LEVELS: usize = 16;
 
-/// Radix heap with 16-way buckets.
+/// Radix heap with 16-way buckets over cells `u32`.
 pub(crate) struct RadixHeap {
     last: u64,
-    len: usize,
-    /// Keys equal to `last`.
-    equal: Vec<(u64, u32, u32)>,
+    /// Cells whose key equals `last`.
+    equal: Vec<u32>,
     /// `buckets[16·level + digit]`.
-    buckets: Vec<Vec<(u64, u32, u32)>>,
+    buckets: Vec<Vec<u32>>,
     /// Bit `level` set when some bucket of that level is non-empty…
     levels: u16,
     /// …and, per level, bit `digit` when bucket `(level, digit)` is.
@@ -30,7 +36,6 @@ impl RadixHeap {
     pub(crate) fn new() -> Self {
         Self {
             last: 0,
-            len: 0,
             equal: Vec::new(),
             buckets: (0..16 * LEVELS).map(|_| Vec::new()).collect(),
             levels: 0,
@@ -40,7 +45,6 @@ impl RadixHeap {
 
     pub(crate) fn clear(&mut self) {
         self.last = 0;
-        self.len = 0;
         self.equal.clear();
         for b in &mut self.buckets {
             b.clear();
@@ -49,37 +53,55 @@ impl RadixHeap {
         self.digits = [0; LEVELS];
     }
 
-    /// Files `(key, cell)`, `key ≥ last`.
-    #[inline]
-    fn file(&mut self, key: u64, cell: u32, row: u32) {
+    /// The bucket of `key ≥ last`: `None` for the equal-bucket, else `16·level + digit`.
+    #[inline(always)]
+    fn slot(&self, key: u64) -> Option<usize> {
         let x = key ^ self.last;
         if x == 0 {
-            self.equal.push((key, cell, row));
-            return;
-        }
-        let level = (63 - x.leading_zeros() as usize) / 4;
-        let digit = ((key >> (4 * level)) & 15) as usize;
-        self.buckets[16 * level + digit].push((key, cell, row));
-        self.levels |= 1 << level;
-        self.digits[level] |= 1 << digit;
-    }
-
-    /// Pushes `key` for `cell` in `row` (the row rides along in what would be padding, so
-    /// that the popper needs no division to find the cell's coordinates); a key below the
-    /// last popped one (possible only through rounding in the second-order update) is queued
-    /// as equal to it.
-    #[inline]
-    pub(crate) fn push(&mut self, key: u64, cell: u32, row: u32) {
-        self.file(key.max(self.last), cell, row);
-        self.len += 1;
-    }
-
-    /// Pops a pair with the smallest key.
-    pub(crate) fn pop(&mut self) -> Option<(u64, u32, u32)> {
-        if self.len == 0 {
             return None;
         }
-        if self.equal.is_empty() {
+        let level = (63 - x.leading_zeros() as usize) / 4;
+        Some(16 * level + ((key >> (4 * level)) & 15) as usize)
+    }
+
+    /// Files `cell` under `key ≥ last`.
+    #[inline]
+    fn file(&mut self, key: u64, cell: u32) {
+        match self.slot(key) {
+            None => self.equal.push(cell),
+            Some(s) => {
+                self.buckets[s].push(cell);
+                self.levels |= 1 << (s / 16);
+                self.digits[s / 16] |= 1 << (s % 16);
+            }
+        }
+    }
+
+    /// Pushes `cell` under `key`; a key below the last popped one (possible only through
+    /// rounding in the second-order update) is queued as equal to it.
+    #[inline]
+    pub(crate) fn push(&mut self, key: u64, cell: u32) {
+        self.file(key.max(self.last), cell);
+    }
+
+    /// Whether a queued cell whose key drops from `old` to `new` belongs in another bucket
+    /// now (then it must be pushed again; otherwise its entry already stands where the new
+    /// key would be filed).
+    #[inline]
+    pub(crate) fn files_apart(&self, old: u64, new: u64) -> bool {
+        self.slot(old.max(self.last)) != self.slot(new.max(self.last))
+    }
+
+    /// Pops a cell with the smallest key. `key_of(cell)` is the cell's current key, or `None`
+    /// once it has been popped (its older entries are dropped).
+    pub(crate) fn pop(&mut self, key_of: impl Fn(u32) -> Option<u64>) -> Option<u32> {
+        loop {
+            if let Some(c) = self.equal.pop() {
+                return Some(c);
+            }
+            if self.levels == 0 {
+                return None;
+            }
             let level = self.levels.trailing_zeros() as usize;
             let digit = self.digits.get(level)?.trailing_zeros() as usize;
             let mut moved = std::mem::take(self.buckets.get_mut(16 * level + digit)?);
@@ -87,16 +109,18 @@ impl RadixHeap {
             if self.digits[level] == 0 {
                 self.levels &= !(1 << level);
             }
-            self.last = moved.iter().map(|&(k, _, _)| k).min()?;
-            for &(k, c, r) in &moved {
-                self.file(k, c, r);
+            if let Some(min) = moved.iter().filter_map(|&c| key_of(c)).min() {
+                self.last = min;
+                for &c in &moved {
+                    if let Some(k) = key_of(c) {
+                        self.file(k, c);
+                    }
+                }
             }
             // Give the emptied bucket its allocation back.
             moved.clear();
             self.buckets[16 * level + digit] = moved;
         }
-        self.len -= 1;
-        self.equal.pop()
     }
 }
 
@@ -106,51 +130,94 @@ mod tests {
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    #[test]
-    fn pops_in_order_under_monotone_use() {
-        let mut rng = ChaCha8Rng::seed_from_u64(9);
-        let mut h = RadixHeap::new();
-        let mut last = 0.0f64;
-        for i in 0..200u32 {
-            h.push((rng.random::<f64>() * 10.0).to_bits(), i, 0);
-        }
-        let mut popped = 0;
-        while let Some((k, _, _)) = h.pop() {
-            let t = f64::from_bits(k);
-            assert!(t >= last, "{t} after {last}");
-            last = t;
-            popped += 1;
-            if popped < 500 {
-                // New keys never below the last popped one: the fast-marching pattern.
-                h.push((last + rng.random::<f64>()).to_bits(), 0, 0);
+    /// A model of the march: cells keyed by `f64` times, queued, lowered (never below the
+    /// last popped key) and popped; the heap follows the decrease-key protocol of the march.
+    struct Model {
+        key: Vec<Option<f64>>,
+        popped: Vec<bool>,
+        heap: RadixHeap,
+    }
+
+    impl Model {
+        fn set(&mut self, c: usize, t: f64) {
+            match self.key[c] {
+                None => self.heap.push(t.to_bits(), c as u32),
+                Some(old) => {
+                    if self.heap.files_apart(old.to_bits(), t.to_bits()) {
+                        self.heap.push(t.to_bits(), c as u32);
+                    }
+                }
             }
+            self.key[c] = Some(t);
         }
-        assert_eq!(popped, 200 + 499);
+
+        fn pop(&mut self) -> Option<usize> {
+            let (key, popped) = (&self.key, &self.popped);
+            let c = self
+                .heap
+                .pop(|c| (!popped[c as usize]).then(|| key[c as usize].map(f64::to_bits))?)?
+                as usize;
+            self.popped[c] = true;
+            Some(c)
+        }
+
+        /// The smallest key of the cells queued and not popped.
+        fn min_queued(&self) -> Option<f64> {
+            (0..self.key.len())
+                .filter(|&c| !self.popped[c])
+                .filter_map(|c| self.key[c])
+                .min_by(f64::total_cmp)
+        }
     }
 
     #[test]
-    fn equals_a_sort_with_ties_and_wide_ranges() {
-        // Keys over many binades and with repeats: the popped sequence is the sorted one.
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let mut keys: Vec<u64> = (0..5000)
-            .map(|_| {
-                let e = rng.random_range(-30i32..30);
-                let t = (rng.random_range(1u32..8) as f64) * 2f64.powi(e);
-                t.to_bits()
-            })
-            .collect();
-        let mut h = RadixHeap::new();
-        for (i, &k) in keys.iter().enumerate() {
-            h.push(k, i as u32, 0);
+    fn pops_the_smallest_key_under_decrease_key() {
+        // Pushes over many binades, with ties, and keys lowered in place or across buckets:
+        // every pop is the smallest queued key, and every cell is popped exactly once.
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let n = 3000;
+        let mut m = Model {
+            key: vec![None; n],
+            popped: vec![false; n],
+            heap: RadixHeap::new(),
+        };
+        let mut last = 0.0f64;
+        let mut next = 0;
+        let mut order = Vec::new();
+        while order.len() < n {
+            for _ in 0..rng.random_range(0..4) {
+                if next < n {
+                    let e = rng.random_range(-30i32..4);
+                    let dt = (rng.random_range(0u32..8) as f64) * 2f64.powi(e);
+                    m.set(next, last + dt);
+                    next += 1;
+                }
+            }
+            for _ in 0..rng.random_range(0..3) {
+                let c = rng.random_range(0..n);
+                if let (Some(old), false) = (m.key[c], m.popped[c]) {
+                    // Lower it to a point between the last popped key and its own.
+                    let t = last + (old - last) * rng.random_range(0.0..1.0);
+                    m.set(c, t);
+                }
+            }
+            let want = m.min_queued();
+            match m.pop() {
+                Some(c) => {
+                    let t = m.key[c].unwrap_or(f64::NAN);
+                    assert_eq!(Some(t), want, "popped {c}");
+                    assert!(t >= last);
+                    last = t;
+                    order.push(c);
+                }
+                None => assert!(want.is_none() && next < n),
+            }
         }
-        let mut out = Vec::new();
-        while let Some((k, c, _)) = h.pop() {
-            assert_eq!(keys[c as usize], k);
-            out.push(k);
-        }
-        keys.sort_unstable();
-        assert_eq!(out, keys);
-        h.clear();
-        assert!(h.pop().is_none());
+        order.sort_unstable();
+        order.dedup();
+        assert_eq!(order.len(), n);
+        assert!(m.pop().is_none());
+        m.heap.clear();
+        assert!(m.heap.pop(|_| Some(0)).is_none());
     }
 }
