@@ -72,7 +72,10 @@ impl<'a> March<'a> {
     ) -> Self {
         let (nx, ny) = (grid.nx(), grid.ny());
         let w = nx + 2 * PAD;
+        let len = w * (ny + 2 * PAD);
         cells.clear();
+        // One allocation at the first solve (growing row by row would copy it log₂ times).
+        cells.reserve_exact(len);
         cells.resize(w * PAD, PADDING);
         for iy in 0..ny {
             let row = iy * nx..(iy + 1) * nx;
@@ -90,7 +93,7 @@ impl<'a> March<'a> {
             );
             cells.extend([PADDING; PAD]);
         }
-        cells.resize(w * (ny + 2 * PAD), PADDING);
+        cells.resize(len, PADDING);
         Self {
             cells,
             heap,
