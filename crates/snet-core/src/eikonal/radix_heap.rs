@@ -2,12 +2,14 @@
 //! travel times (which order like the times themselves), with 16-way buckets and decrease-key
 //! in place.
 //!
-//! A key is filed by the highest 4-bit digit (nibble) in which it differs from the last key
-//! popped, `last`, and by its own value of that digit: bucket `(level, digit)`. Keys equal to
-//! `last` wait in a bucket of their own. Popping from an empty equal-bucket empties the lowest
-//! non-empty bucket, sets `last` to its smallest key and refiles its keys, all at lower levels.
-//! Every key is refiled at most once per level, 16 levels in all, where a binary radix heap
-//! refiles at most once per bit (at 2048² cells with obstacles the binary one moved 47
+//! A key is filed by the highest 4-bit digit (nibble) in which it differs from the bucket
+//! origin `last`, and by its own value of that digit: bucket `(level, digit)`. The smallest
+//! keys wait in a run sorted by key: at first the keys equal to `last`. Popping from an empty
+//! run empties the lowest non-empty bucket and sets `last` to its smallest key; a bucket of at
+//! most 32 live entries whose keys differ from `last` in the low 44 bits only becomes the run
+//! (sorted once, which saves its last levels of refiling), any other is refiled, all at lower
+//! levels. Every key is refiled at most once per level, 16 levels in all, where a binary radix
+//! heap refiles at most once per bit (at 2048² cells with obstacles the binary one moved 47
 //! million entries for 8.4 million pushes).
 //!
 //! Entries are bare cell numbers: a cell's key is read from the caller (`key_of`) when its
@@ -19,13 +21,26 @@
 /// Levels: 64-bit keys in 4-bit digits.
 const LEVELS: usize = 16;
 
+/// A bucket of at most this many live entries is sorted into the run when it is emptied,
+/// instead of being refiled level by level.
+const RUN_MAX: usize = 32;
+
+/// …if its keys differ from `last` in the low `4·(RUN_LEVEL + 1)` bits only (a narrow band of
+/// times, into which few new keys fall).
+const RUN_LEVEL: usize = 10;
+
 /// Radix heap with 16-way buckets over cells `u32`.
 pub(crate) struct RadixHeap {
+    /// The bucket origin: every key filed is `≥ last`.
     last: u64,
-    /// Cells whose key equals `last`.
-    equal: Vec<u32>,
-    /// `buckets[16·level + digit]`.
+    /// The keys in `[last, run_end)` with their cells, sorted by decreasing key (popped from
+    /// the end).
+    run: Vec<(u64, u32)>,
+    run_end: u64,
+    /// `buckets[16·level + digit]`: keys `≥ run_end`.
     buckets: Vec<Vec<u32>>,
+    /// The live entries of the bucket being emptied, with their keys (kept for its allocation).
+    live: Vec<(u64, u32)>,
     /// Bit `level` set when some bucket of that level is non-empty…
     levels: u16,
     /// …and, per level, bit `digit` when bucket `(level, digit)` is.
@@ -36,8 +51,10 @@ impl RadixHeap {
     pub(crate) fn new() -> Self {
         Self {
             last: 0,
-            equal: Vec::new(),
+            run: Vec::new(),
+            run_end: 1,
             buckets: (0..16 * LEVELS).map(|_| Vec::new()).collect(),
+            live: Vec::new(),
             levels: 0,
             digits: [0; LEVELS],
         }
@@ -45,7 +62,8 @@ impl RadixHeap {
 
     pub(crate) fn clear(&mut self) {
         self.last = 0;
-        self.equal.clear();
+        self.run.clear();
+        self.run_end = 1;
         for b in &mut self.buckets {
             b.clear();
         }
@@ -53,51 +71,53 @@ impl RadixHeap {
         self.digits = [0; LEVELS];
     }
 
-    /// The bucket of `key ≥ last`: `None` for the equal-bucket, else `16·level + digit`.
+    /// The bucket `16·level + digit` of `key ≥ run_end`.
     #[inline(always)]
-    fn slot(&self, key: u64) -> Option<usize> {
+    fn slot(&self, key: u64) -> usize {
         let x = key ^ self.last;
-        if x == 0 {
-            return None;
-        }
         let level = (63 - x.leading_zeros() as usize) / 4;
-        Some(16 * level + ((key >> (4 * level)) & 15) as usize)
+        16 * level + ((key >> (4 * level)) & 15) as usize
     }
 
     /// Files `cell` under `key ≥ last`.
     #[inline]
     fn file(&mut self, key: u64, cell: u32) {
-        match self.slot(key) {
-            None => self.equal.push(cell),
-            Some(s) => {
-                self.buckets[s].push(cell);
-                self.levels |= 1 << (s / 16);
-                self.digits[s / 16] |= 1 << (s % 16);
-            }
+        if key < self.run_end {
+            // Behind the entries with larger or equal keys: equal keys pop last in, first out.
+            let at = self.run.partition_point(|e| e.0 >= key);
+            self.run.insert(at, (key, cell));
+        } else {
+            let s = self.slot(key);
+            self.buckets[s].push(cell);
+            self.levels |= 1 << (s / 16);
+            self.digits[s / 16] |= 1 << (s % 16);
         }
     }
 
-    /// Pushes `cell` under `key`; a key below the last popped one (possible only through
+    /// Pushes `cell` under `key`; a key below the bucket origin (possible only through
     /// rounding in the second-order update) is queued as equal to it.
     #[inline]
     pub(crate) fn push(&mut self, key: u64, cell: u32) {
         self.file(key.max(self.last), cell);
     }
 
-    /// Whether a queued cell whose key drops from `old` to `new` belongs in another bucket
-    /// now (then it must be pushed again; otherwise its entry already stands where the new
-    /// key would be filed).
+    /// Whether a queued cell whose key drops from `old` to `new` must be pushed again: when it
+    /// sits in the sorted run (its place there changes) or its new key files into another
+    /// bucket; otherwise its entry already stands where the new key would be filed.
     #[inline]
     pub(crate) fn files_apart(&self, old: u64, new: u64) -> bool {
-        self.slot(old.max(self.last)) != self.slot(new.max(self.last))
+        let (old, new) = (old.max(self.last), new.max(self.last));
+        new < self.run_end || self.slot(old) != self.slot(new)
     }
 
     /// Pops a cell with the smallest key. `key_of(cell)` is the cell's current key, or `None`
     /// once it has been popped (its older entries are dropped).
     pub(crate) fn pop(&mut self, key_of: impl Fn(u32) -> Option<u64>) -> Option<u32> {
         loop {
-            if let Some(c) = self.equal.pop() {
-                return Some(c);
+            while let Some((_, c)) = self.run.pop() {
+                if key_of(c).is_some() {
+                    return Some(c);
+                }
             }
             if self.levels == 0 {
                 return None;
@@ -109,14 +129,27 @@ impl RadixHeap {
             if self.digits[level] == 0 {
                 self.levels &= !(1 << level);
             }
-            if let Some(min) = moved.iter().filter_map(|&c| key_of(c)).min() {
+            let mut live = std::mem::take(&mut self.live);
+            live.clear();
+            live.extend(moved.iter().filter_map(|&c| Some((key_of(c)?, c))));
+            if let Some(&(min, _)) = live.iter().min_by_key(|e| e.0) {
                 self.last = min;
-                for &c in &moved {
-                    if let Some(k) = key_of(c) {
+                if live.len() <= RUN_MAX && level <= RUN_LEVEL {
+                    // The whole bucket becomes the run; keys above its largest go on to the
+                    // buckets (filed from `min`, all above the run).
+                    // Stable: equal keys pop in the reverse of their filing order, as from
+                    // the equal-bucket.
+                    live.sort_by_key(|e| std::cmp::Reverse(e.0));
+                    self.run_end = live.first().map_or(min, |e| e.0) + 1;
+                    std::mem::swap(&mut self.run, &mut live);
+                } else {
+                    self.run_end = min + 1;
+                    for &(k, c) in &live {
                         self.file(k, c);
                     }
                 }
             }
+            self.live = live;
             // Give the emptied bucket its allocation back.
             moved.clear();
             self.buckets[16 * level + digit] = moved;
