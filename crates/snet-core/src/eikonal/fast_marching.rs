@@ -113,10 +113,20 @@ impl FastMarcher {
                 expected: n,
             });
         }
-        for (i, &f) in speed.iter().enumerate() {
-            let masked = mask.is_some_and(|m| m[i]);
-            if !(masked || f.is_finite() && f > 0.0) {
-                return Err(EikonalError::BadSpeed { index: i, value: f });
+        // A branch-free pass over all cells (it vectorises); the search for the first bad
+        // cell only when there is one.
+        let good = |f: f64| f > 0.0 && f < f64::INFINITY;
+        let all_good = match mask {
+            None => speed.iter().fold(true, |ok, &f| ok & good(f)),
+            Some(m) => speed
+                .iter()
+                .zip(m)
+                .fold(true, |ok, (&f, &b)| ok & (b | good(f))),
+        };
+        if !all_good {
+            let bad = |&(i, &f): &(usize, &f64)| !(mask.is_some_and(|m| m[i]) || good(f));
+            if let Some((index, &value)) = speed.iter().enumerate().find(bad) {
+                return Err(EikonalError::BadSpeed { index, value });
             }
         }
         self.t.fill(f64::INFINITY);

@@ -47,6 +47,8 @@ fn key(t: f64) -> u64 {
 
 pub(super) struct March<'a> {
     cells: &'a mut Vec<Cell>,
+    /// The known cells to start from (row-major, unpadded).
+    seeds: Vec<usize>,
     heap: &'a mut RadixHeap,
     /// Padded row length.
     w: usize,
@@ -95,8 +97,13 @@ impl<'a> March<'a> {
             cells.extend([PADDING; PAD]);
         }
         cells.resize(len, PADDING);
+        // The known cells, found in the one-byte states rather than the 16-byte cells.
+        let seeds = (state.iter().enumerate())
+            .filter_map(|(i, &s)| (s == KNOWN).then_some(i))
+            .collect();
         Self {
             cells,
+            seeds,
             heap,
             w,
             grid,
@@ -109,10 +116,11 @@ impl<'a> March<'a> {
 
     /// Marches from the known cells until no cell is queued.
     pub(super) fn run(&mut self) {
-        for c in 0..self.cells.len() {
-            if self.cells[c].state == KNOWN {
-                self.relax_neighbours(c);
-            }
+        let w = self.w;
+        for c in std::mem::take(&mut self.seeds) {
+            // Row-major to padded.
+            let (ix, iy) = (c % self.grid.nx(), c / self.grid.nx());
+            self.relax_neighbours((iy + PAD) * w + ix + PAD);
         }
         loop {
             let cells = &*self.cells;
