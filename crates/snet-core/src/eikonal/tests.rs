@@ -211,6 +211,14 @@ fn bad_input_is_a_typed_error() {
     ));
     bad[5] = -1.0;
     assert!(fm.solve(&bad, None, &seed, Order::First).is_err());
+    bad[5] = f64::INFINITY;
+    bad[9] = 0.0;
+    // The first bad cell is named, with or without a mask.
+    assert!(matches!(
+        fm.solve(&bad, Some(&[false; 64]), &seed, Order::First),
+        Err(EikonalError::BadSpeed { index: 5, .. })
+    ));
+    bad[9] = 1.0;
     let mut mask = vec![false; 64];
     mask[g.index(1, 1)] = true;
     assert_eq!(
