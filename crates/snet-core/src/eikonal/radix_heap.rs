@@ -204,6 +204,38 @@ mod tests {
     }
 
     #[test]
+    fn equal_keys_pop_last_in_first_out() {
+        // Through the equal-run and through a small bucket sorted into the run.
+        let mut h = RadixHeap::new();
+        let live = |_| Some(0);
+        for c in 0..3 {
+            h.push(0, c);
+        }
+        assert_eq!(
+            [h.pop(live), h.pop(live), h.pop(live)],
+            [Some(2), Some(1), Some(0)]
+        );
+        let key = 5.0f64.to_bits();
+        for c in 10..13 {
+            h.push(key, c);
+        }
+        let live = |_| Some(key);
+        assert_eq!(
+            [h.pop(live), h.pop(live), h.pop(live)],
+            [Some(12), Some(11), Some(10)]
+        );
+        // Keys a few units above the last one: a level-0 bucket, sorted into the run.
+        for c in 20..23 {
+            h.push(key + 3, c);
+        }
+        h.push(key + 2, 30);
+        let live = |c| Some(if c == 30 { key + 2 } else { key + 3 });
+        let popped = [h.pop(live), h.pop(live), h.pop(live), h.pop(live)];
+        assert_eq!(popped, [Some(30), Some(22), Some(21), Some(20)]);
+        assert!(h.pop(live).is_none());
+    }
+
+    #[test]
     fn pops_the_smallest_key_under_decrease_key() {
         // Pushes over many binades, with ties, and keys lowered in place or across buckets:
         // every pop is the smallest queued key, and every cell is popped exactly once.

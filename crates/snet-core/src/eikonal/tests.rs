@@ -293,6 +293,9 @@ fn bad_input_is_a_typed_error() {
     assert!(Grid::new(0, 3, 1.0).is_err());
     assert!(Grid::new(3, 3, 0.0).is_err());
     assert!(Grid::new(3, 3, f64::NAN).is_err());
+    // The padded march numbers cells with u32: (nx + 4)(ny + 4) < 2³².
+    assert!(Grid::new(65_532, 65_531, 1.0).is_ok());
+    assert!(Grid::new(65_532, 65_532, 1.0).is_err());
 }
 
 /// Wall with a gap (the peers' map without the block): the extracted path from behind the
