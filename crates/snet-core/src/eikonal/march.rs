@@ -54,7 +54,6 @@ pub(super) struct March<'a> {
     w: usize,
     grid: Grid,
     inv_h2: f64,
-    h: f64,
     order: Order,
     factors: &'a [Factor],
 }
@@ -108,7 +107,6 @@ impl<'a> March<'a> {
             w,
             grid,
             inv_h2: 1.0 / (grid.h() * grid.h()),
-            h: grid.h(),
             order,
             factors,
         }
@@ -179,45 +177,45 @@ impl<'a> March<'a> {
         if c.state == KNOWN { c.t } else { f64::INFINITY }
     }
 
-    /// The upwind term `(a, b, 1/√a)` along one axis of stride `s` at cell `c`, `a(T − b)²`
-    /// being the squared difference; `b = ∞` when neither neighbour is known. The lower side
-    /// wins a tie; second order where the cell beyond the chosen neighbour is known and not
-    /// later.
+    /// The upwind term `(a, b)` along one axis of stride `s` at cell `c`, `a(T − b)²` being
+    /// the squared difference; `b = ∞` when neither neighbour is known. The lower side wins a
+    /// tie; second order where the cell beyond the chosen neighbour is known and not later.
     #[inline(always)]
-    fn axis_term(&self, c: usize, s: usize) -> (f64, f64, f64) {
+    fn axis_term(&self, c: usize, s: usize) -> (f64, f64) {
         let tl = self.known_t(c - s);
         let th = self.known_t(c + s);
         let use_lo = tl <= th;
         let t1 = if use_lo { tl } else { th };
         if self.order == Order::Second && t1 < f64::INFINITY {
             let t2 = self.known_t(if use_lo { c - 2 * s } else { c + 2 * s });
-            if t2 <= t1 {
-                return (
-                    2.25 * self.inv_h2,
-                    (4.0 * t1 - t2) * (1.0 / 3.0),
-                    self.h / 1.5,
-                );
-            }
+            let second = t2 <= t1;
+            let a = if second {
+                2.25 * self.inv_h2
+            } else {
+                self.inv_h2
+            };
+            let b = if second { (4.0 * t1 - t2) / 3.0 } else { t1 };
+            return (a, b);
         }
-        (self.inv_h2, t1, self.h)
+        (self.inv_h2, t1)
     }
 
     /// The arrival time at cell `c` from its known neighbours: the larger root of
     /// `Σ aₖ(T − bₖ)² = 1/F²` over the upwind axes (Sethian eq. 8.5), or the one-axis solution
-    /// `b₁ + 1/(F·√a₁)` when it does not reach the other axis's `b` (an axis with no known
-    /// neighbour has `b = ∞` and never does).
+    /// when it does not reach the other axis's `b` (an axis with no known neighbour has
+    /// `b = ∞` and never does).
     #[inline]
     fn update(&self, c: usize) -> f64 {
         if self.order == Order::FirstFactored {
             return self.factored_update(c);
         }
-        let (ax, bx, rx) = self.axis_term(c, 1);
-        let (ay, by, ry) = self.axis_term(c, self.w);
+        let (ax, bx) = self.axis_term(c, 1);
+        let (ay, by) = self.axis_term(c, self.w);
         let rhs = f64::from(self.cells[c].rhs);
         let x_first = bx <= by;
-        let (a1, b1, r1) = if x_first { (ax, bx, rx) } else { (ay, by, ry) };
+        let (a1, b1) = if x_first { (ax, bx) } else { (ay, by) };
         let (a2, b2) = if x_first { (ay, by) } else { (ax, bx) };
-        let single = b1 + rhs.sqrt() * r1;
+        let single = b1 + (rhs / a1).sqrt();
         // a₁(T − b₁)² + a₂(T − b₂)² = 1/F².
         let sa = a1 + a2;
         let sb = a1 * b1 + a2 * b2;
