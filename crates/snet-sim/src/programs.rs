@@ -32,9 +32,8 @@ pub struct FormationNet {
     ranging_sigma: f64,
     period: u64,
     quiescent: bool,
-    /// The last period's messages and receptions, kept for their memory.
+    /// The last period's messages, kept for their memory.
     outbox: Vec<(usize, Message)>,
-    receptions: Vec<crate::radio::Reception>,
 }
 
 impl FormationNet {
@@ -71,7 +70,6 @@ impl FormationNet {
             period: 0,
             quiescent: false,
             outbox: Vec::new(),
-            receptions: Vec::new(),
         }
     }
 
@@ -92,31 +90,29 @@ impl FormationNet {
                 .filter_map(|(i, p)| Some((i, p.on_period(period)?))),
         );
         let sent = !outbox.is_empty();
-        let mut receptions = std::mem::take(&mut self.receptions);
-        self.radio
-            .period_indexed_into(&self.agents, &mut outbox, &mut receptions);
-        self.outbox = outbox;
-        for r in &receptions {
-            let Some(&(_, pf)) = self.agents.get(r.from_index) else {
-                continue;
+        let (agents, programs, rngs) = (&self.agents, &mut self.programs, &mut self.rngs);
+        let sigma = self.ranging_sigma;
+        // Each reception is handled as the radio makes it (receptions never change what is
+        // sent in the same period: every program has already spoken).
+        self.radio.period_indexed_with(agents, &mut outbox, |r| {
+            let (Some(&(_, pf)), Some(&(_, pt))) =
+                (agents.get(r.from_index), agents.get(r.to_index))
+            else {
+                return;
             };
             let k = r.to_index;
-            let Some(&(_, pt)) = self.agents.get(k) else {
-                continue;
-            };
             let mut d = (pt - pf).norm();
-            if self.ranging_sigma > 0.0
-                && let Some(rng) = self.rngs.get_mut(k)
+            if sigma > 0.0
+                && let Some(rng) = rngs.get_mut(k)
             {
                 let z: f64 = rng.sample(rand_distr::StandardNormal);
-                d = (d + self.ranging_sigma * z).max(1e-3);
+                d = (d + sigma * z).max(1e-3);
             }
-            if let Some(p) = self.programs.get_mut(k) {
-                p.on_receive(&r.message, d);
+            if let Some(p) = programs.get_mut(k) {
+                p.on_receive(r.message, d);
             }
-        }
-        receptions.clear();
-        self.receptions = receptions;
+        });
+        self.outbox = outbox;
         self.quiescent =
             !sent && self.radio.is_idle() && self.programs.iter().all(|p| p.is_quiet(period + 1));
     }

@@ -101,6 +101,33 @@ pub struct Reception {
     pub message: Rc<Message>,
 }
 
+/// One reception as it happens ([`Radio::period_indexed_with`]): a [`Reception`] whose
+/// message is borrowed.
+#[derive(Clone, Copy, Debug)]
+pub struct Delivery<'m> {
+    /// Receiver.
+    pub to: AgentId,
+    /// The receiver's index in the `positions` given to the radio.
+    pub to_index: usize,
+    /// The sender's index there.
+    pub from_index: usize,
+    /// The message as decoded.
+    pub message: &'m Rc<Message>,
+}
+
+impl Delivery<'_> {
+    /// The owned reception (the message shared, not copied).
+    #[must_use]
+    pub fn to_reception(&self) -> Reception {
+        Reception {
+            to: self.to,
+            to_index: self.to_index,
+            from_index: self.from_index,
+            message: Rc::clone(self.message),
+        }
+    }
+}
+
 /// The radio of one run.
 ///
 /// Per-agent state lives in a vector aligned with the `positions` of the last period: while
@@ -287,7 +314,7 @@ impl Radio {
         let indexed: Vec<(Option<usize>, Message)> =
             outbox.into_iter().map(|m| (find(m.sender()), m)).collect();
         let mut out = Vec::new();
-        self.transmit(positions, indexed, &mut out);
+        self.transmit(positions, indexed, &mut |d| out.push(d.to_reception()));
         out
     }
 
@@ -315,8 +342,21 @@ impl Radio {
         outbox: &mut Vec<(usize, Message)>,
         out: &mut Vec<Reception>,
     ) {
-        self.air.clear();
         out.clear();
+        self.period_indexed_with(positions, outbox, |d| out.push(d.to_reception()));
+    }
+
+    /// As [`Radio::period_indexed_into`], handing each reception to `deliver` as it happens
+    /// (in the same order), without collecting them: a caller that handles receptions at
+    /// once saves writing and re-reading them (half a million per formation period at
+    /// 100 000 s-elements) and a reference count per reception.
+    pub fn period_indexed_with(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        outbox: &mut Vec<(usize, Message)>,
+        mut deliver: impl FnMut(Delivery<'_>),
+    ) {
+        self.air.clear();
         if outbox.is_empty() && self.is_idle() {
             return;
         }
@@ -325,7 +365,7 @@ impl Radio {
             let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
             (ok.then_some(i), m)
         });
-        self.transmit(positions, indexed, out);
+        self.transmit(positions, indexed, &mut deliver);
     }
 
     /// Queues `outbox` (sender indices resolved), then sends within bandwidth and delivers.
@@ -333,7 +373,7 @@ impl Radio {
         &mut self,
         positions: &[(AgentId, Point)],
         outbox: impl IntoIterator<Item = (Option<usize>, Message)>,
-        out: &mut Vec<Reception>,
+        deliver: &mut impl FnMut(Delivery<'_>),
     ) {
         let mut added = false;
         for (index, m) in outbox {
@@ -410,11 +450,14 @@ impl Radio {
                     let Some(rx) = flip_bits(&bytes, spec.bit_error_rate, rng) else {
                         // No bit flipped: the receiver decodes exactly what was sent.
                         c.delivered += 1;
-                        out.push(Reception {
+                        if self.air.len() < AIR_LIMIT {
+                            self.air.push([p, positions[k].1]);
+                        }
+                        deliver(Delivery {
                             to,
                             to_index: k,
                             from_index: i,
-                            message: Rc::clone(&sent),
+                            message: &sent,
                         });
                         continue;
                     };
@@ -425,11 +468,14 @@ impl Radio {
                             } else {
                                 c.corrupted_undetected += 1;
                             }
-                            out.push(Reception {
+                            if self.air.len() < AIR_LIMIT {
+                                self.air.push([p, positions[k].1]);
+                            }
+                            deliver(Delivery {
                                 to,
                                 to_index: k,
                                 from_index: i,
-                                message: Rc::new(m),
+                                message: &Rc::new(m),
                             });
                         }
                         Err(_) => {
@@ -462,11 +508,6 @@ impl Radio {
             }
         }
         self.pending = still;
-        self.air.extend(
-            out.iter()
-                .take(AIR_LIMIT)
-                .map(|r| [positions[r.from_index].1, positions[r.to_index].1]),
-        );
     }
 }
 
