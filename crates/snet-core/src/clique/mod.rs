@@ -54,6 +54,7 @@
 //!
 //! [`Handedness`]: crate::frames::Handedness
 
+mod few_map;
 mod formation;
 mod graph;
 pub mod program;

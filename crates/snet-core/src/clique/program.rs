@@ -23,10 +23,11 @@
 //! Decided s-elements repeat their assertion, list or membership every period, so losses
 //! delay the election but do not stall it. The phases follow a fixed schedule of periods.
 
+use super::few_map::FewMap;
 use super::{CliqueFrame, RangeTable, clique_frame};
 use crate::ids::SElementId;
 use crate::protocol::{Distance, Message, SElementCommand};
-use std::collections::{BTreeMap, BTreeSet, VecDeque};
+use std::collections::{BTreeMap, VecDeque};
 
 /// Periods reserved for ranging before the election starts.
 pub const RANGING_PERIODS: u64 = 64;
@@ -67,8 +68,10 @@ pub enum Status {
 pub struct CliqueProgram {
     id: SElementId,
     status: Status,
-    neighbours: BTreeSet<SElementId>,
-    decided: BTreeMap<SElementId, Status>,
+    /// The s-elements heard (its radio neighbours).
+    neighbours: FewMap<()>,
+    /// The neighbours that announced a decision, and which.
+    decided: FewMap<Status>,
     /// Every distance heard, `((smaller ID, larger ID), metres)` in arrival order; pairs heard
     /// more than once are averaged in that order when a table is made ([`Self::local_table`]).
     heard: Vec<((SElementId, SElementId), f64)>,
@@ -90,8 +93,8 @@ impl CliqueProgram {
         Self {
             id,
             status: Status::Candidate,
-            neighbours: BTreeSet::new(),
-            decided: BTreeMap::new(),
+            neighbours: FewMap::new(()),
+            decided: FewMap::new(Status::Candidate),
             heard: Vec::new(),
             pending: VecDeque::new(),
             located_by: None,
@@ -138,7 +141,7 @@ impl CliqueProgram {
 
     /// The s-elements heard so far (its radio neighbours).
     pub fn neighbours(&self) -> impl Iterator<Item = SElementId> + '_ {
-        self.neighbours.iter().copied()
+        self.neighbours.entries().iter().map(|e| e.0)
     }
 
     fn record(&mut self, a: SElementId, b: SElementId, d: f64) {
@@ -181,8 +184,9 @@ impl CliqueProgram {
         if self.status == Status::Candidate {
             let smaller_undecided = self
                 .neighbours
-                .range(..self.id)
-                .any(|n| !self.decided.contains_key(n));
+                .below(self.id)
+                .iter()
+                .any(|n| !self.decided.contains_key(n.0));
             if !smaller_undecided {
                 self.become_origin(false);
             }
@@ -244,12 +248,12 @@ impl CliqueProgram {
                 let Ok(d) = Distance::from_metres(measured) else {
                     return;
                 };
-                self.neighbours.insert(from);
+                self.neighbours.insert(from, ());
                 self.record(self.id, from, d.metres());
                 self.pending.push_back((from, d.metres()));
             }
             SElementCommand::RangeResponse { asked, distance } => {
-                self.neighbours.insert(from);
+                self.neighbours.insert(from, ());
                 self.record(from, *asked, distance.metres());
             }
             SElementCommand::OriginAssertion => self.heard_origin(from),
@@ -293,10 +297,10 @@ impl CliqueProgram {
     #[must_use]
     pub fn local_table(&self) -> Option<RangeTable> {
         let ids: Vec<SElementId> = std::iter::once(self.id)
-            .chain(self.neighbours.iter().copied())
+            .chain(self.neighbours.entries().iter().map(|e| e.0))
             .collect();
         let mut t = RangeTable::new(ids).ok()?;
-        let known = |x: SElementId| x == self.id || self.neighbours.contains(&x);
+        let known = |x: SElementId| x == self.id || self.neighbours.contains_key(x);
         let mut pairs: Vec<_> = self
             .heard
             .iter()
