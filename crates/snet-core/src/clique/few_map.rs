@@ -9,7 +9,7 @@
 use crate::ids::SElementId;
 
 /// Entries held inline before the map moves to its vector.
-pub(crate) const INLINE: usize = 12;
+const INLINE: usize = 12;
 
 /// A map from s-element IDs to small copyable values, in ID order.
 #[derive(Clone)]

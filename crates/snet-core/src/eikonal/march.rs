@@ -47,7 +47,7 @@ fn key(t: f64) -> u64 {
 
 pub(super) struct March<'a> {
     cells: &'a mut Vec<Cell>,
-    /// The known cells to start from (row-major, unpadded).
+    /// The known cells to start from (padded numbers).
     seeds: Vec<usize>,
     heap: &'a mut RadixHeap,
     /// Padded row length.
@@ -96,9 +96,10 @@ impl<'a> March<'a> {
             cells.extend([PADDING; PAD]);
         }
         cells.resize(len, PADDING);
-        // The known cells, found in the one-byte states rather than the 16-byte cells.
+        // The known cells, found in the one-byte states rather than the 16-byte cells, as
+        // padded numbers.
         let seeds = (state.iter().enumerate())
-            .filter_map(|(i, &s)| (s == KNOWN).then_some(i))
+            .filter_map(|(i, &s)| (s == KNOWN).then_some((i / nx + PAD) * w + i % nx + PAD))
             .collect();
         Self {
             cells,
@@ -114,11 +115,8 @@ impl<'a> March<'a> {
 
     /// Marches from the known cells until no cell is queued.
     pub(super) fn run(&mut self) {
-        let w = self.w;
         for c in std::mem::take(&mut self.seeds) {
-            // Row-major to padded.
-            let (ix, iy) = (c % self.grid.nx(), c / self.grid.nx());
-            self.relax_neighbours((iy + PAD) * w + ix + PAD);
+            self.relax_neighbours(c);
         }
         loop {
             let cells = &*self.cells;
@@ -169,8 +167,8 @@ impl<'a> March<'a> {
         }
     }
 
-    /// The time of cell `i` when it is known, else `∞`: a select, not a branch, on the state
-    /// (which neighbours are known follows no pattern a branch predictor can learn).
+    /// The time of cell `i` when it is known, else `∞` (the compiler makes this a branch; a
+    /// forced select measured slower, BENCHMARKS.md).
     #[inline(always)]
     fn known_t(&self, i: usize) -> f64 {
         let c = self.cells[i];

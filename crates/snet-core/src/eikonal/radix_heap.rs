@@ -137,8 +137,8 @@ impl RadixHeap {
                 if live.len() <= RUN_MAX && level <= RUN_LEVEL {
                     // The whole bucket becomes the run; keys above its largest go on to the
                     // buckets (filed from `min`, all above the run).
-                    // Stable: equal keys pop in the reverse of their filing order, as from
-                    // the equal-bucket.
+                    // Stable: equal keys pop in the reverse of their filing order, as keys
+                    // filed into the run do.
                     live.sort_by_key(|e| std::cmp::Reverse(e.0));
                     self.run_end = live.first().map_or(min, |e| e.0) + 1;
                     std::mem::swap(&mut self.run, &mut live);

@@ -447,42 +447,39 @@ impl Radio {
                         c.lost += 1;
                         continue;
                     }
-                    let Some(rx) = flip_bits(&bytes, spec.bit_error_rate, rng) else {
+                    let corrupted;
+                    let message = match flip_bits(&bytes, spec.bit_error_rate, rng) {
                         // No bit flipped: the receiver decodes exactly what was sent.
-                        c.delivered += 1;
-                        if self.air.len() < AIR_LIMIT {
-                            self.air.push([p, positions[k].1]);
+                        None => {
+                            c.delivered += 1;
+                            &sent
                         }
-                        deliver(Delivery {
-                            to,
-                            to_index: k,
-                            from_index: i,
-                            message: &sent,
-                        });
-                        continue;
+                        Some(rx) => match decode(&rx) {
+                            Ok(m) => {
+                                if m == *sent {
+                                    c.delivered += 1;
+                                } else {
+                                    c.corrupted_undetected += 1;
+                                }
+                                corrupted = Rc::new(m);
+                                &corrupted
+                            }
+                            Err(_) => {
+                                c.corrupted_detected += 1;
+                                detected = true;
+                                continue;
+                            }
+                        },
                     };
-                    match decode(&rx) {
-                        Ok(m) => {
-                            if m == *sent {
-                                c.delivered += 1;
-                            } else {
-                                c.corrupted_undetected += 1;
-                            }
-                            if self.air.len() < AIR_LIMIT {
-                                self.air.push([p, positions[k].1]);
-                            }
-                            deliver(Delivery {
-                                to,
-                                to_index: k,
-                                from_index: i,
-                                message: &Rc::new(m),
-                            });
-                        }
-                        Err(_) => {
-                            c.corrupted_detected += 1;
-                            detected = true;
-                        }
+                    if self.air.len() < AIR_LIMIT {
+                        self.air.push([p, positions[k].1]);
                     }
+                    deliver(Delivery {
+                        to,
+                        to_index: k,
+                        from_index: i,
+                        message,
+                    });
                 }
                 if detected && tries < MAX_RESENDS {
                     resend.push((bytes, sent, tries + 1));
