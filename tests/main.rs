@@ -5,6 +5,7 @@ mod common; // helpers the tests share (loading a shipped scenario)
 mod determinism; // golden size + FNV-1a digest of a noisy run, reruns byte-identical
 mod faults; // loss and bit errors on every channel: named outcomes, reception accounting
 mod in_loop; // s-clique formation over the radio inside the simulation loop
+mod limit; // the physical limit: a robot that knows the source takes it; every shipped run has one
 mod link; // robot ↔ s-element messages: the §3.1.3 fix and the X1000100 gradient
 mod paths; // §3.3: the distributed Eikonal over the radio, paths around a wall and along a road
 mod robustness; // random mutations of the shipped scenarios: a named error or a run, never a panic

@@ -156,6 +156,10 @@ pub(crate) struct ConfigSummary {
     pub(crate) runs: usize,
     pub(crate) successes: usize,
     pub(crate) time_s: Estimate,
+    /// The physical limit of the robots' task ([`snet_sim::limit`]).
+    pub(crate) limit_s: Option<Estimate>,
+    /// Per robot and run `time / limit`.
+    pub(crate) time_over_limit: Option<Estimate>,
     pub(crate) distance_m: Estimate,
     pub(crate) final_distance_m: Estimate,
     /// Where the robots' time went.
@@ -190,6 +194,14 @@ pub(crate) fn estimate(xs: &[f64]) -> Result<Estimate> {
     })
 }
 
+/// The estimate of `xs` when every value is there (a limit: `None` where a task has none).
+pub(crate) fn estimate_all(xs: &[Option<f64>]) -> Result<Option<Estimate>> {
+    match xs.iter().copied().collect::<Option<Vec<f64>>>() {
+        Some(v) if !v.is_empty() => Ok(Some(estimate(&v)?)),
+        _ => Ok(None),
+    }
+}
+
 /// Per configuration, the runs with seeds `1..=seeds` in the CSV at `csv`, summarised.
 fn summarise(csv: &Path, configs: &[String], seeds: u64) -> Result<Vec<ConfigSummary>> {
     let all = rows::read_all::<RobotRow>(csv, seeds)?;
@@ -202,6 +214,10 @@ fn summarise(csv: &Path, configs: &[String], seeds: u64) -> Result<Vec<ConfigSum
             runs: rows.len(),
             successes: rows.iter().filter(|r| r.success == 1).count(),
             time_s: estimate(&col(|r| r.time_s))?,
+            limit_s: estimate_all(&rows.iter().map(|r| r.limit_s).collect::<Vec<_>>())?,
+            time_over_limit: estimate_all(
+                &rows.iter().map(|r| r.time_over_limit).collect::<Vec<_>>(),
+            )?,
             distance_m: estimate(&col(|r| r.distance_m))?,
             final_distance_m: estimate(&col(|r| r.final_distance_m))?,
             split: Split {
@@ -367,13 +383,14 @@ fn print_summaries(summaries: &[ConfigSummary]) -> Result<()> {
     let width = summaries.iter().map(|s| s.config.len()).max().unwrap_or(0) + 2;
     for s in summaries {
         crate::say(&format!(
-            "{:<width$} {}/{} succeed  time {:.2} s [{:.2}, {:.2}] = moving {:.2} + turning {:.2} + waiting {:.2} + exploring {:.2} + idle {:.2}  distance {:.2} m  final {:.3} m\n",
+            "{:<width$} {}/{} succeed  time {:.2} s [{:.2}, {:.2}] ({:.2}x its limit) = moving {:.2} + turning {:.2} + waiting {:.2} + exploring {:.2} + idle {:.2}  distance {:.2} m  final {:.3} m\n",
             s.config,
             s.successes,
             s.runs,
             s.time_s.mean,
             s.time_s.ci90_low,
             s.time_s.ci90_high,
+            s.time_over_limit.as_ref().map_or(f64::NAN, |e| e.mean),
             s.split.moving_s.mean,
             s.split.turning_s.mean,
             s.split.waiting_s.mean,

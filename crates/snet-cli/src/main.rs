@@ -37,6 +37,7 @@ mod plots;
 mod record;
 mod report;
 mod report_5_3;
+mod report_limit;
 mod rows;
 mod thesis_5_1_sweeps;
 mod thesis_5_2;

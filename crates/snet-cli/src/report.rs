@@ -362,6 +362,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
             c.figure
         );
     }
+    md.push_str(&crate::report_limit::section(s51, s52, r.s53));
     if !sweeps.is_empty() {
         md.push_str(&radio_section(sweeps));
     }

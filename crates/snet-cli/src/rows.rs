@@ -38,8 +38,12 @@ pub struct RobotRow {
     pub success: u8,
     /// 1 when the robot's task ended before the time limit.
     pub finished: u8,
-    /// Time used, s (the limit if unfinished).
+    /// Time used, s (the time limit if unfinished).
     pub time_s: f64,
+    /// The physical limit of the robot's task, s ([`snet_sim::limit`]; empty without one).
+    pub limit_s: Option<f64>,
+    /// `time_s / limit_s`.
+    pub time_over_limit: Option<f64>,
     /// Distance travelled, m.
     pub distance_m: f64,
     /// Final distance to the source, m.
@@ -90,6 +94,8 @@ impl RobotRow {
             success: u8::from(m.success()),
             finished: u8::from(m.finished),
             time_s: r4(m.time),
+            limit_s: m.limit.map(r4),
+            time_over_limit: m.time_over_limit().map(r4),
             distance_m: r4(m.distance),
             final_distance_m: r4(m.final_distance),
             collisions: m.collisions,

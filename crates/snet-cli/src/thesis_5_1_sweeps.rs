@@ -9,7 +9,7 @@
 //! 90 % intervals of time, distance, final distance, each part of the time, and the s-cliques
 //! formed) and per swept parameter a line chart of the time and its parts.
 
-use crate::experiments::{Estimate, estimate, robot_rows, run_points, sweep_points};
+use crate::experiments::{Estimate, estimate, estimate_all, robot_rows, run_points, sweep_points};
 use crate::rows::{self, RobotRow};
 use anyhow::Result;
 use serde::Serialize;
@@ -48,6 +48,9 @@ pub(crate) struct SweepSummary {
     pub(crate) runs: usize,
     pub(crate) successes: usize,
     pub(crate) time_s: Estimate,
+    /// The robots' physical limit ([`snet_sim::limit`]) and `time / limit` per robot and run.
+    pub(crate) limit_s: Option<Estimate>,
+    pub(crate) time_over_limit: Option<Estimate>,
     pub(crate) distance_m: Estimate,
     pub(crate) final_distance_m: Estimate,
     pub(crate) moving_s: Estimate,
@@ -66,6 +69,8 @@ fn summarise(rows: &[RobotRow], p: &crate::experiments::SweepPoint) -> Result<Sw
         runs: rows.len(),
         successes: rows.iter().filter(|r| r.success == 1).count(),
         time_s: estimate(&col(|r| r.time_s))?,
+        limit_s: estimate_all(&rows.iter().map(|r| r.limit_s).collect::<Vec<_>>())?,
+        time_over_limit: estimate_all(&rows.iter().map(|r| r.time_over_limit).collect::<Vec<_>>())?,
         distance_m: estimate(&col(|r| r.distance_m))?,
         final_distance_m: estimate(&col(|r| r.final_distance_m))?,
         moving_s: estimate(&col(|r| r.moving_s))?,

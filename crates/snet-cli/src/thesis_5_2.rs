@@ -10,7 +10,7 @@
 //! those also surround the source ([`AROUND`]), and means with 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
 //! final distance, and seed 1's traces of both modes.
 
-use crate::experiments::{Estimate, estimate, run_points, sweep_points, trace_plot};
+use crate::experiments::{Estimate, estimate, estimate_all, run_points, sweep_points, trace_plot};
 use crate::rows::{self, r4};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
@@ -64,8 +64,12 @@ pub(crate) struct SurroundRow {
     seed: u64,
     robots: usize,
     done: usize,
-    /// When the last robot finished (the limit if one did not), s.
+    /// When the last robot finished (the time limit if one did not), s.
     time_s: f64,
+    /// The run's physical limit: the longest start → final vertex drive, s.
+    limit_s: Option<f64>,
+    /// `time_s / limit_s`.
+    time_over_limit: Option<f64>,
     /// Mean distance travelled per robot, m.
     distance_m: f64,
     /// Mean final distance to the source per robot, m.
@@ -102,12 +106,15 @@ fn run_row(config: &str, s: &Scenario) -> Result<SurroundRow> {
     let n = robots.len().max(1) as f64;
     let e = run.evenness.unwrap_or_default();
     let r5 = |x: f64| (x * 1e5).round() / 1e5;
+    let time = robots.iter().map(|m| m.time).fold(0.0, f64::max);
     Ok(SurroundRow {
         config: config.to_string(),
         seed: s.seed,
         robots: robots.len(),
         done: robots.iter().filter(|m| m.finished).count(),
-        time_s: r4(robots.iter().map(|m| m.time).fold(0.0, f64::max)),
+        time_s: r4(time),
+        limit_s: run.limit.map(r4),
+        time_over_limit: run.limit.filter(|l| *l > 0.0).map(|l| r4(time / l)),
         distance_m: r4(robots.iter().map(|m| m.distance).sum::<f64>() / n),
         final_distance_m: r4(robots.iter().map(|m| m.final_distance).sum::<f64>() / n),
         side_spread: r5(e.side_spread),
@@ -127,6 +134,9 @@ pub(crate) struct PointSummary {
     pub(crate) successes: usize,
     pub(crate) surrounding: usize,
     pub(crate) time_s: Estimate,
+    /// The runs' physical limits ([`snet_sim::limit`]) and `time / limit` per run.
+    pub(crate) limit_s: Option<Estimate>,
+    pub(crate) time_over_limit: Option<Estimate>,
     pub(crate) distance_m: Estimate,
     pub(crate) final_distance_m: Estimate,
     pub(crate) side_spread: Estimate,
@@ -144,6 +154,8 @@ fn summarise(rows: &[SurroundRow], config: &str) -> Result<PointSummary> {
             .filter(|r| r.even() && r.angle_spread <= AROUND)
             .count(),
         time_s: estimate(&col(|r| r.time_s))?,
+        limit_s: estimate_all(&rows.iter().map(|r| r.limit_s).collect::<Vec<_>>())?,
+        time_over_limit: estimate_all(&rows.iter().map(|r| r.time_over_limit).collect::<Vec<_>>())?,
         distance_m: estimate(&col(|r| r.distance_m))?,
         final_distance_m: estimate(&col(|r| r.final_distance_m))?,
         side_spread: estimate(&col(|r| r.side_spread))?,
@@ -222,7 +234,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
     crate::experiments::write_json(&json, &summaries)?;
     for s in &summaries {
         crate::say(&format!(
-            "{:<44} {:>2}/{} even {:>2}/{} around  time {:6.2} s [{:.2}, {:.2}]  final {:.3} m  sides ±{:.3}\n",
+            "{:<44} {:>2}/{} even {:>2}/{} around  time {:6.2} s [{:.2}, {:.2}] = {:.2}x limit  final {:.3} m  sides ±{:.3}\n",
             s.config,
             s.successes,
             s.runs,
@@ -231,6 +243,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
             s.time_s.mean,
             s.time_s.ci90_low,
             s.time_s.ci90_high,
+            s.time_over_limit.as_ref().map_or(f64::NAN, |e| e.mean),
             s.final_distance_m.mean,
             s.side_spread.mean
         ))?;

@@ -11,7 +11,7 @@
 //! runs (figs 5.41–5.42: S-Net at noise variance 10, on board at 0.5), and the cost curves
 //! (figs 5.43–5.44) `thesis-5.3-cost-{linear,quadratic}`.
 
-use crate::experiments::{Estimate, estimate, trace_plot};
+use crate::experiments::{Estimate, estimate, estimate_all, trace_plot};
 use crate::rows::{self, r4};
 use anyhow::{Context, Result};
 use rayon::prelude::*;
@@ -57,6 +57,10 @@ pub(crate) struct ShuttleRow {
     lost: u32,
     /// Mean time per robot (the time limit for a robot not done), s.
     time_s: f64,
+    /// Mean physical limit per robot: its round trips driven straight, with the half turns, s.
+    limit_s: Option<f64>,
+    /// `time_s / limit_s`.
+    time_over_limit: Option<f64>,
     /// Mean distance per robot, m.
     distance_m: f64,
     /// Robot–robot contact onsets, all robots.
@@ -87,6 +91,12 @@ fn run(config: &str, mode: &str, s: &Scenario) -> Result<ShuttleRow> {
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;
     let count = |o: snet_sim::metrics::Outcome| robots.iter().filter(|m| m.outcome == o).count();
+    let time = robots.iter().map(|m| m.time).sum::<f64>() / n;
+    let limit = robots
+        .iter()
+        .map(|m| m.limit)
+        .sum::<Option<f64>>()
+        .map(|l| l / n);
     Ok(ShuttleRow {
         config: config.to_string(),
         seed: s.seed,
@@ -95,7 +105,9 @@ fn run(config: &str, mode: &str, s: &Scenario) -> Result<ShuttleRow> {
         trips: s.robots[0].params.get("trips").copied().unwrap_or(1.0) as u32,
         done: count(snet_sim::metrics::Outcome::Done) as u32,
         lost: count(snet_sim::metrics::Outcome::Lost) as u32,
-        time_s: r4(robots.iter().map(|m| m.time).sum::<f64>() / n),
+        time_s: r4(time),
+        limit_s: limit.map(r4),
+        time_over_limit: limit.filter(|l| *l > 0.0).map(|l| r4(time / l)),
         distance_m: r4(robots.iter().map(|m| m.distance).sum::<f64>() / n),
         robot_contacts: robots.iter().map(|m| m.robot_contacts).sum(),
         collisions: robots.iter().map(|m| m.collisions).sum(),
@@ -129,6 +141,9 @@ pub(crate) struct CellSummary {
     pub(crate) lost: u32,
     pub(crate) robot_contacts_per_robot: f64,
     pub(crate) time_s: Estimate,
+    /// The runs' mean physical limit per robot ([`snet_sim::limit`]) and `time / limit`.
+    pub(crate) limit_s: Option<Estimate>,
+    pub(crate) time_over_limit: Option<Estimate>,
     pub(crate) distance_m: Estimate,
     pub(crate) selements: u32,
 }
@@ -252,6 +267,10 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
             robot_contacts_per_robot: rs.iter().map(|r| r.robot_contacts as f64).sum::<f64>()
                 / f64::from(robot_runs.max(1)),
             time_s: estimate(&col(|r| r.time_s))?,
+            limit_s: estimate_all(&rs.iter().map(|r| r.limit_s).collect::<Vec<_>>())?,
+            time_over_limit: estimate_all(
+                &rs.iter().map(|r| r.time_over_limit).collect::<Vec<_>>(),
+            )?,
             distance_m: estimate(&col(|r| r.distance_m))?,
             selements: rs.first().map_or(0, |r| r.selements),
         });
@@ -376,7 +395,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
         .filter(|c| [1, 3, 5, 10].contains(&c.robots) && [1, 5, 10].contains(&c.trips))
     {
         crate::say(&format!(
-            "5.3 {:<8} robots {:>2} trips {:>2}: {:>3}/{:<3} done, {} lost, time {:7.2} s, distance {:7.1} m, contacts/robot {:.2}\n",
+            "5.3 {:<8} robots {:>2} trips {:>2}: {:>3}/{:<3} done, {} lost, time {:7.2} s ({:.2}x its limit), distance {:7.1} m, contacts/robot {:.2}\n",
             c.mode,
             c.robots,
             c.trips,
@@ -384,6 +403,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
             c.robot_runs,
             c.lost,
             c.time_s.mean,
+            c.time_over_limit.as_ref().map_or(f64::NAN, |e| e.mean),
             c.distance_m.mean,
             c.robot_contacts_per_robot
         ))?;

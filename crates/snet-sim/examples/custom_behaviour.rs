@@ -10,6 +10,7 @@
 //! Run: `cargo run -p snet-sim --example custom_behaviour`
 
 use snet_sim::behaviour::{Behaviour, Decision, Observation, Primitives, Senses, halt};
+use snet_sim::limit::{Target, Task};
 use snet_sim::registry::{BehaviourDecl, ParamDecl, ParamDefault, Registry, Requirements};
 use snet_sim::scenario::{RobotSpec, Scenario, SourceSpec};
 use snet_sim::sim::Simulation;
@@ -78,6 +79,9 @@ const RUN_AND_TUMBLE: BehaviourDecl = BehaviourDecl {
         ),
     ],
     requires: Requirements::NONE,
+    // Its task is to reach the source: the run reports its time against the straight drive
+    // there (`RobotMetrics::limit`).
+    task: Task::Reach(Target::Source),
     build: |c| {
         Box::new(RunAndTumble {
             stop_level: c.params.get("stop_level"),
@@ -127,8 +131,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut sim = Simulation::with_registry(&in_code, &registry)?;
     let m = sim.run()?[0];
     println!(
-        "run-and-tumble: finished {} after {:.2} s, {:.2} m travelled, {:.2} m from the source",
-        m.finished, m.time, m.distance, m.final_distance
+        "run-and-tumble: finished {} after {:.2} s ({:.1}x the {:.2} s of a straight drive), {:.2} m travelled, {:.2} m from the source",
+        m.finished,
+        m.time,
+        m.time_over_limit().unwrap_or(f64::NAN),
+        m.limit.unwrap_or(f64::NAN),
+        m.distance,
+        m.final_distance
     );
     // C/√(r²+1) = 80 at r = 0.75 m: the robot stops on that isotherm.
     if !(m.finished && (m.final_distance - 0.75).abs() < 0.1) {

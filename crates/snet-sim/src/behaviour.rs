@@ -307,6 +307,7 @@ pub const ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
         1e12,
     )],
     requires: Requirements::NONE,
+    task: crate::limit::Task::Reach(crate::limit::Target::Source),
     build: |c| {
         Box::new(OnboardGradient {
             stop_temperature: c.params.get("stop_temperature"),
@@ -333,6 +334,7 @@ pub const TO_HOME_DECL: BehaviourDecl = BehaviourDecl {
         home: true,
         ..Requirements::NONE
     },
+    task: crate::limit::Task::Reach(crate::limit::Target::Home),
     build: |c| {
         Box::new(ToHome {
             stop_level: c.params.get("stop_level"),
@@ -353,6 +355,7 @@ pub const GO_TO_SOURCE_DECL: BehaviourDecl = BehaviourDecl {
         1000.0,
     )],
     requires: Requirements::NONE,
+    task: crate::limit::Task::Reach(crate::limit::Target::Source),
     build: |c| {
         let target = c
             .field

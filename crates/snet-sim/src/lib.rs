@@ -99,6 +99,7 @@ pub mod digest;
 pub mod eikonal_net;
 pub mod events;
 pub mod home_net;
+pub mod limit;
 pub mod link;
 pub mod metrics;
 pub mod programs;

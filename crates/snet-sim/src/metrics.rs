@@ -134,6 +134,9 @@ pub struct RobotMetrics {
     pub radio_energy: f64,
     /// Where the time went (its parts add up to `time`).
     pub split: TimeSplit,
+    /// The physical limit of its task, s ([`crate::limit`]): what a robot with perfect
+    /// knowledge would need; `None` where the behaviour's task has none.
+    pub limit: Option<f64>,
 }
 
 /// Success radius of the go-to-source tasks, m: a robot that ends within it of the source
@@ -141,6 +144,13 @@ pub struct RobotMetrics {
 pub const SUCCESS_RADIUS: f64 = 0.5;
 
 impl RobotMetrics {
+    /// `time / limit`: 1 for a perfect controller (a little under where it stops within a
+    /// tolerance of its goal); `None` without a limit.
+    #[must_use]
+    pub fn time_over_limit(&self) -> Option<f64> {
+        self.limit.filter(|l| *l > 0.0).map(|l| self.time / l)
+    }
+
     /// Finished within [`SUCCESS_RADIUS`] of the source.
     #[must_use]
     pub fn success(&self) -> bool {
@@ -242,6 +252,9 @@ pub struct RunMetrics {
     pub energy: f64,
     /// The robots' final evenness around the first source (runs of ≥ 3 robots).
     pub evenness: Option<Evenness>,
+    /// The run's physical limit, s: the largest of its robots' ([`RobotMetrics::limit`]), the
+    /// yardstick of the time the last robot finished; `None` if a robot has none.
+    pub limit: Option<f64>,
 }
 
 #[cfg(test)]

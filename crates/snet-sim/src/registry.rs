@@ -189,6 +189,8 @@ pub struct BehaviourDecl {
     pub params: &'static [ParamDecl],
     /// What it needs.
     pub requires: Requirements,
+    /// What its task must visit, for the run's physical limit ([`crate::limit`]).
+    pub task: crate::limit::Task,
     /// Builds one robot's behaviour.
     pub build: fn(&BuildContext<'_>) -> Box<dyn Behaviour>,
 }

@@ -66,6 +66,8 @@ pub(crate) struct RobotState {
     pub(crate) rng: AgentRng,
     pub(crate) metrics: RobotMetrics,
     pub(crate) last: Point,
+    /// Its task, for the physical limit ([`crate::limit`]).
+    pub(crate) plan: crate::limit::Plan,
 }
 
 /// A robot's state is its visits as well: each new one lowers the source it reached.
@@ -135,6 +137,8 @@ pub struct Simulation {
     pub(crate) obstacles: Vec<crate::scenario::Obstacle>,
     /// Each source's `decay_per_visit`, in the field's order.
     pub(crate) decay_per_visit: Vec<f64>,
+    /// The points the robots' tasks name, as they are (for the limits).
+    pub(crate) known: crate::limit::Known,
 }
 
 /// A robot's [`Senses`]: ranges from its true position to the S-Net's s-elements, its
@@ -380,6 +384,7 @@ impl Simulation {
                     m.time = self.limit;
                     m.outcome = r.behaviour.unfinished();
                 }
+                m.limit = r.plan.limit(&self.known, r.last);
                 m.final_distance = match self.goal {
                     Some(g) => (g - r.last).norm(),
                     None => self
@@ -421,7 +426,12 @@ impl Simulation {
             .sources()
             .first()
             .and_then(|s| crate::metrics::evenness(&at, s.position()));
+        let limit = robots
+            .iter()
+            .map(|m| m.limit)
+            .try_fold(0.0f64, |a, l| l.map(|l| a.max(l)));
         RunMetrics {
+            limit,
             robots: robots.len(),
             successes: robots.iter().filter(|m| m.success()).count(),
             time: self.time(),

@@ -41,6 +41,10 @@ pub struct RunResult {
     pub lost_contact: u64,
     /// When the last robot finished (the time limit if one did not), s.
     pub time_s: f64,
+    /// The run's physical limit, s ([`snet_sim::limit`]): the largest of its robots'.
+    pub limit_s: Option<f64>,
+    /// `time_s / limit_s`.
+    pub time_over_limit: Option<f64>,
     /// Mean time per robot, s.
     pub mean_time_s: f64,
     /// Mean distance travelled per robot, m.
@@ -73,7 +77,7 @@ pub struct RunResult {
 
 impl RunResult {
     /// The metrics `summary.csv` summarises, in the order of [`RESULT_COLUMNS`].
-    fn measures(&self) -> [Option<f64>; 21] {
+    fn measures(&self) -> [Option<f64>; 23] {
         let f = |x: u64| Some(x as f64);
         [
             f(self.robots),
@@ -83,6 +87,8 @@ impl RunResult {
             f(self.lost),
             f(self.lost_contact),
             Some(self.time_s),
+            self.limit_s,
+            self.time_over_limit,
             Some(self.mean_time_s),
             Some(self.distance_m),
             Some(self.final_distance_m),
@@ -108,6 +114,7 @@ pub(super) fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;
     let count = |o: Outcome| robots.iter().filter(|m| m.outcome == o).count() as u64;
+    let time_s = robots.iter().map(|m| m.time).fold(0.0, f64::max);
     Ok(RunResult {
         robots: robots.len() as u64,
         done: count(Outcome::Done),
@@ -115,7 +122,9 @@ pub(super) fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
         time_limit: count(Outcome::TimeLimit),
         lost: count(Outcome::Lost),
         lost_contact: count(Outcome::LostContact),
-        time_s: robots.iter().map(|m| m.time).fold(0.0, f64::max),
+        time_s,
+        limit_s: run.limit,
+        time_over_limit: run.limit.filter(|l| *l > 0.0).map(|l| time_s / l),
         mean_time_s: robots.iter().map(|m| m.time).sum::<f64>() / n,
         distance_m: robots.iter().map(|m| m.distance).sum::<f64>() / n,
         final_distance_m: robots.iter().map(|m| m.final_distance).sum::<f64>() / n,
@@ -135,7 +144,7 @@ pub(super) fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
 
 const KEY_COLUMNS: [&str; 4] = ["run", "cell", "replication", "seed"];
 /// The metric columns, as [`RunResult`]'s serde field names (a test checks they agree).
-const RESULT_COLUMNS: [&str; 21] = [
+const RESULT_COLUMNS: [&str; 23] = [
     "robots",
     "done",
     "successes",
@@ -143,6 +152,8 @@ const RESULT_COLUMNS: [&str; 21] = [
     "lost",
     "lost_contact",
     "time_s",
+    "limit_s",
+    "time_over_limit",
     "mean_time_s",
     "distance_m",
     "final_distance_m",
@@ -303,6 +314,8 @@ mod tests {
             lost: 0,
             lost_contact: 0,
             time_s: 1.5,
+            limit_s: Some(1.2),
+            time_over_limit: Some(1.25),
             mean_time_s: 1.25,
             distance_m: 2.0,
             final_distance_m: 0.5,

@@ -57,6 +57,7 @@
 //! bandwidth = 9600.0    # bit/s
 //! ```
 
+mod exact;
 mod fields;
 mod schema;
 mod validate;

@@ -70,6 +70,7 @@ pub struct StripeSpec {
 #[serde(deny_unknown_fields)]
 pub struct PathSpec {
     /// Target, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub target: [f64; 2],
     /// Speed factor inside obstacles, the thesis's `F = ε` (0 < ε ≤ 1).
     #[serde(default = "default_obstacle_speed")]
@@ -86,8 +87,10 @@ fn default_obstacle_speed() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct SpeedRegion {
     /// Lower-left corner, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub min: [f64; 2],
     /// Upper-right corner, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub max: [f64; 2],
     /// Speed factor (> 0; 1 is the open floor).
     pub speed: f64,
@@ -99,6 +102,7 @@ pub struct SpeedRegion {
 #[serde(deny_unknown_fields)]
 pub struct HomeSpec {
     /// Position, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub position: [f64; 2],
     /// Beacon strength `H` at home.
     #[serde(default = "default_home_intensity")]
@@ -147,8 +151,10 @@ fn default_time_step() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct WorldSpec {
     /// Lower-left corner, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub min: [f64; 2],
     /// Upper-right corner, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub max: [f64; 2],
     /// Explicit square obstacles (§2.1: they may overlap).
     #[serde(default)]
@@ -166,6 +172,7 @@ pub struct WorldSpec {
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Centre, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub center: [f64; 2],
     /// Edge length, m.
     pub edge: f64,
@@ -186,6 +193,7 @@ pub struct RandomObstacles {
 #[serde(deny_unknown_fields)]
 pub struct SourceSpec {
     /// Position, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub position: [f64; 2],
     /// Intensity C (temperature units).
     pub intensity: f64,
@@ -202,10 +210,14 @@ pub struct SelementSpec {
     #[serde(default)]
     pub count: Option<u32>,
     /// The rectangle `[min, max]` (m) the random layout covers (default: the whole world).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::exact::rectangle"
+    )]
     pub area: Option<[[f64; 2]; 2]>,
     /// Explicit positions, m.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::exact::points")]
     pub positions: Option<Vec<[f64; 2]>>,
     /// Broadcast range, m (§5: 1–2.5 m).
     pub broadcast_range: f64,
@@ -227,6 +239,7 @@ pub struct SelementSpec {
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
     /// Start position, m.
+    #[serde(deserialize_with = "super::exact::point")]
     pub start: [f64; 2],
     /// Start heading, rad.
     #[serde(default)]

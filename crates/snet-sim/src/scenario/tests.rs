@@ -283,3 +283,80 @@ fn limits_and_impossible_geometry_are_named() {
     );
     assert_eq!(with("", w, r), "");
 }
+
+/// A point or rectangle of another length is a named parse error, never cut to size (serde's
+/// `[f64; 2]` alone would take `[1, 2, 3]` as `[1, 2]`).
+#[test]
+fn points_of_the_wrong_length_are_named_errors() {
+    for (from, to, key) in [
+        ("start = [1.0, 1.0]", "start = [1.0, 1.0, 7.0]", "start"),
+        ("start = [1.0, 1.0]", "start = [1.0]", "start"),
+        ("max = [10.0, 10.0]", "max = [10.0, 10.0, 10.0]", "max"),
+        (
+            "position = [5.0, 5.0]",
+            "position = [5.0, 5.0, 0.0, 0.0]",
+            "position",
+        ),
+        (
+            "count = 50,",
+            "count = 50, area = [[0.0, 0.0], [5.0, 5.0, 1.0]],",
+            "area",
+        ),
+        (
+            "count = 50,",
+            "count = 50, area = [[0.0, 0.0], [5.0, 5.0], [1.0, 1.0]],",
+            "area",
+        ),
+        (
+            "count = 50,",
+            "positions = [[1.0, 1.0], [2.0, 2.0, 2.0]],",
+            "positions",
+        ),
+    ] {
+        let text = MINIMAL.replace(from, to);
+        assert_ne!(text, MINIMAL, "{from}");
+        let e = Scenario::from_toml("len.toml", &text).expect_err(to);
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("len.toml: ") && msg.contains("invalid length") && msg.contains(key),
+            "{to}: {msg}"
+        );
+    }
+    let area = MINIMAL.replace(
+        "count = 50,",
+        "count = 50, area = [[0.0, 0.0], [5.0, 5.0]],",
+    );
+    let s = Scenario::from_toml("area.toml", &area).expect("a 2-corner area is valid");
+    assert_eq!(
+        s.selements.and_then(|e| e.area),
+        Some([[0.0, 0.0], [5.0, 5.0]])
+    );
+}
+
+/// Placing random obstacles is bounded work (`PLACEMENT_BUDGET`): a crowd that cannot be
+/// placed clear of 1 000 robot specs is refused within a second (issue 21's bound; without
+/// the budget it is 10⁵ squares × 1000 draws × 1000 specs, 10¹¹ checks).
+#[test]
+fn an_unplaceable_crowd_of_obstacles_is_refused_within_a_second() {
+    let robots: Vec<String> = (0..1000)
+        .map(|k| {
+            format!(
+                "{{ start = [{}, {}], behaviour = \"to-source-onboard\" }}",
+                0.5 + f64::from(k % 40) * 0.22,
+                0.5 + f64::from(k / 40) * 0.22
+            )
+        })
+        .collect();
+    let text = format!(
+        "version = 1\nname = \"crowd\"\ntime_limit = 10.0\nworld = {{ min = [0.0, 0.0], max = [10.0, 10.0], random_obstacles = {{ count = 100000, edge = 9.0 }} }}\nsources = [{{ position = [5.0, 5.0], intensity = 10.0 }}]\nrobots = [{}]\n",
+        robots.join(", ")
+    );
+    let started = std::time::Instant::now();
+    let e = Scenario::from_toml("crowd.toml", &text).expect_err("unplaceable");
+    let took = started.elapsed().as_secs_f64();
+    assert!(
+        e.to_string().contains("can be placed clear of the robots"),
+        "{e}"
+    );
+    assert!(took < 1.0, "validation took {took:.2} s");
+}

@@ -181,6 +181,10 @@ pub const BACK_AND_FORTH_ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
         crew: true,
         ..Requirements::NONE
     },
+    task: crate::limit::Task::RoundTrips {
+        out: crate::limit::Target::Source,
+        trips_param: "trips",
+    },
     build: |c| {
         Box::new(BackAndForthOnboard::new(
             c.robot,

@@ -299,6 +299,10 @@ pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
         stripes: true,
         ..Requirements::NONE
     },
+    task: crate::limit::Task::RoundTrips {
+        out: crate::limit::Target::HottestSElement,
+        trips_param: "trips",
+    },
     build: |c| {
         Box::new(BackAndForthSNet::new(
             c.robot,

@@ -58,6 +58,12 @@ impl Simulation {
                 path_speed = Some(spec.max_speed);
             }
             let params = Registry::resolve(decl, s, spec);
+            let trips = match decl.task {
+                crate::limit::Task::RoundTrips { trips_param, .. } => {
+                    params.get(trips_param).max(1.0) as u32
+                }
+                _ => 1,
+            };
             let team = s
                 .robots
                 .iter()
@@ -106,6 +112,17 @@ impl Simulation {
                     rng: stream(s.seed, agent, Purpose::Sensing),
                     metrics: RobotMetrics::default(),
                     last: Point::new(spec.start[0], spec.start[1]),
+                    plan: crate::limit::Plan {
+                        task: decl.task,
+                        start: Point::new(spec.start[0], spec.start[1]),
+                        heading: spec.heading,
+                        motion: crate::limit::Motion {
+                            speed: spec.max_speed,
+                            turn_rate: spec.max_turn_rate,
+                        },
+                        trips,
+                        path_time: None,
+                    },
                 });
             }
         }
@@ -114,6 +131,7 @@ impl Simulation {
             r.last = Point::new(p.x, p.y);
             r.pose = p;
             r.estimate = p;
+            (r.plan.start, r.plan.heading) = (r.last, p.heading());
         }
         let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
         // The view built to find Home is the layer's own, unless random obstacles (drawn
@@ -125,6 +143,16 @@ impl Simulation {
                 agent: AgentId::SElement(SElementId(0)),
                 kind: EventKind::RunSElements,
             });
+        }
+        let known = known_points(s, &field, snet.view());
+        for (r, spec) in robots.iter_mut().zip(
+            s.robots
+                .iter()
+                .flat_map(|spec| std::iter::repeat_n(spec, spec.count as usize)),
+        ) {
+            if r.plan.task == crate::limit::Task::PathTarget {
+                r.plan.path_time = path_time(s, &r.plan, spec.radius);
+            }
         }
         let ranging_sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
         let crew = crew.then(|| {
@@ -162,8 +190,57 @@ impl Simulation {
             world_box: (s.world.min, s.world.max),
             obstacles: crate::terrain::Terrain::of(s).obstacles().to_vec(),
             decay_per_visit: s.sources.iter().map(|x| x.decay_per_visit).collect(),
+            known,
         })
     }
+}
+
+/// The points of the world the robots' tasks name ([`crate::limit::Known`]): the first
+/// source, the hottest s-element (the flood's on a `[stripes]` run, else the highest reading;
+/// the lowest ID among equals) and Home (the stripes' Home, else `[home]`).
+fn known_points(
+    s: &Scenario,
+    field: &SourceField,
+    view: Option<&crate::assembly::SNetView>,
+) -> crate::limit::Known {
+    let stripes = view.and_then(|v| v.stripes.as_ref());
+    let hottest = stripes.map(|p| p.hottest_at).or_else(|| {
+        let v = view?;
+        let mut best: Option<(f64, SElementId)> = None;
+        for (&id, &t) in &v.readings {
+            if best.is_none_or(|(b, _)| t > b) {
+                best = Some((t, id));
+            }
+        }
+        best.and_then(|(_, id)| v.positions.get(&id).copied())
+    });
+    crate::limit::Known {
+        source: field.sources().first().map(Source::position),
+        hottest,
+        home: stripes
+            .map(|p| p.home_at)
+            .or_else(|| s.home.map(|h| Point::new(h.position[0], h.position[1]))),
+    }
+}
+
+/// The [`crate::limit::Task::PathTarget`] limit of `plan`: the fast-marching reference time
+/// from its start to the `[path]` target for a disc of `radius`, plus the turn onto the
+/// reference path's first segment.
+fn path_time(s: &Scenario, plan: &crate::limit::Plan, radius: f64) -> Option<f64> {
+    let target = s.path.map(|p| Point::new(p.target[0], p.target[1]))?;
+    let r = crate::terrain::grid_reference(
+        s,
+        plan.start,
+        target,
+        plan.motion.speed,
+        radius,
+        crate::limit::PATH_CELL,
+    )
+    .ok()?;
+    let first = r.points.iter().find(|p| (**p - plan.start).norm() > 0.0)?;
+    let turn = crate::limit::route_time(plan.start, plan.heading, &[*first], plan.motion)
+        - (*first - plan.start).norm() / plan.motion.speed;
+    r.time.is_finite().then_some(r.time + turn)
 }
 
 /// `s` with the robots whose behaviour needs `[stripes]` moved to Home, their copies queued

@@ -51,6 +51,7 @@ pub const TO_SOURCE_DECL: BehaviourDecl = BehaviourDecl {
     summary: "Hop from s-clique to s-clique to the hottest s-element, localising by §3.1.3 fixes over the radio (§5.1 with the S-Net).",
     params: &[],
     requires: HOP_NEEDS,
+    task: crate::limit::Task::Reach(crate::limit::Target::HottestSElement),
     build: |_| Box::new(SNetHop::with_goal(Goal::HottestSElement)),
 };
 
@@ -60,6 +61,7 @@ pub const GRADIENT_DECL: BehaviourDecl = BehaviourDecl {
     summary: "Localise in an s-clique and walk up the gradient its origin fits (X1000100; §4.1 with the S-Net).",
     params: &[],
     requires: HOP_NEEDS,
+    task: crate::limit::Task::Reach(crate::limit::Target::HottestSElement),
     build: |_| Box::new(SNetHop::with_goal(Goal::Gradient)),
 };
 
@@ -72,6 +74,7 @@ pub const FOLLOW_PATH_DECL: BehaviourDecl = BehaviourDecl {
         path: true,
         ..HOP_NEEDS
     },
+    task: crate::limit::Task::PathTarget,
     build: |_| Box::new(SNetHop::with_goal(Goal::HottestSElement)),
 };
 
@@ -109,6 +112,7 @@ pub const CLIQUE_POINT_DECL: BehaviourDecl = BehaviourDecl {
         ),
     ],
     requires: HOP_NEEDS,
+    task: crate::limit::Task::Open,
     build: |c| {
         Box::new(SNetHop::with_goal(Goal::CliquePoint {
             origin: SElementId(c.params.get("origin") as u32),

@@ -206,6 +206,7 @@ pub const SURROUND_SNET_DECL: BehaviourDecl = BehaviourDecl {
         ),
     ],
     requires: needs(true),
+    task: crate::limit::Task::FinalPlace,
     build: |c| {
         Box::new(SurroundSNet::new(
             c.robot,
@@ -242,6 +243,7 @@ pub const SURROUND_ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
         ),
     ],
     requires: needs(false),
+    task: crate::limit::Task::FinalPlace,
     build: |c| {
         Box::new(SurroundOnboard::new(
             c.robot,

@@ -474,9 +474,16 @@ impl World {
     }
 }
 
+/// The work [`random_obstacles`] may do: draws × robot specs checked against each draw. At
+/// a few nanoseconds a check this is well under a second, so every scenario is placed or
+/// refused (validation names the shortfall) within one (issue 21); valid scenarios place
+/// each square in a few draws and never reach it.
+pub const PLACEMENT_BUDGET: u64 = 20_000_000;
+
 /// The scenario's random obstacles: `count` squares with centres uniform in the world, drawn
 /// from the run's layout stream; a square that would touch a robot's start disc is drawn
-/// again (at most 1000 tries each, then skipped), so a valid scenario stays feasible.
+/// again (at most 1000 tries each, then skipped), so a valid scenario stays feasible. The
+/// placement stops when it has spent [`PLACEMENT_BUDGET`].
 #[must_use]
 pub fn random_obstacles(s: &Scenario) -> Vec<crate::scenario::Obstacle> {
     use rand::RngExt;
@@ -493,8 +500,14 @@ pub fn random_obstacles(s: &Scenario) -> Vec<crate::scenario::Obstacle> {
         })
     };
     let mut out = Vec::with_capacity(spec.count as usize);
+    let per_draw = s.robots.len().max(1) as u64;
+    let mut spent = 0u64;
     for _ in 0..spec.count {
         for _ in 0..1000 {
+            spent += per_draw;
+            if spent > PLACEMENT_BUDGET {
+                return out;
+            }
             let c = [
                 min[0] + (max[0] - min[0]) * rng.random::<f64>(),
                 min[1] + (max[1] - min[1]) * rng.random::<f64>(),

@@ -1,0 +1,91 @@
+//! The `report.md` section that sets each controller's time against its physical limit
+//! ([`snet_sim::limit`]): what a robot with perfect knowledge would need on the same run.
+
+use crate::experiments::{ConfigSummary, Estimate};
+use crate::thesis_5_2::PointSummary;
+use crate::thesis_5_3::Shuttle;
+use std::fmt::Write as _;
+
+/// One table row: `| part | configuration | runs | time | limit | time / limit [90 %] |`.
+fn row(
+    md: &mut String,
+    part: &str,
+    config: &str,
+    runs: usize,
+    time: &Estimate,
+    limit: Option<&Estimate>,
+    ratio: Option<&Estimate>,
+) {
+    let (Some(l), Some(q)) = (limit, ratio) else {
+        let _ = writeln!(
+            md,
+            "| {part} | {config} | {runs} | {:.2} | — | — |",
+            time.mean
+        );
+        return;
+    };
+    let _ = writeln!(
+        md,
+        "| {part} | {config} | {runs} | {:.2} | {:.2} | {:.2} [{:.2}, {:.2}] |",
+        time.mean, l.mean, q.mean, q.ci90_low, q.ci90_high
+    );
+}
+
+/// The section: §5.1's configurations, §5.2's noise sweep and §5.3's corner cells (1 robot ×
+/// 1 trip and the largest team × the most trips), both modes each.
+pub(crate) fn section(
+    s51: &[ConfigSummary],
+    s52: &[PointSummary],
+    s53: Option<&Shuttle>,
+) -> String {
+    let mut md = String::from(
+        "## Time against the physical limit\n\nThe limit of a run is what a robot with perfect knowledge would need: straight segments at `max_speed` between the points its task must visit (§5.1: start → the hottest s-element, or the source without the S-Net; §5.2: each robot's start → where it ended, the largest; §5.3: start → out → Home per round trip), plus the turns on the spot at `max_turn_rate`. `time / limit` is per run (§5.1: per robot and run); mean and 90 % interval.\n\n| part | configuration | runs | time (s) | limit (s) | time / limit |\n|---|---|---|---|---|---|\n",
+    );
+    for c in s51 {
+        row(
+            &mut md,
+            "§5.1",
+            &c.config,
+            c.runs,
+            &c.time_s,
+            c.limit_s.as_ref(),
+            c.time_over_limit.as_ref(),
+        );
+    }
+    for p in s52.iter().filter(|p| p.config.contains("noise_variance")) {
+        row(
+            &mut md,
+            "§5.2",
+            &p.config,
+            p.runs,
+            &p.time_s,
+            p.limit_s.as_ref(),
+            p.time_over_limit.as_ref(),
+        );
+    }
+    if let Some(s) = s53 {
+        let corners = [
+            (s.robots.first().copied(), s.trips.first().copied()),
+            (s.robots.last().copied(), s.trips.last().copied()),
+        ];
+        for (n, k) in corners {
+            let (Some(n), Some(k)) = (n, k) else { continue };
+            for mode in ["snet", "onboard"] {
+                if let Some(c) = s.cell(mode, n, k) {
+                    let name = format!("{mode}, {n} robots × {k} trips");
+                    row(
+                        &mut md,
+                        "§5.3",
+                        &name,
+                        c.runs,
+                        &c.time_s,
+                        c.limit_s.as_ref(),
+                        c.time_over_limit.as_ref(),
+                    );
+                }
+            }
+        }
+    }
+    md.push('\n');
+    md
+}
