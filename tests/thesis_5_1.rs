@@ -123,6 +123,30 @@ fn snet_degrades_far_less_than_onboard_sensing() {
     );
 }
 
+/// Issue 22: the S-Net robot drives on one smooth path, localising while it moves. Over seeds
+/// 1–10, noise-free and at noise variance 10, its time against the physical limit (start →
+/// hottest s-element at full speed, turn included) averages at most 1.3 (the issue's goal) and
+/// no run takes over 1.5 (its must); the hop → stop → localise robot it replaced took 1.8.
+#[test]
+fn the_snet_robot_drives_near_its_physical_limit() {
+    for variance in [0.0, 10.0] {
+        let ratios: Vec<f64> = (1..=10u64)
+            .map(|seed| {
+                let m = run_snet(variance, seed);
+                m.time_over_limit()
+                    .unwrap_or_else(|| panic!("seed {seed}: no limit: {m:?}"))
+            })
+            .collect();
+        let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+        eprintln!("noise {variance}: time / limit {ratios:.3?}, mean {mean:.3}");
+        assert!(mean <= 1.3, "noise {variance}: mean {mean} over {ratios:?}");
+        assert!(
+            ratios.iter().all(|r| *r <= 1.5),
+            "noise {variance}: {ratios:?}"
+        );
+    }
+}
+
 /// §4.1's other S-Net robot: it follows the gradient the origins fit to their members'
 /// readings (`X1000100`) instead of hopping to the hottest s-element. Noise-free, seeds 1–10:
 /// at least 8 reach the source region, and every robot that stops stops within 0.3 m of it.

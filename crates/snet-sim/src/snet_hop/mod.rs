@@ -16,7 +16,10 @@
 //! local frame (§4.1; that clique's origin must answer where the robot starts), and
 //! [`Goal::Gradient`]: walk up the gradient the origins give (`X1000100`).
 
+pub mod glide;
 mod phase;
+
+pub use glide::Glide;
 
 pub use phase::{Goal, Phase, clique_to_odometry, map_point};
 
@@ -45,14 +48,14 @@ const HOP_NEEDS: crate::registry::Requirements = crate::registry::Requirements {
     ..crate::registry::Requirements::NONE
 };
 
-/// `to-source-snet`: [`SNetHop`] with [`Goal::HottestSElement`].
+/// `to-source-snet`: [`Glide`].
 pub const TO_SOURCE_DECL: BehaviourDecl = BehaviourDecl {
     name: "to-source-snet",
-    summary: "Hop from s-clique to s-clique to the hottest s-element, localising by §3.1.3 fixes over the radio (§5.1 with the S-Net).",
+    summary: "Drive on one smooth path to the hottest s-element, fixing the robot in s-clique frames over the radio while it moves (§3.1.3, §5.1 with the S-Net).",
     params: &[],
     requires: HOP_NEEDS,
     task: crate::limit::Task::Reach(crate::limit::Target::HottestSElement),
-    build: |_| Box::new(SNetHop::with_goal(Goal::HottestSElement)),
+    build: |_| Box::new(Glide::new()),
 };
 
 /// `to-source-snet-gradient`: [`SNetHop`] with [`Goal::Gradient`].

@@ -8,7 +8,7 @@
 //! the reports of a pair) and takes the same roles from it ([`pair_table`]).
 //!
 //! - **With the S-Net** ([`SurroundSNet`], `surround-snet`): each robot goes to the hottest
-//!   s-element by s-clique hops ([`crate::snet_hop::SNetHop`]); it has arrived when its hop is done, or when
+//!   s-element on one smooth path ([`crate::snet_hop::Glide`]); it has arrived when its approach is done, or when
 //!   it is within `gather_radius` of its hop's target and hears a teammate that has arrived.
 //!   It then backs off to `gather_radius` from that s-element; a robot that comes within
 //!   `spacing` of a waiting teammate near its goal waits where it is (so the robots, discs,

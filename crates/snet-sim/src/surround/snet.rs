@@ -5,7 +5,8 @@ use super::{
 };
 use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses};
 use crate::crew::{Beacon, CrewLink};
-use crate::snet_hop::{Goal, Phase as HopPhase, SNetHop};
+use crate::snet_hop::Glide;
+use crate::snet_hop::glide::Stage as HopStage;
 use crate::world::Primitive;
 use snet_core::ids::RobotId;
 use snet_core::math::Point;
@@ -75,7 +76,7 @@ pub struct SurroundSNet {
     spacing: f64,
     /// The localisation legs go forward (else backward).
     forward: bool,
-    hop: SNetHop,
+    hop: Glide,
     phase: SNetPhase,
     settle: Settle,
     /// The hop's last goal point (odometry), when it targets an s-element.
@@ -92,7 +93,7 @@ impl SurroundSNet {
             gather_radius,
             spacing,
             forward: false,
-            hop: SNetHop::with_goal(Goal::HottestSElement),
+            hop: Glide::new(),
             phase: SNetPhase::Approach,
             settle: Settle::default(),
             last_goal: None,
@@ -211,18 +212,13 @@ impl Behaviour for SurroundSNet {
                 SNetPhase::Done => return stop(true),
                 SNetPhase::Approach => {
                     let d = self.hop.decide(obs, senses);
-                    if let HopPhase::Go {
-                        at,
-                        target: Some(_),
-                        ..
-                    } = self.hop.phase()
-                    {
+                    if let Some((_, at)) = self.hop.target() {
                         self.last_goal = Some(at);
                     }
                     let near_goal = self
                         .last_goal
                         .is_some_and(|g| (g - odo).norm() <= self.gather_radius);
-                    let going = matches!(self.hop.phase(), HopPhase::Go { .. });
+                    let going = self.hop.stage() == HopStage::Go;
                     // A teammate that arrived waits at the gather radius of the same
                     // s-element: if this robot's goal is that s-element, the teammate is
                     // within (distance to the goal + gather radius) of it, plus a slack.

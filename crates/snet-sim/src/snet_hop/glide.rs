@@ -1,0 +1,429 @@
+//! The S-Net way to the hottest s-element on one smooth path (§4.1 "go to the source", §3.1.3
+//! localisation while moving): `to-source-snet`.
+//!
+//! The robot never stops to localise. It surveys once where it starts ("is anybody there"),
+//! takes the s-clique whose hottest member reads highest, and from then on fixes its position
+//! in that clique's local frame (talk to one, §3.1.3) while it drives. Each fix pairs a point
+//! of the clique frame with the odometry point the ranges were measured at; the least-squares
+//! rigid fit of the pairs ([`snet_core::frames::fit_either`], eq. 3.21 generalised) maps the
+//! clique's hottest member into odometry, and the robot steers there, correcting as fixes
+//! arrive. Until its fixes leave a line (their [`spread`](snet_core::frames::spread) reaches
+//! [`SPREAD`]) the clique's handedness is open (§3.1.2): the robot steers to the goal the
+//! better-fitting handedness gives, which bends its path off the line, and the next fixes
+//! decide. Every [`SURVEY_EVERY`] of travel it surveys again; a clique whose hottest member
+//! reads higher replaces the current one (the robot keeps driving to the old goal until the
+//! new clique's fixes place the new one). At its goal it surveys once more and is done when no
+//! clique in range knows a hotter s-element than the one it reached (a local maximum of the
+//! s-elements' readings, as for the hop).
+
+use super::{MAX_HOPS, SURVEYS};
+use crate::behaviour::{ALIGNED, Behaviour, Decision, Observation, Primitives, Senses};
+use crate::link::{FrameInfo, Poll, RobotLink};
+use crate::metrics::{Activity, Outcome};
+use crate::world::{Primitive, TurnDirection};
+use snet_core::frames::{RigidFit, fit_either, fit_rigid, spread};
+use snet_core::ids::SElementId;
+use snet_core::math::{Point, Vector};
+
+/// Fixes kept for the fit (the latest; older ones carry more odometry drift).
+pub const FIXES: usize = 24;
+
+/// A fix closer than this (odometry) to the last one kept replaces it, m.
+pub const STEP: f64 = 0.02;
+
+/// Odometry extent the fixes must span before their fit steers the robot, m.
+pub const BASELINE: f64 = 0.12;
+
+/// Spread of the fixes' odometry points off their line that decides the handedness whatever
+/// the residuals say, m.
+pub const SPREAD: f64 = 0.03;
+
+/// The handedness is decided when the other fits the fixes worse by this RMS, or by three times
+/// the better fit's own RMS when that is larger (ranging noise): a few times the fixes' scatter
+/// without ranging noise (the anchors' coordinates travel in mm), m.
+pub const DECIDE: f64 = 0.005;
+
+/// A decided handedness is dropped when the other fits the fixes better by this RMS, m.
+pub const RESIDUAL: f64 = 0.05;
+
+/// The two handedness' goals closer than this need no decision, m.
+pub const CLOSE: f64 = 0.04;
+
+/// Travel between surveys once the robot is localised, m.
+pub const SURVEY_EVERY: f64 = 0.4;
+
+/// Travel between fixes once the robot is localised, m.
+pub const FIX_EVERY: f64 = 0.1;
+
+/// The robot is at its goal within this distance (odometry), m.
+pub const ARRIVAL: f64 = 0.04;
+
+/// Failed fixes in a row after which an unresolved clique is given up.
+pub const FIX_TRIES: u32 = 3;
+
+/// Heading error below which the robot drives straight; between this and
+/// [`ALIGNED`] it drives and turns at once (an arc), rad.
+pub const TRACK: f64 = 0.03;
+
+/// A goal the robot came no closer to by 0.01 m in this long is blocked: the robot checks
+/// its arrival where it is (a half turn on the spot takes 1 s at the §5.1 turn rate), s.
+pub const STALL: f64 = 2.0;
+
+/// What is on the radio.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Request {
+    Survey,
+    Fix,
+}
+
+/// Where the robot stands in its task.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Has no clique yet (surveying).
+    Survey,
+    /// Fixing in a clique whose map is not yet decided, driving on.
+    Localise,
+    /// Driving to the mapped goal.
+    Go,
+    /// At its goal, surveying for a hotter s-element.
+    Check,
+    /// Finished.
+    Done,
+    /// Nothing answers, or the hop budget is spent.
+    Lost,
+}
+
+/// The smooth S-Net robot (`to-source-snet`; the approach of `surround-snet`).
+#[derive(Clone, Debug)]
+pub struct Glide {
+    stage: Stage,
+    request: Option<Request>,
+    /// The clique whose hottest member is the target.
+    frame: Option<FrameInfo>,
+    /// `(clique frame, odometry)` pairs of the fixes in `frame`, the latest [`FIXES`].
+    fixes: Vec<(Point, Point)>,
+    /// The clique→odometry map, handedness decided.
+    map: Option<RigidFit>,
+    /// The handedness steered by while it is open (mirrored or not).
+    guess: Option<bool>,
+    /// Where the robot drives (odometry): the mapped target, the better handedness's guess,
+    /// or the previous clique's target while the new one is placed.
+    goal: Option<Point>,
+    /// Odometry at the last survey and the last fix.
+    surveyed: Option<Point>,
+    fixed: Option<Point>,
+    failures: u32,
+    silent: u32,
+    hops: u32,
+    /// Origins whose fixes failed before their map was decided.
+    excluded: Vec<SElementId>,
+    /// The goal being tracked, the best distance to it, and since when.
+    progress: Option<(Point, f64, f64)>,
+}
+
+impl Default for Glide {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Glide {
+    /// A robot at its start, knowing nothing.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            stage: Stage::Survey,
+            request: None,
+            frame: None,
+            fixes: Vec::new(),
+            map: None,
+            guess: None,
+            goal: None,
+            surveyed: None,
+            fixed: None,
+            failures: 0,
+            silent: 0,
+            hops: 0,
+            excluded: Vec::new(),
+            progress: None,
+        }
+    }
+
+    /// Where it stands.
+    #[must_use]
+    pub fn stage(&self) -> Stage {
+        self.stage
+    }
+
+    /// The s-element it is going to and that s-element's odometry position, once mapped.
+    #[must_use]
+    pub fn target(&self) -> Option<(SElementId, Point)> {
+        let f = self.frame?;
+        let m = self.map?;
+        Some((f.hottest.0, m.map(f.hottest.1)))
+    }
+
+    fn on_survey(&mut self, heard: &[FrameInfo], odo: Point) {
+        self.surveyed = Some(odo);
+        let best = heard
+            .iter()
+            .filter(|f| !self.excluded.contains(&f.origin))
+            .max_by(|a, b| {
+                a.hottest
+                    .2
+                    .total_cmp(&b.hottest.2)
+                    .then(b.range.total_cmp(&a.range))
+                    .then(b.origin.cmp(&a.origin))
+            })
+            .copied();
+        let Some(b) = best else {
+            self.silent += 1;
+            if self.frame.is_none() && self.silent >= SURVEYS * 4 {
+                self.stage = Stage::Lost;
+            } else if self.stage == Stage::Check {
+                // Nobody answers at the goal: the goal stands.
+                self.stage = Stage::Done;
+            }
+            return;
+        };
+        self.silent = 0;
+        let hotter = self
+            .frame
+            .is_none_or(|f| b.hottest.0 != f.hottest.0 && b.hottest.2 > f.hottest.2);
+        if !hotter {
+            if self.stage == Stage::Check {
+                self.stage = Stage::Done;
+            }
+            return;
+        }
+        self.hops += 1;
+        if self.hops > MAX_HOPS {
+            self.stage = Stage::Lost;
+            return;
+        }
+        self.frame = Some(b);
+        self.fixes.clear();
+        self.map = None;
+        self.guess = None;
+        self.failures = 0;
+        self.stage = Stage::Localise;
+    }
+
+    fn on_fix(&mut self, fix: Option<Point>, odo: Point) {
+        self.fixed = Some(odo);
+        let Some(c) = fix else {
+            self.failures += 1;
+            if self.map.is_none() && self.failures >= FIX_TRIES {
+                if let Some(f) = self.frame.take() {
+                    self.excluded.push(f.origin);
+                }
+                self.fixes.clear();
+                self.stage = Stage::Survey;
+            }
+            return;
+        };
+        self.failures = 0;
+        // A fix where the last one was (turning on the spot, waiting) replaces it: the window
+        // keeps the track's length, not its time.
+        match self.fixes.last_mut() {
+            Some(last) if (last.1 - odo).norm() < STEP => *last = (c, odo),
+            _ => {
+                if self.fixes.len() == FIXES {
+                    self.fixes.remove(0);
+                }
+                self.fixes.push((c, odo));
+            }
+        }
+        self.refit();
+    }
+
+    /// Fits the clique→odometry map to the fixes and sets the goal.
+    fn refit(&mut self) {
+        let Some(f) = self.frame else { return };
+        let (clique, odo): (Vec<Point>, Vec<Point>) = self.fixes.iter().copied().unzip();
+        let extent = match (odo.first(), odo.last()) {
+            (Some(a), Some(b)) => (b - a).norm(),
+            _ => 0.0,
+        };
+        if extent < BASELINE {
+            return;
+        }
+        let q = f.hottest.1;
+        let Ok((best, other)) = fit_either(&odo, &clique) else {
+            return;
+        };
+        if let Some(m) = self.map {
+            // A decided handedness stands unless its fixes stop fitting it.
+            let keep = if m.mirrored == best.mirrored || best.rms + RESIDUAL > other.rms {
+                fit_rigid(&odo, &clique, m.mirrored).ok()
+            } else {
+                Some(best)
+            };
+            if let Some(fit) = keep {
+                self.map = Some(fit);
+                self.goal = Some(fit.map(q));
+            }
+            return;
+        }
+        let (a, b) = (best.map(q), other.map(q));
+        if spread(&odo) >= SPREAD
+            || other.rms - best.rms >= DECIDE.max(2.0 * best.rms)
+            || (a - b).norm() <= CLOSE
+        {
+            self.map = Some(best);
+            self.guess = None;
+            self.excluded.clear();
+            self.stage = Stage::Go;
+            self.goal = Some(a);
+            return;
+        }
+        // Open handedness: steer by one guess, kept until the fixes leave their line.
+        let mirrored = *self.guess.get_or_insert(best.mirrored);
+        self.goal = Some(if mirrored == best.mirrored { a } else { b });
+    }
+
+    /// The next request, when none is in flight.
+    fn next_request(&self, odo: Point) -> Option<Request> {
+        let since = |p: Option<Point>| p.map_or(f64::INFINITY, |p| (odo - p).norm());
+        match self.stage {
+            Stage::Survey | Stage::Check => Some(Request::Survey),
+            Stage::Localise => Some(Request::Fix),
+            Stage::Go if since(self.surveyed) >= SURVEY_EVERY => Some(Request::Survey),
+            Stage::Go if since(self.fixed) >= FIX_EVERY => Some(Request::Fix),
+            _ => None,
+        }
+    }
+
+    /// Polls the request in flight, then starts the next one.
+    fn talk(&mut self, link: &mut RobotLink, odo: Point) {
+        for _ in 0..3 {
+            match (self.request, self.frame) {
+                (Some(Request::Survey), _) => match link.survey() {
+                    Poll::Pending => return,
+                    Poll::Ready(heard) => {
+                        self.request = None;
+                        self.on_survey(&heard, odo);
+                    }
+                },
+                (Some(Request::Fix), Some(f)) => match link.fix(&f) {
+                    Poll::Pending => return,
+                    Poll::Ready(fix) => {
+                        self.request = None;
+                        self.on_fix(fix, odo);
+                    }
+                },
+                (Some(Request::Fix), None) => self.request = None,
+                (None, _) => {
+                    if matches!(self.stage, Stage::Done | Stage::Lost) {
+                        return;
+                    }
+                    self.request = self.next_request(odo);
+                    if self.request.is_none() {
+                        return;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether the robot has been no closer to `goal` by 0.01 m for [`STALL`].
+    fn stalled(&mut self, goal: Point, distance: f64, time: f64) -> bool {
+        match self.progress {
+            Some((g, best, since)) if (g - goal).norm() < 0.05 && distance > best - 0.01 => {
+                time - since >= STALL
+            }
+            _ => {
+                self.progress = Some((goal, distance, time));
+                false
+            }
+        }
+    }
+}
+
+/// Drive towards `d` (odometry, from the robot): turn on the spot beyond [`ALIGNED`], drive
+/// and turn at once beyond [`TRACK`], else drive straight.
+fn track(unit: Vector, d: Vector) -> Primitives {
+    let n = d.norm();
+    let dot = unit.dot(&d);
+    let cross = unit.x * d.y - unit.y * d.x;
+    let sense = if cross > 0.0 {
+        TurnDirection::CounterClockwise
+    } else {
+        TurnDirection::Clockwise
+    };
+    if dot < ALIGNED.cos() * n {
+        Primitives::of([Primitive::StopGo, Primitive::Turn(sense)])
+    } else if dot < TRACK.cos() * n {
+        Primitives::of([Primitive::GoForward, Primitive::Turn(sense)])
+    } else {
+        Primitives::of([Primitive::StopTurn, Primitive::GoForward])
+    }
+}
+
+impl Behaviour for Glide {
+    fn task(&self) -> String {
+        format!("{:?}", self.stage)
+    }
+
+    fn planned(&self) -> Vec<Point> {
+        self.goal.into_iter().collect()
+    }
+
+    fn activity(&self) -> Option<Activity> {
+        match self.stage {
+            Stage::Survey if self.goal.is_none() => Some(Activity::Waiting),
+            Stage::Check => Some(Activity::Waiting),
+            _ => None,
+        }
+    }
+
+    fn unfinished(&self) -> Outcome {
+        match self.stage {
+            Stage::Lost => Outcome::Lost,
+            Stage::Survey | Stage::Check => Outcome::LostContact,
+            _ => Outcome::TimeLimit,
+        }
+    }
+
+    fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
+        let odo = obs.position;
+        let Some(link) = senses.link() else {
+            return Decision::stop(false);
+        };
+        self.talk(link, odo);
+        match self.stage {
+            Stage::Done => return Decision::stop(true),
+            Stage::Lost | Stage::Check => return Decision::stop(false),
+            _ => {}
+        }
+        let Some(goal) = self.goal else {
+            // Nothing placed yet: stand for the first survey, then drive to build a baseline.
+            return if self.frame.is_some() || self.silent >= SURVEYS {
+                Decision {
+                    primitives: Primitives::of([Primitive::StopTurn, Primitive::GoForward]),
+                    done: false,
+                }
+            } else {
+                Decision::stop(false)
+            };
+        };
+        let d = goal - odo;
+        let blocked = self.stalled(goal, d.norm(), obs.time);
+        if d.norm() <= ARRIVAL || blocked {
+            if self.stage == Stage::Go {
+                self.stage = Stage::Check;
+                self.request = None;
+                self.talk(link, odo);
+            } else {
+                // At a guess whose handedness is open, or at the last clique's goal while
+                // the new one is placed: keep fixing here.
+                self.goal = None;
+            }
+            return Decision::stop(false);
+        }
+        Decision {
+            primitives: track(obs.heading_unit, d),
+            done: false,
+        }
+    }
+}
