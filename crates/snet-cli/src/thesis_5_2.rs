@@ -77,6 +77,12 @@ pub(crate) struct SurroundRow {
     side_spread: f64,
     angle_spread: f64,
     mean_side_m: f64,
+    /// The polygon encloses the source…
+    encloses_source: bool,
+    /// …and the hottest s-element (runs with s-elements).
+    encloses_hottest: Option<bool>,
+    /// The angular gaps seen from the hottest s-element, as `angle_spread` from the source.
+    angle_spread_hottest: Option<f64>,
     crew_messages: u64,
     messages: u64,
     bits: u64,
@@ -105,6 +111,7 @@ fn run_row(config: &str, s: &Scenario) -> Result<SurroundRow> {
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;
     let e = run.evenness.unwrap_or_default();
+    let h = run.around_hottest;
     let r5 = |x: f64| (x * 1e5).round() / 1e5;
     let time = robots.iter().map(|m| m.time).fold(0.0, f64::max);
     Ok(SurroundRow {
@@ -120,6 +127,9 @@ fn run_row(config: &str, s: &Scenario) -> Result<SurroundRow> {
         side_spread: r5(e.side_spread),
         angle_spread: r5(e.angle_spread),
         mean_side_m: r4(e.mean_side),
+        encloses_source: e.encloses,
+        encloses_hottest: h.map(|h| h.encloses),
+        angle_spread_hottest: h.map(|h| r5(h.angle_spread)),
         crew_messages: run.crew_radio.sent,
         messages: robots.iter().map(|r| r.messages).sum(),
         bits: robots.iter().map(|r| r.bits).sum(),
@@ -133,6 +143,9 @@ pub(crate) struct PointSummary {
     pub(crate) runs: usize,
     pub(crate) successes: usize,
     pub(crate) surrounding: usize,
+    /// Runs even and enclosing the hottest s-element (§4.2's "surround the s-element with
+    /// the highest temperature").
+    pub(crate) around_hottest: usize,
     pub(crate) time_s: Estimate,
     /// The runs' physical limits ([`snet_sim::limit`]) and `time / limit` per run.
     pub(crate) limit_s: Option<Estimate>,
@@ -152,6 +165,10 @@ fn summarise(rows: &[SurroundRow], config: &str) -> Result<PointSummary> {
         surrounding: rows
             .iter()
             .filter(|r| r.even() && r.angle_spread <= AROUND)
+            .count(),
+        around_hottest: rows
+            .iter()
+            .filter(|r| r.even() && r.encloses_hottest == Some(true))
             .count(),
         time_s: estimate(&col(|r| r.time_s))?,
         limit_s: estimate_all(&rows.iter().map(|r| r.limit_s).collect::<Vec<_>>())?,
@@ -234,11 +251,13 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
     crate::experiments::write_json(&json, &summaries)?;
     for s in &summaries {
         crate::say(&format!(
-            "{:<44} {:>2}/{} even {:>2}/{} around  time {:6.2} s [{:.2}, {:.2}] = {:.2}x limit  final {:.3} m  sides ±{:.3}\n",
+            "{:<44} {:>2}/{} even {:>2}/{} around {:>2}/{} round hottest  time {:6.2} s [{:.2}, {:.2}] = {:.2}x limit  final {:.3} m  sides ±{:.3}\n",
             s.config,
             s.successes,
             s.runs,
             s.surrounding,
+            s.runs,
+            s.around_hottest,
             s.runs,
             s.time_s.mean,
             s.time_s.ci90_low,

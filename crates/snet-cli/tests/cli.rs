@@ -61,7 +61,7 @@ fn behaviours_are_listed_and_a_missing_one_is_a_named_error() {
     ] {
         assert!(text.contains(&format!("### `{name}`")), "{name}: {text}");
     }
-    assert!(text.contains("| `gather_radius` | m | 0.75 |"), "{text}");
+    assert!(text.contains("| `radius` | m | 0.75 |"), "{text}");
     let dir = scratch("missing");
     std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
     let file = dir.join("missing.toml");

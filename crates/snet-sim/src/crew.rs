@@ -12,14 +12,20 @@
 //!
 //! Decision: a slot of the cooperation message that names no robot yet (a robot that has heard
 //! fewer than two teammates) carries the sender's own ID and distance 0.
+//!
+//! *snet's extension*: a robot may instead announce its *place*, its position in an s-clique's
+//! local frame, as the `0000100` "local position" message (origin, x, y; the message a robot
+//! sends s-elements to ask the gradient, here heard by teammates): robots localised in the
+//! same s-clique then know each other's positions in one frame ([`Place`], §5.2 with the
+//! S-Net). A place, once set, goes out instead of the beacon, on the same schedule.
 
 use crate::radio::{Radio, RadioCounters};
 use crate::rng::{AgentRng, Purpose, stream};
 use crate::scenario::RadioSpec;
 use rand::RngExt;
-use snet_core::ids::{AgentId, RobotId};
+use snet_core::ids::{AgentId, RobotId, SElementId};
 use snet_core::math::Point;
-use snet_core::protocol::{Distance, Message, RobotCommand};
+use snet_core::protocol::{Coord, Distance, Message, RobotCommand};
 use std::collections::BTreeMap;
 
 /// A beacon whose content did not change is sent again every this many periods.
@@ -66,6 +72,18 @@ pub struct Beacon {
     pub second: (RobotId, f64),
 }
 
+/// A teammate's place: its position in the local frame of the s-clique whose origin is
+/// `origin`, as it announced it (1 mm resolution), and the channel period it arrived in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Place {
+    /// The s-clique's origin.
+    pub origin: SElementId,
+    /// The position in that clique's frame, m.
+    pub at: Point,
+    /// The channel period it arrived in.
+    pub period: u64,
+}
+
 /// One robot's side of the channel.
 pub struct CrewLink {
     id: RobotId,
@@ -73,6 +91,8 @@ pub struct CrewLink {
     beacon: Option<Beacon>,
     changed: bool,
     heard: BTreeMap<RobotId, Heard>,
+    place: Option<(SElementId, Coord, Coord)>,
+    places: BTreeMap<RobotId, Place>,
     ranging_sigma: f64,
     rng: Option<Box<AgentRng>>,
 }
@@ -106,6 +126,27 @@ impl CrewLink {
         self.beacon
     }
 
+    /// Announces this robot's place, `at` in the frame of the s-clique whose origin is
+    /// `origin`, instead of the beacon (sent at once when it changed, then on the beacon's
+    /// schedule). Returns the place as teammates hear it (rounded to the wire's 1 mm), or
+    /// `None` when `at` does not fit the wire format (±32.767 m): nothing is announced then.
+    pub fn set_place(&mut self, origin: SElementId, at: Point) -> Option<Point> {
+        let (Ok(x), Ok(y)) = (Coord::from_metres(at.x), Coord::from_metres(at.y)) else {
+            return None;
+        };
+        if self.place != Some((origin, x, y)) {
+            self.changed = true;
+        }
+        self.place = Some((origin, x, y));
+        Some(Point::new(x.metres(), y.metres()))
+    }
+
+    /// The latest place each teammate announced.
+    #[must_use]
+    pub fn places(&self) -> &BTreeMap<RobotId, Place> {
+        &self.places
+    }
+
     /// The latest message of each teammate heard.
     #[must_use]
     pub fn heard(&self) -> &BTreeMap<RobotId, Heard> {
@@ -116,6 +157,7 @@ impl CrewLink {
     /// stale).
     pub fn silence(&mut self) {
         self.beacon = None;
+        self.place = None;
         self.changed = false;
     }
 
@@ -130,13 +172,23 @@ impl CrewLink {
     }
 
     fn outbox(&mut self) -> Option<Message> {
-        let b = self.beacon?;
+        if self.beacon.is_none() && self.place.is_none() {
+            return None;
+        }
         let due = (self.periods + u64::from(self.id.0)).is_multiple_of(BEACON_PERIODS);
         if !(self.changed || due) {
             return None;
         }
         let new = self.changed;
         self.changed = false;
+        if let Some((origin, x, y)) = self.place {
+            return Some(Message::Robot {
+                new,
+                sender: self.id,
+                command: RobotCommand::LocalPosition { origin, x, y },
+            });
+        }
+        let b = self.beacon?;
         let d = |m: f64| Distance::from_metres(m.clamp(0.0, 65.0)).unwrap_or(Distance(0));
         Some(Message::Robot {
             new,
@@ -152,18 +204,30 @@ impl CrewLink {
 
     fn on_receive(&mut self, m: &Message, true_distance: f64) {
         let Message::Robot {
-            sender,
-            command:
-                RobotCommand::Cooperation {
-                    first,
-                    second,
-                    distance_first,
-                    distance_second,
-                },
-            ..
+            sender, command, ..
         } = m
         else {
             return;
+        };
+        let (first, second, distance_first, distance_second) = match command {
+            RobotCommand::Cooperation {
+                first,
+                second,
+                distance_first,
+                distance_second,
+            } => (first, second, distance_first, distance_second),
+            RobotCommand::LocalPosition { origin, x, y } => {
+                self.places.insert(
+                    *sender,
+                    Place {
+                        origin: *origin,
+                        at: Point::new(x.metres(), y.metres()),
+                        period: self.periods,
+                    },
+                );
+                return;
+            }
+            _ => return,
         };
         let mut range = true_distance;
         if let Some(rng) = self.rng.as_deref_mut() {
@@ -209,6 +273,8 @@ impl CrewNet {
                     beacon: None,
                     changed: false,
                     heard: BTreeMap::new(),
+                    place: None,
+                    places: BTreeMap::new(),
                     ranging_sigma,
                     rng: (ranging_sigma > 0.0).then(|| {
                         Box::new(stream(seed, Some(AgentId::Robot(id)), Purpose::CrewRanging))
@@ -328,5 +394,30 @@ mod tests {
         );
         let t = net.totals();
         assert!(t.sent >= 2 && t.delivered >= 4, "{t:?}");
+    }
+
+    /// A place replaces the beacon: teammates hear it rounded to 1 mm, and it does not count
+    /// as a cooperation message; a place off the wire's range is refused.
+    #[test]
+    fn places_reach_teammates_rounded_to_the_wire() {
+        let at = [Point::new(0.0, 0.0), Point::new(0.5, 0.0)];
+        let mut net = CrewNet::new(2, RadioSpec::default(), 0.0, 1);
+        let sent = net
+            .link(0)
+            .and_then(|l| l.set_place(SElementId(7), Point::new(1.23456, -0.5)));
+        assert_eq!(sent, Some(Point::new(1.235, -0.5)));
+        assert_eq!(
+            net.link(1)
+                .and_then(|l| l.set_place(SElementId(7), Point::new(40.0, 0.0))),
+            None
+        );
+        for _ in 0..2 {
+            net.run_period(&at);
+        }
+        let l1 = net.link_ref(1).expect("robot 1");
+        let p = l1.places()[&RobotId(0)];
+        assert_eq!((p.origin, p.at), (SElementId(7), Point::new(1.235, -0.5)));
+        assert!(l1.heard().is_empty());
+        assert!(net.link_ref(0).is_some_and(|l| l.places().is_empty()));
     }
 }

@@ -169,6 +169,9 @@ pub struct Evenness {
     pub angle_spread: f64,
     /// Mean side length, m.
     pub mean_side: f64,
+    /// The point lies inside the polygon (robots in angular order around their centroid):
+    /// the team surrounds it.
+    pub encloses: bool,
 }
 
 /// Sorted angles of `points` around `c`.
@@ -179,6 +182,24 @@ fn angles_around(points: &[Point], c: Point) -> Vec<f64> {
         .collect();
     a.sort_by(f64::total_cmp);
     a
+}
+
+/// Whether `p` lies inside the closed polygon `ring` (even–odd rule: a ray to +x crosses its
+/// sides an odd number of times).
+#[must_use]
+pub fn inside(ring: &[Point], p: Point) -> bool {
+    let n = ring.len();
+    let mut odd = false;
+    for k in 0..n {
+        let (a, b) = (ring[k], ring[(k + 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if x > p.x {
+                odd = !odd;
+            }
+        }
+    }
+    odd
 }
 
 /// The evenness of `points` (N ≥ 3) around `source`; `None` for fewer points.
@@ -220,10 +241,14 @@ pub fn evenness(points: &[Point], source: Point) -> Option<Evenness> {
     let (glo, ghi) = gaps.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
         (lo.min(*s), hi.max(*s))
     });
+    // Inside a polygon ordered around its centroid: the point is on the left of every side
+    // (counter-clockwise order), for a convex polygon; a non-convex one counts the crossings.
+    let ring: Vec<Point> = order.iter().map(|x| x.1).collect();
     Some(Evenness {
         side_spread: if mean > 0.0 { (hi - lo) / mean } else { 0.0 },
         angle_spread: (ghi - glo) / (std::f64::consts::TAU / n as f64),
         mean_side: mean,
+        encloses: inside(&ring, source),
     })
 }
 
@@ -252,6 +277,9 @@ pub struct RunMetrics {
     pub energy: f64,
     /// The robots' final evenness around the first source (runs of ≥ 3 robots).
     pub evenness: Option<Evenness>,
+    /// The same around the hottest s-element (§4.2: the S-Net robots surround "the s-element
+    /// with the highest temperature"), on runs with s-elements.
+    pub around_hottest: Option<Evenness>,
     /// The run's physical limit, s: the largest of its robots' ([`RobotMetrics::limit`]), the
     /// yardstick of the time the last robot finished; `None` if a robot has none.
     pub limit: Option<f64>,
@@ -274,7 +302,35 @@ mod tests {
             assert!(e.side_spread < 1e-12 && e.angle_spread < 1e-12, "{e:?}");
             let side = 2.0 * 0.7 * (std::f64::consts::PI / n as f64).sin();
             approx::assert_relative_eq!(e.mean_side, side, epsilon = 1e-12);
+            assert!(e.encloses);
+            // A point beyond the circumradius lies outside.
+            let far = evenness(&pts, Point::new(3.71, 2.0)).unwrap_or_else(|| panic!("n {n}"));
+            assert!(!far.encloses);
         }
+    }
+
+    /// The even–odd test against a unit square and an L shape (non-convex).
+    #[test]
+    fn inside_follows_the_even_odd_rule() {
+        let sq = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(0.0, 1.0),
+        ];
+        assert!(inside(&sq, Point::new(0.5, 0.5)));
+        assert!(!inside(&sq, Point::new(1.5, 0.5)));
+        assert!(!inside(&sq, Point::new(0.5, -0.1)));
+        let l = [
+            Point::new(0.0, 0.0),
+            Point::new(2.0, 0.0),
+            Point::new(2.0, 1.0),
+            Point::new(1.0, 1.0),
+            Point::new(1.0, 2.0),
+            Point::new(0.0, 2.0),
+        ];
+        assert!(inside(&l, Point::new(0.5, 1.5)));
+        assert!(!inside(&l, Point::new(1.5, 1.5)));
     }
 
     #[test]

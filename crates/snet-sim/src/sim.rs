@@ -426,6 +426,10 @@ impl Simulation {
             .sources()
             .first()
             .and_then(|s| crate::metrics::evenness(&at, s.position()));
+        let around_hottest = self
+            .known
+            .hottest
+            .and_then(|h| crate::metrics::evenness(&at, h));
         let limit = robots
             .iter()
             .map(|m| m.limit)
@@ -441,6 +445,7 @@ impl Simulation {
             radio,
             crew_radio,
             evenness,
+            around_hottest,
         }
     }
 

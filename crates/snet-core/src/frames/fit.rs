@@ -28,6 +28,12 @@ impl RigidFit {
     pub fn map(&self, p: Point) -> Point {
         self.pose * mirror_if(p, self.mirrored)
     }
+
+    /// Maps a target-frame point back into the source frame (the inverse of [`Self::map`]).
+    #[must_use]
+    pub fn unmap(&self, p: Point) -> Point {
+        mirror_if(self.pose.inverse() * p, self.mirrored)
+    }
 }
 
 fn mirror_if(p: Point, mirrored: bool) -> Point {
@@ -219,6 +225,7 @@ mod tests {
             prop_assert!(other.rms > 1e-3);
             for p in &primed {
                 prop_assert!((best.map(*p) - truth.map(*p)).norm() < 1e-8);
+                prop_assert!((best.unmap(best.map(*p)) - p).norm() < 1e-8);
             }
         }
     }

@@ -8,9 +8,9 @@
 //! rigid fit of the pairs ([`snet_core::frames::fit_either`], eq. 3.21 generalised) maps the
 //! clique's hottest member into odometry, and the robot steers there, correcting as fixes
 //! arrive. Until its fixes leave a line (their [`spread`](snet_core::frames::spread) reaches
-//! [`SPREAD`]) the clique's handedness is open (§3.1.2): the robot steers to the goal the
-//! better-fitting handedness gives, which bends its path off the line, and the next fixes
-//! decide. Every [`SURVEY_EVERY`] of travel it surveys again; a clique whose hottest member
+//! [`SPREAD`], or the other handedness fits worse by [`DECIDE`]) the clique's handedness is
+//! open (§3.1.2): the robot arcs towards the goal the better-fitting handedness gives, which
+//! bends its path off the line, and the next fixes decide. Every [`SURVEY_EVERY`] of travel it surveys again; a clique whose hottest member
 //! reads higher replaces the current one (the robot keeps driving to the old goal until the
 //! new clique's fixes place the new one). At its goal it surveys once more and is done when no
 //! clique in range knows a hotter s-element than the one it reached (a local maximum of the
@@ -65,9 +65,10 @@ pub const FIX_TRIES: u32 = 3;
 /// [`ALIGNED`] it drives and turns at once (an arc), rad.
 pub const TRACK: f64 = 0.03;
 
-/// A goal the robot came no closer to by 0.01 m in this long is blocked: the robot checks
-/// its arrival where it is (a half turn on the spot takes 1 s at the §5.1 turn rate), s.
-pub const STALL: f64 = 2.0;
+/// A goal the robot came no closer to by 0.01 m in this long while it drove (turns on the
+/// spot do not count) is blocked, by a teammate or an obstacle: the robot checks its arrival
+/// where it is, s.
+pub const STALL: f64 = 0.5;
 
 /// What is on the radio.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,6 +120,10 @@ pub struct Glide {
     excluded: Vec<SElementId>,
     /// The goal being tracked, the best distance to it, and since when.
     progress: Option<(Point, f64, f64)>,
+    /// How far from the target the robot stops, m (0: at it).
+    standoff: f64,
+    /// The last survey's answers.
+    heard: Vec<FrameInfo>,
 }
 
 impl Default for Glide {
@@ -146,7 +151,42 @@ impl Glide {
             hops: 0,
             excluded: Vec::new(),
             progress: None,
+            standoff: 0.0,
+            heard: Vec::new(),
         }
+    }
+
+    /// The same robot stopping `standoff` m short of the target on its way in.
+    #[must_use]
+    pub fn with_standoff(mut self, standoff: f64) -> Self {
+        self.standoff = standoff.max(0.0);
+        self
+    }
+
+    /// The clique it localises in, and its clique→odometry map once decided.
+    #[must_use]
+    pub fn frame(&self) -> Option<(FrameInfo, Option<RigidFit>)> {
+        Some((self.frame?, self.map))
+    }
+
+    /// The last survey's answers.
+    #[must_use]
+    pub fn heard(&self) -> &[FrameInfo] {
+        &self.heard
+    }
+
+    /// Localise afresh in `frame` (another clique heard here), driving towards `toward`
+    /// (odometry) to build the fixes' baseline; [`Glide::frame`] gives the map once decided.
+    /// The robot's target becomes that clique's hottest member.
+    pub fn adopt(&mut self, frame: FrameInfo, toward: Point) {
+        self.frame = Some(frame);
+        self.fixes.clear();
+        self.map = None;
+        self.guess = None;
+        self.failures = 0;
+        self.goal = Some(toward);
+        self.request = None;
+        self.stage = Stage::Localise;
     }
 
     /// Where it stands.
@@ -165,14 +205,16 @@ impl Glide {
 
     fn on_survey(&mut self, heard: &[FrameInfo], odo: Point) {
         self.surveyed = Some(odo);
+        self.heard = heard.to_vec();
         let best = heard
             .iter()
             .filter(|f| !self.excluded.contains(&f.origin))
+            // Ties: the lower origin, wherever the robot stands (teammates at the same
+            // s-element then tend to pick the same clique: the surround's shared frame).
             .max_by(|a, b| {
                 a.hottest
                     .2
                     .total_cmp(&b.hottest.2)
-                    .then(b.range.total_cmp(&a.range))
                     .then(b.origin.cmp(&a.origin))
             })
             .copied();
@@ -342,7 +384,8 @@ impl Glide {
 
 /// Drive towards `d` (odometry, from the robot): turn on the spot beyond [`ALIGNED`], drive
 /// and turn at once beyond [`TRACK`], else drive straight.
-fn track(unit: Vector, d: Vector) -> Primitives {
+#[must_use]
+pub fn track(unit: Vector, d: Vector) -> Primitives {
     let n = d.norm();
     let dot = unit.dot(&d);
     let cross = unit.x * d.y - unit.y * d.x;
@@ -358,6 +401,20 @@ fn track(unit: Vector, d: Vector) -> Primitives {
     } else {
         Primitives::of([Primitive::StopTurn, Primitive::GoForward])
     }
+}
+
+/// Drive forward, turning towards `d`'s side unless it is within [`TRACK`] ahead.
+fn arc(unit: Vector, d: Vector) -> Primitives {
+    let cross = unit.x * d.y - unit.y * d.x;
+    if unit.dot(&d) >= TRACK.cos() * d.norm() {
+        return Primitives::of([Primitive::StopTurn, Primitive::GoForward]);
+    }
+    let sense = if cross > 0.0 {
+        TurnDirection::CounterClockwise
+    } else {
+        TurnDirection::Clockwise
+    };
+    Primitives::of([Primitive::GoForward, Primitive::Turn(sense)])
 }
 
 impl Behaviour for Glide {
@@ -409,7 +466,12 @@ impl Behaviour for Glide {
         };
         let d = goal - odo;
         let blocked = self.stalled(goal, d.norm(), obs.time);
-        if d.norm() <= ARRIVAL || blocked {
+        let reach = if self.stage == Stage::Go {
+            ARRIVAL + self.standoff
+        } else {
+            ARRIVAL
+        };
+        if d.norm() <= reach || blocked {
             if self.stage == Stage::Go {
                 self.stage = Stage::Check;
                 self.request = None;
@@ -421,8 +483,20 @@ impl Behaviour for Glide {
             }
             return Decision::stop(false);
         }
+        let primitives = if self.stage == Stage::Localise && self.guess.is_some() {
+            // A guess of open handedness: arc towards its side instead of turning to it on
+            // the spot; the bend decides the handedness within a few fixes, and a wrong guess
+            // costs the arc, not two turns.
+            arc(obs.heading_unit, d)
+        } else {
+            track(obs.heading_unit, d)
+        };
+        if primitives.iter().any(|p| p == Primitive::StopGo) {
+            // Turning on the spot makes no progress and is no sign of a block.
+            self.progress = None;
+        }
         Decision {
-            primitives: track(obs.heading_unit, d),
+            primitives,
             done: false,
         }
     }

@@ -1,29 +1,17 @@
 //! Robots that surround a source together (§4.2, §5.2), N ≥ 3, over the robot-to-robot
 //! channel ([`crate::crew`]).
 //!
-//! Both modes share the gathering: a robot that has arrived beacons the §2.2 cooperation
-//! message naming its two nearest teammates and its measured distances to them; once it has
-//! heard every teammate's beacon, each naming two teammates, and nothing changed for
-//! [`STABLE_PERIODS`], every robot builds the same table of pairwise distances (the mean of
-//! the reports of a pair) and takes the same roles from it ([`pair_table`]).
-//!
-//! - **With the S-Net** ([`SurroundSNet`], `surround-snet`): each robot goes to the hottest
-//!   s-element on one smooth path ([`crate::snet_hop::Glide`]); it has arrived when its approach is done, or when
-//!   it is within `gather_radius` of its hop's target and hears a teammate that has arrived.
-//!   It then backs off to `gather_radius` from that s-element; a robot that comes within
-//!   `spacing` of a waiting teammate near its goal waits where it is (so the robots, discs,
-//!   wait apart and the polygon is not a cluster of touching robots). The two robots closest to
-//!   each other hold (§4.2). Each other robot localises the two holders in its odometry frame
-//!   by ranging to their beacons from three poses (a leg, a quarter turn, a leg, forward
-//!   while there is room before the holders, else backward —
-//!   the §3.1.2 exploration with robots as anchors), computes the two points that make an
-//!   equilateral triangle with them and goes to the nearer one. *snet's extension* for
-//!   N > 3: the movers go to the vertices of the regular N-gon with the holders' pair as one
-//!   side, on the side of the line where the hottest s-element lies; movers are matched to
-//!   vertices in angular order of their positions in the holders' frame, which every mover
-//!   computes from the distances to the holders that the movers beacon after the decision.
+//! - **With the S-Net** ([`SurroundSNet`], `surround-snet`): each robot drives to the hottest
+//!   s-element on one smooth path ([`crate::snet_hop::Glide`]), announces its place in an
+//!   s-clique's local frame to its teammates, and once every place is in one frame takes its
+//!   vertex of the regular N-gon centred on that s-element (N = 3: the thesis's equilateral
+//!   triangle; N > 3 is snet's extension); see [`snet`](SurroundSNet) for the protocol.
 //! - **Without the S-Net** ([`SurroundOnboard`], `surround-onboard`): on-board gradient
 //!   ascent until the mean reading reaches `level` (or a gathered teammate is in contact);
+//!   robots gather: a robot that has arrived beacons the §2.2 cooperation message naming its
+//!   two nearest teammates and its measured distances to them; once it has heard every
+//!   teammate's beacon, each naming two teammates, and nothing changed for [`STABLE_PERIODS`],
+//!   every robot builds the same table of pairwise distances ([`pair_table`]), and
 //!   the robot with the smallest sum of distances to the others holds (§5 overview: "one
 //!   robot, which is closer to the others will maintain its position"); the others move
 //!   along the isotherm, perpendicular to the measured gradient (with a small correction
@@ -37,7 +25,7 @@ mod onboard;
 mod snet;
 
 pub use onboard::{OnboardPhase, SurroundOnboard, closest_to_others};
-pub use snet::{LocaliseStep, SNetPhase, SurroundSNet};
+pub use snet::{SNetPhase, SurroundSNet, team_frame, vertices};
 
 use crate::behaviour::Decision;
 use crate::crew::{Beacon, CrewLink};
@@ -48,12 +36,6 @@ use std::collections::BTreeMap;
 
 /// Channel periods the gathering must stay unchanged before the robots decide.
 pub const STABLE_PERIODS: u64 = 3 * crate::crew::BEACON_PERIODS;
-
-/// Length of each localisation leg of the S-Net mover, m.
-pub const LEG: f64 = 0.3;
-
-/// Longest time a leg or a back-off may take before the robot stops it (blocked), s.
-pub const LEG_TIMEOUT: f64 = 2.0;
 
 /// How long an on-board mover drives one way before it compares the imbalance, s.
 pub const SEGMENT: f64 = 0.3;
@@ -186,35 +168,18 @@ const fn needs(selements: bool) -> Requirements {
 /// `surround-snet`.
 pub const SURROUND_SNET_DECL: BehaviourDecl = BehaviourDecl {
     name: "surround-snet",
-    summary: "Reach the hottest s-element by s-clique hops, then the two closest robots hold and the others complete an equilateral triangle (N > 3: a regular polygon, snet's extension) with them (§4.2, §5.2 with the S-Net).",
-    params: &[
-        ParamDecl::real(
-            "gather_radius",
-            "m",
-            "distance from the hottest s-element at which a robot waits for its teammates",
-            ParamDefault::Value(0.75),
-            0.2,
-            10.0,
-        ),
-        ParamDecl::real(
-            "spacing",
-            "m",
-            "an arriving robot waits where it comes this close to a waiting teammate",
-            ParamDefault::Value(0.6),
-            0.25,
-            10.0,
-        ),
-    ],
+    summary: "Drive to the hottest s-element, localising in s-clique frames on the way, share places in one clique frame with the teammates, and take the vertices of an equilateral triangle (N > 3: a regular polygon, snet's extension) centred on that s-element (§4.2, §5.2 with the S-Net).",
+    params: &[ParamDecl::real(
+        "radius",
+        "m",
+        "circumradius of the polygon about the hottest s-element",
+        ParamDefault::Value(0.75),
+        0.2,
+        10.0,
+    )],
     requires: needs(true),
     task: crate::limit::Task::FinalPlace,
-    build: |c| {
-        Box::new(SurroundSNet::new(
-            c.robot,
-            c.team,
-            c.params.get("gather_radius"),
-            c.params.get("spacing"),
-        ))
-    },
+    build: |c| Box::new(SurroundSNet::new(c.robot, c.team, c.params.get("radius"))),
 };
 
 /// `surround-onboard`.

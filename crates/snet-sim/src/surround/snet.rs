@@ -1,102 +1,96 @@
 //! `surround-snet`: the S-Net mode of the surround (see [`super`]).
+//!
+//! Every robot drives to the hottest s-element on one smooth path ([`Glide`]), stopping
+//! [`STANDOFF`] short of it. It then knows that s-element and itself in one s-clique's local
+//! frame, and announces its place in that frame to its teammates ([`CrewLink::set_place`]).
+//! The team's frame is the clique most robots announced (ties: the lower origin ID); a robot
+//! localised in another clique localises afresh in the team's ([`Glide::adopt`]) and
+//! announces again. Once every teammate's place is in the team's frame, each robot computes
+//! the same polygon from the same announced numbers ([`vertices`]): the regular N-gon of
+//! circumradius `radius` centred on the team clique's hottest member, rotated to the robots'
+//! angular order about it, each robot to the vertex of its rank; it maps its vertex into
+//! odometry through its clique map and drives there round the circle ([`along_circle`]).
+//! While it waits for its teammates it
+//! already drives out to the polygon's circle along the ray through its announced place (the
+//! polygon depends only on the places' angles about the centre). No robot holds or backs off: the polygon
+//! is centred on the s-element with the highest temperature by construction (§4.2 "surround
+//! the s-element with the highest temperature"), and its sides are equal up to the fixes'
+//! and odometry's errors.
 
-use super::{
-    LEG, LEG_TIMEOUT, Settle, VERTEX_TOLERANCE, gathered_beacon, pair_table, perp, stop, variant,
-};
-use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses};
-use crate::crew::{Beacon, CrewLink};
+use super::{VERTEX_TOLERANCE, stop, variant};
+use crate::behaviour::{Behaviour, Decision, Observation, Senses};
+use crate::crew::CrewLink;
 use crate::snet_hop::Glide;
-use crate::snet_hop::glide::Stage as HopStage;
-use crate::world::Primitive;
-use snet_core::ids::RobotId;
-use snet_core::math::Point;
+use crate::snet_hop::glide::Stage as GlideStage;
+use snet_core::frames::RigidFit;
+use snet_core::ids::{RobotId, SElementId};
+use snet_core::math::{Point, Vector};
+use std::collections::BTreeMap;
+
+/// How far short of the hottest s-element the approach stops, m: room for the teammates
+/// (robots are 0.1 m discs) without stopping where the survey would miss the cliques beyond it.
+pub const STANDOFF: f64 = 0.3;
 
 /// Where an S-Net surround robot stands.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SNetPhase {
-    /// Hopping to the hottest s-element.
+    /// Driving to the hottest s-element.
     Approach,
-    /// Backing off from the s-element at `target` (odometry) to the gather radius.
-    BackOff {
-        /// The s-element's odometry position.
-        target: Point,
-        /// When the back-off began, s.
-        since: f64,
+    /// Announcing its place in a clique's frame; waiting for every teammate's.
+    Announce {
+        /// The clique's origin.
+        origin: SElementId,
+        /// Its place as announced (clique frame, 1 mm), m.
+        at: Point,
+        /// The clique's hottest member (clique frame), the polygon's centre, m.
+        centre: Point,
+        /// The clique→odometry map.
+        map: RigidFit,
     },
-    /// Waiting for the teammates.
-    Gathered {
-        /// The s-element's odometry position.
-        target: Point,
+    /// Localising afresh in the team's clique.
+    Relocalise {
+        /// The team clique's origin.
+        origin: SElementId,
     },
-    /// Ranging to the holders from three poses.
-    Localise {
-        /// The holders.
-        holders: (RobotId, RobotId),
-        /// The s-element's odometry position.
-        target: Point,
-        /// Odometry poses and ranges to the two holders taken so far.
-        samples: Vec<(Point, f64, f64)>,
-        /// What the robot is doing between samples.
-        step: LocaliseStep,
-    },
-    /// Waiting for every mover's distances to the holders (N > 3).
-    Assign {
-        /// The holders' odometry positions.
-        holders: (Point, Point),
-        /// Their IDs.
-        ids: (RobotId, RobotId),
-        /// The s-element's odometry position.
-        target: Point,
-    },
-    /// Going to the vertex.
+    /// Going to its vertex along the polygon's circle (odometry).
     Go {
         /// The vertex, odometry.
         to: Point,
+        /// The polygon's centre, odometry.
+        centre: Point,
     },
-    /// Holding or arrived.
+    /// At its vertex.
     Done,
-}
-
-/// Between two localisation samples.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum LocaliseStep {
-    /// Stopped since this channel period: waiting for fresh ranges.
-    Wait(u64),
-    /// Driving a leg from this odometry point, since this time.
-    Leg(Point, f64),
-    /// Turning a quarter turn counter-clockwise to this heading.
-    Turn(f64),
 }
 
 /// `surround-snet`: see the module docs.
 pub struct SurroundSNet {
     me: RobotId,
     team: usize,
-    gather_radius: f64,
-    spacing: f64,
-    /// The localisation legs go forward (else backward).
-    forward: bool,
-    hop: Glide,
+    radius: f64,
+    glide: Glide,
     phase: SNetPhase,
-    settle: Settle,
-    /// The hop's last goal point (odometry), when it targets an s-element.
-    last_goal: Option<Point>,
+    /// Every place heard so far is in this robot's frame.
+    agreed: bool,
+    /// The team's clique was not among the last answers: survey again.
+    need_survey: bool,
+    /// The answers of this robot's own surveys after its approach.
+    heard: Vec<crate::link::FrameInfo>,
 }
 
 impl SurroundSNet {
-    /// Robot `me` of a team of `team`.
+    /// Robot `me` of a team of `team`, the polygon's circumradius `radius` m.
     #[must_use]
-    pub fn new(me: RobotId, team: usize, gather_radius: f64, spacing: f64) -> Self {
+    pub fn new(me: RobotId, team: usize, radius: f64) -> Self {
         Self {
             me,
             team,
-            gather_radius,
-            spacing,
-            forward: false,
-            hop: Glide::new(),
+            radius,
+            glide: Glide::new().with_standoff(STANDOFF),
             phase: SNetPhase::Approach,
-            settle: Settle::default(),
-            last_goal: None,
+            agreed: false,
+            need_survey: false,
+            heard: Vec::new(),
         }
     }
 
@@ -106,65 +100,165 @@ impl SurroundSNet {
         &self.phase
     }
 
-    /// The movers' vertices in the holders' frame (A at 0, B at (L, 0), polygon on +y),
-    /// matched to the movers in angular order: `(mover, vertex)`.
-    #[must_use]
-    pub fn assignment(
-        team: usize,
-        side: f64,
-        movers: &[(RobotId, f64, f64)],
-    ) -> Vec<(RobotId, Point)> {
-        let n = team as f64;
-        let apothem = side / (2.0 * (std::f64::consts::PI / n).tan());
-        let c = Point::new(0.5 * side, apothem);
-        let start = (0.0 - c.y).atan2(side - c.x);
-        let angle =
-            |p: Point| ((p.y - c.y).atan2(p.x - c.x) - start).rem_euclid(std::f64::consts::TAU);
-        let mut pos: Vec<(RobotId, f64)> = movers
-            .iter()
-            .map(|&(id, da, db)| {
-                let x = (da * da - db * db + side * side) / (2.0 * side);
-                let y = (da * da - x * x).max(0.0).sqrt();
-                (id, angle(Point::new(x, y)))
-            })
-            .collect();
-        pos.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        let r = (side - c.x).hypot(c.y);
-        pos.iter()
-            .enumerate()
-            .map(|(k, (id, _))| {
-                let phi = start + std::f64::consts::TAU * (k + 1) as f64 / n;
-                (*id, Point::new(c.x + r * phi.cos(), c.y + r * phi.sin()))
-            })
-            .collect()
+    /// Announces the place the glide's decided clique map gives at `odo`.
+    fn announce(&self, crew: &mut CrewLink, odo: Point) -> Option<SNetPhase> {
+        let (f, map) = self.glide.frame()?;
+        let map = map?;
+        let at = crew.set_place(f.origin, map.unmap(odo))?;
+        Some(SNetPhase::Announce {
+            origin: f.origin,
+            at,
+            centre: f.hottest.1,
+            map,
+        })
     }
 
-    fn decide_roles(&mut self, crew: &mut CrewLink, target: Point) -> SNetPhase {
-        let table = pair_table(self.me, crew.beacon(), crew.heard());
-        let Some((&(a, b), _)) = table.iter().min_by(|x, y| x.1.total_cmp(y.1)) else {
-            return SNetPhase::Gathered { target };
-        };
-        if self.me == a || self.me == b {
-            return SNetPhase::Done;
+    /// With every place heard: the next phase (relocalise, go, or keep waiting).
+    fn decide_places(
+        &mut self,
+        crew: &CrewLink,
+        origin: SElementId,
+        at: Point,
+        centre: Point,
+        map: RigidFit,
+    ) -> Option<SNetPhase> {
+        let mut places: BTreeMap<RobotId, (SElementId, Point)> = crew
+            .places()
+            .iter()
+            .map(|(r, p)| (*r, (p.origin, p.at)))
+            .collect();
+        places.insert(self.me, (origin, at));
+        // Out to the circle only while every place heard is in this robot's frame (a robot
+        // that may have to localise in another clique stays among the s-elements near the
+        // centre, where the teammates' clique answers).
+        self.agreed = places.values().all(|p| p.0 == origin);
+        if places.len() < self.team {
+            return None;
         }
-        let range = |r: RobotId| crew.heard().get(&r).map_or(0.0, |h| h.range);
-        crew.set_beacon(Beacon {
-            first: (a, range(a)),
-            second: (b, range(b)),
-        });
-        SNetPhase::Localise {
-            holders: (a, b),
-            target,
-            samples: Vec::new(),
-            step: LocaliseStep::Wait(crew.periods()),
+        let team_origin = team_frame(places.values().map(|p| p.0))?;
+        if team_origin != origin {
+            let Some(f) = self
+                .glide
+                .heard()
+                .iter()
+                .chain(&self.heard)
+                .find(|f| f.origin == team_origin)
+                .copied()
+            else {
+                // Not heard in the last survey: ask again (the caller surveys).
+                self.need_survey = true;
+                return None;
+            };
+            // Along the polygon's circle (this robot's clique map): a bent baseline that
+            // stays among the s-elements that answered here and out of the teammates' way.
+            let ray = at - centre;
+            let turned = rotate(ray, RELOCALISE_ARC);
+            let toward = centre + turned * (self.radius / ray.norm().max(1e-9));
+            self.glide.adopt(f, map.map(toward));
+            return Some(SNetPhase::Relocalise {
+                origin: team_origin,
+            });
         }
+        if places.values().any(|p| p.0 != team_origin) {
+            self.agreed = false;
+            return None;
+        }
+        let robots: Vec<(RobotId, Point)> = places.iter().map(|(r, p)| (*r, p.1)).collect();
+        let v = vertices(&robots, centre, self.radius);
+        let mine = v.iter().find(|(r, _)| *r == self.me)?.1;
+        Some(SNetPhase::Go {
+            to: map.map(mine),
+            centre: map.map(centre),
+        })
     }
+}
+
+/// Where a robot at `at` steers to reach `to` on the circle of `radius` about `centre`: a
+/// point on the circle at most [`CARROT`] rad further round from the robot's own angle
+/// (the vertex itself once it is that close). Robots that keep their angular order and move
+/// round the circle do not cross each other's paths, as chords through the middle would.
+#[must_use]
+pub fn along_circle(at: Point, to: Point, centre: Point, radius: f64) -> Point {
+    let (a, v) = (at - centre, to - centre);
+    if a.norm() <= 1e-9 {
+        return to;
+    }
+    let delta = (a.x * v.y - a.y * v.x).atan2(a.dot(&v));
+    if delta.abs() <= CARROT {
+        return to;
+    }
+    let step = rotate(a, CARROT.copysign(delta));
+    centre + step * (radius / a.norm())
+}
+
+/// `v` turned by `angle` (rad, counter-clockwise).
+fn rotate(v: Vector, angle: f64) -> Vector {
+    let (s, c) = angle.sin_cos();
+    Vector::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+/// The lead of the steering point round the circle, rad: half the angle between neighbouring
+/// vertices of the pentagon (2π/5), so that the point never runs past a neighbour's vertex.
+pub const CARROT: f64 = std::f64::consts::PI / 5.0;
+
+/// How far round the circle a relocalising robot drives to bend its baseline, rad.
+pub const RELOCALISE_ARC: f64 = 0.4;
+
+/// The clique most places name; ties: the lower origin ID. `None` for no places.
+#[must_use]
+pub fn team_frame(origins: impl Iterator<Item = SElementId>) -> Option<SElementId> {
+    let mut count: BTreeMap<SElementId, usize> = BTreeMap::new();
+    for o in origins {
+        *count.entry(o).or_default() += 1;
+    }
+    count
+        .into_iter()
+        .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+        .map(|(o, _)| o)
+}
+
+/// The regular N-gon of circumradius `radius` about `centre` for the robots at `robots` (one
+/// frame), each robot to one vertex: the robots in angular order about the centre take the
+/// vertices in the same order, the polygon turned by the circular mean of the robots' angular
+/// offsets from them (least squares on the circle). The same numbers give the same polygon
+/// on every robot.
+#[must_use]
+pub fn vertices(robots: &[(RobotId, Point)], centre: Point, radius: f64) -> Vec<(RobotId, Point)> {
+    let n = robots.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let step = std::f64::consts::TAU / n as f64;
+    let mut by_angle: Vec<(f64, RobotId)> = robots
+        .iter()
+        .map(|(r, p)| ((p.y - centre.y).atan2(p.x - centre.x), *r))
+        .collect();
+    by_angle.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let (mut s, mut c) = (0.0, 0.0);
+    for (k, (a, _)) in by_angle.iter().enumerate() {
+        let off = a - step * k as f64;
+        s += off.sin();
+        c += off.cos();
+    }
+    let phi = s.atan2(c);
+    by_angle
+        .iter()
+        .enumerate()
+        .map(|(k, (_, r))| {
+            let t = phi + step * k as f64;
+            (
+                *r,
+                Point::new(centre.x + radius * t.cos(), centre.y + radius * t.sin()),
+            )
+        })
+        .collect()
 }
 
 impl Behaviour for SurroundSNet {
     fn task(&self) -> String {
         match &self.phase {
-            SNetPhase::Approach => format!("Approach/{}", self.hop.task()),
+            SNetPhase::Approach => format!("Approach/{}", self.glide.task()),
+            SNetPhase::Relocalise { .. } => format!("Relocalise/{}", self.glide.task()),
             p => variant(&format!("{p:?}")),
         }
     }
@@ -172,12 +266,8 @@ impl Behaviour for SurroundSNet {
     fn unfinished(&self) -> crate::metrics::Outcome {
         use crate::metrics::Outcome;
         match &self.phase {
-            SNetPhase::Approach => self.hop.unfinished(),
-            SNetPhase::Gathered { .. } | SNetPhase::Assign { .. } => Outcome::LostContact,
-            SNetPhase::Localise {
-                step: LocaliseStep::Wait(_),
-                ..
-            } => Outcome::LostContact,
+            SNetPhase::Approach | SNetPhase::Relocalise { .. } => self.glide.unfinished(),
+            SNetPhase::Announce { .. } => Outcome::LostContact,
             _ => Outcome::TimeLimit,
         }
     }
@@ -185,22 +275,16 @@ impl Behaviour for SurroundSNet {
     fn activity(&self) -> Option<crate::metrics::Activity> {
         use crate::metrics::Activity;
         match &self.phase {
-            SNetPhase::Approach => self.hop.activity(),
-            // Waiting for teammates' beacons (the same states as `unfinished`'s lost contact).
-            SNetPhase::Gathered { .. }
-            | SNetPhase::Assign { .. }
-            | SNetPhase::Localise {
-                step: LocaliseStep::Wait(_),
-                ..
-            } => Some(Activity::Waiting),
+            SNetPhase::Approach | SNetPhase::Relocalise { .. } => self.glide.activity(),
+            SNetPhase::Announce { .. } => Some(Activity::Waiting),
             _ => None,
         }
     }
 
     fn planned(&self) -> Vec<Point> {
         match &self.phase {
-            SNetPhase::Approach => self.hop.planned(),
-            SNetPhase::Go { to } => vec![*to],
+            SNetPhase::Approach | SNetPhase::Relocalise { .. } => self.glide.planned(),
+            SNetPhase::Go { to, .. } => vec![*to],
             _ => Vec::new(),
         }
     }
@@ -211,280 +295,177 @@ impl Behaviour for SurroundSNet {
             match self.phase.clone() {
                 SNetPhase::Done => return stop(true),
                 SNetPhase::Approach => {
-                    let d = self.hop.decide(obs, senses);
-                    if let Some((_, at)) = self.hop.target() {
-                        self.last_goal = Some(at);
+                    let d = self.glide.decide(obs, senses);
+                    if self.glide.stage() != GlideStage::Done {
+                        return Decision { done: false, ..d };
                     }
-                    let near_goal = self
-                        .last_goal
-                        .is_some_and(|g| (g - odo).norm() <= self.gather_radius);
-                    let going = self.hop.stage() == HopStage::Go;
-                    // A teammate that arrived waits at the gather radius of the same
-                    // s-element: if this robot's goal is that s-element, the teammate is
-                    // within (distance to the goal + gather radius) of it, plus a slack.
-                    let to_goal = self.last_goal.map_or(f64::INFINITY, |g| (g - odo).norm());
-                    let reach = to_goal + self.gather_radius + 0.3;
-                    let teammate_arrived = senses
-                        .crew()
-                        .is_some_and(|c| c.heard().values().any(|h| h.range <= reach));
-                    // Within `spacing` of a teammate that waits: wait here, so that the
-                    // robots wait at least `spacing` apart.
-                    let spaced = to_goal <= self.gather_radius + self.spacing
-                        && senses
-                            .crew()
-                            .is_some_and(|c| c.heard().values().any(|h| h.range <= self.spacing));
-                    if spaced {
-                        self.phase = SNetPhase::Gathered {
-                            target: self.last_goal.unwrap_or(odo),
-                        };
-                        continue;
-                    }
-                    if d.done || (going && near_goal && teammate_arrived) {
-                        let target = self.last_goal.unwrap_or(odo);
-                        self.phase = SNetPhase::BackOff {
-                            target,
-                            since: obs.time,
-                        };
-                        continue;
-                    }
-                    return d;
-                }
-                SNetPhase::BackOff { target, since } => {
-                    // Back off to the gather radius, but not into a waiting teammate: with
-                    // one in range, wait here.
-                    let crowded = senses.crew().is_some_and(|c| {
-                        c.recent()
-                            .any(|(_, h)| h.range < self.gather_radius + self.spacing)
-                    });
-                    if (odo - target).norm() < self.gather_radius
-                        && obs.time - since < LEG_TIMEOUT
-                        && !crowded
-                    {
-                        return Decision {
-                            primitives: Primitives::of([
-                                Primitive::StopTurn,
-                                Primitive::GoBackward,
-                            ]),
-                            done: false,
-                        };
-                    }
-                    self.phase = SNetPhase::Gathered { target };
-                }
-                SNetPhase::Gathered { target } => {
                     let Some(crew) = senses.crew() else {
                         return stop(false);
                     };
-                    crew.set_beacon(gathered_beacon(crew));
-                    if !self.settle.stable(crew, self.team) {
-                        return stop(false);
-                    }
-                    self.phase = self.decide_roles(crew, target);
-                    if matches!(self.phase, SNetPhase::Gathered { .. }) {
-                        return stop(false);
+                    match self.announce(crew, odo) {
+                        Some(p) => self.phase = p,
+                        None => return stop(false),
                     }
                 }
-                SNetPhase::Localise {
-                    holders,
-                    target,
-                    mut samples,
-                    step,
+                SNetPhase::Relocalise { origin } => {
+                    let d = self.glide.decide(obs, senses);
+                    let (frame, map) = match self.glide.frame() {
+                        Some((f, m)) => (f.origin, m),
+                        None => (origin, None),
+                    };
+                    if frame != origin {
+                        // The team's clique failed here: approach again.
+                        self.phase = SNetPhase::Approach;
+                        return Decision { done: false, ..d };
+                    }
+                    if map.is_none() {
+                        return Decision { done: false, ..d };
+                    }
+                    let Some(crew) = senses.crew() else {
+                        return stop(false);
+                    };
+                    match self.announce(crew, odo) {
+                        Some(p) => self.phase = p,
+                        None => return stop(false),
+                    }
+                    return stop(false);
+                }
+                SNetPhase::Announce {
+                    origin,
+                    at,
+                    centre,
+                    map,
                 } => {
                     let Some(crew) = senses.crew() else {
                         return stop(false);
                     };
-                    let next = match step {
-                        LocaliseStep::Wait(from) => {
-                            let fresh = |r: RobotId| {
-                                crew.heard()
-                                    .get(&r)
-                                    .filter(|h| h.period > from + 1)
-                                    .map(|h| h.range)
-                            };
-                            let (Some(ra), Some(rb)) = (fresh(holders.0), fresh(holders.1)) else {
-                                return stop(false);
-                            };
-                            samples.push((odo, ra, rb));
-                            // Legs go forward (towards the s-element the robot faced) while
-                            // there is room before the holders, else backward, so that the
-                            // holders stay in radio range.
-                            self.forward = ra.min(rb) > self.spacing + LEG;
-                            match samples.len() {
-                                1 => LocaliseStep::Leg(odo, obs.time),
-                                2 => {
-                                    LocaliseStep::Turn(obs.heading() + std::f64::consts::FRAC_PI_2)
-                                }
-                                _ => {
-                                    self.phase =
-                                        localised(&samples, holders, target, self.team, odo);
-                                    continue;
-                                }
-                            }
+                    if let Some(p) = self.decide_places(crew, origin, at, centre, map) {
+                        self.phase = p;
+                        continue;
+                    }
+                    if std::mem::take(&mut self.need_survey) {
+                        if let Some(crate::link::Poll::Ready(h)) =
+                            senses.link().map(crate::link::RobotLink::survey)
+                        {
+                            self.heard = h;
                         }
-                        LocaliseStep::Leg(from, since) => {
-                            if (odo - from).norm() < LEG && obs.time - since < LEG_TIMEOUT {
-                                self.phase = SNetPhase::Localise {
-                                    holders,
-                                    target,
-                                    samples,
-                                    step,
-                                };
-                                let go = if self.forward {
-                                    Primitive::GoForward
-                                } else {
-                                    Primitive::GoBackward
-                                };
-                                return Decision {
-                                    primitives: Primitives::of([Primitive::StopTurn, go]),
-                                    done: false,
-                                };
-                            }
-                            LocaliseStep::Wait(crew.periods())
-                        }
-                        LocaliseStep::Turn(heading) => {
-                            if crate::behaviour::heading_error(obs.heading(), heading) > 0.03 {
-                                self.phase = SNetPhase::Localise {
-                                    holders,
-                                    target,
-                                    samples,
-                                    step,
-                                };
-                                return Decision {
-                                    primitives: Primitives::of([
-                                        Primitive::StopGo,
-                                        Primitive::Turn(
-                                            crate::world::TurnDirection::CounterClockwise,
-                                        ),
-                                    ]),
-                                    done: false,
-                                };
-                            }
-                            LocaliseStep::Leg(odo, obs.time)
-                        }
-                    };
-                    let moving = !matches!(next, LocaliseStep::Wait(_));
-                    self.phase = SNetPhase::Localise {
-                        holders,
-                        target,
-                        samples,
-                        step: next,
-                    };
-                    if !moving {
                         return stop(false);
                     }
-                }
-                SNetPhase::Assign {
-                    holders,
-                    ids,
-                    target,
-                } => {
-                    let Some(crew) = senses.crew() else {
-                        return stop(false);
-                    };
-                    self.phase = assign(crew, self.me, self.team, holders, ids, target);
-                    if matches!(self.phase, SNetPhase::Assign { .. }) {
+                    if !self.agreed {
                         return stop(false);
                     }
-                }
-                SNetPhase::Go { to } => {
+                    // While the teammates come: out to the polygon's circle along the ray
+                    // through the announced place (its angle, all the polygon depends on).
+                    let ray = at - centre;
+                    if ray.norm() <= 1e-9 {
+                        return stop(false);
+                    }
                     let mut go = crate::behaviour::GoTo {
-                        target: to,
+                        target: map.map(centre + ray * (self.radius / ray.norm())),
                         tolerance: VERTEX_TOLERANCE,
                     };
                     let d = go.decide(obs, senses);
-                    if d.done {
+                    return Decision { done: false, ..d };
+                }
+                SNetPhase::Go { to, centre } => {
+                    if (to - odo).norm() <= VERTEX_TOLERANCE {
                         self.phase = SNetPhase::Done;
+                        continue;
                     }
-                    return d;
+                    let d = along_circle(odo, to, centre, self.radius) - odo;
+                    return Decision {
+                        primitives: crate::snet_hop::glide::track(obs.heading_unit, d),
+                        done: false,
+                    };
                 }
             }
         }
     }
 }
 
-/// After three samples: the holders' odometry positions by trilateration; for a triangle the
-/// nearer apex at once, else wait for the other movers' distances.
-fn localised(
-    samples: &[(Point, f64, f64)],
-    ids: (RobotId, RobotId),
-    target: Point,
-    team: usize,
-    odo: Point,
-) -> SNetPhase {
-    let anchors: Vec<Point> = samples.iter().map(|s| s.0).collect();
-    let ra: Vec<f64> = samples.iter().map(|s| s.1).collect();
-    let rb: Vec<f64> = samples.iter().map(|s| s.2).collect();
-    let (Ok(a), Ok(b)) = (
-        snet_core::frames::multilaterate(&anchors, &ra),
-        snet_core::frames::multilaterate(&anchors, &rb),
-    ) else {
-        // Degenerate poses: start the localisation again from here.
-        return SNetPhase::Localise {
-            holders: ids,
-            target,
-            samples: Vec::new(),
-            step: LocaliseStep::Wait(0),
-        };
-    };
-    let (a, b) = (a.position, b.position);
-    if team == 3 {
-        let l = (b - a).norm();
-        let m = Point::from((a.coords + b.coords) * 0.5);
-        let h = perp((b - a) / l) * (0.75f64.sqrt() * l);
-        let (p, q) = (m + h, m - h);
-        let to = if (p - odo).norm() <= (q - odo).norm() {
-            p
-        } else {
-            q
-        };
-        return SNetPhase::Go { to };
-    }
-    SNetPhase::Assign {
-        holders: (a, b),
-        ids,
-        target,
-    }
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
 
-/// N > 3: once every mover beacons its distances to the two holders, this robot's vertex.
-fn assign(
-    crew: &CrewLink,
-    me: RobotId,
-    team: usize,
-    holders: (Point, Point),
-    ids: (RobotId, RobotId),
-    target: Point,
-) -> SNetPhase {
-    let wait = SNetPhase::Assign {
-        holders,
-        ids,
-        target,
-    };
-    let mut movers = Vec::new();
-    if let Some(b) = crew.beacon() {
-        movers.push((me, b.first.1, b.second.1));
-    }
-    for (s, h) in crew.heard() {
-        if *s == ids.0 || *s == ids.1 {
-            continue;
+    /// The polygon is regular and centred, each robot gets one vertex, the robots' angular
+    /// order is kept, and robots already on a regular polygon stay where they are.
+    #[test]
+    fn vertices_form_the_regular_polygon_in_the_robots_order() {
+        let c = Point::new(1.0, -2.0);
+        for n in [3usize, 4, 5, 7] {
+            let robots: Vec<(RobotId, Point)> = (0..n)
+                .map(|k| {
+                    let a = 0.3 + 1.7 * k as f64;
+                    (RobotId(k as u16), c + 0.4 * Vector::new(a.cos(), a.sin()))
+                })
+                .collect();
+            let v = vertices(&robots, c, 0.75);
+            assert_eq!(v.len(), n);
+            let mut around: Vec<(f64, Point)> = v
+                .iter()
+                .map(|(_, p)| ((p.y - c.y).atan2(p.x - c.x), *p))
+                .collect();
+            around.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let side = 2.0 * 0.75 * (std::f64::consts::PI / n as f64).sin();
+            for k in 0..n {
+                let (a, b) = (around[k].1, around[(k + 1) % n].1);
+                assert_relative_eq!((a - c).norm(), 0.75, epsilon = 1e-12);
+                assert_relative_eq!((b - a).norm(), side, epsilon = 1e-9);
+            }
+            // The robots' angular order is the vertices' order.
+            let angle = |p: Point| (p.y - c.y).atan2(p.x - c.x);
+            let mut by_robot: Vec<(f64, RobotId)> =
+                robots.iter().map(|(r, p)| (angle(*p), *r)).collect();
+            let mut by_vertex: Vec<(f64, RobotId)> =
+                v.iter().map(|(r, p)| (angle(*p), *r)).collect();
+            by_robot.sort_by(|a, b| a.0.total_cmp(&b.0));
+            by_vertex.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let cyc = |v: &[(f64, RobotId)]| {
+                let k = v.iter().position(|x| x.1 == RobotId(0)).unwrap_or(0);
+                (0..v.len())
+                    .map(|i| v[(k + i) % v.len()].1)
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(cyc(&by_robot), cyc(&by_vertex), "n = {n}");
         }
-        if (h.first, h.second) != ids {
-            return wait;
+        let on: Vec<(RobotId, Point)> = (0..4)
+            .map(|k| {
+                let a = 0.2 + std::f64::consts::FRAC_PI_2 * f64::from(k);
+                (RobotId(k as u16), c + 0.75 * Vector::new(a.cos(), a.sin()))
+            })
+            .collect();
+        let v = vertices(&on, c, 0.75);
+        for (r, p) in &on {
+            let q = v.iter().find(|x| x.0 == *r).map(|x| x.1);
+            assert!(
+                q.is_some_and(|q| (q - p).norm() < 1e-9),
+                "{r:?}: {p:?} vs {q:?}"
+            );
         }
-        movers.push((*s, h.distance_first, h.distance_second));
     }
-    if movers.len() + 2 < team {
-        return wait;
+
+    /// The steering point is on the circle, [`CARROT`] round from the robot towards the
+    /// vertex, on the shorter way; near the vertex it is the vertex.
+    #[test]
+    fn the_carrot_leads_round_the_circle() {
+        let c = Point::new(1.0, 1.0);
+        let at = Point::new(1.5, 1.0);
+        let to = Point::new(1.0, 2.0);
+        let p = along_circle(at, to, c, 1.0);
+        assert_relative_eq!((p - c).norm(), 1.0, epsilon = 1e-12);
+        assert_relative_eq!((p.y - c.y).atan2(p.x - c.x), CARROT, epsilon = 1e-12);
+        let back = along_circle(at, Point::new(1.0, 0.0), c, 1.0);
+        assert_relative_eq!((back.y - c.y).atan2(back.x - c.x), -CARROT, epsilon = 1e-12);
+        let near = Point::new(1.0 + (0.2f64).cos(), 1.0 + (0.2f64).sin());
+        assert_eq!(along_circle(at, near, c, 1.0), near);
     }
-    let (a, b) = holders;
-    let side = (b - a).norm();
-    let x = (b - a) / side;
-    // The polygon lies on the side of the holders' line where the hottest s-element is.
-    let toward = (target - a).dot(&perp(x));
-    let y = perp(x) * if toward >= 0.0 { 1.0 } else { -1.0 };
-    SurroundSNet::assignment(team, side, &movers)
-        .into_iter()
-        .find(|(id, _)| *id == me)
-        .map_or(wait, |(_, v)| SNetPhase::Go {
-            to: a + x * v.x + y * v.y,
-        })
+
+    #[test]
+    fn the_team_frame_is_the_most_named_then_the_lowest() {
+        let o = SElementId;
+        assert_eq!(team_frame([o(5), o(3), o(5)].into_iter()), Some(o(5)));
+        assert_eq!(team_frame([o(5), o(3)].into_iter()), Some(o(3)));
+        assert_eq!(team_frame(std::iter::empty()), None);
+    }
 }
