@@ -69,6 +69,8 @@ pub(crate) struct ShuttleRow {
     collisions: u64,
     /// Source visits, all robots.
     visits: u64,
+    /// The farthest any visit was from the source ([`snet_sim::metrics::RobotMetrics::visit_miss`]), m.
+    visit_miss_m: Option<f64>,
     /// S-elements of the run (0 without the S-Net).
     selements: u32,
     messages: u64,
@@ -112,6 +114,11 @@ fn run(config: &str, mode: &str, s: &Scenario) -> Result<ShuttleRow> {
         robot_contacts: robots.iter().map(|m| m.robot_contacts).sum(),
         collisions: robots.iter().map(|m| m.collisions).sum(),
         visits: robots.iter().map(|m| u64::from(m.visits)).sum(),
+        visit_miss_m: robots
+            .iter()
+            .filter_map(|m| m.visit_miss)
+            .reduce(f64::max)
+            .map(r4),
         selements: s.selements.as_ref().and_then(|e| e.count).unwrap_or(0),
         messages: run.radio.sent,
         bits: run.radio.bits,

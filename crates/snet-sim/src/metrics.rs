@@ -122,6 +122,10 @@ pub struct RobotMetrics {
     /// Source visits the behaviour reported ([`crate::behaviour::Behaviour::visits`]); each
     /// lowered the source by its `decay_per_visit`.
     pub visits: u32,
+    /// The farthest a source visit was from the first source (the robot's true position
+    /// when its behaviour counted the visit), m: a trip that turned short of the source
+    /// shows here. `None` before any visit.
+    pub visit_miss: Option<f64>,
     /// Round trips completed ([`crate::behaviour::Behaviour::trips`]).
     pub trips: u32,
     /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.

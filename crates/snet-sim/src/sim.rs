@@ -325,6 +325,10 @@ impl Simulation {
             }
         }
         for _ in 0..r.new_visits() {
+            if let Some(src) = self.known.source {
+                let miss = (centre - src).norm();
+                r.metrics.visit_miss = Some(r.metrics.visit_miss.map_or(miss, |m| m.max(miss)));
+            }
             // §4.2: each arrival lowers the source the robot reached.
             if let Some(k) = self.field.dominant(&centre) {
                 let amount = self.decay_per_visit.get(k).copied().unwrap_or(0.0);

@@ -1,13 +1,15 @@
 //! `back-and-forth-snet`: the §5.3 robots with the S-Net (see [`super`]).
 //!
 //! The robots start at Home, the origin of the coldest s-clique ([`crate::stripes`]; the
-//! copies queue at it). The first trip out is the S-Net gradient walk of §4.1 ([`SNetHop`] with
-//! [`Goal::Gradient`]: up the gradient the origins fit to their members' readings), which ends
-//! at the source, on the Home → hottest line in the middle of the white stripe; there the robot
-//! knows that line in its own odometry frame (Home is where it started). Decision: the walk,
-//! not the clique hop to the hottest s-element: in the shipped §5.3 layout (seeds 1–20) the hop
-//! reached the source in 11 of 20 layouts (the others stopped at a local maximum of the clique
-//! graph), the walk in 18 of 20. From then on it drives the stripes' lanes: out along the white
+//! copies queue at it). The first trip out is the smooth S-Net approach of §4.1 ([`Glide`]:
+//! localising in clique frames while it drives to the hottest s-element the cliques know),
+//! which ends at the source, on the Home → hottest line in the middle of the white stripe;
+//! there the robot knows that line in its own odometry frame (Home is where it started).
+//! Decision (issue 22): the glide, not the gradient walk it replaced (one robot, one trip,
+//! seeds 1–12: 1.37× the physical limit against 6.52×); like the clique hop before the walk it
+//! can stop at a local maximum of the cliques' knowledge (seeds 1–20: 4 trips ended short of
+//! the hottest s-element, time / limit < 1; the walk missed in 2 of 20, the hop in 9), which
+//! each row's `visit_miss_m` shows. From then on it drives the stripes' lanes: out along the white
 //! stripe's centre line, back along the centre of the black stripe on its right (one stripe
 //! width to the side), crossing over at both ends. On a predicted collision ([`Watch`]) with a
 //! teammate of smaller ID the robot slows down (stops) until the prediction clears.
@@ -17,7 +19,8 @@ use crate::behaviour::{Behaviour, Decision, Observation, Senses, steer};
 use crate::link::Poll;
 use crate::metrics::Outcome;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
-use crate::snet_hop::{Goal, SNetHop};
+use crate::snet_hop::Glide;
+use crate::snet_hop::glide::Stage as GlideStage;
 use snet_core::ids::RobotId;
 use snet_core::math::{Point, Vector};
 
@@ -35,7 +38,7 @@ pub const CORRECTIONS: u32 = 2;
 /// Where a shuttling S-Net robot is going.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SNetLeg {
-    /// The first trip out, up the S-Net's gradient.
+    /// The first trip out, the smooth S-Net approach to the hottest s-element.
     Discover,
     /// Out along the white lane.
     Out,
@@ -51,7 +54,7 @@ pub struct BackAndForthSNet {
     width: f64,
     lost_after: f64,
     stagger: f64,
-    hop: SNetHop,
+    hop: Glide,
     leg: SNetLeg,
     home: Option<Point>,
     source: Option<Point>,
@@ -90,7 +93,7 @@ impl BackAndForthSNet {
             width,
             lost_after,
             stagger: STAGGER,
-            hop: SNetHop::with_goal(Goal::Gradient),
+            hop: Glide::new(),
             leg: SNetLeg::Discover,
             home: None,
             source: None,
@@ -234,7 +237,7 @@ impl Behaviour for BackAndForthSNet {
         }
         if self.leg == SNetLeg::Discover {
             let d = self.hop.decide(obs, senses);
-            if !d.done {
+            if self.hop.stage() != GlideStage::Done {
                 return d;
             }
             self.source = Some(obs.position);
@@ -280,7 +283,7 @@ impl Behaviour for BackAndForthSNet {
 /// `back-and-forth-snet`: [`BackAndForthSNet`].
 pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
     name: "back-and-forth-snet",
-    summary: "Shuttle between Home (the coldest s-clique's origin) and the source: the first trip out up the S-Net's gradient, then out along the white stripe and back along the black one, slowing down on a predicted collision (§4.2, §5.3 with the S-Net).",
+    summary: "Shuttle between Home (the coldest s-clique's origin) and the source: the first trip out on one smooth path to the hottest s-element the s-cliques know, then out along the white stripe and back along the black one, slowing down on a predicted collision (§4.2, §5.3 with the S-Net).",
     params: &[
         TRIPS,
         ParamDecl::real(

@@ -124,6 +124,11 @@ pub struct Glide {
     standoff: f64,
     /// The last survey's answers.
     heard: Vec<FrameInfo>,
+    /// The last request answered was a survey (the next one is a fix when one is due).
+    surveyed_last: bool,
+    /// Odometry at the last decision, and the distance of the last step, m.
+    last_odo: Option<Point>,
+    stride: f64,
 }
 
 impl Default for Glide {
@@ -153,6 +158,9 @@ impl Glide {
             progress: None,
             standoff: 0.0,
             heard: Vec::new(),
+            surveyed_last: false,
+            last_odo: None,
+            stride: 0.0,
         }
     }
 
@@ -330,6 +338,9 @@ impl Glide {
         match self.stage {
             Stage::Survey | Stage::Check => Some(Request::Survey),
             Stage::Localise => Some(Request::Fix),
+            // A fast robot would survey without pause: a fix that is due goes first after a
+            // survey.
+            Stage::Go if since(self.fixed) >= FIX_EVERY && self.surveyed_last => Some(Request::Fix),
             Stage::Go if since(self.surveyed) >= SURVEY_EVERY => Some(Request::Survey),
             Stage::Go if since(self.fixed) >= FIX_EVERY => Some(Request::Fix),
             _ => None,
@@ -344,6 +355,7 @@ impl Glide {
                     Poll::Pending => return,
                     Poll::Ready(heard) => {
                         self.request = None;
+                        self.surveyed_last = true;
                         self.on_survey(&heard, odo);
                     }
                 },
@@ -351,6 +363,7 @@ impl Glide {
                     Poll::Pending => return,
                     Poll::Ready(fix) => {
                         self.request = None;
+                        self.surveyed_last = false;
                         self.on_fix(fix, odo);
                     }
                 },
@@ -444,6 +457,8 @@ impl Behaviour for Glide {
 
     fn decide(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Decision {
         let odo = obs.position;
+        self.stride = self.last_odo.map_or(0.0, |p| (odo - p).norm());
+        self.last_odo = Some(odo);
         let Some(link) = senses.link() else {
             return Decision::stop(false);
         };
@@ -454,7 +469,10 @@ impl Behaviour for Glide {
             _ => {}
         }
         let Some(goal) = self.goal else {
-            // Nothing placed yet: stand for the first survey, then drive to build a baseline.
+            // Nothing placed yet: stand for the first survey, then drive straight on to build a
+            // baseline. (Tried: a circle at full speed and turn rate, radius v/ω, bends the
+            // baseline at once: §5.1 1.10 → 1.05 of the limit, but at §5.3's 10 m/s the fixes
+            // taken on a 0.16 m circle never decided it and 3 of 12 robots were lost.)
             return if self.frame.is_some() || self.silent >= SURVEYS {
                 Decision {
                     primitives: Primitives::of([Primitive::StopTurn, Primitive::GoForward]),
@@ -466,10 +484,12 @@ impl Behaviour for Glide {
         };
         let d = goal - odo;
         let blocked = self.stalled(goal, d.norm(), obs.time);
+        // A fast robot moves more than ARRIVAL in a step: one step's travel counts as there.
+        let arrival = ARRIVAL.max(self.stride);
         let reach = if self.stage == Stage::Go {
-            ARRIVAL + self.standoff
+            arrival + self.standoff
         } else {
-            ARRIVAL
+            arrival
         };
         if d.norm() <= reach || blocked {
             if self.stage == Stage::Go {
