@@ -61,6 +61,9 @@ pub const ARRIVAL: f64 = 0.04;
 /// Failed fixes in a row after which an unresolved clique is given up.
 pub const FIX_TRIES: u32 = 3;
 
+/// The longest exploration leg before the robot gives up, m.
+pub const EXPLORE_LIMIT: f64 = 5.0;
+
 /// Heading error below which the robot drives straight; between this and
 /// [`ALIGNED`] it drives and turns at once (an arc), rad.
 pub const TRACK: f64 = 0.03;
@@ -126,6 +129,8 @@ pub struct Glide {
     heard: Vec<FrameInfo>,
     /// The last request answered was a survey (the next one is a fix when one is due).
     surveyed_last: bool,
+    /// Exploring while nothing answers: the leg's start (odometry), its length and heading.
+    explore: Option<(Point, f64, f64)>,
     /// Odometry at the last decision, and the distance of the last step, m.
     last_odo: Option<Point>,
     stride: f64,
@@ -159,6 +164,7 @@ impl Glide {
             standoff: 0.0,
             heard: Vec::new(),
             surveyed_last: false,
+            explore: None,
             last_odo: None,
             stride: 0.0,
         }
@@ -228,15 +234,14 @@ impl Glide {
             .copied();
         let Some(b) = best else {
             self.silent += 1;
-            if self.frame.is_none() && self.silent >= SURVEYS * 4 {
-                self.stage = Stage::Lost;
-            } else if self.stage == Stage::Check {
+            if self.stage == Stage::Check {
                 // Nobody answers at the goal: the goal stands.
                 self.stage = Stage::Done;
             }
             return;
         };
         self.silent = 0;
+        self.explore = None;
         let hotter = self
             .frame
             .is_none_or(|f| b.hottest.0 != f.hottest.0 && b.hottest.2 > f.hottest.2);
@@ -381,6 +386,41 @@ impl Glide {
         }
     }
 
+    /// Nothing answers: a square spiral, legs growing by [`super::EXPLORE`] (the hop's
+    /// §3.1.2 exploration), surveying on the way; lost once a leg would pass
+    /// [`EXPLORE_LIMIT`].
+    fn exploring(&mut self, obs: &Observation) -> Decision {
+        let odo = obs.position;
+        let (from, length, heading) =
+            *self
+                .explore
+                .get_or_insert((odo, super::EXPLORE, obs.heading()));
+        if crate::behaviour::heading_error(obs.heading(), heading).abs() > 0.03 {
+            return Decision {
+                primitives: Primitives::of([
+                    Primitive::StopGo,
+                    Primitive::Turn(TurnDirection::CounterClockwise),
+                ]),
+                done: false,
+            };
+        }
+        if (odo - from).norm() >= length {
+            if length + super::EXPLORE > EXPLORE_LIMIT {
+                self.stage = Stage::Lost;
+                return Decision::stop(false);
+            }
+            self.explore = Some((
+                odo,
+                length + super::EXPLORE,
+                heading + std::f64::consts::FRAC_PI_2,
+            ));
+        }
+        Decision {
+            primitives: Primitives::of([Primitive::StopTurn, Primitive::GoForward]),
+            done: false,
+        }
+    }
+
     /// Whether the robot has been no closer to `goal` by 0.01 m for [`STALL`].
     fn stalled(&mut self, goal: Point, distance: f64, time: f64) -> bool {
         match self.progress {
@@ -441,6 +481,7 @@ impl Behaviour for Glide {
 
     fn activity(&self) -> Option<Activity> {
         match self.stage {
+            Stage::Survey if self.explore.is_some() => Some(Activity::Exploring),
             Stage::Survey if self.goal.is_none() => Some(Activity::Waiting),
             Stage::Check => Some(Activity::Waiting),
             _ => None,
@@ -469,6 +510,9 @@ impl Behaviour for Glide {
             _ => {}
         }
         let Some(goal) = self.goal else {
+            if self.frame.is_none() && self.silent >= SURVEYS {
+                return self.exploring(obs);
+            }
             // Nothing placed yet: stand for the first survey, then drive straight on to build a
             // baseline. (Tried: a circle at full speed and turn rate, radius v/ω, bends the
             // baseline at once: §5.1 1.10 → 1.05 of the limit, but at §5.3's 10 m/s the fixes

@@ -349,7 +349,18 @@ impl Behaviour for SurroundSNet {
                         {
                             self.heard = h;
                         }
-                        return stop(false);
+                        // The team's clique is not heard here: survey again on the way to
+                        // this robot's own centre (the teammates clear it for the circle,
+                        // and a clique of the same s-element has its origin in radio range
+                        // of it).
+                        let to = map.map(centre);
+                        if (to - odo).norm() <= VERTEX_TOLERANCE {
+                            return stop(false);
+                        }
+                        return Decision {
+                            primitives: crate::snet_hop::glide::track(obs.heading_unit, to - odo),
+                            done: false,
+                        };
                     }
                     if !self.agreed {
                         return stop(false);
