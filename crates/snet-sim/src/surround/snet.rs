@@ -299,10 +299,7 @@ impl Behaviour for SurroundSNet {
                     if self.glide.stage() != GlideStage::Done {
                         return Decision { done: false, ..d };
                     }
-                    let Some(crew) = senses.crew() else {
-                        return stop(false);
-                    };
-                    match self.announce(crew, odo) {
+                    match senses.crew().and_then(|c| self.announce(c, odo)) {
                         Some(p) => self.phase = p,
                         None => return stop(false),
                     }
@@ -321,10 +318,7 @@ impl Behaviour for SurroundSNet {
                     if map.is_none() {
                         return Decision { done: false, ..d };
                     }
-                    let Some(crew) = senses.crew() else {
-                        return stop(false);
-                    };
-                    match self.announce(crew, odo) {
+                    match senses.crew().and_then(|c| self.announce(c, odo)) {
                         Some(p) => self.phase = p,
                         None => return stop(false),
                     }
