@@ -28,8 +28,9 @@ use snet_core::math::{Point, Vector};
 pub const WAYPOINT: f64 = 0.3;
 /// How long a slowed robot waits before it checks again, s.
 pub const SLOW: f64 = 0.05;
-/// Time between departures from Home, s.
-pub const STAGGER: f64 = 5.0;
+/// Head start of each robot over the next one leaving Home, in stripe widths of travel (the
+/// departure spacing is this distance over the robots' speed, [`BackAndForthSNet::new`]).
+pub const HEAD_START_STRIPES: f64 = 2.0;
 /// The lanes end this far before the source the first trip found, m.
 pub const SHORT: f64 = 1.0;
 /// Times the black lane moves half a stripe further when the pattern says white there.
@@ -73,9 +74,14 @@ pub struct BackAndForthSNet {
 }
 
 impl BackAndForthSNet {
-    /// Robot `me` of a team of `team`, of `radius` m on a channel of `period` s, for `trips`
-    /// round trips on stripes `width` m wide; it counts as lost after `lost_after` s without a
-    /// visit or a return Home.
+    /// Robot `me` of a team of `team`, built as `spec` (its radius and speed), on a channel of
+    /// `period` s, for `trips` round trips on stripes `width` m wide; it counts as lost after
+    /// `lost_after` s without a visit or a return Home. Departures from Home are
+    /// [`HEAD_START_STRIPES`] stripe widths of travel at full speed apart (issue 22: derived
+    /// from the speed; the collision rule, [`Watch`], handles the rest): 1 s in §5.3, where
+    /// a fixed 5 s made the tenth robot of a team wait 45 s. Measured: 12 layouts of 10 robots
+    /// × 10 trips, 0.2 s lost 2 robots of 120 in the crowd at Home, 0.5 s and 1 s none; two
+    /// robots × two trips, seeds 1–5, 0.5 s touched in 2 runs, 1 s in 1.
     #[must_use]
     pub fn new(
         me: RobotId,
@@ -84,15 +90,21 @@ impl BackAndForthSNet {
         width: f64,
         lost_after: f64,
         period: f64,
-        radius: f64,
+        spec: &crate::scenario::RobotSpec,
     ) -> Self {
+        let (radius, max_speed) = (spec.radius, spec.max_speed);
+        let stagger = if max_speed > 0.0 {
+            HEAD_START_STRIPES * width / max_speed
+        } else {
+            0.0
+        };
         Self {
             me,
             team,
             trips_wanted: trips,
             width,
             lost_after,
-            stagger: STAGGER,
+            stagger,
             hop: Glide::new(),
             leg: SNetLeg::Discover,
             home: None,
@@ -314,7 +326,7 @@ pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
             c.scenario.stripes.map_or(5.0, |s| s.width),
             c.params.get("lost_after"),
             c.scenario.radio.period,
-            c.spec.radius,
+            c.spec,
         ))
     },
 };
