@@ -152,7 +152,8 @@ fn answers_arrive_despite_losses() {
 }
 
 /// "Is Home around" (§4.2): every s-element in range that holds a stripe pattern answers
-/// with the snet message "stripe" — its bit and its Home membership — and the robot sees the
+/// with the snet message "stripe" — its bit, its Home membership and whether it is the
+/// flood's hottest s-element — and the robot sees the
 /// answers nearest first with its measured ranges.
 #[test]
 fn s_elements_answer_is_home_around_with_their_stripe_bits() {
@@ -162,8 +163,11 @@ fn s_elements_answer_is_home_around_with_their_stripe_bits() {
     let services = positions
         .iter()
         .map(|(id, p)| {
-            let s =
-                SElementService::new(*id, 10.0, None, 1.0).with_stripe(id.0 % 2 == 0, id.0 == 4);
+            let s = SElementService::new(*id, 10.0, None, 1.0).with_stripe(
+                id.0 % 2 == 0,
+                id.0 == 4,
+                id.0 == 5,
+            );
             (s, *p)
         })
         .collect();
@@ -186,6 +190,7 @@ fn s_elements_answer_is_home_around_with_their_stripe_bits() {
     for a in &answers {
         assert_eq!(a.white, a.id.0 % 2 == 0);
         assert_eq!(a.home, a.id.0 == 4);
+        assert_eq!(a.hottest, a.id.0 == 5);
         let p = positions[a.id.0 as usize].1;
         assert!((a.range - (p - robot).norm()).abs() < 1e-9, "{a:?}");
     }

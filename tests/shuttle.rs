@@ -230,3 +230,50 @@ fn the_flood_finds_home_over_the_radio() {
         }
     }
 }
+
+/// One S-Net robot, 10 round trips, seeds 1–12, with odometry noise σ = 0.02 (each step's
+/// translation and rotation × (1 + σ·z)): the return Home's true distance from the robot's
+/// start (`home_miss`), with the stripe readings on (the default) and off (`follow = 0`,
+/// open-loop lanes: the ablation). Margin: 1.5 m is the lanes' inset from the edge they
+/// follow; a robot farther off has left its lane's side of the edge.
+fn home_misses(follow: f64) -> Vec<f64> {
+    (1..=12u64)
+        .map(|seed| {
+            let mut s = load("thesis-5.3-snet.toml");
+            s.seed = seed;
+            s.robots[0].count = 1;
+            s.robots[0].odometry_noise = 0.02;
+            s.robots[0].params.insert("trips".into(), 10.0);
+            s.robots[0].params.insert("follow".into(), follow);
+            let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+            let m = sim.run().unwrap_or_else(|e| panic!("{e}"))[0];
+            eprintln!("follow {follow}, seed {seed}: {m:?}");
+            if m.finished && m.trips == 10 {
+                m.home_miss.unwrap_or(f64::INFINITY)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
+}
+
+/// Stripe following matters (issue 22): with σ = 0.02 open-loop lanes miss Home (measured:
+/// median 3.1 m, 9 of 12 beyond 1.5 m), the stripe followers return within 1.5 m in at least
+/// 9 of 12 (measured 11, median 0.7 m).
+#[test]
+fn stripe_readings_bring_noisy_odometry_home_and_open_loop_lanes_miss_it() {
+    let open = home_misses(0.0);
+    let follow = home_misses(1.0);
+    eprintln!("open loop {open:?}\nfollowing {follow:?}");
+    let far = |v: &[f64]| v.iter().filter(|m| **m > 1.5).count();
+    assert!(far(&open) >= 8 && median(open.clone()) >= 2.0, "{open:?}");
+    assert!(
+        far(&follow) <= 3 && median(follow.clone()) <= 1.0,
+        "{follow:?}"
+    );
+}

@@ -71,6 +71,8 @@ pub(crate) struct ShuttleRow {
     visits: u64,
     /// The farthest any visit was from the source ([`snet_sim::metrics::RobotMetrics::visit_miss`]), m.
     visit_miss_m: Option<f64>,
+    /// The farthest any return Home was from the robot's start ([`snet_sim::metrics::RobotMetrics::home_miss`]), m.
+    home_miss_m: Option<f64>,
     /// S-elements of the run (0 without the S-Net).
     selements: u32,
     messages: u64,
@@ -117,6 +119,11 @@ fn run(config: &str, mode: &str, s: &Scenario) -> Result<ShuttleRow> {
         visit_miss_m: robots
             .iter()
             .filter_map(|m| m.visit_miss)
+            .reduce(f64::max)
+            .map(r4),
+        home_miss_m: robots
+            .iter()
+            .filter_map(|m| m.home_miss)
             .reduce(f64::max)
             .map(r4),
         selements: s.selements.as_ref().and_then(|e| e.count).unwrap_or(0),

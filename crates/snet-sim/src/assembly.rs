@@ -187,8 +187,10 @@ fn service_net(
             let value = values.get(id).copied().unwrap_or(f64::NEG_INFINITY);
             let mut svc =
                 crate::link::SElementService::new(*id, value, frames.get(id).cloned(), view.range);
-            if let Some(white) = view.stripes.as_ref().and_then(|st| st.bits.get(id)) {
-                svc = svc.with_stripe(*white, home.contains(id));
+            if let Some(st) = view.stripes.as_ref()
+                && let Some(white) = st.bits.get(id)
+            {
+                svc = svc.with_stripe(*white, home.contains(id), st.hottest == *id);
             }
             (svc, *p)
         })

@@ -128,6 +128,10 @@ pub struct RobotMetrics {
     pub visit_miss: Option<f64>,
     /// Round trips completed ([`crate::behaviour::Behaviour::trips`]).
     pub trips: u32,
+    /// The farthest a return Home was from the robot's start (its true position when its
+    /// behaviour counted the round trip), m: odometry that drifted shows here. `None` before
+    /// any round trip.
+    pub home_miss: Option<f64>,
     /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.
     pub motion_energy: f64,
     /// Messages the robot put on the air (service and robot-to-robot channels).

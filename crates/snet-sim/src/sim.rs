@@ -324,6 +324,12 @@ impl Simulation {
                 self.world.park(i)?;
             }
         }
+        let trips = r.behaviour.trips();
+        if trips > r.metrics.trips {
+            r.metrics.trips = trips;
+            let miss = (centre - r.plan.start).norm();
+            r.metrics.home_miss = Some(r.metrics.home_miss.map_or(miss, |m| m.max(miss)));
+        }
         for _ in 0..r.new_visits() {
             if let Some(src) = self.known.source {
                 let miss = (centre - src).norm();

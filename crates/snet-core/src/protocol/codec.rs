@@ -245,8 +245,12 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
         SElementCommand::Eligible => {}
         SElementCommand::Reading { value } => puti16(out, value.0),
         SElementCommand::Arrival { time } => out.extend_from_slice(&time.0.to_le_bytes()),
-        SElementCommand::Stripe { white, home } => {
-            out.push(u8::from(*white) | (u8::from(*home) << 1));
+        SElementCommand::Stripe {
+            white,
+            home,
+            hottest,
+        } => {
+            out.push(u8::from(*white) | (u8::from(*home) << 1) | (u8::from(*hottest) << 2));
         }
         SElementCommand::Extremes { coldest, hottest } => {
             w.put(out, coldest.0);
@@ -434,12 +438,13 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
             11 => {
                 expect_len(1)?;
                 let flags = fields.first().copied().unwrap_or(0);
-                if flags > 3 {
+                if flags > 7 {
                     return Err(DecodeError::BadFlags { command, flags });
                 }
                 SElementCommand::Stripe {
                     white: flags & 1 != 0,
                     home: flags & 2 != 0,
+                    hottest: flags & 4 != 0,
                 }
             }
             9 => {

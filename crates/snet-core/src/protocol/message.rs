@@ -111,12 +111,15 @@ pub enum SElementCommand {
         time: ArrivalTime,
     },
     /// `1001011` (snet extension): an s-element's answer to a robot's "is Home around"
-    /// (`0000101`, §4.2): its stripe-pattern bit and whether it belongs to Home's s-clique.
+    /// (`0000101`, §4.2): its stripe-pattern bit, whether it belongs to Home's s-clique and
+    /// whether it is the hottest s-element the flood found (the far end of the white stripe).
     Stripe {
         /// The pattern bit: white (1) or black (0).
         white: bool,
         /// The sender is Home's origin or one of its members.
         home: bool,
+        /// The sender is the hottest s-element ([`crate::flood`]).
+        hottest: bool,
     },
     /// `1001100` (snet extension): the extremes the sender knows ([`crate::flood`]): the
     /// coldest origin and the hottest s-element, each with its reading.

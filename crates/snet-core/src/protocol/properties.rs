@@ -166,8 +166,13 @@ fn arb_message() -> impl Strategy<Value = Message> {
         any::<u32>().prop_map(|t| SElementCommand::Arrival {
             time: ArrivalTime(t)
         }),
-        (any::<bool>(), any::<bool>())
-            .prop_map(|(white, home)| SElementCommand::Stripe { white, home }),
+        (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(white, home, hottest)| {
+            SElementCommand::Stripe {
+                white,
+                home,
+                hottest,
+            }
+        }),
         (sid(), any::<i16>(), sid(), any::<i16>()).prop_map(|(c, cr, h, hr)| {
             SElementCommand::Extremes {
                 coldest: (c, Reading(cr)),

@@ -66,9 +66,22 @@ pub(super) fn golden() -> Vec<(Message, Vec<u8>)> {
                 command: SElementCommand::Stripe {
                     white: true,
                     home: true,
+                    hottest: false,
                 },
             },
             hex("C0 09 00 4B 03 3C"),
+        ),
+        (
+            Message::SElement {
+                new: true,
+                sender: SElementId(9),
+                command: SElementCommand::Stripe {
+                    white: false,
+                    home: false,
+                    hottest: true,
+                },
+            },
+            hex("C0 09 00 4B 04 29"),
         ),
         (
             Message::SElement {
@@ -361,10 +374,10 @@ fn typed_errors() {
     ));
     // "Stripe": a flag byte with unused bits set has no meaning.
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 4B 04"))),
+        decode(&sealed(&hex("C0 02 01 4B 08"))),
         Err(DecodeError::BadFlags {
             command: 0x4B,
-            flags: 4
+            flags: 8
         })
     ));
     assert!(matches!(

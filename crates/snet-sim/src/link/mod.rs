@@ -12,7 +12,7 @@
 //! | is anybody there (`0x01`) | every s-element in range | an origin: frame (`0x49`: hottest member, anchors); any other: reading (`0x48`) |
 //! | talk to one (`0x03`), targets the origin and its anchors | each target in range | reading (`0x48`) |
 //! | local position (`0x04`) | the named origin | gradient (`0x44`), fitted by [`snet_core::gradient`] |
-//! | is Home around (`0x05`) | every s-element in range holding a stripe pattern (§5.3) | stripe (`0x4B`): its bit, and whether it belongs to Home's s-clique |
+//! | is Home around (`0x05`) | every s-element in range holding a stripe pattern (§5.3) | stripe (`0x4B`): its bit, whether it belongs to Home's s-clique, whether it is the hottest s-element |
 //!
 //! The robot measures its range to an s-element when it hears it (true distance plus the
 //! scenario's ranging noise), so three or more answers give the §3.1.3 fix. The thesis has

@@ -61,6 +61,8 @@ pub struct StripeAnswer {
     pub white: bool,
     /// It belongs to Home's s-clique.
     pub home: bool,
+    /// It is the hottest s-element the flood found.
+    pub hottest: bool,
     /// Measured range, m.
     pub range: f64,
 }
@@ -81,7 +83,7 @@ pub struct RobotLink {
     frames: BTreeMap<SElementId, (FrameInfo, u64)>,
     gradients: BTreeMap<SElementId, (Vector, u64)>,
     /// Latest stripe answer of each s-element: (white, home), and the period it arrived in.
-    stripes: BTreeMap<SElementId, ((bool, bool), u64)>,
+    stripes: BTreeMap<SElementId, ((bool, bool, bool), u64)>,
     pub(super) ranging_sigma: f64,
     pub(super) rng: Option<Box<AgentRng>>,
 }
@@ -151,8 +153,13 @@ impl RobotLink {
                 };
                 self.frames.insert(*sender, (info, now));
             }
-            SElementCommand::Stripe { white, home } => {
-                self.stripes.insert(*sender, ((*white, *home), now));
+            SElementCommand::Stripe {
+                white,
+                home,
+                hottest,
+            } => {
+                self.stripes
+                    .insert(*sender, ((*white, *home, *hottest), now));
             }
             SElementCommand::Gradient { robot, gx, gy } if *robot == self.id => {
                 self.gradients
@@ -223,11 +230,12 @@ impl RobotLink {
             .stripes
             .iter()
             .filter(|(_, (_, at))| *at >= sent)
-            .filter_map(|(id, ((white, home), _))| {
+            .filter_map(|(id, ((white, home, hottest), _))| {
                 Some(StripeAnswer {
                     id: *id,
                     white: *white,
                     home: *home,
+                    hottest: *hottest,
                     range: self.ranges.get(id)?.0,
                 })
             })

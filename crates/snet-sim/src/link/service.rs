@@ -28,7 +28,7 @@ pub struct SElementService {
     replies: VecDeque<SElementCommand>,
     announced: u64,
     /// The pattern bit and Home membership, on a `[stripes]` run.
-    stripe: Option<(bool, bool)>,
+    stripe: Option<(bool, bool, bool)>,
     /// The located members a robot ranges to beside the origin.
     anchors: Vec<SElementId>,
 }
@@ -99,10 +99,11 @@ impl SElementService {
     }
 
     /// This s-element holds a stripe pattern (§5.3): its bit (`true` white) and whether it
-    /// belongs to Home's s-clique; it then answers "is Home around".
+    /// belongs to Home's s-clique, and whether it is the hottest s-element the flood found;
+    /// it then answers "is Home around".
     #[must_use]
-    pub fn with_stripe(mut self, white: bool, home: bool) -> Self {
-        self.stripe = Some((white, home));
+    pub fn with_stripe(mut self, white: bool, home: bool, hottest: bool) -> Self {
+        self.stripe = Some((white, home, hottest));
         self
     }
 
@@ -191,8 +192,12 @@ impl SElementService {
                 });
             }
             RobotCommand::IsHomeAround => {
-                if let Some((white, home)) = self.stripe {
-                    self.owe(SElementCommand::Stripe { white, home });
+                if let Some((white, home, hottest)) = self.stripe {
+                    self.owe(SElementCommand::Stripe {
+                        white,
+                        home,
+                        hottest,
+                    });
                 }
             }
             RobotCommand::LocalPosition { origin, x, y } if *origin == self.id => {

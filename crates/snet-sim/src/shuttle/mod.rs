@@ -18,6 +18,7 @@
 //! from the same teammate show it closing in and the range extrapolated over [`HORIZON`] falls
 //! below the clearance (two radii and a margin), a collision is predicted.
 
+pub mod follow;
 pub mod onboard;
 pub mod snet;
 

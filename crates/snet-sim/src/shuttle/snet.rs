@@ -9,11 +9,18 @@
 //! seeds 1–12: 1.37× the physical limit against 6.52×); like the clique hop before the walk it
 //! can stop at a local maximum of the cliques' knowledge (seeds 1–20: 4 trips ended short of
 //! the hottest s-element, time / limit < 1; the walk missed in 2 of 20, the hop in 9), which
-//! each row's `visit_miss_m` shows. From then on it drives the stripes' lanes: out along the white
-//! stripe's centre line, back along the centre of the black stripe on its right (one stripe
-//! width to the side), crossing over at both ends. On a predicted collision ([`Watch`]) with a
+//! each row's `visit_miss_m` shows. From then on it follows the stripes ([`super::follow`]):
+//! out in the white stripe, back in the black stripe on its right, each lane
+//! [`super::follow::inset`] from the edge between them (a two-way road along that edge), joined
+//! to Home and to the lanes' far end by diagonals one stripe width long. Odometry predicts the
+//! lanes (Home is where the robot started, the source where the first trip ended); the pattern
+//! bits of the s-elements in range correct them: every round of "is Home around" answers gives
+//! the robot's offset across the stripes, and the difference from odometry's is its lateral
+//! error ([`LateralBias`]), which shifts the lanes and Home. With `follow = 0` the readings are
+//! off (open-loop lanes: the ablation). On a predicted collision ([`Watch`]) with a
 //! teammate of smaller ID the robot slows down (stops) until the prediction clears.
 
+use super::follow::{Lanes, LateralBias, measure};
 use super::{TRIPS, Watch};
 use crate::behaviour::{Behaviour, Decision, Observation, Senses, steer};
 use crate::link::Poll;
@@ -33,8 +40,12 @@ pub const SLOW: f64 = 0.05;
 pub const HEAD_START_STRIPES: f64 = 2.0;
 /// The lanes end this far before the source the first trip found, m.
 pub const SHORT: f64 = 1.0;
-/// Times the black lane moves half a stripe further when the pattern says white there.
-pub const CORRECTIONS: u32 = 2;
+/// The carrot the robot steers at lies this far ahead along the lane, m.
+pub const LOOK: f64 = 1.5;
+/// Farthest the first trip presses on past a local maximum of the cliques' knowledge, m.
+pub const PRESS: f64 = 12.0;
+/// Surveys while pressing on, one per this much travel, m.
+pub const PRESS_SURVEY: f64 = 0.5;
 
 /// Where a shuttling S-Net robot is going.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,8 +54,8 @@ pub enum SNetLeg {
     Discover,
     /// Out along the white lane.
     Out,
-    /// Back: to the black lane, along it, then over to Home (waypoint index 0–2).
-    Back(usize),
+    /// Back along the black lane to Home.
+    Back,
 }
 
 /// `back-and-forth-snet`.
@@ -66,17 +77,40 @@ pub struct BackAndForthSNet {
     done: bool,
     /// Time of the last visit or return Home, s.
     progress: f64,
-    /// The black lane's offset to the right of the out lane, in stripe widths (1 at first;
-    /// [`Self::check_lane`] moves it).
-    black: f64,
-    corrections: u32,
     lost: bool,
+    /// Broadcast range, m (the disc the stripe answers sample).
+    range: f64,
+    /// Stripe readings on (`follow = 1`) or off (the ablation).
+    follow: bool,
+    /// The odometry's lateral error, from the readings.
+    bias: LateralBias,
+    /// The last position seen (odometry).
+    last: Option<Point>,
+    /// Stripe readings taken.
+    readings: u32,
+    /// Mean number of answers per round, and the rounds it is over.
+    answers: (f64, u32),
+    /// Pressing on past a local maximum: where it started, the reading to beat, the
+    /// direction (odometry), and where the last survey was sent.
+    press: Option<Press>,
+    /// Local maxima pressed past.
+    presses: u32,
+}
+
+/// The first trip pressing on past a local maximum of the cliques' knowledge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Press {
+    from: Point,
+    beat: f64,
+    dir: Vector,
+    surveyed: Option<Point>,
 }
 
 impl BackAndForthSNet {
-    /// Robot `me` of a team of `team`, built as `spec` (its radius and speed), on a channel of
-    /// `period` s, for `trips` round trips on stripes `width` m wide; it counts as lost after
-    /// `lost_after` s without a visit or a return Home. Departures from Home are
+    /// Robot `me` of a team of `team`, built as `spec` (its radius and speed), on `radio` (its
+    /// period and broadcast range), for `trips` round trips on stripes `width` m wide; it
+    /// counts as lost after `lost_after` s without a visit or a return Home; the stripe
+    /// readings are on ([`Self::following`] switches them off). Departures from Home are
     /// [`HEAD_START_STRIPES`] stripe widths of travel at full speed apart (issue 22: derived
     /// from the speed; the collision rule, [`Watch`], handles the rest): 1 s in §5.3, where
     /// a fixed 5 s made the tenth robot of a team wait 45 s. Measured: 12 layouts of 10 robots
@@ -89,9 +123,10 @@ impl BackAndForthSNet {
         trips: u32,
         width: f64,
         lost_after: f64,
-        period: f64,
+        radio: &crate::scenario::RadioSpec,
         spec: &crate::scenario::RobotSpec,
     ) -> Self {
+        let (period, range) = (radio.period, radio.range);
         let (radius, max_speed) = (spec.radius, spec.max_speed);
         let stagger = if max_speed > 0.0 {
             HEAD_START_STRIPES * width / max_speed
@@ -115,10 +150,104 @@ impl BackAndForthSNet {
             trips: 0,
             done: false,
             progress: 0.0,
-            black: 1.0,
-            corrections: 0,
             lost: false,
+            range,
+            follow: true,
+            bias: LateralBias::new(),
+            last: None,
+            readings: 0,
+            answers: (0.0, 0),
+            press: None,
+            presses: 0,
         }
+    }
+
+    /// Local maxima of the cliques' knowledge the first trip pressed past.
+    #[must_use]
+    pub fn presses(&self) -> u32 {
+        self.presses
+    }
+
+    /// The first trip's glide is done at `p`: the source when an s-element in range says it
+    /// is the hottest the flood found (or nothing answers); otherwise a local maximum of the
+    /// cliques' knowledge, and the robot presses on along Home → here. `None` while the
+    /// answers are on their way.
+    fn confirm(&mut self, p: Point, senses: &mut dyn Senses) -> Option<bool> {
+        let Some(link) = senses.link() else {
+            return Some(true);
+        };
+        let Poll::Ready(answers) = link.stripes_around() else {
+            return None;
+        };
+        if answers.is_empty() || answers.iter().any(|a| a.hottest) {
+            return Some(true);
+        }
+        let home = self.home.unwrap_or(p);
+        let d = p - home;
+        let beat = self
+            .hop
+            .frame()
+            .map_or(f64::NEG_INFINITY, |(f, _)| f.hottest.2);
+        if d.norm() == 0.0 || self.presses >= 3 {
+            return Some(true);
+        }
+        self.presses += 1;
+        self.press = Some(Press {
+            from: p,
+            beat,
+            dir: d / d.norm(),
+            surveyed: None,
+        });
+        Some(false)
+    }
+
+    /// Presses on: drives along the press direction, surveying every [`PRESS_SURVEY`]; a
+    /// clique whose hottest member beats the local maximum starts a new glide there; past
+    /// [`PRESS`] the robot gives up and the local maximum is the source.
+    fn press_on(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Option<Decision> {
+        let mut press = self.press?;
+        let p = obs.position;
+        if (p - press.from).norm() > PRESS {
+            self.press = None;
+            self.source = Some(press.from);
+            return None;
+        }
+        let link = senses.link()?;
+        let due = press
+            .surveyed
+            .is_none_or(|q| (p - q).norm() >= PRESS_SURVEY);
+        if due {
+            match link.survey() {
+                Poll::Ready(heard) => {
+                    if heard.iter().any(|f| f.hottest.2 > press.beat) {
+                        self.press = None;
+                        self.hop = Glide::new();
+                        return Some(Decision::stop(false));
+                    }
+                    press.surveyed = Some(p);
+                }
+                Poll::Pending => {}
+            }
+        }
+        self.press = Some(press);
+        let ahead = p + press.dir * LOOK;
+        Some(Decision {
+            primitives: steer(obs.heading_unit, ahead - p),
+            done: false,
+        })
+    }
+
+    /// With the stripe readings on (`true`, the default) or off (open-loop lanes).
+    #[must_use]
+    pub fn following(mut self, follow: bool) -> Self {
+        self.follow = follow;
+        self
+    }
+
+    /// Stripe readings taken so far.
+    #[must_use]
+    pub fn readings(&self) -> u32 {
+        self.readings
     }
 
     /// The current leg.
@@ -127,51 +256,70 @@ impl BackAndForthSNet {
         self.leg
     }
 
-    /// The lane end points: Home and the source in odometry, and the black lane's offset
-    /// (one stripe width to the right of the out direction).
-    fn lanes(&self) -> Option<(Point, Point, Vector)> {
-        let (h, s) = (self.home?, self.source?);
-        let u = s - h;
-        let u = if u.norm() > 0.0 {
-            u / u.norm()
-        } else {
-            Vector::new(1.0, 0.0)
-        };
-        // The lanes turn `SHORT` before the point the first trip found, where teammates on
-        // their first trip gather.
-        Some((h, s - u * SHORT, Vector::new(u.y, -u.x) * self.width))
+    /// The lanes, once the first trip has found the source.
+    fn lanes(&self) -> Option<Lanes> {
+        Some(Lanes::new(
+            self.home?,
+            self.source?,
+            SHORT,
+            self.width,
+            self.range,
+        ))
     }
 
-    fn target(&self) -> Option<Point> {
-        let (h, s, right) = self.lanes()?;
-        let right = right * self.black;
-        match self.leg {
-            SNetLeg::Discover => None,
-            SNetLeg::Out => Some(s),
-            SNetLeg::Back(0) => Some(s + right),
-            SNetLeg::Back(1) => Some(h + right),
-            SNetLeg::Back(_) => Some(h),
+    /// The point the robot steers at from odometry point `p`: [`LOOK`] further along the leg's
+    /// planned offsets, shifted by the lateral error; the leg's end point once that is nearer.
+    /// Also whether that is the end.
+    fn carrot(&self, p: Point) -> Option<(Point, bool)> {
+        let lanes = self.lanes()?;
+        let (s, _) = lanes.coords(p);
+        let (ahead, end) = match self.leg {
+            SNetLeg::Discover => return None,
+            SNetLeg::Out => ((s + LOOK).min(lanes.end), lanes.end),
+            SNetLeg::Back => ((s - LOOK).max(0.0), 0.0),
+        };
+        let b = self.bias.now();
+        let at = |x: f64| lanes.point(x, lanes.offset(self.leg == SNetLeg::Back, x) + b);
+        let last = at(end);
+        if (last - p).norm() <= LOOK {
+            Some((last, true))
+        } else {
+            Some((at(ahead), false))
         }
     }
 
-    /// At the black lane's near end: asks the s-elements around for their bits ("is Home
-    /// around"); if the nearest one is white the robot is not in the black stripe yet and the
-    /// lane moves half a stripe further right (at most [`CORRECTIONS`] times). `Some(true)`
-    /// once the lane is settled, `None` while the answers are on their way.
-    fn check_lane(&mut self, senses: &mut dyn Senses) -> Option<bool> {
+    /// Asks the s-elements around for their bits, and on each complete round adds a reading
+    /// of the odometry's lateral error at `p` (off with `follow = 0`).
+    fn read_stripes(&mut self, p: Point, senses: &mut dyn Senses) {
+        if !self.follow {
+            return;
+        }
+        let Some(lanes) = self.lanes() else {
+            return;
+        };
         let Some(link) = senses.link() else {
-            return Some(true);
+            return;
         };
         let Poll::Ready(answers) = link.stripes_around() else {
-            return None;
+            return;
         };
-        let nearest_white = answers.first().is_some_and(|a| a.white);
-        if nearest_white && self.corrections < CORRECTIONS {
-            self.corrections += 1;
-            self.black += 0.5;
-            return Some(false);
+        let white: Vec<(bool, f64)> = answers.iter().map(|a| (a.white, a.range)).collect();
+        // The usual number of answers: the mean of the robot's rounds so far.
+        let (mean, rounds) = self.answers;
+        let n = white.len() as f64;
+        let mean = mean + (n - mean) / f64::from(rounds + 1);
+        self.answers = (mean, rounds + 1);
+        let (s, odo) = lanes.coords(p);
+        // Between the lanes only: nearer the white stripe's centre line the nearest black
+        // s-element may lie beyond its other edge (the mirror image reads the same).
+        if lanes.offset(self.leg == SNetLeg::Back, s) > lanes.out + 1e-9 {
+            return;
         }
-        Some(true)
+        if let Some(y) = measure(&white, self.width, self.range, mean)
+            && self.bias.add(odo, y)
+        {
+            self.readings += 1;
+        }
     }
 }
 
@@ -180,14 +328,19 @@ impl Behaviour for BackAndForthSNet {
         match self.leg {
             SNetLeg::Discover => format!("Discover/{}", self.hop.task()),
             SNetLeg::Out => format!("Out {}", self.trips + 1),
-            SNetLeg::Back(k) => format!("Back {} ({k})", self.trips + 1),
+            SNetLeg::Back => format!("Back {}", self.trips + 1),
         }
     }
 
     fn planned(&self) -> Vec<Point> {
         match self.leg {
             SNetLeg::Discover => self.hop.planned(),
-            _ => self.target().into_iter().collect(),
+            _ => self
+                .last
+                .and_then(|p| self.carrot(p))
+                .map(|(c, _)| c)
+                .into_iter()
+                .collect(),
         }
     }
 
@@ -247,40 +400,47 @@ impl Behaviour for BackAndForthSNet {
         if obs.time < self.slow_until {
             return Decision::stop(false);
         }
+        self.last = Some(obs.position);
         if self.leg == SNetLeg::Discover {
-            let d = self.hop.decide(obs, senses);
-            if self.hop.stage() != GlideStage::Done {
-                return d;
+            if self.press.is_some() {
+                if let Some(d) = self.press_on(obs, senses) {
+                    return d;
+                }
+            } else {
+                let d = self.hop.decide(obs, senses);
+                if self.hop.stage() != GlideStage::Done {
+                    return d;
+                }
+                match self.confirm(obs.position, senses) {
+                    None => return Decision::stop(false),
+                    Some(false) => return Decision::stop(false),
+                    Some(true) => {}
+                }
             }
-            self.source = Some(obs.position);
+            self.source.get_or_insert(obs.position);
+
             self.visits += 1;
             self.progress = obs.time;
-            self.leg = SNetLeg::Back(0);
+            self.leg = SNetLeg::Back;
         }
-        let Some(target) = self.target() else {
+        self.read_stripes(obs.position, senses);
+        let Some((target, end)) = self.carrot(obs.position) else {
             return Decision::stop(false);
         };
-        if (target - obs.position).norm() > WAYPOINT {
+        if !end || (target - obs.position).norm() > WAYPOINT {
             return Decision {
                 primitives: steer(obs.heading_unit, target - obs.position),
                 done: false,
             };
         }
+        self.progress = obs.time;
         self.leg = match self.leg {
             SNetLeg::Out => {
                 self.visits += 1;
-                self.progress = obs.time;
-                SNetLeg::Back(0)
+                SNetLeg::Back
             }
-            SNetLeg::Back(0) => match self.check_lane(senses) {
-                None => return Decision::stop(false),
-                Some(false) => SNetLeg::Back(0),
-                Some(true) => SNetLeg::Back(1),
-            },
-            SNetLeg::Back(1) => SNetLeg::Back(2),
             _ => {
                 self.trips += 1;
-                self.progress = obs.time;
                 if self.trips >= self.trips_wanted {
                     self.done = true;
                     return Decision::stop(true);
@@ -295,9 +455,17 @@ impl Behaviour for BackAndForthSNet {
 /// `back-and-forth-snet`: [`BackAndForthSNet`].
 pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
     name: "back-and-forth-snet",
-    summary: "Shuttle between Home (the coldest s-clique's origin) and the source: the first trip out on one smooth path to the hottest s-element the s-cliques know, then out along the white stripe and back along the black one, slowing down on a predicted collision (§4.2, §5.3 with the S-Net).",
+    summary: "Shuttle between Home (the coldest s-clique's origin) and the source: the first trip out on one smooth path to the hottest s-element the s-cliques know, then out in the white stripe and back in the black one, following their edge by the s-elements' pattern bits, slowing down on a predicted collision (§4.2, §5.3 with the S-Net).",
     params: &[
         TRIPS,
+        ParamDecl::whole(
+            "follow",
+            "1",
+            "1: the stripe readings correct odometry's lanes; 0: open-loop lanes (the ablation)",
+            ParamDefault::Value(1.0),
+            0.0,
+            1.0,
+        ),
         ParamDecl::real(
             "lost_after",
             "s",
@@ -319,14 +487,17 @@ pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
         trips_param: "trips",
     },
     build: |c| {
-        Box::new(BackAndForthSNet::new(
-            c.robot,
-            c.team,
-            c.params.get("trips") as u32,
-            c.scenario.stripes.map_or(5.0, |s| s.width),
-            c.params.get("lost_after"),
-            c.scenario.radio.period,
-            c.spec,
-        ))
+        Box::new(
+            BackAndForthSNet::new(
+                c.robot,
+                c.team,
+                c.params.get("trips") as u32,
+                c.scenario.stripes.map_or(5.0, |s| s.width),
+                c.params.get("lost_after"),
+                &c.scenario.radio,
+                c.spec,
+            )
+            .following(c.params.get("follow") > 0.5),
+        )
     },
 };
