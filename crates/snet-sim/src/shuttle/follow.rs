@@ -18,7 +18,7 @@
 //! With the readings switched off the error stays 0: the open-loop lanes of the ablation.
 //!
 //! [`Lanes`] lays the road out in odometry: Home, the unit direction to the source, the
-//! lanes' offsets and the diagonals that join them to Home and to each other at the far end.
+//! lanes' offsets and the diagonals that join them to Home and to the source.
 //!
 //! The thesis's alternative, a line follower with a downward colour sensor, needs a sensor on
 //! the s-element under the robot; radio answers carry ranges, not bearings.
@@ -174,7 +174,7 @@ pub struct Lanes {
     pub u: Vector,
     /// Its left normal.
     pub n: Vector,
-    /// Along-lane position of the far end (the source less `short`), m.
+    /// Along-lane position of the far end (the source), m.
     pub end: f64,
     /// Offset of the out lane across the stripes, m.
     pub out: f64,
@@ -185,17 +185,16 @@ pub struct Lanes {
 }
 
 impl Lanes {
-    /// The lanes from Home `h` to `short` m before the source `s` on stripes `width` m wide
-    /// heard over `range`.
+    /// The lanes from Home `h` to the source `s` on stripes `width` m wide heard over `range`.
     #[must_use]
-    pub fn new(h: Point, s: Point, short: f64, width: f64, range: f64) -> Self {
+    pub fn new(h: Point, s: Point, width: f64, range: f64) -> Self {
         let d = s - h;
         let u = if d.norm() > 0.0 {
             d / d.norm()
         } else {
             Vector::new(1.0, 0.0)
         };
-        let end = (d.norm() - short).max(0.0);
+        let end = d.norm();
         Self {
             h,
             u,
@@ -221,21 +220,13 @@ impl Lanes {
     }
 
     /// The planned offset at along-lane position `s`, going out or `back`: the lane, ramped
-    /// to 0 (Home, on the white centre line) over [`Self::join`] at Home's end and, going
-    /// back, from the out lane over the same length at the far end.
+    /// to 0 (the white stripe's centre line, where Home and the source lie) over
+    /// [`Self::join`] at both ends.
     #[must_use]
     pub fn offset(&self, back: bool, s: f64) -> f64 {
         let j = self.join.max(1e-9);
-        let home_ramp = (s / j).clamp(0.0, 1.0);
-        if !back {
-            return self.out * home_ramp;
-        }
-        let far = ((s - (self.end - j)) / j).clamp(0.0, 1.0);
-        if far > 0.0 {
-            self.back + (self.out - self.back) * far
-        } else {
-            self.back * home_ramp
-        }
+        let ramp = (s / j).min((self.end - s) / j).clamp(0.0, 1.0);
+        if back { self.back } else { self.out }.min(0.0) * ramp
     }
 }
 

@@ -6,13 +6,17 @@
 //! which ends at the source, on the Home → hottest line in the middle of the white stripe;
 //! there the robot knows that line in its own odometry frame (Home is where it started).
 //! Decision (issue 22): the glide, not the gradient walk it replaced (one robot, one trip,
-//! seeds 1–12: 1.37× the physical limit against 6.52×); like the clique hop before the walk it
-//! can stop at a local maximum of the cliques' knowledge (seeds 1–20: 4 trips ended short of
-//! the hottest s-element, time / limit < 1; the walk missed in 2 of 20, the hop in 9), which
+//! seeds 1–12: 1.37× the physical limit against 6.52×). Like the clique hop before the walk it
+//! can stop at a local maximum of the cliques' knowledge (seeds 1–8: 3 of 8 first trips ended
+//! 7–15 m short of the hottest s-element); so where it ends the robot asks "is Home around",
+//! and unless an s-element in range says it is the flood's hottest it presses on along
+//! Home → there, surveying, until a clique knows a hotter member ([`PRESS`]; seeds 1–12: 12 of
+//! 12 first trips then end within 1.3 m of the source), as
 //! each row's `visit_miss_m` shows. From then on it follows the stripes ([`super::follow`]):
 //! out in the white stripe, back in the black stripe on its right, each lane
 //! [`super::follow::inset`] from the edge between them (a two-way road along that edge), joined
-//! to Home and to the lanes' far end by diagonals one stripe width long. Odometry predicts the
+//! to Home and to the source (both on the white stripe's centre line) by diagonals one stripe
+//! width long; a visit counts at the source itself. Odometry predicts the
 //! lanes (Home is where the robot started, the source where the first trip ended); the pattern
 //! bits of the s-elements in range correct them: every round of "is Home around" answers gives
 //! the robot's offset across the stripes, and the difference from odometry's is its lateral
@@ -38,8 +42,6 @@ pub const SLOW: f64 = 0.05;
 /// Head start of each robot over the next one leaving Home, in stripe widths of travel (the
 /// departure spacing is this distance over the robots' speed, [`BackAndForthSNet::new`]).
 pub const HEAD_START_STRIPES: f64 = 2.0;
-/// The lanes end this far before the source the first trip found, m.
-pub const SHORT: f64 = 1.0;
 /// The carrot the robot steers at lies this far ahead along the lane, m.
 pub const LOOK: f64 = 1.5;
 /// Farthest the first trip presses on past a local maximum of the cliques' knowledge, m.
@@ -258,13 +260,7 @@ impl BackAndForthSNet {
 
     /// The lanes, once the first trip has found the source.
     fn lanes(&self) -> Option<Lanes> {
-        Some(Lanes::new(
-            self.home?,
-            self.source?,
-            SHORT,
-            self.width,
-            self.range,
-        ))
+        Some(Lanes::new(self.home?, self.source?, self.width, self.range))
     }
 
     /// The point the robot steers at from odometry point `p`: [`LOOK`] further along the leg's
