@@ -263,8 +263,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Stripe following matters (issue 22): with σ = 0.02 open-loop lanes miss Home (measured:
-/// median 3.1 m, 9 of 12 beyond 1.5 m), the stripe followers return within 1.5 m in at least
-/// 9 of 12 (measured 11, median 0.7 m).
+/// median 2.8 m, 10 of 12 beyond 1.5 m), the stripe followers return within 1.5 m in at
+/// least 9 of 12 (measured 10, median 0.8 m).
 #[test]
 fn stripe_readings_bring_noisy_odometry_home_and_open_loop_lanes_miss_it() {
     let open = home_misses(0.0);
