@@ -7,7 +7,7 @@
 //! of the clique frame with the odometry point the ranges were measured at; the least-squares
 //! rigid fit of the pairs ([`snet_core::frames::fit_either`], eq. 3.21 generalised) maps the
 //! clique's hottest member into odometry, and the robot steers there, correcting as fixes
-//! arrive. Until its fixes leave a line (their [`spread`](snet_core::frames::spread) reaches
+//! arrive. Until its fixes leave a line (their [`spread`] reaches
 //! [`SPREAD`], or the other handedness fits worse by [`DECIDE`]) the clique's handedness is
 //! open (§3.1.2): the robot arcs towards the goal the better-fitting handedness gives, which
 //! bends its path off the line, and the next fixes decide. Every [`SURVEY_EVERY`] of travel it surveys again; a clique whose hottest member
