@@ -46,6 +46,8 @@ pub const HEAD_START_STRIPES: f64 = 2.0;
 pub const LOOK: f64 = 1.5;
 /// Farthest the first trip presses on past a local maximum of the cliques' knowledge, m.
 pub const PRESS: f64 = 12.0;
+/// Local maxima the first trip presses past at most.
+pub const PRESSES: u32 = 3;
 /// Surveys while pressing on, one per this much travel, m.
 pub const PRESS_SURVEY: f64 = 0.5;
 
@@ -190,7 +192,7 @@ impl BackAndForthSNet {
             .hop
             .frame()
             .map_or(f64::NEG_INFINITY, |(f, _)| f.hottest.2);
-        if d.norm() == 0.0 || self.presses >= 3 {
+        if d.norm() == 0.0 || self.presses >= PRESSES {
             return Some(true);
         }
         self.presses += 1;
@@ -408,8 +410,7 @@ impl Behaviour for BackAndForthSNet {
                     return d;
                 }
                 match self.confirm(obs.position, senses) {
-                    None => return Decision::stop(false),
-                    Some(false) => return Decision::stop(false),
+                    None | Some(false) => return Decision::stop(false),
                     Some(true) => {}
                 }
             }
