@@ -12,7 +12,8 @@
 //! - [`sensors`]: eq. 2.2 readings and the on-board gradient; [`rng`]: per-agent streams.
 //! - [`radio`]: one §2.2 radio channel on real encoded bytes (range, bandwidth, loss, bit
 //!   errors, CRC, resends, counters).
-//! - [`programs`]: s-clique formation (snet-core's node program) driven over the radio.
+//! - [`node_net`]: the one driver of node programs over the radio ([`node_net::NodeNet`]);
+//!   [`programs`]: s-clique formation (snet-core's node program) as one of its instances.
 //! - [`assembly`]: the S-Net of a run (layout, readings, cliques, formation, service channel).
 //! - [`link`]: robots ↔ s-elements (survey, §3.1.3 fixes, the X1000100 gradient).
 //! - [`crew`]: robots ↔ robots (the §2.2 cooperation message).
@@ -102,6 +103,7 @@ pub mod home_net;
 pub mod limit;
 pub mod link;
 pub mod metrics;
+pub mod node_net;
 pub mod programs;
 pub mod radio;
 pub mod registry;

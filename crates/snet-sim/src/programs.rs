@@ -1,44 +1,49 @@
-//! The drivers of the s-clique formation program ([`snet_core::clique::program`]) over the
-//! simulator's [`crate::radio`]: [`FormationNet`], the network advanced one radio period at a
-//! time (alone, or by the simulation loop), and [`form_cliques_over_radio`]. The programs are
-//! pure node programs in snet-core; this module owns the radio, positions and ranging noise.
+//! The s-clique formation program ([`snet_core::clique::program`]) as a layer of the one
+//! node-program driver ([`crate::node_net::NodeNet`]): [`FormationNet`], the network
+//! advanced one radio period at a time (alone, or by the simulation loop), and
+//! [`form_cliques_over_radio`]. The programs are pure node programs in snet-core; the
+//! driver owns the radio, positions and ranging noise.
 
-use crate::radio::{Radio, RadioCounters};
-use crate::rng::AgentRng;
-use crate::rng::{Purpose, stream};
+use crate::node_net::{Heard, NodeNet, NodeProgram};
+use crate::radio::RadioCounters;
+use crate::rng::Purpose;
 use crate::scenario::RadioSpec;
-use rand::RngExt;
-use snet_core::ids::{AgentId, SElementId};
+use snet_core::ids::SElementId;
 use snet_core::math::Point;
 use snet_core::protocol::Message;
 use std::collections::BTreeMap;
 
 use snet_core::clique::program::{CliqueProgram, SCHEDULE_END, Status};
 
-/// Clique formation over the radio for s-elements at fixed positions: the programs, the
-/// radio and the ranging noise, advanced one radio period at a time (by
-/// [`form_cliques_over_radio`] alone, or by the simulation loop).
-pub struct FormationNet {
-    /// Programs, positions and ranging streams, all in one spatial order (rows of
-    /// range-sized cells, then ID), which is also the radio's agent order: a reception's
-    /// receiver index is the program's, and neighbours sit near each other in memory (random
-    /// layouts give IDs no spatial order; in ID order every reception touched a far-away
-    /// program, and the cost per s-element grew with the network).
-    programs: Vec<CliqueProgram>,
-    radio: Radio,
-    /// `(agent, position)` sorted by agent, as the radio wants them.
-    agents: Vec<(AgentId, Point)>,
-    rngs: Vec<AgentRng>,
-    ranging_sigma: f64,
-    period: u64,
-    quiescent: bool,
-    /// The last period's messages, kept for their memory.
-    outbox: Vec<(usize, Message)>,
+impl NodeProgram for CliqueProgram {
+    const WAKE_ON_SEND: bool = true;
+
+    fn on_period(&mut self, _me: SElementId, now: u64) -> Option<Message> {
+        CliqueProgram::on_period(self, now)
+    }
+
+    fn on_receive(&mut self, message: &Message, heard: Heard) {
+        CliqueProgram::on_receive(self, message, heard.distance);
+    }
+
+    fn is_quiet(&self, now: u64) -> bool {
+        CliqueProgram::is_quiet(self, now)
+    }
 }
+
+/// Clique formation over the radio for s-elements at fixed positions, advanced one radio
+/// period at a time (by [`form_cliques_over_radio`] alone, or by the simulation loop).
+pub type FormationNet = NodeNet<CliqueProgram>;
 
 impl FormationNet {
     /// The s-elements at `positions` (world frame) on a radio with `spec`; ranging noise of
     /// standard deviation `ranging_sigma` (m); random draws from streams of `seed`.
+    ///
+    /// Programs, positions and ranging streams are kept in one spatial order (rows of
+    /// range-sized cells, then ID), which is also the radio's agent order: neighbours sit
+    /// near each other in memory (random layouts give IDs no spatial order; in ID order
+    /// every reception touched a far-away program, and the cost per s-element grew with the
+    /// network).
     #[must_use]
     pub fn new(
         positions: &[(SElementId, Point)],
@@ -52,114 +57,26 @@ impl FormationNet {
         let cell = if spec.range > 0.0 { spec.range } else { 1.0 };
         let key = |p: &Point| ((p.y / cell).floor() as i64, (p.x / cell).floor() as i64);
         sorted.sort_by(|a, b| key(&a.1).cmp(&key(&b.1)).then(a.0.cmp(&b.0)));
-        Self {
-            programs: sorted
-                .iter()
-                .map(|&(id, _)| CliqueProgram::new(id))
-                .collect(),
-            radio: Radio::new(spec, seed),
-            agents: sorted
-                .iter()
-                .map(|&(id, p)| (AgentId::SElement(id), p))
-                .collect(),
-            rngs: sorted
-                .iter()
-                .map(|&(id, _)| stream(seed, Some(AgentId::SElement(id)), Purpose::Ranging))
-                .collect(),
-            ranging_sigma,
-            period: 0,
-            quiescent: false,
-            outbox: Vec::new(),
-        }
-    }
-
-    /// Runs one radio period: every program may send, the radio delivers, receivers measure
-    /// the distance to the sender (with noise) and handle the message. Once every program is
-    /// quiet and the radio idle the network is quiescent and a period costs nothing.
-    pub fn run_period(&mut self) {
-        let period = self.period;
-        self.period += 1;
-        if self.quiescent {
-            return;
-        }
-        let mut outbox = std::mem::take(&mut self.outbox);
-        outbox.extend(
-            self.programs
-                .iter_mut()
-                .enumerate()
-                .filter_map(|(i, p)| Some((i, p.on_period(period)?))),
-        );
-        let sent = !outbox.is_empty();
-        let (agents, programs, rngs) = (&self.agents, &mut self.programs, &mut self.rngs);
-        let sigma = self.ranging_sigma;
-        // Each reception is handled as the radio makes it (receptions never change what is
-        // sent in the same period: every program has already spoken).
-        self.radio.period_indexed_with(agents, &mut outbox, |r| {
-            let (Some(&(_, pf)), Some(&(_, pt))) =
-                (agents.get(r.from_index), agents.get(r.to_index))
-            else {
-                return;
-            };
-            let k = r.to_index;
-            let mut d = (pt - pf).norm();
-            if sigma > 0.0
-                && let Some(rng) = rngs.get_mut(k)
-            {
-                let z: f64 = rng.sample(rand_distr::StandardNormal);
-                d = (d + sigma * z).max(1e-3);
-            }
-            if let Some(p) = programs.get_mut(k) {
-                p.on_receive(r.message, d);
-            }
-        });
-        self.outbox = outbox;
-        self.quiescent =
-            !sent && self.radio.is_idle() && self.programs.iter().all(|p| p.is_quiet(period + 1));
-    }
-
-    /// The same network with its radio counting `joules` per bit sent.
-    #[must_use]
-    pub fn with_energy_per_bit(mut self, joules: f64) -> Self {
-        self.radio = self.radio.with_energy_per_bit(joules);
-        self
-    }
-
-    /// Periods run so far.
-    #[must_use]
-    pub fn periods(&self) -> u64 {
-        self.period
+        let nodes = sorted
+            .into_iter()
+            .map(|(id, p)| (id, p, CliqueProgram::new(id)))
+            .collect();
+        NodeNet::from_nodes(nodes, spec, seed, Purpose::Radio).with_ranging(ranging_sigma, seed)
     }
 
     /// Every s-element has decided (none is a candidate or rule-2 eligible).
     #[must_use]
     pub fn settled(&self) -> bool {
-        self.programs
+        self.nodes()
             .iter()
             .all(|p| !matches!(p.status(), Status::Candidate | Status::Eligible))
-    }
-
-    /// Every program is quiet and nothing is on the air: later periods cost nothing.
-    #[must_use]
-    pub fn quiescent(&self) -> bool {
-        self.quiescent
     }
 
     /// The programs, in the net's spatial order (rows of range-sized cells, then ID); sort
     /// by [`CliqueProgram::id`] for ID order.
     #[must_use]
     pub fn programs(&self) -> &[CliqueProgram] {
-        &self.programs
-    }
-
-    /// The position of every program, in the programs' order.
-    pub fn positions(&self) -> impl Iterator<Item = Point> + '_ {
-        self.agents.iter().map(|a| a.1)
-    }
-
-    /// The radio (its counters per s-element and in total).
-    #[must_use]
-    pub fn radio(&self) -> &Radio {
-        &self.radio
+        self.nodes()
     }
 }
 
@@ -192,15 +109,16 @@ pub fn form_cliques_over_radio(
     }
     FormationRun {
         periods: net.periods(),
-        radio: net.radio.totals(),
-        programs: net.programs.into_iter().map(|p| (p.id(), p)).collect(),
+        radio: net.radio().totals(),
+        programs: net.into_nodes().into_iter().collect(),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
+    use crate::rng::AgentRng;
+    use rand::{RngExt, SeedableRng};
     use snet_core::clique::program::RANGING_PERIODS;
     use snet_core::clique::{Election, form_cliques};
     use snet_core::clique::{RangeTable, clique_frame};

@@ -1,59 +1,74 @@
 //! When the nodes of a flooding network send (the distributed Eikonal, the Home flood): a
-//! node whose value changed sends it in the next period, and repeats it every `every`
-//! periods, `times` times after its last change, so that a lost message delays the flood but
-//! does not cut it; then it falls silent.
+//! node whose value changed sends it in the next period, and repeats it every
+//! [`Schedule::every`] periods, [`Schedule::times`] times after its last change, so that a
+//! lost message delays the flood but does not cut it; then it falls silent.
+//!
+//! The schedules of every flooding layer are here, in one place ([`EIKONAL`], [`HOME`]);
+//! the s-clique formation's own renewals are snet-core's
+//! ([`snet_core::clique::program::RENEWALS`]).
 
-/// The send schedule of `n` nodes.
-#[derive(Clone, Debug)]
-pub struct Renewals {
-    /// Per node: the period of its last change (`None`: no value yet), and whether the change
-    /// is still unsent.
-    changed: Vec<(Option<u64>, bool)>,
-    every: u64,
-    times: u64,
+/// How often and how many times a node repeats an unchanged value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Schedule {
+    /// Periods between repeats of an unchanged value.
+    pub every: u64,
+    /// Repeats of a value after its last change.
+    pub times: u64,
 }
 
-impl Renewals {
-    /// `n` nodes without values, repeating every `every` periods, `times` times.
+impl Schedule {
+    /// Periods after its last change in which a node may still send: its last repeat.
     #[must_use]
-    pub fn new(n: usize, every: u64, times: u64) -> Self {
-        Self {
-            changed: vec![(None, false); n],
-            every,
-            times,
-        }
+    pub const fn span(self) -> u64 {
+        self.every * self.times
+    }
+}
+
+/// The distributed Eikonal's schedule (§3.3.1): arrival times repeat every 16 periods, 4 times.
+pub const EIKONAL: Schedule = Schedule {
+    every: 16,
+    times: 4,
+};
+
+/// The Home flood's schedule (§5.3): extremes repeat every 16 periods, twice.
+pub const HOME: Schedule = Schedule {
+    every: 16,
+    times: 2,
+};
+
+/// One node's send state under a [`Schedule`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Renewal {
+    /// The period of its last change (`None`: no value yet).
+    at: Option<u64>,
+    /// The change is still unsent.
+    fresh: bool,
+}
+
+impl Renewal {
+    /// The node's value changed in period `now`.
+    pub fn mark(&mut self, now: u64) {
+        *self = Self {
+            at: Some(now),
+            fresh: true,
+        };
     }
 
-    /// Node `i`'s value changed in period `now`.
-    pub fn mark(&mut self, i: usize, now: u64) {
-        if let Some(slot) = self.changed.get_mut(i) {
-            *slot = (Some(now), true);
-        }
+    /// Whether the node sends in period `now` (`Some(true)`: its value is new, `Some(false)`:
+    /// a renewal); a change counts as sent once due.
+    pub fn due(&mut self, now: u64, s: Schedule) -> Option<bool> {
+        let at = self.at?;
+        let age = now.saturating_sub(at);
+        let renew = age > 0 && age.is_multiple_of(s.every) && age / s.every <= s.times;
+        let fresh = self.fresh;
+        self.fresh = false;
+        (fresh || renew).then_some(fresh)
     }
 
-    /// The nodes that send in period `now`, each with whether its value is new (`false`: a
-    /// renewal); their changes count as sent.
-    pub fn due(&mut self, now: u64) -> Vec<(usize, bool)> {
-        let (every, times) = (self.every, self.times);
-        let mut out = Vec::new();
-        for (i, (at, fresh)) in self.changed.iter_mut().enumerate() {
-            let Some(at) = *at else { continue };
-            let age = now.saturating_sub(at);
-            let renew = age > 0 && age.is_multiple_of(every) && age / every <= times;
-            if *fresh || renew {
-                out.push((i, *fresh));
-                *fresh = false;
-            }
-        }
-        out
-    }
-
-    /// No node has anything left to send after period `now`.
+    /// Nothing left to send after period `now`.
     #[must_use]
-    pub fn settled(&self, now: u64) -> bool {
-        self.changed.iter().all(|(at, fresh)| {
-            !fresh && at.is_none_or(|a| now.saturating_sub(a) > self.every * self.times)
-        })
+    pub fn settled(&self, now: u64, s: Schedule) -> bool {
+        !self.fresh && self.at.is_none_or(|a| now.saturating_sub(a) > s.span())
     }
 }
 
@@ -64,20 +79,31 @@ mod tests {
     /// A change is sent at once, renewed at ages 4 and 8 (every 4, twice), then silent.
     #[test]
     fn changes_are_sent_then_renewed_then_silent() {
-        let mut r = Renewals::new(2, 4, 2);
-        r.mark(1, 3);
-        let sends: Vec<(u64, Vec<(usize, bool)>)> = (3..16)
-            .map(|now| (now, r.due(now)))
-            .filter(|(_, d)| !d.is_empty())
-            .collect();
-        assert_eq!(
-            sends,
-            vec![
-                (3, vec![(1, true)]),
-                (7, vec![(1, false)]),
-                (11, vec![(1, false)])
-            ]
+        let s = Schedule { every: 4, times: 2 };
+        let mut r = Renewal::default();
+        assert!(
+            r.settled(0, s),
+            "a node without a value has nothing to send"
         );
-        assert!(!r.settled(11) && r.settled(12));
+        r.mark(3);
+        let sends: Vec<(u64, bool)> = (3..16)
+            .filter_map(|now| Some((now, r.due(now, s)?)))
+            .collect();
+        assert_eq!(sends, vec![(3, true), (7, false), (11, false)]);
+        assert!(!r.settled(11, s) && r.settled(12, s));
+    }
+
+    /// A change while renewing restarts the schedule from the change.
+    #[test]
+    fn a_new_change_restarts_the_renewals() {
+        let s = Schedule { every: 4, times: 1 };
+        let mut r = Renewal::default();
+        r.mark(0);
+        assert_eq!(r.due(0, s), Some(true));
+        r.mark(2);
+        assert_eq!(r.due(2, s), Some(true));
+        assert_eq!(r.due(4, s), None, "age 2 from the last change");
+        assert_eq!(r.due(6, s), Some(false));
+        assert!(r.settled(7, s));
     }
 }

@@ -24,6 +24,7 @@ use snet_core::math::Point;
 use thiserror::Error;
 
 mod build;
+mod take;
 
 /// A simulation that cannot be built.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -462,7 +463,7 @@ impl Simulation {
     /// This step as plain data ([`crate::snapshot`]).
     #[must_use]
     pub fn snapshot(&self) -> crate::snapshot::Snapshot {
-        crate::snapshot::take(self, true)
+        take::take(self, true)
     }
 
     /// The parts of [`Simulation::snapshot`] that change every step: time, robots, radio
@@ -470,7 +471,7 @@ impl Simulation {
     /// not O(s-elements): what a viewer takes between the frames it draws.
     #[must_use]
     pub fn snapshot_moving(&self) -> crate::snapshot::Snapshot {
-        crate::snapshot::take(self, false)
+        take::take(self, false)
     }
 }
 

@@ -53,7 +53,7 @@ impl StripePattern {
         let mut net = crate::home_net::HomeNet::new(view, spec, seed).with_energy_per_bit(joules);
         // Bounded: a flood over n s-elements settles within n periods plus its renewals.
         let bound = view.positions.len() as u64
-            + crate::home_net::RENEW_PERIODS * (crate::home_net::RENEWALS + 2);
+            + crate::renewals::HOME.every * (crate::renewals::HOME.times + 2);
         net.run_to_quiescence(bound);
         let (home, hottest) = net.result()?;
         let home_at = *view.positions.get(&home)?;
