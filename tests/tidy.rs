@@ -7,7 +7,7 @@ use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .map(Path::to_path_buf)
@@ -295,7 +295,7 @@ fn snet_core_library_code_is_pure() {
 }
 
 /// Code lines (comments dropped) of the library sources under `dir`, test modules stripped.
-fn library_code_under(dir: &str) -> Vec<(PathBuf, String)> {
+pub(crate) fn library_code_under(dir: &str) -> Vec<(PathBuf, String)> {
     let mut files = Vec::new();
     walk(&root().join(dir), &[".rs"], &mut files);
     files

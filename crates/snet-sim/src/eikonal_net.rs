@@ -12,12 +12,12 @@
 //! message delays the front but does not cut it, and then falls silent. The network is
 //! [`EikonalNet::quiescent`] when no node has anything left to send.
 
-use crate::assembly::SNetView;
 use crate::node_net::{Heard, NodeNet, NodeProgram};
 use crate::renewals::{EIKONAL, Renewal};
 use crate::rng::Purpose;
 use crate::scenario::RadioSpec;
 use crate::terrain::Terrain;
+use crate::view::SNetView;
 use snet_core::eikonal::EikonalError;
 use snet_core::eikonal::distributed::{EikonalNetwork, EikonalNode};
 use snet_core::ids::SElementId;

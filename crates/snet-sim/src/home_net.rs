@@ -10,13 +10,14 @@
 //! network runs before the robots start ([`HomeNet::run_to_quiescence`]); Home and the hottest
 //! s-element are then the pair most s-elements hold (all of them on a connected S-Net).
 
-use crate::assembly::SNetView;
 use crate::node_net::{Heard, NodeNet, NodeProgram};
 use crate::renewals::{HOME, Renewal};
 use crate::rng::Purpose;
 use crate::scenario::RadioSpec;
+use snet_core::clique::CliqueSet;
 use snet_core::flood::ExtremesNode;
 use snet_core::ids::SElementId;
+use snet_core::math::Point;
 use snet_core::protocol::{Message, Reading, SElementCommand};
 use std::collections::BTreeMap;
 
@@ -68,17 +69,22 @@ impl NodeProgram for HomeNode {
 pub type HomeNet = NodeNet<HomeNode>;
 
 impl HomeNet {
-    /// The flood over `view`'s s-elements (their readings, its cliques' origins) on a radio
-    /// with `spec` and streams of `seed`.
+    /// The flood over the s-elements at `positions` (their `readings`, the origins of
+    /// `cliques`) on a radio with `spec` and streams of `seed`.
     #[must_use]
-    pub fn new(view: &SNetView, spec: RadioSpec, seed: u64) -> Self {
+    pub fn new(
+        positions: &BTreeMap<SElementId, Point>,
+        readings: &BTreeMap<SElementId, f64>,
+        cliques: &CliqueSet,
+        spec: RadioSpec,
+        seed: u64,
+    ) -> Self {
         let origins: std::collections::BTreeSet<SElementId> =
-            view.cliques.cliques().iter().map(|c| c.origin).collect();
-        let nodes = view
-            .positions
+            cliques.cliques().iter().map(|c| c.origin).collect();
+        let nodes = positions
             .iter()
             .map(|(id, p)| {
-                let r = Reading::saturating(view.readings.get(id).copied().unwrap_or(0.0));
+                let r = Reading::saturating(readings.get(id).copied().unwrap_or(0.0));
                 // Every node has its pair from the start.
                 let mut renewal = Renewal::default();
                 renewal.mark(0);

@@ -3,29 +3,28 @@
 //! carries the real encoded messages of `snet_core::protocol`, s-element programs and robot
 //! behaviours, and the metrics of chapter 5.
 //!
-//! Modules:
-//! - [`scenario`]: the versioned TOML schema and its validation (`file: field: reason`).
-//! - [`registry`]: the behaviour registry — one declaration per behaviour (parameters with
-//!   units, defaults and ranges, requirements, constructor), open to library users.
-//! - [`sim`]: the §2.4 loop ([`sim::Simulation`]); [`events`]: its event list.
-//! - [`world`]: the rapier2d world of §2.1 (disc robots, square obstacles, walls, rays).
-//! - [`sensors`]: eq. 2.2 readings and the on-board gradient; [`rng`]: per-agent streams.
-//! - [`radio`]: one §2.2 radio channel on real encoded bytes (range, bandwidth, loss, bit
-//!   errors, CRC, resends, counters).
-//! - [`node_net`]: the one driver of node programs over the radio ([`node_net::NodeNet`]);
-//!   [`programs`]: s-clique formation (snet-core's node program) as one of its instances.
-//! - [`assembly`]: the S-Net of a run (layout, readings, cliques, formation, service channel).
-//! - [`link`]: robots ↔ s-elements (survey, §3.1.3 fixes, the X1000100 gradient).
-//! - [`crew`]: robots ↔ robots (the §2.2 cooperation message).
-//! - [`behaviour`]: the [`behaviour::Behaviour`] trait and the on-board behaviours;
-//!   [`snet_hop`]: the §5.1 S-Net robot; [`surround`]: §5.2 with and without the S-Net;
-//!   [`shuttle`]: §5.3 back and forth; [`stripes`]: Home and its stripe pattern;
-//!   [`home_net`]: the flood that finds Home over the radio; [`renewals`]: when the nodes of
-//!   such floods send.
-//! - [`terrain`]: obstacles and speed regions as a speed map, line of sight, the grid
-//!   fast-marching reference path; [`eikonal_net`]: the distributed Eikonal over the radio.
-//! - [`metrics`]: chapter 5's measures; [`snapshot`]: a plain-data view of a step.
-//! - [`digest`]: the golden trajectory digest the native and the browser runs share.
+//! Modules, in layers: each imports only modules of its own layer or of the layers before it
+//! in this list, and the import graph has no cycle (`tests/tidy_imports.rs`).
+//! - model: [`scenario`] (the versioned TOML schema and its validation, `file: field: reason`;
+//!   the scenario's random obstacles), [`rng`] (per-agent streams), [`limit`] (the physical
+//!   limit), [`events`] (the §2.4 event list), [`renewals`] (when flooding nodes send),
+//!   [`sensors`] (eq. 2.2 readings and the on-board gradient).
+//! - infrastructure: [`terrain`] (obstacles and speed regions, line of sight, the grid
+//!   fast-marching reference path), [`world`] (the rapier2d world of §2.1), [`error`],
+//!   [`radio`] (one §2.2 channel on real encoded bytes), [`metrics`] (chapter 5's measures),
+//!   [`snapshot`] (the plain data of a step).
+//! - S-Net layers: [`node_net`] (the one driver of node programs over a radio channel) and its
+//!   instances [`programs`] (s-clique formation), [`eikonal_net`] (the distributed Eikonal) and
+//!   [`home_net`] (the flood that finds Home); [`stripes`] (Home and its stripe pattern),
+//!   [`view`] (the reference S-Net of a run: layout, readings, ranges, cliques), [`link`]
+//!   (robots ↔ s-elements: survey, §3.1.3 fixes, the X1000100 gradient), [`crew`] (robots ↔
+//!   robots), [`assembly`] (the S-Net side of a run, advanced by one event).
+//! - behaviours: [`behaviour`] (the [`behaviour::Behaviour`] trait, what it sees and decides),
+//!   [`registry`] (one declaration per behaviour: parameters with units, defaults and ranges,
+//!   requirements, constructor), [`onboard`], [`snet_hop`] (the §5.1 S-Net robot),
+//!   [`surround`] (§5.2), [`shuttle`] (§5.3), and [`builtin`], which lists them.
+//! - loop: [`sim`] (the §2.4 loop, [`sim::Simulation`]; it also takes the snapshots).
+//! - output: [`digest`] (the golden trajectory digest the native and the browser runs share).
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -95,15 +94,18 @@
 
 pub mod assembly;
 pub mod behaviour;
+pub mod builtin;
 pub mod crew;
 pub mod digest;
 pub mod eikonal_net;
+pub mod error;
 pub mod events;
 pub mod home_net;
 pub mod limit;
 pub mod link;
 pub mod metrics;
 pub mod node_net;
+pub mod onboard;
 pub mod programs;
 pub mod radio;
 pub mod registry;
@@ -118,4 +120,5 @@ pub mod snet_hop;
 pub mod stripes;
 pub mod surround;
 pub mod terrain;
+pub mod view;
 pub mod world;

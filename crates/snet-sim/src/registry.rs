@@ -9,7 +9,7 @@
 //! [`crate::sim::Simulation::with_registry`] (see `crates/snet-sim/examples/custom_behaviour.rs`).
 
 use crate::behaviour::Behaviour;
-use crate::scenario::{RobotSpec, Scenario, ScenarioIssue};
+use crate::scenario::{RobotRules, RobotSpec, Scenario, ScenarioIssue};
 use snet_core::field::SourceField;
 use snet_core::ids::RobotId;
 use std::collections::BTreeMap;
@@ -207,6 +207,12 @@ pub enum RegistryError {
     BadName(String),
 }
 
+impl RobotRules for Registry {
+    fn check(&self, s: &Scenario) -> Vec<ScenarioIssue> {
+        Registry::check(self, s)
+    }
+}
+
 /// The behaviours a build knows, by name.
 #[derive(Clone, Debug, Default)]
 pub struct Registry {
@@ -218,29 +224,6 @@ impl Registry {
     #[must_use]
     pub fn empty() -> Self {
         Self::default()
-    }
-
-    /// snet's own behaviours.
-    #[must_use]
-    pub fn builtin() -> Self {
-        let mut r = Self::empty();
-        for d in [
-            crate::behaviour::ONBOARD_DECL,
-            crate::behaviour::TO_HOME_DECL,
-            crate::behaviour::GO_TO_SOURCE_DECL,
-            crate::snet_hop::TO_SOURCE_DECL,
-            crate::snet_hop::GRADIENT_DECL,
-            crate::snet_hop::CLIQUE_POINT_DECL,
-            crate::snet_hop::FOLLOW_PATH_DECL,
-            crate::surround::SURROUND_SNET_DECL,
-            crate::surround::SURROUND_ONBOARD_DECL,
-            crate::shuttle::onboard::BACK_AND_FORTH_ONBOARD_DECL,
-            crate::shuttle::snet::BACK_AND_FORTH_SNET_DECL,
-        ] {
-            // The built-in names are distinct and well-formed (tested).
-            let _ = r.register(d);
-        }
-        r
     }
 
     /// Adds `decl`.

@@ -17,36 +17,15 @@ use crate::events::{Event, EventKind, EventList};
 use crate::metrics::{RobotMetrics, RunMetrics};
 use crate::rng::AgentRng;
 use crate::sensors::{TemperatureSensor, onboard_positions};
-use crate::world::{World, WorldError};
+use crate::world::World;
 use snet_core::field::SourceField;
 use snet_core::ids::{AgentId, RobotId, SElementId};
 use snet_core::math::Point;
-use thiserror::Error;
 
 mod build;
 mod take;
 
-/// A simulation that cannot be built.
-#[derive(Debug, Error, Clone, PartialEq)]
-#[non_exhaustive]
-pub enum SimError {
-    /// The world could not be built.
-    #[error(transparent)]
-    World(#[from] WorldError),
-    /// The scenario does not validate against the registry (e.g. an unknown behaviour, a bad
-    /// parameter, an unmet requirement): every problem as `field: reason`.
-    #[error("{0}")]
-    Invalid(String),
-    /// The s-elements could not be laid out (no free room).
-    #[error("selements: cannot lay out the s-elements (no free room)")]
-    NoLayout,
-    /// A source of the scenario is invalid.
-    #[error("sources: {0}")]
-    Source(#[from] snet_core::field::FieldError),
-    /// The distributed Eikonal of `[path]` cannot be set up (e.g. no s-element at all).
-    #[error("path: {0}")]
-    Eikonal(#[from] snet_core::eikonal::EikonalError),
-}
+pub use crate::error::SimError;
 
 pub(crate) struct RobotState {
     /// The true pose at the end of the last step.
@@ -146,7 +125,7 @@ pub struct Simulation {
 /// service link and its robot-to-robot link.
 struct RobotSenses<'a> {
     at: Point,
-    view: Option<&'a crate::assembly::SNetView>,
+    view: Option<&'a crate::view::SNetView>,
     sigma: f64,
     rng: Option<&'a mut AgentRng>,
     link: Option<&'a mut crate::link::RobotLink>,
@@ -214,7 +193,7 @@ impl Simulation {
     /// The S-Net the S-Net robots use (s-element positions, readings and the reference
     /// cliques), if any robot uses one.
     #[must_use]
-    pub fn snet_view(&self) -> Option<&crate::assembly::SNetView> {
+    pub fn snet_view(&self) -> Option<&crate::view::SNetView> {
         self.snet.view()
     }
 

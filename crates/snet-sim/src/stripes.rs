@@ -13,7 +13,7 @@
 //! a rigid motion (the frame chaining over the clique graph is not simulated), and the
 //! reaction–diffusion option (a) is not run.
 
-use crate::assembly::SNetView;
+use snet_core::clique::CliqueSet;
 use snet_core::ids::SElementId;
 use snet_core::math::{Point, Vector};
 use snet_core::rd::patterns::{Pattern, Stripes};
@@ -39,28 +39,31 @@ pub struct StripePattern {
 }
 
 impl StripePattern {
-    /// The pattern on `view`'s s-elements with stripes `width` m wide, Home and the hottest
-    /// s-element found by the flood over a radio with `spec` (streams of `seed`, `joules` per
-    /// bit); `None` when no s-element learnt of an origin.
+    /// The pattern on the s-elements at `positions` (with their `readings` and s-`cliques`)
+    /// with stripes `width` m wide, Home and the hottest s-element found by the flood over a
+    /// radio with `spec` (streams of `seed`, `joules` per bit); `None` when no s-element learnt
+    /// of an origin.
     #[must_use]
     pub fn of(
-        view: &SNetView,
+        positions: &BTreeMap<SElementId, Point>,
+        readings: &BTreeMap<SElementId, f64>,
+        cliques: &CliqueSet,
         width: f64,
         spec: crate::scenario::RadioSpec,
         seed: u64,
         joules: f64,
     ) -> Option<Self> {
-        let mut net = crate::home_net::HomeNet::new(view, spec, seed).with_energy_per_bit(joules);
+        let mut net = crate::home_net::HomeNet::new(positions, readings, cliques, spec, seed)
+            .with_energy_per_bit(joules);
         // Bounded: a flood over n s-elements settles within n periods plus its renewals.
-        let bound = view.positions.len() as u64
+        let bound = positions.len() as u64
             + crate::renewals::HOME.every * (crate::renewals::HOME.times + 2);
         net.run_to_quiescence(bound);
         let (home, hottest) = net.result()?;
-        let home_at = *view.positions.get(&home)?;
-        let hottest_at = *view.positions.get(&hottest)?;
+        let home_at = *positions.get(&home)?;
+        let hottest_at = *positions.get(&hottest)?;
         let stripes = Self::stripes(home_at, hottest_at, width);
-        let bits = view
-            .positions
+        let bits = positions
             .iter()
             .map(|(id, p)| (*id, stripes.bit(p)))
             .collect();

@@ -31,7 +31,7 @@ impl Terrain {
                 .obstacles
                 .iter()
                 .copied()
-                .chain(crate::world::random_obstacles(s))
+                .chain(crate::scenario::random_obstacles(s))
                 .collect(),
             regions: s.world.regions.clone(),
             obstacle_speed: s.path.map_or(1e-3, |p| p.obstacle_speed),

@@ -4,8 +4,8 @@
 //! whole); coupled fields ([`COUPLED`]) follow the field they depend on; the changed scenario
 //! is validated again.
 
+use super::RobotRules;
 use super::{Scenario, ScenarioIssue};
-use crate::registry::Registry;
 
 /// Fields that follow another: setting the first also sets the second (the s-elements'
 /// broadcast range is the radio's range, §2.2).
@@ -108,7 +108,7 @@ impl Scenario {
         &self,
         path: &str,
         value: f64,
-        registry: &Registry,
+        registry: &dyn RobotRules,
     ) -> Result<Scenario, ScenarioIssue> {
         let issue = |reason: String| ScenarioIssue {
             field: path.to_string(),
@@ -167,7 +167,7 @@ mod tests {
 
     #[test]
     fn any_numeric_field_by_path() {
-        let r = Registry::builtin();
+        let r = crate::registry::Registry::builtin();
         let s = demo();
         let t = s
             .with_number("radio.bandwidth", 1200.0, &r)
@@ -204,7 +204,7 @@ mod tests {
 
     #[test]
     fn bad_paths_and_values_are_named_errors() {
-        let r = Registry::builtin();
+        let r = crate::registry::Registry::builtin();
         let s = demo();
         for (path, value, needle) in [
             ("radio.bandwith", 1.0, "no field \"bandwith\""),

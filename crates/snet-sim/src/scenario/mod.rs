@@ -59,17 +59,19 @@
 
 mod exact;
 mod fields;
+mod obstacles;
 mod schema;
 mod validate;
 
 pub use fields::COUPLED;
+pub use obstacles::{PLACEMENT_BUDGET, random_obstacles};
 pub use schema::{
     EnergySpec, HomeSpec, Obstacle, PathSpec, RadioSpec, RandomObstacles, RobotSpec, Scenario,
     SelementSpec, SourceSpec, SpeedRegion, StripeSpec, WorldSpec,
 };
 pub use validate::{
     MAX_COORDINATE, MAX_NEIGHBOURS, MAX_RANDOM_OBSTACLES, MAX_ROBOTS, MAX_SELEMENTS, MAX_STEPS,
-    ScenarioError, ScenarioIssue,
+    RobotRules, ScenarioError, ScenarioIssue,
 };
 
 /// The JSON Schema (draft 2020-12) of the scenario format, from the serde types: TOML editors

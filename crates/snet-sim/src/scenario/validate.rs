@@ -1,7 +1,6 @@
 //! Parsing and whole-scenario validation: every problem is reported, each with its field.
 
 use super::schema::{Obstacle, SCHEMA_VERSION, Scenario};
-use crate::registry::Registry;
 use std::fmt;
 use thiserror::Error;
 
@@ -75,18 +74,22 @@ impl fmt::Display for IssueList<'_> {
     }
 }
 
-impl Scenario {
-    /// Parses and validates `text` against snet's own behaviours; `file` names it in every
-    /// message.
-    pub fn from_toml(file: &str, text: &str) -> Result<Self, ScenarioError> {
-        Self::from_toml_with(file, text, &Registry::builtin())
-    }
+/// What judges a scenario's robots beyond its own structure: their behaviours' names,
+/// parameters and requirements. The behaviour registry ([`crate::registry::Registry`]) is the
+/// implementation; the scenario model names only this trait, so that it sits below the
+/// registry. `Scenario::from_toml` and `Scenario::validate` (snet's own behaviours) are in
+/// [`crate::builtin`], above the behaviours.
+pub trait RobotRules {
+    /// Every problem of `s`'s robots.
+    fn check(&self, s: &Scenario) -> Vec<ScenarioIssue>;
+}
 
+impl Scenario {
     /// Parses and validates `text`, its robots' behaviours against `registry`.
     pub fn from_toml_with(
         file: &str,
         text: &str,
-        registry: &Registry,
+        registry: &dyn RobotRules,
     ) -> Result<Self, ScenarioError> {
         let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
             file: file.to_string(),
@@ -108,23 +111,17 @@ impl Scenario {
         toml::to_string(self)
     }
 
-    /// Every problem of the scenario against snet's own behaviours (empty when it is valid).
-    #[must_use]
-    pub fn validate(&self) -> Vec<ScenarioIssue> {
-        self.validate_with(&Registry::builtin())
-    }
-
     /// Every problem of the scenario, its robots' behaviours checked against `registry`
     /// (names, parameters, requirements).
     #[must_use]
-    pub fn validate_with(&self, registry: &Registry) -> Vec<ScenarioIssue> {
+    pub fn validate_with(&self, registry: &dyn RobotRules) -> Vec<ScenarioIssue> {
         let mut issues = self.validate_world();
         issues.extend(registry.check(self));
         issues
     }
 
     /// Every problem of the scenario except its robots' behaviours (which only a
-    /// [`Registry`] can judge): what a [`crate::world::World`] needs.
+    /// [`crate::registry::Registry`] can judge): what a [`crate::world::World`] needs.
     #[must_use]
     pub fn validate_world(&self) -> Vec<ScenarioIssue> {
         let mut v = Checks::default();
@@ -215,7 +212,7 @@ impl Scenario {
             } else if r.edge.is_finite() && r.edge > 0.0 && r.edge < side {
                 // Placement is seeded and bounded: try it, so a crowd that cannot be placed
                 // is a named error, never a silent shortfall.
-                let placed = crate::world::random_obstacles(self).len();
+                let placed = crate::scenario::random_obstacles(self).len();
                 if placed < r.count as usize {
                     v.push(
                         "world.random_obstacles.count",

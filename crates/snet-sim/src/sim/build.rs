@@ -201,7 +201,7 @@ impl Simulation {
 fn known_points(
     s: &Scenario,
     field: &SourceField,
-    view: Option<&crate::assembly::SNetView>,
+    view: Option<&crate::view::SNetView>,
 ) -> crate::limit::Known {
     let stripes = view.and_then(|v| v.stripes.as_ref());
     let hottest = stripes.map(|p| p.hottest_at).or_else(|| {
@@ -251,7 +251,7 @@ fn at_home(
     s: &Scenario,
     registry: &Registry,
     field: &SourceField,
-) -> Result<Option<(Scenario, std::rc::Rc<crate::assembly::SNetView>)>, SimError> {
+) -> Result<Option<(Scenario, std::rc::Rc<crate::view::SNetView>)>, SimError> {
     let needs = |r: &crate::scenario::RobotSpec| {
         registry
             .get(&r.behaviour)
@@ -260,7 +260,7 @@ fn at_home(
     if !s.robots.iter().any(needs) {
         return Ok(None);
     }
-    let (view, home) = crate::assembly::home_view(s, field).ok_or(SimError::NoLayout)?;
+    let (view, home) = crate::view::home_view(s, field).ok_or(SimError::NoLayout)?;
     let toward = field
         .sources()
         .first()

@@ -40,7 +40,7 @@ impl<'a, V: Copy + 'a, I: Iterator<Item = (&'a SElementId, &'a V)>> Cursor<I> {
 /// Linear in the s-elements and the clique memberships: the maps are walked in key order
 /// together, and membership is an array indexed by rank (by id where the ids are `0..n`, as a
 /// generated layout's are).
-fn base_of(view: &crate::assembly::SNetView) -> SElementBase {
+fn base_of(view: &crate::view::SNetView) -> SElementBase {
     let (ids, points): (Vec<SElementId>, Vec<_>) =
         view.positions.iter().map(|(id, p)| (*id, *p)).unzip();
     let dense = ids.last().is_none_or(|l| l.0 as usize + 1 == ids.len());
@@ -96,7 +96,7 @@ fn base_of(view: &crate::assembly::SNetView) -> SElementBase {
 /// times, any order): the view's [`SElementBase`] (made at the first call) with the arrival
 /// times filled in, so a viewer can take one every frame at 10⁵ s-elements.
 fn selements_of(
-    view: &crate::assembly::SNetView,
+    view: &crate::view::SNetView,
     mut arrival: Vec<(SElementId, f64)>,
 ) -> (Vec<SElementSnap>, Vec<CliqueSnap>) {
     let base = view.snapshot_base.get_or_init(|| base_of(view));
@@ -235,7 +235,7 @@ mod tests {
 
     /// The s-elements by lookups in the view's maps, one at a time (what `take` did before).
     fn by_lookups(
-        view: &crate::assembly::SNetView,
+        view: &crate::view::SNetView,
         arrival: &BTreeMap<SElementId, f64>,
     ) -> Vec<SElementSnap> {
         let mut clique_of = BTreeMap::new();
@@ -288,7 +288,7 @@ mod tests {
         assert_eq!(cliques.len(), fast.iter().filter(|e| e.origin).count());
         assert!(fast.iter().all(|e| e.clique.is_some() || !e.origin));
         // Ids not 0..n: every fifth s-element gone, and one far id.
-        let mut sparse = crate::assembly::SNetView {
+        let mut sparse = crate::view::SNetView {
             cliques: view.cliques.clone(),
             positions: view.positions.clone(),
             readings: view.readings.clone(),

@@ -496,7 +496,7 @@ impl Behaviour for SNetHop {
                     at,
                     t,
                 } => {
-                    let mut go = crate::behaviour::GoTo {
+                    let mut go = crate::onboard::GoTo {
                         target: at,
                         tolerance: 0.05,
                     };

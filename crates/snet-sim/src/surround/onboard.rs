@@ -1,9 +1,7 @@
 //! `surround-onboard`: the on-board mode of the surround (see [`super`]).
 
 use super::{CALM, SEGMENT, Settle, gathered_beacon, nearest_two, pair_table, perp, stop, variant};
-use crate::behaviour::{
-    Behaviour, Decision, Observation, OnboardGradient, Senses, steer_reversible,
-};
+use crate::behaviour::{Behaviour, Decision, Observation, Senses, steer_reversible};
 use crate::crew::Beacon;
 use snet_core::ids::RobotId;
 use std::collections::BTreeMap;
@@ -106,7 +104,7 @@ impl Behaviour for SurroundOnboard {
             match self.phase {
                 OnboardPhase::Done => return stop(true),
                 OnboardPhase::Climb => {
-                    let mut climb = OnboardGradient {
+                    let mut climb = crate::onboard::OnboardGradient {
                         stop_temperature: self.level,
                     };
                     let d = climb.decide(obs, senses);

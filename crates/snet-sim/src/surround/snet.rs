@@ -365,7 +365,7 @@ impl Behaviour for SurroundSNet {
                     if ray.norm() <= 1e-9 {
                         return stop(false);
                     }
-                    let mut go = crate::behaviour::GoTo {
+                    let mut go = crate::onboard::GoTo {
                         target: map.map(centre + ray * (self.radius / ray.norm())),
                         tolerance: VERTEX_TOLERANCE,
                     };

@@ -137,7 +137,7 @@ pub const PENETRATION_TOLERANCE: f64 = 0.02;
 
 impl World {
     /// Builds the world of a validated scenario: arena walls around `world.min..world.max`,
-    /// the explicit obstacles, the random ones ([`random_obstacles`]), and one disc per robot
+    /// the explicit obstacles, the random ones ([`crate::scenario::random_obstacles`]), and one disc per robot
     /// (`count` copies side by side, one diameter apart along +y).
     pub fn new(s: &Scenario) -> Result<Self, WorldError> {
         let issues = s.validate_world();
@@ -169,7 +169,12 @@ impl World {
                 &mut bodies,
             );
         }
-        for o in s.world.obstacles.iter().chain(&random_obstacles(s)) {
+        for o in s
+            .world
+            .obstacles
+            .iter()
+            .chain(&crate::scenario::random_obstacles(s))
+        {
             let h = 0.5 * o.edge as f32;
             colliders.insert_with_parent(
                 ColliderBuilder::cuboid(h, h)
@@ -472,56 +477,6 @@ impl World {
             unit: snet_core::math::Vector::new(f64::from(rot.cos()), f64::from(rot.sin())),
         })
     }
-}
-
-/// The work [`random_obstacles`] may do: draws × robot specs checked against each draw. At
-/// a few nanoseconds a check this is well under a second, so every scenario is placed or
-/// refused (validation names the shortfall) within one (issue 21); valid scenarios place
-/// each square in a few draws and never reach it.
-pub const PLACEMENT_BUDGET: u64 = 20_000_000;
-
-/// The scenario's random obstacles: `count` squares with centres uniform in the world, drawn
-/// from the run's layout stream; a square that would touch a robot's start disc is drawn
-/// again (at most 1000 tries each, then skipped), so a valid scenario stays feasible. The
-/// placement stops when it has spent [`PLACEMENT_BUDGET`].
-#[must_use]
-pub fn random_obstacles(s: &Scenario) -> Vec<crate::scenario::Obstacle> {
-    use rand::RngExt;
-    let Some(spec) = s.world.random_obstacles else {
-        return Vec::new();
-    };
-    let mut rng = crate::rng::stream(s.seed, None, crate::rng::Purpose::Layout);
-    let (min, max) = (s.world.min, s.world.max);
-    let clear = |c: [f64; 2]| {
-        s.robots.iter().all(|r| {
-            let dx = ((r.start[0] - c[0]).abs() - 0.5 * spec.edge).max(0.0);
-            let dy = ((r.start[1] - c[1]).abs() - 0.5 * spec.edge).max(0.0);
-            dx * dx + dy * dy >= r.radius * r.radius
-        })
-    };
-    let mut out = Vec::with_capacity(spec.count as usize);
-    let per_draw = s.robots.len().max(1) as u64;
-    let mut spent = 0u64;
-    for _ in 0..spec.count {
-        for _ in 0..1000 {
-            spent += per_draw;
-            if spent > PLACEMENT_BUDGET {
-                return out;
-            }
-            let c = [
-                min[0] + (max[0] - min[0]) * rng.random::<f64>(),
-                min[1] + (max[1] - min[1]) * rng.random::<f64>(),
-            ];
-            if clear(c) {
-                out.push(crate::scenario::Obstacle {
-                    center: c,
-                    edge: spec.edge,
-                });
-                break;
-            }
-        }
-    }
-    out
 }
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! Tests of [`super`].
 use super::*;
+use crate::scenario::random_obstacles;
 
 fn scenario(extra_world: &str, robot: &str) -> Scenario {
     let text = format!(
