@@ -14,4 +14,4 @@ mod shuttle; // §5.3: back and forth between Home and a source that visits lowe
 mod surround; // §5.2: surround a source with and without the S-Net (robot-to-robot channel)
 mod thesis_5_1; // §5.1 on-board gradient ascent, without and with sensor noise
 mod tidy; // repository rules: module docs, ARCHITECTURE.md paths, snet-core purity
-mod tidy_imports; // the module import graphs of snet-core and snet-sim have no cycle
+mod tidy_structure; // import graphs without cycles, layers, one node-program driver, no global state, named items exist

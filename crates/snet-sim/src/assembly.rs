@@ -4,16 +4,17 @@
 //! ([`SNetLayer::run_until`]).
 
 use crate::error::SimError;
+use crate::layers::Layer;
 use crate::link::ServiceNet;
 use crate::programs::FormationNet;
 use crate::scenario::{RadioSpec, Scenario};
 use crate::view::snet_view;
-pub use crate::view::{SNetView, home_point, home_view, selement_positions};
+pub use crate::view::{SNetView, home_point, selement_positions};
 use snet_core::clique::CliqueFrame;
 use snet_core::field::SourceField;
 use snet_core::ids::SElementId;
 use snet_core::math::Point;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::rc::Rc;
 
 /// What the service channel needs of the scenario.
@@ -36,7 +37,7 @@ fn service_net(
     spec: ServiceSpec,
 ) -> ServiceNet {
     // Home's s-clique, on a `[stripes]` run.
-    let home: std::collections::BTreeSet<SElementId> = view
+    let home: BTreeSet<SElementId> = view
         .stripes
         .as_ref()
         .and_then(|st| {
@@ -74,8 +75,10 @@ fn service_net(
 pub struct SNetLayer {
     /// S-clique formation over the radio, when the scenario runs it in the loop.
     formation: Option<FormationNet>,
-    /// The S-Net the robots use (built when a behaviour needs the service channel).
+    /// The reference S-Net (built when a behaviour uses the service or the stripes).
     view: Option<Rc<SNetView>>,
+    /// Some behaviour uses the service channel.
+    serve: bool,
     /// The robot service channel.
     service: Option<ServiceNet>,
     /// The distributed Eikonal from the `[path]` target, on a constrained-path run.
@@ -86,35 +89,25 @@ pub struct SNetLayer {
 }
 
 impl SNetLayer {
-    /// The layer of `s`; `service`: some behaviour needs the robot service channel; robots
-    /// start at `robots`.
+    /// The S-Net side of `s` for robots that use `layers` ([`crate::layers`]): the reference
+    /// S-Net ([`crate::view`], with Home and the stripes on a `[stripes]` run) when they use
+    /// the service or the stripes, the distributed Eikonal from `[path]` (for robots of
+    /// `path_speed`) when they use it, and the in-loop formation when the scenario runs it.
+    /// Built before the world and the robots; the service channel opens at [`Self::start`].
     pub fn build(
         s: &Scenario,
         field: &SourceField,
-        service: bool,
+        layers: &BTreeSet<Layer>,
         path_speed: Option<f64>,
-        robots: &[Point],
     ) -> Result<Self, SimError> {
-        Self::build_with(s, field, service, path_speed, robots, None)
-    }
-
-    /// As [`Self::build`], reusing `view` when given (it must be `s`'s, as [`home_view`]
-    /// builds it).
-    pub fn build_with(
-        s: &Scenario,
-        field: &SourceField,
-        service: bool,
-        path_speed: Option<f64>,
-        robots: &[Point],
-        view: Option<Rc<SNetView>>,
-    ) -> Result<Self, SimError> {
-        let view = match (service, view) {
-            (false, _) => None,
-            (true, Some(v)) => Some(v),
-            (true, None) => Some(Rc::new(snet_view(s, field).ok_or(SimError::NoLayout)?)),
+        let wants_view = layers.contains(&Layer::Service) || layers.contains(&Layer::Stripes);
+        let view = if wants_view {
+            Some(Rc::new(snet_view(s, field).ok_or(SimError::NoLayout)?))
+        } else {
+            None
         };
-        let eikonal = match (&view, s.path, path_speed) {
-            (Some(v), Some(p), Some(speed)) => Some(
+        let eikonal = match (&view, s.path, path_speed, layers.contains(&Layer::Eikonal)) {
+            (Some(v), Some(p), Some(speed), true) => Some(
                 crate::eikonal_net::EikonalNet::new(
                     v,
                     &crate::terrain::Terrain::of(s),
@@ -143,29 +136,43 @@ impl SNetLayer {
             seed: s.seed,
             energy_per_bit: s.energy.radio_per_bit,
         };
-        // With in-loop formation the services start once the formation is quiescent, from
-        // its frames; otherwise now, from the reference cliques.
-        let service = match (&view, &formation, &eikonal) {
-            (Some(v), None, None) => {
-                let frames = v
-                    .cliques
-                    .cliques()
-                    .iter()
-                    .filter_map(|c| Some((c.origin, c.frame.clone()?)))
-                    .collect();
-                Some(service_net(v, &v.readings, &frames, robots, spec))
-            }
-            _ => None,
-        };
         Ok(Self {
             formation,
             view,
-            service,
+            serve: layers.contains(&Layer::Service),
+            service: None,
             eikonal,
             spec,
             service_periods: 0,
             period: s.radio.period,
         })
+    }
+
+    /// Home and the stripe pattern of the run, when it has them.
+    #[must_use]
+    pub fn stripes(&self) -> Option<&crate::stripes::StripePattern> {
+        self.view.as_ref().and_then(|v| v.stripes.as_ref())
+    }
+
+    /// Opens the service channel with the robots at `robots`, unless it waits for the
+    /// in-loop formation or the distributed Eikonal (then [`Self::run_until`] opens it once
+    /// they are quiescent, from their results).
+    pub fn start(&mut self, robots: &[Point]) {
+        if let (true, Some(v), None, None, None) = (
+            self.serve,
+            &self.view,
+            &self.formation,
+            &self.eikonal,
+            &self.service,
+        ) {
+            let frames = v
+                .cliques
+                .cliques()
+                .iter()
+                .filter_map(|c| Some((c.origin, c.frame.clone()?)))
+                .collect();
+            self.service = Some(service_net(v, &v.readings, &frames, robots, self.spec));
+        }
     }
 
     /// The layer has something to run each step.
@@ -197,7 +204,7 @@ impl SNetLayer {
             .eikonal
             .as_ref()
             .is_none_or(crate::eikonal_net::EikonalNet::quiescent);
-        if self.service.is_none() && formed && solved {
+        if self.serve && self.service.is_none() && formed && solved {
             let frames = match &self.formation {
                 Some(f) => f
                     .programs()

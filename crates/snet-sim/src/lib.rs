@@ -4,11 +4,12 @@
 //! behaviours, and the metrics of chapter 5.
 //!
 //! Modules, in layers: each imports only modules of its own layer or of the layers before it
-//! in this list, and the import graph has no cycle (`tests/tidy_imports.rs`).
+//! in this list, and the import graph has no cycle (`tests/tidy_structure.rs`).
 //! - model: [`scenario`] (the versioned TOML schema and its validation, `file: field: reason`;
 //!   the scenario's random obstacles), [`rng`] (per-agent streams), [`limit`] (the physical
 //!   limit), [`events`] (the §2.4 event list), [`renewals`] (when flooding nodes send),
-//!   [`sensors`] (eq. 2.2 readings and the on-board gradient).
+//!   [`sensors`] (eq. 2.2 readings and the on-board gradient), [`layers`] (the S-Net services
+//!   by name and the sections each needs).
 //! - infrastructure: [`terrain`] (obstacles and speed regions, line of sight, the grid
 //!   fast-marching reference path), [`world`] (the rapier2d world of §2.1), [`error`],
 //!   [`radio`] (one §2.2 channel on real encoded bytes), [`metrics`] (chapter 5's measures),
@@ -101,6 +102,7 @@ pub mod eikonal_net;
 pub mod error;
 pub mod events;
 pub mod home_net;
+pub mod layers;
 pub mod limit;
 pub mod link;
 pub mod metrics;

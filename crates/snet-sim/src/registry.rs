@@ -9,6 +9,7 @@
 //! [`crate::sim::Simulation::with_registry`] (see `crates/snet-sim/examples/custom_behaviour.rs`).
 
 use crate::behaviour::Behaviour;
+use crate::layers::{Layer, Section};
 use crate::scenario::{RobotRules, RobotSpec, Scenario, ScenarioIssue};
 use snet_core::field::SourceField;
 use snet_core::ids::RobotId;
@@ -113,38 +114,38 @@ impl ParamDecl {
     }
 }
 
-/// What a behaviour needs of its scenario.
+/// What a behaviour needs of its scenario: the S-Net layers it uses, by name
+/// ([`crate::layers`]: each layer names the sections it needs), the on-board `[home]` source,
+/// and a minimum team.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Requirements {
-    /// A `[selements]` section.
-    pub selements: bool,
-    /// A `[home]` section.
+    /// The S-Net layers its robots use.
+    pub layers: &'static [Layer],
+    /// A `[home]` section (the on-board Home sensors).
     pub home: bool,
     /// At least this many robots run the behaviour (0: no minimum).
     pub min_robots: u32,
-    /// The robots talk to the s-elements over the service channel ([`crate::link`]).
-    pub service: bool,
-    /// The robots talk to each other over the robot-to-robot channel ([`crate::crew`]).
-    pub crew: bool,
-    /// A `[path]` section: the s-elements compute the arrival time from its target
-    /// ([`crate::eikonal_net`]) and serve `−T` in place of their readings.
-    pub path: bool,
-    /// A `[stripes]` section: the s-elements find Home and hold the stripe pattern
-    /// ([`crate::stripes`]); the robots start at Home (their `start` is replaced).
-    pub stripes: bool,
 }
 
 impl Requirements {
     /// Nothing beyond a world and a robot.
     pub const NONE: Self = Self {
-        selements: false,
+        layers: &[],
         home: false,
         min_robots: 0,
-        service: false,
-        crew: false,
-        path: false,
-        stripes: false,
     };
+
+    /// It uses `layer`.
+    #[must_use]
+    pub fn uses(&self, layer: Layer) -> bool {
+        self.layers.contains(&layer)
+    }
+
+    /// The scenario sections it needs (its layers' and `[home]`).
+    #[must_use]
+    pub fn sections(&self) -> Vec<Section> {
+        crate::layers::sections_of(self.layers, self.home)
+    }
 }
 
 /// The parameters of one robot, every declared one resolved (given or default).
@@ -299,41 +300,25 @@ impl Registry {
                 continue;
             };
             let need = decl.requires;
-            if need.selements && s.selements.is_none() {
-                push(
-                    f("behaviour"),
-                    format!("{} needs a [selements] section", decl.name),
-                );
+            for section in need.sections() {
+                if !section.present(s) {
+                    push(
+                        f("behaviour"),
+                        format!("{} needs a {} section", decl.name, section.name()),
+                    );
+                }
             }
-            if need.path && s.path.is_none() {
-                push(
-                    f("behaviour"),
-                    format!("{} needs a [path] section", decl.name),
-                );
-            }
-            let serves_path = s
-                .robots
-                .iter()
-                .any(|o| self.get(&o.behaviour).is_some_and(|d| d.requires.path));
-            if need.service && !need.path && serves_path {
+            let serves_path = s.robots.iter().any(|o| {
+                self.get(&o.behaviour)
+                    .is_some_and(|d| d.requires.uses(Layer::Eikonal))
+            });
+            if need.uses(Layer::Service) && !need.uses(Layer::Eikonal) && serves_path {
                 push(
                     f("behaviour"),
                     format!(
                         "{} needs the s-elements' readings, but in this run they serve the arrival time of [path]",
                         decl.name
                     ),
-                );
-            }
-            if need.stripes && s.stripes.is_none() {
-                push(
-                    f("behaviour"),
-                    format!("{} needs a [stripes] section", decl.name),
-                );
-            }
-            if need.home && s.home.is_none() {
-                push(
-                    f("behaviour"),
-                    format!("{} needs a [home] section", decl.name),
                 );
             }
             let team: u64 = s
@@ -392,21 +377,26 @@ impl Registry {
         let mut out = String::new();
         for d in self.iter() {
             let _ = writeln!(out, "### `{}`\n\n{}\n", d.name, d.summary);
-            let mut needs = Vec::new();
-            if d.requires.selements {
-                needs.push("`[selements]`".to_string());
-            }
-            if d.requires.home {
-                needs.push("`[home]`".to_string());
-            }
-            if d.requires.path {
-                needs.push("`[path]`".to_string());
-            }
-            if d.requires.stripes {
-                needs.push("`[stripes]` (robots start at Home)".to_string());
-            }
+            let mut needs: Vec<String> = d
+                .requires
+                .sections()
+                .into_iter()
+                .map(|sec| match sec {
+                    Section::Stripes => format!("`{}` (robots start at Home)", sec.name()),
+                    _ => format!("`{}`", sec.name()),
+                })
+                .collect();
             if d.requires.min_robots > 1 {
                 needs.push(format!("≥ {} robots", d.requires.min_robots));
+            }
+            if !d.requires.layers.is_empty() {
+                let names: Vec<String> = d
+                    .requires
+                    .layers
+                    .iter()
+                    .map(|l| format!("`{}`", l.name()))
+                    .collect();
+                let _ = writeln!(out, "S-Net layers: {}.\n", names.join(", "));
             }
             if !needs.is_empty() {
                 let _ = writeln!(out, "Needs: {}.\n", needs.join(", "));

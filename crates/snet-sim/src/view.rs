@@ -12,7 +12,6 @@ use snet_core::field::SourceField;
 use snet_core::ids::{AgentId, SElementId};
 use snet_core::math::Point;
 use std::collections::BTreeMap;
-use std::rc::Rc;
 
 /// The S-Net of a run as the simulation builds it: the s-cliques (from the s-elements'
 /// measured ranges), the s-elements' true positions and their readings. The s-elements serve
@@ -138,12 +137,4 @@ pub(crate) fn snet_view(s: &Scenario, field: &SourceField) -> Option<SNetView> {
 #[must_use]
 pub fn home_point(s: &Scenario, field: &SourceField) -> Option<Point> {
     snet_view(s, field)?.stripes.map(|p| p.home_at)
-}
-
-/// The S-Net view of `s` and its Home, on a run with `[stripes]`.
-#[must_use]
-pub fn home_view(s: &Scenario, field: &SourceField) -> Option<(Rc<SNetView>, Point)> {
-    let view = snet_view(s, field)?;
-    let home = view.stripes.as_ref()?.home_at;
-    Some((Rc::new(view), home))
 }

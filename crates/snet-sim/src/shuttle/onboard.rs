@@ -2,6 +2,7 @@
 
 use super::{ARRIVED, PEAKED, TRIPS, Watch};
 use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses, steer};
+use crate::layers::Layer;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use crate::sensors::onboard_gradient;
 use crate::world::{Primitive, TurnDirection};
@@ -177,8 +178,8 @@ pub const BACK_AND_FORTH_ONBOARD_DECL: BehaviourDecl = BehaviourDecl {
         ),
     ],
     requires: Requirements {
+        layers: &[Layer::Crew],
         home: true,
-        crew: true,
         ..Requirements::NONE
     },
     task: crate::limit::Task::RoundTrips {

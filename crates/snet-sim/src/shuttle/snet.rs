@@ -27,6 +27,7 @@
 use super::follow::{Lanes, LateralBias, measure};
 use super::{TRIPS, Watch};
 use crate::behaviour::{Behaviour, Decision, Observation, Senses, steer};
+use crate::layers::Layer;
 use crate::link::Poll;
 use crate::metrics::Outcome;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
@@ -473,10 +474,7 @@ pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
         ),
     ],
     requires: Requirements {
-        selements: true,
-        service: true,
-        crew: true,
-        stripes: true,
+        layers: &[Layer::Service, Layer::Crew, Layer::Stripes],
         ..Requirements::NONE
     },
     task: crate::limit::Task::RoundTrips {

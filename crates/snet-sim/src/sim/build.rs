@@ -6,6 +6,7 @@ use super::{RobotState, SimError, Simulation};
 use crate::assembly::SNetLayer;
 use crate::crew::CrewNet;
 use crate::events::{Event, EventKind, EventList};
+use crate::layers::Layer;
 use crate::metrics::RobotMetrics;
 use crate::registry::{BuildContext, Registry};
 use crate::rng::{Purpose, stream};
@@ -39,24 +40,29 @@ impl Simulation {
             .map(|x| Source::new(Point::new(x.position[0], x.position[1]), x.intensity))
             .collect::<Result<Vec<_>, _>>()?;
         let field = SourceField::new(sources);
-        let (at_home, view) = at_home(s, registry, &field)?.unzip();
-        let s = at_home.as_ref().unwrap_or(s);
-        let world = World::new(s)?;
+        // One forward pass: what the robots ask for → the S-Net layers → where the robots
+        // start → the world → the robots. The scenario is read, never rewritten.
+        let mut layers = std::collections::BTreeSet::new();
+        let mut path_speed: Option<f64> = None;
+        for spec in &s.robots {
+            if let Some(decl) = registry.get(&spec.behaviour) {
+                layers.extend(decl.requires.layers.iter().copied());
+                if decl.requires.uses(Layer::Eikonal) && path_speed.is_none() {
+                    path_speed = Some(spec.max_speed);
+                }
+            }
+        }
+        let mut snet = SNetLayer::build(s, &field, &layers, path_speed)?;
+        let starts = robot_starts(s, registry, &field, snet.stripes())?;
+        let world = World::with_starts(s, &starts)?;
         let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
         let mut robots = Vec::new();
         let mut events = EventList::new();
-        let (mut service, mut crew) = (false, false);
-        let mut path_speed: Option<f64> = None;
         for spec in &s.robots {
             // `check` above found every behaviour.
             let Some(decl) = registry.get(&spec.behaviour) else {
                 continue;
             };
-            service |= decl.requires.service;
-            crew |= decl.requires.crew;
-            if decl.requires.path && path_speed.is_none() {
-                path_speed = Some(spec.max_speed);
-            }
             let params = Registry::resolve(decl, s, spec);
             let trips = match decl.task {
                 crate::limit::Task::RoundTrips { trips_param, .. } => {
@@ -134,10 +140,7 @@ impl Simulation {
             (r.plan.start, r.plan.heading) = (r.last, p.heading());
         }
         let at: Vec<Point> = robots.iter().map(|r| r.last).collect();
-        // The view built to find Home is the layer's own, unless random obstacles (drawn
-        // clear of the robots' starts, which moved to Home) make the moved scenario's differ.
-        let view = view.filter(|_| s.world.random_obstacles.is_none());
-        let snet = SNetLayer::build_with(s, &field, service, path_speed, &at, view)?;
+        snet.start(&at);
         if snet.is_active() {
             events.add(Event {
                 agent: AgentId::SElement(SElementId(0)),
@@ -155,7 +158,7 @@ impl Simulation {
             }
         }
         let ranging_sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
-        let crew = crew.then(|| {
+        let crew = layers.contains(&Layer::Crew).then(|| {
             events.add(Event {
                 agent: AgentId::Robot(RobotId(0)),
                 kind: EventKind::Broadcast,
@@ -243,45 +246,43 @@ fn path_time(s: &Scenario, plan: &crate::limit::Plan, radius: f64) -> Option<f64
     r.time.is_finite().then_some(r.time + turn)
 }
 
-/// `s` with the robots whose behaviour needs `[stripes]` moved to Home, their copies queued
-/// from it one `spacing` apart towards the first source (on the white stripe, inside the
-/// S-Net; the front of the queue, the highest index, leaves first), with the S-Net view that
-/// found Home; `None` when no robot needs it.
-fn at_home(
+/// Where each robot starts (copies numbered consecutively, in spec order): as its spec says
+/// ([`crate::world::declared_starts`]), except the robots whose behaviour uses the stripes
+/// layer, which queue from Home one `spacing` apart towards the first source (on the white
+/// stripe, inside the S-Net; the front of the queue, the highest index, leaves first).
+/// Random obstacles are drawn clear of the declared starts (the scenario's), not of Home's
+/// queue: the layout that finds Home comes after the obstacles.
+fn robot_starts(
     s: &Scenario,
     registry: &Registry,
     field: &SourceField,
-) -> Result<Option<(Scenario, std::rc::Rc<crate::view::SNetView>)>, SimError> {
-    let needs = |r: &crate::scenario::RobotSpec| {
+    stripes: Option<&crate::stripes::StripePattern>,
+) -> Result<Vec<[f64; 2]>, SimError> {
+    let mut starts = crate::world::declared_starts(s);
+    let at_home = |r: &crate::scenario::RobotSpec| {
         registry
             .get(&r.behaviour)
-            .is_some_and(|d| d.requires.stripes)
+            .is_some_and(|d| d.requires.uses(Layer::Stripes))
     };
-    if !s.robots.iter().any(needs) {
-        return Ok(None);
+    if !s.robots.iter().any(at_home) {
+        return Ok(starts);
     }
-    let (view, home) = crate::view::home_view(s, field).ok_or(SimError::NoLayout)?;
+    let home = stripes.ok_or(SimError::NoLayout)?.home_at;
     let toward = field
         .sources()
         .first()
         .map(|src| src.position() - home)
         .filter(|v| v.norm() > 0.0)
         .map_or(snet_core::math::Vector::new(0.0, 1.0), |v| v / v.norm());
-    let mut moved = s.clone();
-    moved.robots.clear();
+    let mut i = 0;
     for r in &s.robots {
-        if !needs(r) {
-            moved.robots.push(r.clone());
-            continue;
-        }
         for k in 0..r.count {
-            let at = home + toward * (r.copy_spacing() * f64::from(k));
-            moved.robots.push(crate::scenario::RobotSpec {
-                start: [at.x, at.y],
-                count: 1,
-                ..r.clone()
-            });
+            if at_home(r) {
+                let at = home + toward * (r.copy_spacing() * f64::from(k));
+                starts[i] = [at.x, at.y];
+            }
+            i += 1;
         }
     }
-    Ok(Some((moved, view)))
+    Ok(starts)
 }

@@ -24,6 +24,7 @@ pub use glide::Glide;
 pub use phase::{Goal, Phase, clique_to_odometry, map_point};
 
 use crate::behaviour::Senses;
+use crate::layers::Layer;
 use crate::link::{FrameInfo, Poll};
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault};
 use snet_core::ids::SElementId;
@@ -41,10 +42,9 @@ pub const GRADIENT_STEP: f64 = 0.3;
 /// The gradient walk ends when its step would be shorter than this, m.
 pub const MIN_GRADIENT_STEP: f64 = 0.07;
 
-/// What the S-Net hop behaviours need: s-elements and the service channel.
+/// What the S-Net hop behaviours need: the service channel (over the s-elements).
 const HOP_NEEDS: crate::registry::Requirements = crate::registry::Requirements {
-    selements: true,
-    service: true,
+    layers: &[Layer::Service],
     ..crate::registry::Requirements::NONE
 };
 
@@ -74,7 +74,7 @@ pub const FOLLOW_PATH_DECL: BehaviourDecl = BehaviourDecl {
     summary: "Descend the arrival time T that the s-elements compute from the [path] target by the distributed Eikonal over the radio, s-clique to s-clique (§3.3, §4.1 \"go along constrained path\").",
     params: &[],
     requires: crate::registry::Requirements {
-        path: true,
+        layers: &[Layer::Service, Layer::Eikonal],
         ..HOP_NEEDS
     },
     task: crate::limit::Task::PathTarget,

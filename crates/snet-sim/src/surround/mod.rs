@@ -29,6 +29,7 @@ pub use snet::{SNetPhase, SurroundSNet, team_frame, vertices};
 
 use crate::behaviour::Decision;
 use crate::crew::{Beacon, CrewLink};
+use crate::layers::Layer;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use snet_core::ids::RobotId;
 use snet_core::math::Vector;
@@ -155,13 +156,13 @@ pub(crate) fn perp(v: Vector) -> Vector {
 /// The robot-to-robot requirements of both modes.
 const fn needs(selements: bool) -> Requirements {
     Requirements {
-        selements,
+        layers: if selements {
+            &[Layer::Service, Layer::Crew]
+        } else {
+            &[Layer::Crew]
+        },
         home: false,
         min_robots: 3,
-        service: selements,
-        crew: true,
-        path: false,
-        stripes: false,
     }
 }
 

@@ -131,6 +131,23 @@ pub struct World {
     deepest: Vec<f64>,
 }
 
+/// Where each robot of `s` starts by its spec (copies numbered consecutively, in spec order):
+/// `count` copies side by side, one `spacing` apart along +y from `start`.
+#[must_use]
+pub fn declared_starts(s: &Scenario) -> Vec<[f64; 2]> {
+    s.robots
+        .iter()
+        .flat_map(|spec| {
+            (0..spec.count).map(move |k| {
+                [
+                    spec.start[0],
+                    spec.start[1] + spec.copy_spacing() * f64::from(k),
+                ]
+            })
+        })
+        .collect()
+}
+
 /// Penetration (m) beyond which a robot's end-of-step state is infeasible (§2.4) and rolled
 /// back; contact resolution leaves overlaps far below it.
 pub const PENETRATION_TOLERANCE: f64 = 0.02;
@@ -140,9 +157,25 @@ impl World {
     /// the explicit obstacles, the random ones ([`crate::scenario::random_obstacles`]), and one disc per robot
     /// (`count` copies side by side, one diameter apart along +y).
     pub fn new(s: &Scenario) -> Result<Self, WorldError> {
+        Self::with_starts(s, &declared_starts(s))
+    }
+
+    /// As [`World::new`], robot `i` (copies numbered consecutively, in spec order) starting
+    /// at `starts[i]` in place of its spec's start (the robots the simulation queues at Home);
+    /// a robot without an entry starts where its spec says. A start outside the world is an
+    /// [`WorldError::InvalidScenario`].
+    pub fn with_starts(s: &Scenario, starts: &[[f64; 2]]) -> Result<Self, WorldError> {
         let issues = s.validate_world();
         if !issues.is_empty() {
             return Err(WorldError::InvalidScenario(issues.len()));
+        }
+        let declared = declared_starts(s);
+        let outside = starts
+            .iter()
+            .filter(|p| (0..2).any(|k| !(s.world.min[k]..=s.world.max[k]).contains(&p[k])))
+            .count();
+        if outside > 0 {
+            return Err(WorldError::InvalidScenario(outside));
         }
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -185,11 +218,16 @@ impl World {
         }
         let mut robots = Vec::new();
         for spec in &s.robots {
-            for k in 0..spec.count {
-                let y = spec.start[1] + spec.copy_spacing() * f64::from(k);
+            for _ in 0..spec.count {
+                let i = robots.len();
+                let [x, y] = starts
+                    .get(i)
+                    .or_else(|| declared.get(i))
+                    .copied()
+                    .unwrap_or(spec.start);
                 let body = bodies.insert(
                     RigidBodyBuilder::dynamic()
-                        .translation(Vector::new(spec.start[0] as f32, y as f32))
+                        .translation(Vector::new(x as f32, y as f32))
                         .rotation(spec.heading as f32)
                         // Continuous collision detection where a step can carry the robot
                         // half its diameter or more; it costs time on slow crowds.
@@ -212,7 +250,7 @@ impl World {
                     robot_contacts: 0,
                     rollbacks: 0,
                     last_feasible: (
-                        Vector::new(spec.start[0] as f32, y as f32),
+                        Vector::new(x as f32, y as f32),
                         Rotation::new(spec.heading as f32),
                     ),
                     max_speed: spec.max_speed as f32,

@@ -3,8 +3,10 @@
 //! another when its code (comments and test modules dropped) names `crate::other`, in a path or
 //! in a `use crate::{…}` group, or calls an associated function of an inherent `impl` that the
 //! other module writes for a type defined elsewhere (`Registry::builtin` lives in `builtin`).
-//! snet-core and snet-sim have no import cycle (issue 21): each layer of ARCHITECTURE.md's
-//! map imports only the layers below it.
+//! snet-core and snet-sim have no import cycle (issue 21), and snet-sim's modules follow the
+//! layers of its crate doc. Also structural rules that ARCHITECTURE.md states: one driver of
+//! node programs, no global state in the library crates, and every Rust item ARCHITECTURE.md
+//! names exists.
 
 use super::tidy::library_code_under;
 use std::collections::{BTreeMap, BTreeSet};
@@ -338,5 +340,171 @@ fn snet_sim_modules_import_only_their_layer_and_the_ones_before() {
     assert!(
         upward.is_empty(),
         "imports against the layering: {upward:#?}"
+    );
+}
+
+/// Backticked Rust names of ARCHITECTURE.md: types (`CamelCase`), `Type::function` and
+/// constants (`UPPER_CASE`), each with the declaration it needs somewhere in the sources.
+fn architecture_items(text: &str) -> Vec<(String, Vec<String>)> {
+    let mut out = Vec::new();
+    for (i, part) in text.split('`').enumerate() {
+        if i % 2 == 0 {
+            continue;
+        }
+        let is_ident =
+            |w: &str| !w.is_empty() && w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        let upper = |w: &str| w.chars().next().is_some_and(|c| c.is_ascii_uppercase());
+        let (ty, f) = part.split_once("::").unwrap_or((part, ""));
+        if !is_ident(ty) || !upper(ty) || (!f.is_empty() && !is_ident(f)) {
+            continue;
+        }
+        let constant = ty.len() > 1 && ty.chars().all(|c| !c.is_ascii_lowercase());
+        let mut needs = Vec::new();
+        if constant {
+            needs.push(format!("const {ty}:"));
+        } else if ty.chars().any(|c| c.is_ascii_lowercase()) {
+            needs.push(format!(" {ty}"));
+        } else {
+            continue;
+        }
+        if !f.is_empty() {
+            if f.chars().all(|c| !c.is_ascii_lowercase()) {
+                needs.push(format!("const {f}:"));
+            } else if upper(f) {
+                needs.push(f.to_string());
+            } else {
+                needs.push(format!("fn {f}("));
+            }
+        }
+        out.push((part.to_string(), needs));
+    }
+    out
+}
+
+/// Every type, `Type::function` and constant that ARCHITECTURE.md names is declared in the
+/// workspace's sources (a type as `struct`/`enum`/`trait`/`type`, a function as `fn`).
+#[test]
+fn architecture_names_only_existing_items() {
+    let root = super::tidy::root();
+    let text = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap_or_default();
+    let mut code = String::new();
+    for dir in ["crates", "benches", "tests", "fuzz"] {
+        for (_, c) in library_code_under(dir) {
+            code.push_str(&c);
+            code.push('\n');
+        }
+    }
+    // Names of other crates' items and of the environment that ARCHITECTURE.md mentions.
+    const EXTERNAL: &[&str] = &["BTreeMap", "HashMap", "Rgba8UnormSrgb", "PATH", "V3"];
+    let lines: BTreeSet<&str> = code.lines().map(str::trim).collect();
+    let declared = |ty: &str| {
+        let ty = ty.trim();
+        let item = ["struct ", "enum ", "trait ", "type ", "fn ", "mod "]
+            .iter()
+            .any(|k| {
+                [" ", "<", "(", ";", " =", "{"]
+                    .iter()
+                    .any(|e| code.contains(&format!("{k}{ty}{e}")))
+            });
+        // An enum variant.
+        let variant = [",", " {", "("]
+            .iter()
+            .any(|e| lines.iter().any(|l| l.starts_with(&format!("{ty}{e}"))));
+        EXTERNAL.contains(&ty) || item || variant
+    };
+    let items = architecture_items(&text);
+    assert!(items.len() > 40, "only {} items found", items.len());
+    let mut missing = Vec::new();
+    for (name, needs) in &items {
+        if EXTERNAL.contains(&name.as_str()) {
+            continue;
+        }
+        let ok = needs.iter().enumerate().all(|(k, n)| {
+            if k == 0 && n.starts_with(' ') {
+                declared(n)
+            } else {
+                code.contains(n.as_str())
+            }
+        });
+        if !ok {
+            missing.push(name.clone());
+        }
+    }
+    missing.sort();
+    missing.dedup();
+    assert!(
+        missing.is_empty(),
+        "ARCHITECTURE.md names items the sources do not declare: {missing:?}"
+    );
+}
+
+/// No global state in the library crates: no `static mut`, no `static` of a type with interior
+/// mutability (cells, locks, atomics, once-cells) and no `thread_local!`, outside tests.
+/// (The CLI registers plotters' font once per process, `crates/snet-cli/src/plots/mod.rs`.)
+#[test]
+fn library_crates_hold_no_global_state() {
+    let interior = [
+        "Cell<",
+        "RefCell<",
+        "Mutex<",
+        "RwLock<",
+        "Atomic",
+        "OnceLock<",
+        "LazyLock<",
+        "OnceCell<",
+        "LazyCell<",
+    ];
+    let mut bad = Vec::new();
+    for dir in [
+        "crates/snet-core/src",
+        "crates/snet-sim/src",
+        "crates/snet-viewer/src",
+    ] {
+        for (p, code) in library_code_under(dir) {
+            for line in code.lines() {
+                let t = line.trim_start();
+                let t = t.strip_prefix("pub ").unwrap_or(t);
+                let t = t.strip_prefix("pub(crate) ").unwrap_or(t);
+                let global = t.starts_with("static mut ")
+                    || t.contains("thread_local!")
+                    || (t.starts_with("static ") && interior.iter().any(|i| t.contains(i)));
+                if global {
+                    bad.push(format!("{}: {}", p.display(), line.trim()));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "global state: {bad:#?}");
+}
+
+/// One node-program driver: only `crates/snet-sim/src/node_net.rs` runs programs on the
+/// s-elements over a radio (`Radio::period_indexed_with`); the other radio users are the robot
+/// channels (`link`, `crew`), which call `Radio::period`.
+#[test]
+fn one_driver_runs_the_node_programs() {
+    let mut drivers = Vec::new();
+    let mut periods = Vec::new();
+    for (p, code) in library_code_under("crates/snet-sim/src") {
+        let rel = p
+            .strip_prefix(super::tidy::root())
+            .map(|r| r.display().to_string())
+            .unwrap_or_default();
+        if rel.starts_with("crates/snet-sim/src/radio/") {
+            continue;
+        }
+        if code.contains(".period_indexed") {
+            drivers.push(rel.clone());
+        }
+        if code.contains("radio.period(") {
+            periods.push(rel);
+        }
+    }
+    assert_eq!(drivers, ["crates/snet-sim/src/node_net.rs"]);
+    assert_eq!(
+        periods,
+        [
+            "crates/snet-sim/src/crew.rs",
+            "crates/snet-sim/src/link/mod.rs"
+        ]
     );
 }
