@@ -44,10 +44,10 @@ fn sweep(seeds: u64) -> BTreeMap<(String, String, String), BTreeMap<Outcome, u32
                     }
                     let what = format!("{file} loss {loss} ber {ber} seed {seed}");
                     if let Some(n) = sim.service() {
-                        balanced(&n.totals(), &format!("{what} service"));
+                        balanced(&n.radio().totals(), &format!("{what} service"));
                     }
                     if let Some(n) = sim.crew() {
-                        balanced(&n.totals(), &format!("{what} crew"));
+                        balanced(&n.radio().totals(), &format!("{what} crew"));
                     }
                     if let Some(e) = sim.eikonal() {
                         balanced(&e.radio().totals(), &format!("{what} eikonal"));

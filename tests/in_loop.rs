@@ -93,7 +93,7 @@ fn in_loop_formation_equals_the_standalone_run_and_falls_silent() {
         .collect();
     formed.sort_unstable();
     assert_eq!(served, formed);
-    let service = channel.totals();
+    let service = channel.radio().totals();
     assert!(service.sent > 0);
     both.add(&service);
     assert_eq!(run.radio, both);

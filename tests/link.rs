@@ -98,7 +98,7 @@ fn the_robot_fixes_itself_and_gets_the_gradient_over_the_radio() {
         .expect("a gradient");
         assert!((g.norm() - 13f64.sqrt()).abs() < 0.05, "{g}");
     }
-    let c = net.counters(AgentId::Robot(RobotId(0)));
+    let c = net.radio().counters(AgentId::Robot(RobotId(0)));
     // One survey, then a fix and a gradient request per clique, each sent once.
     assert_eq!(c.sent, 1 + 2 * heard.len() as u64, "{c:?}");
     assert!(c.bits > 8 * 5 * c.sent && c.energy > 0.0);
@@ -144,7 +144,7 @@ fn answers_arrive_despite_losses() {
         .filter(|f| await_ready(&mut net, robot, |n| n.link(0).expect("robot 0").fix(f)).is_some())
         .count();
     assert!(fixes >= 1, "{fixes} of {}", heard.len());
-    let totals = net.totals();
+    let totals = net.radio().totals();
     assert!(
         totals.lost > 0 && totals.delivered > totals.lost,
         "{totals:?}"

@@ -27,13 +27,11 @@ struct HopCount {
 
 impl NodeProgram for HopCount {
     fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
-        let new = self.renewal.due(now, EIKONAL)?;
+        let hops = self.hops;
         // The count travels in the Eikonal's message (a value per node, 1 ms resolution).
-        let time = ArrivalTime::from_seconds(f64::from(self.hops?)).ok()?;
-        Some(Message::SElement {
-            new,
-            sender: me,
-            command: SElementCommand::Arrival { time },
+        self.renewal.message(me, now, EIKONAL, || {
+            let time = ArrivalTime::from_seconds(f64::from(hops?)).ok()?;
+            Some(SElementCommand::Arrival { time })
         })
     }
 

@@ -19,7 +19,7 @@
 //! same s-clique then know each other's positions in one frame ([`Place`], §5.2 with the
 //! S-Net). A place, once set, goes out instead of the beacon, on the same schedule.
 
-use crate::radio::{Radio, RadioCounters};
+use crate::radio::Radio;
 use crate::rng::{AgentRng, Purpose, stream};
 use crate::scenario::RadioSpec;
 use rand::RngExt;
@@ -306,28 +306,11 @@ impl CrewNet {
         self.links.get(i)
     }
 
-    /// Counters of one robot on this channel.
+    /// The channel's radio (its counters per agent and in total, the last period's
+    /// receptions).
     #[must_use]
-    pub fn counters(&self, agent: AgentId) -> RadioCounters {
-        self.radio.counters(agent)
-    }
-
-    /// Counters summed over the channel.
-    #[must_use]
-    pub fn totals(&self) -> RadioCounters {
-        self.radio.totals()
-    }
-
-    /// [`Radio::running_totals`]: the totals in O(1), for a viewer's every frame.
-    #[must_use]
-    pub fn running_totals(&self) -> RadioCounters {
-        self.radio.running_totals()
-    }
-
-    /// The last period's receptions on this channel ([`Radio::air`]).
-    #[must_use]
-    pub fn air(&self) -> &[[Point; 2]] {
-        self.radio.air()
+    pub fn radio(&self) -> &Radio {
+        &self.radio
     }
 
     /// One period with the robots at `robots` (true positions, robot order).
@@ -392,7 +375,7 @@ mod tests {
             h1.reports(RobotId(1)).map(|x| x.0).collect::<Vec<_>>(),
             vec![RobotId(0), RobotId(2)]
         );
-        let t = net.totals();
+        let t = net.radio().totals();
         assert!(t.sent >= 2 && t.delivered >= 4, "{t:?}");
     }
 

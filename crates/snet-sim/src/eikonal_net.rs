@@ -33,12 +33,10 @@ pub struct ArrivalNode {
 
 impl NodeProgram for ArrivalNode {
     fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
-        let new = self.renewal.due(now, EIKONAL)?;
-        let time = ArrivalTime::from_seconds(self.node.value()).ok()?;
-        Some(Message::SElement {
-            new,
-            sender: me,
-            command: SElementCommand::Arrival { time },
+        let value = self.node.value();
+        self.renewal.message(me, now, EIKONAL, || {
+            let time = ArrivalTime::from_seconds(value).ok()?;
+            Some(SElementCommand::Arrival { time })
         })
     }
 

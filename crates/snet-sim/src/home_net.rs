@@ -30,17 +30,14 @@ pub struct HomeNode {
 
 impl NodeProgram for HomeNode {
     fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
-        let new = self.renewal.due(now, HOME)?;
+        let node = self.node;
         // A node that knows no origin yet waits for one.
-        let coldest = self.node.coldest?;
-        let hottest = self.node.hottest;
-        Some(Message::SElement {
-            new,
-            sender: me,
-            command: SElementCommand::Extremes {
+        self.renewal.message(me, now, HOME, || {
+            let coldest = node.coldest?;
+            Some(SElementCommand::Extremes {
                 coldest: (coldest.1, coldest.0),
-                hottest: (hottest.1, hottest.0),
-            },
+                hottest: (node.hottest.1, node.hottest.0),
+            })
         })
     }
 

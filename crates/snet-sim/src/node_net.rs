@@ -240,16 +240,13 @@ mod tests {
 
     impl NodeProgram for Hops {
         fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
-            let new = self.renewal.due(now, S)?;
-            Some(Message::SElement {
-                new,
-                sender: me,
-                command: SElementCommand::Arrival {
-                    time: snet_core::protocol::ArrivalTime::from_seconds(f64::from(self.hops?))
-                        .ok()?,
-                },
+            let hops = self.hops;
+            self.renewal.message(me, now, S, || {
+                let time = snet_core::protocol::ArrivalTime::from_seconds(f64::from(hops?)).ok()?;
+                Some(SElementCommand::Arrival { time })
             })
         }
+
         fn on_receive(&mut self, m: &Message, heard: Heard) {
             let Message::SElement {
                 command: SElementCommand::Arrival { time },

@@ -7,6 +7,9 @@
 //! the s-clique formation's own renewals are snet-core's
 //! ([`snet_core::clique::program::RENEWALS`]).
 
+use snet_core::ids::SElementId;
+use snet_core::protocol::{Message, SElementCommand};
+
 /// How often and how many times a node repeats an unchanged value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Schedule {
@@ -63,6 +66,24 @@ impl Renewal {
         let fresh = self.fresh;
         self.fresh = false;
         (fresh || renew).then_some(fresh)
+    }
+
+    /// What a flooding node `me` broadcasts in period `now` under `s`: `command()` (its value),
+    /// marked new when it changed since it last sent; `None` when nothing is due or the node
+    /// has nothing to say yet (a due change then still counts as sent).
+    pub fn message(
+        &mut self,
+        me: SElementId,
+        now: u64,
+        s: Schedule,
+        command: impl FnOnce() -> Option<SElementCommand>,
+    ) -> Option<Message> {
+        let new = self.due(now, s)?;
+        Some(Message::SElement {
+            new,
+            sender: me,
+            command: command()?,
+        })
     }
 
     /// Nothing left to send after period `now`.

@@ -362,10 +362,10 @@ impl Simulation {
                 let agent = AgentId::Robot(RobotId(u16::try_from(i).unwrap_or(u16::MAX)));
                 let mut c = crate::radio::RadioCounters::default();
                 if let Some(net) = self.snet.service() {
-                    c.add(&net.counters(agent));
+                    c.add(&net.radio().counters(agent));
                 }
                 if let Some(net) = &self.crew {
-                    c.add(&net.counters(agent));
+                    c.add(&net.radio().counters(agent));
                 }
                 (m.messages, m.bits, m.radio_energy) = (c.sent, c.bits, c.energy);
                 if m.finished {
@@ -399,7 +399,7 @@ impl Simulation {
             .map(|f| f.radio().totals())
             .unwrap_or_default();
         if let Some(net) = self.snet.service() {
-            radio.add(&net.totals());
+            radio.add(&net.radio().totals());
         }
         if let Some(net) = self.snet.eikonal() {
             radio.add(&net.radio().totals());
@@ -407,7 +407,11 @@ impl Simulation {
         if let Some(st) = self.snet.view().and_then(|v| v.stripes.as_ref()) {
             radio.add(&st.flood.0);
         }
-        let crew_radio = self.crew.as_ref().map(CrewNet::totals).unwrap_or_default();
+        let crew_radio = self
+            .crew
+            .as_ref()
+            .map(|c| c.radio().totals())
+            .unwrap_or_default();
         radio.add(&crew_radio);
         let motion_energy: f64 = robots.iter().map(|m| m.motion_energy).sum();
         let at: Vec<Point> = self.robots.iter().map(|r| r.last).collect();

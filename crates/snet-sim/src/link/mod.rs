@@ -34,7 +34,7 @@ pub mod service;
 pub use robot::{FrameInfo, Poll, RobotLink, SLACK, StripeAnswer, TRIES};
 pub use service::SElementService;
 
-use crate::radio::{Radio, RadioCounters};
+use crate::radio::Radio;
 use crate::rng::{Purpose, stream};
 use crate::scenario::RadioSpec;
 use rand::RngExt;
@@ -138,28 +138,11 @@ impl ServiceNet {
         &self.services
     }
 
-    /// Counters of one agent on this channel.
+    /// The channel's radio (its counters per agent and in total, the last period's
+    /// receptions).
     #[must_use]
-    pub fn counters(&self, agent: AgentId) -> RadioCounters {
-        self.radio.counters(agent)
-    }
-
-    /// Counters summed over the channel.
-    #[must_use]
-    pub fn totals(&self) -> RadioCounters {
-        self.radio.totals()
-    }
-
-    /// [`Radio::running_totals`]: the totals in O(1), for a viewer's every frame.
-    #[must_use]
-    pub fn running_totals(&self) -> RadioCounters {
-        self.radio.running_totals()
-    }
-
-    /// The last period's receptions on this channel ([`Radio::air`]).
-    #[must_use]
-    pub fn air(&self) -> &[[Point; 2]] {
-        self.radio.air()
+    pub fn radio(&self) -> &Radio {
+        &self.radio
     }
 
     /// One period with the robots at `robots` (true positions, robot order): services and

@@ -165,12 +165,12 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
         service: sim
             .snet
             .service()
-            .map(|n| n.running_totals())
+            .map(|n| n.radio().running_totals())
             .unwrap_or_default(),
         crew: sim
             .crew
             .as_ref()
-            .map(|n| n.running_totals())
+            .map(|n| n.radio().running_totals())
             .unwrap_or_default(),
         eikonal: sim
             .snet
@@ -190,10 +190,10 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
         air(Channel::Formation, f.radio().air());
     }
     if let Some(n) = sim.snet.service() {
-        air(Channel::Service, n.air());
+        air(Channel::Service, n.radio().air());
     }
     if let Some(n) = sim.crew.as_ref() {
-        air(Channel::Crew, n.air());
+        air(Channel::Crew, n.radio().air());
     }
     if let Some(e) = sim.snet.eikonal() {
         air(Channel::Eikonal, e.radio().air());
