@@ -473,4 +473,38 @@ mod tests {
         assert!(p.check(f64::NAN).is_some());
         assert!(p.check(11.0).is_some());
     }
+
+    /// A behaviour whose layers need a section the scenario lacks gets one named error per
+    /// missing section, on `robots[k].behaviour`; the sections present, none.
+    #[test]
+    fn a_missing_layer_section_is_a_named_error() {
+        let r = Registry::builtin();
+        let mut checked = 0;
+        for d in r.iter() {
+            let sections = d.requires.sections();
+            let mut s = Scenario::new("layers", [0.0, 0.0], [10.0, 10.0], 5.0);
+            s.robots.push(RobotSpec::new([1.0, 1.0], d.name));
+            let errors: Vec<String> = r
+                .check(&s)
+                .into_iter()
+                .filter(|i| i.field == "robots[0].behaviour" && i.reason.contains(" section"))
+                .map(|i| i.reason)
+                .collect();
+            let want: Vec<String> = sections
+                .iter()
+                .map(|sec| format!("{} needs a {} section", d.name, sec.name()))
+                .collect();
+            assert_eq!(errors, want, "{}", d.name);
+            checked += usize::from(!want.is_empty());
+        }
+        // Every layer that needs a section is used by some built-in behaviour.
+        for l in Layer::ALL {
+            assert!(
+                r.iter().any(|d| d.requires.uses(l)),
+                "no behaviour uses {}",
+                l.name()
+            );
+        }
+        assert!(checked >= 6, "{checked}");
+    }
 }
