@@ -162,14 +162,14 @@ impl World {
 
     /// As [`World::new`], robot `i` (copies numbered consecutively, in spec order) starting
     /// at `starts[i]` in place of its spec's start (the robots the simulation queues at Home);
-    /// a robot without an entry starts where its spec says. A start outside the world is an
+    /// a robot without an entry starts at its spec's `start` ([`declared_starts`] gives every
+    /// robot its entry, copies one `spacing` apart). A start outside the world is an
     /// [`WorldError::InvalidScenario`].
     pub fn with_starts(s: &Scenario, starts: &[[f64; 2]]) -> Result<Self, WorldError> {
         let issues = s.validate_world();
         if !issues.is_empty() {
             return Err(WorldError::InvalidScenario(issues.len()));
         }
-        let declared = declared_starts(s);
         let outside = starts
             .iter()
             .filter(|p| (0..2).any(|k| !(s.world.min[k]..=s.world.max[k]).contains(&p[k])))
@@ -220,11 +220,7 @@ impl World {
         for spec in &s.robots {
             for _ in 0..spec.count {
                 let i = robots.len();
-                let [x, y] = starts
-                    .get(i)
-                    .or_else(|| declared.get(i))
-                    .copied()
-                    .unwrap_or(spec.start);
+                let [x, y] = starts.get(i).copied().unwrap_or(spec.start);
                 let body = bodies.insert(
                     RigidBodyBuilder::dynamic()
                         .translation(Vector::new(x as f32, y as f32))
