@@ -6,17 +6,20 @@
 //! flooding layers' schedule (`snet_sim::renewals`), so a lost message delays the flood but
 //! does not cut it. The example lays out the s-elements of a scenario, runs the flood to
 //! quiescence on a perfect and on a lossy radio, and checks every count against a
-//! breadth-first search over the same radio links.
+//! breadth-first search over the same radio links, read back through the layer trait
+//! (`snet_sim::net_layer::NetLayer`) as a snapshot would show them.
 //!
 //! Run: `cargo run -p snet-sim --example hop_count_layer`
 
 use snet_core::ids::SElementId;
 use snet_core::math::Point;
 use snet_core::protocol::{ArrivalTime, Message, SElementCommand};
+use snet_sim::net_layer::{NetLayer, for_each_matching};
 use snet_sim::node_net::{Heard, NodeNet, NodeProgram};
 use snet_sim::renewals::{EIKONAL, Renewal};
 use snet_sim::rng::Purpose;
 use snet_sim::scenario::{RadioSpec, Scenario, SelementSpec};
+use snet_sim::snapshot::{Channel, SElementSnap};
 use std::collections::VecDeque;
 
 /// One s-element's side of the flood.
@@ -55,6 +58,44 @@ impl NodeProgram for HopCount {
     }
 }
 
+/// The flood as an S-Net layer of a run ([`NetLayer`]): what the loop, the snapshot and the
+/// metrics read of it. A layer inside snet-sim implements the trait on its `NodeNet` type
+/// directly; outside the crate the orphan rule asks for this wrapper.
+struct HopLayer(NodeNet<HopCount>);
+
+impl NetLayer for HopLayer {
+    fn channel(&self) -> Option<Channel> {
+        None
+    }
+
+    fn radio(&self) -> Option<&snet_sim::radio::Radio> {
+        Some(self.0.radio())
+    }
+
+    fn run_until(&mut self, end: f64, period: f64) {
+        while !self.0.quiescent() && (self.0.periods() as f64) * period < end {
+            self.0.run_period();
+        }
+    }
+
+    fn periods(&self) -> u64 {
+        self.0.periods()
+    }
+
+    fn settled(&self) -> bool {
+        self.0.quiescent()
+    }
+
+    /// Each s-element's hop count, shown where a snapshot shows arrival times.
+    fn annotate(&self, selements: &mut [SElementSnap]) {
+        let hops = self
+            .0
+            .programs_by_id()
+            .filter_map(|(id, n)| Some((id, f64::from(n.hops?))));
+        for_each_matching(selements, hops, |e, h| e.arrival = Some(h));
+    }
+}
+
 /// Hop counts from `positions[0]` by breadth-first search over links shorter than `range`.
 fn reference(positions: &[(SElementId, Point)], range: f64) -> Vec<Option<u32>> {
     let mut hops = vec![None; positions.len()];
@@ -89,19 +130,30 @@ fn flood(
             (id, p, HopCount { hops, renewal })
         })
         .collect();
-    let mut net = NodeNet::from_nodes(nodes, radio, seed, Purpose::Radio);
-    net.run_to_quiescence(10_000);
-    let t = net.radio().totals();
+    let mut layer = HopLayer(NodeNet::from_nodes(nodes, radio, seed, Purpose::Radio));
+    // At most 10 000 periods, as the loop would run it.
+    layer.run_until(10_000.0 * radio.period, radio.period);
+    let t = layer.totals();
     println!(
-        "  loss {:.1}: quiescent {} after {} periods; {} messages, {} receptions, {} lost",
+        "  loss {:.1}: settled {} after {} periods; {} messages, {} receptions, {} lost",
         radio.loss,
-        net.quiescent(),
-        net.periods(),
+        layer.settled(),
+        layer.periods(),
         t.sent,
         t.receptions,
         t.lost
     );
-    (net.nodes().iter().map(|n| n.hops).collect(), net.periods())
+    // The counts as a snapshot of the run shows them (positions are in ID order here).
+    let mut snaps: Vec<SElementSnap> = positions
+        .iter()
+        .map(|(id, _)| SElementSnap {
+            id: id.0,
+            ..SElementSnap::default()
+        })
+        .collect();
+    layer.annotate(&mut snaps);
+    let hops = snaps.iter().map(|e| e.arrival.map(|h| h as u32)).collect();
+    (hops, layer.periods())
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

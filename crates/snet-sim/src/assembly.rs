@@ -3,16 +3,19 @@
 //! the robot service channel ([`ServiceNet`]), and the one event that advances them
 //! ([`SNetLayer::run_until`]).
 
+use crate::eikonal_net::EikonalNet;
 use crate::error::SimError;
 use crate::layers::Layer;
 use crate::link::ServiceNet;
+use crate::net_layer::{NetLayer, ServiceInputs};
 use crate::programs::FormationNet;
 use crate::scenario::{RadioSpec, Scenario};
+use crate::snapshot::Channel;
+use crate::stripes::StripePattern;
+pub use crate::stripes::home_point;
 use crate::view::snet_view;
-pub use crate::view::{SNetView, home_point, selement_positions};
-use snet_core::clique::CliqueFrame;
+pub use crate::view::{SNetView, selement_positions};
 use snet_core::field::SourceField;
-use snet_core::ids::SElementId;
 use snet_core::math::Point;
 use std::collections::{BTreeMap, BTreeSet};
 use std::rc::Rc;
@@ -26,40 +29,27 @@ struct ServiceSpec {
     energy_per_bit: f64,
 }
 
-/// The service channel over `view`'s s-elements serving `values` (their readings, or `−T`
-/// on a constrained-path run), origins with `frames` (by origin), started with the robots at
-/// `robots`.
+/// The service channel over `view`'s s-elements serving `inputs` (the reference S-Net's,
+/// then each layer's, [`NetLayer::serve`]), started with the robots at `robots`.
 fn service_net(
     view: &SNetView,
-    values: &BTreeMap<SElementId, f64>,
-    frames: &BTreeMap<SElementId, CliqueFrame>,
+    inputs: &ServiceInputs,
     robots: &[Point],
     spec: ServiceSpec,
 ) -> ServiceNet {
-    // Home's s-clique, on a `[stripes]` run.
-    let home: BTreeSet<SElementId> = view
-        .stripes
-        .as_ref()
-        .and_then(|st| {
-            let c = view
-                .cliques
-                .cliques()
-                .iter()
-                .find(|c| c.origin == st.home)?;
-            Some(c.members.iter().copied().chain([st.home]).collect())
-        })
-        .unwrap_or_default();
     let services = view
         .positions
         .iter()
         .map(|(id, p)| {
-            let value = values.get(id).copied().unwrap_or(f64::NEG_INFINITY);
-            let mut svc =
-                crate::link::SElementService::new(*id, value, frames.get(id).cloned(), view.range);
-            if let Some(st) = view.stripes.as_ref()
-                && let Some(white) = st.bits.get(id)
-            {
-                svc = svc.with_stripe(*white, home.contains(id), st.hottest == *id);
+            let value = inputs.values.get(id).copied().unwrap_or(f64::NEG_INFINITY);
+            let mut svc = crate::link::SElementService::new(
+                *id,
+                value,
+                inputs.frames.get(id).cloned(),
+                view.range,
+            );
+            if let Some(&(white, home, hottest)) = inputs.stripes.get(id) {
+                svc = svc.with_stripe(white, home, hottest);
             }
             (svc, *p)
         })
@@ -70,19 +60,22 @@ fn service_net(
     net
 }
 
-/// The s-element side of a run: what of the S-Net it needs, advanced by one `RunSElements`
-/// event per step.
+/// The s-element side of a run: the reference S-Net, the layers its robots ask for (each a
+/// [`NetLayer`], walked in one order: formation, Eikonal, stripes) and the robot service
+/// channel, advanced by one `RunSElements` event per step.
 pub struct SNetLayer {
-    /// S-clique formation over the radio, when the scenario runs it in the loop.
-    formation: Option<FormationNet>,
     /// The reference S-Net (built when a behaviour uses the service or the stripes).
     view: Option<Rc<SNetView>>,
+    /// S-clique formation over the radio, when the scenario runs it in the loop.
+    formation: Option<FormationNet>,
+    /// The distributed Eikonal from the `[path]` target, on a constrained-path run.
+    eikonal: Option<EikonalNet>,
+    /// Home and the stripe pattern, on a `[stripes]` run.
+    stripes: Option<StripePattern>,
     /// Some behaviour uses the service channel.
     serve: bool,
     /// The robot service channel.
     service: Option<ServiceNet>,
-    /// The distributed Eikonal from the `[path]` target, on a constrained-path run.
-    eikonal: Option<crate::eikonal_net::EikonalNet>,
     spec: ServiceSpec,
     service_periods: u64,
     period: f64,
@@ -90,10 +83,11 @@ pub struct SNetLayer {
 
 impl SNetLayer {
     /// The S-Net side of `s` for robots that use `layers` ([`crate::layers`]): the reference
-    /// S-Net ([`crate::view`], with Home and the stripes on a `[stripes]` run) when they use
-    /// the service or the stripes, the distributed Eikonal from `[path]` (for robots of
-    /// `path_speed`) when they use it, and the in-loop formation when the scenario runs it.
-    /// Built before the world and the robots; the service channel opens at [`Self::start`].
+    /// S-Net ([`crate::view`]) when they use the service or the stripes, Home and the stripes
+    /// ([`crate::stripes`]) when they use them, the distributed Eikonal from `[path]` (for
+    /// robots of `path_speed`) when they use it, and the in-loop formation when the scenario
+    /// runs it. Built before the world and the robots; the service channel opens at
+    /// [`Self::start`].
     pub fn build(
         s: &Scenario,
         field: &SourceField,
@@ -106,18 +100,12 @@ impl SNetLayer {
         } else {
             None
         };
-        let eikonal = match (&view, s.path, path_speed, layers.contains(&Layer::Eikonal)) {
-            (Some(v), Some(p), Some(speed), true) => Some(
-                crate::eikonal_net::EikonalNet::new(
-                    v,
-                    &crate::terrain::Terrain::of(s),
-                    Point::new(p.target[0], p.target[1]),
-                    speed,
-                    s.radio,
-                    s.seed,
-                )?
-                .with_energy_per_bit(s.energy.radio_per_bit),
-            ),
+        let stripes = match &view {
+            Some(v) if layers.contains(&Layer::Stripes) => StripePattern::build(s, v),
+            _ => None,
+        };
+        let eikonal = match (&view, path_speed, layers.contains(&Layer::Eikonal)) {
+            (Some(v), Some(speed), true) => EikonalNet::of(s, v, speed)?,
             _ => None,
         };
         let formation = match &s.selements {
@@ -137,98 +125,124 @@ impl SNetLayer {
             energy_per_bit: s.energy.radio_per_bit,
         };
         Ok(Self {
-            formation,
             view,
+            formation,
+            eikonal,
+            stripes,
             serve: layers.contains(&Layer::Service),
             service: None,
-            eikonal,
             spec,
             service_periods: 0,
             period: s.radio.period,
         })
     }
 
-    /// Home and the stripe pattern of the run, when it has them.
-    #[must_use]
-    pub fn stripes(&self) -> Option<&crate::stripes::StripePattern> {
-        self.view.as_ref().and_then(|v| v.stripes.as_ref())
+    /// The layers of the run, in their one order: formation, Eikonal, stripes.
+    pub fn layers(&self) -> impl Iterator<Item = &dyn NetLayer> + '_ {
+        let formation = self.formation.as_ref().map(|l| l as &dyn NetLayer);
+        let eikonal = self.eikonal.as_ref().map(|l| l as &dyn NetLayer);
+        let stripes = self.stripes.as_ref().map(|l| l as &dyn NetLayer);
+        formation.into_iter().chain(eikonal).chain(stripes)
     }
 
-    /// Opens the service channel with the robots at `robots`, unless it waits for the
-    /// in-loop formation or the distributed Eikonal (then [`Self::run_until`] opens it once
-    /// they are quiescent, from their results).
-    pub fn start(&mut self, robots: &[Point]) {
-        if let (true, Some(v), None, None, None) = (
-            self.serve,
-            &self.view,
-            &self.formation,
-            &self.eikonal,
-            &self.service,
-        ) {
-            let frames = v
+    fn layers_mut(&mut self) -> impl Iterator<Item = &mut dyn NetLayer> + '_ {
+        let formation = self.formation.as_mut().map(|l| l as &mut dyn NetLayer);
+        let eikonal = self.eikonal.as_mut().map(|l| l as &mut dyn NetLayer);
+        let stripes = self.stripes.as_mut().map(|l| l as &mut dyn NetLayer);
+        formation.into_iter().chain(eikonal).chain(stripes)
+    }
+
+    /// The radio counters of the whole S-Net side so far: each layer's, in their order, with
+    /// the service channel's after the first layer's (the order the totals were always added
+    /// in, which fixes the energy sums to the bit).
+    #[must_use]
+    pub fn totals(&self) -> crate::radio::RadioCounters {
+        let mut t = crate::radio::RadioCounters::default();
+        let mut layers = self.layers();
+        let first_is_formation = self.formation.is_some();
+        if first_is_formation && let Some(l) = layers.next() {
+            t.add(&l.totals());
+        }
+        if let Some(n) = &self.service {
+            t.add(&n.radio().totals());
+        }
+        for l in layers {
+            t.add(&l.totals());
+        }
+        t
+    }
+
+    /// The radio channels of the S-Net side with their channel: each layer's that keeps one
+    /// during the run, and the service channel once open (formation, service, Eikonal).
+    pub fn channels(&self) -> Vec<(Channel, &crate::radio::Radio)> {
+        let mut out: Vec<(Channel, &crate::radio::Radio)> = self
+            .layers()
+            .filter_map(|l| Some((l.channel()?, l.radio()?)))
+            .collect();
+        if let Some(n) = &self.service {
+            let at = usize::from(self.formation.is_some());
+            out.insert(at, (Channel::Service, n.radio()));
+        }
+        out
+    }
+
+    /// Home and the stripe pattern of the run, when it has them.
+    #[must_use]
+    pub fn stripes(&self) -> Option<&StripePattern> {
+        self.stripes.as_ref()
+    }
+
+    /// What the service serves: the reference S-Net's readings and frames, then each layer's
+    /// part in order.
+    fn inputs(&self, view: &SNetView) -> ServiceInputs {
+        let mut inputs = ServiceInputs {
+            values: view.readings.clone(),
+            frames: view
                 .cliques
                 .cliques()
                 .iter()
                 .filter_map(|c| Some((c.origin, c.frame.clone()?)))
-                .collect();
-            self.service = Some(service_net(v, &v.readings, &frames, robots, self.spec));
+                .collect(),
+            stripes: BTreeMap::new(),
+        };
+        for l in self.layers() {
+            l.serve(&mut inputs);
         }
+        inputs
+    }
+
+    /// Opens the service channel with the robots at `robots`, unless a layer has yet to
+    /// settle (then [`Self::run_until`] opens it once they all have, from their results).
+    pub fn start(&mut self, robots: &[Point]) {
+        self.open_service(robots);
+    }
+
+    fn open_service(&mut self, robots: &[Point]) {
+        let Some(view) = &self.view else {
+            return;
+        };
+        if !self.serve || self.service.is_some() || !self.layers().all(|l| l.settled()) {
+            return;
+        }
+        let inputs = self.inputs(view);
+        self.service = Some(service_net(view, &inputs, robots, self.spec));
+        self.service_periods = self.layers().map(|l| l.periods()).max().unwrap_or(0);
     }
 
     /// The layer has something to run each step.
     #[must_use]
     pub fn is_active(&self) -> bool {
-        self.formation.is_some() || self.view.is_some() || self.eikonal.is_some()
+        self.view.is_some() || self.layers().next().is_some()
     }
 
-    /// Runs every radio period that starts before `end` (s): the formation's, then the
-    /// service channel's with the robots at `robots`.
+    /// Runs every radio period that starts before `end` (s): each layer's, then the service
+    /// channel's with the robots at `robots`.
     pub fn run_until(&mut self, end: f64, robots: &[Point]) {
-        if let Some(net) = &mut self.formation {
-            while (net.periods() as f64) * self.period < end - 1e-12 {
-                net.run_period();
-            }
+        let period = self.period;
+        for l in self.layers_mut() {
+            l.run_until(end, period);
         }
-        if let Some(net) = &mut self.eikonal {
-            while !net.quiescent() && (net.periods() as f64) * self.period < end - 1e-12 {
-                net.run_period();
-            }
-        }
-        let Some(view) = &self.view else {
-            return;
-        };
-        // The service opens once the S-Net's own computations are over: the in-loop
-        // formation and the distributed Eikonal, where the run has them.
-        let formed = self.formation.as_ref().is_none_or(FormationNet::quiescent);
-        let solved = self
-            .eikonal
-            .as_ref()
-            .is_none_or(crate::eikonal_net::EikonalNet::quiescent);
-        if self.serve && self.service.is_none() && formed && solved {
-            let frames = match &self.formation {
-                Some(f) => f
-                    .programs()
-                    .iter()
-                    .filter_map(|p| Some((p.id(), p.frame()?)))
-                    .collect(),
-                None => view
-                    .cliques
-                    .cliques()
-                    .iter()
-                    .filter_map(|c| Some((c.origin, c.frame.clone()?)))
-                    .collect(),
-            };
-            let values = match &self.eikonal {
-                Some(e) => e.values().map(|(id, t)| (id, -t)).collect(),
-                None => view.readings.clone(),
-            };
-            self.service = Some(service_net(view, &values, &frames, robots, self.spec));
-            self.service_periods = self
-                .formation
-                .as_ref()
-                .map_or(0, FormationNet::periods)
-                .max(self.eikonal.as_ref().map_or(0, |e| e.periods()));
-        }
+        self.open_service(robots);
         if let Some(net) = &mut self.service {
             while (self.service_periods as f64) * self.period < end - 1e-12 {
                 net.run_period(robots);
@@ -262,7 +276,7 @@ impl SNetLayer {
 
     /// The distributed Eikonal, on a constrained-path run.
     #[must_use]
-    pub fn eikonal(&self) -> Option<&crate::eikonal_net::EikonalNet> {
+    pub fn eikonal(&self) -> Option<&EikonalNet> {
         self.eikonal.as_ref()
     }
 

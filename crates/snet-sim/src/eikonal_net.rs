@@ -12,10 +12,12 @@
 //! message delays the front but does not cut it, and then falls silent. The network is
 //! [`EikonalNet::quiescent`] when no node has anything left to send.
 
+use crate::net_layer::{NetLayer, ServiceInputs, for_each_matching};
 use crate::node_net::{Heard, NodeNet, NodeProgram};
 use crate::renewals::{EIKONAL, Renewal};
 use crate::rng::Purpose;
 use crate::scenario::RadioSpec;
+use crate::snapshot::{Channel, SElementSnap};
 use crate::terrain::Terrain;
 use crate::view::SNetView;
 use snet_core::eikonal::EikonalError;
@@ -140,5 +142,61 @@ impl EikonalNet {
     /// Each s-element's arrival time (s; `∞` where the front never came), ascending ID.
     pub fn values(&self) -> impl Iterator<Item = (SElementId, f64)> + '_ {
         self.programs_by_id().map(|(id, n)| (id, n.node.value()))
+    }
+
+    /// The layer of `s`'s `[path]` over `view`, for robots of `max_speed`; `None` without
+    /// `[path]`.
+    pub fn of(
+        s: &crate::scenario::Scenario,
+        view: &SNetView,
+        max_speed: f64,
+    ) -> Result<Option<Self>, EikonalError> {
+        let Some(p) = s.path else {
+            return Ok(None);
+        };
+        let net = Self::new(
+            view,
+            &Terrain::of(s),
+            Point::new(p.target[0], p.target[1]),
+            max_speed,
+            s.radio,
+            s.seed,
+        )?;
+        Ok(Some(net.with_energy_per_bit(s.energy.radio_per_bit)))
+    }
+}
+
+/// The distributed Eikonal as a layer: it runs until quiescent; the service then serves
+/// `−T` in place of the readings; a snapshot shows each s-element's finite arrival time.
+impl NetLayer for EikonalNet {
+    fn channel(&self) -> Option<Channel> {
+        Some(Channel::Eikonal)
+    }
+
+    fn radio(&self) -> Option<&crate::radio::Radio> {
+        Some(NodeNet::radio(self))
+    }
+
+    fn run_until(&mut self, end: f64, period: f64) {
+        while !self.quiescent() && (NodeNet::periods(self) as f64) * period < end - 1e-12 {
+            self.run_period();
+        }
+    }
+
+    fn periods(&self) -> u64 {
+        NodeNet::periods(self)
+    }
+
+    fn settled(&self) -> bool {
+        self.quiescent()
+    }
+
+    fn annotate(&self, selements: &mut [SElementSnap]) {
+        let times = self.values().filter(|(_, t)| t.is_finite());
+        for_each_matching(selements, times, |e, t| e.arrival = Some(t));
+    }
+
+    fn serve(&self, inputs: &mut ServiceInputs) {
+        inputs.values = self.values().map(|(id, t)| (id, -t)).collect();
     }
 }

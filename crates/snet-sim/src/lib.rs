@@ -14,9 +14,11 @@
 //!   fast-marching reference path), [`world`] (the rapier2d world of §2.1), [`error`],
 //!   [`radio`] (one §2.2 channel on real encoded bytes), [`metrics`] (chapter 5's measures),
 //!   [`snapshot`] (the plain data of a step).
-//! - S-Net layers: [`node_net`] (the one driver of node programs over a radio channel) and its
-//!   instances [`programs`] (s-clique formation), [`eikonal_net`] (the distributed Eikonal) and
-//!   [`home_net`] (the flood that finds Home); [`stripes`] (Home and its stripe pattern),
+//! - S-Net layers: [`node_net`] (the one driver of node programs over a radio channel),
+//!   [`net_layer`] (what the loop, the snapshot, the metrics and the service need of a layer,
+//!   one trait), and the layers: [`programs`] (s-clique formation), [`eikonal_net`] (the
+//!   distributed Eikonal), [`home_net`] (the flood that finds Home) and [`stripes`] (Home and
+//!   its stripe pattern);
 //!   [`view`] (the reference S-Net of a run: layout, readings, ranges, cliques), [`link`]
 //!   (robots ↔ s-elements: survey, §3.1.3 fixes, the X1000100 gradient), [`crew`] (robots ↔
 //!   robots), [`assembly`] (the S-Net side of a run, advanced by one event).
@@ -106,6 +108,7 @@ pub mod layers;
 pub mod limit;
 pub mod link;
 pub mod metrics;
+pub mod net_layer;
 pub mod node_net;
 pub mod onboard;
 pub mod programs;

@@ -4,10 +4,12 @@
 //! [`form_cliques_over_radio`]. The programs are pure node programs in snet-core; the
 //! driver owns the radio, positions and ranging noise.
 
+use crate::net_layer::{NetLayer, ServiceInputs};
 use crate::node_net::{Heard, NodeNet, NodeProgram};
 use crate::radio::RadioCounters;
 use crate::rng::Purpose;
 use crate::scenario::RadioSpec;
+use crate::snapshot::{Channel, SElementSnap};
 use snet_core::ids::SElementId;
 use snet_core::math::Point;
 use snet_core::protocol::Message;
@@ -77,6 +79,59 @@ impl FormationNet {
     #[must_use]
     pub fn programs(&self) -> &[CliqueProgram] {
         self.nodes()
+    }
+
+    /// The s-elements as a snapshot shows them on a run without the reference S-Net: ID,
+    /// position and whether each is an s-clique origin, by ID.
+    #[must_use]
+    pub fn selements(&self) -> Vec<SElementSnap> {
+        let mut out: Vec<SElementSnap> = self
+            .programs()
+            .iter()
+            .zip(self.positions())
+            .map(|(prog, p)| SElementSnap {
+                id: prog.id().0,
+                position: [p.x, p.y],
+                origin: prog.is_origin(),
+                ..SElementSnap::default()
+            })
+            .collect();
+        out.sort_by_key(|e| e.id);
+        out
+    }
+}
+
+/// The in-loop formation as a layer: it runs every period of the run; the service opens on
+/// its frames once it is quiescent.
+impl NetLayer for FormationNet {
+    fn channel(&self) -> Option<Channel> {
+        Some(Channel::Formation)
+    }
+
+    fn radio(&self) -> Option<&crate::radio::Radio> {
+        Some(NodeNet::radio(self))
+    }
+
+    fn run_until(&mut self, end: f64, period: f64) {
+        while (NodeNet::periods(self) as f64) * period < end - 1e-12 {
+            self.run_period();
+        }
+    }
+
+    fn periods(&self) -> u64 {
+        NodeNet::periods(self)
+    }
+
+    fn settled(&self) -> bool {
+        self.quiescent()
+    }
+
+    fn serve(&self, inputs: &mut ServiceInputs) {
+        inputs.frames = self
+            .programs()
+            .iter()
+            .filter_map(|p| Some((p.id(), p.frame()?)))
+            .collect();
     }
 }
 

@@ -393,20 +393,7 @@ impl Simulation {
     #[must_use]
     pub fn run_metrics(&self) -> RunMetrics {
         let robots = self.robot_metrics();
-        let mut radio = self
-            .snet
-            .formation()
-            .map(|f| f.radio().totals())
-            .unwrap_or_default();
-        if let Some(net) = self.snet.service() {
-            radio.add(&net.radio().totals());
-        }
-        if let Some(net) = self.snet.eikonal() {
-            radio.add(&net.radio().totals());
-        }
-        if let Some(st) = self.snet.view().and_then(|v| v.stripes.as_ref()) {
-            radio.add(&st.flood.0);
-        }
+        let mut radio = self.snet.totals();
         let crew_radio = self
             .crew
             .as_ref()

@@ -13,11 +13,13 @@
 //! a rigid motion (the frame chaining over the clique graph is not simulated), and the
 //! reaction–diffusion option (a) is not run.
 
+use crate::net_layer::{NetLayer, ServiceInputs, for_each_matching};
+use crate::snapshot::{Channel, SElementSnap};
 use snet_core::clique::CliqueSet;
 use snet_core::ids::SElementId;
 use snet_core::math::{Point, Vector};
 use snet_core::rd::patterns::{Pattern, Stripes};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// The pattern of one run.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,6 +38,8 @@ pub struct StripePattern {
     pub bits: BTreeMap<SElementId, bool>,
     /// The flood's radio counters and the periods it ran.
     pub flood: (crate::radio::RadioCounters, u64),
+    /// Home's s-clique: Home and its members.
+    pub home_clique: BTreeSet<SElementId>,
 }
 
 impl StripePattern {
@@ -61,6 +65,12 @@ impl StripePattern {
         net.run_to_quiescence(bound);
         let (home, hottest) = net.result()?;
         let home_at = *positions.get(&home)?;
+        let home_clique = cliques
+            .cliques()
+            .iter()
+            .find(|c| c.origin == home)
+            .map(|c| c.members.iter().copied().chain([home]).collect())
+            .unwrap_or_default();
         let hottest_at = *positions.get(&hottest)?;
         let stripes = Self::stripes(home_at, hottest_at, width);
         let bits = positions
@@ -75,7 +85,24 @@ impl StripePattern {
             width,
             bits,
             flood: (net.radio().totals(), net.periods()),
+            home_clique,
         })
+    }
+
+    /// The pattern of `s`'s `[stripes]` on `view`'s s-elements; `None` without `[stripes]` or
+    /// when the flood found no Home.
+    #[must_use]
+    pub fn build(s: &crate::scenario::Scenario, view: &crate::view::SNetView) -> Option<Self> {
+        let st = s.stripes?;
+        Self::of(
+            &view.positions,
+            &view.readings,
+            &view.cliques,
+            st.width,
+            s.radio,
+            s.seed,
+            s.energy.radio_per_bit,
+        )
     }
 
     /// The analytic stripes along `home → hottest`: the normal `n` is the line's left normal
@@ -95,4 +122,60 @@ impl StripePattern {
             phase: n.dot(&home.coords) - 0.5 * width,
         }
     }
+}
+
+/// Home and the stripes as a layer: built (the flood run to quiescence) before the robots
+/// start, so it has no period of its own in the loop; its counters are the flood's, a snapshot
+/// shows each s-element's bit, and the service answers "is Home around" from it.
+impl NetLayer for StripePattern {
+    fn channel(&self) -> Option<Channel> {
+        None
+    }
+
+    fn radio(&self) -> Option<&crate::radio::Radio> {
+        None
+    }
+
+    fn totals(&self) -> crate::radio::RadioCounters {
+        self.flood.0
+    }
+
+    fn run_until(&mut self, _end: f64, _period: f64) {}
+
+    /// None of the loop's: the flood ran before the robots ([`Self::flood`] has its count).
+    fn periods(&self) -> u64 {
+        0
+    }
+
+    fn settled(&self) -> bool {
+        true
+    }
+
+    fn annotate(&self, selements: &mut [SElementSnap]) {
+        let bits = self.bits.iter().map(|(id, b)| (*id, *b));
+        for_each_matching(selements, bits, |e, b| e.pattern = Some(b));
+    }
+
+    fn serve(&self, inputs: &mut ServiceInputs) {
+        inputs.stripes = self
+            .bits
+            .iter()
+            .map(|(id, white)| {
+                (
+                    *id,
+                    (*white, self.home_clique.contains(id), self.hottest == *id),
+                )
+            })
+            .collect();
+    }
+}
+
+/// Home of a run with `[stripes]`: where its robots start.
+#[must_use]
+pub fn home_point(
+    s: &crate::scenario::Scenario,
+    field: &snet_core::field::SourceField,
+) -> Option<Point> {
+    let view = crate::view::snet_view(s, field)?;
+    StripePattern::build(s, &view).map(|p| p.home_at)
 }

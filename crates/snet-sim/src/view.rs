@@ -1,7 +1,7 @@
 //! The reference S-Net of a run ([`SNetView`]): the s-elements' layout
 //! ([`selement_positions`]), each one's temperature reading (eq. 2.2), their measured ranges
-//! (line of sight only) and the s-cliques the core reference forms from them, and on a
-//! `[stripes]` run Home and the stripe pattern ([`crate::stripes`]). What the S-Net layers
+//! (line of sight only) and the s-cliques the core reference forms from them, and nothing of
+//! the layers built on it ([`crate::net_layer`]). What the S-Net layers
 //! and the robot service are built from; robots never read it directly.
 
 use crate::rng::{Purpose, stream};
@@ -27,8 +27,6 @@ pub struct SNetView {
     pub range: f64,
     /// The measured ranges the cliques were formed from (line of sight only).
     pub ranges: snet_core::clique::RangeTable,
-    /// Home and the stripe pattern, on a run with `[stripes]`.
-    pub stripes: Option<crate::stripes::StripePattern>,
     /// The s-element part of every [`crate::snapshot::Snapshot`] of this view but the arrival
     /// times, made at the first (a view does not change once assembled).
     pub(crate) snapshot_base: std::cell::OnceCell<crate::snapshot::SElementBase>,
@@ -110,31 +108,12 @@ pub(crate) fn snet_view(s: &Scenario, field: &SourceField) -> Option<SNetView> {
         }
         table = sighted;
     }
-    let mut view = SNetView {
+    Some(SNetView {
         cliques: form_cliques(&table),
         positions: positions.into_iter().collect(),
         readings,
         range: spec.broadcast_range,
         ranges: table,
-        stripes: None,
         snapshot_base: std::cell::OnceCell::new(),
-    };
-    if let Some(st) = s.stripes {
-        view.stripes = crate::stripes::StripePattern::of(
-            &view.positions,
-            &view.readings,
-            &view.cliques,
-            st.width,
-            s.radio,
-            s.seed,
-            s.energy.radio_per_bit,
-        );
-    }
-    Some(view)
-}
-
-/// Home of a run with `[stripes]` ([`crate::stripes`]): where its robots start.
-#[must_use]
-pub fn home_point(s: &Scenario, field: &SourceField) -> Option<Point> {
-    snet_view(s, field)?.stripes.map(|p| p.home_at)
+    })
 }

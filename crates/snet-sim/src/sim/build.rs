@@ -147,7 +147,7 @@ impl Simulation {
                 kind: EventKind::RunSElements,
             });
         }
-        let known = known_points(s, &field, snet.view());
+        let known = known_points(s, &field, snet.view(), snet.stripes());
         for (r, spec) in robots.iter_mut().zip(
             s.robots
                 .iter()
@@ -205,8 +205,8 @@ fn known_points(
     s: &Scenario,
     field: &SourceField,
     view: Option<&crate::view::SNetView>,
+    stripes: Option<&crate::stripes::StripePattern>,
 ) -> crate::limit::Known {
-    let stripes = view.and_then(|v| v.stripes.as_ref());
     let hottest = stripes.map(|p| p.hottest_at).or_else(|| {
         let v = view?;
         let mut best: Option<(f64, SElementId)> = None;

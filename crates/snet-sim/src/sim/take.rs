@@ -74,7 +74,6 @@ fn base_of(view: &crate::view::SNetView) -> SElementBase {
         }
     }
     let mut readings = Cursor::new(view.readings.iter());
-    let mut bits = Cursor::new(view.stripes.iter().flat_map(|st| st.bits.iter()));
     let selements = ids
         .iter()
         .zip(&points)
@@ -83,7 +82,7 @@ fn base_of(view: &crate::view::SNetView) -> SElementBase {
             id: id.0,
             position: [p.x, p.y],
             reading: readings.seek(*id),
-            pattern: bits.seek(*id),
+            pattern: None,
             arrival: None,
             clique: Some(clique_of[i]).filter(|&c| c != u32::MAX),
             origin: origin[i],
@@ -92,25 +91,12 @@ fn base_of(view: &crate::view::SNetView) -> SElementBase {
     SElementBase { selements, cliques }
 }
 
-/// The s-elements and s-clique origins of an assembled S-Net (`arrival`: the finite arrival
-/// times, any order): the view's [`SElementBase`] (made at the first call) with the arrival
-/// times filled in, so a viewer can take one every frame at 10⁵ s-elements.
-fn selements_of(
-    view: &crate::view::SNetView,
-    mut arrival: Vec<(SElementId, f64)>,
-) -> (Vec<SElementSnap>, Vec<CliqueSnap>) {
+/// The s-elements and s-clique origins of an assembled S-Net: the view's [`SElementBase`]
+/// (made at the first call, so a viewer can take one every frame at 10⁵ s-elements), to which
+/// each layer then adds its part ([`crate::net_layer::NetLayer::annotate`]).
+fn selements_of(view: &crate::view::SNetView) -> (Vec<SElementSnap>, Vec<CliqueSnap>) {
     let base = view.snapshot_base.get_or_init(|| base_of(view));
-    let mut selements = base.selements.clone();
-    if !arrival.is_empty() {
-        if !arrival.is_sorted_by_key(|(id, _)| *id) {
-            arrival.sort_by_key(|(id, _)| *id);
-        }
-        let mut times = Cursor::new(arrival.iter().map(|(id, t)| (id, t)));
-        for e in &mut selements {
-            e.arrival = times.seek(SElementId(e.id));
-        }
-    }
-    (selements, base.cliques.clone())
+    (base.selements.clone(), base.cliques.clone())
 }
 
 /// The snapshot of `sim` now; without the s-elements and s-cliques unless `selements`.
@@ -131,72 +117,41 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
             planned: r.behaviour.planned().iter().map(|p| [p.x, p.y]).collect(),
         })
         .collect();
-    let mut selements = Vec::new();
-    let mut cliques = Vec::new();
-    let view = sim.snet.view().filter(|_| with_selements);
-    let formation = sim.snet.formation().filter(|_| with_selements);
-    if let Some(view) = view {
-        let arrival: Vec<(SElementId, f64)> = sim
-            .snet
-            .eikonal()
-            .map(|e| e.values().filter(|(_, t)| t.is_finite()).collect())
-            .unwrap_or_default();
-        (selements, cliques) = selements_of(view, arrival);
-    } else if let Some(f) = formation {
-        selements = f
-            .programs()
-            .iter()
-            .zip(f.positions())
-            .map(|(prog, p)| SElementSnap {
-                id: prog.id().0,
-                position: [p.x, p.y],
-                origin: prog.is_origin(),
-                ..SElementSnap::default()
-            })
-            .collect();
-        selements.sort_by_key(|e| e.id);
-    }
-    let radio = RadioSnap {
-        formation: sim
-            .snet
-            .formation()
-            .map(|f| f.radio().running_totals())
-            .unwrap_or_default(),
-        service: sim
-            .snet
-            .service()
-            .map(|n| n.radio().running_totals())
-            .unwrap_or_default(),
-        crew: sim
-            .crew
-            .as_ref()
-            .map(|n| n.radio().running_totals())
-            .unwrap_or_default(),
-        eikonal: sim
-            .snet
-            .eikonal()
-            .map(|e| e.radio().running_totals())
-            .unwrap_or_default(),
+    let (mut selements, cliques) = match (sim.snet.view(), sim.snet.formation()) {
+        _ if !with_selements => (Vec::new(), Vec::new()),
+        (Some(view), _) => selements_of(view),
+        (None, Some(f)) => (f.selements(), Vec::new()),
+        (None, None) => (Vec::new(), Vec::new()),
     };
+    if sim.snet.view().is_some() && with_selements {
+        for l in sim.snet.layers() {
+            l.annotate(&mut selements);
+        }
+    }
+    // Every radio channel, the crew's before the Eikonal's (the snapshot's message order).
+    let mut channels = sim.snet.channels();
+    if let Some(c) = sim.crew.as_ref() {
+        let at = channels
+            .iter()
+            .position(|(ch, _)| *ch == Channel::Eikonal)
+            .unwrap_or(channels.len());
+        channels.insert(at, (Channel::Crew, c.radio()));
+    }
+    let mut radio = RadioSnap::default();
     let mut messages = Vec::new();
-    let mut air = |channel: Channel, pairs: &[[snet_core::math::Point; 2]]| {
-        messages.extend(pairs.iter().map(|[a, b]| MessageSnap {
-            channel,
+    for (channel, r) in &channels {
+        let slot = match channel {
+            Channel::Formation => &mut radio.formation,
+            Channel::Service => &mut radio.service,
+            Channel::Crew => &mut radio.crew,
+            Channel::Eikonal => &mut radio.eikonal,
+        };
+        *slot = r.running_totals();
+        messages.extend(r.air().iter().map(|[a, b]| MessageSnap {
+            channel: *channel,
             from: [a.x, a.y],
             to: [b.x, b.y],
         }));
-    };
-    if let Some(f) = sim.snet.formation() {
-        air(Channel::Formation, f.radio().air());
-    }
-    if let Some(n) = sim.snet.service() {
-        air(Channel::Service, n.radio().air());
-    }
-    if let Some(n) = sim.crew.as_ref() {
-        air(Channel::Crew, n.radio().air());
-    }
-    if let Some(e) = sim.snet.eikonal() {
-        air(Channel::Eikonal, e.radio().air());
     }
     Snapshot {
         time: sim.time(),
@@ -254,7 +209,7 @@ mod tests {
                 id: id.0,
                 position: [p.x, p.y],
                 reading: view.readings.get(id).copied(),
-                pattern: view.stripes.as_ref().and_then(|s| s.bits.get(id).copied()),
+                pattern: None,
                 arrival: arrival.get(id).copied(),
                 clique: clique_of.get(id).copied(),
                 origin: origins.contains(&id.0),
@@ -275,15 +230,20 @@ mod tests {
             panic!("no S-Net view")
         };
         assert!(view.cliques.cliques().len() > 20);
-        // Arrival times for every third s-element, given out of order.
+        // Arrival times for every third s-element, as a layer adds them.
         let arrival: BTreeMap<SElementId, f64> = view
             .positions
             .keys()
             .filter(|id| id.0 % 3 == 0)
             .map(|id| (*id, f64::from(id.0) * 0.5))
             .collect();
-        let shuffled: Vec<_> = arrival.iter().rev().map(|(k, v)| (*k, *v)).collect();
-        let (fast, cliques) = selements_of(view, shuffled);
+        let with_arrival = |view: &crate::view::SNetView| {
+            let (mut fast, cliques) = selements_of(view);
+            let times = arrival.iter().map(|(k, v)| (*k, *v));
+            crate::net_layer::for_each_matching(&mut fast, times, |e, t| e.arrival = Some(t));
+            (fast, cliques)
+        };
+        let (fast, cliques) = with_arrival(view);
         assert_eq!(fast, by_lookups(view, &arrival));
         assert_eq!(cliques.len(), fast.iter().filter(|e| e.origin).count());
         assert!(fast.iter().all(|e| e.clique.is_some() || !e.origin));
@@ -294,14 +254,13 @@ mod tests {
             readings: view.readings.clone(),
             range: view.range,
             ranges: view.ranges.clone(),
-            stripes: None,
             snapshot_base: std::cell::OnceCell::new(),
         };
         sparse.positions.retain(|id, _| id.0 % 5 != 0);
         sparse
             .positions
             .insert(SElementId(1_000_000), snet_core::math::Point::new(1.0, 2.0));
-        let (fast, _) = selements_of(&sparse, arrival.iter().map(|(k, v)| (*k, *v)).collect());
+        let (fast, _) = with_arrival(&sparse);
         assert_eq!(fast, by_lookups(&sparse, &arrival));
     }
 }
