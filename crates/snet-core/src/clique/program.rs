@@ -282,6 +282,7 @@ impl CliqueProgram {
             | SElementCommand::Arrival { .. }
             | SElementCommand::Stripe { .. }
             | SElementCommand::Extremes { .. }
+            | SElementCommand::Morphogens { .. }
             | SElementCommand::Frame { .. } => {}
         }
     }

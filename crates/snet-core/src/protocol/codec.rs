@@ -258,6 +258,10 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
             w.put(out, hottest.0);
             puti16(out, hottest.1.0);
         }
+        SElementCommand::Morphogens { u, v } => {
+            puti16(out, u.0);
+            puti16(out, v.0);
+        }
         SElementCommand::Frame { hottest, anchors } => {
             w.put(out, hottest.0);
             puti16(out, hottest.1.0);
@@ -434,6 +438,13 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 let coldest = (f.sid(w), Reading(f.i16()));
                 let hottest = (f.sid(w), Reading(f.i16()));
                 SElementCommand::Extremes { coldest, hottest }
+            }
+            13 => {
+                expect_len(4)?;
+                SElementCommand::Morphogens {
+                    u: Reading(f.i16()),
+                    v: Reading(f.i16()),
+                }
             }
             11 => {
                 expect_len(1)?;

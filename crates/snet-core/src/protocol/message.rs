@@ -129,6 +129,15 @@ pub enum SElementCommand {
         /// The hottest s-element and its reading.
         hottest: (SElementId, Reading),
     },
+    /// `1001101` (snet extension): the sender's morphogen concentrations `(u, v)` of
+    /// reaction–diffusion (§3.2, eq. 3.25), broadcast every period to its radio neighbours,
+    /// which use them for their Laplacian.
+    Morphogens {
+        /// Activator concentration.
+        u: Reading,
+        /// Inhibitor concentration.
+        v: Reading,
+    },
     /// `1000100`: the origin gives a robot the gradient at its position (local frame).
     Gradient {
         /// The robot addressed.
@@ -293,6 +302,7 @@ impl SElementCommand {
             Self::Arrival { .. } => 10,
             Self::Stripe { .. } => 11,
             Self::Extremes { .. } => 12,
+            Self::Morphogens { .. } => 13,
         }
     }
 
@@ -344,6 +354,7 @@ impl SElementCommand {
             Self::Arrival { .. } => 4,
             Self::Stripe { .. } => 1,
             Self::Extremes { .. } => 8,
+            Self::Morphogens { .. } => 4,
         }
     }
 }

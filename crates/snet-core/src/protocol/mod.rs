@@ -34,6 +34,10 @@
 //! | `0x47` | eligible for rule 2 (snet extension) | s-element | — |
 //! | `0x48` | reading (snet extension) | s-element | reading 2 |
 //! | `0x49` | frame (snet extension) | s-element | hottest ID 2, x 2, y 2, reading 2, count 1, count × (anchor ID 2, x 2, y 2) |
+//! | `0x4A` | arrival (snet extension) | s-element | arrival time 4 |
+//! | `0x4B` | stripe (snet extension) | s-element | flags 1 |
+//! | `0x4C` | extremes (snet extension) | s-element | coldest ID 2, reading 2, hottest ID 2, reading 2 |
+//! | `0x4D` | morphogens (snet extension) | s-element | u 2, v 2 (readings) |
 //!
 //! **Wide IDs** (snet extension): the thesis's two-byte IDs cap a network at 65 536
 //! s-elements. When any s-element ID of a message (the sender's, or one in its fields)
@@ -56,6 +60,8 @@
 //! (X1001011) answers a robot's "is Home around": the sender's pattern bit (flag bit 0) and
 //! whether it belongs to Home's s-clique (flag bit 1), one byte. "Extremes" (X1001100) floods
 //! the coldest origin and the hottest s-element with their readings (`snet_core::flood`).
+//! "Morphogens" (X1001101) carries an s-element's reaction–diffusion concentrations `(u, v)`
+//! (two readings, 4 bytes) to its neighbours every period (`snet_core::rd`).
 //!
 //! # Fixed point
 //!

@@ -173,6 +173,10 @@ fn arb_message() -> impl Strategy<Value = Message> {
                 hottest,
             }
         }),
+        (any::<i16>(), any::<i16>()).prop_map(|(u, v)| SElementCommand::Morphogens {
+            u: Reading(u),
+            v: Reading(v),
+        }),
         (sid(), any::<i16>(), sid(), any::<i16>()).prop_map(|(c, cr, h, hr)| {
             SElementCommand::Extremes {
                 coldest: (c, Reading(cr)),

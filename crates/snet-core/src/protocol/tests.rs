@@ -95,6 +95,18 @@ pub(super) fn golden() -> Vec<(Message, Vec<u8>)> {
             hex("C0 09 00 4C 03 00 FB FF 07 00 2C 01 80"),
         ),
         (
+            // u = 10.00, v = 9.20 (steps of 0.02); CRC by an independent CRC-8/SMBUS.
+            Message::SElement {
+                new: true,
+                sender: SElementId(9),
+                command: SElementCommand::Morphogens {
+                    u: Reading(500),
+                    v: Reading(460),
+                },
+            },
+            hex("C0 09 00 4D F4 01 CC 01 4C"),
+        ),
+        (
             Message::Robot {
                 new: true,
                 sender: RobotId(1),
@@ -369,8 +381,8 @@ fn typed_errors() {
         })
     ));
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 4D"))),
-        Err(DecodeError::UnknownCommand(0x4D))
+        decode(&sealed(&hex("C0 02 01 4E"))),
+        Err(DecodeError::UnknownCommand(0x4E))
     ));
     // "Stripe": a flag byte with unused bits set has no meaning.
     assert!(matches!(

@@ -215,6 +215,7 @@ impl GraphSolver {
                     v,
                     received: vec![None; neighbours.len()],
                     neighbours,
+                    forcing: (0.0, 0.0),
                 }
             })
             .collect()
@@ -233,6 +234,9 @@ pub struct RdNode {
     pub v: f64,
     neighbours: Vec<(usize, f32)>,
     received: Vec<Option<(f64, f64)>>,
+    /// A constant source term `(f_u, f_v)` (per unit time) added to eq. (3.25) at this
+    /// s-element: a spatial forcing, zero by default ([`RdNode::set_forcing`]).
+    forcing: (f64, f64),
 }
 
 impl RdNode {
@@ -254,6 +258,16 @@ impl RdNode {
         }
     }
 
+    /// Adds the constant source term `(f_u, f_v)` (concentration per unit time) to this
+    /// s-element's equations: `u_t = γ f(u, v) + ∇²u + f_u`, likewise for `v`. A forcing that
+    /// varies in space as `cos(k·x)` with `|k|` near the fastest-growing Turing wavenumber
+    /// locks the Turing stripes to its wavelength and orientation (spatially periodic forcing
+    /// of Turing structures: Dolnik, Berenstein, Zhabotinsky and Epstein, Phys. Rev. Lett. 87,
+    /// 238301, 2001).
+    pub fn set_forcing(&mut self, f_u: f64, f_v: f64) {
+        self.forcing = (f_u, f_v);
+    }
+
     /// Integrates one step with the values heard since the last tick, then forgets them.
     pub fn on_tick(&mut self, params: &Thomas, dt: f64) {
         let (mut su, mut sv, mut sw) = (0.0, 0.0, 0.0);
@@ -267,6 +281,10 @@ impl RdNode {
         // Σw in edge order, as the graph solver precomputes it.
         let p = EulerStep::new(params, dt, 1.0);
         (self.u, self.v) = p.apply(self.u, self.v, su - sw * self.u, sv - sw * self.v);
+        if self.forcing != (0.0, 0.0) {
+            self.u += dt * self.forcing.0;
+            self.v += dt * self.forcing.1;
+        }
     }
 }
 

@@ -279,6 +279,31 @@ fn node_programs_equal_the_graph_solver() {
 }
 
 #[test]
+fn a_forced_node_adds_its_source_term_and_settles_where_kinetics_balance_it() {
+    // Two s-elements 1 m apart; the first forced by (F, 0).
+    let graph = GraphSolver::new(M, &[vec![(1, 1.0)], vec![(0, 1.0)]]).expect("ok");
+    let (u0, v0) = M.steady_state().expect("exists");
+    let mut nodes = graph.nodes();
+    let force = 2.0;
+    nodes[0].set_forcing(force, 0.0);
+    let dt = 1e-3;
+    run_rounds(&mut nodes, &M, dt, 1).expect("stable");
+    // From the steady state the kinetics and the Laplacian vanish: one step adds dt·F.
+    assert_relative_eq!(nodes[0].u, u0 + dt * force, epsilon = 1e-9);
+    assert_relative_eq!(nodes[1].u, u0, epsilon = 1e-9);
+    assert_relative_eq!(nodes[0].v, v0, epsilon = 1e-9);
+    // At the forced steady state γ·f + ∇²u + F = 0 and γ·g + ∇²v = 0 at each node, and the
+    // two nodes' Laplacians are opposite: γ(f₀ + f₁) + F = 0, g₀ + g₁ = 0.
+    run_rounds(&mut nodes, &M, dt, 200_000).expect("stable");
+    let (f0, g0) = M.kinetics(nodes[0].u, nodes[0].v);
+    let (f1, g1) = M.kinetics(nodes[1].u, nodes[1].v);
+    let gamma = M.gamma();
+    assert!((gamma * (f0 + f1) + force).abs() < 1e-6, "{}", gamma * (f0 + f1));
+    assert!((g0 + g1).abs() < 1e-6, "{}", g0 + g1);
+    assert!(nodes[0].u > u0, "forcing raised u: {} vs {u0}", nodes[0].u);
+}
+
+#[test]
 fn stencil_chunks_equal_the_node_programs_bitwise() {
     // A 64 × 9 grid graph numbered row by row: the interior chunks run as stencils (one
     // offset per column), the chunks at the left and right edges (lists of 3) as general
