@@ -8,6 +8,7 @@ mod in_loop; // s-clique formation over the radio inside the simulation loop
 mod limit; // the physical limit: a robot that knows the source takes it; every shipped run has one
 mod link; // robot ↔ s-element messages: the §3.1.3 fix and the X1000100 gradient
 mod paths; // §3.3: the distributed Eikonal over the radio, paths around a wall and along a road
+mod rd_stripes; // §5.3 stripes grown by reaction–diffusion over the radio: the 9-of-12 bar, loss, messages
 mod robustness; // random mutations of the shipped scenarios: a named error or a run, never a panic
 mod scenarios; // every shipped scenario file parses, validates and round-trips
 mod shuttle; // §5.3: back and forth between Home and a source that visits lower

@@ -446,6 +446,7 @@ pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result
         Vec::new()
     };
     let shuttle = if run("5.3") {
+        crate::thesis_5_3_rd::reproduce(seeds, out)?;
         Some(crate::thesis_5_3::reproduce(seeds, quick, out)?)
     } else {
         None

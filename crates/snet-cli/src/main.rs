@@ -42,6 +42,7 @@ mod rows;
 mod thesis_5_1_sweeps;
 mod thesis_5_2;
 mod thesis_5_3;
+mod thesis_5_3_rd;
 mod view;
 
 /// mimalloc: formation and the radio allocate small messages by the million; with glibc's

@@ -1,6 +1,7 @@
 //! §5.3 in `snet reproduce`: robots shuttle between Home and the source, with the S-Net
-//! (`back-and-forth-snet`, on its stripes) and without (`back-and-forth-onboard`), for 1–10
-//! robots × 1–10 round trips, `--seeds` layouts per cell (default [`REPLICATIONS`], the
+//! (`back-and-forth-snet`, on its stripes: mode `snet` on the analytic stripes, `snet-rd` on
+//! stripes grown by reaction–diffusion over the radio, for the sub-grid [`RD_ROBOTS`] ×
+//! [`RD_TRIPS`]) and without (`back-and-forth-onboard`), for 1–10 robots × 1–10 round trips, `--seeds` layouts per cell (default [`REPLICATIONS`], the
 //! thesis's twelve; the stochastic part is the s-element layout), and the §5.3 cost model on
 //! the results.
 //!
@@ -25,11 +26,16 @@ use std::path::Path;
 /// Layouts per cell (§5.3: "the mean of twelve simulation experiments").
 pub const REPLICATIONS: u64 = 12;
 
-const MODES: [(&str, &str, &str); 2] = [
+const MODES: [(&str, &str, &str); 3] = [
     (
         "snet",
         "scenarios/thesis-5.3-snet.toml",
         include_str!("../../../scenarios/thesis-5.3-snet.toml"),
+    ),
+    (
+        "snet-rd",
+        "scenarios/thesis-5.3-snet-rd.toml",
+        include_str!("../../../scenarios/thesis-5.3-snet-rd.toml"),
     ),
     (
         "onboard",
@@ -37,6 +43,12 @@ const MODES: [(&str, &str, &str); 2] = [
         include_str!("../../../scenarios/thesis-5.3-onboard.toml"),
     ),
 ];
+
+/// The robot and trip counts the S-Net runs on reaction–diffusion stripes (`snet-rd`) cover:
+/// a sub-grid of the full one (each run first grows its stripes over the radio; the whole
+/// 10 × 10 grid would add 1 200 growths).
+const RD_ROBOTS: [u32; 4] = [1, 3, 5, 10];
+const RD_TRIPS: [u32; 3] = [1, 5, 10];
 
 /// Unit costs of the cost model: only `C_s-el` matters (both systems have the same robots),
 /// so coefficients are given in units of `C_s-el` per s² (k = 2: per s²·m²).
@@ -183,8 +195,9 @@ fn cells(robots: &[u32], trips: &[u32]) -> Result<Vec<Cell>> {
     let mut out = Vec::new();
     for (mode, file, text) in MODES {
         let base = Scenario::from_toml(file, text)?;
-        for &n in robots {
-            for &k in trips {
+        let rd = mode == "snet-rd";
+        for &n in robots.iter().filter(|n| !rd || RD_ROBOTS.contains(n)) {
+            for &k in trips.iter().filter(|k| !rd || RD_TRIPS.contains(k)) {
                 let mut s = base.clone();
                 s.robots[0].count = n;
                 s.robots[0].params.insert("trips".into(), f64::from(k));
@@ -203,20 +216,34 @@ fn cells(robots: &[u32], trips: &[u32]) -> Result<Vec<Cell>> {
 
 /// The Markdown table of `pick` per robot count (rows) and trip count (columns).
 fn table(s: &Shuttle, mode: &str, title: &str, pick: fn(&CellSummary) -> f64) -> (String, String) {
+    // The robot and trip counts this mode has cells for.
+    let has = |n: u32, k: u32| s.cell(mode, n, k).is_some();
+    let robots: Vec<u32> = s
+        .robots
+        .iter()
+        .copied()
+        .filter(|&n| s.trips.iter().any(|&k| has(n, k)))
+        .collect();
+    let trips: Vec<u32> = s
+        .trips
+        .iter()
+        .copied()
+        .filter(|&k| s.robots.iter().any(|&n| has(n, k)))
+        .collect();
     let mut md = format!("### {title}\n\n| robots \\ trips |");
     let mut csv = String::from("robots");
-    for k in &s.trips {
+    for k in &trips {
         let _ = write!(md, " {k} |");
         let _ = write!(csv, ",{k}");
     }
     md.push_str("\n|---|");
-    md.push_str(&"---|".repeat(s.trips.len()));
+    md.push_str(&"---|".repeat(trips.len()));
     md.push('\n');
     csv.push('\n');
-    for &n in &s.robots {
+    for &n in &robots {
         let _ = write!(md, "| {n} |");
         let _ = write!(csv, "{n}");
-        for &k in &s.trips {
+        for &k in &trips {
             let v = s.cell(mode, n, k).map_or(f64::NAN, pick);
             let _ = write!(md, " {v:.2} |");
             let _ = write!(csv, ",{v:.4}");
@@ -346,7 +373,14 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
     };
     // The four tables.
     let mut md = String::from("# §5.3 tables: mean per robot over the layouts of each cell\n\n");
-    for (mode, label) in [("onboard", "without the S-Net"), ("snet", "with the S-Net")] {
+    for (mode, label) in [
+        ("onboard", "without the S-Net"),
+        ("snet", "with the S-Net"),
+        (
+            "snet-rd",
+            "with the S-Net on stripes grown by reaction–diffusion",
+        ),
+    ] {
         for (what, pick) in [
             (
                 "time",

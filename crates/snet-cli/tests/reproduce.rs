@@ -234,15 +234,23 @@ fn reproduce_5_3_quick_is_byte_identical_and_resumes() {
         "thesis-5.3-snet-trace.png",
         "thesis-5.3-onboard-noise-trace.svg",
         "thesis-5.3-cost-linear.png",
+        "thesis-5.3-time-snet-rd.csv",
+        "thesis-5.3-snet-rd-trace.png",
+        "thesis-5.3-rd-stripes.png",
+        "thesis-5.3-rd-stripes.json",
         "report.md",
     ] {
         assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
     }
-    // 2 modes × robots {1, 3} × trips {1, 3} × 3 seeds.
+    // 2 modes × robots {1, 3} × trips {1, 3} × 3 seeds, and the S-Net on RD stripes for
+    // robots {1, 3} × trips {1} (its sub-grid) × 3 seeds.
     let text = String::from_utf8_lossy(&read(a.join("thesis-5.3.csv"))).to_string();
-    assert_eq!(text.lines().count(), 1 + 2 * 2 * 2 * 3, "{text}");
+    assert_eq!(text.lines().count(), 1 + 2 * 2 * 2 * 3 + 2 * 3, "{text}");
     let tables = String::from_utf8_lossy(&read(a.join("thesis-5.3-tables.md"))).to_string();
-    assert_eq!(tables.matches("### ").count(), 4, "{tables}");
+    assert_eq!(tables.matches("### ").count(), 6, "{tables}");
+    // Both stripe methods on every seed: 3 layouts × 2.
+    let stripes = String::from_utf8_lossy(&read(a.join("thesis-5.3-rd-stripes.json"))).to_string();
+    assert_eq!(stripes.matches("\"seed\"").count(), 6, "{stripes}");
     let report = String::from_utf8_lossy(&read(a.join("report.md"))).to_string();
     assert_eq!(report.matches("**Verdict: ").count(), 4, "{report}");
     // Cut the last row in half: only that run is done again, the bytes come back.

@@ -101,7 +101,7 @@ impl SNetLayer {
             None
         };
         let stripes = match &view {
-            Some(v) if layers.contains(&Layer::Stripes) => StripePattern::build(s, v),
+            Some(v) if layers.contains(&Layer::Stripes) => StripePattern::build(s, v)?,
             _ => None,
         };
         let eikonal = match (&view, path_speed, layers.contains(&Layer::Eikonal)) {

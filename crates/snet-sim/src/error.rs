@@ -25,4 +25,7 @@ pub enum SimError {
     /// The distributed Eikonal of `[path]` cannot be set up (e.g. no s-element at all).
     #[error("path: {0}")]
     Eikonal(#[from] snet_core::eikonal::EikonalError),
+    /// The reaction–diffusion stripes of `[stripes] method = "rd"` cannot be grown.
+    #[error("stripes.method: {0}")]
+    Stripes(#[from] snet_core::rd::RdError),
 }

@@ -17,8 +17,9 @@
 //! - S-Net layers: [`node_net`] (the one driver of node programs over a radio channel),
 //!   [`net_layer`] (what the loop, the snapshot, the metrics and the service need of a layer,
 //!   one trait), and the layers: [`programs`] (s-clique formation), [`eikonal_net`] (the
-//!   distributed Eikonal), [`home_net`] (the flood that finds Home) and [`stripes`] (Home and
-//!   its stripe pattern);
+//!   distributed Eikonal), [`home_net`] (the flood that finds Home), [`rd_stripes`] (stripes
+//!   grown by reaction–diffusion over the radio) and [`stripes`] (Home and its stripe
+//!   pattern);
 //!   [`view`] (the reference S-Net of a run: layout, readings, ranges, cliques), [`link`]
 //!   (robots ↔ s-elements: survey, §3.1.3 fixes, the X1000100 gradient), [`crew`] (robots ↔
 //!   robots), [`assembly`] (the S-Net side of a run, advanced by one event).
@@ -113,6 +114,7 @@ pub mod node_net;
 pub mod onboard;
 pub mod programs;
 pub mod radio;
+pub mod rd_stripes;
 pub mod registry;
 pub mod renewals;
 pub mod rng;

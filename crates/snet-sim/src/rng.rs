@@ -38,6 +38,8 @@ pub enum Purpose {
     Pattern,
     /// Loss and bit errors on the flood that finds Home ([`crate::home_net`]).
     HomeRadio,
+    /// Loss and bit errors on the reaction–diffusion stripes' channel ([`crate::rd_stripes`]).
+    RdRadio,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

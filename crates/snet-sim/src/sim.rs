@@ -197,6 +197,12 @@ impl Simulation {
         self.snet.view()
     }
 
+    /// Home and the stripe pattern, on a run whose robots use the stripes layer.
+    #[must_use]
+    pub fn stripes(&self) -> Option<&crate::stripes::StripePattern> {
+        self.snet.stripes()
+    }
+
     /// Robot `i`'s true pose.
     pub fn pose(&self, i: usize) -> Result<crate::world::TruePose, SimError> {
         Ok(self.world.pose(i)?)

@@ -40,6 +40,9 @@ pub struct StripePattern {
     pub flood: (crate::radio::RadioCounters, u64),
     /// Home's s-clique: Home and its members.
     pub home_clique: BTreeSet<SElementId>,
+    /// On `method = "rd"`: the reaction–diffusion growth that made `bits` (its periods,
+    /// stability and radio counters; [`crate::rd_stripes`]).
+    pub grown: Option<crate::rd_stripes::Grown>,
 }
 
 impl StripePattern {
@@ -86,15 +89,21 @@ impl StripePattern {
             bits,
             flood: (net.radio().totals(), net.periods()),
             home_clique,
+            grown: None,
         })
     }
 
-    /// The pattern of `s`'s `[stripes]` on `view`'s s-elements; `None` without `[stripes]` or
-    /// when the flood found no Home.
-    #[must_use]
-    pub fn build(s: &crate::scenario::Scenario, view: &crate::view::SNetView) -> Option<Self> {
-        let st = s.stripes?;
-        Self::of(
+    /// The pattern of `s`'s `[stripes]` on `view`'s s-elements, grown by reaction–diffusion
+    /// on `method = "rd"` ([`crate::rd_stripes`]); `None` without `[stripes]` or when the
+    /// flood found no Home.
+    pub fn build(
+        s: &crate::scenario::Scenario,
+        view: &crate::view::SNetView,
+    ) -> Result<Option<Self>, snet_core::rd::RdError> {
+        let Some(st) = s.stripes else {
+            return Ok(None);
+        };
+        let Some(mut pattern) = Self::of(
             &view.positions,
             &view.readings,
             &view.cliques,
@@ -102,7 +111,28 @@ impl StripePattern {
             s.radio,
             s.seed,
             s.energy.radio_per_bit,
-        )
+        ) else {
+            return Ok(None);
+        };
+        if st.method == crate::scenario::StripeMethod::Rd {
+            let growth = crate::rd_stripes::Growth {
+                home: pattern.home_at,
+                hottest: pattern.hottest_at,
+                width: st.width,
+                range: view.range,
+            };
+            let grown = crate::rd_stripes::grow(
+                &view.positions,
+                |id| view.ranges.neighbours(id).map(|(j, _)| j).collect(),
+                growth,
+                s.radio,
+                s.seed,
+                s.energy.radio_per_bit,
+            )?;
+            pattern.bits.clone_from(&grown.bits);
+            pattern.grown = Some(grown);
+        }
+        Ok(Some(pattern))
     }
 
     /// The analytic stripes along `home → hottest`: the normal `n` is the line's left normal
@@ -136,8 +166,13 @@ impl NetLayer for StripePattern {
         None
     }
 
+    /// The flood's, and the reaction–diffusion growth's on `method = "rd"`.
     fn totals(&self) -> crate::radio::RadioCounters {
-        self.flood.0
+        let mut t = self.flood.0;
+        if let Some(g) = &self.grown {
+            t.add(&g.radio);
+        }
+        t
     }
 
     fn run_until(&mut self, _end: f64, _period: f64) {}
@@ -177,5 +212,8 @@ pub fn home_point(
     field: &snet_core::field::SourceField,
 ) -> Option<Point> {
     let view = crate::view::snet_view(s, field)?;
-    StripePattern::build(s, &view).map(|p| p.home_at)
+    StripePattern::build(s, &view)
+        .ok()
+        .flatten()
+        .map(|p| p.home_at)
 }

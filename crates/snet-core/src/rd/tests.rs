@@ -298,7 +298,11 @@ fn a_forced_node_adds_its_source_term_and_settles_where_kinetics_balance_it() {
     let (f0, g0) = M.kinetics(nodes[0].u, nodes[0].v);
     let (f1, g1) = M.kinetics(nodes[1].u, nodes[1].v);
     let gamma = M.gamma();
-    assert!((gamma * (f0 + f1) + force).abs() < 1e-6, "{}", gamma * (f0 + f1));
+    assert!(
+        (gamma * (f0 + f1) + force).abs() < 1e-6,
+        "{}",
+        gamma * (f0 + f1)
+    );
     assert!((g0 + g1).abs() < 1e-6, "{}", g0 + g1);
     assert!(nodes[0].u > u0, "forcing raised u: {} vs {u0}", nodes[0].u);
 }

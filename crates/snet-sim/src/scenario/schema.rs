@@ -63,6 +63,30 @@ pub struct Scenario {
 pub struct StripeSpec {
     /// Width of one stripe, m (§5.3: 5 m).
     pub width: f64,
+    /// How the s-elements get their bit: `"analytic"` (the default; the thesis's option (b),
+    /// from each s-element's offset from the Home → hottest line) or `"rd"` (grown by
+    /// reaction–diffusion over the radio, option (a); `snet_sim::rd_stripes`).
+    #[serde(default, skip_serializing_if = "StripeMethod::is_analytic")]
+    pub method: StripeMethod,
+}
+
+/// How the stripe pattern is made ([`StripeSpec::method`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum StripeMethod {
+    /// Each s-element's bit from its offset from the line (§3.2 option (b)).
+    #[default]
+    Analytic,
+    /// Grown by reaction–diffusion over the radio (§3.2 option (a)).
+    Rd,
+}
+
+impl StripeMethod {
+    /// The default, left out when a scenario is written.
+    #[must_use]
+    pub fn is_analytic(&self) -> bool {
+        *self == Self::Analytic
+    }
 }
 
 /// The target of a constrained-path run and the speed the Eikonal gives obstacles.
