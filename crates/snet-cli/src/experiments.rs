@@ -445,11 +445,13 @@ pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result
     } else {
         Vec::new()
     };
-    let shuttle = if run("5.3") {
-        crate::thesis_5_3_rd::reproduce(seeds, out)?;
-        Some(crate::thesis_5_3::reproduce(seeds, quick, out)?)
+    let (stripes, shuttle) = if run("5.3") {
+        (
+            crate::thesis_5_3_rd::reproduce(seeds, out)?,
+            Some(crate::thesis_5_3::reproduce(seeds, quick, out)?),
+        )
     } else {
-        None
+        (Vec::new(), None)
     };
     crate::report::write(
         out,
@@ -459,6 +461,7 @@ pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result
             sweeps: &sweeps,
             s52: &surround,
             s53: shuttle.as_ref(),
+            stripes: &stripes,
         },
         seeds,
         quick,

@@ -324,6 +324,8 @@ pub struct Results<'a> {
     pub(crate) sweeps: &'a [SweepSummary],
     pub(crate) s52: &'a [PointSummary],
     pub(crate) s53: Option<&'a crate::thesis_5_3::Shuttle>,
+    /// §5.3's stripes by both methods, per layout.
+    pub(crate) stripes: &'a [crate::thesis_5_3_rd::StripeStat],
 }
 
 /// Writes `out/report.md`.
@@ -363,6 +365,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
         );
     }
     md.push_str(&crate::report_limit::section(s51, s52, r.s53));
+    md.push_str(&crate::thesis_5_3_rd::section(r.stripes, r.s53));
     if !sweeps.is_empty() {
         md.push_str(&radio_section(sweeps));
     }

@@ -168,7 +168,9 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<Vec<StripeStat>> {
             &panels,
         )?;
     }
-    crate::experiments::write_json(&out.join("thesis-5.3-rd-stripes.json"), &stats)?;
+    let json = out.join("thesis-5.3-rd-stripes.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&stats)? + "\n")
+        .with_context(|| format!("{}: cannot write", json.display()))?;
     for method in ["analytic", "rd"] {
         let of: Vec<&StripeStat> = stats.iter().filter(|s| s.method == method).collect();
         let n = of.len().max(1) as f64;
@@ -185,4 +187,61 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<Vec<StripeStat>> {
         ))?;
     }
     Ok(stats)
+}
+
+/// The `report.md` section: both stripe methods over the layouts (means), and the S-Net's
+/// time over its limit on each in the cells both ran.
+pub(crate) fn section(
+    stats: &[StripeStat],
+    shuttle: Option<&crate::thesis_5_3::Shuttle>,
+) -> String {
+    use std::fmt::Write as _;
+    if stats.is_empty() {
+        return String::new();
+    }
+    let mut md = String::from(
+        "## §5.3 stripes: analytic and grown by reaction–diffusion\n\nThe thesis's two options for the stripes (§3.2): (b) each s-element's bit from its offset from the Home → hottest line (snet's default), (a) grown by reaction–diffusion on the s-elements, every s-element running Thomas's equations with its radio neighbours' `(u, v)` messages under a weak forcing along that line (`[stripes] method = \"rd\"`). The bar: ≥ 90 % of the s-elements within 1 m of the line white and every complete stripe 5 ± 1 m. Figure: [thesis-5.3-rd-stripes.png](thesis-5.3-rd-stripes.png); per layout: `thesis-5.3-rd-stripes.json`.\n\n| method | layouts meeting the bar | agreement with (b) | flood periods | growth periods | messages | kbit | energy (J) |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for method in ["analytic", "rd"] {
+        let of: Vec<&StripeStat> = stats.iter().filter(|s| s.method == method).collect();
+        let n = of.len().max(1) as f64;
+        let mean = |f: fn(&StripeStat) -> f64| of.iter().map(|s| f(s)).sum::<f64>() / n;
+        let _ = writeln!(
+            md,
+            "| {method} | {} of {} | {:.3} | {:.0} | {:.0} | {:.0} | {:.0} | {:.3} |",
+            of.iter().filter(|s| s.meets_bar).count(),
+            of.len(),
+            mean(|s| s.agreement),
+            mean(|s| s.flood_periods as f64),
+            mean(|s| s.growth_periods as f64),
+            mean(|s| s.messages as f64),
+            mean(|s| s.bits as f64) / 1e3,
+            mean(|s| s.energy_j),
+        );
+    }
+    if let Some(sh) = shuttle {
+        md.push_str("\nThe S-Net robots on each kind (mean time over the physical limit; robots done):\n\n| robots | trips | analytic | RD-grown |\n|---|---|---|---|\n");
+        for c in sh.cells.iter().filter(|c| c.mode == "snet-rd") {
+            let Some(a) = sh.cell("snet", c.robots, c.trips) else {
+                continue;
+            };
+            let ratio = |c: &crate::thesis_5_3::CellSummary| {
+                c.time_over_limit.as_ref().map_or(f64::NAN, |e| e.mean)
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {} | {:.2}× ({}/{}) | {:.2}× ({}/{}) |",
+                c.robots,
+                c.trips,
+                ratio(a),
+                a.done,
+                a.robot_runs,
+                ratio(c),
+                c.done,
+                c.robot_runs
+            );
+        }
+    }
+    md.push('\n');
+    md
 }

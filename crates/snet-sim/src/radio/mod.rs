@@ -541,6 +541,7 @@ fn flip_bits(bytes: &[u8], ber: f64, rng: &mut AgentRng) -> Option<Vec<u8>> {
     }
 }
 
+pub mod medium;
 mod neighbours;
 
 #[cfg(test)]
