@@ -1,8 +1,14 @@
-//! A shared radio medium inside one radio period (issue 23, not yet wired into [`super::Radio`]):
-//! frames that occupy the air for their airtime, carrier sense and medium access, collisions
-//! at the receivers, half-duplex radios, and acknowledged unicast with retries.
+//! A shared radio medium (issue 23; not yet wired into [`super::Radio`]): frames that occupy
+//! the air for their airtime, carrier sense and medium access, collisions at the receivers,
+//! half-duplex radios, and acknowledged unicast with retries, over any span of time.
 //!
-//! [`schedule`] runs the medium access of every frame of a period as a discrete-event
+//! Not yet wired, and why: at §2.2's radio (9 600 bit/s, a 10 ms period) a 72-bit message is
+//! on the air 7.5 ms and IEEE 802.15.4's timing, derived from the bandwidth, is longer still
+//! (a unit backoff period 8.3 ms, the assessment 3.3 ms, the turnaround 5 ms), so a frame's
+//! access routinely outlasts its period: the simulator's radio must carry frames and their
+//! backoffs across periods (one continuous schedule), not resolve each period alone.
+//!
+//! [`schedule`] runs the medium access of every frame of a span as a discrete-event
 //! simulation in time order (ties by frame index, so the result depends only on the input and
 //! the random stream): when each frame goes on the air, or that its sender gave up. The access
 //! rules ([`Access`]): pure ALOHA (send at once), slotted ALOHA (at the next slot boundary),
