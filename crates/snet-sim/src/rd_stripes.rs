@@ -5,7 +5,7 @@
 //! period (snet extension "morphogens", X1001101) and integrating one Euler step with what
 //! it heard; its bit is `u > u₀` (the homogeneous steady state), white above.
 //!
-//! **Orientation.** Decision: a weak spatially periodic forcing that the Turing instability
+//! **Orientation.** Decision: a spatially periodic forcing that the Turing instability
 //! locks onto (Dolnik, Berenstein, Zhabotinsky and Epstein, Phys. Rev. Lett. 87, 238301,
 //! 2001: a forcing near the fastest-growing wavelength fixes the stripes' wavelength and
 //! orientation). Each s-element adds `f_u = γ·κ·u₀·cos(2π·s/(2w))` to its activator, `s` its
