@@ -220,12 +220,9 @@ pub fn stripe_widths(
     hottest: Point,
     bin: f64,
 ) -> Vec<(bool, f64)> {
-    let along = hottest - home;
-    if along.norm() == 0.0 || bin <= 0.0 {
+    let Some((_, normal, _)) = line_frame(home, hottest).filter(|_| bin > 0.0) else {
         return Vec::new();
-    }
-    let along = along / along.norm();
-    let normal = Vector::new(-along.y, along.x);
+    };
     let mut bins: BTreeMap<i64, (u32, u32)> = BTreeMap::new();
     for (id, p) in positions {
         if let Some(&white) = bits.get(id) {
@@ -269,13 +266,9 @@ pub fn line_share(
     hottest: Point,
     half: f64,
 ) -> f64 {
-    let along = hottest - home;
-    let length = along.norm();
-    if length == 0.0 {
+    let Some((along, normal, length)) = line_frame(home, hottest) else {
         return 1.0;
-    }
-    let along = along / length;
-    let normal = Vector::new(-along.y, along.x);
+    };
     let (mut near, mut white) = (0u32, 0u32);
     for (id, p) in positions {
         let q = p - home;
@@ -290,4 +283,15 @@ pub fn line_share(
     } else {
         f64::from(white) / f64::from(near)
     }
+}
+
+/// The unit vector along `home → hottest`, its left normal and the segment's length; `None`
+/// when the two points coincide.
+fn line_frame(home: Point, hottest: Point) -> Option<(Vector, Vector, f64)> {
+    let along = hottest - home;
+    let length = along.norm();
+    (length > 0.0).then(|| {
+        let u = along / length;
+        (u, Vector::new(-u.y, u.x), length)
+    })
 }
