@@ -70,18 +70,24 @@ impl OnAir {
 /// Whether `r` receives transmission `k` cleanly: `r` sends nothing during it and no other
 /// transmission that reaches `r` overlaps it. Complete once every transmission starting
 /// before `k`'s end is in `txs`.
-pub(super) fn clean(txs: &[Transmission], air: &OnAir, graph: &Graph, r: usize, k: usize) -> bool {
+pub(super) fn clean(
+    txs: &[Transmission],
+    air: &OnAir,
+    graph: &Graph<'_>,
+    r: usize,
+    k: usize,
+) -> bool {
     let t = &txs[k];
     if air.overlaps(txs, r, t.start, t.end, usize::MAX) {
         return false;
     }
-    if graph.everyone {
+    if graph.is_everyone() {
         return !air.any_in(&air.all, txs, t.start, t.end, k);
     }
-    graph.interferes.get(r).is_none_or(|list| {
-        list.iter()
-            .all(|&b| !air.overlaps(txs, b, t.start, t.end, k))
-    })
+    graph
+        .reaching(r)
+        .iter()
+        .all(|&b| !air.overlaps(txs, b as usize, t.start, t.end, k))
 }
 
 /// Whether `a` senses the channel busy at some time in `[s, e]`: a transmission that reaches
@@ -89,18 +95,23 @@ pub(super) fn clean(txs: &[Transmission], air: &OnAir, graph: &Graph, r: usize, 
 pub(super) fn busy(
     txs: &[Transmission],
     air: &OnAir,
-    graph: &Graph,
+    graph: &Graph<'_>,
     a: usize,
     (s, e): (f64, f64),
     sense_delay: f64,
 ) -> bool {
-    if graph.everyone {
+    if graph.is_everyone() {
         return air.overlaps(txs, a, s, e, usize::MAX)
             || air.any_in(&air.all, txs, s - sense_delay, e - sense_delay, usize::MAX);
     }
     air.overlaps(txs, a, s, e, usize::MAX)
-        || graph.interferes.get(a).is_some_and(|list| {
-            list.iter()
-                .any(|&b| air.overlaps(txs, b, s - sense_delay, e - sense_delay, usize::MAX))
+        || graph.reaching(a).iter().any(|&b| {
+            air.overlaps(
+                txs,
+                b as usize,
+                s - sense_delay,
+                e - sense_delay,
+                usize::MAX,
+            )
         })
 }

@@ -27,11 +27,12 @@
 //! `sense_delay` (the propagation delay, Kleinrock–Tobagi's `a` times the frame time).
 
 mod air;
+mod engine;
 
-use air::{OnAir, busy, clean};
-use rand::{Rng, RngExt};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use air::{OnAir, clean};
+pub use engine::{Ended, Medium, Span};
+use rand::Rng;
+use std::borrow::Cow;
 
 /// IEEE 802.15.4 unslotted CSMA/CA (§7.5.1.4) with its PHY timing in symbols.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -117,25 +118,73 @@ impl Acks {
     }
 }
 
-/// Who hears whom: `interferes[r]` lists the agents whose transmissions reach `r` (it
-/// collides with them as a receiver and senses them as a sender); with `everyone`, every
-/// transmission reaches every agent (one collision domain) and the lists are not read.
+/// Who hears whom: for each agent `r`, the agents whose transmissions reach it (it collides
+/// with them as a receiver and senses them as a sender), as one list per agent (compressed:
+/// agent `r`'s are `items[start[r] .. start[r + 1]]`); or one collision domain, where every
+/// transmission reaches every agent.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Graph {
-    /// Per agent, the agents whose transmissions reach it.
-    pub interferes: Vec<Vec<usize>>,
-    /// One collision domain: every agent hears every other.
-    pub everyone: bool,
+pub struct Graph<'a> {
+    start: Cow<'a, [usize]>,
+    items: Cow<'a, [u32]>,
+    everyone: bool,
 }
 
-impl Graph {
+impl<'a> Graph<'a> {
     /// One collision domain.
     #[must_use]
     pub fn everyone() -> Self {
         Self {
-            interferes: Vec::new(),
+            start: Cow::Owned(vec![0]),
+            items: Cow::Owned(Vec::new()),
             everyone: true,
         }
+    }
+
+    /// From one list per agent.
+    #[must_use]
+    pub fn from_lists(lists: &[Vec<usize>]) -> Graph<'static> {
+        let mut start = vec![0];
+        let mut items = Vec::new();
+        for l in lists {
+            items.extend(l.iter().map(|&a| a as u32));
+            start.push(items.len());
+        }
+        Graph {
+            start: Cow::Owned(start),
+            items: Cow::Owned(items),
+            everyone: false,
+        }
+    }
+
+    /// From compressed lists (`start.len()` = agents + 1), borrowed.
+    #[must_use]
+    pub fn from_compressed(start: &'a [usize], items: &'a [u32]) -> Self {
+        Self {
+            start: Cow::Borrowed(start),
+            items: Cow::Borrowed(items),
+            everyone: false,
+        }
+    }
+
+    /// Every agent hears every other.
+    #[must_use]
+    pub fn is_everyone(&self) -> bool {
+        self.everyone
+    }
+
+    /// The agents whose transmissions reach `r` (none beyond the lists).
+    #[must_use]
+    pub fn reaching(&self, r: usize) -> &[u32] {
+        match (self.start.get(r), self.start.get(r + 1)) {
+            (Some(&a), Some(&b)) => &self.items[a..b],
+            _ => &[],
+        }
+    }
+
+    /// Agents listed.
+    #[must_use]
+    pub fn agents(&self) -> usize {
+        self.start.len().saturating_sub(1)
     }
 }
 
@@ -208,288 +257,54 @@ pub struct Schedule {
     pub counters: MacCounters,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-enum Step {
-    /// The frame is ready for its (next) try: draw its backoff or sense.
-    Ready,
-    /// A clear channel assessment (its window ends now).
-    Assess,
-    /// It goes on the air now.
-    Send,
-    /// A transmission (index in `events` payload) ends.
-    End,
-}
-
-#[derive(Clone, Copy, Debug)]
-struct Try {
-    nb: u8,
-    be: u8,
-    retries: u8,
-}
-
-/// Time in an order `BinaryHeap` accepts (`f64::total_cmp`).
-#[derive(Clone, Copy, Debug)]
-struct At(f64);
-impl PartialEq for At {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o).is_eq()
-    }
-}
-impl Eq for At {}
-impl PartialOrd for At {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for At {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
-}
-
-/// The event list: a min-heap by time, then step, then index, then insertion.
-#[derive(Default)]
-struct Events {
-    heap: BinaryHeap<Reverse<(At, Step, usize, u64)>>,
-    seq: u64,
-}
-
-impl Events {
-    fn push(&mut self, t: f64, step: Step, i: usize) {
-        self.seq += 1;
-        self.heap.push(Reverse((At(t.max(0.0)), step, i, self.seq)));
-    }
-
-    fn pop(&mut self) -> Option<(f64, Step, usize)> {
-        self.heap.pop().map(|Reverse((At(t), s, i, _))| (t, s, i))
-    }
-}
-
-/// One period's medium access in progress.
-struct Run<'a> {
-    frames: &'a [Frame],
-    graph: &'a Graph,
-    access: Access,
-    sense_delay: f64,
-    acks: Option<Acks>,
-    out: Schedule,
-    air: OnAir,
-    /// Each sender's frames still to go, in order.
-    queue: Vec<std::collections::VecDeque<usize>>,
-    tries: Vec<Try>,
-    events: Events,
-}
-
-impl Run<'_> {
-    /// Frame `i` is over with `fate` at `now`: its sender's next frame becomes ready.
-    fn finish(&mut self, i: usize, fate: Fate, now: f64) {
-        self.out.fates[i] = fate;
-        let s = self.frames[i].sender;
-        self.queue[s].pop_front();
-        if let Some(&n) = self.queue[s].front() {
-            self.events
-                .push(self.frames[n].ready.max(now), Step::Ready, n);
-        }
-    }
-
-    /// Frame `i`'s try went unacknowledged (seen at `now`, the frame's end or its
-    /// acknowledgement's): try again after the wait, or give up.
-    fn unacknowledged(&mut self, i: usize, now: f64, a: Acks) {
-        if self.tries[i].retries >= a.max_retries {
-            self.out.counters.no_ack += 1;
-            self.finish(i, Fate::NoAck, now);
-        } else {
-            self.out.counters.retries += 1;
-            self.tries[i] = Try {
-                nb: 0,
-                be: 0,
-                retries: self.tries[i].retries + 1,
-            };
-            let end = self
-                .out
-                .transmissions
-                .iter()
-                .rev()
-                .find(|t| t.frame == i && !t.ack);
-            let again = end.map_or(now, |t| t.end + a.wait).max(now);
-            self.events.push(again, Step::Ready, i);
-        }
-    }
-
-    fn ready(&mut self, i: usize, now: f64, rng: &mut impl Rng) {
-        match self.access {
-            Access::Aloha => self.events.push(now, Step::Send, i),
-            Access::Slotted { slot } => {
-                let at = (now / slot).ceil() * slot;
-                self.events.push(at, Step::Send, i);
-            }
-            Access::NonPersistent { retry_mean } => {
-                self.out.counters.attempts += 1;
-                let s = self.frames[i].sender;
-                let txs = &self.out.transmissions;
-                if busy(txs, &self.air, self.graph, s, (now, now), self.sense_delay) {
-                    self.out.counters.cca_busy += 1;
-                    self.out.counters.backoffs += 1;
-                    let u: f64 = rng.random();
-                    self.events
-                        .push(now - retry_mean * (1.0 - u).ln(), Step::Ready, i);
-                } else {
-                    self.events.push(now, Step::Send, i);
-                }
-            }
-            Access::CsmaCa(c) => {
-                if self.tries[i].be == 0 {
-                    self.tries[i].be = c.min_be;
-                }
-                self.out.counters.backoffs += 1;
-                let slots = (1u32 << self.tries[i].be) - 1;
-                let k = rng.random_range(0..=slots);
-                let cca_end = now + f64::from(k) * c.backoff_period + c.cca;
-                self.events.push(cca_end, Step::Assess, i);
-            }
-        }
-    }
-
-    fn assess(&mut self, i: usize, now: f64) {
-        let Access::CsmaCa(c) = self.access else {
-            return;
-        };
-        self.out.counters.attempts += 1;
-        let s = self.frames[i].sender;
-        let window = (now - c.cca, now);
-        let txs = &self.out.transmissions;
-        if busy(txs, &self.air, self.graph, s, window, self.sense_delay) {
-            self.out.counters.cca_busy += 1;
-            self.tries[i].nb += 1;
-            self.tries[i].be = (self.tries[i].be + 1).min(c.max_be);
-            if self.tries[i].nb > c.max_backoffs {
-                self.out.counters.access_failed += 1;
-                self.finish(i, Fate::AccessFailed, now);
-            } else {
-                self.events.push(now, Step::Ready, i);
-            }
-        } else {
-            self.events.push(now + c.turnaround, Step::Send, i);
-        }
-    }
-
-    fn send(&mut self, frame: usize, sender: usize, start: f64, airtime: f64, ack: bool) {
-        let k = self.out.transmissions.len();
-        self.out.transmissions.push(Transmission {
-            frame,
-            sender,
-            start,
-            end: start + airtime,
-            ack,
-        });
-        self.air.add(&self.out.transmissions, k);
-        self.events.push(start + airtime, Step::End, k);
-    }
-
-    fn end(&mut self, k: usize, now: f64) {
-        let t = self.out.transmissions[k];
-        let f = self.frames[t.frame];
-        let txs = &self.out.transmissions;
-        match (t.ack, f.to, self.acks) {
-            // An acknowledgement ends: the try succeeded if the frame's sender got it.
-            (true, _, Some(a)) => {
-                if clean(txs, &self.air, self.graph, f.sender, k) {
-                    self.finish(t.frame, Fate::Sent, now);
-                } else {
-                    self.unacknowledged(t.frame, now, a);
-                }
-            }
-            (false, Some(r), Some(a)) => {
-                if clean(txs, &self.air, self.graph, r, k) {
-                    // The receiver answers after the turnaround, without carrier sense.
-                    let start = (now + a.turnaround).max(self.air.busy_until(txs, r));
-                    self.send(t.frame, r, start, a.airtime, true);
-                } else {
-                    self.unacknowledged(t.frame, now, a);
-                }
-            }
-            // A broadcast, or no acknowledgements: sent once it is on the air.
-            _ => self.finish(t.frame, Fate::Sent, now),
-        }
-    }
-}
-
 /// Runs the medium access of `frames` on `graph` with `access`, `sense_delay` (s) and `acks`
-/// (for frames with a receiver), drawing from `rng`. A sender's frames go out one at a time
-/// in the order given (a frame is not ready before its sender's previous one is over).
+/// (for frames with a receiver), drawing from `rng`, to the end: [`Medium::advance`] over all
+/// time, with an acknowledged frame's receiver (and an acknowledgement's) judged by the
+/// collision rules alone. A sender's frames go out one at a time in the order given (a frame
+/// is not ready before its sender's previous one is over).
 pub fn schedule(
     frames: &[Frame],
-    graph: &Graph,
+    graph: &Graph<'_>,
     access: Access,
     sense_delay: f64,
     acks: Option<Acks>,
     rng: &mut impl Rng,
 ) -> Schedule {
-    let agents = frames
-        .iter()
-        .map(|f| f.sender.max(f.to.unwrap_or(0)) + 1)
-        .chain(std::iter::once(graph.interferes.len()))
-        .max()
-        .unwrap_or(0);
-    let mut run = Run {
+    let mut medium = Medium::new();
+    let span = medium.advance(
         frames,
+        f64::INFINITY,
         graph,
         access,
         sense_delay,
         acks,
-        out: Schedule {
-            transmissions: Vec::new(),
-            fates: vec![Fate::AccessFailed; frames.len()],
-            counters: MacCounters::default(),
-        },
-        air: OnAir::new(agents),
-        queue: vec![std::collections::VecDeque::new(); agents],
-        tries: vec![
-            Try {
-                nb: 0,
-                be: 0,
-                retries: 0,
-            };
-            frames.len()
-        ],
-        events: Events::default(),
-    };
-    for (i, f) in frames.iter().enumerate() {
-        run.queue[f.sender].push_back(i);
+        rng,
+        |e| e.addressee.is_none_or(|r| e.clean_at(r)),
+    );
+    let mut fates = vec![Fate::AccessFailed; frames.len()];
+    for (i, f) in span.finished {
+        fates[i] = f;
     }
-    for q in &run.queue {
-        if let Some(&i) = q.front() {
-            run.events.push(frames[i].ready, Step::Ready, i);
-        }
-    }
-    while let Some((now, step, i)) = run.events.pop() {
-        match step {
-            Step::Ready => run.ready(i, now, rng),
-            Step::Assess => run.assess(i, now),
-            Step::Send => {
-                let f = frames[i];
-                run.send(i, f.sender, now, f.airtime, false);
-            }
-            Step::End => run.end(i, now),
-        }
-    }
-    let mut out = run.out;
+    let mut transmissions = span.transmissions;
     // Start order; equal starts in the order they were made (a stable sort).
-    out.transmissions
-        .sort_by(|a, b| a.start.total_cmp(&b.start));
-    out
+    transmissions.sort_by(|a, b| a.start.total_cmp(&b.start));
+    Schedule {
+        transmissions,
+        fates,
+        counters: span.counters,
+    }
 }
 
 /// Per transmission of `s` ([`Schedule::transmissions`] order), whether receiver `r` got it
 /// cleanly on `graph`: the half-duplex and collision rules of the module doc. Whether `r` is
 /// in range of each sender at all is the caller's to say.
 #[must_use]
-pub fn received_by(s: &Schedule, graph: &Graph, r: usize) -> Vec<bool> {
+pub fn received_by(s: &Schedule, graph: &Graph<'_>, r: usize) -> Vec<bool> {
     let agents = s
         .transmissions
         .iter()
         .map(|t| t.sender + 1)
-        .chain([graph.interferes.len(), r + 1])
+        .chain([graph.agents(), r + 1])
         .max()
         .unwrap_or(0);
     let mut air = OnAir::new(agents);

@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::rng::{Purpose, stream};
+use rand::RngExt;
 
 /// Frame time of the closed-form tests, s.
 const T: f64 = 1.0;
@@ -30,7 +31,7 @@ fn poisson(rate: f64, horizon: f64, seed: u64) -> Vec<Frame> {
 }
 
 /// Throughput: frames the listener got cleanly, per frame time.
-fn throughput(s: &Schedule, graph: &Graph, horizon: f64) -> f64 {
+fn throughput(s: &Schedule, graph: &Graph<'_>, horizon: f64) -> f64 {
     let good = received_by(s, graph, 0).iter().filter(|&&ok| ok).count();
     good as f64 * T / (horizon * T)
 }
@@ -101,11 +102,8 @@ fn non_persistent_csma_matches_kleinrock_tobagi() {
 }
 
 /// A — B — C on a line: A and C each reach only B.
-fn hidden() -> Graph {
-    Graph {
-        interferes: vec![vec![1], vec![0, 2], vec![1]],
-        everyone: false,
-    }
+fn hidden() -> Graph<'static> {
+    Graph::from_lists(&[vec![1], vec![0, 2], vec![1]])
 }
 
 /// A and C each send `n` frames of `airtime` to B, Poisson with `rate` frames/s each.
@@ -142,7 +140,11 @@ fn hidden_terminals_collide_at_b_only_and_acknowledgements_recover_them() {
     let at = |r: usize| {
         let ok = received_by(&s, &graph, r);
         let heard: Vec<usize> = (0..s.transmissions.len())
-            .filter(|&k| graph.interferes[r].contains(&s.transmissions[k].sender))
+            .filter(|&k| {
+                graph
+                    .reaching(r)
+                    .contains(&(s.transmissions[k].sender as u32))
+            })
             .collect();
         let lost = heard.iter().filter(|&&k| !ok[k]).count();
         (heard.len(), lost)
@@ -196,10 +198,7 @@ fn csma_ca_backoffs_are_uniform_in_the_standard_windows() {
     // Symbol time 4 / bandwidth: 16 µs at 250 kbit/s; a unit backoff period 320 µs.
     assert!((c.backoff_period - 320e-6).abs() < 1e-12);
     assert!((c.cca - 128e-6).abs() < 1e-12);
-    let graph = Graph {
-        interferes: vec![vec![]; 1],
-        everyone: false,
-    };
+    let graph = Graph::from_lists(&[vec![]]);
     // A lone sender on an idle channel: it sends k·backoff + CCA + turnaround after ready,
     // k uniform in 0 … 2^macMinBE − 1 = 0 … 7.
     let frames: Vec<Frame> = (0..8_000)
@@ -228,10 +227,7 @@ fn csma_ca_backoffs_are_uniform_in_the_standard_windows() {
     assert_eq!(s.counters.cca_busy, 0);
     // Against a channel busy throughout (a jammer, agent 1): five assessments, BE 3, 4, 5, 5,
     // 5, then failure; the time to fail lies within the windows' sum.
-    let graph = Graph {
-        interferes: vec![vec![1], vec![]],
-        everyone: false,
-    };
+    let graph = Graph::from_lists(&[vec![1], vec![]]);
     for seed in 0..200 {
         let frames = [
             Frame {
@@ -299,7 +295,7 @@ proptest::proptest! {
             max_backoffs,
             ..CsmaCa::ieee802154(250_000.0)
         };
-        let lone = Graph { interferes: vec![vec![]], everyone: false };
+        let lone = Graph::from_lists(&[vec![]]);
         let frame = Frame { sender: 0, ready: 0.5, airtime: 1e-3, to: None };
         let mut rng = stream(seed, None, Purpose::Radio);
         let s = schedule(&[frame], &lone, Access::CsmaCa(c), 0.0, None, &mut rng);
@@ -307,7 +303,7 @@ proptest::proptest! {
         let k = (s.transmissions[0].start - 0.5 - c.cca - c.turnaround) / c.backoff_period;
         proptest::prop_assert!((k - k.round()).abs() < 1e-6);
         proptest::prop_assert!(k.round() >= 0.0 && k.round() <= f64::from((1u32 << min_be) - 1));
-        let jammed = Graph { interferes: vec![vec![1], vec![]], everyone: false };
+        let jammed = Graph::from_lists(&[vec![1], vec![]]);
         let frames = [
             Frame { sender: 1, ready: 0.0, airtime: 100.0, to: None },
             Frame { sender: 0, ready: 0.5, airtime: 1e-3, to: None },
@@ -316,5 +312,98 @@ proptest::proptest! {
         let s = schedule(&frames, &jammed, Access::CsmaCa(c), 0.0, None, &mut rng);
         proptest::prop_assert_eq!(s.fates[1], Fate::AccessFailed);
         proptest::prop_assert_eq!(s.counters.cca_busy, u64::from(max_backoffs) + 1);
+    }
+}
+
+/// A transmission's end as `on_end` sees it: sender, start and end bits, acknowledgement.
+type EndSeen = (usize, u64, u64, bool);
+
+/// Every transmission's end as `on_end` sees it, and each frame's fate by input index, when
+/// `frames` (ready times ascending) are handed to one [`Medium`] span by span of `span` s
+/// (each frame in the span its ready time falls in), or all at once when `span` is infinite.
+fn in_spans(
+    frames: &[Frame],
+    graph: &Graph<'_>,
+    access: Access,
+    acks: Option<Acks>,
+    span: f64,
+    seed: u64,
+) -> (Vec<EndSeen>, Vec<Fate>) {
+    let mut rng = stream(seed, None, Purpose::Radio);
+    let mut medium = Medium::new();
+    let mut ended = Vec::new();
+    let mut fates = vec![Fate::AccessFailed; frames.len()];
+    // Input index of each of the medium's frames in progress.
+    let mut ids: Vec<usize> = Vec::new();
+    let mut next = 0;
+    let mut k = 0u32;
+    while next < frames.len() || medium.in_progress() > 0 {
+        let until = if span.is_finite() {
+            f64::from(k + 1) * span
+        } else {
+            f64::INFINITY
+        };
+        let first = next;
+        while next < frames.len() && frames[next].ready < until {
+            next += 1;
+        }
+        ids.extend(first..next);
+        let s = medium.advance(
+            &frames[first..next],
+            until,
+            graph,
+            access,
+            0.0,
+            acks,
+            &mut rng,
+            |e| {
+                ended.push((
+                    e.tx.sender,
+                    e.tx.start.to_bits(),
+                    e.tx.end.to_bits(),
+                    e.tx.ack,
+                ));
+                e.addressee.is_none_or(|r| e.clean_at(r))
+            },
+        );
+        for (i, f) in s.finished {
+            fates[ids[i]] = f;
+        }
+        ids = s.carried.iter().map(|&i| ids[i]).collect();
+        k += 1;
+        assert!(k < 1_000_000, "the medium never drained");
+    }
+    (ended, fates)
+}
+
+proptest::proptest! {
+    /// One continuous schedule: handing the frames to the medium period by period (the
+    /// radio's way, frames and backoffs carried over) gives exactly the transmissions and
+    /// fates of scheduling them all at once, for CSMA/CA with acknowledgements on a random
+    /// graph, at a load where backoffs and retries cross the periods.
+    #[test]
+    fn spans_make_one_continuous_schedule(seed in 0u64..1_000, period_ms in 1u32..20) {
+        let bandwidth = 9_600.0;
+        let c = CsmaCa::ieee802154(bandwidth);
+        let mut rng = stream(seed, None, Purpose::Layout);
+        let n = 12;
+        let lists: Vec<Vec<usize>> = (0..n)
+            .map(|a| (0..n).filter(|&b| b != a && (a + b) % 3 != 0).collect())
+            .collect();
+        let graph = Graph::from_lists(&lists);
+        let mut frames: Vec<Frame> = (0..80)
+            .map(|_| {
+                let sender = rng.random_range(0..n);
+                let to = rng.random_bool(0.5).then(|| (sender + 1) % n);
+                Frame { sender, ready: rng.random::<f64>() * 0.5, airtime: 72.0 / bandwidth, to }
+            })
+            .collect();
+        frames.sort_by(|a, b| a.ready.total_cmp(&b.ready));
+        let acks = Some(Acks::ieee802154(bandwidth));
+        let once = in_spans(&frames, &graph, Access::CsmaCa(c), acks, f64::INFINITY, seed);
+        let spans = in_spans(&frames, &graph, Access::CsmaCa(c), acks, f64::from(period_ms) * 1e-3, seed);
+        proptest::prop_assert_eq!(&once.0, &spans.0);
+        proptest::prop_assert_eq!(&once.1, &spans.1);
+        proptest::prop_assert!(once.1.iter().any(|f| *f != Fate::Sent), "a load with losses");
     }
 }
