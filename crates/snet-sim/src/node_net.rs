@@ -273,6 +273,7 @@ mod tests {
             loss: 0.0,
             bit_error_rate: 0.0,
             period: 0.01,
+            ..RadioSpec::default()
         }
     }
 

@@ -198,6 +198,7 @@ mod tests {
             loss: 0.0,
             bit_error_rate: 0.0,
             period: 0.01,
+            ..RadioSpec::default()
         }
     }
 
@@ -281,6 +282,7 @@ mod tests {
             loss: 0.2,
             bit_error_rate: 0.001,
             period: 0.01,
+            ..RadioSpec::default()
         };
         let run = form_cliques_over_radio(&pos, spec, 0.01, 9, 1000);
         let t = run.radio;

@@ -17,7 +17,7 @@
 
 use crate::rng::AgentRng;
 use crate::rng::{Purpose, stream};
-use crate::scenario::RadioSpec;
+use crate::scenario::{MediumKind, RadioSpec};
 use rand::RngExt;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
@@ -39,9 +39,10 @@ pub const ENERGY_PER_BIT: f64 = 1e-7;
 pub struct RadioCounters {
     /// Messages put on the air.
     pub sent: u64,
-    /// Receptions attempted: for each message sent, every agent in range of the sender.
-    /// Each ends delivered, lost or corrupted:
-    /// `receptions = delivered + lost + corrupted_detected + corrupted_undetected`.
+    /// Receptions attempted: for each message sent (each try, on the shared medium), every
+    /// agent in range of the sender. Each ends delivered, lost, corrupted, collided or a
+    /// duplicate: `receptions = delivered + lost + corrupted_detected + corrupted_undetected
+    /// + collided + duplicates`.
     pub receptions: u64,
     /// Receptions that decoded to the message sent.
     pub delivered: u64,
@@ -57,6 +58,45 @@ pub struct RadioCounters {
     pub bits: u64,
     /// Energy spent sending, J.
     pub energy: f64,
+    /// Shared medium: receptions lost to a collision or to the receiver's own sending.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub collided: u64,
+    /// Shared medium: receptions of a retried frame that the receiver already had
+    /// (discarded, as a MAC's sequence number would).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub duplicates: u64,
+    /// Shared medium: acknowledgements sent (their bits and energy are in `bits`, `energy`).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub acks: u64,
+    /// Shared medium: random backoffs drawn (CSMA/CA).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub backoffs: u64,
+    /// Shared medium: clear channel assessments that found the channel busy.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub cca_busy: u64,
+    /// Shared medium: tries after a missing acknowledgement.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub retries: u64,
+    /// Shared medium: frames dropped after their retries went unacknowledged.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub no_ack: u64,
+    /// Shared medium: frames dropped by the access rule (the channel busy at every
+    /// assessment).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub access_failed: u64,
+    /// Shared medium: time on the air (frames and acknowledgements), s.
+    #[serde(skip_serializing_if = "is_zero_f64")]
+    pub airtime: f64,
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_zero(x: &u64) -> bool {
+    *x == 0
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_zero_f64(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl RadioCounters {
@@ -71,6 +111,15 @@ impl RadioCounters {
         self.dropped += o.dropped;
         self.bits += o.bits;
         self.energy += o.energy;
+        self.collided += o.collided;
+        self.duplicates += o.duplicates;
+        self.acks += o.acks;
+        self.backoffs += o.backoffs;
+        self.cca_busy += o.cca_busy;
+        self.retries += o.retries;
+        self.no_ack += o.no_ack;
+        self.access_failed += o.access_failed;
+        self.airtime += o.airtime;
     }
 
     /// Adds what grew from `before` to `after` (counters of one agent, which only grow).
@@ -84,6 +133,15 @@ impl RadioCounters {
         self.dropped += after.dropped - before.dropped;
         self.bits += after.bits - before.bits;
         self.energy += after.energy - before.energy;
+        self.collided += after.collided - before.collided;
+        self.duplicates += after.duplicates - before.duplicates;
+        self.acks += after.acks - before.acks;
+        self.backoffs += after.backoffs - before.backoffs;
+        self.cca_busy += after.cca_busy - before.cca_busy;
+        self.retries += after.retries - before.retries;
+        self.no_ack += after.no_ack - before.no_ack;
+        self.access_failed += after.access_failed - before.access_failed;
+        self.airtime += after.airtime - before.airtime;
     }
 }
 
@@ -154,6 +212,10 @@ pub struct Radio {
     running: RadioCounters,
     /// Receivers in range, kept while the agents stay put.
     neighbours: neighbours::Neighbours,
+    /// The shared medium (`[radio] medium = "shared"`); `None`: the ideal radio.
+    shared: Option<Box<shared::Shared>>,
+    /// Periods run (the shared medium's clock).
+    clock: u64,
 }
 
 /// The most receptions of one period [`Radio::air`] keeps (a viewer draws them; a formation
@@ -170,6 +232,9 @@ struct AgentRadio {
     counters: RadioCounters,
     /// Unused sending budget carried over while a message waits (bits).
     credit: u64,
+    /// Shared medium: when in each period its frames become ready, as a share of the period
+    /// (drawn once from its stream).
+    phase: Option<f64>,
 }
 
 impl Radio {
@@ -189,6 +254,9 @@ impl Radio {
             air: Vec::new(),
             running: RadioCounters::default(),
             neighbours: neighbours::Neighbours::default(),
+            shared: (spec.medium == MediumKind::Shared)
+                .then(|| Box::new(shared::Shared::new(&spec, seed, Purpose::Radio))),
+            clock: 0,
         }
     }
 
@@ -197,6 +265,11 @@ impl Radio {
     #[must_use]
     pub fn with_streams(mut self, purpose: Purpose) -> Self {
         self.purpose = purpose;
+        if self.shared.is_some() {
+            self.shared = Some(Box::new(shared::Shared::new(
+                &self.spec, self.seed, purpose,
+            )));
+        }
         self
     }
 
@@ -228,7 +301,9 @@ impl Radio {
     /// Nothing waits to be sent.
     #[must_use]
     pub fn is_idle(&self) -> bool {
-        self.pending.is_empty() && self.absent.values().all(|a| a.queue.is_empty())
+        self.pending.is_empty()
+            && self.absent.values().all(|a| a.queue.is_empty())
+            && self.shared.as_ref().is_none_or(|s| s.in_progress() == 0)
     }
 
     /// Counters summed over all agents.
@@ -237,6 +312,9 @@ impl Radio {
         let mut t = RadioCounters::default();
         for a in self.state.iter().chain(self.absent.values()) {
             t.add(&a.counters);
+        }
+        if let Some(sh) = &self.shared {
+            t.add(&sh.channel);
         }
         t
     }
@@ -255,6 +333,15 @@ impl Radio {
             && self.ids.iter().zip(positions).all(|(a, (b, _))| a == b);
         if same {
             return;
+        }
+        if let Some(sh) = self.shared.as_deref_mut() {
+            let new: BTreeMap<AgentId, usize> = positions
+                .iter()
+                .enumerate()
+                .map(|(i, (a, _))| (*a, i))
+                .collect();
+            let old = &self.ids;
+            sh.renumber(|i| old.get(i).and_then(|a| new.get(a).copied()));
         }
         let mut all = std::mem::take(&mut self.absent);
         for (id, st) in self.ids.drain(..).zip(self.state.drain(..)) {
@@ -281,6 +368,7 @@ impl Radio {
         positions: &[(AgentId, Point)],
         outbox: Vec<Message>,
     ) -> Vec<Reception> {
+        self.clock += 1;
         self.air.clear();
         if outbox.is_empty() && self.is_idle() {
             return Vec::new();
@@ -356,6 +444,7 @@ impl Radio {
         outbox: &mut Vec<(usize, Message)>,
         mut deliver: impl FnMut(Delivery<'_>),
     ) {
+        self.clock += 1;
         self.air.clear();
         if outbox.is_empty() && self.is_idle() {
             return;
@@ -401,6 +490,22 @@ impl Radio {
             self.pending.sort_unstable();
             self.pending.dedup();
         }
+        if let Some(sh) = self.shared.as_deref_mut() {
+            let p = shared::Period {
+                spec: &self.spec,
+                seed: self.seed,
+                purpose: self.purpose,
+                energy_per_bit: self.energy_per_bit,
+                state: &mut self.state,
+                pending: &mut self.pending,
+                neighbours: &mut self.neighbours,
+                air: &mut self.air,
+                running: &mut self.running,
+                clock: self.clock,
+            };
+            sh.period(p, positions, deliver);
+            return;
+        }
         if self.pending.is_empty() {
             return;
         }
@@ -443,33 +548,18 @@ impl Radio {
                         continue;
                     }
                     c.receptions += 1;
-                    if spec.loss > 0.0 && rng.random::<f64>() < spec.loss {
-                        c.lost += 1;
-                        continue;
-                    }
                     let corrupted;
-                    let message = match flip_bits(&bytes, spec.bit_error_rate, rng) {
-                        // No bit flipped: the receiver decodes exactly what was sent.
-                        None => {
-                            c.delivered += 1;
-                            &sent
+                    let message = match hear(&spec, &bytes, &sent, rng, c) {
+                        Heard::Lost => continue,
+                        Heard::Detected => {
+                            detected = true;
+                            continue;
                         }
-                        Some(rx) => match decode(&rx) {
-                            Ok(m) => {
-                                if m == *sent {
-                                    c.delivered += 1;
-                                } else {
-                                    c.corrupted_undetected += 1;
-                                }
-                                corrupted = Rc::new(m);
-                                &corrupted
-                            }
-                            Err(_) => {
-                                c.corrupted_detected += 1;
-                                detected = true;
-                                continue;
-                            }
-                        },
+                        Heard::Clean => &sent,
+                        Heard::Decoded(m) => {
+                            corrupted = Rc::new(m);
+                            &corrupted
+                        }
                     };
                     if self.air.len() < AIR_LIMIT {
                         self.air.push([p, positions[k].1]);
@@ -508,6 +598,53 @@ impl Radio {
     }
 }
 
+/// What a receiver made of one reception.
+enum Heard {
+    /// Lost (the loss probability).
+    Lost,
+    /// Bits flipped and the CRC failed: discarded.
+    Detected,
+    /// No bit flipped: exactly what was sent.
+    Clean,
+    /// Bits flipped and it still decoded: to what was sent, or (undetected) to another message.
+    Decoded(Message),
+}
+
+/// One reception of `bytes` (encoding `sent`) through `spec`'s loss and bit errors, drawn
+/// from `rng` (the loss first, then the flips), counted in `c` (delivered, lost, corrupted).
+fn hear(
+    spec: &RadioSpec,
+    bytes: &[u8],
+    sent: &Message,
+    rng: &mut AgentRng,
+    c: &mut RadioCounters,
+) -> Heard {
+    if spec.loss > 0.0 && rng.random::<f64>() < spec.loss {
+        c.lost += 1;
+        return Heard::Lost;
+    }
+    match flip_bits(bytes, spec.bit_error_rate, rng) {
+        None => {
+            c.delivered += 1;
+            Heard::Clean
+        }
+        Some(rx) => match decode(&rx) {
+            Ok(m) => {
+                if m == *sent {
+                    c.delivered += 1;
+                } else {
+                    c.corrupted_undetected += 1;
+                }
+                Heard::Decoded(m)
+            }
+            Err(_) => {
+                c.corrupted_detected += 1;
+                Heard::Detected
+            }
+        },
+    }
+}
+
 /// The received copy of `bytes` when at least one bit flipped, each independently with
 /// probability `ber`; `None` when none did. The gaps between flips are drawn directly
 /// (geometric, `⌊ln U / ln(1 − ber)⌋`), so a clean message costs one draw, not one per bit.
@@ -543,6 +680,12 @@ fn flip_bits(bytes: &[u8], ber: f64, rng: &mut AgentRng) -> Option<Vec<u8>> {
 
 pub mod medium;
 mod neighbours;
+mod shared;
+
+pub use shared::{ACK_BITS, unicast_to};
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod shared_tests;

@@ -57,6 +57,27 @@ impl Neighbours {
     }
 }
 
+impl Neighbours {
+    /// Every agent's list of the agents strictly within `range` (itself included, ascending),
+    /// compressed (agent `i`'s are `items[start[i] .. start[i + 1]]`): kept while the agents
+    /// stay, made again when they move.
+    pub(super) fn lists(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        range: f64,
+    ) -> (&[usize], &[u32]) {
+        if let Lookup::Search(_) = self.prepare(positions, range) {
+            // First period at these positions: list them now (prepare lists them on the
+            // second).
+            let _ = self.prepare(positions, range);
+        }
+        match &self.lists {
+            Some((start, items)) => (start, items),
+            None => (&[], &[]),
+        }
+    }
+}
+
 impl Lookup<'_> {
     /// The agents strictly within `range` of agent `i` at `p` (itself included), ascending.
     pub(super) fn within<'b>(

@@ -11,6 +11,7 @@ fn spec(loss: f64, ber: f64, bandwidth: f64) -> RadioSpec {
         loss,
         bit_error_rate: ber,
         period: 0.01,
+        ..RadioSpec::default()
     }
 }
 

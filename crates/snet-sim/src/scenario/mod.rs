@@ -66,8 +66,9 @@ mod validate;
 pub use fields::COUPLED;
 pub use obstacles::{PLACEMENT_BUDGET, random_obstacles};
 pub use schema::{
-    EnergySpec, HomeSpec, Obstacle, PathSpec, RadioSpec, RandomObstacles, RobotSpec, Scenario,
-    SelementSpec, SourceSpec, SpeedRegion, StripeMethod, StripeSpec, WorldSpec,
+    EnergySpec, HomeSpec, MacSpec, MediumKind, Obstacle, PathSpec, RadioSpec, RandomObstacles,
+    RobotSpec, Scenario, SelementSpec, SourceSpec, SpeedRegion, StripeMethod, StripeSpec,
+    WorldSpec,
 };
 pub use validate::{
     MAX_COORDINATE, MAX_NEIGHBOURS, MAX_RANDOM_OBSTACLES, MAX_ROBOTS, MAX_SELEMENTS, MAX_STEPS,

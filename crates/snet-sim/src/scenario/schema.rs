@@ -346,6 +346,100 @@ pub struct RadioSpec {
     /// Message renewal period, s (§2.2: "every hundredth of second").
     #[serde(default = "default_period")]
     pub period: f64,
+    /// How the agents share the air: `ideal` (default; each agent its own bandwidth, no
+    /// interference: the thesis's model) or `shared` (transmissions occupy the air for
+    /// their airtime, collide at receivers, and get on it by IEEE 802.15.4 CSMA/CA).
+    #[serde(default, skip_serializing_if = "MediumKind::is_ideal")]
+    pub medium: MediumKind,
+    /// `shared`: the distance within which a transmission interferes with reception and is
+    /// sensed by carrier sense, m (default 2 × `range`, as Cooja's unit-disk medium).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interference_range: Option<f64>,
+    /// `shared`: acknowledged unicast with retries for messages addressed to one agent
+    /// (IEEE 802.15.4-2006 §7.5.6.4; default on). Broadcasts are never acknowledged.
+    #[serde(default = "default_acks", skip_serializing_if = "is_true")]
+    pub acks: bool,
+    /// `shared`: the MAC's parameters (IEEE 802.15.4-2006 Table 86 defaults).
+    #[serde(default, skip_serializing_if = "MacSpec::is_default")]
+    pub mac: MacSpec,
+}
+
+/// The radio medium's kind ([`RadioSpec::medium`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum MediumKind {
+    /// Each agent its own bandwidth budget per period; simultaneous senders never interfere.
+    #[default]
+    Ideal,
+    /// One shared channel: airtime, collisions, half-duplex, CSMA/CA, acknowledgements.
+    Shared,
+}
+
+impl MediumKind {
+    /// The default, not written out.
+    #[must_use]
+    pub fn is_ideal(&self) -> bool {
+        *self == Self::Ideal
+    }
+}
+
+/// IEEE 802.15.4-2006 unslotted CSMA/CA and retry parameters (Table 86: the PIB attributes
+/// and their defaults; the unit backoff period, CCA and turnaround times follow from the
+/// bandwidth, a symbol being 4 bits as on the 2.4 GHz O-QPSK PHY).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MacSpec {
+    /// `macMinBE`: the first backoff exponent (0 … `max_be`; default 3).
+    #[serde(default = "default_min_be")]
+    pub min_be: u8,
+    /// `macMaxBE`: the largest backoff exponent (3 … 8; default 5).
+    #[serde(default = "default_max_be")]
+    pub max_be: u8,
+    /// `macMaxCSMABackoffs`: busy assessments before the frame is dropped (0 … 5; default 4).
+    #[serde(default = "default_max_csma_backoffs")]
+    pub max_csma_backoffs: u8,
+    /// `macMaxFrameRetries`: tries after a missing acknowledgement (0 … 7; default 3).
+    #[serde(default = "default_max_frame_retries")]
+    pub max_frame_retries: u8,
+}
+
+impl Default for MacSpec {
+    fn default() -> Self {
+        Self {
+            min_be: default_min_be(),
+            max_be: default_max_be(),
+            max_csma_backoffs: default_max_csma_backoffs(),
+            max_frame_retries: default_max_frame_retries(),
+        }
+    }
+}
+
+impl MacSpec {
+    /// The standard's defaults, not written out.
+    #[must_use]
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+fn default_min_be() -> u8 {
+    3
+}
+fn default_max_be() -> u8 {
+    5
+}
+fn default_max_csma_backoffs() -> u8 {
+    4
+}
+fn default_max_frame_retries() -> u8 {
+    3
+}
+fn default_acks() -> bool {
+    true
+}
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 fn default_range() -> f64 {
@@ -366,6 +460,10 @@ impl Default for RadioSpec {
             loss: 0.0,
             bit_error_rate: 0.0,
             period: default_period(),
+            medium: MediumKind::Ideal,
+            interference_range: None,
+            acks: true,
+            mac: MacSpec::default(),
         }
     }
 }

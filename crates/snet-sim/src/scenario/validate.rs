@@ -1,6 +1,6 @@
 //! Parsing and whole-scenario validation: every problem is reported, each with its field.
 
-use super::schema::{Obstacle, SCHEMA_VERSION, Scenario};
+use super::schema::{MediumKind, Obstacle, RadioSpec, SCHEMA_VERSION, Scenario};
 use std::fmt;
 use thiserror::Error;
 
@@ -427,6 +427,7 @@ impl Scenario {
         v.positive("radio.period", radio.period);
         v.probability("radio.loss", radio.loss);
         v.probability("radio.bit_error_rate", radio.bit_error_rate);
+        v.medium(radio);
         v.issues
     }
 }
@@ -456,6 +457,59 @@ impl Checks {
     fn finite(&mut self, field: &str, x: f64) {
         if !x.is_finite() {
             self.push(field, format!("{x} is not a finite number"));
+        }
+    }
+
+    /// The shared medium's options: only with `medium = "shared"`, in the standard's ranges.
+    fn medium(&mut self, radio: &RadioSpec) {
+        let shared = radio.medium == MediumKind::Shared;
+        let only = "is used only with radio.medium = \"shared\"".to_string();
+        if let Some(ir) = radio.interference_range {
+            if !shared {
+                self.push("radio.interference_range", only.clone());
+            } else if !(ir.is_finite() && ir >= radio.range) {
+                self.push(
+                    "radio.interference_range",
+                    format!("must be at least radio.range ({}), got {ir}", radio.range),
+                );
+            }
+        }
+        if !shared && !radio.acks {
+            self.push("radio.acks", only.clone());
+        }
+        let m = radio.mac;
+        if !shared && !m.is_default() {
+            self.push("radio.mac", only);
+        }
+        if !(3..=8).contains(&m.max_be) {
+            self.push(
+                "radio.mac.max_be",
+                format!("must be 3 … 8 (IEEE 802.15.4 macMaxBE), got {}", m.max_be),
+            );
+        }
+        if m.min_be > m.max_be {
+            self.push(
+                "radio.mac.min_be",
+                format!("must be 0 … max_be ({}), got {}", m.max_be, m.min_be),
+            );
+        }
+        if m.max_csma_backoffs > 5 {
+            self.push(
+                "radio.mac.max_csma_backoffs",
+                format!(
+                    "must be 0 … 5 (macMaxCSMABackoffs), got {}",
+                    m.max_csma_backoffs
+                ),
+            );
+        }
+        if m.max_frame_retries > 7 {
+            self.push(
+                "radio.mac.max_frame_retries",
+                format!(
+                    "must be 0 … 7 (macMaxFrameRetries), got {}",
+                    m.max_frame_retries
+                ),
+            );
         }
     }
 

@@ -107,6 +107,8 @@ pub struct Span {
     pub carried: Vec<usize>,
     /// Counts of this span.
     pub counters: MacCounters,
+    /// The span's frames (those carried in, then the new ones).
+    pub frames: Vec<Frame>,
     /// Every transmission the span knew (those carried in, then its own) in the order made;
     /// a carried-in transmission whose frame had finished has `frame == usize::MAX`.
     pub transmissions: Vec<Transmission>,
@@ -150,8 +152,9 @@ impl Medium {
     }
 
     /// Renumbers the agents (`map(old) → new`, `None`: gone): frames and transmissions of
-    /// agents that are gone are dropped, with their pending events.
-    pub fn renumber(&mut self, map: impl Fn(usize) -> Option<usize>) {
+    /// agents that are gone are dropped, with their pending events. Returns the frames kept
+    /// (their old indices, in order).
+    pub fn renumber(&mut self, map: impl Fn(usize) -> Option<usize>) -> Vec<usize> {
         let keep: Vec<Option<usize>> = {
             let mut n = 0;
             self.frames
@@ -211,6 +214,7 @@ impl Medium {
         self.frames = frames;
         self.tries = tries;
         self.transmissions = txs;
+        (0..keep.len()).filter(|&i| keep[i].is_some()).collect()
     }
 
     /// Runs the medium access of the frames in progress and of `new` (ready times absolute,
@@ -352,6 +356,7 @@ impl Medium {
             carried,
             counters: run.counters,
             transmissions: std::mem::take(&mut run.transmissions),
+            frames: std::mem::take(&mut run.frames),
         }
     }
 }

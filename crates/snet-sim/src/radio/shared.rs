@@ -1,0 +1,337 @@
+//! The radio on a shared medium (`[radio] medium = "shared"`, issue 23): each period, every
+//! agent with a message waiting and no frame on the medium hands its oldest one to
+//! [`Medium`]; frames get on the air by IEEE 802.15.4 unslotted CSMA/CA, collide at
+//! receivers within the interference range, and messages addressed to one agent
+//! ([`unicast_to`]) are acknowledged and retried. Frames, backoffs and acknowledgements
+//! carry over from period to period (one continuous schedule).
+//!
+//! Timing: the radio's clock is its count of periods (`period` s each); agent `i`'s frames
+//! become ready at its own phase in the period (drawn once, uniform: unsynchronised clocks).
+//! What reaches a receiver cleanly then meets the loss and bit errors of the ideal radio
+//! (the same draws, from the sender's stream); a broadcast a receiver's CRC rejected is
+//! resent as on the ideal radio (at most [`super::MAX_RESENDS`] times), a unicast one is
+//! simply not acknowledged. Capture is not modelled: any overlap loses both.
+
+use super::medium::{Access, Acks, CsmaCa, Ended, Fate, Frame, Graph, Medium};
+use super::neighbours::Neighbours;
+use super::{
+    AIR_LIMIT, AgentRadio, Delivery, Heard, MAX_RESENDS, QUEUE_LIMIT, RadioCounters, hear,
+};
+use crate::rng::{AgentRng, Purpose, stream};
+use crate::scenario::RadioSpec;
+use rand::RngExt;
+use snet_core::ids::AgentId;
+use snet_core::math::Point;
+use snet_core::protocol::{Message, RobotCommand, SElementCommand};
+use std::collections::BTreeMap;
+use std::rc::Rc;
+
+/// Bits of an IEEE 802.15.4 acknowledgement with its PHY header (11 bytes).
+pub const ACK_BITS: u64 = 88;
+
+/// The one agent a message is addressed to, when it is addressed to one: a robot's position
+/// for an s-clique origin's gradient (X0000100) and its call to a black stripe's origin
+/// (X0000110), and the gradient's answer to its robot (X1000100). Everything else is a
+/// broadcast.
+#[must_use]
+pub fn unicast_to(m: &Message) -> Option<AgentId> {
+    match m {
+        Message::Robot {
+            command: RobotCommand::LocalPosition { origin, .. },
+            ..
+        } => Some(AgentId::SElement(*origin)),
+        Message::Robot {
+            command: RobotCommand::TalkToBlackOrigin { target },
+            ..
+        } => Some(AgentId::SElement(*target)),
+        Message::SElement {
+            command: SElementCommand::Gradient { robot, .. },
+            ..
+        } => Some(AgentId::Robot(*robot)),
+        _ => None,
+    }
+}
+
+/// A frame on the medium: the bytes, the message, its resends, and (for acknowledged
+/// unicast) the receivers that already have it.
+struct Payload {
+    bytes: Vec<u8>,
+    message: Rc<Message>,
+    tries: u8,
+    got: Vec<u32>,
+    detected: bool,
+}
+
+/// The shared medium's side of a [`super::Radio`].
+pub(super) struct Shared {
+    medium: Medium,
+    /// Aligned with the medium's frames in progress.
+    payloads: Vec<Payload>,
+    interference: Neighbours,
+    interference_range: f64,
+    access: Access,
+    acks: Option<Acks>,
+    /// Backoff draws, in the medium's event order.
+    rng: AgentRng,
+    /// Counts that belong to the channel, not to one agent (backoffs, busy assessments,
+    /// retries).
+    pub(super) channel: RadioCounters,
+}
+
+impl Shared {
+    pub(super) fn new(spec: &RadioSpec, seed: u64, purpose: Purpose) -> Self {
+        let m = spec.mac;
+        let csma = CsmaCa {
+            min_be: m.min_be,
+            max_be: m.max_be,
+            max_backoffs: m.max_csma_backoffs,
+            ..CsmaCa::ieee802154(spec.bandwidth)
+        };
+        let acks = spec.acks.then(|| Acks {
+            max_retries: m.max_frame_retries,
+            ..Acks::ieee802154(spec.bandwidth)
+        });
+        Self {
+            medium: Medium::new(),
+            payloads: Vec::new(),
+            interference: Neighbours::default(),
+            interference_range: spec.interference_range.unwrap_or(2.0 * spec.range),
+            access: Access::CsmaCa(csma),
+            acks,
+            rng: stream(seed, None, purpose),
+            channel: RadioCounters::default(),
+        }
+    }
+
+    /// Frames on the medium.
+    pub(super) fn in_progress(&self) -> usize {
+        self.medium.in_progress()
+    }
+
+    /// The agent list changed: `map(old index) → new index`.
+    pub(super) fn renumber(&mut self, map: impl Fn(usize) -> Option<usize>) {
+        let kept = self.medium.renumber(map);
+        let mut old: Vec<Option<Payload>> = self.payloads.drain(..).map(Some).collect();
+        self.payloads = kept.iter().filter_map(|&i| old[i].take()).collect();
+    }
+}
+
+/// What one shared period works on: the radio's parts, borrowed apart.
+pub(super) struct Period<'a> {
+    pub(super) spec: &'a RadioSpec,
+    pub(super) seed: u64,
+    pub(super) purpose: Purpose,
+    pub(super) energy_per_bit: f64,
+    pub(super) state: &'a mut [AgentRadio],
+    pub(super) pending: &'a mut Vec<usize>,
+    pub(super) neighbours: &'a mut Neighbours,
+    pub(super) air: &'a mut Vec<[Point; 2]>,
+    pub(super) running: &'a mut RadioCounters,
+    /// The period is `[clock − 1, clock) · period`.
+    pub(super) clock: u64,
+}
+
+impl Shared {
+    /// One period on the shared medium for the agents at `positions`.
+    pub(super) fn period(
+        &mut self,
+        p: Period<'_>,
+        positions: &[(AgentId, Point)],
+        deliver: &mut impl FnMut(Delivery<'_>),
+    ) {
+        let period = p.spec.period;
+        let start = (p.clock.saturating_sub(1)) as f64 * period;
+        let until = p.clock as f64 * period;
+        // Each waiting sender without a frame on the medium hands over its oldest message.
+        let mut on_medium = vec![false; positions.len()];
+        for f in self.medium.frames() {
+            if let Some(b) = on_medium.get_mut(f.sender) {
+                *b = true;
+            }
+        }
+        let mut index: Option<BTreeMap<AgentId, usize>> = None;
+        let mut new = Vec::new();
+        let senders = std::mem::take(p.pending);
+        for &i in &senders {
+            let from = positions[i].0;
+            let a = &mut p.state[i];
+            if !on_medium[i]
+                && let Some((bytes, message, tries)) = a.queue.pop_front()
+            {
+                let rng = a
+                    .rng
+                    .get_or_insert_with(|| stream(p.seed, Some(from), p.purpose));
+                let phase = *a.phase.get_or_insert_with(|| rng.random::<f64>());
+                let to = match (self.acks, unicast_to(&message)) {
+                    (Some(_), Some(id)) => index
+                        .get_or_insert_with(|| {
+                            positions
+                                .iter()
+                                .enumerate()
+                                .map(|(k, (a, _))| (*a, k))
+                                .collect()
+                        })
+                        .get(&id)
+                        .copied(),
+                    _ => None,
+                };
+                new.push(Frame {
+                    sender: i,
+                    ready: start + phase * period,
+                    airtime: 8.0 * bytes.len() as f64 / p.spec.bandwidth,
+                    to,
+                });
+                self.payloads.push(Payload {
+                    bytes,
+                    message,
+                    tries,
+                    got: Vec::new(),
+                    detected: false,
+                });
+            }
+        }
+        let (istart, items) = self.interference.lists(positions, self.interference_range);
+        let graph = Graph::from_compressed(istart, items);
+        let lookup = p.neighbours.prepare(positions, p.spec.range);
+        let spec = *p.spec;
+        let mut near = Vec::new();
+        let payloads = &mut self.payloads;
+        let (state, air, running) = (p.state, p.air, p.running);
+        let energy_per_bit = p.energy_per_bit;
+        let on_end = |e: &Ended<'_>| -> bool {
+            let sender = e.tx.sender;
+            let Some(a) = state.get_mut(sender) else {
+                return false;
+            };
+            let before = a.counters;
+            let rng = a
+                .rng
+                .get_or_insert_with(|| stream(p.seed, Some(positions[sender].0), p.purpose));
+            let c = &mut a.counters;
+            c.airtime += e.tx.end - e.tx.start;
+            if e.tx.ack {
+                c.acks += 1;
+                c.bits += ACK_BITS;
+                c.energy += ACK_BITS as f64 * energy_per_bit;
+                // The acknowledgement reaches the frame's sender through collisions, loss
+                // and bit errors (a flipped bit fails its CRC).
+                let ok = e.clean_at(e.frame.sender)
+                    && !(spec.loss > 0.0 && rng.random::<f64>() < spec.loss)
+                    && !(spec.bit_error_rate > 0.0
+                        && rng.random::<f64>()
+                            >= (1.0 - spec.bit_error_rate).powi(ACK_BITS as i32));
+                running.grow(&before, c);
+                return ok;
+            }
+            let Some(pl) = payloads.get_mut(e.tx.frame) else {
+                return false;
+            };
+            let bits = 8 * pl.bytes.len() as u64;
+            c.sent += 1;
+            c.bits += bits;
+            c.energy += bits as f64 * energy_per_bit;
+            let from_p = positions[sender].1;
+            let mut addressee_got = false;
+            for &k in lookup.within(positions, sender, &from_p, spec.range, &mut near) {
+                if k as usize == sender {
+                    continue;
+                }
+                c.receptions += 1;
+                if !e.clean_at(k as usize) {
+                    c.collided += 1;
+                    continue;
+                }
+                if pl.got.contains(&k) {
+                    c.duplicates += 1;
+                    if e.frame.to == Some(k as usize) {
+                        addressee_got = true;
+                    }
+                    continue;
+                }
+                let corrupted;
+                let message = match hear(&spec, &pl.bytes, &pl.message, rng, c) {
+                    Heard::Lost => continue,
+                    Heard::Detected => {
+                        pl.detected = true;
+                        continue;
+                    }
+                    Heard::Clean => &pl.message,
+                    Heard::Decoded(m) => {
+                        corrupted = Rc::new(m);
+                        &corrupted
+                    }
+                };
+                if e.frame.to.is_some() {
+                    pl.got.push(k);
+                }
+                if e.frame.to == Some(k as usize) {
+                    addressee_got = true;
+                }
+                if air.len() < AIR_LIMIT {
+                    air.push([from_p, positions[k as usize].1]);
+                }
+                deliver(Delivery {
+                    to: positions[k as usize].0,
+                    to_index: k as usize,
+                    from_index: sender,
+                    message,
+                });
+            }
+            running.grow(&before, c);
+            addressee_got
+        };
+        let span = self.medium.advance(
+            &new,
+            until,
+            &graph,
+            self.access,
+            0.0,
+            self.acks,
+            &mut self.rng,
+            on_end,
+        );
+        let m = span.counters;
+        let channel = RadioCounters {
+            backoffs: m.backoffs,
+            cca_busy: m.cca_busy,
+            retries: m.retries,
+            ..RadioCounters::default()
+        };
+        self.channel.add(&channel);
+        running.add(&channel);
+        // Finished frames: their fates counted by sender, a broadcast that a CRC rejected
+        // resent as on the ideal radio.
+        let mut old: Vec<Option<Payload>> = self.payloads.drain(..).map(Some).collect();
+        for &(i, fate) in &span.finished {
+            let Some(pl) = old[i].take() else { continue };
+            let sender = span.frames[i].sender;
+            let Some(a) = state.get_mut(sender) else {
+                continue;
+            };
+            let before = a.counters;
+            match fate {
+                Fate::AccessFailed => a.counters.access_failed += 1,
+                Fate::NoAck => a.counters.no_ack += 1,
+                Fate::Sent => {}
+            }
+            if pl.detected && pl.tries < MAX_RESENDS && fate == Fate::Sent {
+                a.queue.push_front((pl.bytes, pl.message, pl.tries + 1));
+                while a.queue.len() > QUEUE_LIMIT {
+                    a.queue.pop_back();
+                    a.counters.dropped += 1;
+                }
+            }
+            running.grow(&before, &a.counters);
+        }
+        self.payloads = span.carried.iter().filter_map(|&i| old[i].take()).collect();
+        // Agents with a message waiting, ascending (a resend made some wait again).
+        let pending = p.pending;
+        pending.extend(
+            state
+                .iter()
+                .enumerate()
+                .filter(|(_, a)| !a.queue.is_empty())
+                .map(|(i, _)| i),
+        );
+    }
+}
