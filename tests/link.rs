@@ -44,6 +44,7 @@ fn network(loss: f64) -> (ServiceNet, Vec<(SElementId, Point)>, Point) {
         loss,
         bit_error_rate: 0.0,
         period: 0.01,
+        ..RadioSpec::default()
     };
     let robot = Point::new(1.6, 1.4);
     let mut net = ServiceNet::new(&[robot], services, spec, 0.0, 7);
@@ -177,6 +178,7 @@ fn s_elements_answer_is_home_around_with_their_stripe_bits() {
         loss: 0.0,
         bit_error_rate: 0.0,
         period: 0.01,
+        ..RadioSpec::default()
     };
     let robot = Point::new(1.2, 0.1);
     let mut net = ServiceNet::new(&[robot], services, spec, 0.0, 3);

@@ -18,10 +18,9 @@
 use crate::rng::AgentRng;
 use crate::rng::{Purpose, stream};
 use crate::scenario::{MediumKind, RadioSpec};
-use rand::RngExt;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
-use snet_core::protocol::{Message, decode, encode};
+use snet_core::protocol::{Message, encode};
 use std::collections::{BTreeMap, VecDeque};
 use std::rc::Rc;
 
@@ -33,117 +32,6 @@ pub const MAX_RESENDS: u8 = 3;
 
 /// Radio energy per bit sent, J (a nominal value: the thesis gives no device figures).
 pub const ENERGY_PER_BIT: f64 = 1e-7;
-
-/// Counters of one agent or of the whole run.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
-pub struct RadioCounters {
-    /// Messages put on the air.
-    pub sent: u64,
-    /// Receptions attempted: for each message sent (each try, on the shared medium), every
-    /// agent in range of the sender. Each ends delivered, lost, corrupted, collided or a
-    /// duplicate: `receptions = delivered + lost + corrupted_detected + corrupted_undetected
-    /// + collided + duplicates`.
-    pub receptions: u64,
-    /// Receptions that decoded to the message sent.
-    pub delivered: u64,
-    /// Receptions lost.
-    pub lost: u64,
-    /// Receptions whose CRC failed (discarded; the sender resends).
-    pub corrupted_detected: u64,
-    /// Receptions that decoded to a different message.
-    pub corrupted_undetected: u64,
-    /// Messages dropped from a full queue.
-    pub dropped: u64,
-    /// Bits put on the air.
-    pub bits: u64,
-    /// Energy spent sending, J.
-    pub energy: f64,
-    /// Shared medium: receptions lost to a collision or to the receiver's own sending.
-    #[serde(skip_serializing_if = "is_zero")]
-    pub collided: u64,
-    /// Shared medium: receptions of a retried frame that the receiver already had
-    /// (discarded, as a MAC's sequence number would).
-    #[serde(skip_serializing_if = "is_zero")]
-    pub duplicates: u64,
-    /// Shared medium: acknowledgements sent (their bits and energy are in `bits`, `energy`).
-    #[serde(skip_serializing_if = "is_zero")]
-    pub acks: u64,
-    /// Shared medium: random backoffs drawn (CSMA/CA).
-    #[serde(skip_serializing_if = "is_zero")]
-    pub backoffs: u64,
-    /// Shared medium: clear channel assessments that found the channel busy.
-    #[serde(skip_serializing_if = "is_zero")]
-    pub cca_busy: u64,
-    /// Shared medium: tries after a missing acknowledgement.
-    #[serde(skip_serializing_if = "is_zero")]
-    pub retries: u64,
-    /// Shared medium: frames dropped after their retries went unacknowledged.
-    #[serde(skip_serializing_if = "is_zero")]
-    pub no_ack: u64,
-    /// Shared medium: frames dropped by the access rule (the channel busy at every
-    /// assessment).
-    #[serde(skip_serializing_if = "is_zero")]
-    pub access_failed: u64,
-    /// Shared medium: time on the air (frames and acknowledgements), s.
-    #[serde(skip_serializing_if = "is_zero_f64")]
-    pub airtime: f64,
-}
-
-#[allow(clippy::trivially_copy_pass_by_ref)]
-fn is_zero(x: &u64) -> bool {
-    *x == 0
-}
-
-#[allow(clippy::trivially_copy_pass_by_ref)]
-fn is_zero_f64(x: &f64) -> bool {
-    *x == 0.0
-}
-
-impl RadioCounters {
-    /// Adds `o`'s counts to these.
-    pub fn add(&mut self, o: &RadioCounters) {
-        self.sent += o.sent;
-        self.receptions += o.receptions;
-        self.delivered += o.delivered;
-        self.lost += o.lost;
-        self.corrupted_detected += o.corrupted_detected;
-        self.corrupted_undetected += o.corrupted_undetected;
-        self.dropped += o.dropped;
-        self.bits += o.bits;
-        self.energy += o.energy;
-        self.collided += o.collided;
-        self.duplicates += o.duplicates;
-        self.acks += o.acks;
-        self.backoffs += o.backoffs;
-        self.cca_busy += o.cca_busy;
-        self.retries += o.retries;
-        self.no_ack += o.no_ack;
-        self.access_failed += o.access_failed;
-        self.airtime += o.airtime;
-    }
-
-    /// Adds what grew from `before` to `after` (counters of one agent, which only grow).
-    fn grow(&mut self, before: &RadioCounters, after: &RadioCounters) {
-        self.sent += after.sent - before.sent;
-        self.receptions += after.receptions - before.receptions;
-        self.delivered += after.delivered - before.delivered;
-        self.lost += after.lost - before.lost;
-        self.corrupted_detected += after.corrupted_detected - before.corrupted_detected;
-        self.corrupted_undetected += after.corrupted_undetected - before.corrupted_undetected;
-        self.dropped += after.dropped - before.dropped;
-        self.bits += after.bits - before.bits;
-        self.energy += after.energy - before.energy;
-        self.collided += after.collided - before.collided;
-        self.duplicates += after.duplicates - before.duplicates;
-        self.acks += after.acks - before.acks;
-        self.backoffs += after.backoffs - before.backoffs;
-        self.cca_busy += after.cca_busy - before.cca_busy;
-        self.retries += after.retries - before.retries;
-        self.no_ack += after.no_ack - before.no_ack;
-        self.access_failed += after.access_failed - before.access_failed;
-        self.airtime += after.airtime - before.airtime;
-    }
-}
 
 /// One received message.
 #[derive(Clone, Debug, PartialEq)]
@@ -598,94 +486,16 @@ impl Radio {
     }
 }
 
-/// What a receiver made of one reception.
-enum Heard {
-    /// Lost (the loss probability).
-    Lost,
-    /// Bits flipped and the CRC failed: discarded.
-    Detected,
-    /// No bit flipped: exactly what was sent.
-    Clean,
-    /// Bits flipped and it still decoded: to what was sent, or (undetected) to another message.
-    Decoded(Message),
-}
-
-/// One reception of `bytes` (encoding `sent`) through `spec`'s loss and bit errors, drawn
-/// from `rng` (the loss first, then the flips), counted in `c` (delivered, lost, corrupted).
-fn hear(
-    spec: &RadioSpec,
-    bytes: &[u8],
-    sent: &Message,
-    rng: &mut AgentRng,
-    c: &mut RadioCounters,
-) -> Heard {
-    if spec.loss > 0.0 && rng.random::<f64>() < spec.loss {
-        c.lost += 1;
-        return Heard::Lost;
-    }
-    match flip_bits(bytes, spec.bit_error_rate, rng) {
-        None => {
-            c.delivered += 1;
-            Heard::Clean
-        }
-        Some(rx) => match decode(&rx) {
-            Ok(m) => {
-                if m == *sent {
-                    c.delivered += 1;
-                } else {
-                    c.corrupted_undetected += 1;
-                }
-                Heard::Decoded(m)
-            }
-            Err(_) => {
-                c.corrupted_detected += 1;
-                Heard::Detected
-            }
-        },
-    }
-}
-
-/// The received copy of `bytes` when at least one bit flipped, each independently with
-/// probability `ber`; `None` when none did. The gaps between flips are drawn directly
-/// (geometric, `⌊ln U / ln(1 − ber)⌋`), so a clean message costs one draw, not one per bit.
-fn flip_bits(bytes: &[u8], ber: f64, rng: &mut AgentRng) -> Option<Vec<u8>> {
-    if ber <= 0.0 {
-        return None;
-    }
-    let nbits = 8 * bytes.len();
-    let mut rx: Option<Vec<u8>> = None;
-    let log_q = (-ber).ln_1p();
-    let mut pos = 0usize;
-    loop {
-        let gap = if ber >= 1.0 {
-            0.0
-        } else {
-            // U in (0, 1]: ln U ≤ 0, the gap is ≥ 0.
-            let u = 1.0 - rng.random::<f64>();
-            (u.ln() / log_q).floor()
-        };
-        // (A NaN gap cannot arise: ln U is finite for U in (0, 1] and log_q < 0.)
-        if gap >= (nbits - pos) as f64 {
-            return rx;
-        }
-        pos += gap as usize;
-        let v = rx.get_or_insert_with(|| bytes.to_vec());
-        v[pos / 8] ^= 1 << (pos % 8);
-        pos += 1;
-        if pos >= nbits {
-            return rx;
-        }
-    }
-}
-
+mod counters;
 pub mod medium;
 mod neighbours;
+mod reception;
 mod shared;
+
+pub use counters::RadioCounters;
+use reception::{Heard, hear};
 
 pub use shared::{ACK_BITS, unicast_to};
 
 #[cfg(test)]
 mod tests;
-
-#[cfg(test)]
-mod shared_tests;

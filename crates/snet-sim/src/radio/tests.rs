@@ -1,5 +1,7 @@
 //! Tests of [`super`].
+use super::reception::flip_bits;
 use super::*;
+use rand::RngExt;
 use rand::SeedableRng;
 use snet_core::ids::SElementId;
 use snet_core::protocol::SElementCommand;

@@ -335,3 +335,6 @@ impl Shared {
         );
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,7 +1,13 @@
-//! Tests of the radio on the shared medium ([`super::shared`]).
-use super::*;
-use rand::SeedableRng;
+//! Tests of the radio on the shared medium ([`super`]).
+use super::super::{Radio, RadioCounters};
+use super::unicast_to;
+use crate::rng::AgentRng;
+use crate::scenario::{MediumKind, RadioSpec};
+use rand::{RngExt, SeedableRng};
+use snet_core::ids::AgentId;
 use snet_core::ids::{RobotId, SElementId};
+use snet_core::math::Point;
+use snet_core::protocol::Message;
 use snet_core::protocol::{GradientComponent, SElementCommand};
 
 fn shared(loss: f64, bandwidth: f64, acks: bool) -> RadioSpec {
@@ -95,7 +101,7 @@ fn under_load_receptions_collide_and_still_add_up() {
         radio.period(&pos, (0..n).map(request).collect());
     }
     let (i, t) = (ideal.totals(), radio.totals());
-    eprintln!("loaded: ideal {i:?}\nshared {t:?}");
+    println!("loaded: ideal {i:?}\nshared {t:?}");
     adds_up(&t);
     // 60 agents on 100 m², each offering a 40-bit frame every 10 ms at 9 600 bit/s: about
     // 4.7 frames per frame time within one interference range, far beyond what any MAC
@@ -142,7 +148,7 @@ fn a_light_load_gets_through_as_on_the_ideal_radio() {
         radio.period(&pos, vec![]);
     }
     let (i, t) = (ideal.totals(), radio.totals());
-    eprintln!("light: ideal {i:?}\nshared {t:?}");
+    println!("light: ideal {i:?}\nshared {t:?}");
     adds_up(&t);
     assert_eq!(t.sent, i.sent);
     // Two frames a period, 0.16 ms each, within interference range of each other at random
@@ -193,7 +199,7 @@ fn acknowledged_unicast_recovers_losses_and_drops_duplicates() {
     let n = 2000;
     let (with, t) = answers(shared(0.3, 250_000.0, true), n, 11);
     let (without, u) = answers(shared(0.3, 250_000.0, false), n, 11);
-    eprintln!("unicast at loss 0.3: with {with} {t:?}\nwithout {without} {u:?}");
+    println!("unicast at loss 0.3: with {with} {t:?}\nwithout {without} {u:?}");
     adds_up(&t);
     adds_up(&u);
     // Without acknowledgements a frame gets through with probability 0.7. With them and
