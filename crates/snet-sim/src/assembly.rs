@@ -152,24 +152,46 @@ impl SNetLayer {
         formation.into_iter().chain(eikonal).chain(stripes)
     }
 
-    /// The radio counters of the whole S-Net side so far: each layer's, in their order, with
-    /// the service channel's after the first layer's (the order the totals were always added
-    /// in, which fixes the energy sums to the bit).
+    /// The radio counters of the whole S-Net side so far: formation's, the service
+    /// channel's, the Eikonal's, the stripes' (the order the totals were always added in,
+    /// which fixes the energy sums to the bit).
     #[must_use]
     pub fn totals(&self) -> crate::radio::RadioCounters {
+        let c = self.channel_totals();
         let mut t = crate::radio::RadioCounters::default();
-        let mut layers = self.layers();
-        let first_is_formation = self.formation.is_some();
-        if first_is_formation && let Some(l) = layers.next() {
-            t.add(&l.totals());
-        }
-        if let Some(n) = &self.service {
-            t.add(&n.radio().totals());
-        }
-        for l in layers {
-            t.add(&l.totals());
+        // (Without formation its zeros come first: adding 0.0 leaves each sum's bits.)
+        for r in [&c.formation, &c.service, &c.eikonal, &c.stripes] {
+            t.add(r);
         }
         t
+    }
+
+    /// Each S-Net channel's counters over the run (the crew's is not the S-Net's: zero).
+    #[must_use]
+    pub fn channel_totals(&self) -> crate::metrics::ChannelTotals {
+        let of = |l: Option<&dyn NetLayer>| l.map(NetLayer::totals).unwrap_or_default();
+        crate::metrics::ChannelTotals {
+            formation: of(self.formation.as_ref().map(|l| l as &dyn NetLayer)),
+            service: self
+                .service
+                .as_ref()
+                .map(|n| n.radio().totals())
+                .unwrap_or_default(),
+            eikonal: of(self.eikonal.as_ref().map(|l| l as &dyn NetLayer)),
+            stripes: of(self.stripes.as_ref().map(|l| l as &dyn NetLayer)),
+            crew: crate::radio::RadioCounters::default(),
+        }
+    }
+
+    /// S-elements with a radio on in the run: those of the reference S-Net, or of in-loop
+    /// formation (0 on a run without S-Net layers).
+    #[must_use]
+    pub fn selement_count(&self) -> usize {
+        match (&self.view, &self.formation) {
+            (Some(v), _) => v.positions.len(),
+            (None, Some(f)) => f.selements().len(),
+            (None, None) => 0,
+        }
     }
 
     /// The radio channels of the S-Net side with their channel: each layer's that keeps one

@@ -260,6 +260,21 @@ pub fn evenness(points: &[Point], source: Point) -> Option<Evenness> {
     })
 }
 
+/// The radio counters of each channel of a run (zero for a channel the run has not).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ChannelTotals {
+    /// In-loop s-clique formation.
+    pub formation: crate::radio::RadioCounters,
+    /// Robot ↔ s-element service.
+    pub service: crate::radio::RadioCounters,
+    /// The distributed Eikonal.
+    pub eikonal: crate::radio::RadioCounters,
+    /// The stripes layer: the flood that finds Home, and the reaction–diffusion growth.
+    pub stripes: crate::radio::RadioCounters,
+    /// Robot ↔ robot.
+    pub crew: crate::radio::RadioCounters,
+}
+
 /// Metrics of a whole run: the robots' totals and the radio (chapter 5's measures plus the
 /// cost side of §5.3).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -281,6 +296,12 @@ pub struct RunMetrics {
     pub radio: crate::radio::RadioCounters,
     /// The robot-to-robot channel alone.
     pub crew_radio: crate::radio::RadioCounters,
+    /// Each channel's counters (the channels are separate: on the shared medium each has
+    /// its own frequency, so they do not interfere with one another).
+    pub channels: ChannelTotals,
+    /// What the devices' radios spend sending and listening on a named chip
+    /// ([`crate::radio::energy`]).
+    pub device: crate::radio::energy::DeviceEnergy,
     /// Motion plus radio energy, J.
     pub energy: f64,
     /// The robots' final evenness around the first source (runs of ≥ 3 robots).

@@ -101,6 +101,8 @@ pub struct Simulation {
     pub(crate) dt: f64,
     pub(crate) limit: f64,
     pub(crate) period: f64,
+    /// The radio's bandwidth, bit/s (every channel's).
+    pub(crate) bandwidth: f64,
     /// The s-element side: formation, the S-Net view and the service channel.
     pub(crate) snet: SNetLayer,
     /// The robot-to-robot channel, when a behaviour declares it.
@@ -406,6 +408,18 @@ impl Simulation {
             .map(|c| c.radio().totals())
             .unwrap_or_default();
         radio.add(&crew_radio);
+        let channels = crate::metrics::ChannelTotals {
+            crew: crew_radio,
+            ..self.snet.channel_totals()
+        };
+        let selements = self.snet.selement_count();
+        let devices = if selements > 0 || self.crew.is_some() {
+            selements + self.robots.len()
+        } else {
+            0
+        };
+        let device =
+            crate::radio::energy::CC2420.energy(devices, self.time(), radio.bits, self.bandwidth);
         let motion_energy: f64 = robots.iter().map(|m| m.motion_energy).sum();
         let at: Vec<Point> = self.robots.iter().map(|r| r.last).collect();
         let evenness = self
@@ -431,6 +445,8 @@ impl Simulation {
             energy: motion_energy + radio.energy,
             radio,
             crew_radio,
+            channels,
+            device,
             evenness,
             around_hottest,
         }

@@ -487,6 +487,7 @@ impl Radio {
 }
 
 mod counters;
+pub mod energy;
 pub mod medium;
 mod neighbours;
 mod reception;

@@ -360,3 +360,80 @@ fn an_unplaceable_crowd_of_obstacles_is_refused_within_a_second() {
     );
     assert!(took < 1.0, "validation took {took:.2} s");
 }
+
+#[test]
+fn the_shared_medium_options_are_checked_and_named() {
+    // The default medium is ideal, and nothing of the shared medium is written out then.
+    let s = Scenario::from_toml("t.toml", MINIMAL).expect("valid");
+    assert_eq!(s.radio.medium, MediumKind::Ideal);
+    let text = toml::to_string(&s).expect("serialises");
+    for key in ["medium", "interference_range", "acks", "mac"] {
+        assert!(
+            !text.contains(key),
+            "{key} written for the ideal medium:\n{text}"
+        );
+    }
+    // Shared with its defaults: 2 × range, acknowledgements on, IEEE 802.15.4's PIB.
+    let shared = format!("{MINIMAL}radio = {{ medium = \"shared\" }}\n");
+    let s = Scenario::from_toml("s.toml", &shared).expect("valid");
+    assert_eq!(s.radio.medium, MediumKind::Shared);
+    assert!(s.radio.acks && s.radio.interference_range.is_none());
+    assert_eq!((s.radio.mac.min_be, s.radio.mac.max_be), (3, 5));
+    assert_eq!(
+        (s.radio.mac.max_csma_backoffs, s.radio.mac.max_frame_retries),
+        (4, 3)
+    );
+    let back = Scenario::from_toml("s.toml", &toml::to_string(&s).expect("serialises"));
+    assert_eq!(back.expect("round trip").radio, s.radio);
+    // Options of the shared medium on the ideal one, and values outside the standard.
+    for (radio, field, reason) in [
+        ("{ acks = false }", "radio.acks", "only with radio.medium"),
+        (
+            "{ interference_range = 4.0 }",
+            "radio.interference_range",
+            "only with",
+        ),
+        ("{ mac = { min_be = 2 } }", "radio.mac", "only with"),
+        (
+            "{ medium = \"shared\", range = 2.0, interference_range = 1.0 }",
+            "radio.interference_range",
+            "at least radio.range",
+        ),
+        (
+            "{ medium = \"shared\", mac = { max_be = 9 } }",
+            "radio.mac.max_be",
+            "3 … 8",
+        ),
+        (
+            "{ medium = \"shared\", mac = { min_be = 6 } }",
+            "radio.mac.min_be",
+            "0 … max_be",
+        ),
+        (
+            "{ medium = \"shared\", mac = { max_csma_backoffs = 6 } }",
+            "radio.mac.max_csma_backoffs",
+            "0 … 5",
+        ),
+        (
+            "{ medium = \"shared\", mac = { max_frame_retries = 8 } }",
+            "radio.mac.max_frame_retries",
+            "0 … 7",
+        ),
+    ] {
+        let text = format!("{MINIMAL}radio = {radio}\n");
+        let Err(ScenarioError::Invalid { issues, .. }) = Scenario::from_toml("m.toml", &text)
+        else {
+            panic!("{radio}: expected an error");
+        };
+        assert!(
+            issues
+                .iter()
+                .any(|i| i.field == field && i.reason.contains(reason)),
+            "{radio}: {issues:?}"
+        );
+    }
+    // An unknown medium is named by serde.
+    let text = format!("{MINIMAL}radio = {{ medium = \"ether\" }}\n");
+    let err = Scenario::from_toml("e.toml", &text).expect_err("unknown medium");
+    assert!(err.to_string().contains("ether"), "{err}");
+}

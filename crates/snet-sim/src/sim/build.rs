@@ -175,6 +175,7 @@ impl Simulation {
             dt: s.time_step,
             limit: s.time_limit,
             period: s.radio.period,
+            bandwidth: s.radio.bandwidth,
             snet,
             crew,
             crew_periods: 0,

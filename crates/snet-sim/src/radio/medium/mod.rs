@@ -1,12 +1,11 @@
-//! A shared radio medium (issue 23; not yet wired into [`super::Radio`]): frames that occupy
-//! the air for their airtime, carrier sense and medium access, collisions at the receivers,
-//! half-duplex radios, and acknowledged unicast with retries, over any span of time.
-//!
-//! Not yet wired, and why: at §2.2's radio (9 600 bit/s, a 10 ms period) a 72-bit message is
-//! on the air 7.5 ms and IEEE 802.15.4's timing, derived from the bandwidth, is longer still
-//! (a unit backoff period 8.3 ms, the assessment 3.3 ms, the turnaround 5 ms), so a frame's
-//! access routinely outlasts its period: the simulator's radio must carry frames and their
-//! backoffs across periods (one continuous schedule), not resolve each period alone.
+//! A shared radio medium (issue 23): frames that occupy the air for their airtime, carrier
+//! sense and medium access, collisions at the receivers, half-duplex radios, and
+//! acknowledged unicast with retries, over any span of time. The radio uses it on
+//! `[radio] medium = "shared"` through [`Medium`], one continuous schedule: at §2.2's radio
+//! (9 600 bit/s, a 10 ms period) a 72-bit message is on the air 7.5 ms and IEEE 802.15.4's
+//! timing, derived from the bandwidth, is longer still (a unit backoff period 8.3 ms, the
+//! assessment 3.3 ms, the turnaround 5 ms), so a frame's access routinely outlasts its
+//! period and is carried into the next.
 //!
 //! [`schedule`] runs the medium access of every frame of a span as a discrete-event
 //! simulation in time order (ties by frame index, so the result depends only on the input and
@@ -22,7 +21,7 @@
 //! `macMaxFrameRetries` times.
 //!
 //! A receiver loses a frame (collision) when it is sending itself at any time during it
-//! (half-duplex), or when any other transmission that reaches it ([`Graph::interferes`])
+//! (half-duplex), or when any other transmission that reaches it ([`Graph::reaching`])
 //! overlaps it in time: no capture. Carrier sense hears the same transmissions, after
 //! `sense_delay` (the propagation delay, Kleinrock–Tobagi's `a` times the frame time).
 
