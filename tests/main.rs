@@ -11,6 +11,7 @@ mod paths; // §3.3: the distributed Eikonal over the radio, paths around a wall
 mod rd_stripes; // §5.3 stripes grown by reaction–diffusion over the radio: the 9-of-12 bar, loss, messages
 mod robustness; // random mutations of the shipped scenarios: a named error or a run, never a panic
 mod scenarios; // every shipped scenario file parses, validates and round-trips
+mod shared_medium; // the S-Net on the shared radio medium: §5.1 at 250 kbit/s, receptions add up
 mod shuttle; // §5.3: back and forth between Home and a source that visits lower
 mod surround; // §5.2: surround a source with and without the S-Net (robot-to-robot channel)
 mod thesis_5_1; // §5.1 on-board gradient ascent, without and with sensor noise

@@ -2,7 +2,8 @@
 //! ideal one: s-clique formation against the ideal radio's partition, and the S-Net
 //! behaviours' outcomes over loss × bit-error rate with acknowledgements on and off.
 //!
-//! Run: `cargo run --release -p snet-sim --example shared_medium [formation|behaviours] [SEEDS]`
+//! Run: `cargo run --release -p snet-sim --example shared_medium [formation|behaviours] [SEEDS]
+//! [BANDWIDTH]` (behaviours: the scenarios' bandwidth unless given, bit/s).
 
 use snet_core::ids::SElementId;
 use snet_core::math::Point;
@@ -30,7 +31,11 @@ fn layout(n: u32, side: f64, seed: u64) -> Vec<(SElementId, Point)> {
         .collect()
 }
 
-fn partition(pos: &[(SElementId, Point)], spec: RadioSpec, seed: u64) -> (Partition, u64, RadioCounters) {
+fn partition(
+    pos: &[(SElementId, Point)],
+    spec: RadioSpec,
+    seed: u64,
+) -> (Partition, u64, RadioCounters) {
     let run = form_cliques_over_radio(pos, spec, 0.0, seed, 3000);
     let p = run
         .programs
@@ -47,7 +52,9 @@ fn partition(pos: &[(SElementId, Point)], spec: RadioSpec, seed: u64) -> (Partit
 
 fn formation(seeds: u64) {
     println!("formation: n s-elements on a square at density 1.5 per m², range 2 m");
-    println!("n | bandwidth | medium | layouts equal to ideal | periods (mean) | messages (mean) | collided share | access failed");
+    println!(
+        "n | bandwidth | medium | layouts equal to ideal | periods (mean) | messages (mean) | collided share | access failed"
+    );
     for (n, bandwidth) in [(150u32, 250_000.0), (150, 9_600.0), (1_000, 250_000.0)] {
         let side = (f64::from(n) / 1.5).sqrt();
         let ideal = RadioSpec {
@@ -89,19 +96,32 @@ fn formation(seeds: u64) {
     }
 }
 
-fn behaviours(seeds: u64) -> Result<(), Box<dyn std::error::Error>> {
-    println!("behaviours: robots done (all robots of the run done) of {seeds} seeds");
-    println!("scenario | medium | acks | loss | BER | done | time/limit (mean of done) | sent | collided | retries");
+fn behaviours(seeds: u64, bandwidth: Option<f64>) -> Result<(), Box<dyn std::error::Error>> {
+    println!(
+        "behaviours: runs whose robots all finished (done) and all succeeded (within {} m of the goal) of {seeds} seeds",
+        snet_sim::metrics::SUCCESS_RADIUS
+    );
+    println!(
+        "scenario | bandwidth | medium | acks | loss | BER | done | succeeded | time/limit (mean of done) | sent | collided | retries"
+    );
     for file in [
         "scenarios/thesis-5.1-snet.toml",
         "scenarios/thesis-5.2-snet.toml",
         "scenarios/path-wall.toml",
     ] {
-        let base = Scenario::from_toml(file, &std::fs::read_to_string(file)?)?;
-        for (medium, acks) in [(MediumKind::Ideal, true), (MediumKind::Shared, true), (MediumKind::Shared, false)] {
+        let mut base = Scenario::from_toml(file, &std::fs::read_to_string(file)?)?;
+        if let Some(b) = bandwidth {
+            base.radio.bandwidth = b;
+        }
+        for (medium, acks) in [
+            (MediumKind::Ideal, true),
+            (MediumKind::Shared, true),
+            (MediumKind::Shared, false),
+        ] {
             for loss in [0.0, 0.3] {
                 for ber in [0.0, 1e-3] {
-                    let (mut done, mut ratio, mut sent, mut coll, mut retries) = (0, 0.0, 0, 0, 0);
+                    let (mut done, mut ok, mut ratio) = (0, 0, 0.0);
+                    let (mut sent, mut coll, mut retries) = (0, 0, 0);
                     for seed in 1..=seeds {
                         let mut s = base.clone();
                         s.seed = seed;
@@ -110,19 +130,21 @@ fn behaviours(seeds: u64) -> Result<(), Box<dyn std::error::Error>> {
                         s.radio.loss = loss;
                         s.radio.bit_error_rate = ber;
                         let mut sim = Simulation::new(&s)?;
-                        sim.run()?;
+                        let robots = sim.run()?;
                         let m = sim.run_metrics();
-                        if m.successes == m.robots {
+                        if robots.iter().all(|r| r.finished) {
                             done += 1;
                             ratio += m.limit.map_or(f64::NAN, |l| m.time / l);
                         }
+                        ok += usize::from(m.successes == m.robots);
                         sent += m.radio.sent;
                         coll += m.radio.collided;
                         retries += m.radio.retries;
                     }
                     println!(
-                        "{} | {:?} | {acks} | {loss} | {ber} | {done}/{seeds} | {:.2} | {} | {} | {}",
+                        "{} | {} | {:?} | {acks} | {loss} | {ber} | {done}/{seeds} | {ok}/{seeds} | {:.2} | {} | {} | {}",
                         base.name,
+                        base.radio.bandwidth,
                         medium,
                         ratio / f64::from(done.max(1)),
                         sent / seeds,
@@ -145,7 +167,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seeds: u64 = args.get(1).and_then(|x| x.parse().ok()).unwrap_or(5);
     match what {
         "formation" => formation(seeds),
-        "behaviours" => behaviours(seeds)?,
+        "behaviours" => behaviours(seeds, args.get(2).and_then(|x| x.parse().ok()))?,
         other => return Err(format!("unknown part {other}: formation | behaviours").into()),
     }
     Ok(())

@@ -40,6 +40,9 @@ pub enum Purpose {
     HomeRadio,
     /// Loss and bit errors on the reaction–diffusion stripes' channel ([`crate::rd_stripes`]).
     RdRadio,
+    /// The robot service's answer and announcement delays on the shared medium
+    /// (the link's timing).
+    ServiceJitter,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix.

@@ -30,9 +30,11 @@
 
 mod robot;
 pub mod service;
+pub mod timing;
 
 pub use robot::{FrameInfo, Poll, RobotLink, SLACK, StripeAnswer, TRIES};
 pub use service::SElementService;
+pub use timing::Timing;
 
 use crate::radio::Radio;
 use crate::rng::{Purpose, stream};
@@ -59,6 +61,10 @@ pub struct ServiceNet {
     /// Indices of the services that may have something to send (all of them while they
     /// announce; afterwards those that owe answers), ascending.
     busy: Vec<usize>,
+    /// When the s-elements speak and how long robots listen.
+    timing: Timing,
+    /// Periods run.
+    periods: u64,
 }
 
 impl ServiceNet {
@@ -75,8 +81,11 @@ impl ServiceNet {
     ) -> Self {
         let budget = (spec.bandwidth * spec.period).max(1.0);
         let periods = |bytes: usize| ((8 * bytes) as f64 / budget).ceil() as u64;
-        let round_trip = periods(REQUEST_BYTES) + periods(FRAME_BYTES);
-        let short_trip = periods(REQUEST_BYTES) + periods(GRADIENT_BYTES);
+        let at: Vec<Point> = services.iter().map(|(_, p)| *p).collect();
+        let origins = services.iter().filter(|(s, _)| s.is_origin()).count();
+        let timing = Timing::for_radio(&spec, &at, origins);
+        let round_trip = periods(REQUEST_BYTES) + periods(FRAME_BYTES) + timing.listen_extra;
+        let short_trip = periods(REQUEST_BYTES) + periods(GRADIENT_BYTES) + timing.listen_extra;
         let links = (0..robots.len())
             .map(|i| {
                 let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
@@ -98,7 +107,11 @@ impl ServiceNet {
             })
             .collect();
         let mut list = Vec::with_capacity(services.len());
-        for (s, p) in services {
+        for (mut s, p) in services {
+            if timing != Timing::IDEAL {
+                let agent = Some(AgentId::SElement(s.id()));
+                s.set_timing(timing, stream(seed, agent, Purpose::ServiceJitter));
+            }
             agents.push((AgentId::SElement(s.id()), p));
             list.push(s);
         }
@@ -108,6 +121,8 @@ impl ServiceNet {
             links,
             busy: (0..list.len()).collect(),
             services: list,
+            timing,
+            periods: 0,
         }
     }
 
@@ -119,10 +134,11 @@ impl ServiceNet {
     }
 
     /// Starts the service before the run: the s-elements announce their readings for
-    /// [`service::ANNOUNCEMENTS`] periods (the S-Net is in place before the robots' task
-    /// begins, as in §5), with the robots at their start positions.
+    /// [`service::ANNOUNCEMENTS`] periods, or over the shared medium's announcement window
+    /// ([`Timing`]) (the S-Net is in place before the robots' task begins, as in §5), with
+    /// the robots at their start positions.
     pub fn start(&mut self, robots: &[Point]) {
-        for _ in 0..service::ANNOUNCEMENTS {
+        for _ in 0..self.timing.announce_window {
             self.run_period(robots);
         }
     }
@@ -157,12 +173,12 @@ impl ServiceNet {
             .iter_mut()
             .filter_map(RobotLink::take_outbox)
             .collect();
+        let now = self.periods;
         for &k in &self.busy {
-            if let Some(m) = self
-                .services
-                .get_mut(k)
-                .and_then(SElementService::on_period)
-            {
+            if let Some(m) = self.services.get_mut(k).and_then(|s| {
+                s.set_now(now);
+                s.on_period()
+            }) {
                 outbox.push(m);
             }
         }
@@ -188,6 +204,7 @@ impl ServiceNet {
                 link.on_receive(&r.message, d);
             } else if let Some(s) = self.services.get_mut(r.to_index - n) {
                 let quiet = s.is_quiet();
+                s.set_now(now);
                 s.on_receive(&r.message);
                 if quiet && !s.is_quiet() {
                     self.busy.push(r.to_index - n);
@@ -201,5 +218,12 @@ impl ServiceNet {
         for l in &mut self.links {
             l.end_period();
         }
+        self.periods += 1;
+    }
+
+    /// When its s-elements speak and how long its robots listen.
+    #[must_use]
+    pub fn timing(&self) -> Timing {
+        self.timing
     }
 }

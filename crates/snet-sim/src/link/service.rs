@@ -1,6 +1,9 @@
 //! The s-element side of the robot service: announce the reading, answer "is anybody there",
 //! "talk to one" and "local position" (the gradient, `X1000100`).
 
+use crate::link::timing::Timing;
+use crate::rng::AgentRng;
+use rand::RngExt;
 use snet_core::clique::CliqueFrame;
 use snet_core::gradient::local_gradient;
 use snet_core::ids::{RobotId, SElementId};
@@ -31,6 +34,10 @@ pub struct SElementService {
     stripe: Option<(bool, bool, bool)>,
     /// The located members a robot ranges to beside the origin.
     anchors: Vec<SElementId>,
+    /// On the shared medium: the windows of [`Timing`], the jitter's stream, the period
+    /// count, the periods at which to announce, and the answers owed with the period each
+    /// is due (ascending). `None`: the ideal radio's immediate answers.
+    jitter: Option<Box<Jitter>>,
 }
 
 /// Anchors are chosen among the located members within this share of the broadcast range
@@ -95,7 +102,28 @@ impl SElementService {
             replies: VecDeque::new(),
             announced: 0,
             stripe: None,
+            jitter: None,
         }
+    }
+
+    /// Speaks with `timing` (not [`Timing::IDEAL`]: the shared medium's windows), drawing
+    /// its delays from `rng`.
+    pub(crate) fn set_timing(&mut self, timing: Timing, mut rng: AgentRng) {
+        if timing == Timing::IDEAL {
+            self.jitter = None;
+            return;
+        }
+        let mut announce_at: Vec<u64> = (0..ANNOUNCEMENTS)
+            .map(|_| rng.random_range(0..timing.announce_window))
+            .collect();
+        announce_at.sort_unstable();
+        self.jitter = Some(Box::new(Jitter {
+            timing,
+            rng,
+            now: 0,
+            announce_at,
+            owed: Vec::new(),
+        }));
     }
 
     /// This s-element holds a stripe pattern (§5.3): its bit (`true` white) and whether it
@@ -128,12 +156,30 @@ impl SElementService {
     /// Nothing to send now or later.
     #[must_use]
     pub fn is_quiet(&self) -> bool {
-        self.announced >= ANNOUNCEMENTS && self.replies.is_empty()
+        self.announced >= ANNOUNCEMENTS
+            && self.replies.is_empty()
+            && self.jitter.as_ref().is_none_or(|j| j.owed.is_empty())
+    }
+
+    /// Sets the period count (the service channel's) before this period's
+    /// [`SElementService::on_period`] and receptions.
+    pub(crate) fn set_now(&mut self, now: u64) {
+        if let Some(j) = self.jitter.as_deref_mut() {
+            j.now = now;
+        }
     }
 
     /// The message for this period, if any: an announcement while they last, else the oldest
     /// reply owed.
     pub fn on_period(&mut self) -> Option<Message> {
+        if let Some(j) = self.jitter.as_deref_mut() {
+            let command = j.next(&mut self.announced, self.reading)?;
+            return Some(Message::SElement {
+                new: true,
+                sender: self.id,
+                command,
+            });
+        }
         let command = if self.announced < ANNOUNCEMENTS {
             self.announced += 1;
             SElementCommand::Reading {
@@ -150,6 +196,10 @@ impl SElementService {
     }
 
     fn owe(&mut self, c: SElementCommand) {
+        if let Some(j) = self.jitter.as_deref_mut() {
+            j.owe(c);
+            return;
+        }
         if !self.replies.contains(&c) {
             self.replies.push_back(c);
         }
@@ -181,6 +231,11 @@ impl SElementService {
     fn on_robot(&mut self, robot: RobotId, command: &RobotCommand) {
         match command {
             RobotCommand::IsAnybodyThere => {
+                if self.frame.is_none()
+                    && self.jitter.as_ref().is_some_and(|j| j.timing.origins_only)
+                {
+                    return;
+                }
                 let reply = self.frame_reply().unwrap_or(SElementCommand::Reading {
                     value: self.reading,
                 });
@@ -246,5 +301,42 @@ impl SElementService {
             GradientComponent::from_per_metre(g.x).ok()?,
             GradientComponent::from_per_metre(g.y).ok()?,
         ))
+    }
+}
+
+/// The shared medium's side of a service: when it announces and answers.
+struct Jitter {
+    timing: Timing,
+    rng: AgentRng,
+    now: u64,
+    /// Periods (from the channel's start) of the announcements not yet made, ascending.
+    announce_at: Vec<u64>,
+    /// Answers owed: (due period, answer), ascending by due period then order owed.
+    owed: Vec<(u64, SElementCommand)>,
+}
+
+impl Jitter {
+    /// The message due now: an announcement, else the earliest answer due.
+    fn next(&mut self, announced: &mut u64, reading: Reading) -> Option<SElementCommand> {
+        if self.announce_at.first().is_some_and(|&t| t <= self.now) {
+            self.announce_at.remove(0);
+            *announced += 1;
+            return Some(SElementCommand::Reading { value: reading });
+        }
+        if self.owed.first().is_some_and(|(t, _)| *t <= self.now) {
+            return Some(self.owed.remove(0).1);
+        }
+        None
+    }
+
+    /// Owes `c` after a random delay in the reply window (once: a repeated request for an
+    /// answer still owed keeps its delay).
+    fn owe(&mut self, c: SElementCommand) {
+        if self.owed.iter().any(|(_, o)| *o == c) {
+            return;
+        }
+        let due = self.now + self.rng.random_range(0..self.timing.reply_window);
+        let at = self.owed.partition_point(|(t, _)| *t <= due);
+        self.owed.insert(at, (due, c));
     }
 }

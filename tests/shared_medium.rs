@@ -1,0 +1,66 @@
+//! The S-Net on the shared radio medium (`[radio] medium = "shared"`): the §5.1 S-Net robot
+//! at IEEE 802.15.4's 250 kbit/s, where the service's answers are spread over a reply window
+//! (`snet_sim::link::timing`); every channel's receptions add up with collisions; the ideal
+//! radio's runs are untouched by the option.
+
+use snet_sim::scenario::MediumKind;
+use snet_sim::sim::Simulation;
+
+use crate::common::load;
+
+#[test]
+fn the_snet_robot_of_5_1_finds_the_source_over_a_shared_802_15_4_channel() {
+    let base = load("thesis-5.1-snet.toml");
+    let (mut succeeded, mut worst) = (0, 0.0f64);
+    for seed in 1..=6 {
+        let mut s = base.clone();
+        s.seed = seed;
+        s.radio.bandwidth = 250_000.0;
+        s.radio.medium = MediumKind::Shared;
+        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+        let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+        let m = sim.run_metrics();
+        let service = m.channels.service;
+        // Every reception ends one way, collisions included.
+        assert_eq!(
+            service.receptions,
+            service.delivered
+                + service.lost
+                + service.corrupted_detected
+                + service.corrupted_undetected
+                + service.collided
+                + service.duplicates,
+            "seed {seed}: {service:?}"
+        );
+        assert!(service.backoffs > 0 && service.airtime > 0.0, "{service:?}");
+        if robots[0].success() {
+            succeeded += 1;
+            worst = worst.max(robots[0].time / robots[0].limit.unwrap_or(f64::NAN));
+        }
+    }
+    // Issue 23's bar for §5.1 on the shared medium is 9 of 10; of 6 seeds, 5. Issue 22's
+    // bound on time over the limit is 1.5 (ideal radio: 1.09–1.15 on these seeds).
+    assert!(succeeded >= 5, "{succeeded} of 6 succeeded");
+    assert!(worst <= 1.5, "time/limit {worst}");
+}
+
+#[test]
+fn the_ideal_medium_writes_nothing_of_the_shared_one() {
+    let s = load("thesis-5.1-snet.toml");
+    assert_eq!(s.radio.medium, MediumKind::Ideal);
+    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    sim.run().unwrap_or_else(|e| panic!("{e}"));
+    let m = sim.run_metrics();
+    let json = serde_json::to_string(&m.radio).unwrap_or_default();
+    for key in ["collided", "backoffs", "airtime", "acks", "retries"] {
+        assert!(!json.contains(key), "{key} in {json}");
+    }
+    // The devices listen: 200 s-elements and a robot, radios on for the whole run, on the
+    // air for the run's bits at 9 600 bit/s, about 1 % of their time: listening costs about
+    // 99 · 18.8 / 17.4 ≈ 107 times what sending does (bound with a margin of 2).
+    let d = m.device;
+    assert_eq!(d.devices, 201);
+    approx::assert_relative_eq!(d.transmit_s, m.radio.bits as f64 / 9_600.0);
+    assert!(d.transmit_s < 0.02 * 201.0 * m.time, "{d:?}");
+    assert!(d.listen_j > 50.0 * d.transmit_j, "{d:?}");
+}
