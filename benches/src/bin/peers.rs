@@ -17,6 +17,7 @@ use snet_benches::timing::{emit, median_seconds, note};
 use snet_benches::trilat::{NOISE, Problem};
 use snet_core::eikonal::{FastMarcher, Order};
 use snet_core::frames::{cramer_rao_rms, multilaterate};
+use snet_sim::scenario::MediumKind;
 use std::hint::black_box;
 use std::process::ExitCode;
 
@@ -288,6 +289,43 @@ fn formation_large() -> Result<(), String> {
     formation_at(&[(100_000usize, 1_000_000u32)])
 }
 
+/// Formation on the shared medium (`[radio] medium = "shared"`, issue 23), 10 000 and
+/// 100 000 s-elements, the first [`SHARED_PERIODS`] periods (it does not settle there: the
+/// cost per reception is the figure), beside the ideal radio's same periods.
+fn formation_shared() -> Result<(), String> {
+    for &(n, count) in &[(1000usize, 10_000u32), (10_000, 100_000)] {
+        for medium in [MediumKind::Ideal, MediumKind::Shared] {
+            let s = snet_benches::world::scenario_with_selements(n, count);
+            let spec = snet_sim::scenario::RadioSpec { medium, ..s.radio };
+            let positions = snet_sim::assembly::selement_positions(&s).ok_or("layout")?;
+            let mut net = snet_sim::programs::FormationNet::new(&positions, spec, 0.0, s.seed);
+            let t0 = std::time::Instant::now();
+            while net.periods() < SHARED_PERIODS {
+                net.run_period();
+            }
+            let total = t0.elapsed().as_secs_f64();
+            let r = net.radio().totals();
+            let name = match medium {
+                MediumKind::Ideal => "snet_formation_ideal_reception",
+                MediumKind::Shared => "snet_formation_shared_reception",
+            };
+            emit(name, count as usize, total / r.receptions.max(1) as f64);
+            note(&format!(
+                "{name} s={count}: {SHARED_PERIODS} periods {:.2} s, {} messages, {} receptions ({} collided), {:.1} ns per reception",
+                total,
+                r.sent,
+                r.receptions,
+                r.collided,
+                total / r.receptions.max(1) as f64 * 1e9
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Periods of [`formation_shared`].
+const SHARED_PERIODS: u64 = 100;
+
 fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
     for &(n, count) in sizes {
         let s = snet_benches::world::scenario_with_selements(n, count);
@@ -366,7 +404,12 @@ fn main() -> ExitCode {
         (args.is_empty()
             && !matches!(
                 s,
-                "world-robots" | "formation" | "formation-large" | "world-large" | "viewer"
+                "world-robots"
+                    | "formation"
+                    | "formation-large"
+                    | "formation-shared"
+                    | "world-large"
+                    | "viewer"
             ))
             || args.iter().any(|a| a == s)
     };
@@ -381,6 +424,7 @@ fn main() -> ExitCode {
         ("world-robots", world_robots),
         ("formation", formation),
         ("formation-large", formation_large),
+        ("formation-shared", formation_shared),
         ("world-large", world_large),
         ("snapshot", snapshot),
         ("viewer", || {
