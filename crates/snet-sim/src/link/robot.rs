@@ -253,40 +253,27 @@ impl RobotLink {
         let given = &frame.anchors[..frame.anchor_count];
         let key = Ask::Fix(frame.origin, given.first().map_or(frame.origin, |a| a.0));
         let wait = self.short_trip + SLACK;
-        let mut targets = vec![frame.origin];
-        targets.extend(given.iter().map(|a| a.0));
-        let (sent, tries) = match self.asking {
-            Some((a, sent, tries)) if a == key => (sent, tries),
+        let sent = match self.asking {
+            Some((a, sent, _)) if a == key => sent,
             _ => {
-                self.outbox = Some(RobotCommand::TalkToOne {
-                    targets: targets.clone(),
-                });
+                let mut targets = vec![frame.origin];
+                targets.extend(given.iter().map(|a| a.0));
+                self.outbox = Some(RobotCommand::TalkToOne { targets });
                 self.asking = Some((key, self.periods, 1));
-                (self.periods, 1)
+                self.periods
             }
         };
-        // Only the answers to the latest send: ranges measured over one round trip (a fast
-        // robot moves 0.1 m a period; mixing two sends' ranges would blur the fix).
         let fresh = |id: SElementId| {
             self.ranges
                 .get(&id)
                 .filter(|(_, at)| *at >= sent)
                 .map(|(d, _)| *d)
         };
-        let all: Vec<(SElementId, Point)> = std::iter::once((frame.origin, Point::origin()))
+        let heard: Vec<(Point, f64)> = std::iter::once((frame.origin, Point::origin()))
             .chain(given.iter().copied())
+            .filter_map(|(id, p)| Some((p, fresh(id)?)))
             .collect();
-        let heard: Vec<(Point, f64)> = all
-            .iter()
-            .filter_map(|&(id, p)| Some((p, fresh(id)?)))
-            .collect();
-        if heard.len() < all.len() && self.periods < sent + wait {
-            return Poll::Pending;
-        }
-        if heard.len() < 3 && tries < TRIES {
-            // Too few answered (a lost request or lost answers): ask again, once.
-            self.outbox = Some(RobotCommand::TalkToOne { targets });
-            self.asking = Some((key, self.periods, tries + 1));
+        if heard.len() < 1 + given.len() && self.periods < sent + wait {
             return Poll::Pending;
         }
         self.asking = None;

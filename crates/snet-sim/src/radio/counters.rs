@@ -35,7 +35,8 @@ pub struct RadioCounters {
     /// Shared medium: acknowledgements sent (their bits and energy are in `bits`, `energy`).
     #[serde(skip_serializing_if = "is_zero")]
     pub acks: u64,
-    /// Shared medium: random backoffs drawn (CSMA/CA).
+    /// Shared medium: random backoffs drawn (CSMA/CA; this and the next two are counted for
+    /// the channel, in its totals, not per agent).
     #[serde(skip_serializing_if = "is_zero")]
     pub backoffs: u64,
     /// Shared medium: clear channel assessments that found the channel busy.
