@@ -17,7 +17,8 @@ fn spec(loss: f64, ber: f64, bandwidth: f64) -> RadioSpec {
     }
 }
 
-fn layout(n: u16, seed: u64) -> Vec<(AgentId, Point)> {
+/// `n` s-elements uniform on a 10 m square (also the shared medium's tests' layout).
+pub(super) fn layout(n: u16, seed: u64) -> Vec<(AgentId, Point)> {
     let mut rng = AgentRng::seed_from_u64(seed);
     (0..n)
         .map(|i| {
@@ -29,7 +30,8 @@ fn layout(n: u16, seed: u64) -> Vec<(AgentId, Point)> {
         .collect()
 }
 
-fn request(i: u16) -> Message {
+/// S-element `i`'s range request.
+pub(super) fn request(i: u16) -> Message {
     Message::SElement {
         new: true,
         sender: SElementId(u32::from(i)),

@@ -1,9 +1,8 @@
 //! Tests of the radio on the shared medium ([`super`]).
+use super::super::tests::{layout, request};
 use super::super::{Radio, RadioCounters};
 use super::unicast_to;
-use crate::rng::AgentRng;
 use crate::scenario::{MediumKind, RadioSpec};
-use rand::{RngExt, SeedableRng};
 use snet_core::ids::AgentId;
 use snet_core::ids::{RobotId, SElementId};
 use snet_core::math::Point;
@@ -19,26 +18,6 @@ fn shared(loss: f64, bandwidth: f64, acks: bool) -> RadioSpec {
         medium: MediumKind::Shared,
         acks,
         ..RadioSpec::default()
-    }
-}
-
-fn layout(n: u16, seed: u64) -> Vec<(AgentId, Point)> {
-    let mut rng = AgentRng::seed_from_u64(seed);
-    (0..n)
-        .map(|i| {
-            (
-                AgentId::SElement(SElementId(u32::from(i))),
-                Point::new(10.0 * rng.random::<f64>(), 10.0 * rng.random::<f64>()),
-            )
-        })
-        .collect()
-}
-
-fn request(i: u16) -> Message {
-    Message::SElement {
-        new: true,
-        sender: SElementId(u32::from(i)),
-        command: SElementCommand::RangeRequest,
     }
 }
 
