@@ -15,6 +15,15 @@
 //! it has one). Receptions never change what is sent in the same period: every node has
 //! already spoken. The net is **quiescent** once the radio is idle and every node is quiet;
 //! from then on a period costs nothing.
+//!
+//! On the shared medium (`[radio] medium = "shared"`) the programs that ask for it
+//! ([`NodeProgram::DILATE_ON_SHARED`]: formation, reaction–diffusion) run **dilated**
+//! ([`Dilation`]): a program period lasts `k` radio periods and each node speaks in its own
+//! slot of the `k` (drawn once), so the offered load of an interference neighbourhood drops
+//! by `k`; `k` is sized so that every node speaking once a program period offers
+//! [`DILATION_LOAD`] (0.25 frames per frame time, as the robot service's reply windows). The
+//! programs' schedules (in their periods) are unchanged; they take `k` times as long in
+//! radio periods.
 
 use crate::radio::Radio;
 use crate::rng::{AgentRng, Purpose, stream};
@@ -23,6 +32,9 @@ use rand::RngExt;
 use snet_core::ids::{AgentId, SElementId};
 use snet_core::math::Point;
 use snet_core::protocol::Message;
+
+/// Mixed into the seed of the dilation slots' streams.
+const DILATION_SALT: u64 = 0xD11A_7E5E_ED00_0001;
 
 /// One reception as a node program sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +52,13 @@ pub trait NodeProgram {
     /// Whether a period in which some node sent keeps the net awake one period more (the
     /// s-clique formation's rule: quiescence follows a silent period).
     const WAKE_ON_SEND: bool = false;
+
+    /// Whether the program runs dilated on the shared medium ([`Dilation`]): for programs in
+    /// which every node speaks every period (formation's ranging and election,
+    /// reaction–diffusion's exchanges), which saturate a shared channel. Renewal floods that
+    /// tolerate lost messages (the Eikonal, the Home flood) run undilated: a dilated flood
+    /// keeps its counts but takes `k` times as long.
+    const DILATE_ON_SHARED: bool = false;
 
     /// The message s-element `me` broadcasts in period `now`, if any.
     fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message>;
@@ -64,6 +83,65 @@ pub struct NodeNet<P> {
     quiescent: bool,
     /// The last period's messages, kept for their memory.
     outbox: Vec<(usize, Message)>,
+    /// The shared medium's dilation of the program periods; `None`: one radio period each.
+    dilation: Option<Dilation>,
+    /// Some node sent in this program period so far (dilated nets).
+    block_sent: bool,
+}
+
+/// Program periods stretched over radio periods (the module doc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dilation {
+    /// Radio periods per program period.
+    pub k: u64,
+    /// Each node's slot in `0 .. k`, in node order.
+    pub slots: Vec<u64>,
+}
+
+/// Bytes of the frame a dilation is sized for (a short S-Net message with its header and CRC).
+pub const DILATION_BYTES: usize = 12;
+
+/// Offered load a dilation aims for, frames per frame time.
+pub const DILATION_LOAD: f64 = 0.25;
+
+impl Dilation {
+    /// The dilation for nodes at `positions` on `spec`'s shared medium (`None` on the ideal
+    /// radio, or when one period already carries the load): every node within interference
+    /// range sending one [`DILATION_BYTES`] frame (with the mean first backoff, CCA and
+    /// turnaround of IEEE 802.15.4) a program period offers [`DILATION_LOAD`]. Slots from
+    /// each node's `purpose` stream of `seed`.
+    #[must_use]
+    pub fn for_radio(
+        spec: &RadioSpec,
+        agents: &[(AgentId, Point)],
+        seed: u64,
+        purpose: Purpose,
+    ) -> Option<Self> {
+        if spec.medium != crate::scenario::MediumKind::Shared || agents.is_empty() {
+            return None;
+        }
+        let (mut lo, mut hi) = (agents[0].1, agents[0].1);
+        for (_, p) in agents {
+            lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        let area = ((hi.x - lo.x) * (hi.y - lo.y)).max(spec.range * spec.range);
+        let ir = spec.interference_range.unwrap_or(2.0 * spec.range);
+        let neighbourhood = agents.len() as f64 / area * std::f64::consts::PI * ir * ir;
+        let symbol = 4.0 / spec.bandwidth;
+        let backoff = 0.5 * f64::from((1u32 << spec.mac.min_be) - 1) * 20.0 * symbol;
+        let slot = (8 * DILATION_BYTES) as f64 / spec.bandwidth + backoff + 20.0 * symbol;
+        let k = (neighbourhood.min(agents.len() as f64) * slot / (DILATION_LOAD * spec.period))
+            .ceil() as u64;
+        if k <= 1 {
+            return None;
+        }
+        let slots = agents
+            .iter()
+            .map(|&(a, _)| stream(seed, Some(a), purpose).random_range(0..k))
+            .collect();
+        Some(Self { k, slots })
+    }
 }
 
 impl<P: NodeProgram> NodeNet<P> {
@@ -90,7 +168,33 @@ impl<P: NodeProgram> NodeNet<P> {
             period: 0,
             quiescent: false,
             outbox: Vec::new(),
+            dilation: None,
+            block_sent: false,
         }
+        .dilated(spec, seed, purpose)
+    }
+
+    /// On the shared medium, the [`Dilation`] for these nodes (slots from `purpose`'s
+    /// dilation streams: the seed mixed so they differ from the loss draws).
+    fn dilated(mut self, spec: RadioSpec, seed: u64, purpose: Purpose) -> Self {
+        if P::DILATE_ON_SHARED {
+            self.dilation = Dilation::for_radio(&spec, &self.agents, seed ^ DILATION_SALT, purpose);
+        }
+        self
+    }
+
+    /// The program periods' dilation, on the shared medium.
+    #[must_use]
+    pub fn dilation(&self) -> Option<&Dilation> {
+        self.dilation.as_ref()
+    }
+
+    /// The same net with `dilation` instead of its own (`None`: one radio period a program
+    /// period, as on the ideal radio; for ablations).
+    #[must_use]
+    pub fn with_dilation(mut self, dilation: Option<Dilation>) -> Self {
+        self.dilation = dilation;
+        self
     }
 
     /// The same net measuring each reception's distance with Gaussian noise of standard
@@ -115,17 +219,24 @@ impl<P: NodeProgram> NodeNet<P> {
 
     /// Runs one radio period (a no-op but for the count once quiescent).
     pub fn run_period(&mut self) {
-        let now = self.period;
+        let real = self.period;
         self.period += 1;
         if self.quiescent {
             return;
         }
+        // The program period, and who speaks in this radio period.
+        let (now, phase, k) = match &self.dilation {
+            Some(d) => (real / d.k, real % d.k, d.k),
+            None => (real, 0, 1),
+        };
+        let slots = self.dilation.as_ref().map(|d| &d.slots);
         let mut outbox = std::mem::take(&mut self.outbox);
         outbox.extend(
             self.nodes
                 .iter_mut()
                 .zip(&self.agents)
                 .enumerate()
+                .filter(|(i, _)| slots.is_none_or(|s| s.get(*i) == Some(&phase)))
                 .filter_map(|(i, (p, a))| match a.0 {
                     AgentId::SElement(id) => Some((i, p.on_period(id, now)?)),
                     AgentId::Robot(_) => None,
@@ -158,7 +269,12 @@ impl<P: NodeProgram> NodeNet<P> {
             }
         });
         self.outbox = outbox;
-        self.quiescent = !(P::WAKE_ON_SEND && sent)
+        // Dilated, the net can only rest at the end of a program period (every node has
+        // had its slot).
+        let sent = sent || self.block_sent;
+        self.block_sent = sent && phase + 1 < k;
+        self.quiescent = phase + 1 == k
+            && !(P::WAKE_ON_SEND && sent)
             && self.radio.is_idle()
             && self.nodes.iter().all(|p| p.is_quiet(now + 1));
     }
@@ -180,6 +296,16 @@ impl<P: NodeProgram> NodeNet<P> {
     #[must_use]
     pub fn periods(&self) -> u64 {
         self.period
+    }
+
+    /// Program periods begun so far: [`NodeNet::periods`], or on a dilated net the radio
+    /// periods over `k`, rounded up.
+    #[must_use]
+    pub fn program_periods(&self) -> u64 {
+        match &self.dilation {
+            Some(d) => self.period.div_ceil(d.k),
+            None => self.period,
+        }
     }
 
     /// The programs, in node order.
@@ -239,6 +365,8 @@ mod tests {
     const S: Schedule = Schedule { every: 3, times: 1 };
 
     impl NodeProgram for Hops {
+        const DILATE_ON_SHARED: bool = true;
+
         fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
             let hops = self.hops;
             self.renewal.message(me, now, S, || {
@@ -312,6 +440,60 @@ mod tests {
         net.run_period();
         assert_eq!(net.periods(), before + 1);
         assert_eq!(net.radio().totals(), t, "a quiescent net sends nothing");
+    }
+
+    /// A flood over 400 nodes (10 × 10 m, range 1.5 m, 250 kbit/s) on the shared medium:
+    /// dilated, it counts the hops the ideal radio counts; undilated, every node renewing in
+    /// the same period collides and counts come out wrong or missing.
+    #[test]
+    fn a_dilated_flood_on_the_shared_medium_counts_what_the_ideal_radio_counts() {
+        let grid = |spec: RadioSpec, dilate: bool| {
+            let nodes = (0..400u32)
+                .map(|i| {
+                    let mut renewal = Renewal::default();
+                    let hops = (i == 0).then_some(0);
+                    if i == 0 {
+                        renewal.mark(0);
+                    }
+                    let p = Point::new(0.5 * f64::from(i % 20), 0.5 * f64::from(i / 20));
+                    (SElementId(i), p, Hops { hops, renewal })
+                })
+                .collect();
+            let mut net = NodeNet::from_nodes(nodes, spec, 3, Purpose::Radio);
+            if !dilate {
+                net = net.with_dilation(None);
+            }
+            let k = net.dilation().map_or(1, |d| d.k);
+            net.run_to_quiescence(200 * k);
+            let hops: Vec<Option<u8>> = net.nodes().iter().map(|h| h.hops).collect();
+            (hops, net.radio().totals(), k, net.quiescent())
+        };
+        let ideal = RadioSpec {
+            bandwidth: 250_000.0,
+            ..spec()
+        };
+        let shared = RadioSpec {
+            medium: crate::scenario::MediumKind::Shared,
+            ..ideal
+        };
+        let (want, _, k1, q1) = grid(ideal, true);
+        assert_eq!(k1, 1, "no dilation on the ideal radio");
+        assert!(q1 && want.iter().all(Option::is_some));
+        let (got, t, k, q) = grid(shared, true);
+        // 400 nodes on 9.5 × 9.5 m within 3 m: about 125 neighbours; a 96-bit frame with
+        // the mean first backoff, CCA and turnaround takes 1.8 ms: k = ⌈125 · 1.8 / 2.5⌉ ≈ 90.
+        eprintln!("dilated k {k}: {t:?}");
+        assert!((60..=120).contains(&k), "k = {k}");
+        assert!(q, "the dilated flood settles");
+        assert_eq!(got, want, "{t:?}");
+        assert!(t.collided * 10 < t.receptions, "{t:?}");
+        let (undilated, u, _, _) = grid(shared, false);
+        eprintln!(
+            "undilated: {u:?}, wrong {}",
+            undilated.iter().zip(&want).filter(|(a, b)| a != b).count()
+        );
+        assert_ne!(undilated, want, "{u:?}");
+        assert!(u.collided * 2 > u.receptions, "{u:?}");
     }
 
     /// Ranging noise changes the distances a program hears, from the receiver's stream, and

@@ -19,6 +19,7 @@ use snet_core::clique::program::{CliqueProgram, SCHEDULE_END, Status};
 
 impl NodeProgram for CliqueProgram {
     const WAKE_ON_SEND: bool = true;
+    const DILATE_ON_SHARED: bool = true;
 
     fn on_period(&mut self, _me: SElementId, now: u64) -> Option<Message> {
         CliqueProgram::on_period(self, now)
@@ -147,7 +148,8 @@ pub struct FormationRun {
 
 /// Runs clique formation for s-elements at `positions` (world frame) over a radio with
 /// `spec`, with Gaussian ranging noise of standard deviation `ranging_sigma` (m), until no
-/// candidate is left after the schedule (or `max_periods`).
+/// candidate is left after the schedule (or `max_periods`; both in program periods, which on
+/// the shared medium are dilated, [`crate::node_net::Dilation`]).
 pub fn form_cliques_over_radio(
     positions: &[(SElementId, Point)],
     spec: RadioSpec,
@@ -156,9 +158,9 @@ pub fn form_cliques_over_radio(
     max_periods: u64,
 ) -> FormationRun {
     let mut net = FormationNet::new(positions, spec, ranging_sigma, seed);
-    while net.periods() < max_periods {
+    while net.program_periods() < max_periods {
         net.run_period();
-        if net.periods() > SCHEDULE_END && net.settled() {
+        if net.program_periods() > SCHEDULE_END && net.settled() {
             break;
         }
     }

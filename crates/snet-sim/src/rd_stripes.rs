@@ -61,6 +61,8 @@ impl MorphogenNode {
 }
 
 impl NodeProgram for MorphogenNode {
+    const DILATE_ON_SHARED: bool = true;
+
     fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
         // One step with what the previous period brought (none before the first).
         if now > 0 {
@@ -191,9 +193,10 @@ pub fn grow(
     let mut net =
         RdNet::from_nodes(nodes, spec, seed, Purpose::RdRadio).with_energy_per_bit(joules);
     let mut stable = false;
-    while net.periods() < MAX_PERIODS {
+    // In program periods (dilated on the shared medium, `crate::node_net::Dilation`).
+    while net.program_periods() < MAX_PERIODS {
         net.run_period();
-        let now = net.periods();
+        let now = net.program_periods();
         if now > STABLE_PERIODS && net.nodes().iter().all(|n| n.is_quiet(now)) {
             stable = true;
             break;
