@@ -21,11 +21,11 @@
 //! ([`Dilation`]): a program period lasts `k` radio periods and each node speaks in its own
 //! slot of the `k` (drawn once), so the offered load of an interference neighbourhood drops
 //! by `k`; `k` is sized so that every node speaking once a program period offers
-//! [`DILATION_LOAD`] (0.25 frames per frame time, as the robot service's reply windows). The
+//! [`load::TARGET_LOAD`] (0.25 frames per frame time, as the robot service's reply windows). The
 //! programs' schedules (in their periods) are unchanged; they take `k` times as long in
 //! radio periods.
 
-use crate::radio::Radio;
+use crate::radio::{Radio, load};
 use crate::rng::{AgentRng, Purpose, stream};
 use crate::scenario::RadioSpec;
 use rand::RngExt;
@@ -101,14 +101,11 @@ pub struct Dilation {
 /// Bytes of the frame a dilation is sized for (a short S-Net message with its header and CRC).
 pub const DILATION_BYTES: usize = 12;
 
-/// Offered load a dilation aims for, frames per frame time.
-pub const DILATION_LOAD: f64 = 0.25;
-
 impl Dilation {
     /// The dilation for nodes at `positions` on `spec`'s shared medium (`None` on the ideal
     /// radio, or when one period already carries the load): every node within interference
     /// range sending one [`DILATION_BYTES`] frame (with the mean first backoff, CCA and
-    /// turnaround of IEEE 802.15.4) a program period offers [`DILATION_LOAD`]. Slots from
+    /// turnaround of IEEE 802.15.4) a program period offers [`load::TARGET_LOAD`]. Slots from
     /// each node's `purpose` stream of `seed`.
     #[must_use]
     pub fn for_radio(
@@ -120,19 +117,10 @@ impl Dilation {
         if spec.medium != crate::scenario::MediumKind::Shared || agents.is_empty() {
             return None;
         }
-        let (mut lo, mut hi) = (agents[0].1, agents[0].1);
-        for (_, p) in agents {
-            lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
-            hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
-        }
-        let area = ((hi.x - lo.x) * (hi.y - lo.y)).max(spec.range * spec.range);
+        let points: Vec<Point> = agents.iter().map(|a| a.1).collect();
         let ir = spec.interference_range.unwrap_or(2.0 * spec.range);
-        let neighbourhood = agents.len() as f64 / area * std::f64::consts::PI * ir * ir;
-        let symbol = 4.0 / spec.bandwidth;
-        let backoff = 0.5 * f64::from((1u32 << spec.mac.min_be) - 1) * 20.0 * symbol;
-        let slot = (8 * DILATION_BYTES) as f64 / spec.bandwidth + backoff + 20.0 * symbol;
-        let k = (neighbourhood.min(agents.len() as f64) * slot / (DILATION_LOAD * spec.period))
-            .ceil() as u64;
+        let neighbourhood = load::within(&points, spec.range * spec.range, ir);
+        let k = load::spread(spec, neighbourhood.min(agents.len() as f64), DILATION_BYTES);
         if k <= 1 {
             return None;
         }

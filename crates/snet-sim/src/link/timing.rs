@@ -16,8 +16,8 @@ use crate::scenario::{MediumKind, RadioSpec};
 use snet_core::math::Point;
 use snet_core::protocol::OVERHEAD_BYTES;
 
-/// Offered load the reply and announcement windows aim for (frames per frame time).
-pub const TARGET_LOAD: f64 = 0.25;
+pub use crate::radio::load::TARGET_LOAD;
+use crate::radio::load::{frame_slot, spread, within};
 
 /// Bytes of a reading answer.
 const READING_BYTES: usize = OVERHEAD_BYTES + 2;
@@ -54,33 +54,20 @@ impl Timing {
         if spec.medium != MediumKind::Shared || positions.is_empty() {
             return Self::IDEAL;
         }
-        let (mut lo, mut hi) = (positions[0], positions[0]);
-        for p in positions {
-            lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
-            hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
-        }
-        let area = ((hi.x - lo.x) * (hi.y - lo.y)).max(spec.range * spec.range);
-        let density = positions.len() as f64 / area;
-        let disc = |r: f64| density * std::f64::consts::PI * r * r;
+        let floor = spec.range * spec.range;
         let interference = spec.interference_range.unwrap_or(2.0 * spec.range);
-        // A frame's share of the air: its airtime and the mean first backoff, the clear
-        // channel assessment and the turnaround (IEEE 802.15.4, symbol = 4 bits).
-        let symbol = 4.0 / spec.bandwidth;
-        let backoff = 0.5 * f64::from((1u32 << spec.mac.min_be) - 1) * 20.0 * symbol;
-        let slot = |bytes: usize| (8 * bytes) as f64 / spec.bandwidth + backoff + 20.0 * symbol;
-        let window = |frames: f64, bytes: usize| -> u64 {
-            ((frames * slot(bytes) / (TARGET_LOAD * spec.period)).ceil() as u64).max(1)
-        };
+        let window = |frames: f64, bytes: usize| spread(spec, frames, bytes).max(1);
         let origin_share = origins as f64 / positions.len() as f64;
-        let surveyed = (disc(spec.range) * origin_share).max(1.0);
+        let surveyed = (within(positions, floor, spec.range) * origin_share).max(1.0);
         let reply_window = window(surveyed, FRAME_BYTES);
         let announce_window = window(
-            disc(interference) * super::service::ANNOUNCEMENTS as f64,
+            within(positions, floor, interference) * super::service::ANNOUNCEMENTS as f64,
             READING_BYTES,
         )
         .max(super::service::ANNOUNCEMENTS);
         // The last answer's own access and airtime after its delay, and the request's.
-        let tail = ((slot(FRAME_BYTES) + slot(REQUEST_BYTES)) / spec.period).ceil() as u64;
+        let tail = ((frame_slot(spec, FRAME_BYTES) + frame_slot(spec, REQUEST_BYTES)) / spec.period)
+            .ceil() as u64;
         Timing {
             announce_window,
             reply_window,
@@ -110,7 +97,7 @@ mod tests {
         let slow = Timing::for_radio(&shared(9_600.0), &grid, 25);
         assert!(fast.origins_only && slow.origins_only);
         // 200 s-elements on 9.5 × 4.5 m: 4.7 per m², 59 within the 2 m range, 7.4 of them
-        // origins. At 250 kbit/s a frame answer (488 bits, 2.0 ms) with its mean backoff
+        // origins. At 250 kbit/s a frame answer (62 bytes, 496 bits: 2.0 ms) with its mean backoff
         // (1.1 ms) and CCA + turnaround (0.3 ms) takes 3.4 ms: 7.4 × 3.4 / (0.25 × 10) ≈ 10
         // periods. At 9 600 bit/s all of it is 26 times longer.
         assert!((8..=12).contains(&fast.reply_window), "{fast:?}");

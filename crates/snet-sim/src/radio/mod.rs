@@ -488,6 +488,7 @@ impl Radio {
 
 mod counters;
 pub mod energy;
+pub mod load;
 pub mod medium;
 mod neighbours;
 mod reception;

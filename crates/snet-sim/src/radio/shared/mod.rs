@@ -143,19 +143,16 @@ impl Shared {
         let start = (p.clock.saturating_sub(1)) as f64 * period;
         let until = p.clock as f64 * period;
         // Each waiting sender without a frame on the medium hands over its oldest message.
-        let mut on_medium = vec![false; positions.len()];
-        for f in self.medium.frames() {
-            if let Some(b) = on_medium.get_mut(f.sender) {
-                *b = true;
-            }
-        }
+        // (Frames in progress are few: a sorted list, not a flag per agent.)
+        let mut on_medium: Vec<usize> = self.medium.frames().iter().map(|f| f.sender).collect();
+        on_medium.sort_unstable();
         let mut index: Option<BTreeMap<AgentId, usize>> = None;
         let mut new = Vec::new();
         let senders = std::mem::take(p.pending);
         for &i in &senders {
             let from = positions[i].0;
             let a = &mut p.state[i];
-            if !on_medium[i]
+            if on_medium.binary_search(&i).is_err()
                 && let Some((bytes, message, tries)) = a.queue.pop_front()
             {
                 let rng = a
@@ -302,6 +299,7 @@ impl Shared {
         // Finished frames: their fates counted by sender, a broadcast that a CRC rejected
         // resent as on the ideal radio.
         let mut old: Vec<Option<Payload>> = self.payloads.drain(..).map(Some).collect();
+        let mut resent = Vec::new();
         for &(i, fate) in &span.finished {
             let Some(pl) = old[i].take() else { continue };
             let sender = span.frames[i].sender;
@@ -315,6 +313,7 @@ impl Shared {
                 Fate::Sent => {}
             }
             if pl.detected && pl.tries < MAX_RESENDS && fate == Fate::Sent {
+                resent.push(sender);
                 a.queue.push_front((pl.bytes, pl.message, pl.tries + 1));
                 while a.queue.len() > QUEUE_LIMIT {
                     a.queue.pop_back();
@@ -324,15 +323,18 @@ impl Shared {
             running.grow(&before, &a.counters);
         }
         self.payloads = span.carried.iter().filter_map(|&i| old[i].take()).collect();
-        // Agents with a message waiting, ascending (a resend made some wait again).
+        // Agents with a message waiting, ascending: the senders whose queue still holds one,
+        // and those a resend made wait again (no other agent has a message queued).
         let pending = p.pending;
         pending.extend(
-            state
+            senders
                 .iter()
-                .enumerate()
-                .filter(|(_, a)| !a.queue.is_empty())
-                .map(|(i, _)| i),
+                .copied()
+                .chain(resent)
+                .filter(|&i| state.get(i).is_some_and(|a| !a.queue.is_empty())),
         );
+        pending.sort_unstable();
+        pending.dedup();
     }
 }
 
