@@ -6,7 +6,7 @@ use rand::SeedableRng;
 use snet_core::clique::{RangeTable, form_cliques};
 use snet_core::ids::{AgentId, RobotId, SElementId};
 use snet_core::math::{Point, Vector};
-use snet_sim::link::{FrameInfo, Poll, SElementService, ServiceNet};
+use snet_sim::link::{FrameInfo, Poll, SElementService, ServiceNet, StripeState};
 use snet_sim::scenario::RadioSpec;
 
 /// 60 s-elements on a jittered grid over 4 m × 4 m, reading the linear field
@@ -154,7 +154,7 @@ fn answers_arrive_despite_losses() {
 
 /// "Is Home around" (§4.2): every s-element in range that holds a stripe pattern answers
 /// with the snet message "stripe" — its bit, its Home membership and whether it is the
-/// flood's hottest s-element — and the robot sees the
+/// flood's hottest s-element, its position in Home's frame and the far end's — and the robot sees the
 /// answers nearest first with its measured ranges.
 #[test]
 fn s_elements_answer_is_home_around_with_their_stripe_bits() {
@@ -164,11 +164,14 @@ fn s_elements_answer_is_home_around_with_their_stripe_bits() {
     let services = positions
         .iter()
         .map(|(id, p)| {
-            let s = SElementService::new(*id, 10.0, None, 1.0).with_stripe(
-                id.0 % 2 == 0,
-                id.0 == 4,
-                id.0 == 5,
-            );
+            // Home's frame: Home at (−10, 0), the line along +x, so `at` is (x + 10, y).
+            let s = SElementService::new(*id, 10.0, None, 1.0).with_stripe(StripeState {
+                white: id.0 % 2 == 0,
+                home: id.0 == 4,
+                hottest: id.0 == 5,
+                at: Point::new(p.x + 10.0, p.y),
+                far: 11.5,
+            });
             (s, *p)
         })
         .collect();
@@ -195,5 +198,8 @@ fn s_elements_answer_is_home_around_with_their_stripe_bits() {
         assert_eq!(a.hottest, a.id.0 == 5);
         let p = positions[a.id.0 as usize].1;
         assert!((a.range - (p - robot).norm()).abs() < 1e-9, "{a:?}");
+        // The Home frame travels in centimetres.
+        assert!((a.at - Point::new(p.x + 10.0, p.y)).norm() <= 0.005 * 2f64.sqrt());
+        assert_relative_eq!(a.far, 11.5);
     }
 }

@@ -1,6 +1,9 @@
 //! §5.3: robots shuttle between Home and the source (`back-and-forth-onboard`), each visit
 //! lowering the source.
 
+use snet_core::math::Point;
+use snet_sim::shuttle::follow::REJECT;
+use snet_sim::shuttle::snet::WAYPOINT;
 use snet_sim::sim::Simulation;
 
 use crate::common::load;
@@ -71,7 +74,7 @@ fn the_white_stripe_holds_the_home_source_line_and_stripes_are_5_m() {
         let p = snet_sim::assembly::home_point(
             &s,
             &snet_core::field::SourceField::new(vec![
-                snet_core::field::Source::new(snet_core::math::Point::new(10.0, 20.0), 100.0)
+                snet_core::field::Source::new(Point::new(10.0, 20.0), 100.0)
                     .unwrap_or_else(|e| panic!("{e}")),
             ]),
         )
@@ -276,4 +279,42 @@ fn stripe_readings_bring_noisy_odometry_home_and_open_loop_lanes_miss_it() {
         far(&follow) <= 3 && median(follow.clone()) <= 1.0,
         "{follow:?}"
     );
+}
+
+/// Issue 22's bar for §5.3 (one robot, one trip): ≤ 1.15× the physical limit per round trip.
+/// The S-Net robot places the source from fixes in Home's frame in its first half metre and
+/// follows the stripes out and back, so every layout (seeds 1–12) stays under the bar, and its
+/// visit counts at the hottest s-element (within the 0.3 m arrival radius and a margin).
+#[test]
+fn the_first_trip_follows_the_stripes_within_the_limit_bar() {
+    let mut worst = 0.0f64;
+    for seed in 1..=12u64 {
+        let mut s = load("thesis-5.3-snet.toml");
+        s.seed = seed;
+        s.robots[0].count = 1;
+        s.robots[0].params.insert("trips".into(), 1.0);
+        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+        let m = sim.run().unwrap_or_else(|e| panic!("{e}"));
+        let hottest = sim.stripes().map(|p| p.hottest_at).expect("a pattern");
+        let r = &m[0];
+        assert!(
+            r.finished && r.trips == 1 && r.visits == 1,
+            "seed {seed}: {r:?}"
+        );
+        let ratio = r.time_over_limit().expect("a limit");
+        worst = worst.max(ratio);
+        assert!(ratio <= 1.15, "seed {seed}: {ratio:.3}× the limit");
+        // The visit counts within the arrival radius of the out lane's end, the hottest
+        // s-element shifted by the follower's lateral correction (readings farther than
+        // `REJECT` off its mean are outliers), and the source is a little off the hottest
+        // s-element: the miss is at most the sum.
+        let source = Point::new(s.sources[0].position[0], s.sources[0].position[1]);
+        let bound = (hottest - source).norm() + WAYPOINT + REJECT;
+        let miss = r.visit_miss.expect("a visit");
+        assert!(
+            miss <= bound,
+            "seed {seed}: visit {miss:.2} m from the source > {bound:.2}"
+        );
+    }
+    eprintln!("worst of 12: {worst:.3}× the limit");
 }

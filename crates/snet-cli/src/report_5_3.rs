@@ -109,9 +109,9 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
             String::new()
         } else {
             if cn < co {
-                "fewer contacts, but fewer S-Net robots completed their trips: robots that lost control on their first trip, the smooth S-Net approach, among teammates going to the same source".to_string()
+                "fewer contacts, but fewer S-Net robots completed their trips: robots that lost control among teammates on the same lanes".to_string()
             } else {
-                "the S-Net robots touched each other as often: their lanes meet at Home and near the source, where the first trips bring them together".to_string()
+                "the S-Net robots touched each other as often: their lanes meet at Home and near the source, where the trips bring them together".to_string()
             }
         },
         figure: "thesis-5.3-snet-trace.png",
@@ -138,7 +138,7 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
         reason: if agrees {
             String::new()
         } else {
-            "the on-board robots were faster in most cells: the S-Net robots' first trip (localising in clique frames on the way) and the lanes' detour one stripe aside cost more than the on-board robots lose to collisions".to_string()
+            "the on-board robots were faster in most cells: the S-Net robots' orienting start, their departures one after another and the lanes' detour one stripe aside cost more than the on-board robots lose to collisions".to_string()
         },
         figure: "thesis-5.3-tables.md",
     });

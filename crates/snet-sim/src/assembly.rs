@@ -48,8 +48,8 @@ fn service_net(
                 inputs.frames.get(id).cloned(),
                 view.range,
             );
-            if let Some(&(white, home, hottest)) = inputs.stripes.get(id) {
-                svc = svc.with_stripe(white, home, hottest);
+            if let Some(&st) = inputs.stripes.get(id) {
+                svc = svc.with_stripe(st);
             }
             (svc, *p)
         })

@@ -24,9 +24,8 @@ pub struct ServiceInputs {
     pub values: BTreeMap<SElementId, f64>,
     /// Its local frame, when it is an s-clique origin.
     pub frames: BTreeMap<SElementId, CliqueFrame>,
-    /// Its stripe answer on a `[stripes]` run: (white, in Home's s-clique, the flood's
-    /// hottest s-element).
-    pub stripes: BTreeMap<SElementId, (bool, bool, bool)>,
+    /// Its part of the stripe pattern on a `[stripes]` run.
+    pub stripes: BTreeMap<SElementId, crate::link::StripeState>,
 }
 
 /// An S-Net layer as the loop runs it.

@@ -36,6 +36,9 @@ pub struct StripePattern {
     pub width: f64,
     /// Each s-element's bit: `true` white (1), `false` black (0).
     pub bits: BTreeMap<SElementId, bool>,
+    /// Each s-element's position (world frame), m: with Home and the hottest s-element, its
+    /// position in Home's frame ([`Self::home_frame`]).
+    pub positions: BTreeMap<SElementId, Point>,
     /// The flood's radio counters and the periods it ran.
     pub flood: (crate::radio::RadioCounters, u64),
     /// Home's s-clique: Home and its members.
@@ -87,6 +90,7 @@ impl StripePattern {
             hottest_at,
             width,
             bits,
+            positions: positions.clone(),
             flood: (net.radio().totals(), net.periods()),
             home_clique,
             grown: None,
@@ -135,22 +139,61 @@ impl StripePattern {
         Ok(Some(pattern))
     }
 
+    /// Home's frame: origin Home, `x` along Home → hottest, `y` its left normal.
+    #[must_use]
+    pub fn home_frame(&self) -> HomeFrame {
+        HomeFrame::new(self.home_at, self.hottest_at)
+    }
+
     /// The analytic stripes along `home → hottest`: the normal `n` is the line's left normal
     /// and the white stripe spans offsets `[−w/2, w/2)` from the line.
     #[must_use]
     pub fn stripes(home: Point, hottest: Point, width: f64) -> Stripes {
-        let u = hottest - home;
-        let u = if u.norm() > 0.0 {
-            u / u.norm()
-        } else {
-            Vector::new(1.0, 0.0)
-        };
-        let n = Vector::new(-u.y, u.x);
+        let n = HomeFrame::new(home, hottest).left;
         Stripes {
             direction: n.y.atan2(n.x),
             width,
             phase: n.dot(&home.coords) - 0.5 * width,
         }
+    }
+}
+
+/// Home's frame, in which the pattern is laid out (§5.3: the Home → hottest line in the
+/// middle of the white stripe). Decision: the s-elements know their position in it, as they
+/// know their bit (the frame chaining over the clique graph that gives both is not simulated,
+/// see the module doc); the robots' stripe answers carry it ([`crate::link::StripeState`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HomeFrame {
+    /// Home, world frame.
+    pub home: Point,
+    /// Unit vector along Home → hottest ((1, 0) when they coincide).
+    pub along: Vector,
+    /// Its left normal.
+    pub left: Vector,
+}
+
+impl HomeFrame {
+    /// The frame of the line `home → hottest`.
+    #[must_use]
+    pub fn new(home: Point, hottest: Point) -> Self {
+        let u = hottest - home;
+        let along = if u.norm() > 0.0 {
+            u / u.norm()
+        } else {
+            Vector::new(1.0, 0.0)
+        };
+        Self {
+            home,
+            along,
+            left: Vector::new(-along.y, along.x),
+        }
+    }
+
+    /// `p` (world frame) in Home's frame.
+    #[must_use]
+    pub fn to_home(&self, p: Point) -> Point {
+        let d = p - self.home;
+        Point::new(d.dot(&self.along), d.dot(&self.left))
     }
 }
 
@@ -192,14 +235,21 @@ impl NetLayer for StripePattern {
     }
 
     fn serve(&self, inputs: &mut ServiceInputs) {
+        let frame = self.home_frame();
+        let far = (self.hottest_at - self.home_at).norm();
         inputs.stripes = self
             .bits
             .iter()
-            .map(|(id, white)| {
-                (
-                    *id,
-                    (*white, self.home_clique.contains(id), self.hottest == *id),
-                )
+            .filter_map(|(id, white)| {
+                let p = self.positions.get(id)?;
+                let state = crate::link::StripeState {
+                    white: *white,
+                    home: self.home_clique.contains(id),
+                    hottest: self.hottest == *id,
+                    at: frame.to_home(*p),
+                    far,
+                };
+                Some((*id, state))
             })
             .collect();
     }

@@ -2,7 +2,7 @@
 
 use super::OVERHEAD_BYTES;
 use super::crc::crc8;
-use super::fixed::{ArrivalTime, Coord, Distance, GradientComponent, Reading};
+use super::fixed::{ArrivalTime, Coord, Distance, GradientComponent, HomeCoord, Reading};
 use super::message::{Message, RobotCommand, SElementCommand};
 use crate::ids::{RobotId, SElementId};
 use thiserror::Error;
@@ -249,8 +249,13 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
             white,
             home,
             hottest,
+            at,
+            far,
         } => {
             out.push(u8::from(*white) | (u8::from(*home) << 1) | (u8::from(*hottest) << 2));
+            puti16(out, at.0.0);
+            puti16(out, at.1.0);
+            puti16(out, far.0);
         }
         SElementCommand::Extremes { coldest, hottest } => {
             w.put(out, coldest.0);
@@ -447,15 +452,18 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 }
             }
             11 => {
-                expect_len(1)?;
+                expect_len(7)?;
                 let flags = fields.first().copied().unwrap_or(0);
                 if flags > 7 {
                     return Err(DecodeError::BadFlags { command, flags });
                 }
+                f.skip(1);
                 SElementCommand::Stripe {
                     white: flags & 1 != 0,
                     home: flags & 2 != 0,
                     hottest: flags & 4 != 0,
+                    at: (HomeCoord(f.i16()), HomeCoord(f.i16())),
+                    far: HomeCoord(f.i16()),
                 }
             }
             9 => {

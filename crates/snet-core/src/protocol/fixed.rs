@@ -63,6 +63,48 @@ impl Coord {
     }
 }
 
+/// A coordinate in Home's frame (the §5.3 stripe pattern's frame: along the Home → hottest
+/// line and across it): `i16` centimetres (±327.67 m, 1 cm resolution). Snet extension: a
+/// whole layout's extent, where [`Coord`] covers a local frame's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct HomeCoord(pub i16);
+
+impl HomeCoord {
+    /// Metres per step.
+    pub const STEP: f64 = 1e-2;
+
+    /// Rounds `metres` to the nearest centimetre.
+    pub fn from_metres(metres: f64) -> Result<Self, FixedPointError> {
+        quantise(
+            metres,
+            Self::STEP,
+            i16::MIN.into(),
+            i16::MAX.into(),
+            "Home-frame coordinate (m)",
+        )
+        .map(|q| Self(q as i16))
+    }
+
+    /// Rounds `metres` to the nearest centimetre, clamped to the range (NaN reads as 0).
+    #[must_use]
+    pub fn saturating(metres: f64) -> Self {
+        if metres.is_nan() {
+            return Self(0);
+        }
+        let q = (metres / Self::STEP)
+            .round()
+            .clamp(f64::from(i16::MIN), f64::from(i16::MAX));
+        // Clamped into the i16 range above, so the cast is exact.
+        Self(q as i16)
+    }
+
+    /// The value in metres.
+    #[must_use]
+    pub fn metres(self) -> f64 {
+        f64::from(self.0) * Self::STEP
+    }
+}
+
 /// A distance: `u16` millimetres (0–65.535 m, 1 mm resolution).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Distance(pub u16);
@@ -204,6 +246,15 @@ mod tests {
         assert_eq!(Coord::from_metres(32.767).expect("ok"), Coord(i16::MAX));
         assert!(Coord::from_metres(32.768).is_err());
         assert!(Coord::from_metres(-32.7685).is_err());
+        assert_eq!(HomeCoord::from_metres(61.234).expect("ok"), HomeCoord(6123));
+        assert_relative_eq!(HomeCoord(-6123).metres(), -61.23);
+        assert_eq!(
+            HomeCoord::from_metres(327.67).expect("ok"),
+            HomeCoord(i16::MAX)
+        );
+        assert!(HomeCoord::from_metres(327.68).is_err());
+        assert_eq!(HomeCoord::saturating(400.0), HomeCoord(i16::MAX));
+        assert_eq!(HomeCoord::saturating(-61.234), HomeCoord(-6123));
         assert!(Distance::from_metres(-0.001).is_err());
         assert_eq!(
             Distance::from_metres(-0.0004).expect("rounds to 0"),

@@ -1,7 +1,7 @@
 //! The messages of thesis §2.2, as typed values. The sender kind is part of the type: a robot
 //! can only send [`RobotCommand`]s and an s-element only [`SElementCommand`]s.
 
-use super::fixed::{ArrivalTime, Coord, Distance, GradientComponent, Reading};
+use super::fixed::{ArrivalTime, Coord, Distance, GradientComponent, HomeCoord, Reading};
 use crate::ids::{AgentId, RobotId, SElementId};
 
 /// Commands sent by a robot (to s-elements, or to robots for [`RobotCommand::Cooperation`]).
@@ -112,7 +112,9 @@ pub enum SElementCommand {
     },
     /// `1001011` (snet extension): an s-element's answer to a robot's "is Home around"
     /// (`0000101`, §4.2): its stripe-pattern bit, whether it belongs to Home's s-clique and
-    /// whether it is the hottest s-element the flood found (the far end of the white stripe).
+    /// whether it is the hottest s-element the flood found (the far end of the white stripe),
+    /// and the frame the pattern is laid out in: the sender's position in Home's frame and
+    /// the far end's distance from Home along the line.
     Stripe {
         /// The pattern bit: white (1) or black (0).
         white: bool,
@@ -120,6 +122,11 @@ pub enum SElementCommand {
         home: bool,
         /// The sender is the hottest s-element ([`crate::flood`]).
         hottest: bool,
+        /// The sender's position in Home's frame: along the Home → hottest line, across it
+        /// (positive on the left), m.
+        at: (HomeCoord, HomeCoord),
+        /// The hottest s-element's distance from Home along the line, m.
+        far: HomeCoord,
     },
     /// `1001100` (snet extension): the extremes the sender knows ([`crate::flood`]): the
     /// coldest origin and the hottest s-element, each with its reading.
@@ -352,7 +359,7 @@ impl SElementCommand {
             Self::Reading { .. } => 2,
             Self::Frame { anchors, .. } => 9 + 6 * anchors.len(),
             Self::Arrival { .. } => 4,
-            Self::Stripe { .. } => 1,
+            Self::Stripe { .. } => 7,
             Self::Extremes { .. } => 8,
             Self::Morphogens { .. } => 4,
         }

@@ -35,7 +35,7 @@
 //! | `0x48` | reading (snet extension) | s-element | reading 2 |
 //! | `0x49` | frame (snet extension) | s-element | hottest ID 2, x 2, y 2, reading 2, count 1, count × (anchor ID 2, x 2, y 2) |
 //! | `0x4A` | arrival (snet extension) | s-element | arrival time 4 |
-//! | `0x4B` | stripe (snet extension) | s-element | flags 1 |
+//! | `0x4B` | stripe (snet extension) | s-element | flags 1, along 2, across 2, far end 2 (Home frame, cm) |
 //! | `0x4C` | extremes (snet extension) | s-element | coldest ID 2, reading 2, hottest ID 2, reading 2 |
 //! | `0x4D` | morphogens (snet extension) | s-element | u 2, v 2 (readings) |
 //!
@@ -57,8 +57,11 @@
 //! so an origin answers "is anybody there" with a frame message, and every other s-element
 //! (and any s-element a robot talks to) with its reading. "Arrival" (X1001010) carries an
 //! s-element's arrival time of the distributed Eikonal to its neighbours (§3.3.1). "Stripe"
-//! (X1001011) answers a robot's "is Home around": the sender's pattern bit (flag bit 0) and
-//! whether it belongs to Home's s-clique (flag bit 1), one byte. "Extremes" (X1001100) floods
+//! (X1001011) answers a robot's "is Home around": the sender's pattern bit (flag bit 0),
+//! whether it belongs to Home's s-clique (flag bit 1) and whether it is the hottest s-element
+//! (flag bit 2), one byte, then its position in Home's frame (along the Home → hottest line
+//! and across it) and the far end's (the hottest s-element's) distance along the line, three
+//! [`HomeCoord`]s. "Extremes" (X1001100) floods
 //! the coldest origin and the hottest s-element with their readings (`snet_core::flood`).
 //! "Morphogens" (X1001101) carries an s-element's reaction–diffusion concentrations `(u, v)`
 //! (two readings, 4 bytes) to its neighbours every period (`snet_core::rd`).
@@ -67,6 +70,8 @@
 //!
 //! - positions ([`Coord`]): `i16` millimetres, resolution 1 mm, range ±32.767 m (a local
 //!   frame spans a few broadcast ranges, 1–2.5 m in §5);
+//! - positions in Home's frame ([`HomeCoord`]): `i16` centimetres, range ±327.67 m (a
+//!   whole §5.3 layout);
 //! - distances ([`Distance`]): `u16` millimetres, resolution 1 mm, range 0–65.535 m;
 //! - gradients ([`GradientComponent`]): `i16` in units of 0.02 temperature units per metre,
 //!   range ±655.34 per m (the steepest slope of eq. 2.1 is `0.385·C`, so C ≤ 1700);
@@ -92,7 +97,9 @@ mod message;
 
 pub use codec::{DecodeError, EncodeError, decode, encode, encode_into};
 pub use crc::crc8;
-pub use fixed::{ArrivalTime, Coord, Distance, FixedPointError, GradientComponent, Reading};
+pub use fixed::{
+    ArrivalTime, Coord, Distance, FixedPointError, GradientComponent, HomeCoord, Reading,
+};
 pub use message::{Message, RobotCommand, SElementCommand};
 
 /// Bytes around the fields: header, two ID bytes, command byte, CRC byte.

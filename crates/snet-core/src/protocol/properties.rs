@@ -166,13 +166,19 @@ fn arb_message() -> impl Strategy<Value = Message> {
         any::<u32>().prop_map(|t| SElementCommand::Arrival {
             time: ArrivalTime(t)
         }),
-        (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(white, home, hottest)| {
-            SElementCommand::Stripe {
-                white,
-                home,
-                hottest,
-            }
-        }),
+        (
+            (any::<bool>(), any::<bool>(), any::<bool>()),
+            (any::<i16>(), any::<i16>(), any::<i16>())
+        )
+            .prop_map(|((white, home, hottest), (a, c, far))| {
+                SElementCommand::Stripe {
+                    white,
+                    home,
+                    hottest,
+                    at: (HomeCoord(a), HomeCoord(c)),
+                    far: HomeCoord(far),
+                }
+            }),
         (any::<i16>(), any::<i16>()).prop_map(|(u, v)| SElementCommand::Morphogens {
             u: Reading(u),
             v: Reading(v),

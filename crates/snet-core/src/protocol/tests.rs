@@ -67,9 +67,12 @@ pub(super) fn golden() -> Vec<(Message, Vec<u8>)> {
                     white: true,
                     home: true,
                     hottest: false,
+                    at: (HomeCoord(1234), HomeCoord(-500)),
+                    far: HomeCoord(6100),
                 },
             },
-            hex("C0 09 00 4B 03 3C"),
+            // CRC-8 (poly 0x07, init 0) by an independent Python implementation.
+            hex("C0 09 00 4B 03 D2 04 0C FE D4 17 B4"),
         ),
         (
             Message::SElement {
@@ -79,9 +82,11 @@ pub(super) fn golden() -> Vec<(Message, Vec<u8>)> {
                     white: false,
                     home: false,
                     hottest: true,
+                    at: (HomeCoord(6100), HomeCoord(0)),
+                    far: HomeCoord(6100),
                 },
             },
-            hex("C0 09 00 4B 04 29"),
+            hex("C0 09 00 4B 04 D4 17 00 00 D4 17 6D"),
         ),
         (
             Message::SElement {
@@ -386,7 +391,7 @@ fn typed_errors() {
     ));
     // "Stripe": a flag byte with unused bits set has no meaning.
     assert!(matches!(
-        decode(&sealed(&hex("C0 02 01 4B 08"))),
+        decode(&sealed(&hex("C0 02 01 4B 08 00 00 00 00 00 00"))),
         Err(DecodeError::BadFlags {
             command: 0x4B,
             flags: 8

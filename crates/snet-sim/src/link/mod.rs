@@ -33,7 +33,7 @@ pub mod service;
 pub mod timing;
 
 pub use robot::{FrameInfo, Poll, RobotLink, SLACK, StripeAnswer, TRIES};
-pub use service::SElementService;
+pub use service::{SElementService, StripeState};
 pub use timing::Timing;
 
 use crate::radio::Radio;

@@ -65,6 +65,10 @@ pub struct StripeAnswer {
     pub hottest: bool,
     /// Measured range, m.
     pub range: f64,
+    /// Its position in Home's frame (along the Home → hottest line, across it), m.
+    pub at: Point,
+    /// The hottest s-element's distance from Home along the line, m.
+    pub far: f64,
 }
 
 /// One robot's radio client.
@@ -83,7 +87,7 @@ pub struct RobotLink {
     frames: BTreeMap<SElementId, (FrameInfo, u64)>,
     gradients: BTreeMap<SElementId, (Vector, u64)>,
     /// Latest stripe answer of each s-element: (white, home), and the period it arrived in.
-    stripes: BTreeMap<SElementId, ((bool, bool, bool), u64)>,
+    stripes: BTreeMap<SElementId, (StripeAnswer, u64)>,
     pub(super) ranging_sigma: f64,
     pub(super) rng: Option<Box<AgentRng>>,
 }
@@ -157,9 +161,19 @@ impl RobotLink {
                 white,
                 home,
                 hottest,
+                at,
+                far,
             } => {
-                self.stripes
-                    .insert(*sender, ((*white, *home, *hottest), now));
+                let answer = StripeAnswer {
+                    id: *sender,
+                    white: *white,
+                    home: *home,
+                    hottest: *hottest,
+                    range: 0.0,
+                    at: Point::new(at.0.metres(), at.1.metres()),
+                    far: far.metres(),
+                };
+                self.stripes.insert(*sender, (answer, now));
             }
             SElementCommand::Gradient { robot, gx, gy } if *robot == self.id => {
                 self.gradients
@@ -230,13 +244,10 @@ impl RobotLink {
             .stripes
             .iter()
             .filter(|(_, (_, at))| *at >= sent)
-            .filter_map(|(id, ((white, home, hottest), _))| {
+            .filter_map(|(id, (answer, _))| {
                 Some(StripeAnswer {
-                    id: *id,
-                    white: *white,
-                    home: *home,
-                    hottest: *hottest,
                     range: self.ranges.get(id)?.0,
+                    ..*answer
                 })
             })
             .collect();

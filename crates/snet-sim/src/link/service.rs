@@ -9,9 +9,27 @@ use snet_core::gradient::local_gradient;
 use snet_core::ids::{RobotId, SElementId};
 use snet_core::math::Point;
 use snet_core::protocol::{
-    Coord, GradientComponent, Message, Reading, RobotCommand, SElementCommand,
+    Coord, GradientComponent, HomeCoord, Message, Reading, RobotCommand, SElementCommand,
 };
 use std::collections::{BTreeMap, VecDeque};
+
+/// What an s-element of the §5.3 stripe pattern knows of it ([`crate::stripes`]): its bit,
+/// whether it belongs to Home's s-clique, whether it is the hottest s-element the flood found,
+/// and the frame the pattern is laid out in (Home's: `x` along the Home → hottest line, `y`
+/// across it, positive on the left), in which it knows its own position and the far end's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StripeState {
+    /// The pattern bit: white (1).
+    pub white: bool,
+    /// It belongs to Home's s-clique.
+    pub home: bool,
+    /// It is the hottest s-element the flood found.
+    pub hottest: bool,
+    /// Its position in Home's frame, m.
+    pub at: Point,
+    /// The hottest s-element's distance from Home along the line, m.
+    pub far: f64,
+}
 
 /// Periods an s-element announces its reading when the service starts (the first with the
 /// new-message bit set): renewals make up for losses.
@@ -30,8 +48,8 @@ pub struct SElementService {
     /// Replies owed, oldest first; one goes out per period.
     replies: VecDeque<SElementCommand>,
     announced: u64,
-    /// The pattern bit and Home membership, on a `[stripes]` run.
-    stripe: Option<(bool, bool, bool)>,
+    /// Its part of the stripe pattern, on a `[stripes]` run.
+    stripe: Option<StripeState>,
     /// The located members a robot ranges to beside the origin.
     anchors: Vec<SElementId>,
     /// On the shared medium: the windows of [`Timing`], the jitter's stream, the period
@@ -126,12 +144,11 @@ impl SElementService {
         }));
     }
 
-    /// This s-element holds a stripe pattern (§5.3): its bit (`true` white) and whether it
-    /// belongs to Home's s-clique, and whether it is the hottest s-element the flood found;
-    /// it then answers "is Home around".
+    /// This s-element holds a stripe pattern (§5.3, [`StripeState`]); it then answers "is
+    /// Home around".
     #[must_use]
-    pub fn with_stripe(mut self, white: bool, home: bool, hottest: bool) -> Self {
-        self.stripe = Some((white, home, hottest));
+    pub fn with_stripe(mut self, stripe: StripeState) -> Self {
+        self.stripe = Some(stripe);
         self
     }
 
@@ -247,11 +264,16 @@ impl SElementService {
                 });
             }
             RobotCommand::IsHomeAround => {
-                if let Some((white, home, hottest)) = self.stripe {
+                if let Some(st) = self.stripe {
                     self.owe(SElementCommand::Stripe {
-                        white,
-                        home,
-                        hottest,
+                        white: st.white,
+                        home: st.home,
+                        hottest: st.hottest,
+                        at: (
+                            HomeCoord::saturating(st.at.x),
+                            HomeCoord::saturating(st.at.y),
+                        ),
+                        far: HomeCoord::saturating(st.far),
                     });
                 }
             }

@@ -1,28 +1,35 @@
 //! `back-and-forth-snet`: the §5.3 robots with the S-Net (see [`super`]).
 //!
 //! The robots start at Home, the origin of the coldest s-clique ([`crate::stripes`]; the
-//! copies queue at it). The first trip out is the smooth S-Net approach of §4.1 ([`Glide`]:
-//! localising in clique frames while it drives to the hottest s-element the cliques know),
-//! which ends at the source, on the Home → hottest line in the middle of the white stripe;
-//! there the robot knows that line in its own odometry frame (Home is where it started).
-//! Decision (issue 22): the glide, not the gradient walk it replaced (one robot, one trip,
-//! seeds 1–12: 1.37× the physical limit against 6.52×). Like the clique hop before the walk it
-//! can stop at a local maximum of the cliques' knowledge (seeds 1–8: 3 of 8 first trips ended
-//! 7–15 m short of the hottest s-element); so where it ends the robot asks "is Home around",
-//! and unless an s-element in range says it is the flood's hottest it presses on along
-//! Home → there, surveying, until a clique knows a hotter member ([`PRESS`]; seeds 1–12: 12 of
-//! 12 first trips then end within 1.3 m of the source), as
-//! each row's `visit_miss_m` shows. From then on it follows the stripes ([`super::follow`]):
-//! out in the white stripe, back in the black stripe on its right, each lane
-//! [`super::follow::inset`] from the edge between them (a two-way road along that edge), joined
-//! to Home and to the source (both on the white stripe's centre line) by diagonals one stripe
-//! width long; a visit counts at the source itself. Odometry predicts the
-//! lanes (Home is where the robot started, the source where the first trip ended); the pattern
-//! bits of the s-elements in range correct them: every round of "is Home around" answers gives
-//! the robot's offset across the stripes, and the difference from odometry's is its lateral
-//! error ([`LateralBias`]), which shifts the lanes and Home. With `follow = 0` the readings are
-//! off (open-loop lanes: the ablation). On a predicted collision ([`Watch`]) with a
-//! teammate of smaller ID the robot slows down (stops) until the prediction clears.
+//! copies queue at it). They follow the stripes from the first trip (issue 22): the network
+//! already knows Home and the hottest s-element (the flood found both), and every s-element
+//! that answers "is Home around" says where it lies in Home's frame, the frame the pattern is
+//! laid out in ([`crate::stripes::HomeFrame`]: `x` along the Home → hottest line, `y` to its
+//! left), and how far along that line the hottest s-element is. So the first trip begins
+//! with *orienting*: the robot drives straight on from where it stands while it fixes its
+//! position in Home's frame from the answers' positions and measured ranges
+//! (`snet_core::frames::multilaterate`), and once its fixes span [`ORIENT_BASELINE`] of
+//! odometry the least-squares rigid fit of (Home frame, odometry) pairs
+//! (`snet_core::frames::fit_rigid`, eq. 3.21 generalised) places the hottest s-element in
+//! its odometry (Home is where it started). Decision: the fit's handedness is not tested (§3.1.2's test):
+//! Home's frame is right-handed by construction, like odometry. Tried before (stops 20–23):
+//! a gradient walk (1 × 1: 6.52× the physical limit), then the S-Net glide of §4.1 from
+//! clique to clique (1.37–1.42×, with presses past local maxima of the cliques' knowledge).
+//!
+//! From then on every leg follows the stripes ([`super::follow`]): out in the white stripe,
+//! back in the black stripe on its right, each lane [`super::follow::inset`] from the edge
+//! between them (a two-way road along that edge), joined to Home and to the source (both on
+//! the white stripe's centre line) by diagonals one stripe width long; a visit counts at the
+//! source itself. Odometry predicts the lanes; the pattern bits of the s-elements in range
+//! correct them: every round of "is Home around" answers gives the robot's offset across the
+//! stripes, and the difference from odometry's is its lateral error ([`LateralBias`]), which
+//! shifts the lanes and Home. With `follow = 0` the readings are off (open-loop lanes: the
+//! ablation). On a predicted collision ([`Watch`]) with a teammate that left Home before it
+//! (a larger ID: the front of the queue leaves first) the robot slows down (stops) until the
+//! prediction clears. Decision (issue 22): yield to the robots ahead. Yielding to a smaller
+//! ID, as before, let a robot drive into the orienting robot in front of it: 3 robots × 1
+//! trip, seeds 1–12, 0.25 s departures, every robot touched a teammate (1–3 contacts each);
+//! yielding to those ahead, none.
 
 use super::follow::{Lanes, LateralBias, measure};
 use super::{TRIPS, Watch};
@@ -31,10 +38,10 @@ use crate::layers::Layer;
 use crate::link::Poll;
 use crate::metrics::Outcome;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
-use crate::snet_hop::Glide;
-use crate::snet_hop::glide::Stage as GlideStage;
+use crate::world::Primitive;
+use snet_core::frames::{fit_rigid, multilaterate};
 use snet_core::ids::RobotId;
-use snet_core::math::{Point, Vector};
+use snet_core::math::Point;
 
 /// Arrival radius at a lane's end points, m.
 pub const WAYPOINT: f64 = 0.3;
@@ -42,20 +49,22 @@ pub const WAYPOINT: f64 = 0.3;
 pub const SLOW: f64 = 0.05;
 /// Head start of each robot over the next one leaving Home, in stripe widths of travel (the
 /// departure spacing is this distance over the robots' speed, [`BackAndForthSNet::new`]).
-pub const HEAD_START_STRIPES: f64 = 2.0;
+pub const HEAD_START_STRIPES: f64 = 0.5;
 /// The carrot the robot steers at lies this far ahead along the lane, m.
 pub const LOOK: f64 = 1.5;
-/// Farthest the first trip presses on past a local maximum of the cliques' knowledge, m.
-pub const PRESS: f64 = 12.0;
-/// Local maxima the first trip presses past at most.
-pub const PRESSES: u32 = 3;
-/// Surveys while pressing on, one per this much travel, m.
-pub const PRESS_SURVEY: f64 = 0.5;
+/// Odometry extent the orienting fixes must span before their fit places Home and the
+/// source, m (at 10 m/s, 0.05 s of travel; a fix's error over this baseline turns the line by
+/// about error / baseline).
+pub const ORIENT_BASELINE: f64 = 0.5;
+/// Fixes the orienting fit is over at most (the latest).
+pub const ORIENT_FIXES: usize = 8;
+/// Farthest the robot drives straight on while it orients, m; it then waits for fixes.
+pub const ORIENT_LEG: f64 = 2.0;
 
 /// Where a shuttling S-Net robot is going.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SNetLeg {
-    /// The first trip out, the smooth S-Net approach to the hottest s-element.
+    /// The start: fixing its position in Home's frame to place Home and the source.
     Discover,
     /// Out along the white lane.
     Out,
@@ -71,7 +80,6 @@ pub struct BackAndForthSNet {
     width: f64,
     lost_after: f64,
     stagger: f64,
-    hop: Glide,
     leg: SNetLeg,
     home: Option<Point>,
     source: Option<Point>,
@@ -95,20 +103,10 @@ pub struct BackAndForthSNet {
     readings: u32,
     /// Mean number of answers per round, and the rounds it is over.
     answers: (f64, u32),
-    /// Pressing on past a local maximum: where it started, the reading to beat, the
-    /// direction (odometry), and where the last survey was sent.
-    press: Option<Press>,
-    /// Local maxima pressed past.
-    presses: u32,
-}
-
-/// The first trip pressing on past a local maximum of the cliques' knowledge.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Press {
-    from: Point,
-    beat: f64,
-    dir: Vector,
-    surveyed: Option<Point>,
+    /// Orienting: `(Home frame, odometry)` pairs of the fixes, the latest [`ORIENT_FIXES`],
+    /// and where the robot started driving (odometry).
+    fixes: Vec<(Point, Point)>,
+    orient_from: Option<Point>,
 }
 
 impl BackAndForthSNet {
@@ -117,10 +115,12 @@ impl BackAndForthSNet {
     /// counts as lost after `lost_after` s without a visit or a return Home; the stripe
     /// readings are on ([`Self::following`] switches them off). Departures from Home are
     /// [`HEAD_START_STRIPES`] stripe widths of travel at full speed apart (issue 22: derived
-    /// from the speed; the collision rule, [`Watch`], handles the rest): 1 s in §5.3, where
-    /// a fixed 5 s made the tenth robot of a team wait 45 s. Measured: 12 layouts of 10 robots
-    /// × 10 trips, 0.2 s lost 2 robots of 120 in the crowd at Home, 0.5 s and 1 s none; two
-    /// robots × two trips, seeds 1–5, 0.5 s touched in 2 runs, 1 s in 1.
+    /// from the speed; the collision rule, [`Watch`], handles the rest): 0.25 s in §5.3, where
+    /// a fixed 5 s made the tenth robot of a team wait 45 s. Measured with the orienting start
+    /// (seeds 1–12, time / limit, contact onsets summed over the 12 runs): 3 robots × 1 trip
+    /// 0.05 s 1.13× 4 contacts, 0.25 s 1.17× none; 10 × 1 1.23× 38 and 1.37× 6; 10 × 10
+    /// 1.06× and 1.08×, all 120 robots done in each. Tried before it (the glide's first trip):
+    /// 1 s (2 widths) lost none of 120, 0.2 s lost 2 in the crowd at Home.
     #[must_use]
     pub fn new(
         me: RobotId,
@@ -145,7 +145,6 @@ impl BackAndForthSNet {
             width,
             lost_after,
             stagger,
-            hop: Glide::new(),
             leg: SNetLeg::Discover,
             home: None,
             source: None,
@@ -162,84 +161,60 @@ impl BackAndForthSNet {
             last: None,
             readings: 0,
             answers: (0.0, 0),
-            press: None,
-            presses: 0,
+            fixes: Vec::new(),
+            orient_from: None,
         }
     }
 
-    /// Local maxima of the cliques' knowledge the first trip pressed past.
-    #[must_use]
-    pub fn presses(&self) -> u32 {
-        self.presses
-    }
-
-    /// The first trip's glide is done at `p`: the source when an s-element in range says it
-    /// is the hottest the flood found (or nothing answers); otherwise a local maximum of the
-    /// cliques' knowledge, and the robot presses on along Home → here. `None` while the
-    /// answers are on their way.
-    fn confirm(&mut self, p: Point, senses: &mut dyn Senses) -> Option<bool> {
+    /// Orients at the start: drives straight on (at most [`ORIENT_LEG`]) while each round of
+    /// "is Home around" answers with three or more positions fixes the robot in Home's
+    /// frame; once the fixes span [`ORIENT_BASELINE`] their rigid fit places the hottest
+    /// s-element in odometry ([`Self::lanes`]). `Some` decision while orienting.
+    fn orient(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Option<Decision> {
+        let odo = obs.position;
+        let from = *self.orient_from.get_or_insert(odo);
+        let drive = if (odo - from).norm() < ORIENT_LEG {
+            Decision {
+                primitives: crate::behaviour::Primitives::of([
+                    Primitive::StopTurn,
+                    Primitive::GoForward,
+                ]),
+                done: false,
+            }
+        } else {
+            Decision::stop(false)
+        };
         let Some(link) = senses.link() else {
-            return Some(true);
+            return Some(Decision::stop(false));
         };
         let Poll::Ready(answers) = link.stripes_around() else {
-            return None;
+            return Some(drive);
         };
-        if answers.is_empty() || answers.iter().any(|a| a.hottest) {
-            return Some(true);
+        let far = answers.first().map(|a| a.far);
+        let (at, ranges): (Vec<Point>, Vec<f64>) = answers.iter().map(|a| (a.at, a.range)).unzip();
+        let Some(fix) = (at.len() >= 3)
+            .then(|| multilaterate(&at, &ranges).ok())
+            .flatten()
+        else {
+            return Some(drive);
+        };
+        if self.fixes.len() == ORIENT_FIXES {
+            self.fixes.remove(0);
         }
-        let home = self.home.unwrap_or(p);
-        let d = p - home;
-        let beat = self
-            .hop
-            .frame()
-            .map_or(f64::NEG_INFINITY, |(f, _)| f.hottest.2);
-        if d.norm() == 0.0 || self.presses >= PRESSES {
-            return Some(true);
+        self.fixes.push((fix.position, odo));
+        let (home_frame, odometry): (Vec<Point>, Vec<Point>) = self.fixes.iter().copied().unzip();
+        let extent = match (odometry.first(), odometry.last()) {
+            (Some(a), Some(b)) => (b - a).norm(),
+            _ => 0.0,
+        };
+        if extent < ORIENT_BASELINE {
+            return Some(drive);
         }
-        self.presses += 1;
-        self.press = Some(Press {
-            from: p,
-            beat,
-            dir: d / d.norm(),
-            surveyed: None,
-        });
-        Some(false)
-    }
-
-    /// Presses on: drives along the press direction, surveying every [`PRESS_SURVEY`]; a
-    /// clique whose hottest member beats the local maximum starts a new glide there; past
-    /// [`PRESS`] the robot gives up and the local maximum is the source.
-    fn press_on(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Option<Decision> {
-        let mut press = self.press?;
-        let p = obs.position;
-        if (p - press.from).norm() > PRESS {
-            self.press = None;
-            self.source = Some(press.from);
-            return None;
-        }
-        let link = senses.link()?;
-        let due = press
-            .surveyed
-            .is_none_or(|q| (p - q).norm() >= PRESS_SURVEY);
-        if due {
-            match link.survey() {
-                Poll::Ready(heard) => {
-                    if heard.iter().any(|f| f.hottest.2 > press.beat) {
-                        self.press = None;
-                        self.hop = Glide::new();
-                        return Some(Decision::stop(false));
-                    }
-                    press.surveyed = Some(p);
-                }
-                Poll::Pending => {}
-            }
-        }
-        self.press = Some(press);
-        let ahead = p + press.dir * LOOK;
-        Some(Decision {
-            primitives: steer(obs.heading_unit, ahead - p),
-            done: false,
-        })
+        let (Ok(map), Some(far)) = (fit_rigid(&odometry, &home_frame, false), far) else {
+            return Some(drive);
+        };
+        self.source = Some(map.map(Point::new(far, 0.0)));
+        None
     }
 
     /// With the stripe readings on (`true`, the default) or off (open-loop lanes).
@@ -325,7 +300,7 @@ impl BackAndForthSNet {
 impl Behaviour for BackAndForthSNet {
     fn task(&self) -> String {
         match self.leg {
-            SNetLeg::Discover => format!("Discover/{}", self.hop.task()),
+            SNetLeg::Discover => format!("Discover/{} fixes", self.fixes.len()),
             SNetLeg::Out => format!("Out {}", self.trips + 1),
             SNetLeg::Back => format!("Back {}", self.trips + 1),
         }
@@ -333,7 +308,7 @@ impl Behaviour for BackAndForthSNet {
 
     fn planned(&self) -> Vec<Point> {
         match self.leg {
-            SNetLeg::Discover => self.hop.planned(),
+            SNetLeg::Discover => Vec::new(),
             _ => self
                 .last
                 .and_then(|p| self.carrot(p))
@@ -344,17 +319,14 @@ impl Behaviour for BackAndForthSNet {
     }
 
     fn activity(&self) -> Option<crate::metrics::Activity> {
-        match self.leg {
-            SNetLeg::Discover => self.hop.activity(),
-            _ => None,
-        }
+        None
     }
 
     fn unfinished(&self) -> Outcome {
         if self.lost {
             Outcome::Lost
         } else if self.leg == SNetLeg::Discover {
-            self.hop.unfinished()
+            Outcome::LostContact
         } else {
             Outcome::TimeLimit
         }
@@ -376,6 +348,8 @@ impl Behaviour for BackAndForthSNet {
         if self.done {
             return Decision::stop(true);
         }
+        // Home is where the robot starts (the copies queue on the line's extension beyond
+        // Home, so each one's lanes lie on the stripes and their ends do not coincide).
         self.home.get_or_insert(obs.position);
         // Departures from Home one `stagger` apart, the front of the queue first (the
         // simulator queues the team from Home towards the source, the highest ID in front;
@@ -393,7 +367,7 @@ impl Behaviour for BackAndForthSNet {
         let yield_to = senses
             .crew()
             .map_or(Vec::new(), |c| self.watch.predicted(me, c));
-        if yield_to.iter().any(|r| r.0 < me.0) {
+        if yield_to.iter().any(|r| r.0 > me.0) {
             self.slow_until = obs.time + SLOW;
         }
         if obs.time < self.slow_until {
@@ -401,25 +375,11 @@ impl Behaviour for BackAndForthSNet {
         }
         self.last = Some(obs.position);
         if self.leg == SNetLeg::Discover {
-            if self.press.is_some() {
-                if let Some(d) = self.press_on(obs, senses) {
-                    return d;
-                }
-            } else {
-                let d = self.hop.decide(obs, senses);
-                if self.hop.stage() != GlideStage::Done {
-                    return d;
-                }
-                match self.confirm(obs.position, senses) {
-                    None | Some(false) => return Decision::stop(false),
-                    Some(true) => {}
-                }
+            if let Some(d) = self.orient(obs, senses) {
+                return d;
             }
-            self.source.get_or_insert(obs.position);
-
-            self.visits += 1;
             self.progress = obs.time;
-            self.leg = SNetLeg::Back;
+            self.leg = SNetLeg::Out;
         }
         self.read_stripes(obs.position, senses);
         let Some((target, end)) = self.carrot(obs.position) else {
@@ -453,7 +413,7 @@ impl Behaviour for BackAndForthSNet {
 /// `back-and-forth-snet`: [`BackAndForthSNet`].
 pub const BACK_AND_FORTH_SNET_DECL: BehaviourDecl = BehaviourDecl {
     name: "back-and-forth-snet",
-    summary: "Shuttle between Home (the coldest s-clique's origin) and the source: the first trip out on one smooth path to the hottest s-element the s-cliques know, then out in the white stripe and back in the black one, following their edge by the s-elements' pattern bits, slowing down on a predicted collision (§4.2, §5.3 with the S-Net).",
+    summary: "Shuttle between Home (the coldest s-clique's origin) and the source (the hottest s-element the flood found), placed in odometry by fixes in Home's frame at the start: out in the white stripe and back in the black one, following their edge by the s-elements' pattern bits, slowing down on a predicted collision (§4.2, §5.3 with the S-Net).",
     params: &[
         TRIPS,
         ParamDecl::whole(
