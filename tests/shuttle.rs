@@ -20,7 +20,8 @@ fn one_onboard_robot_completes_three_trips() {
     let m = sim.run().unwrap_or_else(|e| panic!("{e}"))[0];
     eprintln!("one on-board robot, 3 trips: {m:?}");
     assert!(m.finished && m.trips == 3 && m.visits == 3, "{m:?}");
-    let leg = (15.6f64).hypot(17.9);
+    // Home at the origin (the scenario's `[home]`), the source where the scenario puts it.
+    let leg = s.sources[0].position[0].hypot(s.sources[0].position[1]);
     let ideal = 3.0 * 2.0 * leg / 10.0;
     assert!(
         m.time >= ideal && m.time <= 2.0 * ideal,

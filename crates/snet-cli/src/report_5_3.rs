@@ -127,12 +127,23 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
         .collect();
     let faster = paired.iter().filter(|(a, b)| a < b).count();
     let agrees = 2 * faster > paired.len();
+    // One robot's one round trip: its physical limit in each setup, so a reader sees that
+    // both shuttle as far (§5.3 places the on-board source for that).
+    let trip_limit = |cells: &[&CellSummary]| {
+        cells
+            .iter()
+            .find(|c| c.robots == 1 && c.trips == 1)
+            .and_then(|c| c.limit_s.as_ref())
+            .map_or_else(|| "n/a".to_string(), |e| format!("{:.2} s", e.mean))
+    };
     out.push(Claim {
         section: "§5.3, without noise",
         quote: "For the third behavior, the s-net system not only performs much better under realistic situation, but even under ideal condition, it displays its benefit",
         numbers: format!(
-            "noise-free, the S-Net robots took less time per robot than the on-board ones in {faster} of {} cells (round trips of the same mean length: Home 23.71 m from the source)",
-            paired.len()
+            "noise-free, the S-Net robots took less time per robot than the on-board ones in {faster} of {} cells (round trips of about the same length: one robot's one round trip has a physical limit of {} with the S-Net, {} without)",
+            paired.len(),
+            trip_limit(&net),
+            trip_limit(&on)
         ),
         agrees,
         reason: if agrees {

@@ -1,6 +1,8 @@
 //! Who hears whom: the agents within range of a sender, found through a grid of range-sized
 //! cells, and kept as lists while the agents stay where they are (s-elements do not move: a
 //! formation period then looks its senders' receivers up instead of searching for them).
+//! When only the first few agents move (the robots of the service channel, listed before
+//! its s-elements), the rest keep their lists among themselves and the movers are scanned.
 
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
@@ -14,7 +16,21 @@ pub(super) struct Neighbours {
     /// The lists for `last` once it held for two periods in a row: agent `i`'s receivers
     /// are `items[start[i]..start[i + 1]]`.
     lists: Option<(Vec<usize>, Vec<u32>)>,
+    /// With movers in front: the first agent that stayed, the stayers' grid and their lists
+    /// among themselves (indices into the whole `positions`), kept while they stay.
+    stayers: Option<Stayers>,
 }
+
+/// The agents from `first` on, which stayed where they were.
+pub(super) struct Stayers {
+    first: usize,
+    grid: Grid,
+    start: Vec<usize>,
+    items: Vec<u32>,
+}
+
+/// Movers are at most this share of the agents for [`Lookup::Mixed`] (else a grid search).
+const MOVERS_SHARE: usize = 8;
 
 /// This period's way of finding receivers.
 pub(super) enum Lookup<'a> {
@@ -22,6 +38,8 @@ pub(super) enum Lookup<'a> {
     Kept(&'a [usize], &'a [u32]),
     /// They moved: search the grid.
     Search(Grid),
+    /// Only agents `..first` moved: the stayers' kept lists and grid, the movers scanned.
+    Mixed(&'a Stayers),
 }
 
 impl Neighbours {
@@ -36,11 +54,36 @@ impl Neighbours {
                     && a.1.y.to_bits() == b.1.y.to_bits()
             });
         if !same {
+            // The first agent from which on every agent stayed (the movers come first).
+            let stayed_from =
+                if self.range.to_bits() == range.to_bits() && self.last.len() == positions.len() {
+                    let n = positions.len();
+                    let moved = |k: usize| {
+                        let (a, b) = (&self.last[k], &positions[k]);
+                        a.0 != b.0
+                            || a.1.x.to_bits() != b.1.x.to_bits()
+                            || a.1.y.to_bits() != b.1.y.to_bits()
+                    };
+                    (0..n).rev().find(|&k| moved(k)).map_or(0, |k| k + 1)
+                } else {
+                    positions.len()
+                };
             self.last.clear();
             self.last.extend_from_slice(positions);
             self.range = range;
             self.lists = None;
-            return Lookup::Search(Grid::new(positions, range));
+            let n = positions.len();
+            if stayed_from * MOVERS_SHARE > n || stayed_from == 0 {
+                self.stayers = None;
+                return Lookup::Search(Grid::new(positions, range));
+            }
+            if self.stayers.as_ref().is_none_or(|s| s.first != stayed_from) {
+                self.stayers = Some(Stayers::new(positions, stayed_from, range));
+            }
+            return match &self.stayers {
+                Some(s) => Lookup::Mixed(s),
+                None => Lookup::Search(Grid::new(positions, range)),
+            };
         }
         let (start, items) = self.lists.get_or_insert_with(|| {
             let grid = Grid::new(positions, range);
@@ -94,6 +137,44 @@ impl Lookup<'_> {
                 grid.within(positions, p, range, buf);
                 buf
             }
+            Lookup::Mixed(s) => {
+                // Movers first (their indices are the smallest), then the stayers.
+                buf.clear();
+                buf.extend(
+                    (0..s.first)
+                        .filter(|&k| (positions[k].1 - p).norm() < range)
+                        .map(|k| k as u32),
+                );
+                if i >= s.first {
+                    buf.extend_from_slice(&s.items[s.start[i - s.first]..s.start[i - s.first + 1]]);
+                } else {
+                    let mut near = Vec::new();
+                    s.grid.within(&positions[s.first..], p, range, &mut near);
+                    buf.extend(near.iter().map(|&k| k + s.first as u32));
+                }
+                buf
+            }
+        }
+    }
+}
+
+impl Stayers {
+    /// The stayers `positions[first..]`: their grid and their lists among themselves.
+    fn new(positions: &[(AgentId, Point)], first: usize, range: f64) -> Self {
+        let rest = &positions[first..];
+        let grid = Grid::new(rest, range);
+        let (mut start, mut items) = (vec![0], Vec::new());
+        let mut near = Vec::new();
+        for (_, p) in rest {
+            grid.within(rest, p, range, &mut near);
+            items.extend(near.iter().map(|&k| k + first as u32));
+            start.push(items.len());
+        }
+        Self {
+            first,
+            grid,
+            start,
+            items,
         }
     }
 }
@@ -237,11 +318,44 @@ mod tests {
         // Agent 7 moves next to agent 0: the search comes back and sees it there.
         pos[7].1 = pos[0].1 + snet_core::math::Vector::new(0.1, 0.0);
         let moved = nb.prepare(&pos, 1.0);
-        assert!(matches!(moved, Lookup::Search(_)));
+        assert!(!matches!(moved, Lookup::Kept(..)));
         let after = lists(&moved, &pos);
+        assert_eq!(after, lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos));
         assert!(after[0].contains(&7) && after[7].contains(&0));
         // A new range lists again.
         assert!(matches!(nb.prepare(&pos, 1.0), Lookup::Kept(..)));
         assert!(matches!(nb.prepare(&pos, 2.0), Lookup::Search(_)));
+    }
+
+    /// Movers in front (robots before s-elements): the mixed lookup gives exactly the full
+    /// grid search's lists, period after period, and a stayer that moves ends it.
+    #[test]
+    fn movers_in_front_are_scanned_and_the_stayers_keep_their_lists() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut pos: Vec<(AgentId, Point)> = (0..400u32)
+            .map(|i| {
+                let p = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
+                (AgentId::SElement(SElementId(i)), p)
+            })
+            .collect();
+        let mut nb = Neighbours::default();
+        let _ = nb.prepare(&pos, 1.0);
+        for round in 0..5 {
+            for a in pos.iter_mut().take(10) {
+                a.1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
+            }
+            let mixed = nb.prepare(&pos, 1.0);
+            assert!(matches!(mixed, Lookup::Mixed(_)), "round {round}");
+            let got = lists(&mixed, &pos);
+            let want = lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos);
+            assert_eq!(got, want, "round {round}");
+            assert!(got[0].contains(&0) && got[399].contains(&399));
+        }
+        // A stayer moves: the movers are no longer a few in front.
+        pos[200].1 = Point::new(6.0, 6.0);
+        for a in pos.iter_mut().take(10) {
+            a.1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
+        }
+        assert!(matches!(nb.prepare(&pos, 1.0), Lookup::Search(_)));
     }
 }
