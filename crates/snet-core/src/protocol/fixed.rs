@@ -36,6 +36,19 @@ fn quantise(
     Ok(q as i32)
 }
 
+/// `value / step` rounded to the nearest integer and clamped to the `i16` range (NaN is 0):
+/// the saturating constructors' one rule.
+fn saturate_i16(value: f64, step: f64) -> i16 {
+    if value.is_nan() {
+        return 0;
+    }
+    let q = (value / step)
+        .round()
+        .clamp(f64::from(i16::MIN), f64::from(i16::MAX));
+    // Clamped into the i16 range above, so the cast is exact.
+    q as i16
+}
+
 /// A position coordinate: `i16` millimetres (±32.767 m, 1 mm resolution).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Coord(pub i16);
@@ -88,14 +101,7 @@ impl HomeCoord {
     /// Rounds `metres` to the nearest centimetre, clamped to the range (NaN reads as 0).
     #[must_use]
     pub fn saturating(metres: f64) -> Self {
-        if metres.is_nan() {
-            return Self(0);
-        }
-        let q = (metres / Self::STEP)
-            .round()
-            .clamp(f64::from(i16::MIN), f64::from(i16::MAX));
-        // Clamped into the i16 range above, so the cast is exact.
-        Self(q as i16)
+        Self(saturate_i16(metres, Self::STEP))
     }
 
     /// The value in metres.
@@ -210,14 +216,7 @@ impl Reading {
     /// Rounds `value` to the nearest step, clamped to the range (NaN reads as 0).
     #[must_use]
     pub fn saturating(value: f64) -> Self {
-        if value.is_nan() {
-            return Self(0);
-        }
-        let q = (value / Self::STEP)
-            .round()
-            .clamp(f64::from(i16::MIN), f64::from(i16::MAX));
-        // Clamped into the i16 range above, so the cast is exact.
-        Self(q as i16)
+        Self(saturate_i16(value, Self::STEP))
     }
 
     /// The value in the sensed quantity's units.
