@@ -3,7 +3,7 @@
 //! another when its code (comments and test modules dropped) names `crate::other`, in a path or
 //! in a `use crate::{…}` group, or calls an associated function of an inherent `impl` that the
 //! other module writes for a type defined elsewhere (`Registry::builtin` lives in `builtin`).
-//! snet-core and snet-sim have no import cycle (issue 21), and snet-sim's modules follow the
+//! snet-core, snet-sim and snet-cli have no import cycle (issues 21, 24), and snet-sim's modules follow the
 //! layers of its crate doc. Also structural rules that ARCHITECTURE.md states: one driver of
 //! node programs, no global state in the library crates, and every Rust item ARCHITECTURE.md
 //! names exists.
@@ -217,8 +217,12 @@ fn find_cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>>
 }
 
 #[test]
-fn library_crates_have_no_module_import_cycle() {
-    for dir in ["crates/snet-core/src", "crates/snet-sim/src"] {
+fn crates_have_no_module_import_cycle() {
+    for dir in [
+        "crates/snet-core/src",
+        "crates/snet-sim/src",
+        "crates/snet-cli/src",
+    ] {
         let sources = modules_of(dir);
         assert!(sources.len() > 10, "{dir}: only {} modules", sources.len());
         let graph = import_graph(&sources);
@@ -226,6 +230,22 @@ fn library_crates_have_no_module_import_cycle() {
         assert!(edges > 10, "{dir}: only {edges} imports found");
         if let Some(cycle) = find_cycle(&graph) {
             panic!("{dir}: module import cycle {}", cycle.join(" → "));
+        }
+    }
+}
+
+/// snet-cli's modules name only modules of the crate (its leaf `io` holds `say`, `InputError`
+/// and loading), never an item of `main.rs` (issue 24: children called main's `say`).
+#[test]
+fn cli_modules_do_not_reach_into_main() {
+    let sources = modules_of("crates/snet-cli/src");
+    assert!(sources.contains_key("io"), "snet-cli has no io module");
+    for (m, code) in &sources {
+        for p in crate_paths(code) {
+            assert!(
+                sources.contains_key(&p),
+                "crates/snet-cli/src/{m}: names crate::{p}, which is not a module (an item of main.rs?)"
+            );
         }
     }
 }

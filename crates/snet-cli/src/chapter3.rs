@@ -393,21 +393,21 @@ pub fn reproduce(out: &Path) -> Result<Chapter3> {
         paths,
     };
     let json = out.join("chapter3-summary.json");
-    crate::experiments::write_json(&json, &summary)?;
+    crate::io::write_json(&json, &summary)?;
     for p in &summary.patterns {
-        crate::say(&format!(
+        crate::io::say(&format!(
             "{:<34} {:>6} sites, {:.3} set\n",
             p.name, p.sites, p.ones
         ))?;
     }
     for g in &summary.growth {
-        crate::say(&format!(
+        crate::io::say(&format!(
             "RD on {:<10} {} steps of {:.5}: u spread {:.2} (start 0.377)\n",
             g.layout, g.steps, g.dt, g.u_spread
         ))?;
     }
     for p in &summary.paths {
-        crate::say(&format!(
+        crate::io::say(&format!(
             "{:<12} shortest path {:.2} m in {:.2} s (straight line {:.2} m)\n",
             p.scenario, p.length_m, p.time_s, p.straight_m
         ))?;

@@ -9,7 +9,7 @@
 //! - `snet merge DIR… --out DIR`: joins the shards of one sweep.
 //! - `snet reproduce [--seeds N] [--quick] [--out DIR]`: the thesis experiments this build can
 //!   run, over seeds `1..=N`: §5.1 both ways, without and with noise variance 10
-//!   ([`experiments`]: `thesis-5.1.csv`, `thesis-5.1-summary.json`, traces, mean times); the
+//!   ([`thesis_5_1`]: `thesis-5.1.csv`, `thesis-5.1-summary.json`, traces, mean times); the
 //!   §5.1 S-Net robot against the s-element count, radio bandwidth and period with its time
 //!   split ([`thesis_5_1_sweeps`]); §5.2 both ways ([`thesis_5_2`]); `report.md`
 //!   ([`report`]). Rows are serde types read back by column name ([`rows`]); an interrupted
@@ -32,13 +32,18 @@
 
 mod campaign;
 mod chapter3;
-mod experiments;
+mod claim;
+mod io;
 mod plots;
 mod record;
 mod report;
 mod report_5_3;
 mod report_limit;
+mod reproduce;
 mod rows;
+mod runner;
+mod summaries;
+mod thesis_5_1;
 mod thesis_5_1_sweeps;
 mod thesis_5_2;
 mod thesis_5_3;
@@ -52,6 +57,7 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
+use io::{InputError, input, say};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -190,7 +196,7 @@ fn main() -> ExitCode {
             out,
         } => {
             let _ = seeds;
-            experiments::load(&scenario).and_then(|s| record::record(&s, seed, &out))
+            io::load(&scenario).and_then(|s| record::record(&s, seed, &out))
         }
         Command::Run {
             scenario,
@@ -201,7 +207,7 @@ fn main() -> ExitCode {
             .as_deref()
             .map(|t| parse_seeds(t).map_err(input))
             .transpose()
-            .and_then(|seeds| experiments::run_file(&scenario, seeds, &out)),
+            .and_then(|seeds| runner::run_file(&scenario, seeds, &out)),
         Command::Sweep {
             scenario,
             vary,
@@ -235,7 +241,7 @@ fn main() -> ExitCode {
             quick,
             only,
             out,
-        } => experiments::reproduce(seeds, quick, &only, &out),
+        } => reproduce::reproduce(seeds, quick, &only, &out),
         Command::Render(args) => view::render(&args),
         Command::View {
             scenario,
@@ -281,32 +287,6 @@ fn main() -> ExitCode {
             ExitCode::from(if input { 2 } else { 1 })
         }
     }
-}
-
-/// `e` marked as an error in what the user gave.
-pub fn input(e: anyhow::Error) -> anyhow::Error {
-    InputError(format!("{e:#}")).into()
-}
-
-/// An error in what the user gave (exit status 2).
-#[derive(Debug)]
-pub struct InputError(pub String);
-
-impl std::fmt::Display for InputError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for InputError {}
-
-/// Writes `text` to stdout (a closed pipe is an error `main` ends quietly on).
-pub fn say(text: &str) -> Result<()> {
-    use std::io::Write as _;
-    let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())?;
-    out.flush()?;
-    Ok(())
 }
 
 /// `snet validate`: every file, every problem; exit 2 when any file is invalid.

@@ -61,7 +61,7 @@ pub fn record(s: &Scenario, seed: u64, out: &Path) -> Result<()> {
         run: sim.run_metrics(),
     };
     let json = out.join("metrics.json");
-    crate::experiments::write_json(&json, &record)?;
+    crate::io::write_json(&json, &record)?;
     eprintln!("wrote {} and {}", json.display(), trace_path.display());
     Ok(())
 }

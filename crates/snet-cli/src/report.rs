@@ -2,21 +2,13 @@
 //! quoted, beside snet's numbers and figure, with a verdict (agrees / differs) computed from
 //! the summaries and, where it differs, the reason found.
 
-use crate::experiments::ConfigSummary;
+use crate::claim::Claim;
+use crate::summaries::ConfigSummary;
 use crate::thesis_5_1_sweeps::SweepSummary;
 use crate::thesis_5_2::PointSummary;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
-
-pub(crate) struct Claim {
-    pub(crate) section: &'static str,
-    pub(crate) quote: &'static str,
-    pub(crate) numbers: String,
-    pub(crate) agrees: bool,
-    pub(crate) reason: String,
-    pub(crate) figure: &'static str,
-}
 
 fn find<'a>(s: &'a [ConfigSummary], name: &str) -> Option<&'a ConfigSummary> {
     s.iter().find(|c| c.config == name)
@@ -42,8 +34,8 @@ fn count_claims(sweeps: &[SweepSummary], out: &mut Vec<Claim>) {
     }
     let agrees = hi.time_s.mean > lo.time_s.mean && hi.distance_m.mean > lo.distance_m.mean;
     out.push(Claim {
-        section: "§5.1, number of s-elements: time and distance",
-        quote: "more s-elements will cause an increase in both time used and distance traveled by the robot",
+        section: "§5.1, number of s-elements: time and distance".into(),
+        quote: "more s-elements will cause an increase in both time used and distance traveled by the robot".into(),
         numbers: format!(
             "{} → {} s-elements: time {:.2} → {:.2} s (moving {:.2} → {:.2} s, waiting {:.2} → {:.2} s), distance {:.2} → {:.2} m, s-cliques formed {:.1} → {:.1}, successes {}/{} → {}/{}",
             lo.value, hi.value, lo.time_s.mean, hi.time_s.mean, lo.moving_s.mean, hi.moving_s.mean,
@@ -59,14 +51,14 @@ fn count_claims(sweeps: &[SweepSummary], out: &mut Vec<Claim>) {
                 lo.cliques.mean, hi.cliques.mean
             )
         },
-        figure: "thesis-5.1-selements.count-time-split.png",
+        figure: "thesis-5.1-selements.count-time-split.png".into(),
     });
     // "Dramatically" is not quantified in the thesis's text; snet's stated threshold is a fall
     // of at least a third over the sweep.
     let agrees = hi.final_distance_m.mean <= lo.final_distance_m.mean * (2.0 / 3.0);
     out.push(Claim {
-        section: "§5.1, number of s-elements: final distance",
-        quote: "when the number of s-elements increases, the final distance of the robot from the temperature source decreases dramatically",
+        section: "§5.1, number of s-elements: final distance".into(),
+        quote: "when the number of s-elements increases, the final distance of the robot from the temperature source decreases dramatically".into(),
         numbers: format!(
             "final distance {:.3} m [{:.3}, {:.3}] at {} s-elements vs {:.3} m [{:.3}, {:.3}] at {} (verdict: agrees when it falls by at least a third)",
             lo.final_distance_m.mean, lo.final_distance_m.ci90_low, lo.final_distance_m.ci90_high, lo.value,
@@ -78,7 +70,7 @@ fn count_claims(sweeps: &[SweepSummary], out: &mut Vec<Claim>) {
         } else {
             "the robot did not end much nearer the source with more s-elements".to_string()
         },
-        figure: "thesis-5.1-selements.count-time-split.png",
+        figure: "thesis-5.1-selements.count-time-split.png".into(),
     });
 }
 
@@ -159,8 +151,10 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
     if let (Some(on), Some(net)) = (find(s51, "5.1-onboard-clean"), find(s51, "5.1-snet-clean")) {
         let agrees = net.time_s.mean > on.time_s.mean && net.distance_m.mean > on.distance_m.mean;
         out.push(Claim {
-            section: "§5.1, no noise",
-            quote: "in ideal situation, which means no noise, the S-Net takes more time and distance",
+            section: "§5.1, no noise".into(),
+            quote:
+                "in ideal situation, which means no noise, the S-Net takes more time and distance"
+                    .into(),
             numbers: format!(
                 "time {:.2} s with the S-Net vs {:.2} s on board; distance {:.2} m vs {:.2} m",
                 net.time_s.mean, on.time_s.mean, net.distance_m.mean, on.distance_m.mean
@@ -171,7 +165,7 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
             } else {
                 "the S-Net robot was not slower and longer here".to_string()
             },
-            figure: "thesis-5.1-time.png",
+            figure: "thesis-5.1-time.png".into(),
         });
     }
     if let (Some(on), Some(net)) = (
@@ -180,8 +174,8 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
     ) {
         let agrees = net.successes > on.successes;
         out.push(Claim {
-            section: "§5.1, noise variance 10",
-            quote: "when the noise is added in, it displayed that the S-Net system is more robust",
+            section: "§5.1, noise variance 10".into(),
+            quote: "when the noise is added in, it displayed that the S-Net system is more robust".into(),
             numbers: format!(
                 "successes {}/{} with the S-Net vs {}/{} on board; final distance {:.2} m vs {:.2} m",
                 net.successes, net.runs, on.successes, on.runs, net.final_distance_m.mean,
@@ -193,7 +187,7 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
             } else {
                 "the on-board robot did as well under noise".to_string()
             },
-            figure: "thesis-5.1-onboard-noise10-trace.png",
+            figure: "thesis-5.1-onboard-noise10-trace.png".into(),
         });
     }
     count_claims(sweeps, &mut out);
@@ -204,15 +198,15 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
     ) {
         let agrees = net.time_s.mean > on.time_s.mean;
         out.push(Claim {
-            section: "§5.2, no noise",
-            quote: "for the first two behaviors, the S-Net system does not perform better under ideal situation",
+            section: "§5.2, no noise".into(),
+            quote: "for the first two behaviors, the S-Net system does not perform better under ideal situation".into(),
             numbers: format!(
                 "time {:.2} s with the S-Net vs {:.2} s on board; sides equal within 10 % in {}/{} vs {}/{}",
                 net.time_s.mean, on.time_s.mean, net.successes, net.runs, on.successes, on.runs
             ),
             agrees,
             reason: if agrees { String::new() } else { "the S-Net team was faster".to_string() },
-            figure: "thesis-5.2-selements.noise_variance-time.png",
+            figure: "thesis-5.2-selements.noise_variance-time.png".into(),
         });
     }
     let noisy: Vec<&PointSummary> = s52
@@ -230,8 +224,8 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
             .collect();
         let agrees = worst <= 0.10 && noisy.iter().all(|p| p.successes + 1 >= base.successes);
         out.push(Claim {
-            section: "§5.2, with the S-Net under noise",
-            quote: "when the noise variance is above 10, for the mobile robot that utilizes the S-Net, the result does not change much",
+            section: "§5.2, with the S-Net under noise".into(),
+            quote: "when the noise variance is above 10, for the mobile robot that utilizes the S-Net, the result does not change much".into(),
             numbers: format!(
                 "mean time within {:.1} % of the noise-free {:.2} s over every noise level; even triangles {}",
                 100.0 * worst,
@@ -240,7 +234,7 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
             ),
             agrees,
             reason: if agrees { String::new() } else { "the S-Net result moved with the noise".to_string() },
-            figure: "thesis-5.2-selements.noise_variance-time.png",
+            figure: "thesis-5.2-selements.noise_variance-time.png".into(),
         });
     }
     let loud: Vec<&PointSummary> = s52
@@ -257,14 +251,14 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
         let runs: usize = loud.iter().map(|p| p.runs).sum();
         let agrees = around * 5 <= runs;
         out.push(Claim {
-            section: "§5.2, on board under noise",
-            quote: "for the mobile robot that uses on-board sensors, the robot can not surround the temperature source correctly",
+            section: "§5.2, on board under noise".into(),
+            quote: "for the mobile robot that uses on-board sensors, the robot can not surround the temperature source correctly".into(),
             numbers: format!(
                 "at noise variance ≥ 10 the on-board robots surrounded the source (angular gaps within ±50 %) in {around} of {runs} runs; they end as a small even cluster beside it"
             ),
             agrees,
             reason: if agrees { String::new() } else { "the on-board robots still surrounded the source".to_string() },
-            figure: "thesis-5.2-selements.noise_variance-final-distance.png",
+            figure: "thesis-5.2-selements.noise_variance-final-distance.png".into(),
         });
     }
     let ranges: Vec<&PointSummary> = s52
@@ -287,8 +281,8 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
             .collect();
         let agrees = spread <= 0.25 && low.is_empty();
         out.push(Claim {
-            section: "§5.2, broadcast range",
-            quote: "range does not affect the results much",
+            section: "§5.2, broadcast range".into(),
+            quote: "range does not affect the results much".into(),
             numbers: ranges
                 .iter()
                 .map(|p| {
@@ -311,7 +305,7 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
                     low.join(", ")
                 )
             },
-            figure: "thesis-5.2-selements.broadcast_range-time.png",
+            figure: "thesis-5.2-selements.broadcast_range-time.png".into(),
         });
     }
     out
@@ -348,21 +342,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     let agree = claims.iter().filter(|c| c.agrees).count();
     let _ = writeln!(md, "{agree} of {} claims agree.\n", claims.len());
     for c in &claims {
-        let _ = writeln!(
-            md,
-            "## {}\n\n> {}\n\nsnet: {}.\n\n**Verdict: {}**{}\n\nFigure: [{}]({})\n",
-            c.section,
-            c.quote,
-            c.numbers,
-            if c.agrees { "agrees" } else { "differs" },
-            if c.reason.is_empty() {
-                String::new()
-            } else {
-                format!(" — {}.", c.reason)
-            },
-            c.figure,
-            c.figure
-        );
+        md.push_str(&c.markdown());
     }
     md.push_str(&crate::report_limit::section(s51, s52, r.s53));
     md.push_str(&crate::thesis_5_3_rd::section(r.stripes, r.s53));

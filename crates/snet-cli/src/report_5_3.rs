@@ -1,7 +1,7 @@
 //! The §5.3 claims of `report.md`: linear growth with robots and trips, more robots on the
 //! path with the S-Net, its benefit even without noise, and the cost thresholds.
 
-use crate::report::Claim;
+use crate::claim::Claim;
 use crate::thesis_5_3::{CellSummary, Shuttle};
 
 /// R² of the least-squares fit `y = a + b·robots + c·trips` over `cells`.
@@ -71,8 +71,8 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
     );
     let agrees = rt >= LINEAR && rd >= LINEAR;
     out.push(Claim {
-        section: "§5.3, with the S-Net: growth with robots and trips",
-        quote: "when the number of robots and trips increase, the average time used and distance traveled by each robot increases linearly, and there are no major deviations from linear",
+        section: "§5.3, with the S-Net: growth with robots and trips".into(),
+        quote: "when the number of robots and trips increase, the average time used and distance traveled by each robot increases linearly, and there are no major deviations from linear".into(),
         numbers: format!(
             "the plane a + b·robots + c·trips explains R² = {rt:.3} of the mean time per robot and {rd:.3} of the distance over the {} S-Net cells (verdict: linear when both ≥ {LINEAR})",
             net.len()
@@ -83,7 +83,7 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
         } else {
             "the time or distance per robot departs from linear: robots that lose control (or wait on each other) add the time limit or detours to some cells".to_string()
         },
-        figure: "thesis-5.3-tables.md",
+        figure: "thesis-5.3-tables.md".into(),
     });
     let most = s.robots.iter().copied().max().unwrap_or(1);
     let at = |cells: &[&CellSummary]| -> (f64, u32, u32) {
@@ -99,8 +99,8 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
     // Support more robots: fewer contacts, and no fewer robots completing their trips.
     let agrees = cn < co && u64::from(dn) * u64::from(ro) >= u64::from(d_o) * u64::from(rn);
     out.push(Claim {
-        section: "§5.3, many robots on the path",
-        quote: "the s-Net system can support more robots on the trace and prevent collisions happen between each other. On the other hand, if there are too many robots on the trace, in the system without the S-Net, some robots can not move properly",
+        section: "§5.3, many robots on the path".into(),
+        quote: "the s-Net system can support more robots on the trace and prevent collisions happen between each other. On the other hand, if there are too many robots on the trace, in the system without the S-Net, some robots can not move properly".into(),
         numbers: format!(
             "{most} robots, over every trip count: robot–robot contacts per robot {cn:.2} with the S-Net vs {co:.2} on board; robots done {dn}/{rn} vs {d_o}/{ro}"
         ),
@@ -114,7 +114,7 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
                 "the S-Net robots touched each other as often: their lanes meet at Home and near the source, where the trips bring them together".to_string()
             }
         },
-        figure: "thesis-5.3-snet-trace.png",
+        figure: "thesis-5.3-snet-trace.png".into(),
     });
     let paired: Vec<(f64, f64)> = net
         .iter()
@@ -137,8 +137,8 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
             .map_or_else(|| "n/a".to_string(), |e| format!("{:.2} s", e.mean))
     };
     out.push(Claim {
-        section: "§5.3, without noise",
-        quote: "For the third behavior, the s-net system not only performs much better under realistic situation, but even under ideal condition, it displays its benefit",
+        section: "§5.3, without noise".into(),
+        quote: "For the third behavior, the s-net system not only performs much better under realistic situation, but even under ideal condition, it displays its benefit".into(),
         numbers: format!(
             "noise-free, the S-Net robots took less time per robot than the on-board ones in {faster} of {} cells (round trips of about the same length: one robot's one round trip has a physical limit of {} with the S-Net, {} without)",
             paired.len(),
@@ -151,7 +151,7 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
         } else {
             "the on-board robots were faster in most cells: the S-Net robots' orienting start, their departures one after another and the lanes' detour one stripe aside cost more than the on-board robots lose to collisions".to_string()
         },
-        figure: "thesis-5.3-tables.md",
+        figure: "thesis-5.3-tables.md".into(),
     });
     let thresholds: Vec<String> = s
         .cost
@@ -178,8 +178,8 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
         curve.first().is_some_and(|x| x.1 == 0.0) && curve.iter().any(|x| x.1 > 0.0)
     });
     out.push(Claim {
-        section: "§5.3, cost model",
-        quote: "for both the quadratic and linear cost function, there are thresholds below which the non-S-Net out-performs the S-Net",
+        section: "§5.3, cost model".into(),
+        quote: "for both the quadratic and linear cost function, there are thresholds below which the non-S-Net out-performs the S-Net".into(),
         numbers: format!(
             "C = N_r·C_r + N_s·C_s-el + a·(tᵏ + dᵏ), t and d per robot, coefficients in units of C_s-el: {}",
             thresholds.join("; ")
@@ -190,6 +190,6 @@ pub fn claims(s: &Shuttle, out: &mut Vec<Claim>) {
         } else {
             "the S-Net never became cheaper over the coefficients tried: its time and distance per robot are not lower than on board in enough cells to pay for the s-elements".to_string()
         },
-        figure: "thesis-5.3-cost-linear.png",
+        figure: "thesis-5.3-cost-linear.png".into(),
     });
 }

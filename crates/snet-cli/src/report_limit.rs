@@ -1,7 +1,7 @@
 //! The `report.md` section that sets each controller's time against its physical limit
 //! ([`snet_sim::limit`]): what a robot with perfect knowledge would need on the same run.
 
-use crate::experiments::{ConfigSummary, Estimate};
+use crate::summaries::{ConfigSummary, Estimate};
 use crate::thesis_5_2::PointSummary;
 use crate::thesis_5_3::Shuttle;
 use std::fmt::Write as _;

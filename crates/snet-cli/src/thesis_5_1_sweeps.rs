@@ -9,8 +9,9 @@
 //! 90 % intervals of time, distance, final distance, each part of the time, and the s-cliques
 //! formed) and per swept parameter a line chart of the time and its parts.
 
-use crate::experiments::{Estimate, estimate, estimate_all, robot_rows, run_points, sweep_points};
 use crate::rows::{self, RobotRow};
+use crate::runner::{pairs, robot_rows, run_points, sweep_points};
+use crate::summaries::{Estimate, estimate, estimate_all};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::Path;
@@ -60,7 +61,7 @@ pub(crate) struct SweepSummary {
     pub(crate) cliques: Estimate,
 }
 
-fn summarise(rows: &[RobotRow], p: &crate::experiments::SweepPoint) -> Result<SweepSummary> {
+fn summarise(rows: &[RobotRow], p: &crate::runner::SweepPoint) -> Result<SweepSummary> {
     let col = |f: fn(&RobotRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
     Ok(SweepSummary {
         config: p.config.clone(),
@@ -96,7 +97,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<SweepSummary
     let sweeps = if quick { &QUICK_SWEEPS } else { &SWEEPS };
     let csv = out.join("thesis-5.1-sweeps.csv");
     let points = sweep_points("5.1", &MODES, sweeps)?;
-    run_points(&points, seeds, &csv, robot_rows)?;
+    run_points(&pairs(&points), seeds, &csv, robot_rows)?;
     let mut summaries = Vec::new();
     let all = rows::read_all::<RobotRow>(&csv, seeds)?;
     for p in &points {
@@ -138,9 +139,9 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<SweepSummary
         figures += 2;
     }
     let json = out.join("thesis-5.1-sweeps-summary.json");
-    crate::experiments::write_json(&json, &summaries)?;
+    crate::io::write_json(&json, &summaries)?;
     for s in &summaries {
-        crate::say(&format!(
+        crate::io::say(&format!(
             "{:<34} {:>2}/{} succeed  time {:5.2} s = moving {:.2} + turning {:.2} + waiting {:.2} + exploring {:.2}  distance {:.2} m  final {:.3} m  cliques {:.1}\n",
             s.config,
             s.successes,

@@ -10,8 +10,9 @@
 //! those also surround the source ([`AROUND`]), and means with 90 % Student-t intervals), line charts per mode and swept parameter of time, distance and
 //! final distance, and seed 1's traces of both modes.
 
-use crate::experiments::{Estimate, estimate, estimate_all, run_points, sweep_points, trace_plot};
 use crate::rows::{self, r4};
+use crate::runner::{pairs, run_points, sweep_points, trace_plot};
+use crate::summaries::{Estimate, estimate, estimate_all};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use snet_sim::scenario::Scenario;
@@ -185,7 +186,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
     let sweeps = if quick { &QUICK_SWEEPS } else { &SWEEPS };
     let csv = out.join("thesis-5.2.csv");
     let points = sweep_points("5.2", &MODES, sweeps)?;
-    run_points(&points, seeds, &csv, |config, s| {
+    run_points(&pairs(&points), seeds, &csv, |config, s| {
         Ok(vec![run_row(config, s)?])
     })?;
     let all = rows::read_all::<SurroundRow>(&csv, seeds)?;
@@ -248,9 +249,9 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary
         figures += 2;
     }
     let json = out.join("thesis-5.2-summary.json");
-    crate::experiments::write_json(&json, &summaries)?;
+    crate::io::write_json(&json, &summaries)?;
     for s in &summaries {
-        crate::say(&format!(
+        crate::io::say(&format!(
             "{:<44} {:>2}/{} even {:>2}/{} around {:>2}/{} round hottest  time {:6.2} s [{:.2}, {:.2}] = {:.2}x limit  final {:.3} m  sides ±{:.3}\n",
             s.config,
             s.successes,

@@ -12,8 +12,9 @@
 //! runs (figs 5.41–5.42: S-Net at noise variance 10, on board at 0.5), and the cost curves
 //! (figs 5.43–5.44) `thesis-5.3-cost-{linear,quadratic}`.
 
-use crate::experiments::{Estimate, estimate, estimate_all, trace_plot};
 use crate::rows::{self, r4};
+use crate::runner::trace_plot;
+use crate::summaries::{Estimate, estimate, estimate_all};
 use anyhow::{Context, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -267,7 +268,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
     let (done, mut f) = rows::open_resumable::<ShuttleRow>(&csv)?;
     let all = cells(&robots, &trips)?;
     let started = std::time::Instant::now();
-    let bar = crate::experiments::Progress::new(all.len() as u64);
+    let bar = crate::io::Progress::new(all.len() as u64);
     for (k, c) in all.iter().enumerate() {
         bar.start(k as u64 + 1, &c.config);
         let todo: Vec<u64> = (1..=reps)
@@ -404,7 +405,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
     let p = out.join("thesis-5.3-tables.md");
     std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;
     let json = out.join("thesis-5.3-summary.json");
-    crate::experiments::write_json(&json, &shuttle.cells)?;
+    crate::io::write_json(&json, &shuttle.cells)?;
     // Traces: 2 robots × 2 trips, clean and noisy.
     for (mode, file, text) in MODES {
         for (tag, variance) in [
@@ -442,7 +443,7 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
         .iter()
         .filter(|c| [1, 3, 5, 10].contains(&c.robots) && [1, 5, 10].contains(&c.trips))
     {
-        crate::say(&format!(
+        crate::io::say(&format!(
             "5.3 {:<8} robots {:>2} trips {:>2}: {:>3}/{:<3} done, {} lost, time {:7.2} s ({:.2}x its limit), distance {:7.1} m, contacts/robot {:.2}\n",
             c.mode,
             c.robots,

@@ -174,7 +174,7 @@ pub fn reproduce(seeds: u64, out: &Path) -> Result<Vec<StripeStat>> {
     for method in ["analytic", "rd"] {
         let of: Vec<&StripeStat> = stats.iter().filter(|s| s.method == method).collect();
         let n = of.len().max(1) as f64;
-        crate::say(&format!(
+        crate::io::say(&format!(
             "5.3 stripes {method:<8}: {}/{} layouts meet the bar (line white, widths 5 ± 1 m), agreement {:.3}, periods {:.0} + {:.0}, messages {:.0}, kbit {:.0}, energy {:.3} J (means)\n",
             of.iter().filter(|s| s.meets_bar).count(),
             of.len(),

@@ -41,12 +41,12 @@ pub(crate) struct RenderArgs {
 
 /// `WxH` as two positive pixel counts of at most 8192.
 pub(crate) fn parse_size(text: &str) -> Result<[u32; 2]> {
-    let bad = || crate::InputError(format!("--size {text:?}: not WIDTHxHEIGHT (e.g. 800x600)"));
+    let bad = || crate::io::InputError(format!("--size {text:?}: not WIDTHxHEIGHT (e.g. 800x600)"));
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
     let h: u32 = h.trim().parse().map_err(|_| bad())?;
     if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
-        bail!(crate::InputError(format!(
+        bail!(crate::io::InputError(format!(
             "--size {text:?}: each side must be 16 to 8192 px"
         )));
     }
@@ -56,7 +56,7 @@ pub(crate) fn parse_size(text: &str) -> Result<[u32; 2]> {
 fn parse_layer(text: &str) -> Result<Layer> {
     Layer::from_name(text).ok_or_else(|| {
         let names: Vec<_> = Layer::ALL.iter().map(|l| l.name()).collect();
-        crate::InputError(format!(
+        crate::io::InputError(format!(
             "--layer {text:?}: not a layer (one of {})",
             names.join(", ")
         ))
@@ -69,9 +69,9 @@ pub(crate) fn render(args: &RenderArgs) -> Result<()> {
     let size = parse_size(&args.size)?;
     let layer = parse_layer(&args.layer)?;
     if args.every == 0 {
-        bail!(crate::InputError("--every: must be at least 1".into()));
+        bail!(crate::io::InputError("--every: must be at least 1".into()));
     }
-    let mut scenario = crate::experiments::load(&args.scenario)?;
+    let mut scenario = crate::io::load(&args.scenario)?;
     if let Some(s) = args.seed {
         scenario.seed = s;
     }
@@ -92,7 +92,7 @@ pub(crate) fn render(args: &RenderArgs) -> Result<()> {
     // Frames expected when the run lasts its time limit (it may end sooner).
     let steps = (scenario_limit / player.time_step()).ceil() as usize;
     let expected = (steps / args.every + 1).min(args.max_frames);
-    let progress = crate::experiments::Progress::new(expected as u64);
+    let progress = crate::io::Progress::new(expected as u64);
     let report = record(&mut player, &args.out, &rec, |frames, t| {
         if frames == 1 || frames % 25 == 0 {
             progress.start(frames as u64, &format!("frame {frames}, t = {t:.1} s"));
@@ -101,7 +101,7 @@ pub(crate) fn render(args: &RenderArgs) -> Result<()> {
     })
     .with_context(|| format!("rendering {name} into {}", args.out.display()))?;
     progress.finish();
-    crate::say(&format!(
+    crate::io::say(&format!(
         "{frames} frames of {w}x{h} in {dir} (t = 0 … {t:.1} s{gif}); adapter: {adapter}\n\
          drawing {fps:.1} frames/s ({draw:.2} s: scene, render, readback), writing {write:.2} s, \
          simulating {step:.2} s\n",
@@ -157,7 +157,7 @@ pub(crate) fn view(scenario: Option<&Path>, rest: &[String]) -> Result<()> {
     };
     if let Some(s) = scenario {
         // Read it here too, so a missing file is an input error with its name.
-        crate::experiments::load(s)?;
+        crate::io::load(s)?;
     }
     let status = std::process::Command::new(&binary)
         .args(scenario)
@@ -182,7 +182,7 @@ mod tests {
             let Err(e) = parse_size(bad) else {
                 panic!("{bad} parsed")
             };
-            assert!(e.is::<crate::InputError>(), "{bad}: {e}");
+            assert!(e.is::<crate::io::InputError>(), "{bad}: {e}");
             assert!(e.to_string().contains("--size"), "{e}");
         }
         assert!(parse_layer("arrival").is_ok());

@@ -20,7 +20,7 @@ mod rows;
 
 pub use rows::{RunKey, RunResult};
 
-use crate::experiments::Progress;
+use crate::io::Progress;
 use anyhow::{Context, Result, bail, ensure};
 use rows::{header, read_rows, simulate, write_atomic, write_results, write_row};
 use serde::{Deserialize, Serialize};
@@ -188,7 +188,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     ensure!(a.jobs >= 1, "--jobs: at least 1");
     let file = a.scenario.display().to_string();
     let text = std::fs::read_to_string(&a.scenario)
-        .map_err(|e| crate::InputError(format!("{file}: cannot read: {e}")))?;
+        .map_err(|e| crate::io::InputError(format!("{file}: cannot read: {e}")))?;
     let registry = Registry::builtin();
     let base = Scenario::from_toml_with(&file, &text, &registry)?;
     let design = Design {
@@ -215,7 +215,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         let mut s = base.clone();
         for (f, v) in design.factors.iter().zip(design.cell_values(c)) {
             s = s.with_number(&f.path, v, &registry).map_err(|i| {
-                crate::InputError(format!("{file}: --vary {}: {}", i.field, i.reason))
+                crate::io::InputError(format!("{file}: --vary {}: {}", i.field, i.reason))
             })?;
         }
         cells.push(s);
@@ -229,7 +229,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     if a.out.join("design.json").exists() {
         let old = read_design(&a.out)?;
         if old != df {
-            return Err(crate::InputError(format!(
+            return Err(crate::io::InputError(format!(
                 "{}: holds another design (scenario, version, factors, seeds or shard differ); use another --out",
                 a.out.display()
             ))
@@ -359,7 +359,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
             None => design = Some(f.design.clone()),
             Some(first) => {
                 if *first != f.design {
-                    return Err(crate::InputError(format!(
+                    return Err(crate::io::InputError(format!(
                         "{}: another design than {} (scenario, version, factors or seeds differ)",
                         d.display(),
                         dirs[0].display()

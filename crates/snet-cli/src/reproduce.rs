@@ -1,0 +1,66 @@
+//! `snet reproduce`: the parts of the thesis this build runs, then `report.md`.
+
+use anyhow::{Context, Result};
+use std::path::Path;
+
+/// The parts of `snet reproduce`, for `--only`.
+pub const PARTS: [&str; 5] = ["chapter3", "5.1", "5.1-sweeps", "5.2", "5.3"];
+
+/// `snet reproduce`: the parts in `only` (every part when empty) over seeds `1..=seeds`,
+/// then `report.md` with the claims of the parts that ran.
+pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result<()> {
+    anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
+    for p in only {
+        if !PARTS.contains(&p.as_str()) {
+            return Err(crate::io::InputError(format!(
+                "--only: unknown part {p:?} (parts: {})",
+                PARTS.join(", ")
+            ))
+            .into());
+        }
+    }
+    let run = |part: &str| only.is_empty() || only.iter().any(|p| p == part);
+    let seeds = if quick { seeds.min(3) } else { seeds };
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let chapter3 = if run("chapter3") {
+        Some(crate::chapter3::reproduce(out)?)
+    } else {
+        None
+    };
+    let summaries = if run("5.1") {
+        crate::thesis_5_1::reproduce(seeds, out)?
+    } else {
+        Vec::new()
+    };
+    let sweeps = if run("5.1-sweeps") {
+        crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?
+    } else {
+        Vec::new()
+    };
+    let surround = if run("5.2") {
+        crate::thesis_5_2::reproduce(seeds, quick, out)?
+    } else {
+        Vec::new()
+    };
+    let (stripes, shuttle) = if run("5.3") {
+        (
+            crate::thesis_5_3_rd::reproduce(seeds, out)?,
+            Some(crate::thesis_5_3::reproduce(seeds, quick, out)?),
+        )
+    } else {
+        (Vec::new(), None)
+    };
+    crate::report::write(
+        out,
+        &crate::report::Results {
+            chapter3: chapter3.as_ref(),
+            s51: &summaries,
+            sweeps: &sweeps,
+            s52: &surround,
+            s53: shuttle.as_ref(),
+            stripes: &stripes,
+        },
+        seeds,
+        quick,
+    )
+}
