@@ -6,7 +6,9 @@
 //! - `snet sweep <scenario.toml> --vary PATH=a,b,c [--vary …] [--seeds N] [--jobs N]
 //!   [--shard K/N] [--out DIR]`: a factorial campaign over any numeric fields ([`campaign`]):
 //!   `runs.csv`, `summary.csv`, `design.json`; parallel, resumable, shardable.
-//! - `snet merge DIR… --out DIR`: joins the shards of one sweep.
+//! - `snet merge DIR… --out DIR`: joins the shards of one sweep or of one campaign.
+//! - `snet campaign FILE [--jobs N] [--shard K/N] [--out DIR]`: an experiment file
+//!   ([`experiment`]): its modes on the campaign engine, its figures, claims and `report.md`.
 //! - `snet reproduce [--seeds N] [--quick] [--out DIR]`: the thesis experiments this build can
 //!   run, over seeds `1..=N`: §5.1 both ways, without and with noise variance 10
 //!   ([`thesis_5_1`]: `thesis-5.1.csv`, `thesis-5.1-summary.json`, traces, mean times); the
@@ -33,6 +35,7 @@
 mod campaign;
 mod chapter3;
 mod claim;
+mod experiment;
 mod io;
 mod plots;
 mod record;
@@ -115,7 +118,23 @@ enum Command {
         #[arg(long, default_value = "snet-out")]
         out: PathBuf,
     },
-    /// Join the shard folders of one sweep into the files one machine would have written.
+    /// Run an experiment file: its modes (scenarios) over its factors on the campaign engine,
+    /// then its figures, claims (`claims.json`) and `report.md` in --out (resumable).
+    Campaign {
+        /// The experiment file (TOML; `snet schema --experiment` prints its JSON Schema).
+        file: PathBuf,
+        /// Threads running simulations (the files do not depend on it).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Run only shard K of N (`K/N`) of every mode; join them with `snet merge`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Output folder.
+        #[arg(long, default_value = "snet-campaign")]
+        out: PathBuf,
+    },
+    /// Join the shard folders of one sweep (or of one campaign) into the files one machine
+    /// would have written.
     Merge {
         /// The shard folders.
         dirs: Vec<PathBuf>,
@@ -141,7 +160,11 @@ enum Command {
         paused: bool,
     },
     /// Print the JSON Schema of the scenario format (for TOML editors: taplo, Even Better TOML).
-    Schema,
+    Schema {
+        /// The schema of experiment files (`snet campaign`) instead.
+        #[arg(long)]
+        experiment: bool,
+    },
     /// Validate scenario files: every problem of every file, with its field.
     Validate {
         /// The scenario files.
@@ -235,7 +258,30 @@ fn main() -> ExitCode {
                 out,
             })
         })(),
-        Command::Merge { dirs, out } => campaign::merge(&dirs, &out),
+        Command::Campaign {
+            file,
+            jobs,
+            shard,
+            out,
+        } => shard
+            .as_deref()
+            .map(|t| campaign::parse_shard(t).map_err(input))
+            .transpose()
+            .and_then(|shard| {
+                experiment::campaign(&experiment::CampaignArgs {
+                    file,
+                    jobs,
+                    shard,
+                    out,
+                })
+            }),
+        Command::Merge { dirs, out } => {
+            if dirs.first().is_some_and(|d| experiment::is_campaign(d)) {
+                experiment::merge(&dirs, &out)
+            } else {
+                campaign::merge(&dirs, &out)
+            }
+        }
         Command::Reproduce {
             seeds,
             quick,
@@ -263,9 +309,13 @@ fn main() -> ExitCode {
         }
         Command::Behaviours => say(&snet_sim::registry::Registry::builtin().help_markdown()),
         Command::Validate { files } => validate(&files),
-        Command::Schema => serde_json::to_string_pretty(&snet_sim::scenario::json_schema())
-            .map_err(anyhow::Error::from)
-            .and_then(|text| say(&(text + "\n"))),
+        Command::Schema { experiment } => serde_json::to_string_pretty(&if experiment {
+            experiment::json_schema()
+        } else {
+            snet_sim::scenario::json_schema()
+        })
+        .map_err(anyhow::Error::from)
+        .and_then(|text| say(&(text + "\n"))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

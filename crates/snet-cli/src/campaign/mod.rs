@@ -18,7 +18,7 @@
 
 mod rows;
 
-pub use rows::{RunKey, RunResult};
+pub use rows::{METRICS, RunKey, RunResult};
 
 use crate::io::Progress;
 use anyhow::{Context, Result, bail, ensure};
@@ -29,6 +29,9 @@ use snet_sim::scenario::Scenario;
 use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+
+/// A sweep's rows by run id.
+pub(crate) type Rows = BTreeMap<u64, (RunKey, RunResult)>;
 
 /// One factor: a scenario path and its values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -115,12 +118,12 @@ struct DesignFile {
 }
 
 impl Design {
-    fn cells(&self) -> u64 {
+    pub(crate) fn cells(&self) -> u64 {
         self.factors.iter().map(|f| f.values.len() as u64).product()
     }
 
     /// The values of cell `c`, one per factor.
-    fn cell_values(&self, c: u64) -> Vec<f64> {
+    pub(crate) fn cell_values(&self, c: u64) -> Vec<f64> {
         let mut rest = c;
         let mut out = vec![0.0; self.factors.len()];
         for (k, f) in self.factors.iter().enumerate().rev() {
@@ -184,7 +187,6 @@ pub fn parse_shard(text: &str) -> Result<(u64, u64)> {
 /// `snet sweep`.
 pub fn sweep(a: &SweepArgs) -> Result<()> {
     ensure!(a.seeds >= 1, "--seeds: at least 1");
-    ensure!(!a.factors.is_empty(), "--vary: give at least one factor");
     ensure!(a.jobs >= 1, "--jobs: at least 1");
     let file = a.scenario.display().to_string();
     let text = std::fs::read_to_string(&a.scenario)
@@ -346,6 +348,25 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         design.runs
     );
     Ok(())
+}
+
+/// The design and the rows of a finished sweep's folder `dir` (its `runs.csv`).
+pub(crate) fn read_results(dir: &Path) -> Result<(Design, Rows)> {
+    let f = read_design(dir)?;
+    ensure!(
+        f.shard.is_none(),
+        "{}: holds one shard only; merge the shards first (snet merge)",
+        dir.display()
+    );
+    let rows = read_rows(&dir.join("runs.csv"), &f.design)?;
+    ensure!(
+        rows.len() as u64 == f.design.runs,
+        "{}: {} of {} runs are done; run it again to finish",
+        dir.display(),
+        rows.len(),
+        f.design.runs
+    );
+    Ok((f.design, rows))
 }
 
 /// `snet merge`: the shards in `dirs` (one design) joined into `out`.

@@ -76,7 +76,7 @@ pub struct RunResult {
 }
 
 impl RunResult {
-    /// The metrics `summary.csv` summarises, in the order of [`RESULT_COLUMNS`].
+    /// The metrics `summary.csv` summarises, in the order of [`METRICS`].
     fn measures(&self) -> [Option<f64>; 23] {
         let f = |x: u64| Some(x as f64);
         [
@@ -104,6 +104,16 @@ impl RunResult {
             Some(self.exploring_s),
             Some(self.idle_s),
         ]
+    }
+}
+
+impl RunResult {
+    /// The value of metric `name` (one of [`METRICS`]) in this run; `None` where the run
+    /// has none (a limit, a polygon's spread) or the name is not a metric.
+    #[must_use]
+    pub fn metric(&self, name: &str) -> Option<f64> {
+        let k = METRICS.iter().position(|m| *m == name)?;
+        self.measures()[k]
     }
 }
 
@@ -144,7 +154,7 @@ pub(super) fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
 
 const KEY_COLUMNS: [&str; 4] = ["run", "cell", "replication", "seed"];
 /// The metric columns, as [`RunResult`]'s serde field names (a test checks they agree).
-const RESULT_COLUMNS: [&str; 23] = [
+pub const METRICS: [&str; 23] = [
     "robots",
     "done",
     "successes",
@@ -175,7 +185,7 @@ pub(super) fn header(design: &Design) -> Vec<String> {
         .iter()
         .map(|s| (*s).to_string())
         .chain(design.factors.iter().map(|f| f.path.clone()))
-        .chain(RESULT_COLUMNS.iter().map(|s| (*s).to_string()))
+        .chain(METRICS.iter().map(|s| (*s).to_string()))
         .collect()
 }
 
@@ -263,7 +273,7 @@ pub(super) fn write_results(
     let mut head: Vec<String> = vec!["cell".into()];
     head.extend(design.factors.iter().map(|f| f.path.clone()));
     head.push("n".into());
-    for m in RESULT_COLUMNS {
+    for m in METRICS {
         for s in ["mean", "variance", "ci90_low", "ci90_high"] {
             head.push(format!("{m}_{s}"));
         }
@@ -273,7 +283,7 @@ pub(super) fn write_results(
         let mut rec: Vec<String> = vec![cell.to_string()];
         rec.extend(design.cell_values(*cell).iter().map(|v| format!("{v}")));
         rec.push(results.len().to_string());
-        for (k, _) in RESULT_COLUMNS.iter().enumerate() {
+        for (k, _) in METRICS.iter().enumerate() {
             let xs: Vec<f64> = results.iter().filter_map(|r| r.measures()[k]).collect();
             match snet_core::stats::Summary::of(&xs) {
                 Ok(s) => {
@@ -334,8 +344,7 @@ mod tests {
         let mut w = csv::WriterBuilder::new()
             .has_headers(false)
             .from_writer(Vec::new());
-        w.write_record(RESULT_COLUMNS)
-            .unwrap_or_else(|e| panic!("{e}"));
+        w.write_record(METRICS).unwrap_or_else(|e| panic!("{e}"));
         w.serialize(&r).unwrap_or_else(|e| panic!("{e}"));
         let bytes = w.into_inner().unwrap_or_else(|e| panic!("{e}"));
         let mut rd = csv::Reader::from_reader(bytes.as_slice());

@@ -81,12 +81,52 @@ fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("plotting: {e:?}")
 }
 
+/// How a line chart draws its x axis.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Axis {
+    /// Logarithmic (a factor that spans decades: bandwidth).
+    pub log: bool,
+    /// The values are integers: label integer ticks only.
+    pub integer: bool,
+}
+
+/// A tick label of `v`: on a log axis only 1, 2 and 5 × 10^k (the others crowd), on an
+/// integer axis only integers, else the shortest decimal.
+fn tick(v: f64, axis: Axis) -> String {
+    if axis.log {
+        let decade = 10f64.powf(v.abs().log10().floor());
+        let m = v / decade;
+        if ![1.0, 2.0, 5.0].iter().any(|k| (m - k).abs() < 1e-6) {
+            return String::new();
+        }
+    }
+    if axis.integer {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("{}", v.round())
+        } else {
+            String::new()
+        }
+    } else {
+        let t = format!("{v:.6}");
+        let t = t.trim_end_matches('0').trim_end_matches('.');
+        if t == "-0" { "0".into() } else { t.to_string() }
+    }
+}
+
+/// The caption's font size: 18 px, smaller where a long title would be cut at the edges
+/// (DejaVu Sans averages about 0.52 em per character).
+fn caption_size(title: &str, width: u32) -> f64 {
+    let n = title.chars().count().max(1) as f64;
+    (f64::from(width.saturating_sub(30)) / (0.52 * n)).clamp(9.0, 18.0)
+}
+
 fn line_on<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     x_label: &str,
     y_label: &str,
     series: &[Series<'_>],
+    axis: Axis,
 ) -> Result<()> {
     root.fill(&WHITE).map_err(err)?;
     let pts = series.iter().flat_map(|s| s.points.iter());
@@ -99,24 +139,67 @@ fn line_on<DB: DrawingBackend>(
     if !(x0.is_finite() && x1.is_finite()) {
         return Err(anyhow!("{title}: no points"));
     }
-    let pad = if x1 > x0 { 0.05 * (x1 - x0) } else { 0.5 };
     let y1 = if y1 > 0.0 { 1.1 * y1 } else { 1.0 };
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 18))
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .caption(
+            title,
+            ("sans-serif", caption_size(title, root.dim_in_pixel().0)),
+        )
         .margin(12)
         .x_label_area_size(44)
-        .y_label_area_size(64)
-        .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
+        .y_label_area_size(64);
+    if axis.log && x0 > 0.0 {
+        // Padding and error-bar caps as ratios on a log axis.
+        let ratio = if x1 > x0 { x1 / x0 } else { 10.0 };
+        let pad = ratio.powf(0.05);
+        let cap = ratio.powf(0.012);
+        let chart = builder
+            .build_cartesian_2d(((x0 / pad)..(x1 * pad)).log_scale(), 0.0..y1)
+            .map_err(err)?;
+        lines_in(chart, x_label, y_label, series, axis, |x| {
+            (x / cap, x * cap)
+        })
+    } else {
+        let pad = if x1 > x0 { 0.05 * (x1 - x0) } else { 0.5 };
+        let cap = 0.012 * (x1 - x0 + 2.0 * pad);
+        let chart = builder
+            .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..y1)
+            .map_err(err)?;
+        lines_in(chart, x_label, y_label, series, axis, |x| {
+            (x - cap, x + cap)
+        })
+    }?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The mesh, the series (lines, error bars with caps from `cap`, dots) and the legend on a
+/// chart of either x axis.
+fn lines_in<
+    'a,
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
+>(
+    mut chart: ChartContext<'a, DB, Cartesian2d<X, plotters::coord::types::RangedCoordf64>>,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series<'_>],
+    axis: Axis,
+    cap: impl Fn(f64) -> (f64, f64),
+) -> Result<()> {
+    let label = |v: &f64| tick(*v, axis);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_label)
         .y_desc(y_label)
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
+        .light_line_style(WHITE.mix(0.0));
+    // The default axis keeps plotters' own labels (the thesis figures' bytes).
+    if axis.integer || axis.log {
+        mesh.x_label_formatter(&label);
+    }
+    mesh.draw().map_err(err)?;
     for (k, s) in series.iter().enumerate() {
         let c = PALETTE[k % PALETTE.len()];
         chart
@@ -127,19 +210,13 @@ fn line_on<DB: DrawingBackend>(
             .map_err(err)?
             .label(s.name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
-        let cap = 0.012 * (x1 - x0 + 2.0 * pad);
         chart
             .draw_series(s.points.iter().flat_map(|p| {
+                let (a, b) = cap(p.x);
                 [
                     PathElement::new(vec![(p.x, p.low), (p.x, p.high)], c.stroke_width(1)),
-                    PathElement::new(
-                        vec![(p.x - cap, p.low), (p.x + cap, p.low)],
-                        c.stroke_width(1),
-                    ),
-                    PathElement::new(
-                        vec![(p.x - cap, p.high), (p.x + cap, p.high)],
-                        c.stroke_width(1),
-                    ),
+                    PathElement::new(vec![(a, p.low), (b, p.low)], c.stroke_width(1)),
+                    PathElement::new(vec![(a, p.high), (b, p.high)], c.stroke_width(1)),
                 ]
             }))
             .map_err(err)?;
@@ -159,7 +236,6 @@ fn line_on<DB: DrawingBackend>(
         .border_style(BLACK)
         .draw()
         .map_err(err)?;
-    root.present().map_err(err)?;
     Ok(())
 }
 
@@ -171,9 +247,21 @@ pub fn line(
     y_label: &str,
     series: &[Series<'_>],
 ) -> Result<()> {
+    line_axes(stem, title, x_label, y_label, series, Axis::default())
+}
+
+/// [`line`] with the x axis drawn as `axis` says.
+pub fn line_axes(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series<'_>],
+    axis: Axis,
+) -> Result<()> {
     fonts()?;
     png_and_svg!(stem, (820, 520), |root| line_on(
-        root, title, x_label, y_label, series
+        root, title, x_label, y_label, series, axis
     ))
 }
 

@@ -1,0 +1,305 @@
+//! The end of a campaign of an experiment file: its figures (PNG and SVG), `claims.json` (each
+//! claim's two sides as typed summaries and its verdict) and `report.md`, all from the modes'
+//! `runs.csv`.
+
+use super::{Checked, ClaimSpec, Figure, Selection};
+use crate::campaign::{self, Design, Rows};
+use crate::claim::Claim;
+use crate::plots::{Point, Series};
+use crate::summaries::{Estimate, estimate};
+use anyhow::{Context, Result};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One mode's finished sweep.
+struct ModeRuns {
+    name: String,
+    design: Design,
+    rows: Rows,
+}
+
+impl ModeRuns {
+    /// The values of `metric` over the runs at `at` (factor path → value; others pooled).
+    fn values(&self, metric: &str, at: &[(&str, f64)]) -> Vec<f64> {
+        let index: Vec<(usize, f64)> = at
+            .iter()
+            .filter_map(|(p, v)| {
+                self.design
+                    .factors
+                    .iter()
+                    .position(|f| f.path == *p)
+                    .map(|k| (k, *v))
+            })
+            .collect();
+        self.rows
+            .values()
+            .filter(|(key, _)| {
+                let cell = self.design.cell_values(key.cell);
+                index.iter().all(|&(k, v)| cell[k] == v)
+            })
+            .filter_map(|(_, r)| r.metric(metric))
+            .collect()
+    }
+}
+
+/// One side of a claim, summarised.
+#[derive(Serialize)]
+struct Side {
+    /// What was selected, in words.
+    what: String,
+    /// Runs with a value.
+    n: usize,
+    /// The metric's estimate over them (none when no run has a value).
+    estimate: Option<Estimate>,
+}
+
+/// A decided claim, as `claims.json` holds it.
+#[derive(Serialize)]
+struct Verdict<'a> {
+    name: &'a str,
+    statement: &'a str,
+    metric: &'a str,
+    left: Side,
+    op: &'static str,
+    times: f64,
+    right: Side,
+    agrees: bool,
+}
+
+fn describe(s: &Selection) -> String {
+    let mut t = s.mode.clone();
+    for (p, v) in &s.at {
+        let _ = write!(t, ", {p} = {v}");
+    }
+    t
+}
+
+fn side(modes: &[ModeRuns], metric: &str, s: &Selection) -> Result<Side> {
+    let m = modes
+        .iter()
+        .find(|m| m.name == s.mode)
+        .with_context(|| format!("mode {:?} has no runs", s.mode))?;
+    let at: Vec<(&str, f64)> = s.at.iter().map(|(p, v)| (p.as_str(), *v)).collect();
+    let xs = m.values(metric, &at);
+    Ok(Side {
+        what: describe(s),
+        n: xs.len(),
+        estimate: if xs.is_empty() {
+            None
+        } else {
+            Some(estimate(&xs)?)
+        },
+    })
+}
+
+fn decide<'a>(modes: &[ModeRuns], c: &'a ClaimSpec) -> Result<Verdict<'a>> {
+    let left = side(modes, &c.metric, &c.left)?;
+    let right = match (&c.right, c.value) {
+        (Some(r), _) => side(modes, &c.metric, r)?,
+        (None, v) => {
+            let v = v.unwrap_or(0.0);
+            Side {
+                what: format!("{v}"),
+                n: 0,
+                estimate: Some(estimate(&[v])?),
+            }
+        }
+    };
+    let agrees = match (&left.estimate, &right.estimate) {
+        (Some(l), Some(r)) => c.op.holds(l.mean, c.times * r.mean),
+        _ => false,
+    };
+    Ok(Verdict {
+        name: &c.name,
+        statement: &c.statement,
+        metric: &c.metric,
+        left,
+        op: c.op.symbol(),
+        times: c.times,
+        right,
+        agrees,
+    })
+}
+
+fn side_text(s: &Side) -> String {
+    match &s.estimate {
+        Some(e) if s.n > 0 => format!(
+            "{}: {:.4} [{:.4}, {:.4}] (n = {})",
+            s.what, e.mean, e.ci90_low, e.ci90_high, s.n
+        ),
+        Some(e) => format!("{:.4}", e.mean),
+        None => format!("{}: no values", s.what),
+    }
+}
+
+fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
+    let xf = c
+        .factors
+        .iter()
+        .find(|g| g.path == f.x)
+        .context("the x factor")?;
+    // The series: the modes, or the values of another factor in the first mode… in every mode.
+    let mut series: Vec<(String, Vec<Point>)> = Vec::new();
+    // (legend, the mode's runs, the series factor's value)
+    type Group<'m> = (String, &'m ModeRuns, Option<(&'m str, f64)>);
+    let groups: Vec<Group<'_>> = if f.series == "mode" {
+        modes.iter().map(|m| (m.name.clone(), m, None)).collect()
+    } else {
+        let sf = c
+            .factors
+            .iter()
+            .find(|g| g.path == f.series)
+            .context("the series factor")?;
+        modes
+            .iter()
+            .flat_map(|m| {
+                sf.values.iter().map(move |&v| {
+                    let name = if modes.len() > 1 {
+                        format!("{}, {} = {v}", m.name, sf.path)
+                    } else {
+                        format!("{} = {v}", sf.path)
+                    };
+                    (name, m, Some((sf.path.as_str(), v)))
+                })
+            })
+            .collect()
+    };
+    let log = f.log_x.unwrap_or_else(|| {
+        let lo = xf.values.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = xf.values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        lo > 0.0 && hi / lo >= 10.0
+    });
+    for (name, m, extra) in groups {
+        let mut pts = Vec::new();
+        for &x in &xf.values {
+            let mut at = vec![(f.x.as_str(), x)];
+            at.extend(extra);
+            let xs = m.values(&f.metric, &at);
+            if xs.is_empty() {
+                continue;
+            }
+            let e = estimate(&xs)?;
+            pts.push(Point {
+                x,
+                mean: e.mean,
+                low: e.ci90_low,
+                high: e.ci90_high,
+            });
+        }
+        series.push((name, pts));
+    }
+    let series: Vec<Series<'_>> = series
+        .iter()
+        .map(|(name, pts)| Series {
+            name,
+            points: pts.clone(),
+        })
+        .collect();
+    let title = f
+        .title
+        .clone()
+        .unwrap_or_else(|| format!("{}: {} against {}", c.experiment.name, f.metric, f.x));
+    crate::plots::line_axes(
+        &out.join(&f.name),
+        &format!("{title} ({} replications)", c.experiment.replications),
+        &f.x,
+        &format!("{}, mean and 90 % interval", f.metric),
+        &series,
+        crate::plots::Axis {
+            log,
+            integer: xf.values.iter().all(|v| v.fract() == 0.0),
+        },
+    )
+}
+
+/// The figures, `claims.json` and `report.md` of the finished campaign in `out`.
+pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<()> {
+    let mut modes = Vec::new();
+    for m in &c.experiment.modes {
+        let (design, rows) = campaign::read_results(&out.join(&m.name))?;
+        modes.push(ModeRuns {
+            name: m.name.clone(),
+            design,
+            rows,
+        });
+    }
+    for f in &c.experiment.figures {
+        draw(&modes, c, f, out).with_context(|| format!("figure {:?}", f.name))?;
+    }
+    let verdicts = c
+        .experiment
+        .claims
+        .iter()
+        .map(|cl| decide(&modes, cl).with_context(|| format!("claim {:?}", cl.name)))
+        .collect::<Result<Vec<_>>>()?;
+    crate::io::write_json(&out.join("claims.json"), &verdicts)?;
+    let e = &c.experiment;
+    let mut md = String::new();
+    let _ = writeln!(md, "# {}\n", e.name);
+    if !e.description.is_empty() {
+        let _ = writeln!(md, "{}\n", e.description.trim());
+    }
+    let _ = writeln!(
+        md,
+        "{} replications per cell and mode, master seed {} (common random numbers across modes and cells).\n",
+        e.replications, e.master_seed
+    );
+    for (m, p) in e.modes.iter().zip(&c.scenarios) {
+        let file = p
+            .file_name()
+            .map_or_else(String::new, |f| f.to_string_lossy().into_owned());
+        let _ = writeln!(md, "- mode `{}`: `{file}` (runs in `{}/`)", m.name, m.name);
+    }
+    for f in &c.factors {
+        let vals: Vec<String> = f.values.iter().map(|v| format!("{v}")).collect();
+        let _ = writeln!(md, "- factor `{}`: {}", f.path, vals.join(", "));
+    }
+    let agree = verdicts.iter().filter(|v| v.agrees).count();
+    let _ = writeln!(md, "\n{agree} of {} claims agree.\n", verdicts.len());
+    for (v, cl) in verdicts.iter().zip(&e.claims) {
+        let figure = cl
+            .figure
+            .as_ref()
+            .or(e.figures.first().map(|f| &f.name))
+            .map_or_else(|| "claims.json".to_string(), |f| format!("{f}.png"));
+        let rhs = if v.times == 1.0 {
+            side_text(&v.right)
+        } else {
+            format!("{} × {}", v.times, side_text(&v.right))
+        };
+        md.push_str(
+            &Claim {
+                section: v.name.to_string(),
+                quote: v.statement.to_string(),
+                numbers: format!(
+                    "mean {} of {} {} {}",
+                    v.metric,
+                    side_text(&v.left),
+                    v.op,
+                    rhs
+                ),
+                agrees: v.agrees,
+                reason: String::new(),
+                figure,
+            }
+            .markdown(),
+        );
+    }
+    if !e.figures.is_empty() {
+        md.push_str("## Figures\n\n");
+        for f in &e.figures {
+            let _ = writeln!(md, "- [{0}.png]({0}.png) ([svg]({0}.svg))", f.name);
+        }
+        md.push('\n');
+    }
+    let p = out.join("report.md");
+    std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;
+    eprintln!(
+        "wrote {} ({agree} of {} claims agree), claims.json and {} figures",
+        p.display(),
+        verdicts.len(),
+        2 * e.figures.len()
+    );
+    Ok(())
+}
