@@ -45,6 +45,7 @@ mod report_limit;
 mod reproduce;
 mod rows;
 mod runner;
+mod shipped;
 mod summaries;
 mod thesis_5_1;
 mod thesis_5_1_sweeps;
@@ -182,7 +183,7 @@ enum Command {
         /// At most 3 seeds and fewer points: every claim of the report, in seconds.
         #[arg(long)]
         quick: bool,
-        /// Only these parts (comma-separated: chapter3, 5.1, 5.1-sweeps, 5.2, 5.3; default all).
+        /// Only these parts (comma-separated: chapter3, 5.1, 5.1-sweeps, 5.2, 5.3, experiments; default all).
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
         /// Output folder.
@@ -250,6 +251,7 @@ fn main() -> ExitCode {
                 .transpose()?;
             campaign::sweep(&campaign::SweepArgs {
                 scenario,
+                text: None,
                 factors,
                 seeds,
                 master_seed,

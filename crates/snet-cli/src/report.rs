@@ -311,6 +311,30 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
     out
 }
 
+/// The shipped experiment files' verdicts, each with the link to its own report.
+fn experiments_section(experiments: &[(String, crate::experiment::Concluded)]) -> String {
+    let mut md = String::from(
+        "## Experiment files\n\nThe files of `experiments/`, each run by the campaign engine as `snet campaign` runs it (its own report, figures and `claims.json` in its folder).\n\n",
+    );
+    for (folder, c) in experiments {
+        let agree = c.claims.iter().filter(|(_, a)| *a).count();
+        let claims: Vec<String> = c
+            .claims
+            .iter()
+            .map(|(n, a)| format!("{n} ({})", if *a { "agrees" } else { "differs" }))
+            .collect();
+        let _ = writeln!(
+            md,
+            "- {} ([{folder}/report.md]({folder}/report.md)): {agree} of {} claims agree: {}.",
+            c.name,
+            c.claims.len(),
+            claims.join("; ")
+        );
+    }
+    md.push('\n');
+    md
+}
+
 /// Everything `snet reproduce` measured.
 pub struct Results<'a> {
     pub(crate) chapter3: Option<&'a crate::chapter3::Chapter3>,
@@ -320,6 +344,8 @@ pub struct Results<'a> {
     pub(crate) s53: Option<&'a crate::thesis_5_3::Shuttle>,
     /// §5.3's stripes by both methods, per layout.
     pub(crate) stripes: &'a [crate::thesis_5_3_rd::StripeStat],
+    /// The shipped experiment files: (folder, what each concluded).
+    pub(crate) experiments: &'a [(String, crate::experiment::Concluded)],
 }
 
 /// Writes `out/report.md`.
@@ -351,6 +377,9 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     }
     if let Some(c) = chapter3 {
         md.push_str(&chapter3_section(c));
+    }
+    if !r.experiments.is_empty() {
+        md.push_str(&experiments_section(r.experiments));
     }
     let p = out.join("report.md");
     std::fs::write(&p, md).with_context(|| format!("{}: cannot write", p.display()))?;

@@ -1,10 +1,11 @@
-//! `snet reproduce`: the parts of the thesis this build runs, then `report.md`.
+//! `snet reproduce`: the parts of the thesis this build runs, the shipped experiment files
+//! (`experiments/`, on the campaign engine), then `report.md`.
 
 use anyhow::{Context, Result};
 use std::path::Path;
 
 /// The parts of `snet reproduce`, for `--only`.
-pub const PARTS: [&str; 5] = ["chapter3", "5.1", "5.1-sweeps", "5.2", "5.3"];
+pub const PARTS: [&str; 6] = ["chapter3", "5.1", "5.1-sweeps", "5.2", "5.3", "experiments"];
 
 /// `snet reproduce`: the parts in `only` (every part when empty) over seeds `1..=seeds`,
 /// then `report.md` with the claims of the parts that ran.
@@ -50,6 +51,11 @@ pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result
     } else {
         (Vec::new(), None)
     };
+    let experiments = if run("experiments") {
+        crate::experiment::reproduce(seeds, out)?
+    } else {
+        Vec::new()
+    };
     crate::report::write(
         out,
         &crate::report::Results {
@@ -59,6 +65,7 @@ pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result
             s52: &surround,
             s53: shuttle.as_ref(),
             stripes: &stripes,
+            experiments: &experiments,
         },
         seeds,
         quick,

@@ -27,10 +27,20 @@ fn same_outputs(a: &Path, b: &Path) {
     assert_eq!(report, read(b.join("report.md")));
     let report = String::from_utf8_lossy(&report);
     assert_eq!(report.matches("**Verdict: ").count(), 8, "{report}");
-    assert!(
+        assert!(
         report.contains("## How much of the §5.1 S-Net time is the radio"),
         "{report}"
     );
+    // The shipped experiment files, on the campaign engine (2 seeds cap their replications).
+    assert!(report.contains("## Experiment files"), "{report}");
+    for f in [
+        "experiment-bandwidth-noise-r2/report.md",
+        "experiment-bandwidth-noise-r2/claims.json",
+        "experiment-bandwidth-noise-r2/snet/runs.csv",
+        "experiment-bandwidth-noise-r2/time-vs-bandwidth.svg",
+    ] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
+    }
     // §5.1 sweeps: one row per run, (5 counts + 6 bandwidths + 5 periods) × 2 seeds; each
     // robot's time is the sum of its parts (within the 4-decimal rounding of the rows).
     let sweeps = read(a.join("thesis-5.1-sweeps.csv"));
@@ -72,7 +82,7 @@ fn same_outputs(a: &Path, b: &Path) {
 }
 
 /// Every part of `snet reproduce` but §5.3 (its own test runs it `--quick`).
-const PARTS: &str = "chapter3,5.1,5.1-sweeps,5.2";
+const PARTS: &str = "chapter3,5.1,5.1-sweeps,5.2,experiments";
 
 #[test]
 fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {

@@ -150,6 +150,8 @@ fn read_design(dir: &Path) -> Result<DesignFile> {
 pub struct SweepArgs {
     /// The scenario file.
     pub scenario: PathBuf,
+    /// Its text when it is built in (a shipped file); else the file is read.
+    pub text: Option<&'static str>,
     /// The factors.
     pub factors: Vec<Factor>,
     /// Replications per cell.
@@ -189,8 +191,11 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     ensure!(a.seeds >= 1, "--seeds: at least 1");
     ensure!(a.jobs >= 1, "--jobs: at least 1");
     let file = a.scenario.display().to_string();
-    let text = std::fs::read_to_string(&a.scenario)
-        .map_err(|e| crate::io::InputError(format!("{file}: cannot read: {e}")))?;
+    let text = match a.text {
+        Some(t) => t.to_string(),
+        None => std::fs::read_to_string(&a.scenario)
+            .map_err(|e| crate::io::InputError(format!("{file}: cannot read: {e}")))?,
+    };
     let registry = Registry::builtin();
     let base = Scenario::from_toml_with(&file, &text, &registry)?;
     let design = Design {

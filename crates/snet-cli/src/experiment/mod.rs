@@ -12,7 +12,7 @@
 
 mod report;
 
-pub(crate) use report::conclude;
+pub(crate) use report::{Concluded, conclude};
 
 use crate::campaign::{self, Factor, METRICS};
 use crate::io::InputError;
@@ -200,6 +200,9 @@ pub struct Checked {
     pub factors: Vec<Factor>,
     /// Each mode's scenario file, resolved against the experiment file's folder.
     pub scenarios: Vec<PathBuf>,
+    /// Each mode's built-in scenario text (shipped experiments; empty for files).
+    #[serde(skip)]
+    pub texts: Vec<&'static str>,
 }
 
 impl Checked {
@@ -215,15 +218,37 @@ impl Checked {
     }
 }
 
+/// Where a mode's scenario text comes from: a file, or a built-in text.
+pub(crate) enum Source<'a> {
+    /// Files, relative to the experiment file's folder.
+    Files(&'a Path),
+    /// Shipped experiments: `../scenarios/NAME` is the built-in scenario.
+    Shipped,
+}
+
 /// Reads and checks the experiment file at `path`.
 pub fn load(path: &Path) -> Result<Checked> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("{file}: cannot read: {e}")))?;
-    let experiment: Experiment =
-        toml::from_str(&text).map_err(|e| InputError(format!("{file}: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
-    check(&file, dir, experiment).map_err(|e| InputError(format!("{file}: {e}")).into())
+    parse(&file, &text, &Source::Files(dir), None)
+}
+
+/// Checks the experiment `text` (named `file` in errors), with its replications replaced by
+/// `replications` when given.
+pub(crate) fn parse(
+    file: &str,
+    text: &str,
+    source: &Source<'_>,
+    replications: Option<u64>,
+) -> Result<Checked> {
+    let mut experiment: Experiment =
+        toml::from_str(text).map_err(|e| InputError(format!("{file}: {e}")))?;
+    if let Some(r) = replications {
+        experiment.replications = r;
+    }
+    check(source, experiment).map_err(|e| InputError(format!("{file}: {e}")).into())
 }
 
 /// `field: reason`.
@@ -231,7 +256,7 @@ fn bad(field: impl std::fmt::Display, reason: impl std::fmt::Display) -> String 
     format!("{field}: {reason}")
 }
 
-fn check(file: &str, dir: &Path, e: Experiment) -> Result<Checked, String> {
+fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, String> {
     if e.name.trim().is_empty() {
         return Err(bad("name", "is empty"));
     }
@@ -263,6 +288,7 @@ fn check(file: &str, dir: &Path, e: Experiment) -> Result<Checked, String> {
         factors.push(factor);
     }
     let mut scenarios = Vec::new();
+    let mut texts = Vec::new();
     for (k, m) in e.modes.iter().enumerate() {
         let field = format!("modes[{k}]");
         if m.name.is_empty()
@@ -286,13 +312,31 @@ fn check(file: &str, dir: &Path, e: Experiment) -> Result<Checked, String> {
                 format!("{:?} is named twice", m.name),
             ));
         }
-        let p = dir.join(&m.scenario);
-        let text = std::fs::read_to_string(&p).map_err(|x| {
-            bad(
-                format!("{field}.scenario"),
-                format!("{}: cannot read: {x}", p.display()),
-            )
-        })?;
+        let (p, text) = match source {
+            Source::Files(dir) => {
+                let p = dir.join(&m.scenario);
+                let text = std::fs::read_to_string(&p).map_err(|x| {
+                    bad(
+                        format!("{field}.scenario"),
+                        format!("{}: cannot read: {x}", p.display()),
+                    )
+                })?;
+                (p, text)
+            }
+            Source::Shipped => {
+                let text = crate::shipped::scenario(&m.scenario).ok_or_else(|| {
+                    bad(
+                        format!("{field}.scenario"),
+                        format!(
+                            "{}: not a shipped scenario (../scenarios/NAME)",
+                            m.scenario.display()
+                        ),
+                    )
+                })?;
+                texts.push(text);
+                (m.scenario.clone(), text.to_string())
+            }
+        };
         let base = Scenario::from_toml_with(&p.display().to_string(), &text, &registry)
             .map_err(|x| bad(format!("{field}.scenario"), x))?;
         // Every value of every factor applies to this mode's scenario.
@@ -311,7 +355,7 @@ fn check(file: &str, dir: &Path, e: Experiment) -> Result<Checked, String> {
         }
         scenarios.push(p);
     }
-    let _ = file;
+
     let metric = |field: String, m: &str| -> Result<(), String> {
         if METRICS.contains(&m) {
             Ok(())
@@ -397,6 +441,7 @@ fn check(file: &str, dir: &Path, e: Experiment) -> Result<Checked, String> {
         experiment: e,
         factors,
         scenarios,
+        texts,
     })
 }
 
@@ -450,26 +495,59 @@ fn read_checked(dir: &Path) -> Result<Checked> {
 pub fn campaign(a: &CampaignArgs) -> Result<()> {
     anyhow::ensure!(a.jobs >= 1, "--jobs: at least 1");
     let c = load(&a.file)?;
-    write_checked(&a.out, &c)?;
-    for (m, scenario) in c.experiment.modes.iter().zip(&c.scenarios) {
-        eprintln!("mode {}: {}", m.name, scenario.display());
-        campaign::sweep(&campaign::SweepArgs {
-            scenario: scenario.clone(),
-            factors: c.factors.clone(),
-            seeds: c.experiment.replications,
-            master_seed: Some(c.experiment.master_seed),
-            jobs: a.jobs,
-            shard: a.shard,
-            out: a.out.join(&m.name),
-        })?;
-    }
+    run(&c, a.jobs, a.shard, &a.out)?;
     if a.shard.is_some() {
         eprintln!(
             "a shard: join the shard folders with `snet merge DIR… --out DIR` for the figures, claims and report"
         );
         return Ok(());
     }
-    conclude(&c, &a.out)
+    conclude(&c, &a.out).map(|_| ())
+}
+
+/// Every mode of `c` (shard `shard` of it) on the campaign engine into `out/<mode>/`.
+pub(crate) fn run(c: &Checked, jobs: usize, shard: Option<(u64, u64)>, out: &Path) -> Result<()> {
+    write_checked(out, c)?;
+    for (k, (m, scenario)) in c.experiment.modes.iter().zip(&c.scenarios).enumerate() {
+        eprintln!("mode {}: {}", m.name, scenario.display());
+        campaign::sweep(&campaign::SweepArgs {
+            scenario: scenario.clone(),
+            text: c.texts.get(k).copied(),
+            factors: c.factors.clone(),
+            seeds: c.experiment.replications,
+            master_seed: Some(c.experiment.master_seed),
+            jobs,
+            shard,
+            out: out.join(&m.name),
+        })?;
+    }
+    Ok(())
+}
+
+/// `snet reproduce`'s part `experiments`: every shipped experiment file, its replications
+/// capped at `seeds`, into `out/experiment-<stem>/` (`-r<R>` added where capped), concluded.
+pub(crate) fn reproduce(seeds: u64, out: &Path) -> Result<Vec<(String, Concluded)>> {
+    let jobs = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let mut done = Vec::new();
+    for (name, text) in crate::shipped::EXPERIMENTS {
+        let file = format!("experiments/{name}");
+        let full = parse(&file, text, &Source::Shipped, None)?;
+        let r = full.experiment.replications.min(seeds);
+        let stem = name.trim_end_matches(".toml");
+        let (c, folder) = if r == full.experiment.replications {
+            (full, format!("experiment-{stem}"))
+        } else {
+            (
+                parse(&file, text, &Source::Shipped, Some(r))?,
+                format!("experiment-{stem}-r{r}"),
+            )
+        };
+        let dir = out.join(&folder);
+        run(&c, jobs, None, &dir)?;
+        let concluded = conclude(&c, &dir)?;
+        done.push((folder, concluded));
+    }
+    Ok(done)
 }
 
 /// `snet merge` of campaign folders: each mode's shards joined, then the figures, claims and
@@ -495,5 +573,5 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
         let parts: Vec<PathBuf> = dirs.iter().map(|d| d.join(&m.name)).collect();
         campaign::merge(&parts, &out.join(&m.name))?;
     }
-    conclude(&c, out)
+    conclude(&c, out).map(|_| ())
 }

@@ -213,8 +213,16 @@ fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
     )
 }
 
+/// What a concluded campaign found: each claim's name and verdict.
+pub(crate) struct Concluded {
+    /// The experiment's name.
+    pub(crate) name: String,
+    /// (claim, agrees), in the file's order.
+    pub(crate) claims: Vec<(String, bool)>,
+}
+
 /// The figures, `claims.json` and `report.md` of the finished campaign in `out`.
-pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<()> {
+pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
     let mut modes = Vec::new();
     for m in &c.experiment.modes {
         let (design, rows) = campaign::read_results(&out.join(&m.name))?;
@@ -301,5 +309,11 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<()> {
         verdicts.len(),
         2 * e.figures.len()
     );
-    Ok(())
+    Ok(Concluded {
+        name: e.name.clone(),
+        claims: verdicts
+            .iter()
+            .map(|v| (v.name.to_string(), v.agrees))
+            .collect(),
+    })
 }

@@ -1,0 +1,92 @@
+//! The files shipped with snet and built into the binary: the scenarios of `scenarios/` and the
+//! experiment files of `experiments/` (`snet reproduce` runs every one; a test checks that both
+//! lists hold every file of their folder, so a file added later is run).
+
+/// `scenarios/`: (file name, text).
+pub(crate) const SCENARIOS: [(&str, &str); 9] = [
+    (
+        "path-road.toml",
+        include_str!("../../../scenarios/path-road.toml"),
+    ),
+    (
+        "path-wall.toml",
+        include_str!("../../../scenarios/path-wall.toml"),
+    ),
+    (
+        "thesis-5.1-onboard.toml",
+        include_str!("../../../scenarios/thesis-5.1-onboard.toml"),
+    ),
+    (
+        "thesis-5.1-snet.toml",
+        include_str!("../../../scenarios/thesis-5.1-snet.toml"),
+    ),
+    (
+        "thesis-5.2-onboard.toml",
+        include_str!("../../../scenarios/thesis-5.2-onboard.toml"),
+    ),
+    (
+        "thesis-5.2-snet.toml",
+        include_str!("../../../scenarios/thesis-5.2-snet.toml"),
+    ),
+    (
+        "thesis-5.3-onboard.toml",
+        include_str!("../../../scenarios/thesis-5.3-onboard.toml"),
+    ),
+    (
+        "thesis-5.3-snet-rd.toml",
+        include_str!("../../../scenarios/thesis-5.3-snet-rd.toml"),
+    ),
+    (
+        "thesis-5.3-snet.toml",
+        include_str!("../../../scenarios/thesis-5.3-snet.toml"),
+    ),
+];
+
+/// `experiments/`: (file name, text).
+pub(crate) const EXPERIMENTS: [(&str, &str); 1] = [(
+    "bandwidth-noise.toml",
+    include_str!("../../../experiments/bandwidth-noise.toml"),
+)];
+
+/// The text of the shipped scenario a shipped experiment names as `../scenarios/NAME`.
+pub(crate) fn scenario(path: &std::path::Path) -> Option<&'static str> {
+    let mut parts = path.components().map(|c| c.as_os_str().to_string_lossy());
+    let (a, b, name) = (parts.next()?, parts.next()?, parts.next()?);
+    if a != ".." || b != "scenarios" || parts.next().is_some() {
+        return None;
+    }
+    SCENARIOS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(folder: &str) -> Vec<String> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(folder);
+        let mut v: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".toml"))
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// Every file of `scenarios/` and `experiments/` is built in (and nothing else).
+    #[test]
+    fn the_lists_hold_every_shipped_file() {
+        let listed =
+            |l: &[(&str, &str)]| l.iter().map(|(n, _)| (*n).to_string()).collect::<Vec<_>>();
+        assert_eq!(listed(&SCENARIOS), names("scenarios"));
+        assert_eq!(listed(&EXPERIMENTS), names("experiments"));
+        assert!(scenario(std::path::Path::new("../scenarios/thesis-5.1-snet.toml")).is_some());
+        assert!(scenario(std::path::Path::new("scenarios/thesis-5.1-snet.toml")).is_none());
+    }
+}
