@@ -27,7 +27,7 @@ fn same_outputs(a: &Path, b: &Path) {
     assert_eq!(report, read(b.join("report.md")));
     let report = String::from_utf8_lossy(&report);
     assert_eq!(report.matches("**Verdict: ").count(), 8, "{report}");
-        assert!(
+    assert!(
         report.contains("## How much of the §5.1 S-Net time is the radio"),
         "{report}"
     );

@@ -165,11 +165,11 @@ fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
             })
             .collect()
     };
-    let log = f.log_x.unwrap_or_else(|| {
-        let lo = xf.values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = xf.values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        lo > 0.0 && hi / lo >= 10.0
-    });
+    let auto = crate::plots::Axis::auto(&xf.values);
+    let axis = crate::plots::Axis {
+        log: f.log_x.unwrap_or(auto.log),
+        ..auto
+    };
     for (name, m, extra) in groups {
         let mut pts = Vec::new();
         for &x in &xf.values {
@@ -206,10 +206,7 @@ fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
         &f.x,
         &format!("{}, mean and 90 % interval", f.metric),
         &series,
-        crate::plots::Axis {
-            log,
-            integer: xf.values.iter().all(|v| v.fract() == 0.0),
-        },
+        axis,
     )
 }
 

@@ -90,16 +90,42 @@ pub struct Axis {
     pub integer: bool,
 }
 
-/// A tick label of `v`: on a log axis only 1, 2 and 5 × 10^k (the others crowd), on an
-/// integer axis only integers, else the shortest decimal.
-fn tick(v: f64, axis: Axis) -> String {
-    if axis.log {
-        let decade = 10f64.powf(v.abs().log10().floor());
-        let m = v / decade;
-        if ![1.0, 2.0, 5.0].iter().any(|k| (m - k).abs() < 1e-6) {
-            return String::new();
+impl Axis {
+    /// The axis for abscissae `xs`: logarithmic where they are positive and span a decade or
+    /// more (bandwidth), integer ticks where they are all integers (counts, variances).
+    #[must_use]
+    pub fn auto(xs: &[f64]) -> Self {
+        let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Self {
+            log: lo > 0.0 && hi / lo >= 10.0,
+            integer: !xs.is_empty() && xs.iter().all(|x| x.fract() == 0.0),
         }
     }
+}
+
+/// The ticks of a log axis over `lo..hi`: 1, 2 and 5 × 10^k (the x values themselves where
+/// fewer than two of those fall inside).
+fn log_ticks(lo: f64, hi: f64, xs: &[f64]) -> Vec<f64> {
+    let mut ticks = Vec::new();
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    for k in k0..=k1 {
+        for m in [1.0, 2.0, 5.0] {
+            // Rounded through text so 0.1 is 0.1, not 0.1000…01.
+            let v: f64 = format!("{:.12e}", m * 10f64.powi(k)).parse().unwrap_or(0.0);
+            if (lo..=hi).contains(&v) {
+                ticks.push(v);
+            }
+        }
+    }
+    if ticks.len() < 2 {
+        ticks = xs.to_vec();
+    }
+    ticks
+}
+
+/// A tick label of `v`: on an integer axis only integers, else the shortest decimal.
+fn tick(v: f64, axis: Axis) -> String {
     if axis.integer {
         if (v - v.round()).abs() < 1e-9 {
             format!("{}", v.round())
@@ -154,8 +180,16 @@ fn line_on<DB: DrawingBackend>(
         let ratio = if x1 > x0 { x1 / x0 } else { 10.0 };
         let pad = ratio.powf(0.05);
         let cap = ratio.powf(0.012);
+        let xs: Vec<f64> = series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.x))
+            .collect();
+        let (lo, hi) = (x0 / pad, x1 * pad);
         let chart = builder
-            .build_cartesian_2d(((x0 / pad)..(x1 * pad)).log_scale(), 0.0..y1)
+            .build_cartesian_2d(
+                (lo..hi).log_scale().with_key_points(log_ticks(lo, hi, &xs)),
+                0.0..y1,
+            )
             .map_err(err)?;
         lines_in(chart, x_label, y_label, series, axis, |x| {
             (x / cap, x * cap)
@@ -195,7 +229,6 @@ fn lines_in<
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .light_line_style(WHITE.mix(0.0));
-    // The default axis keeps plotters' own labels (the thesis figures' bytes).
     if axis.integer || axis.log {
         mesh.x_label_formatter(&label);
     }
@@ -239,7 +272,8 @@ fn lines_in<
     Ok(())
 }
 
-/// A line chart of means with 90 % error bars, one line per series: `stem.png`, `stem.svg`.
+/// A line chart of means with 90 % error bars, one line per series: `stem.png`, `stem.svg`;
+/// the x axis as [`Axis::auto`] chooses for the points' abscissae.
 pub fn line(
     stem: &Path,
     title: &str,
@@ -247,7 +281,11 @@ pub fn line(
     y_label: &str,
     series: &[Series<'_>],
 ) -> Result<()> {
-    line_axes(stem, title, x_label, y_label, series, Axis::default())
+    let xs: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.x))
+        .collect();
+    line_axes(stem, title, x_label, y_label, series, Axis::auto(&xs))
 }
 
 /// [`line`] with the x axis drawn as `axis` says.
