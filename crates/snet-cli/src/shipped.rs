@@ -43,10 +43,16 @@ pub(crate) const SCENARIOS: [(&str, &str); 9] = [
 ];
 
 /// `experiments/`: (file name, text).
-pub(crate) const EXPERIMENTS: [(&str, &str); 1] = [(
-    "bandwidth-noise.toml",
-    include_str!("../../../experiments/bandwidth-noise.toml"),
-)];
+pub(crate) const EXPERIMENTS: [(&str, &str); 2] = [
+    (
+        "bandwidth-noise.toml",
+        include_str!("../../../experiments/bandwidth-noise.toml"),
+    ),
+    (
+        "radio-medium.toml",
+        include_str!("../../../experiments/radio-medium.toml"),
+    ),
+];
 
 /// The text of the shipped scenario a shipped experiment names as `../scenarios/NAME`.
 pub(crate) fn scenario(path: &std::path::Path) -> Option<&'static str> {

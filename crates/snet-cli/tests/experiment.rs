@@ -153,7 +153,17 @@ fn campaigns_are_the_same_bytes_on_one_or_two_threads_and_in_merged_shards() {
 #[test]
 fn bad_experiment_files_name_the_field() {
     let dir = scratch("experiment-bad");
-    let cases: [(&str, &str, &str); 7] = [
+    let cases: [(&str, &str, &str); 9] = [
+        (
+            "name = \"onboard\"",
+            "name = \"onboard\"\nset = { \"radio.medium\" = \"loud\" }",
+            "modes[1].scenario",
+        ),
+        (
+            "name = \"onboard\"",
+            "name = \"onboard\"\nset = { \"robots[9].count\" = 2 }",
+            "modes[1].set: robots[9].count: robots has 1 entries",
+        ),
         (
             "metric = \"time_s\"",
             "metric = \"speed\"",

@@ -150,8 +150,9 @@ fn read_design(dir: &Path) -> Result<DesignFile> {
 pub struct SweepArgs {
     /// The scenario file.
     pub scenario: PathBuf,
-    /// Its text when it is built in (a shipped file); else the file is read.
-    pub text: Option<&'static str>,
+    /// Its text when the caller has it (a shipped file, a mode with overrides); else the
+    /// file is read.
+    pub text: Option<String>,
     /// The factors.
     pub factors: Vec<Factor>,
     /// Replications per cell.
@@ -191,8 +192,8 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     ensure!(a.seeds >= 1, "--seeds: at least 1");
     ensure!(a.jobs >= 1, "--jobs: at least 1");
     let file = a.scenario.display().to_string();
-    let text = match a.text {
-        Some(t) => t.to_string(),
+    let text = match &a.text {
+        Some(t) => t.clone(),
         None => std::fs::read_to_string(&a.scenario)
             .map_err(|e| crate::io::InputError(format!("{file}: cannot read: {e}")))?,
     };

@@ -11,6 +11,7 @@
 //! names the file, the field (`claims[0].left.at`) and the reason.
 
 mod report;
+mod set;
 
 pub(crate) use report::{Concluded, conclude};
 
@@ -63,6 +64,11 @@ pub struct Mode {
     pub name: String,
     /// The scenario file, relative to the experiment file.
     pub scenario: PathBuf,
+    /// Values written into the scenario at TOML paths before it is read (what `--vary`
+    /// cannot change: `{ "radio.medium" = "shared" }`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[schemars(with = "BTreeMap<String, serde_json::Value>")]
+    pub set: BTreeMap<String, toml::Value>,
 }
 
 /// A factor: a numeric scenario field by its TOML path (as `snet sweep --vary`) and its
@@ -200,9 +206,9 @@ pub struct Checked {
     pub factors: Vec<Factor>,
     /// Each mode's scenario file, resolved against the experiment file's folder.
     pub scenarios: Vec<PathBuf>,
-    /// Each mode's built-in scenario text (shipped experiments; empty for files).
+    /// Each mode's scenario text, its overrides written in (read once, when checked).
     #[serde(skip)]
-    pub texts: Vec<&'static str>,
+    pub texts: Vec<String>,
 }
 
 impl Checked {
@@ -333,12 +339,13 @@ fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, String> {
                         ),
                     )
                 })?;
-                texts.push(text);
                 (m.scenario.clone(), text.to_string())
             }
         };
+        let text = set::apply(&text, &m.set).map_err(|x| bad(format!("{field}.set"), x))?;
         let base = Scenario::from_toml_with(&p.display().to_string(), &text, &registry)
             .map_err(|x| bad(format!("{field}.scenario"), x))?;
+        texts.push(text);
         // Every value of every factor applies to this mode's scenario.
         for (j, f) in factors.iter().enumerate() {
             for &v in &f.values {
@@ -512,7 +519,7 @@ pub(crate) fn run(c: &Checked, jobs: usize, shard: Option<(u64, u64)>, out: &Pat
         eprintln!("mode {}: {}", m.name, scenario.display());
         campaign::sweep(&campaign::SweepArgs {
             scenario: scenario.clone(),
-            text: c.texts.get(k).copied(),
+            text: c.texts.get(k).cloned(),
             factors: c.factors.clone(),
             seeds: c.experiment.replications,
             master_seed: Some(c.experiment.master_seed),
