@@ -288,7 +288,7 @@ pub fn line(
     line_axes(stem, title, x_label, y_label, series, Axis::auto(&xs))
 }
 
-/// [`line`] with the x axis drawn as `axis` says.
+/// [`line()`] with the x axis drawn as `axis` says.
 pub fn line_axes(
     stem: &Path,
     title: &str,
