@@ -25,7 +25,7 @@
 //!   ([`view`]): `DIR/frame-NNNNN.png` and `DIR/run.gif`.
 //! - `snet view [scenario.toml]`: starts the desktop viewer (`snet-viewer`).
 //!
-//! - `snet validate FILE…`: every problem of every scenario file.
+//! - `snet validate FILE…`: every problem of every scenario or experiment file.
 //! - `snet schema`: the JSON Schema of the scenario format.
 //!
 //! Errors name the file, the field and the reason, with their causes. Exit status: 0 done (also
@@ -166,9 +166,9 @@ enum Command {
         #[arg(long)]
         experiment: bool,
     },
-    /// Validate scenario files: every problem of every file, with its field.
+    /// Validate scenario and experiment files: every problem of every file, with its field.
     Validate {
-        /// The scenario files.
+        /// The scenario or experiment files.
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
@@ -346,17 +346,32 @@ fn validate(files: &[PathBuf]) -> Result<()> {
     let mut bad = 0;
     for f in files {
         let name = f.display().to_string();
-        let verdict = std::fs::read_to_string(f)
-            .map_err(|e| format!("{name}: cannot read: {e}"))
-            .and_then(|text| {
-                snet_sim::scenario::Scenario::from_toml(&name, &text).map_err(|e| e.to_string())
-            });
+        let text = std::fs::read_to_string(f).map_err(|e| format!("{name}: cannot read: {e}"));
+        // An experiment file (it names modes) is checked as `snet campaign` checks it.
+        let is_experiment = text.as_deref().is_ok_and(|t| {
+            t.parse::<toml::Table>()
+                .is_ok_and(|table| table.contains_key("modes"))
+        });
+        let verdict = text.and_then(|text| {
+            if is_experiment {
+                experiment::load(f)
+                    .map(|c| {
+                        format!(
+                            "experiment {}, {} modes, {} runs",
+                            c.experiment.name,
+                            c.experiment.modes.len(),
+                            c.runs()
+                        )
+                    })
+                    .map_err(|e| format!("{e:#}"))
+            } else {
+                snet_sim::scenario::Scenario::from_toml(&name, &text)
+                    .map(|s| format!("{}, {} robots", s.name, s.robots.len()))
+                    .map_err(|e| e.to_string())
+            }
+        });
         match verdict {
-            Ok(s) => say(&format!(
-                "{name}: ok ({}, {} robots)\n",
-                s.name,
-                s.robots.len()
-            ))?,
+            Ok(what) => say(&format!("{name}: ok ({what})\n"))?,
             Err(e) => {
                 bad += 1;
                 eprintln!("{e}");

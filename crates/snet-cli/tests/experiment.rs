@@ -76,6 +76,11 @@ fn the_readme_experiment_runs_and_its_verdict_follows_the_comparison() {
     // Both claims hold in this build (they are the example's point; the S-Net's mean time at
     // 1 200 bit/s is above its time at 76 800 bit/s, a slower radio makes longer waits).
     assert_eq!(first, vec![true, true], "{report}");
+    let reason = "look at the waiting part of the time split";
+    assert!(
+        !report.contains(reason),
+        "a reason shown for a claim that holds:\n{report}"
+    );
 
     // Inverted comparisons, into the same folder: the runs are kept, the verdicts flip.
     let dir = scratch("experiment-inverted");
@@ -92,6 +97,10 @@ fn the_readme_experiment_runs_and_its_verdict_follows_the_comparison() {
     assert_eq!(verdicts(&out), vec![false, false]);
     let report = text(&out.join("report.md"));
     assert!(report.contains("0 of 2 claims agree"), "{report}");
+    assert!(
+        report.contains(reason),
+        "no reason for the claim that differs:\n{report}"
+    );
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -251,4 +260,31 @@ fn the_experiment_schema_accepts_the_shipped_files() {
     ] {
         assert!(!validator.is_valid(&as_json(&bad)), "{bad}");
     }
+}
+
+/// `snet validate` checks experiment files as `snet campaign` does, beside scenario files.
+#[test]
+fn validate_checks_experiment_files_too() {
+    let good = succeed(
+        snet()
+            .arg("validate")
+            .arg(repo().join("experiments/bandwidth-noise.toml"))
+            .arg(repo().join("scenarios/thesis-5.1-snet.toml")),
+    );
+    let out = String::from_utf8_lossy(&good.stdout);
+    assert!(out.contains("ok (experiment Go to source"), "{out}");
+    assert!(out.contains("2 modes, 48 runs"), "{out}");
+    assert!(
+        out.contains("thesis-5.1-snet.toml: ok (thesis-5.1-snet, 1 robots)"),
+        "{out}"
+    );
+    let dir = scratch("experiment-validate");
+    let bad = copy_of_example(&dir, |t| {
+        t.replacen("metric = \"time_s\"", "metric = \"speed\"", 1)
+    });
+    let o = output(snet().arg("validate").arg(&bad));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("figures[0].metric: unknown metric"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

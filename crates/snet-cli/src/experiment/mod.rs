@@ -133,6 +133,10 @@ pub struct ClaimSpec {
     pub times: f64,
     /// The figure that shows it (default: the first).
     pub figure: Option<String>,
+    /// What the report says when the claim does not hold (the reason found, or what to
+    /// look at).
+    #[serde(default)]
+    pub reason: String,
 }
 
 fn unit() -> f64 {
@@ -212,6 +216,13 @@ pub struct Checked {
 }
 
 impl Checked {
+    /// Runs in all: modes × cells × replications.
+    #[must_use]
+    pub fn runs(&self) -> u64 {
+        let cells: u64 = self.factors.iter().map(|f| f.values.len() as u64).product();
+        self.experiment.modes.len() as u64 * cells * self.experiment.replications
+    }
+
     /// Whether `other` runs the same simulations (mode names, factors, replications, master
     /// seed; each mode's sweep checks its scenario's hash itself).
     fn same_runs(&self, other: &Checked) -> bool {

@@ -285,7 +285,11 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
                     rhs
                 ),
                 agrees: v.agrees,
-                reason: String::new(),
+                reason: if v.agrees {
+                    String::new()
+                } else {
+                    cl.reason.trim().to_string()
+                },
                 figure,
             }
             .markdown(),
