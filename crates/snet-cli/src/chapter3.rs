@@ -269,14 +269,8 @@ fn patterns(out: &Path, seed: u64) -> Result<(f64, Vec<PatternStat>, Vec<GrowthS
 
 /// The shipped path scenarios of the figure.
 const PATHS: [(&str, &str); 2] = [
-    (
-        "scenarios/path-road.toml",
-        include_str!("../../../scenarios/path-road.toml"),
-    ),
-    (
-        "scenarios/path-wall.toml",
-        include_str!("../../../scenarios/path-wall.toml"),
-    ),
+    ("scenarios/path-road.toml", crate::shipped::PATH_ROAD),
+    ("scenarios/path-wall.toml", crate::shipped::PATH_WALL),
 ];
 
 /// Grid cell of the path figures, m (the path tests' reference grid).

@@ -354,7 +354,8 @@ fn validate(files: &[PathBuf]) -> Result<()> {
         });
         let verdict = text.and_then(|text| {
             if is_experiment {
-                experiment::load(f)
+                let dir = f.parent().unwrap_or(std::path::Path::new("."));
+                experiment::parse(&name, &text, &experiment::Source::Files(dir))
                     .map(|c| {
                         format!(
                             "experiment {}, {} modes, {} runs",

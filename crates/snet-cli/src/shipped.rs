@@ -2,44 +2,40 @@
 //! experiment files of `experiments/` (`snet reproduce` runs every one; a test checks that both
 //! lists hold every file of their folder, so a file added later is run).
 
+/// `scenarios/path-road.toml`.
+pub(crate) const PATH_ROAD: &str = include_str!("../../../scenarios/path-road.toml");
+/// `scenarios/path-wall.toml`.
+pub(crate) const PATH_WALL: &str = include_str!("../../../scenarios/path-wall.toml");
+/// `scenarios/thesis-5.1-onboard.toml`.
+pub(crate) const THESIS_5_1_ONBOARD: &str =
+    include_str!("../../../scenarios/thesis-5.1-onboard.toml");
+/// `scenarios/thesis-5.1-snet.toml`.
+pub(crate) const THESIS_5_1_SNET: &str = include_str!("../../../scenarios/thesis-5.1-snet.toml");
+/// `scenarios/thesis-5.2-onboard.toml`.
+pub(crate) const THESIS_5_2_ONBOARD: &str =
+    include_str!("../../../scenarios/thesis-5.2-onboard.toml");
+/// `scenarios/thesis-5.2-snet.toml`.
+pub(crate) const THESIS_5_2_SNET: &str = include_str!("../../../scenarios/thesis-5.2-snet.toml");
+/// `scenarios/thesis-5.3-onboard.toml`.
+pub(crate) const THESIS_5_3_ONBOARD: &str =
+    include_str!("../../../scenarios/thesis-5.3-onboard.toml");
+/// `scenarios/thesis-5.3-snet-rd.toml`.
+pub(crate) const THESIS_5_3_SNET_RD: &str =
+    include_str!("../../../scenarios/thesis-5.3-snet-rd.toml");
+/// `scenarios/thesis-5.3-snet.toml`.
+pub(crate) const THESIS_5_3_SNET: &str = include_str!("../../../scenarios/thesis-5.3-snet.toml");
+
 /// `scenarios/`: (file name, text).
 pub(crate) const SCENARIOS: [(&str, &str); 9] = [
-    (
-        "path-road.toml",
-        include_str!("../../../scenarios/path-road.toml"),
-    ),
-    (
-        "path-wall.toml",
-        include_str!("../../../scenarios/path-wall.toml"),
-    ),
-    (
-        "thesis-5.1-onboard.toml",
-        include_str!("../../../scenarios/thesis-5.1-onboard.toml"),
-    ),
-    (
-        "thesis-5.1-snet.toml",
-        include_str!("../../../scenarios/thesis-5.1-snet.toml"),
-    ),
-    (
-        "thesis-5.2-onboard.toml",
-        include_str!("../../../scenarios/thesis-5.2-onboard.toml"),
-    ),
-    (
-        "thesis-5.2-snet.toml",
-        include_str!("../../../scenarios/thesis-5.2-snet.toml"),
-    ),
-    (
-        "thesis-5.3-onboard.toml",
-        include_str!("../../../scenarios/thesis-5.3-onboard.toml"),
-    ),
-    (
-        "thesis-5.3-snet-rd.toml",
-        include_str!("../../../scenarios/thesis-5.3-snet-rd.toml"),
-    ),
-    (
-        "thesis-5.3-snet.toml",
-        include_str!("../../../scenarios/thesis-5.3-snet.toml"),
-    ),
+    ("path-road.toml", PATH_ROAD),
+    ("path-wall.toml", PATH_WALL),
+    ("thesis-5.1-onboard.toml", THESIS_5_1_ONBOARD),
+    ("thesis-5.1-snet.toml", THESIS_5_1_SNET),
+    ("thesis-5.2-onboard.toml", THESIS_5_2_ONBOARD),
+    ("thesis-5.2-snet.toml", THESIS_5_2_SNET),
+    ("thesis-5.3-onboard.toml", THESIS_5_3_ONBOARD),
+    ("thesis-5.3-snet-rd.toml", THESIS_5_3_SNET_RD),
+    ("thesis-5.3-snet.toml", THESIS_5_3_SNET),
 ];
 
 /// `experiments/`: (file name, text).

@@ -20,25 +20,25 @@ const CONFIGS: [Config; 4] = [
     Config {
         name: "5.1-onboard-clean",
         file: "scenarios/thesis-5.1-onboard.toml",
-        text: include_str!("../../../scenarios/thesis-5.1-onboard.toml"),
+        text: crate::shipped::THESIS_5_1_ONBOARD,
         variance: 0.0,
     },
     Config {
         name: "5.1-onboard-noise10",
         file: "scenarios/thesis-5.1-onboard.toml",
-        text: include_str!("../../../scenarios/thesis-5.1-onboard.toml"),
+        text: crate::shipped::THESIS_5_1_ONBOARD,
         variance: 10.0,
     },
     Config {
         name: "5.1-snet-clean",
         file: "scenarios/thesis-5.1-snet.toml",
-        text: include_str!("../../../scenarios/thesis-5.1-snet.toml"),
+        text: crate::shipped::THESIS_5_1_SNET,
         variance: 0.0,
     },
     Config {
         name: "5.1-snet-noise10",
         file: "scenarios/thesis-5.1-snet.toml",
-        text: include_str!("../../../scenarios/thesis-5.1-snet.toml"),
+        text: crate::shipped::THESIS_5_1_SNET,
         variance: 10.0,
     },
 ];

@@ -19,7 +19,7 @@ use std::path::Path;
 const MODES: [(&str, &str, &str); 1] = [(
     "snet",
     "scenarios/thesis-5.1-snet.toml",
-    include_str!("../../../scenarios/thesis-5.1-snet.toml"),
+    crate::shipped::THESIS_5_1_SNET,
 )];
 
 /// The thesis's s-element sweep (100–300) and snet's radio sweeps around the shipped 9600

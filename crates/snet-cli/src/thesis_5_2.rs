@@ -32,12 +32,12 @@ const MODES: [(&str, &str, &str); 2] = [
     (
         "snet",
         "scenarios/thesis-5.2-snet.toml",
-        include_str!("../../../scenarios/thesis-5.2-snet.toml"),
+        crate::shipped::THESIS_5_2_SNET,
     ),
     (
         "onboard",
         "scenarios/thesis-5.2-onboard.toml",
-        include_str!("../../../scenarios/thesis-5.2-onboard.toml"),
+        crate::shipped::THESIS_5_2_ONBOARD,
     ),
 ];
 

@@ -31,17 +31,17 @@ const MODES: [(&str, &str, &str); 3] = [
     (
         "snet",
         "scenarios/thesis-5.3-snet.toml",
-        include_str!("../../../scenarios/thesis-5.3-snet.toml"),
+        crate::shipped::THESIS_5_3_SNET,
     ),
     (
         "snet-rd",
         "scenarios/thesis-5.3-snet-rd.toml",
-        include_str!("../../../scenarios/thesis-5.3-snet-rd.toml"),
+        crate::shipped::THESIS_5_3_SNET_RD,
     ),
     (
         "onboard",
         "scenarios/thesis-5.3-onboard.toml",
-        include_str!("../../../scenarios/thesis-5.3-onboard.toml"),
+        crate::shipped::THESIS_5_3_ONBOARD,
     ),
 ];
 

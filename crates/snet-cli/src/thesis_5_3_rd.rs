@@ -127,7 +127,7 @@ fn panel(title: String, sim: &Simulation, colour: impl Fn(bool, bool) -> RGBColo
 pub fn reproduce(seeds: u64, out: &Path) -> Result<Vec<StripeStat>> {
     let base = Scenario::from_toml(
         "scenarios/thesis-5.3-snet.toml",
-        include_str!("../../../scenarios/thesis-5.3-snet.toml"),
+        crate::shipped::THESIS_5_3_SNET,
     )?;
     let mut stats = Vec::new();
     let mut first = None;

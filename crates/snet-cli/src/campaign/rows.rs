@@ -76,6 +76,12 @@ pub struct RunResult {
 }
 
 impl RunResult {
+    /// The value of metric `METRICS[k]` (`None` where the run has none or `k` is out of range).
+    #[must_use]
+    pub fn metric_at(&self, k: usize) -> Option<f64> {
+        self.measures().get(k).copied().flatten()
+    }
+
     /// The metrics `summary.csv` summarises, in the order of [`METRICS`].
     fn measures(&self) -> [Option<f64>; 23] {
         let f = |x: u64| Some(x as f64);
@@ -104,16 +110,6 @@ impl RunResult {
             Some(self.exploring_s),
             Some(self.idle_s),
         ]
-    }
-}
-
-impl RunResult {
-    /// The value of metric `name` (one of [`METRICS`]) in this run; `None` where the run
-    /// has none (a limit, a polygon's spread) or the name is not a metric.
-    #[must_use]
-    pub fn metric(&self, name: &str) -> Option<f64> {
-        let k = METRICS.iter().position(|m| *m == name)?;
-        self.measures()[k]
     }
 }
 

@@ -249,22 +249,13 @@ pub fn load(path: &Path) -> Result<Checked> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("{file}: cannot read: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
-    parse(&file, &text, &Source::Files(dir), None)
+    parse(&file, &text, &Source::Files(dir))
 }
 
-/// Checks the experiment `text` (named `file` in errors), with its replications replaced by
-/// `replications` when given.
-pub(crate) fn parse(
-    file: &str,
-    text: &str,
-    source: &Source<'_>,
-    replications: Option<u64>,
-) -> Result<Checked> {
-    let mut experiment: Experiment =
+/// Checks the experiment `text` (named `file` in errors).
+pub(crate) fn parse(file: &str, text: &str, source: &Source<'_>) -> Result<Checked> {
+    let experiment: Experiment =
         toml::from_str(text).map_err(|e| InputError(format!("{file}: {e}")))?;
-    if let Some(r) = replications {
-        experiment.replications = r;
-    }
     check(source, experiment).map_err(|e| InputError(format!("{file}: {e}")).into())
 }
 
@@ -549,16 +540,13 @@ pub(crate) fn reproduce(seeds: u64, out: &Path) -> Result<Vec<(String, Concluded
     let mut done = Vec::new();
     for (name, text) in crate::shipped::EXPERIMENTS {
         let file = format!("experiments/{name}");
-        let full = parse(&file, text, &Source::Shipped, None)?;
-        let r = full.experiment.replications.min(seeds);
+        let mut c = parse(&file, text, &Source::Shipped)?;
         let stem = name.trim_end_matches(".toml");
-        let (c, folder) = if r == full.experiment.replications {
-            (full, format!("experiment-{stem}"))
+        let folder = if seeds < c.experiment.replications {
+            c.experiment.replications = seeds;
+            format!("experiment-{stem}-r{seeds}")
         } else {
-            (
-                parse(&file, text, &Source::Shipped, Some(r))?,
-                format!("experiment-{stem}-r{r}"),
-            )
+            format!("experiment-{stem}")
         };
         let dir = out.join(&folder);
         run(&c, jobs, None, &dir)?;

@@ -3,7 +3,7 @@
 //! `runs.csv`.
 
 use super::{Checked, ClaimSpec, Figure, Selection};
-use crate::campaign::{self, Design, Rows};
+use crate::campaign::{self, Design, METRICS, Rows};
 use crate::claim::Claim;
 use crate::plots::{Point, Series};
 use crate::summaries::{Estimate, estimate};
@@ -22,6 +22,9 @@ struct ModeRuns {
 impl ModeRuns {
     /// The values of `metric` over the runs at `at` (factor path → value; others pooled).
     fn values(&self, metric: &str, at: &[(&str, f64)]) -> Vec<f64> {
+        let Some(m) = METRICS.iter().position(|x| *x == metric) else {
+            return Vec::new();
+        };
         let index: Vec<(usize, f64)> = at
             .iter()
             .filter_map(|(p, v)| {
@@ -32,13 +35,17 @@ impl ModeRuns {
                     .map(|k| (k, *v))
             })
             .collect();
-        self.rows
-            .values()
-            .filter(|(key, _)| {
-                let cell = self.design.cell_values(key.cell);
+        // The cells that match, decided once per cell rather than per run.
+        let matches: Vec<bool> = (0..self.design.cells())
+            .map(|c| {
+                let cell = self.design.cell_values(c);
                 index.iter().all(|&(k, v)| cell[k] == v)
             })
-            .filter_map(|(_, r)| r.metric(metric))
+            .collect();
+        self.rows
+            .values()
+            .filter(|(key, _)| matches.get(key.cell as usize).copied().unwrap_or(false))
+            .filter_map(|(_, r)| r.metric_at(m))
             .collect()
     }
 }
