@@ -64,3 +64,31 @@ fn the_ideal_medium_writes_nothing_of_the_shared_one() {
     assert!(d.transmit_s < 0.02 * 201.0 * m.time, "{d:?}");
     assert!(d.listen_j > 50.0 * d.transmit_j, "{d:?}");
 }
+
+/// Issue 23's bar for the §5.1 S-Net robot under message loss: done in at least 9 of 10 seeds at
+/// loss 0.3, on the ideal medium (the scenario's 9 600 bit/s) and on the shared one (IEEE
+/// 802.15.4's 250 kbit/s). Before the checked survey and the retried cliques (`link::robot`,
+/// `snet_hop::glide`) the robot was done in 5 and 7 of these 10 seeds: it gave up on cliques
+/// whose fixes lost answers and explored away from them.
+#[test]
+fn the_snet_robot_of_5_1_is_done_at_loss_0_3_on_both_media() {
+    let base = load("thesis-5.1-snet.toml");
+    for shared in [false, true] {
+        let mut done = 0;
+        for seed in 1..=10 {
+            let mut s = base.clone();
+            s.seed = seed;
+            s.radio.loss = 0.3;
+            if shared {
+                s.radio.bandwidth = 250_000.0;
+                s.radio.medium = MediumKind::Shared;
+            }
+            let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+            let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+            if robots[0].finished {
+                done += 1;
+            }
+        }
+        assert!(done >= 9, "shared {shared}: done in {done} of 10 seeds");
+    }
+}

@@ -44,6 +44,20 @@ pub const TRIES: u8 = 2;
 /// are resent up to [`crate::radio::MAX_RESENDS`] times).
 pub const SLACK: u64 = 2;
 
+/// Times a checked survey ([`RobotLink::survey_checked`]) goes out, first send included, once
+/// answers get lost: each s-element answers a send with probability (1 − loss)² (request and
+/// answer), so three sends miss one at loss 0.3 with probability 0.51³ ≈ 0.13 instead of 0.51.
+pub const SURVEY_SENDS: u8 = 3;
+
+/// An s-element is expected to answer when the robot heard it in the last this many seconds
+/// before it asked…
+pub const EXPECT_SECONDS: f64 = 0.2;
+
+/// …at a range below this share of the radio range (a robot at 1 m/s moves a tenth of a 2 m
+/// range in [`EXPECT_SECONDS`]: an expected s-element that is silent was lost, not left
+/// behind, so a loss-free run never asks again).
+pub const EXPECT_WITHIN: f64 = 0.8;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Ask {
     Survey,
@@ -82,6 +96,13 @@ pub struct RobotLink {
     short_trip: u64,
     outbox: Option<RobotCommand>,
     asking: Option<(Ask, u64, u8)>,
+    /// The survey's first send (answers count from then on).
+    survey_first: u64,
+    /// Ranges below this are expected to be heard again ([`EXPECT_WITHIN`] × the radio
+    /// range), m.
+    pub(super) expect_range: f64,
+    /// [`EXPECT_SECONDS`] in periods.
+    pub(super) expect_periods: u64,
     /// Latest measured range to each s-element heard, and the period it arrived in.
     ranges: BTreeMap<SElementId, (f64, u64)>,
     frames: BTreeMap<SElementId, (FrameInfo, u64)>,
@@ -104,6 +125,9 @@ impl RobotLink {
             short_trip,
             outbox: None,
             asking: None,
+            survey_first: 0,
+            expect_range: 0.0,
+            expect_periods: 0,
             ranges: BTreeMap::new(),
             frames: BTreeMap::new(),
             gradients: BTreeMap::new(),
@@ -211,21 +235,48 @@ impl RobotLink {
     /// answers, collected for one round trip, are the s-cliques the robot can use here
     /// (ascending origin ID).
     pub fn survey(&mut self) -> Poll<Vec<FrameInfo>> {
-        let Some((Ask::Survey, sent, _)) = self.asking else {
+        self.survey_sends(1)
+    }
+
+    /// A survey that decides something (is the robot at the hottest s-element?): while an
+    /// s-element that is expected to answer (heard in the [`EXPECT_SECONDS`] before the
+    /// survey, within [`EXPECT_WITHIN`] of the range) is silent, answers were lost, and the
+    /// robot asks again, up to [`SURVEY_SENDS`] times, keeping every answer since the first.
+    /// Loss-free, it is [`RobotLink::survey`].
+    pub fn survey_checked(&mut self) -> Poll<Vec<FrameInfo>> {
+        self.survey_sends(SURVEY_SENDS)
+    }
+
+    fn survey_sends(&mut self, sends: u8) -> Poll<Vec<FrameInfo>> {
+        let Some((Ask::Survey, sent, tries)) = self.asking else {
             self.ask(Ask::Survey, || RobotCommand::IsAnybodyThere, 0);
+            self.survey_first = self.periods;
             return Poll::Pending;
         };
         if self.periods < sent + self.round_trip + 1 {
+            return Poll::Pending;
+        }
+        let first = self.survey_first;
+        // An expected s-element that is silent: answers were lost.
+        if tries < sends && self.ranges.values().any(|r| self.silent(r, first)) {
+            self.outbox = Some(RobotCommand::IsAnybodyThere);
+            self.asking = Some((Ask::Survey, self.periods, tries + 1));
             return Poll::Pending;
         }
         self.asking = None;
         Poll::Ready(
             self.frames
                 .values()
-                .filter(|(_, at)| *at >= sent)
+                .filter(|(_, at)| *at >= first)
                 .map(|(f, _)| *f)
                 .collect(),
         )
+    }
+
+    /// Whether the range `r` (and the period it was heard in) belongs to an s-element that
+    /// was expected to answer a request sent in period `first` and has not.
+    fn silent(&self, &(d, at): &(f64, u64), first: u64) -> bool {
+        at < first && at + self.expect_periods >= first && d < self.expect_range
     }
 
     /// "Is Home around" (`X0000101`, §4.2): every s-element in range that holds a stripe
@@ -259,17 +310,20 @@ impl RobotLink {
     /// (`X0000011`), measures its range to each that answers within a round trip, and fixes
     /// its position from three or more (eq. 3.4–3.9 generalised to least squares,
     /// `snet_core::frames::multilaterate`). `Ready(None)` when fewer answer or they are
-    /// collinear.
+    /// collinear. (Tried: asking again the targets that were expected and missed, keeping the
+    /// ranges heard: at loss 0.3 the ranges then come from points up to three windows apart,
+    /// and §5.1 got slower and no more reliable.)
     pub fn fix(&mut self, frame: &FrameInfo) -> Poll<Option<Point>> {
         let given = &frame.anchors[..frame.anchor_count];
         let key = Ask::Fix(frame.origin, given.first().map_or(frame.origin, |a| a.0));
         let wait = self.short_trip + SLACK;
+        let targets = std::iter::once((frame.origin, Point::origin())).chain(given.iter().copied());
         let sent = match self.asking {
             Some((a, sent, _)) if a == key => sent,
             _ => {
-                let mut targets = vec![frame.origin];
-                targets.extend(given.iter().map(|a| a.0));
-                self.outbox = Some(RobotCommand::TalkToOne { targets });
+                self.outbox = Some(RobotCommand::TalkToOne {
+                    targets: targets.clone().map(|a| a.0).collect(),
+                });
                 self.asking = Some((key, self.periods, 1));
                 self.periods
             }
@@ -280,8 +334,8 @@ impl RobotLink {
                 .filter(|(_, at)| *at >= sent)
                 .map(|(d, _)| *d)
         };
-        let heard: Vec<(Point, f64)> = std::iter::once((frame.origin, Point::origin()))
-            .chain(given.iter().copied())
+        let heard: Vec<(Point, f64)> = targets
+            .clone()
             .filter_map(|(id, p)| Some((p, fresh(id)?)))
             .collect();
         if heard.len() < 1 + given.len() && self.periods < sent + wait {

@@ -12,9 +12,13 @@
 //! open (§3.1.2): the robot arcs towards the goal the better-fitting handedness gives, which
 //! bends its path off the line, and the next fixes decide. Every [`SURVEY_EVERY`] of travel it surveys again; a clique whose hottest member
 //! reads higher replaces the current one (the robot keeps driving to the old goal until the
-//! new clique's fixes place the new one). At its goal it surveys once more and is done when no
+//! new clique's fixes place the new one). At its goal it surveys once more (a checked survey,
+//! [`RobotLink::survey_checked`], that asks again while answers are lost) and is done when no
 //! clique in range knows a hotter s-element than the one it reached (a local maximum of the
-//! s-elements' readings, as for the hop).
+//! s-elements' readings, as for the hop). A clique whose fixes fail [`FIX_TRIES`] times in a
+//! row is passed over while others answer; when every clique that answers has failed, they are
+//! tried again from where the robot is (under loss, a failed fix is bad luck more often than a
+//! bad clique; before, the robot explored away and lost seconds).
 
 use super::{MAX_HOPS, SURVEYS};
 use crate::behaviour::{ALIGNED, Behaviour, Decision, Observation, Primitives, Senses};
@@ -220,6 +224,12 @@ impl Glide {
     fn on_survey(&mut self, heard: &[FrameInfo], odo: Point) {
         self.surveyed = Some(odo);
         self.heard = heard.to_vec();
+        if !heard.is_empty() && heard.iter().all(|f| self.excluded.contains(&f.origin)) {
+            // Every clique that answers failed its fixes (answers lost, or the robot was
+            // where too few of its anchors reach): try them again from here rather than
+            // explore away from them.
+            self.excluded.clear();
+        }
         let best = heard
             .iter()
             .filter(|f| !self.excluded.contains(&f.origin))
@@ -356,7 +366,12 @@ impl Glide {
     fn talk(&mut self, link: &mut RobotLink, odo: Point) {
         for _ in 0..3 {
             match (self.request, self.frame) {
-                (Some(Request::Survey), _) => match link.survey() {
+                (Some(Request::Survey), _) => match if self.stage == Stage::Check {
+                    // At the goal: is there a hotter s-element?
+                    link.survey_checked()
+                } else {
+                    link.survey()
+                } {
                     Poll::Pending => return,
                     Poll::Ready(heard) => {
                         self.request = None;
