@@ -44,6 +44,24 @@ fn three_robots_form_an_equilateral_triangle_with_the_snet() {
     );
 }
 
+/// A layout with a local maximum of the s-clique graph on a robot's way (replication 7 of
+/// `snet sweep scenarios/thesis-5.2-snet.toml --seeds 20`): robot 0 reaches the hottest member
+/// (reading 40.7) of the only clique it hears, while s-elements in range read hotter; the
+/// teammates reach the hottest s-element (91.7) in another clique. Before the glide's search
+/// (`Stage::Search`), robot 0 stopped there and the team waited for it until the time limit:
+/// 0 of 3 done.
+#[test]
+fn a_robot_at_a_local_maximum_of_the_clique_graph_searches_on() {
+    let mut s = load("thesis-5.2-snet.toml");
+    s.seed = 4_638_043_754_431_676_516;
+    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+    let done = robots.iter().filter(|m| m.finished).count();
+    assert_eq!(done, 3, "{robots:?}");
+    let h = sim.run_metrics().around_hottest;
+    assert!(h.is_some_and(|h| h.encloses), "{h:?}");
+}
+
 /// Issue 22: the S-Net robots surround the s-element with the highest temperature (§4.2), as
 /// an even triangle, without back-off or holders. Over seeds 1–10: the polygon encloses the
 /// hottest s-element and its sides are equal within 10 % in at least 9 (the issue's must);

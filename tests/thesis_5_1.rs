@@ -205,3 +205,17 @@ fn the_time_split_adds_up_and_tells_the_modes_apart() {
         }
     }
 }
+
+/// A layout where the robot's first clique has a local maximum of the s-clique graph
+/// (replication 31 of `snet sweep scenarios/thesis-5.1-snet.toml --seeds 40`): at the hottest
+/// member of the only clique it heard (reading 30.7) an s-element in range read 62.0. Before the
+/// glide's search (`Stage::Search`) the robot declared itself done there after 1.22 s, 3.1 m
+/// from the source; it now searches on and ends within the success radius.
+#[test]
+fn the_snet_robot_searches_on_from_a_local_maximum_of_the_clique_graph() {
+    let mut s = crate::common::load("thesis-5.1-snet.toml");
+    s.seed = 16_008_992_338_070_553_086;
+    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+    assert!(robots[0].success(), "{:?}", robots[0]);
+}

@@ -299,6 +299,11 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
             agrees,
             reason: if agrees {
                 String::new()
+            } else if low.is_empty() {
+                format!(
+                    "the time to surround changes by up to {:.0} % across the ranges against 2 m's (the claim allows 25 %)",
+                    spread * 100.0
+                )
             } else {
                 format!(
                     "at {} m the team fails: the robot-to-robot radio shares the s-elements' range, and the robots waiting around the hottest s-element are farther apart than that, so they never all hear each other",

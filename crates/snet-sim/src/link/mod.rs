@@ -20,7 +20,7 @@
 //! clique those can be out of the robot's radio range, so each origin names up to
 //! [`service::ANCHOR_DIRECTIONS`] anchors spread around it ([`service::anchors`]) and the
 //! robot uses whichever answer. A survey collects answers for one round trip (a checked survey,
-//! the one that decides an arrival, asks up to [`robot::SURVEY_SENDS`] times while an s-element
+//! the one that decides an arrival, asks up to [`SURVEY_SENDS`] times while an s-element
 //! heard just before stays silent: lost answers); a fix uses the
 //! anchors that answered within one round trip plus [`robot::SLACK`] periods (for resends of
 //! corrupted answers); a gradient request without an answer by then is sent again, up to
@@ -34,7 +34,10 @@ mod robot;
 pub mod service;
 pub mod timing;
 
-pub use robot::{FrameInfo, Poll, RobotLink, SLACK, StripeAnswer, TRIES};
+pub use robot::{
+    EXPECT_SECONDS, EXPECT_WITHIN, FrameInfo, Poll, RobotLink, SLACK, SURVEY_SENDS, StripeAnswer,
+    TRIES,
+};
 pub use service::{SElementService, StripeState};
 pub use timing::Timing;
 
@@ -93,8 +96,8 @@ impl ServiceNet {
                 let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
                 let mut l = RobotLink::new(id, round_trip, short_trip);
                 l.ranging_sigma = ranging_sigma;
-                l.expect_range = robot::EXPECT_WITHIN * spec.range;
-                l.expect_periods = (robot::EXPECT_SECONDS / spec.period).ceil() as u64;
+                l.expect_range = EXPECT_WITHIN * spec.range;
+                l.expect_periods = (EXPECT_SECONDS / spec.period).ceil() as u64;
                 if ranging_sigma > 0.0 {
                     let agent = Some(AgentId::Robot(id));
                     l.rng = Some(Box::new(stream(seed, agent, Purpose::Ranging)));

@@ -107,6 +107,10 @@ pub struct RobotLink {
     ranges: BTreeMap<SElementId, (f64, u64)>,
     frames: BTreeMap<SElementId, (FrameInfo, u64)>,
     gradients: BTreeMap<SElementId, (Vector, u64)>,
+    /// The hottest reading (`0x48`) heard in the last survey, and its s-element.
+    survey_hottest: Option<(SElementId, f64)>,
+    /// Latest reading each s-element answered with, and the period it arrived in.
+    readings: BTreeMap<SElementId, (f64, u64)>,
     /// Latest stripe answer of each s-element: (white, home), and the period it arrived in.
     stripes: BTreeMap<SElementId, (StripeAnswer, u64)>,
     pub(super) ranging_sigma: f64,
@@ -131,6 +135,8 @@ impl RobotLink {
             ranges: BTreeMap::new(),
             frames: BTreeMap::new(),
             gradients: BTreeMap::new(),
+            survey_hottest: None,
+            readings: BTreeMap::new(),
             stripes: BTreeMap::new(),
             ranging_sigma: 0.0,
             rng: None,
@@ -199,6 +205,9 @@ impl RobotLink {
                 };
                 self.stripes.insert(*sender, (answer, now));
             }
+            SElementCommand::Reading { value } => {
+                self.readings.insert(*sender, (value.value(), now));
+            }
             SElementCommand::Gradient { robot, gx, gy } if *robot == self.id => {
                 self.gradients
                     .insert(*sender, (Vector::new(gx.per_metre(), gy.per_metre()), now));
@@ -264,6 +273,12 @@ impl RobotLink {
             return Poll::Pending;
         }
         self.asking = None;
+        self.survey_hottest = self
+            .readings
+            .iter()
+            .filter(|(_, (_, at))| *at >= first)
+            .map(|(id, (r, _))| (*id, *r))
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
         Poll::Ready(
             self.frames
                 .values()
@@ -271,6 +286,14 @@ impl RobotLink {
                 .map(|(f, _)| *f)
                 .collect(),
         )
+    }
+
+    /// The hottest reading that s-elements other than origins gave in answer to the last
+    /// survey, and its s-element (readings carry no frame: a hotter one than every clique's
+    /// hottest member heard says that a hotter clique lies beyond radio range).
+    #[must_use]
+    pub fn survey_hottest(&self) -> Option<(SElementId, f64)> {
+        self.survey_hottest
     }
 
     /// Whether the range `r` (and the period it was heard in) belongs to an s-element that

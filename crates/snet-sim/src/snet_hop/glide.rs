@@ -15,19 +15,23 @@
 //! new clique's fixes place the new one). At its goal it surveys once more (a checked survey,
 //! [`RobotLink::survey_checked`], that asks again while answers are lost) and is done when no
 //! clique in range knows a hotter s-element than the one it reached (a local maximum of the
-//! s-elements' readings, as for the hop). A clique whose fixes fail [`FIX_TRIES`] times in a
+//! s-elements' readings, as for the hop), unless an s-element in range reads hotter than that
+//! (a local maximum of the s-clique graph: the hotter clique's origin is out of range): then
+//! it spirals out to [`SEARCH_LIMIT`], surveying, for a clique that knows a hotter s-element,
+//! and ends at the local maximum if none answers. A clique whose fixes fail [`FIX_TRIES`] times in a
 //! row is passed over while others answer; when every clique that answers has failed, they are
 //! tried again from where the robot is (under loss, a failed fix is bad luck more often than a
 //! bad clique; before, the robot explored away and lost seconds).
 
+use super::steer::{arc, track};
 use super::{MAX_HOPS, SURVEYS};
-use crate::behaviour::{ALIGNED, Behaviour, Decision, Observation, Primitives, Senses};
+use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses};
 use crate::link::{FrameInfo, Poll, RobotLink};
 use crate::metrics::{Activity, Outcome};
 use crate::world::{Primitive, TurnDirection};
 use snet_core::frames::{RigidFit, fit_either, fit_rigid, spread};
 use snet_core::ids::SElementId;
-use snet_core::math::{Point, Vector};
+use snet_core::math::Point;
 
 /// Fixes kept for the fit (the latest; older ones carry more odometry drift).
 pub const FIXES: usize = 24;
@@ -68,14 +72,19 @@ pub const FIX_TRIES: u32 = 3;
 /// The longest exploration leg before the robot gives up, m.
 pub const EXPLORE_LIMIT: f64 = 5.0;
 
-/// Heading error below which the robot drives straight; between this and
-/// [`ALIGNED`] it drives and turns at once (an arc), rad.
-pub const TRACK: f64 = 0.03;
-
 /// A goal the robot came no closer to by 0.01 m in this long while it drove (turns on the
 /// spot do not count) is blocked, by a teammate or an obstacle: the robot checks its arrival
 /// where it is, s.
 pub const STALL: f64 = 0.5;
+
+/// The longest leg of the search spiral (legs grow by [`super::EXPLORE`]); after it the robot
+/// returns to the local maximum and ends there, m.
+pub const SEARCH_LIMIT: f64 = 1.0;
+
+/// A reading counts as hotter than the clique's hottest member when it exceeds it by this
+/// share (a tenth: the local maxima seen read 30–60 % below what was heard; readings a few
+/// hundredths apart are the same spot, not worth a search).
+pub const SEARCH_MARGIN: f64 = 0.1;
 
 /// What is on the radio.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,6 +104,10 @@ pub enum Stage {
     Go,
     /// At its goal, surveying for a hotter s-element.
     Check,
+    /// At the hottest member of every clique it hears, while an s-element in range reads
+    /// hotter (an s-clique-graph local maximum): spiralling out, surveying, for a clique that
+    /// knows a hotter s-element ([`SEARCH_LIMIT`]).
+    Search,
     /// Finished.
     Done,
     /// Nothing answers, or the hop budget is spent.
@@ -138,6 +151,8 @@ pub struct Glide {
     /// Odometry at the last decision, and the distance of the last step, m.
     last_odo: Option<Point>,
     stride: f64,
+    /// The search spiral ran out once: the next local maximum ends the task.
+    searched: bool,
 }
 
 impl Default for Glide {
@@ -171,6 +186,7 @@ impl Glide {
             explore: None,
             last_odo: None,
             stride: 0.0,
+            searched: false,
         }
     }
 
@@ -221,7 +237,8 @@ impl Glide {
         Some((f.hottest.0, m.map(f.hottest.1)))
     }
 
-    fn on_survey(&mut self, heard: &[FrameInfo], odo: Point) {
+    /// A survey's answers, and the hottest plain reading heard with them.
+    fn on_survey(&mut self, heard: &[FrameInfo], reading: Option<f64>, odo: Point) {
         self.surveyed = Some(odo);
         self.heard = heard.to_vec();
         if !heard.is_empty() && heard.iter().all(|f| self.excluded.contains(&f.origin)) {
@@ -251,13 +268,23 @@ impl Glide {
             return;
         };
         self.silent = 0;
-        self.explore = None;
+        if self.stage != Stage::Search {
+            self.explore = None;
+        }
         let hotter = self
             .frame
             .is_none_or(|f| b.hottest.0 != f.hottest.0 && b.hottest.2 > f.hottest.2);
         if !hotter {
             if self.stage == Stage::Check {
-                self.stage = Stage::Done;
+                let target = self.frame.map_or(f64::INFINITY, |f| f.hottest.2);
+                self.stage = if !self.searched
+                    && reading.is_some_and(|r| r > target + SEARCH_MARGIN * target.abs())
+                {
+                    self.explore = None;
+                    Stage::Search
+                } else {
+                    Stage::Done
+                };
             }
             return;
         }
@@ -271,6 +298,7 @@ impl Glide {
         self.map = None;
         self.guess = None;
         self.failures = 0;
+        self.explore = None;
         self.stage = Stage::Localise;
     }
 
@@ -351,7 +379,7 @@ impl Glide {
     fn next_request(&self, odo: Point) -> Option<Request> {
         let since = |p: Option<Point>| p.map_or(f64::INFINITY, |p| (odo - p).norm());
         match self.stage {
-            Stage::Survey | Stage::Check => Some(Request::Survey),
+            Stage::Survey | Stage::Check | Stage::Search => Some(Request::Survey),
             Stage::Localise => Some(Request::Fix),
             // A fast robot would survey without pause: a fix that is due goes first after a
             // survey.
@@ -376,7 +404,8 @@ impl Glide {
                     Poll::Ready(heard) => {
                         self.request = None;
                         self.surveyed_last = true;
-                        self.on_survey(&heard, odo);
+                        let reading = link.survey_hottest().map(|(_, r)| r);
+                        self.on_survey(&heard, reading, odo);
                     }
                 },
                 (Some(Request::Fix), Some(f)) => match link.fix(&f) {
@@ -420,6 +449,13 @@ impl Glide {
             };
         }
         if (odo - from).norm() >= length {
+            if self.stage == Stage::Search && length + super::EXPLORE > SEARCH_LIMIT {
+                // Nothing hotter found: back to the local maximum, where the task ends.
+                self.searched = true;
+                self.explore = None;
+                self.stage = Stage::Go;
+                return Decision::stop(false);
+            }
             if length + super::EXPLORE > EXPLORE_LIMIT {
                 self.stage = Stage::Lost;
                 return Decision::stop(false);
@@ -450,41 +486,6 @@ impl Glide {
     }
 }
 
-/// Drive towards `d` (odometry, from the robot): turn on the spot beyond [`ALIGNED`], drive
-/// and turn at once beyond [`TRACK`], else drive straight.
-#[must_use]
-pub fn track(unit: Vector, d: Vector) -> Primitives {
-    let n = d.norm();
-    let dot = unit.dot(&d);
-    let cross = unit.x * d.y - unit.y * d.x;
-    let sense = if cross > 0.0 {
-        TurnDirection::CounterClockwise
-    } else {
-        TurnDirection::Clockwise
-    };
-    if dot < ALIGNED.cos() * n {
-        Primitives::of([Primitive::StopGo, Primitive::Turn(sense)])
-    } else if dot < TRACK.cos() * n {
-        Primitives::of([Primitive::GoForward, Primitive::Turn(sense)])
-    } else {
-        Primitives::of([Primitive::StopTurn, Primitive::GoForward])
-    }
-}
-
-/// Drive forward, turning towards `d`'s side unless it is within [`TRACK`] ahead.
-fn arc(unit: Vector, d: Vector) -> Primitives {
-    let cross = unit.x * d.y - unit.y * d.x;
-    if unit.dot(&d) >= TRACK.cos() * d.norm() {
-        return Primitives::of([Primitive::StopTurn, Primitive::GoForward]);
-    }
-    let sense = if cross > 0.0 {
-        TurnDirection::CounterClockwise
-    } else {
-        TurnDirection::Clockwise
-    };
-    Primitives::of([Primitive::GoForward, Primitive::Turn(sense)])
-}
-
 impl Behaviour for Glide {
     fn task(&self) -> String {
         format!("{:?}", self.stage)
@@ -499,6 +500,7 @@ impl Behaviour for Glide {
             Stage::Survey if self.explore.is_some() => Some(Activity::Exploring),
             Stage::Survey if self.goal.is_none() => Some(Activity::Waiting),
             Stage::Check => Some(Activity::Waiting),
+            Stage::Search => Some(Activity::Exploring),
             _ => None,
         }
     }
@@ -522,6 +524,7 @@ impl Behaviour for Glide {
         match self.stage {
             Stage::Done => return Decision::stop(true),
             Stage::Lost | Stage::Check => return Decision::stop(false),
+            Stage::Search => return self.exploring(obs),
             _ => {}
         }
         let Some(goal) = self.goal else {

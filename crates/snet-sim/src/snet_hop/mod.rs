@@ -18,6 +18,7 @@
 
 pub mod glide;
 mod phase;
+pub mod steer;
 
 pub use glide::Glide;
 

@@ -352,7 +352,7 @@ impl Behaviour for SurroundSNet {
                             return stop(false);
                         }
                         return Decision {
-                            primitives: crate::snet_hop::glide::track(obs.heading_unit, to - odo),
+                            primitives: crate::snet_hop::steer::track(obs.heading_unit, to - odo),
                             done: false,
                         };
                     }
@@ -379,7 +379,7 @@ impl Behaviour for SurroundSNet {
                     }
                     let d = along_circle(odo, to, centre, self.radius) - odo;
                     return Decision {
-                        primitives: crate::snet_hop::glide::track(obs.heading_unit, d),
+                        primitives: crate::snet_hop::steer::track(obs.heading_unit, d),
                         done: false,
                     };
                 }
