@@ -62,6 +62,26 @@ fn a_robot_at_a_local_maximum_of_the_clique_graph_searches_on() {
     assert!(h.is_some_and(|h| h.encloses), "{h:?}");
 }
 
+/// Issue 23's bar for §5.2 under message loss: every S-Net robot done in at least 8 of 10 seeds
+/// at loss 0.3 (ideal medium, the scenario's 9 600 bit/s). Before the checked survey and the
+/// retried cliques (`link::robot`, `snet_hop::glide`) all three were done in 5 of these 10
+/// seeds. (The shared medium at 250 kbit/s: 3 → 7 of 10, below the bar, not tested.)
+#[test]
+fn three_snet_robots_all_finish_at_loss_0_3_in_8_of_10_seeds() {
+    let mut all = 0;
+    for seed in 1..=10u64 {
+        let mut s = load("thesis-5.2-snet.toml");
+        s.seed = seed;
+        s.radio.loss = 0.3;
+        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+        let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+        if robots.iter().all(|m| m.finished) {
+            all += 1;
+        }
+    }
+    assert!(all >= 8, "every robot done in {all} of 10 seeds");
+}
+
 /// Issue 22: the S-Net robots surround the s-element with the highest temperature (§4.2), as
 /// an even triangle, without back-off or holders. Over seeds 1–10: the polygon encloses the
 /// hottest s-element and its sides are equal within 10 % in at least 9 (the issue's must);
