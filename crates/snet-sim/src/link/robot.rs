@@ -107,8 +107,6 @@ pub struct RobotLink {
     ranges: BTreeMap<SElementId, (f64, u64)>,
     frames: BTreeMap<SElementId, (FrameInfo, u64)>,
     gradients: BTreeMap<SElementId, (Vector, u64)>,
-    /// The hottest reading (`0x48`) heard in the last survey, and its s-element.
-    survey_hottest: Option<(SElementId, f64)>,
     /// Latest reading each s-element answered with, and the period it arrived in.
     readings: BTreeMap<SElementId, (f64, u64)>,
     /// Latest stripe answer of each s-element: (white, home), and the period it arrived in.
@@ -135,7 +133,6 @@ impl RobotLink {
             ranges: BTreeMap::new(),
             frames: BTreeMap::new(),
             gradients: BTreeMap::new(),
-            survey_hottest: None,
             readings: BTreeMap::new(),
             stripes: BTreeMap::new(),
             ranging_sigma: 0.0,
@@ -273,12 +270,6 @@ impl RobotLink {
             return Poll::Pending;
         }
         self.asking = None;
-        self.survey_hottest = self
-            .readings
-            .iter()
-            .filter(|(_, (_, at))| *at >= first)
-            .map(|(id, (r, _))| (*id, *r))
-            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
         Poll::Ready(
             self.frames
                 .values()
@@ -288,12 +279,16 @@ impl RobotLink {
         )
     }
 
-    /// The hottest reading that s-elements other than origins gave in answer to the last
-    /// survey, and its s-element (readings carry no frame: a hotter one than every clique's
-    /// hottest member heard says that a hotter clique lies beyond radio range).
+    /// The hottest reading that s-elements other than origins gave since the last survey
+    /// began (readings carry no frame: one hotter than every clique's hottest member heard
+    /// says that a hotter clique lies beyond radio range).
     #[must_use]
-    pub fn survey_hottest(&self) -> Option<(SElementId, f64)> {
-        self.survey_hottest
+    pub fn survey_hottest(&self) -> Option<f64> {
+        self.readings
+            .values()
+            .filter(|(_, at)| *at >= self.survey_first)
+            .map(|(r, _)| *r)
+            .max_by(f64::total_cmp)
     }
 
     /// Whether the range `r` (and the period it was heard in) belongs to an s-element that

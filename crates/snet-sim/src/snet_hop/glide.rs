@@ -394,20 +394,18 @@ impl Glide {
     fn talk(&mut self, link: &mut RobotLink, odo: Point) {
         for _ in 0..3 {
             match (self.request, self.frame) {
-                (Some(Request::Survey), _) => match if self.stage == Stage::Check {
-                    // At the goal: is there a hotter s-element?
-                    link.survey_checked()
-                } else {
-                    link.survey()
-                } {
-                    Poll::Pending => return,
-                    Poll::Ready(heard) => {
-                        self.request = None;
-                        self.surveyed_last = true;
-                        let reading = link.survey_hottest().map(|(_, r)| r);
-                        self.on_survey(&heard, reading, odo);
-                    }
-                },
+                (Some(Request::Survey), _) => {
+                    // At the goal the survey decides the arrival: a checked one.
+                    let answers = if self.stage == Stage::Check {
+                        link.survey_checked()
+                    } else {
+                        link.survey()
+                    };
+                    let Poll::Ready(heard) = answers else { return };
+                    self.request = None;
+                    self.surveyed_last = true;
+                    self.on_survey(&heard, link.survey_hottest(), odo);
+                }
                 (Some(Request::Fix), Some(f)) => match link.fix(&f) {
                     Poll::Pending => return,
                     Poll::Ready(fix) => {
