@@ -15,5 +15,6 @@ mod shared_medium; // the S-Net on the shared radio medium: §5.1 at 250 kbit/s,
 mod shuttle; // §5.3: back and forth between Home and a source that visits lower
 mod surround; // §5.2: surround a source with and without the S-Net (robot-to-robot channel)
 mod thesis_5_1; // §5.1 on-board gradient ascent, without and with sensor noise
+mod threads; // same bytes at 1, 2 and 3 threads: in-loop formation, the distributed Eikonal
 mod tidy; // repository rules: module docs, ARCHITECTURE.md paths, snet-core purity
 mod tidy_structure; // import graphs without cycles, layers, one node-program driver, no global state, named items exist

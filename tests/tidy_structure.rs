@@ -422,7 +422,7 @@ fn architecture_names_only_existing_items() {
         let item = ["struct ", "enum ", "trait ", "type ", "fn ", "mod "]
             .iter()
             .any(|k| {
-                [" ", "<", "(", ";", " =", "{"]
+                [" ", "<", "(", ";", " =", "{", ":"]
                     .iter()
                     .any(|e| code.contains(&format!("{k}{ty}{e}")))
             });
@@ -498,7 +498,8 @@ fn library_crates_hold_no_global_state() {
 }
 
 /// One node-program driver: only `crates/snet-sim/src/node_net.rs` runs programs on the
-/// s-elements over a radio (`Radio::period_indexed_with`); the other radio users are the robot
+/// s-elements over a radio (`Radio::period_indexed_with`, or `Radio::period_grouped` on
+/// threads); the other radio users are the robot
 /// channels (`link`, `crew`), which call `Radio::period`.
 #[test]
 fn one_driver_runs_the_node_programs() {
@@ -512,7 +513,7 @@ fn one_driver_runs_the_node_programs() {
         if rel.starts_with("crates/snet-sim/src/radio/") {
             continue;
         }
-        if code.contains(".period_indexed") {
+        if code.contains(".period_indexed") || code.contains(".period_grouped") {
             drivers.push(rel.clone());
         }
         if code.contains("radio.period(") {

@@ -243,10 +243,12 @@ fn world_selements() -> Result<(), String> {
 }
 
 fn world_selements_at(sizes: &[(usize, u32)]) -> Result<(), String> {
+    let threads = env_threads()?;
     for &(n, count) in sizes {
         let chunks = if n >= 10_000 { 8 } else { 15 };
         let s = snet_benches::world::scenario_with_selements(n, count);
         let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
+        sim.set_threads(&threads);
         let t0 = std::time::Instant::now();
         let mut steps = 0u32;
         while !sim.formation().is_some_and(|f| f.quiescent()) && steps < 20_000 {
@@ -327,10 +329,12 @@ fn formation_shared() -> Result<(), String> {
 const SHARED_PERIODS: u64 = 100;
 
 fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
+    let threads = env_threads()?;
     for &(n, count) in sizes {
         let s = snet_benches::world::scenario_with_selements(n, count);
         let positions = snet_sim::assembly::selement_positions(&s).ok_or("layout")?;
         let mut net = snet_sim::programs::FormationNet::new(&positions, s.radio, 0.0, s.seed);
+        net.set_threads(&threads);
         let t0 = std::time::Instant::now();
         while !net.quiescent() && net.periods() < 2000 {
             net.run_period();
@@ -354,6 +358,88 @@ fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
             radio.sent,
             radio.receptions,
             total / radio.receptions.max(1) as f64 * 1e9
+        ));
+    }
+    Ok(())
+}
+
+/// `SNET_THREADS` (default 1): the threads of the `formation-large` and `world-large` runs.
+fn env_threads() -> Result<snet_sim::threads::Threads, String> {
+    let n = match std::env::var("SNET_THREADS") {
+        Ok(v) => v
+            .parse::<usize>()
+            .map_err(|e| format!("SNET_THREADS={v:?}: {e}"))?,
+        Err(_) => 1,
+    };
+    snet_sim::threads::Threads::new(n).map_err(|e| e.to_string())
+}
+
+/// Issue 25: the S-Net layers on 1 and 2 threads, back to back in one process (alternated,
+/// medians): s-clique formation alone (seconds per radio period, same counters checked),
+/// and the world step with formation in the loop (ms per step while forming, then the
+/// formed network, which the threads do not touch: physics, sensing and behaviours).
+fn threads() -> Result<(), String> {
+    let pools = [1usize, 2].map(|n| snet_sim::threads::Threads::new(n).map_err(|e| e.to_string()));
+    let [one, two] = pools;
+    let pools = [one?, two?];
+    for &(n, count, reps) in &[(1000usize, 10_000u32, 3usize), (10_000, 100_000, 2)] {
+        let s = snet_benches::world::scenario_with_selements(n, count);
+        let positions = snet_sim::assembly::selement_positions(&s).ok_or("layout")?;
+        let mut per: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+        let mut totals = [None, None];
+        for _ in 0..reps {
+            for (k, pool) in pools.iter().enumerate() {
+                let mut net =
+                    snet_sim::programs::FormationNet::new(&positions, s.radio, 0.0, s.seed);
+                net.set_threads(pool);
+                let t0 = std::time::Instant::now();
+                while !net.quiescent() && net.periods() < 2000 {
+                    net.run_period();
+                }
+                per[k].push(t0.elapsed().as_secs_f64() / net.periods() as f64);
+                totals[k] = Some((net.periods(), net.radio().totals()));
+            }
+        }
+        if totals[0] != totals[1] {
+            return Err(format!(
+                "formation s={count}: 2 threads counted otherwise than 1"
+            ));
+        }
+        let [t1, t2] = per.map(|mut v| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        });
+        emit("snet_formation_period_threads1", count as usize, t1);
+        emit("snet_formation_period_threads2", count as usize, t2);
+        note(&format!(
+            "formation s={count}: {:.2} ms per period on 1 thread, {:.2} on 2: {:.2}x (medians of {reps}, same periods and counters)",
+            t1 * 1e3,
+            t2 * 1e3,
+            t1 / t2
+        ));
+        let mut forming = [0.0; 2];
+        let mut formed = [0.0; 2];
+        for (k, pool) in pools.iter().enumerate() {
+            let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
+            sim.set_threads(pool);
+            let t0 = std::time::Instant::now();
+            let mut steps = 0u32;
+            while !sim.formation().is_some_and(|f| f.quiescent()) && steps < 20_000 {
+                sim.step().map_err(|e| e.to_string())?;
+                steps += 1;
+            }
+            forming[k] = t0.elapsed().as_secs_f64() / f64::from(steps.max(1));
+            formed[k] = chunked_step_time(&mut sim, 8)?;
+        }
+        note(&format!(
+            "world N={n} s={count}: forming {:.2} ms/step on 1 thread, {:.2} on 2 ({:.2}x); formed {:.2} / {:.2} ms/step; \
+             the S-Net layer's share of a forming step on 1 thread {:.0} %",
+            forming[0] * 1e3,
+            forming[1] * 1e3,
+            forming[0] / forming[1],
+            formed[0] * 1e3,
+            formed[1] * 1e3,
+            100.0 * (forming[0] - formed[0]) / forming[0]
         ));
     }
     Ok(())
@@ -397,7 +483,9 @@ fn snapshot() -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    note("snet peers: single thread");
+    note(
+        "snet peers: single thread (but the `threads` section, and SNET_THREADS for formation-large, world-large)",
+    );
     let args: Vec<String> = std::env::args().skip(1).collect();
     // No arguments: every section except the `world-robots` subset of `world`.
     let want = |s: &str| {
@@ -409,6 +497,7 @@ fn main() -> ExitCode {
                     | "formation-large"
                     | "formation-shared"
                     | "world-large"
+                    | "threads"
                     | "viewer"
             ))
             || args.iter().any(|a| a == s)
@@ -427,6 +516,7 @@ fn main() -> ExitCode {
         ("formation-shared", formation_shared),
         ("world-large", world_large),
         ("snapshot", snapshot),
+        ("threads", threads),
         ("viewer", || {
             snet_benches::viewer::frame(100_000, 1_000, [1280, 800])
         }),

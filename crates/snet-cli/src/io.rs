@@ -3,8 +3,39 @@
 
 use anyhow::{Context, Result};
 use serde::Serialize;
+use snet_sim::registry::Registry;
 use snet_sim::scenario::Scenario;
+use snet_sim::sim::Simulation;
+use snet_sim::threads::Threads;
 use std::path::Path;
+use std::sync::OnceLock;
+
+/// The threads every simulation of this process steps its S-Net layers on (`--threads`),
+/// set once by `main` before the first run. Decision: the CLI's one process-wide setting
+/// (beside plotters' font): it changes how fast a run goes, never what it writes, so the
+/// parts that build simulations read it here instead of carrying it through every call.
+static THREADS: OnceLock<Threads> = OnceLock::new();
+
+/// Sets the threads of every later simulation (the first call wins).
+pub fn set_threads(threads: Threads) {
+    let _ = THREADS.set(threads);
+}
+
+/// The run of `s` with `registry`'s behaviours, on the process's threads: every part of
+/// snet-cli builds its simulations here.
+pub(crate) fn simulation_with(s: &Scenario, registry: &Registry) -> Result<Simulation> {
+    let mut sim =
+        Simulation::with_registry(s, registry).with_context(|| format!("scenario {:?}", s.name))?;
+    if let Some(t) = THREADS.get() {
+        sim.set_threads(t);
+    }
+    Ok(sim)
+}
+
+/// [`simulation_with`] snet's own behaviours.
+pub(crate) fn simulation(s: &Scenario) -> Result<Simulation> {
+    simulation_with(s, &Registry::builtin())
+}
 
 /// An error in what the user gave (exit status 2).
 #[derive(Debug)]

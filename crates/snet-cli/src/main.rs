@@ -74,6 +74,23 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Threads each simulation steps its S-Net layers on (formation, the distributed
+    /// Eikonal): the outputs do not depend on it. Default: the cores over `--jobs` (`run`:
+    /// every core), and 1 for `reproduce`, whose parts already run many simulations at once.
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+}
+
+/// The `--threads` a command runs on when none is given (the flag's help).
+fn default_threads(command: &Command) -> usize {
+    let cores = snet_sim::threads::available();
+    match command {
+        Command::Sweep { jobs, .. } | Command::Campaign { jobs, .. } => {
+            (cores / (*jobs).max(1)).max(1)
+        }
+        Command::Reproduce { .. } => 1,
+        _ => cores,
+    }
 }
 
 #[derive(Subcommand)]
@@ -212,6 +229,14 @@ fn parse_seeds(text: &str) -> Result<Vec<u64>> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let threads = cli.threads.unwrap_or_else(|| default_threads(&cli.command));
+    match snet_sim::threads::Threads::new(threads) {
+        Ok(t) => io::set_threads(t),
+        Err(e) => {
+            eprintln!("error: --threads {threads}: {e}");
+            return ExitCode::from(2);
+        }
+    }
     let result = match cli.command {
         Command::Run {
             scenario,

@@ -7,7 +7,6 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 use snet_sim::metrics::{RobotMetrics, RunMetrics};
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::Simulation;
 use std::io::Write as _;
 use std::path::Path;
 
@@ -45,7 +44,7 @@ pub fn record(s: &Scenario, seed: u64, out: &Path) -> Result<()> {
         "time_s,agent,x_m,y_m,heading_rad,est_x_m,est_y_m,est_heading_rad"
     )
     .map_err(io)?;
-    let mut sim = Simulation::new(&s).with_context(|| format!("scenario {:?}", s.name))?;
+    let mut sim = crate::io::simulation(&s)?;
     write_rows(&mut trace, &sim.snapshot()).map_err(io)?;
     while !sim.over() {
         sim.step()?;

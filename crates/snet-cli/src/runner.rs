@@ -7,12 +7,11 @@ use crate::io::Progress;
 use crate::rows::{self, RobotRow};
 use anyhow::{Context, Result};
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::Simulation;
 use std::path::Path;
 
 /// One run of `s`: every robot's row under `config`.
 pub(crate) fn robot_rows(config: &str, s: &Scenario) -> Result<Vec<RobotRow>> {
-    let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
+    let mut sim = crate::io::simulation(s)?;
     let metrics = sim.run()?;
     let cliques = sim.snapshot().cliques.len();
     Ok(metrics
@@ -28,7 +27,7 @@ pub(crate) fn robot_rows(config: &str, s: &Scenario) -> Result<Vec<RobotRow>> {
 pub(crate) fn trace_data(
     s: &Scenario,
 ) -> Result<(Vec<Vec<[f64; 2]>>, snet_sim::snapshot::Snapshot)> {
-    let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
+    let mut sim = crate::io::simulation(s)?;
     let mut paths: Vec<Vec<[f64; 2]>> = Vec::new();
     let mut k = 0u64;
     let mut record = |snap: &snet_sim::snapshot::Snapshot| {

@@ -13,10 +13,9 @@
 use crate::rows::{self, r4};
 use crate::runner::{pairs, run_points, sweep_points, trace_plot};
 use crate::summaries::{Estimate, estimate, estimate_all};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::Simulation;
 use std::path::Path;
 
 /// A surround succeeds when every robot is done and the polygon's sides are equal within
@@ -107,7 +106,7 @@ impl SurroundRow {
 
 /// One run's row.
 fn run_row(config: &str, s: &Scenario) -> Result<SurroundRow> {
-    let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
+    let mut sim = crate::io::simulation(s)?;
     let robots = sim.run()?;
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;

@@ -20,7 +20,6 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use snet_core::cost::{CostModel, Exponent, Outcome};
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::Simulation;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -103,7 +102,7 @@ impl rows::Row for ShuttleRow {
 }
 
 fn run(config: &str, mode: &str, s: &Scenario) -> Result<ShuttleRow> {
-    let mut sim = Simulation::new(s).with_context(|| format!("scenario {:?}", s.name))?;
+    let mut sim = crate::io::simulation(s)?;
     let robots = sim.run()?;
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;

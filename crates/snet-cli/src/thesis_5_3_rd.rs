@@ -56,7 +56,7 @@ fn stripes_of(
         .context("§5.3 scenario without [stripes]")?;
     st.method = method;
     let width = st.width;
-    let sim = Simulation::new(&s).with_context(|| format!("§5.3 stripes, seed {seed}"))?;
+    let sim = crate::io::simulation(&s).with_context(|| format!("§5.3 stripes, seed {seed}"))?;
     let (Some(p), Some(view)) = (sim.stripes(), sim.snet_view()) else {
         anyhow::bail!("§5.3 stripes, seed {seed}: the flood found no Home");
     };

@@ -257,6 +257,13 @@ impl SNetLayer {
         self.view.is_some() || self.layers().next().is_some()
     }
 
+    /// Runs the layers' later periods on `threads` (the service channel stays sequential).
+    pub fn set_threads(&mut self, threads: &crate::threads::Threads) {
+        for l in self.layers_mut() {
+            l.set_threads(threads);
+        }
+    }
+
     /// Runs every radio period that starts before `end` (s): each layer's, then the service
     /// channel's with the robots at `robots`.
     pub fn run_until(&mut self, end: f64, robots: &[Point]) {

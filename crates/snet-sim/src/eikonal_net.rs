@@ -177,6 +177,10 @@ impl NetLayer for EikonalNet {
         Some(NodeNet::radio(self))
     }
 
+    fn set_threads(&mut self, threads: &crate::threads::Threads) {
+        NodeNet::set_threads(self, threads);
+    }
+
     fn run_until(&mut self, end: f64, period: f64) {
         while !self.quiescent() && (NodeNet::periods(self) as f64) * period < end - 1e-12 {
             self.run_period();

@@ -9,7 +9,7 @@
 //!   the scenario's random obstacles), [`rng`] (per-agent streams), [`limit`] (the physical
 //!   limit), [`events`] (the §2.4 event list), [`renewals`] (when flooding nodes send),
 //!   [`sensors`] (eq. 2.2 readings and the on-board gradient), [`layers`] (the S-Net services
-//!   by name and the sections each needs).
+//!   by name and the sections each needs), [`threads`] (a run's own thread pool).
 //! - infrastructure: [`terrain`] (obstacles and speed regions, line of sight, the grid
 //!   fast-marching reference path), [`world`] (the rapier2d world of §2.1), [`error`],
 //!   [`radio`] (one §2.2 channel on real encoded bytes), [`metrics`] (chapter 5's measures),
@@ -127,5 +127,6 @@ pub mod snet_hop;
 pub mod stripes;
 pub mod surround;
 pub mod terrain;
+pub mod threads;
 pub mod view;
 pub mod world;

@@ -44,6 +44,11 @@ pub trait NetLayer {
     /// Runs its radio periods (each `period` s) that start before `end` s.
     fn run_until(&mut self, end: f64, period: f64);
 
+    /// Runs its later periods on `threads` (a layer without periods of its own ignores it).
+    fn set_threads(&mut self, threads: &crate::threads::Threads) {
+        let _ = threads;
+    }
+
     /// The loop's radio periods it has run (a layer computed before the robots start ran
     /// none of them).
     fn periods(&self) -> u64;

@@ -28,6 +28,7 @@
 use crate::radio::{Radio, load};
 use crate::rng::{AgentRng, Purpose, stream};
 use crate::scenario::RadioSpec;
+use crate::threads::Threads;
 use rand::RngExt;
 use snet_core::ids::{AgentId, SElementId};
 use snet_core::math::Point;
@@ -47,8 +48,9 @@ pub struct Heard {
     pub now: u64,
 }
 
-/// A program that runs on every s-element of a [`NodeNet`].
-pub trait NodeProgram {
+/// A program that runs on every s-element of a [`NodeNet`]. `Send`: a net with
+/// [`Threads`] runs its nodes' periods and receptions on several threads.
+pub trait NodeProgram: Send {
     /// Whether a period in which some node sent keeps the net awake one period more (the
     /// s-clique formation's rule: quiescence follows a silent period).
     const WAKE_ON_SEND: bool = false;
@@ -87,6 +89,10 @@ pub struct NodeNet<P> {
     dilation: Option<Dilation>,
     /// Some node sent in this program period so far (dilated nets).
     block_sent: bool,
+    /// The threads its periods run on (sequential unless [`NodeNet::set_threads`]).
+    threads: Threads,
+    /// The last period's receptions by receiver (threaded periods), kept for their memory.
+    grouped: crate::radio::Grouped,
 }
 
 /// Program periods stretched over radio periods (the module doc).
@@ -158,6 +164,8 @@ impl<P: NodeProgram> NodeNet<P> {
             outbox: Vec::new(),
             dilation: None,
             block_sent: false,
+            threads: Threads::sequential(),
+            grouped: crate::radio::Grouped::default(),
         }
         .dilated(spec, seed, purpose)
     }
@@ -198,6 +206,12 @@ impl<P: NodeProgram> NodeNet<P> {
         self
     }
 
+    /// Runs its periods on `threads` from now on: the same periods, messages and receptions
+    /// in the same order for any count (the module doc of [`crate::threads`]).
+    pub fn set_threads(&mut self, threads: &Threads) {
+        self.threads = threads.clone();
+    }
+
     /// The same net with its radio counting `joules` per bit sent.
     #[must_use]
     pub fn with_energy_per_bit(mut self, joules: f64) -> Self {
@@ -219,6 +233,12 @@ impl<P: NodeProgram> NodeNet<P> {
         };
         let slots = self.dilation.as_ref().map(|d| &d.slots);
         let mut outbox = std::mem::take(&mut self.outbox);
+        // Below two chunks a pool only adds its hand-offs (the results are the same).
+        #[cfg(not(target_arch = "wasm32"))]
+        if self.threads.pool().is_some() && self.nodes.len() >= 2 * crate::threads::MIN_CHUNK {
+            let sent = self.threaded_period(&mut outbox, now, phase);
+            return self.end_period(outbox, sent, now, phase, k);
+        }
         outbox.extend(
             self.nodes
                 .iter_mut()
@@ -244,8 +264,7 @@ impl<P: NodeProgram> NodeNet<P> {
                 && *sigma > 0.0
                 && let Some(rng) = rngs.get_mut(k)
             {
-                let z: f64 = rng.sample(rand_distr::StandardNormal);
-                distance = (distance + *sigma * z).max(1e-3);
+                distance = measured(distance, *sigma, rng);
             }
             if let Some(p) = nodes.get_mut(k) {
                 let heard = Heard {
@@ -256,6 +275,18 @@ impl<P: NodeProgram> NodeNet<P> {
                 p.on_receive(r.message, heard);
             }
         });
+        self.end_period(outbox, sent, now, phase, k);
+    }
+
+    /// The end of a radio period: the outbox kept, and whether the net is now quiescent.
+    fn end_period(
+        &mut self,
+        outbox: Vec<(usize, Message)>,
+        sent: bool,
+        now: u64,
+        phase: u64,
+        k: u64,
+    ) {
         self.outbox = outbox;
         // Dilated, the net can only rest at the end of a program period (every node has
         // had its slot).
@@ -264,7 +295,107 @@ impl<P: NodeProgram> NodeNet<P> {
         self.quiescent = phase + 1 == k
             && !(P::WAKE_ON_SEND && sent)
             && self.radio.is_idle()
-            && self.nodes.iter().all(|p| p.is_quiet(now + 1));
+            && self.all_quiet(now + 1);
+    }
+
+    /// Every node is quiet from period `now` on (on the net's pool when it has one).
+    fn all_quiet(&mut self, now: u64) -> bool {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(pool) = self.threads.pool()
+            && self.nodes.len() >= 2 * crate::threads::MIN_CHUNK
+        {
+            use rayon::prelude::*;
+            let size = self.threads.chunk_len(self.nodes.len());
+            return pool.install(|| {
+                self.nodes
+                    .par_chunks_mut(size)
+                    .all(|c| c.iter().all(|p| p.is_quiet(now)))
+            });
+        }
+        self.nodes.iter().all(|p| p.is_quiet(now))
+    }
+
+    /// One period on the net's pool ([`NodeNet::run_period`] with threads): every node's
+    /// message in node order, the radio's receptions grouped by receiver
+    /// ([`crate::radio::Radio::period_grouped`]), each receiver handling its own in the
+    /// order the sequential period hands them over, with its own ranging stream. Returns
+    /// whether a node sent.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn threaded_period(
+        &mut self,
+        outbox: &mut Vec<(usize, Message)>,
+        now: u64,
+        phase: u64,
+    ) -> bool {
+        use rayon::prelude::*;
+        let Some(pool) = self.threads.pool() else {
+            return false;
+        };
+        let size = self.threads.chunk_len(self.nodes.len());
+        let slots = self.dilation.as_ref().map(|d| &d.slots);
+        let agents = &self.agents;
+        let said: Vec<Vec<(usize, Message)>> = pool.install(|| {
+            self.nodes
+                .par_chunks_mut(size)
+                .enumerate()
+                .map(|(c, chunk)| {
+                    let base = c * size;
+                    chunk
+                        .iter_mut()
+                        .enumerate()
+                        .map(|(j, p)| (base + j, p))
+                        .filter(|(i, _)| slots.is_none_or(|s| s.get(*i) == Some(&phase)))
+                        .filter_map(|(i, p)| match agents.get(i)?.0 {
+                            AgentId::SElement(id) => Some((i, p.on_period(id, now)?)),
+                            AgentId::Robot(_) => None,
+                        })
+                        .collect()
+                })
+                .collect()
+        });
+        outbox.extend(said.into_iter().flatten());
+        let sent = !outbox.is_empty();
+        self.radio
+            .period_grouped(agents, outbox, &self.threads, &mut self.grouped);
+        let grouped = &self.grouped;
+        if grouped.is_empty() {
+            return sent;
+        }
+        let sigma = self.ranging.as_ref().map_or(0.0, |r| r.0);
+        let mut rngs: Vec<Option<&mut [AgentRng]>> = match &mut self.ranging {
+            Some((_, rngs)) if sigma > 0.0 => rngs.chunks_mut(size).map(Some).collect(),
+            _ => Vec::new(),
+        };
+        rngs.resize_with(self.nodes.len().div_ceil(size), || None);
+        pool.install(|| {
+            self.nodes
+                .par_chunks_mut(size)
+                .zip(rngs.into_par_iter())
+                .enumerate()
+                .for_each(|(c, (chunk, mut rngs))| {
+                    let lo = c * size;
+                    grouped.each_in(lo, lo + chunk.len(), |k, from, message| {
+                        let (Some(&(_, pt)), Some(&(_, pf)), Some(p)) =
+                            (agents.get(k), agents.get(from), chunk.get_mut(k - lo))
+                        else {
+                            return;
+                        };
+                        let mut distance = (pt - pf).norm();
+                        if let Some(rng) = rngs.as_deref_mut().and_then(|r| r.get_mut(k - lo)) {
+                            distance = measured(distance, sigma, rng);
+                        }
+                        p.on_receive(
+                            message,
+                            Heard {
+                                from,
+                                distance,
+                                now,
+                            },
+                        );
+                    });
+                });
+        });
+        sent
     }
 
     /// Runs periods until quiescent or `max_periods` have run.
@@ -338,191 +469,12 @@ impl<P: NodeProgram> NodeNet<P> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::renewals::{Renewal, Schedule};
-    use snet_core::protocol::SElementCommand;
-
-    /// A toy program: hop counts from node 0, flooded with renewals.
-    struct Hops {
-        hops: Option<u8>,
-        renewal: Renewal,
-    }
-
-    const S: Schedule = Schedule { every: 3, times: 1 };
-
-    impl NodeProgram for Hops {
-        const DILATE_ON_SHARED: bool = true;
-
-        fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
-            let hops = self.hops;
-            self.renewal.message(me, now, S, || {
-                let time = snet_core::protocol::ArrivalTime::from_seconds(f64::from(hops?)).ok()?;
-                Some(SElementCommand::Arrival { time })
-            })
-        }
-
-        fn on_receive(&mut self, m: &Message, heard: Heard) {
-            let Message::SElement {
-                command: SElementCommand::Arrival { time },
-                ..
-            } = m
-            else {
-                return;
-            };
-            let h = (time.seconds().round() as u8).saturating_add(1);
-            if self.hops.is_none_or(|mine| h < mine) {
-                self.hops = Some(h);
-                self.renewal.mark(heard.now);
-            }
-        }
-        fn is_quiet(&self, now: u64) -> bool {
-            self.renewal.settled(now, S)
-        }
-    }
-
-    fn spec() -> RadioSpec {
-        RadioSpec {
-            range: 1.5,
-            bandwidth: 1e6,
-            loss: 0.0,
-            bit_error_rate: 0.0,
-            period: 0.01,
-            ..RadioSpec::default()
-        }
-    }
-
-    /// On a line of nodes 1 m apart (range 1.5 m) the flood reaches node k in period k − 1
-    /// with k hops, and the net falls quiet once the last node's renewal is over.
-    #[test]
-    fn a_flood_over_a_line_counts_hops_and_falls_quiet() {
-        let n = 8u32;
-        let nodes = (0..n)
-            .map(|i| {
-                let mut renewal = Renewal::default();
-                let hops = (i == 0).then_some(0);
-                if i == 0 {
-                    renewal.mark(0);
-                }
-                (
-                    SElementId(i),
-                    Point::new(f64::from(i), 0.0),
-                    Hops { hops, renewal },
-                )
-            })
-            .collect();
-        let mut net = NodeNet::from_nodes(nodes, spec(), 1, Purpose::Radio);
-        net.run_to_quiescence(100);
-        let hops: Vec<Option<u8>> = net.nodes().iter().map(|h| h.hops).collect();
-        let want: Vec<Option<u8>> = (0..8u8).map(Some).collect();
-        assert_eq!(hops, want);
-        // The last node changed in period 6, renews at 9, is settled after 9: 10 periods.
-        assert!(net.quiescent());
-        assert_eq!(net.periods(), 10);
-        let t = net.radio().totals();
-        // Each node sends its value and one renewal; inner nodes have 2 receivers, the ends 1.
-        assert_eq!(t.sent, 16);
-        assert_eq!(t.receptions, 2 * (2 * 6 + 2));
-        let before = net.periods();
-        net.run_period();
-        assert_eq!(net.periods(), before + 1);
-        assert_eq!(net.radio().totals(), t, "a quiescent net sends nothing");
-    }
-
-    /// A flood over 400 nodes (10 × 10 m, range 1.5 m, 250 kbit/s) on the shared medium:
-    /// dilated, it counts the hops the ideal radio counts; undilated, every node renewing in
-    /// the same period collides and counts come out wrong or missing.
-    #[test]
-    fn a_dilated_flood_on_the_shared_medium_counts_what_the_ideal_radio_counts() {
-        let grid = |spec: RadioSpec, dilate: bool| {
-            let nodes = (0..400u32)
-                .map(|i| {
-                    let mut renewal = Renewal::default();
-                    let hops = (i == 0).then_some(0);
-                    if i == 0 {
-                        renewal.mark(0);
-                    }
-                    let p = Point::new(0.5 * f64::from(i % 20), 0.5 * f64::from(i / 20));
-                    (SElementId(i), p, Hops { hops, renewal })
-                })
-                .collect();
-            let mut net = NodeNet::from_nodes(nodes, spec, 3, Purpose::Radio);
-            if !dilate {
-                net = net.with_dilation(None);
-            }
-            let k = net.dilation().map_or(1, |d| d.k);
-            net.run_to_quiescence(200 * k);
-            let hops: Vec<Option<u8>> = net.nodes().iter().map(|h| h.hops).collect();
-            (hops, net.radio().totals(), k, net.quiescent())
-        };
-        let ideal = RadioSpec {
-            bandwidth: 250_000.0,
-            ..spec()
-        };
-        let shared = RadioSpec {
-            medium: crate::scenario::MediumKind::Shared,
-            ..ideal
-        };
-        let (want, _, k1, q1) = grid(ideal, true);
-        assert_eq!(k1, 1, "no dilation on the ideal radio");
-        assert!(q1 && want.iter().all(Option::is_some));
-        let (got, t, k, q) = grid(shared, true);
-        // 400 nodes on 9.5 × 9.5 m within 3 m: about 125 neighbours; a 96-bit frame with
-        // the mean first backoff, CCA and turnaround takes 1.8 ms: k = ⌈125 · 1.8 / 2.5⌉ ≈ 90.
-        eprintln!("dilated k {k}: {t:?}");
-        assert!((60..=120).contains(&k), "k = {k}");
-        assert!(q, "the dilated flood settles");
-        assert_eq!(got, want, "{t:?}");
-        assert!(t.collided * 10 < t.receptions, "{t:?}");
-        let (undilated, u, _, _) = grid(shared, false);
-        eprintln!(
-            "undilated: {u:?}, wrong {}",
-            undilated.iter().zip(&want).filter(|(a, b)| a != b).count()
-        );
-        assert_ne!(undilated, want, "{u:?}");
-        assert!(u.collided * 2 > u.receptions, "{u:?}");
-    }
-
-    /// Ranging noise changes the distances a program hears, from the receiver's stream, and
-    /// keeps them positive.
-    #[test]
-    fn ranging_noise_comes_from_the_receivers_streams() {
-        struct Ear(Vec<f64>);
-        impl NodeProgram for Ear {
-            fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
-                (now == 0).then_some(Message::SElement {
-                    new: true,
-                    sender: me,
-                    command: SElementCommand::RangeRequest,
-                })
-            }
-            fn on_receive(&mut self, _: &Message, heard: Heard) {
-                self.0.push(heard.distance);
-            }
-            fn is_quiet(&self, now: u64) -> bool {
-                now > 0
-            }
-        }
-        let make = |sigma: Option<f64>| {
-            let nodes = (0..2u32)
-                .map(|i| (SElementId(i), Point::new(f64::from(i), 0.0), Ear(vec![])))
-                .collect();
-            let mut net = NodeNet::from_nodes(nodes, spec(), 1, Purpose::Radio);
-            if let Some(s) = sigma {
-                net = net.with_ranging(s, 5);
-            }
-            net.run_period();
-            net.nodes().iter().map(|e| e.0.clone()).collect::<Vec<_>>()
-        };
-        assert_eq!(make(None), vec![vec![1.0], vec![1.0]]);
-        assert_eq!(make(Some(0.0)), vec![vec![1.0], vec![1.0]]);
-        let noisy = make(Some(0.1));
-        assert_eq!(noisy, make(Some(0.1)), "same seed, same draws");
-        assert!(noisy.iter().all(|d| d[0] != 1.0 && d[0] > 0.0), "{noisy:?}");
-        assert_ne!(
-            noisy[0], noisy[1],
-            "each receiver draws from its own stream"
-        );
-    }
+/// A distance measured with Gaussian noise of standard deviation `sigma` from the receiver's
+/// ranging stream `rng`, kept positive.
+fn measured(distance: f64, sigma: f64, rng: &mut AgentRng) -> f64 {
+    let z: f64 = rng.sample(rand_distr::StandardNormal);
+    (distance + sigma * z).max(1e-3)
 }
+
+#[cfg(test)]
+mod tests;

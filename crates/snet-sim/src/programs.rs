@@ -113,6 +113,10 @@ impl NetLayer for FormationNet {
         Some(NodeNet::radio(self))
     }
 
+    fn set_threads(&mut self, threads: &crate::threads::Threads) {
+        NodeNet::set_threads(self, threads);
+    }
+
     fn run_until(&mut self, end: f64, period: f64) {
         while (NodeNet::periods(self) as f64) * period < end - 1e-12 {
             self.run_period();

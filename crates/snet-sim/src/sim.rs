@@ -217,6 +217,13 @@ impl Simulation {
             .collect()
     }
 
+    /// Runs the S-Net layers' periods from now on on `threads` (`crate::threads`): the run's
+    /// results are the same bytes for any count; the world, the robots and the service
+    /// channel stay on the calling thread.
+    pub fn set_threads(&mut self, threads: &crate::threads::Threads) {
+        self.snet.set_threads(threads);
+    }
+
     /// One fixed step of the §2.4 loop.
     pub fn step(&mut self) -> Result<(), SimError> {
         let t = self.time();

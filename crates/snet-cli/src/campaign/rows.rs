@@ -7,7 +7,6 @@ use anyhow::{Context, Result, ensure};
 use serde::{Deserialize, Serialize};
 use snet_sim::registry::Registry;
 use snet_sim::scenario::Scenario;
-use snet_sim::sim::Simulation;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -115,7 +114,7 @@ impl RunResult {
 
 pub(super) fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
     use snet_sim::metrics::Outcome;
-    let mut sim = Simulation::with_registry(s, registry)?;
+    let mut sim = crate::io::simulation_with(s, registry)?;
     let robots = sim.run()?;
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;

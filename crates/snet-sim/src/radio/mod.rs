@@ -22,7 +22,7 @@ use snet_core::ids::AgentId;
 use snet_core::math::Point;
 use snet_core::protocol::{Message, encode};
 use std::collections::{BTreeMap, VecDeque};
-use std::rc::Rc;
+use std::sync::Arc;
 
 /// Messages an agent keeps waiting when its bandwidth is used up.
 pub const QUEUE_LIMIT: usize = 4;
@@ -44,7 +44,7 @@ pub struct Reception {
     pub from_index: usize,
     /// The message as decoded (its sender is in it); shared between the receivers of one
     /// clean transmission.
-    pub message: Rc<Message>,
+    pub message: Arc<Message>,
 }
 
 /// One reception as it happens ([`Radio::period_indexed_with`]): a [`Reception`] whose
@@ -58,7 +58,7 @@ pub struct Delivery<'m> {
     /// The sender's index there.
     pub from_index: usize,
     /// The message as decoded.
-    pub message: &'m Rc<Message>,
+    pub message: &'m Arc<Message>,
 }
 
 impl Delivery<'_> {
@@ -69,7 +69,7 @@ impl Delivery<'_> {
             to: self.to,
             to_index: self.to_index,
             from_index: self.from_index,
-            message: Rc::clone(self.message),
+            message: Arc::clone(self.message),
         }
     }
 }
@@ -114,7 +114,7 @@ pub const AIR_LIMIT: usize = 4096;
 #[derive(Default)]
 struct AgentRadio {
     /// Encoded bytes, the message, and how often it was resent.
-    queue: VecDeque<(Vec<u8>, Rc<Message>, u8)>,
+    queue: VecDeque<(Vec<u8>, Arc<Message>, u8)>,
     /// Loss and bit-error draws, created on first send.
     rng: Option<AgentRng>,
     counters: RadioCounters,
@@ -345,17 +345,12 @@ impl Radio {
         self.transmit(positions, indexed, &mut deliver);
     }
 
-    /// Queues `outbox` (sender indices resolved), then sends within bandwidth and delivers.
-    fn transmit(
-        &mut self,
-        positions: &[(AgentId, Point)],
-        outbox: impl IntoIterator<Item = (Option<usize>, Message)>,
-        deliver: &mut impl FnMut(Delivery<'_>),
-    ) {
+    /// Queues each encoded message with its sender's state (by index, or with the absent
+    /// agents when the index is `None`), dropping the oldest beyond [`QUEUE_LIMIT`].
+    fn enqueue(&mut self, items: impl IntoIterator<Item = (Option<usize>, Vec<u8>, Message)>) {
         let mut added = false;
-        for (index, m) in outbox {
+        for (index, bytes, m) in items {
             let from = m.sender();
-            let Ok(bytes) = encode(&m) else { continue };
             let a = match index {
                 Some(i) => {
                     if self.state[i].queue.is_empty() {
@@ -367,7 +362,7 @@ impl Radio {
                 // Not on the air this period: it waits with the agent's state.
                 None => self.absent.entry(from).or_default(),
             };
-            a.queue.push_back((bytes, Rc::new(m), 0));
+            a.queue.push_back((bytes, Arc::new(m), 0));
             while a.queue.len() > QUEUE_LIMIT {
                 a.queue.pop_front();
                 a.counters.dropped += 1;
@@ -378,6 +373,20 @@ impl Radio {
             self.pending.sort_unstable();
             self.pending.dedup();
         }
+    }
+
+    /// Queues `outbox` (sender indices resolved), then sends within bandwidth and delivers.
+    fn transmit(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        outbox: impl IntoIterator<Item = (Option<usize>, Message)>,
+        deliver: &mut impl FnMut(Delivery<'_>),
+    ) {
+        self.enqueue(
+            outbox
+                .into_iter()
+                .filter_map(|(i, m)| Some((i, encode(&m).ok()?, m))),
+        );
         if let Some(sh) = self.shared.as_deref_mut() {
             let p = shared::Period {
                 spec: &self.spec,
@@ -397,97 +406,137 @@ impl Radio {
         if self.pending.is_empty() {
             return;
         }
+        let cx = SendContext::of(self);
         let lookup = self.neighbours.prepare(positions, self.spec.range);
-        let budget = (self.spec.bandwidth * self.spec.period).floor() as u64;
         let senders = std::mem::take(&mut self.pending);
         let mut still = Vec::with_capacity(senders.len());
         let mut near = Vec::new();
-        let (spec, seed, energy_per_bit, purpose) =
-            (self.spec, self.seed, self.energy_per_bit, self.purpose);
         for i in senders {
-            let (from, p) = positions[i];
             let a = &mut self.state[i];
             let before = a.counters;
-            // Budget this period plus what was saved while a long message waited: a message
-            // longer than one period's budget goes out once enough has accumulated.
-            let mut avail = budget + a.credit;
-            let mut resend = Vec::new();
-            while let Some((bytes, _, _)) = a.queue.front() {
-                let bits = 8 * bytes.len() as u64;
-                if bits > avail {
-                    break;
+            let air = &mut self.air;
+            let waits = cx.send_queue(a, i, positions, &lookup, &mut near, |k, message| {
+                if air.len() < AIR_LIMIT {
+                    air.push([positions[i].1, positions[k].1]);
                 }
-                let Some((bytes, sent, tries)) = a.queue.pop_front() else {
-                    break;
-                };
-                avail -= bits;
-                let rng = a
-                    .rng
-                    .get_or_insert_with(|| stream(seed, Some(from), purpose));
-                let c = &mut a.counters;
-                c.sent += 1;
-                c.bits += bits;
-                c.energy += bits as f64 * energy_per_bit;
-                let mut detected = false;
-                for &k in lookup.within(positions, i, &p, spec.range, &mut near) {
-                    let k = k as usize;
-                    let to = positions[k].0;
-                    if to == from {
-                        continue;
-                    }
-                    c.receptions += 1;
-                    let corrupted;
-                    let message = match hear(&spec, &bytes, &sent, rng, c) {
-                        Heard::Lost => continue,
-                        Heard::Detected => {
-                            detected = true;
-                            continue;
-                        }
-                        Heard::Clean => &sent,
-                        Heard::Decoded(m) => {
-                            corrupted = Rc::new(m);
-                            &corrupted
-                        }
-                    };
-                    if self.air.len() < AIR_LIMIT {
-                        self.air.push([p, positions[k].1]);
-                    }
-                    deliver(Delivery {
-                        to,
-                        to_index: k,
-                        from_index: i,
-                        message,
-                    });
-                }
-                if detected && tries < MAX_RESENDS {
-                    resend.push((bytes, sent, tries + 1));
-                }
-            }
-            // Detected corruptions are resent next period, ahead of newer messages.
-            for r in resend.into_iter().rev() {
-                a.queue.push_front(r);
-            }
-            while a.queue.len() > QUEUE_LIMIT {
-                a.queue.pop_back();
-                a.counters.dropped += 1;
-            }
+                deliver(Delivery {
+                    to: positions[k].0,
+                    to_index: k,
+                    from_index: i,
+                    message,
+                });
+            });
             self.running.grow(&before, &a.counters);
-            // Credit carries over only while something waits, and never beyond one budget plus
-            // the longest waiting message (so an idle agent cannot save up a burst).
-            match a.queue.front().map(|(b, _, _)| 8 * b.len() as u64) {
-                Some(bits) => {
-                    a.credit = avail.min(bits.max(budget));
-                    still.push(i);
-                }
-                None => a.credit = 0,
+            if waits {
+                still.push(i);
             }
         }
         self.pending = still;
     }
 }
 
+/// What every sender of one ideal-radio period shares: the spec, the seed and purpose of the
+/// streams, the energy per bit and the period's bit budget.
+#[derive(Clone, Copy)]
+struct SendContext {
+    spec: RadioSpec,
+    seed: u64,
+    energy_per_bit: f64,
+    purpose: Purpose,
+    budget: u64,
+}
+
+impl SendContext {
+    fn of(radio: &Radio) -> Self {
+        Self {
+            spec: radio.spec,
+            seed: radio.seed,
+            energy_per_bit: radio.energy_per_bit,
+            purpose: radio.purpose,
+            budget: (radio.spec.bandwidth * radio.spec.period).floor() as u64,
+        }
+    }
+
+    /// Sender `i` (agent state `a`) sends what its budget allows this period to every agent
+    /// within range, through loss and bit errors; `emit(receiver index, message)` for each
+    /// reception, in receiver order, message by message. Counts into `a`; returns whether a
+    /// message still waits. The one place the ideal radio sends: the sequential period and
+    /// the parallel one ([`Radio::period_grouped`]) both call it.
+    fn send_queue(
+        &self,
+        a: &mut AgentRadio,
+        i: usize,
+        positions: &[(AgentId, Point)],
+        lookup: &neighbours::Lookup<'_>,
+        near: &mut Vec<u32>,
+        mut emit: impl FnMut(usize, &Arc<Message>),
+    ) -> bool {
+        let (from, p) = positions[i];
+        let spec = &self.spec;
+        // Budget this period plus what was saved while a long message waited: a message
+        // longer than one period's budget goes out once enough has accumulated.
+        let mut avail = self.budget + a.credit;
+        let mut resend = Vec::new();
+        while let Some((bytes, _, _)) = a.queue.front() {
+            let bits = 8 * bytes.len() as u64;
+            if bits > avail {
+                break;
+            }
+            let Some((bytes, sent, tries)) = a.queue.pop_front() else {
+                break;
+            };
+            avail -= bits;
+            let rng = a
+                .rng
+                .get_or_insert_with(|| stream(self.seed, Some(from), self.purpose));
+            let c = &mut a.counters;
+            c.sent += 1;
+            c.bits += bits;
+            c.energy += bits as f64 * self.energy_per_bit;
+            let mut detected = false;
+            for &k in lookup.within(positions, i, &p, spec.range, near) {
+                let k = k as usize;
+                if positions[k].0 == from {
+                    continue;
+                }
+                c.receptions += 1;
+                match hear(spec, &bytes, &sent, rng, c) {
+                    Heard::Lost => {}
+                    Heard::Detected => detected = true,
+                    Heard::Clean => emit(k, &sent),
+                    Heard::Decoded(m) => emit(k, &Arc::new(m)),
+                }
+            }
+            if detected && tries < MAX_RESENDS {
+                resend.push((bytes, sent, tries + 1));
+            }
+        }
+        // Detected corruptions are resent next period, ahead of newer messages.
+        for r in resend.into_iter().rev() {
+            a.queue.push_front(r);
+        }
+        while a.queue.len() > QUEUE_LIMIT {
+            a.queue.pop_back();
+            a.counters.dropped += 1;
+        }
+        // Credit carries over only while something waits, and never beyond one budget plus
+        // the longest waiting message (so an idle agent cannot save up a burst).
+        match a.queue.front().map(|(b, _, _)| 8 * b.len() as u64) {
+            Some(bits) => {
+                a.credit = avail.min(bits.max(self.budget));
+                true
+            }
+            None => {
+                a.credit = 0;
+                false
+            }
+        }
+    }
+}
+
 mod counters;
 pub mod energy;
+mod grouped;
 pub mod load;
 pub mod medium;
 mod neighbours;
@@ -495,6 +544,7 @@ mod reception;
 mod shared;
 
 pub use counters::RadioCounters;
+pub use grouped::Grouped;
 use reception::{Heard, hear};
 
 pub use shared::{ACK_BITS, unicast_to};

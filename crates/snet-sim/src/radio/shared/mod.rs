@@ -24,7 +24,7 @@ use snet_core::ids::AgentId;
 use snet_core::math::Point;
 use snet_core::protocol::{Message, RobotCommand, SElementCommand};
 use std::collections::BTreeMap;
-use std::rc::Rc;
+use std::sync::Arc;
 
 /// Bits of an IEEE 802.15.4 acknowledgement with its PHY header (11 bytes).
 pub const ACK_BITS: u64 = 88;
@@ -56,7 +56,7 @@ pub fn unicast_to(m: &Message) -> Option<AgentId> {
 /// unicast) the receivers that already have it.
 struct Payload {
     bytes: Vec<u8>,
-    message: Rc<Message>,
+    message: Arc<Message>,
     tries: u8,
     got: Vec<u32>,
     detected: bool,
@@ -254,7 +254,7 @@ impl Shared {
                     }
                     Heard::Clean => &pl.message,
                     Heard::Decoded(m) => {
-                        corrupted = Rc::new(m);
+                        corrupted = Arc::new(m);
                         &corrupted
                     }
                 };

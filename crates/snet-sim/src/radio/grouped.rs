@@ -1,0 +1,269 @@
+//! One radio period on several threads, its receptions grouped by receiver
+//! ([`Radio::period_grouped`], issue 25).
+//!
+//! On the ideal radio a sender's period touches only its own state (queue, credit, counters,
+//! loss and bit-error stream), so the senders run in parallel chunks, each through the one
+//! sending routine the sequential period uses. Everything shared is merged afterwards in the
+//! sequential order: the running totals sender by sender, the air reception by reception,
+//! and the receptions by a stable counting sort on the receiver, so that each receiver sees
+//! exactly the receptions, in exactly the order, that the sequential period hands it. The
+//! shared medium's schedule is one sequence of events; on it (and without a pool) the
+//! sequential period runs and its receptions are grouped the same way.
+
+use super::{AIR_LIMIT, AgentRadio, Delivery, Radio, RadioCounters, SendContext};
+use crate::threads::Threads;
+use snet_core::ids::AgentId;
+use snet_core::math::Point;
+use snet_core::protocol::{Message, encode};
+use std::sync::Arc;
+
+/// The receptions of one period by receiver, in the order the sequential period delivers
+/// them: [`Grouped::each_in`] hands a range of receivers theirs.
+///
+/// Kept as the senders' chunks produced them (each sorted by receiver, stably): a receiver's
+/// receptions are its part of every chunk, chunk by chunk, which is the sequential order
+/// (senders ascending). No list of every reception is built.
+#[derive(Default)]
+pub struct Grouped {
+    /// The chunks of the last period (`..used`; the rest keep their memory).
+    chunks: Vec<ChunkOut>,
+    used: usize,
+}
+
+/// One reception in a chunk: `(receiver, sender, message index into the chunk's messages)`.
+type Entry = (u32, u32, u32);
+
+/// A chunk's receptions for a range of receivers, and the chunk's messages.
+type Part<'a> = (&'a [Entry], &'a [Arc<Message>]);
+
+/// What one chunk of senders produced.
+#[derive(Default)]
+struct ChunkOut {
+    /// Per sender: its counters before the period, and whether a message still waits.
+    senders: Vec<(RadioCounters, bool)>,
+    /// Its receptions ([`Entry`]), in delivery order.
+    receptions: Vec<Entry>,
+    /// The same, stably sorted by receiver.
+    sorted: Vec<Entry>,
+    /// Count per receiver from `lo` (the counting sort's scratch).
+    counts: Vec<usize>,
+    messages: Vec<Arc<Message>>,
+}
+
+impl ChunkOut {
+    fn clear(&mut self) {
+        self.senders.clear();
+        self.receptions.clear();
+        self.sorted.clear();
+        self.messages.clear();
+    }
+
+    /// `sorted` = `receptions` stably sorted by receiver (a counting sort over the
+    /// receivers' span, which in a spatially ordered net is a few rows of cells).
+    fn sort(&mut self) {
+        let (Some(lo), Some(hi)) = (
+            self.receptions.iter().map(|r| r.0).min(),
+            self.receptions.iter().map(|r| r.0).max(),
+        ) else {
+            return;
+        };
+        let span = (hi - lo) as usize + 1;
+        self.counts.clear();
+        self.counts.resize(span + 1, 0);
+        for r in &self.receptions {
+            self.counts[(r.0 - lo) as usize + 1] += 1;
+        }
+        for k in 0..span {
+            self.counts[k + 1] += self.counts[k];
+        }
+        self.sorted.resize(self.receptions.len(), (0, 0, 0));
+        for &r in &self.receptions {
+            let at = &mut self.counts[(r.0 - lo) as usize];
+            self.sorted[*at] = r;
+            *at += 1;
+        }
+    }
+}
+
+impl Grouped {
+    /// No reception this period.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.chunks[..self.used]
+            .iter()
+            .all(|c| c.receptions.is_empty())
+    }
+
+    /// Receptions this period.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.chunks[..self.used]
+            .iter()
+            .map(|c| c.receptions.len())
+            .sum()
+    }
+
+    /// `f(receiver, sender index, message)` for every reception of the receivers `lo .. hi`,
+    /// receiver by receiver (ascending), each receiver's in delivery order.
+    pub fn each_in(&self, lo: usize, hi: usize, mut f: impl FnMut(usize, usize, &Message)) {
+        let mut parts: Vec<Part<'_>> = self.chunks[..self.used]
+            .iter()
+            .filter_map(|c| {
+                let s = &c.sorted;
+                let a = s.partition_point(|r| (r.0 as usize) < lo);
+                let b = s.partition_point(|r| (r.0 as usize) < hi);
+                (a < b).then(|| (&s[a..b], &c.messages[..]))
+            })
+            .collect();
+        while !parts.is_empty() {
+            let Some(k) = parts.iter().filter_map(|p| p.0.first()).map(|r| r.0).min() else {
+                break;
+            };
+            for (part, messages) in &mut parts {
+                while let Some((&(to, from, m), rest)) = part.split_first() {
+                    if to != k {
+                        break;
+                    }
+                    if let Some(message) = messages.get(m as usize) {
+                        f(k as usize, from as usize, message);
+                    }
+                    *part = rest;
+                }
+            }
+            parts.retain(|p| !p.0.is_empty());
+        }
+    }
+
+    /// `n` empty chunks for this period, their memory kept.
+    fn begin(&mut self, n: usize) {
+        if self.chunks.len() < n {
+            self.chunks.resize_with(n, ChunkOut::default);
+        }
+        for c in &mut self.chunks[..n] {
+            c.clear();
+        }
+        self.used = n;
+    }
+}
+
+impl Radio {
+    /// As [`Radio::period_indexed_with`], the receptions written into `out` grouped by
+    /// receiver instead of handed over one by one, the senders run on `threads` (module
+    /// doc). Counters, queues, the air and every reception equal the sequential period's.
+    pub fn period_grouped(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        outbox: &mut Vec<(usize, Message)>,
+        threads: &Threads,
+        out: &mut Grouped,
+    ) {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let (None, Some(pool)) = (&self.shared, threads.pool()) {
+            self.parallel_period(positions, outbox, threads, pool, out);
+            return;
+        }
+        let _ = threads;
+        out.begin(1);
+        let c = &mut out.chunks[0];
+        let (messages, receptions) = (&mut c.messages, &mut c.receptions);
+        self.period_indexed_with(positions, outbox, |d: Delivery<'_>| {
+            if !messages.last().is_some_and(|m| Arc::ptr_eq(m, d.message)) {
+                messages.push(Arc::clone(d.message));
+            }
+            let m = (messages.len() - 1) as u32;
+            receptions.push((d.to_index as u32, d.from_index as u32, m));
+        });
+        c.sort();
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn parallel_period(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        outbox: &mut Vec<(usize, Message)>,
+        threads: &Threads,
+        pool: &rayon::ThreadPool,
+        out: &mut Grouped,
+    ) {
+        use rayon::prelude::*;
+        self.clock += 1;
+        self.air.clear();
+        out.begin(0);
+        if outbox.is_empty() && self.is_idle() {
+            return;
+        }
+        self.align(positions);
+        // Encoding is per message: in parallel, queued in the outbox's order.
+        let size = threads.chunk_len(outbox.len());
+        let encoded: Vec<(Option<usize>, Vec<u8>, Message)> = pool.install(|| {
+            outbox
+                .par_drain(..)
+                .with_min_len(size)
+                .filter_map(|(i, m)| {
+                    let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
+                    Some((ok.then_some(i), encode(&m).ok()?, m))
+                })
+                .collect()
+        });
+        self.enqueue(encoded);
+        if self.pending.is_empty() {
+            return;
+        }
+        let cx = SendContext::of(self);
+        let senders = std::mem::take(&mut self.pending);
+        let lookup = self.neighbours.prepare(positions, self.spec.range);
+        // Each sender's state, borrowed apart (`senders` is ascending).
+        let mut states: Vec<&mut AgentRadio> = Vec::with_capacity(senders.len());
+        let mut wanted = senders.iter().peekable();
+        for (i, a) in self.state.iter_mut().enumerate() {
+            if wanted.peek() == Some(&&i) {
+                states.push(a);
+                wanted.next();
+            }
+        }
+        let size = threads.chunk_len(senders.len());
+        out.begin(senders.len().div_ceil(size));
+        pool.install(|| {
+            states
+                .par_chunks_mut(size)
+                .zip(senders.par_chunks(size))
+                .zip(out.chunks.par_iter_mut())
+                .for_each_init(Vec::new, |near, ((states, ids), o)| {
+                    for (a, &i) in states.iter_mut().zip(ids) {
+                        let before = a.counters;
+                        let (messages, receptions) = (&mut o.messages, &mut o.receptions);
+                        let waits = cx.send_queue(a, i, positions, &lookup, near, |k, m| {
+                            if !messages.last().is_some_and(|l| Arc::ptr_eq(l, m)) {
+                                messages.push(Arc::clone(m));
+                            }
+                            let at = (messages.len() - 1) as u32;
+                            receptions.push((k as u32, i as u32, at));
+                        });
+                        o.senders.push((before, waits));
+                    }
+                    o.sort();
+                });
+        });
+        drop(states);
+        // The merge of what is shared, in the sequential order.
+        let mut still = Vec::with_capacity(senders.len());
+        let mut ids = senders.iter();
+        for c in &out.chunks[..out.used] {
+            for &(before, waits) in &c.senders {
+                let Some(&i) = ids.next() else { break };
+                self.running.grow(&before, &self.state[i].counters);
+                if waits {
+                    still.push(i);
+                }
+            }
+            for &(to, from, _) in &c.receptions {
+                if self.air.len() >= AIR_LIMIT {
+                    break;
+                }
+                self.air
+                    .push([positions[from as usize].1, positions[to as usize].1]);
+            }
+        }
+        self.pending = still;
+    }
+}
