@@ -362,6 +362,8 @@ impl<P: NodeProgram> NodeNet<P> {
             return sent;
         }
         let sigma = self.ranging.as_ref().map_or(0.0, |r| r.0);
+        // Receivers in the radio's buckets: bucket b is node chunk b.
+        let size = grouped.bucket_len();
         let mut rngs: Vec<Option<&mut [AgentRng]>> = match &mut self.ranging {
             Some((_, rngs)) if sigma > 0.0 => rngs.chunks_mut(size).map(Some).collect(),
             _ => Vec::new(),
@@ -372,16 +374,21 @@ impl<P: NodeProgram> NodeNet<P> {
                 .par_chunks_mut(size)
                 .zip(rngs.into_par_iter())
                 .enumerate()
-                .for_each(|(c, (chunk, mut rngs))| {
-                    let lo = c * size;
-                    grouped.each_in(lo, lo + chunk.len(), |k, from, message| {
-                        let (Some(&(_, pt)), Some(&(_, pf)), Some(p)) =
-                            (agents.get(k), agents.get(from), chunk.get_mut(k - lo))
-                        else {
+                .for_each(|(b, (chunk, mut rngs))| {
+                    let lo = b * size;
+                    grouped.each_in_bucket(b, |k, from, message| {
+                        let (Some(&(_, pt)), Some(&(_, pf)), Some(p)) = (
+                            agents.get(k),
+                            agents.get(from),
+                            chunk.get_mut(k.wrapping_sub(lo)),
+                        ) else {
                             return;
                         };
                         let mut distance = (pt - pf).norm();
-                        if let Some(rng) = rngs.as_deref_mut().and_then(|r| r.get_mut(k - lo)) {
+                        if let Some(rng) = rngs
+                            .as_deref_mut()
+                            .and_then(|r| r.get_mut(k.wrapping_sub(lo)))
+                        {
                             distance = measured(distance, sigma, rng);
                         }
                         p.on_receive(

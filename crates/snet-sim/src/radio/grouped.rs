@@ -5,7 +5,7 @@
 //! loss and bit-error stream), so the senders run in parallel chunks, each through the one
 //! sending routine the sequential period uses. Everything shared is merged afterwards in the
 //! sequential order: the running totals sender by sender, the air reception by reception,
-//! and the receptions by a stable counting sort on the receiver, so that each receiver sees
+//! and the receptions by a stable partition into receiver buckets, so that each receiver sees
 //! exactly the receptions, in exactly the order, that the sequential period hands it. The
 //! shared medium's schedule is one sequence of events; on it (and without a pool) the
 //! sequential period runs and its receptions are grouped the same way.
@@ -17,24 +17,26 @@ use snet_core::math::Point;
 use snet_core::protocol::{Message, encode};
 use std::sync::Arc;
 
-/// The receptions of one period by receiver, in the order the sequential period delivers
-/// them: [`Grouped::each_in`] hands a range of receivers theirs.
+/// The receptions of one period by receiver bucket (receivers `b · len .. (b + 1) · len`,
+/// [`Grouped::bucket_len`]): [`Grouped::each_in_bucket`] hands a bucket's receivers theirs.
 ///
-/// Kept as the senders' chunks produced them (each sorted by receiver, stably): a receiver's
-/// receptions are its part of every chunk, chunk by chunk, which is the sequential order
-/// (senders ascending). No list of every reception is built.
+/// Kept as the senders' chunks produced them, each partitioned stably by bucket: a bucket's
+/// receptions are its part of every chunk, chunk by chunk. A receiver's receptions thus come
+/// in the sequential delivery order (senders ascending), and receivers are independent of
+/// each other, so nothing is merged per receiver.
 #[derive(Default)]
 pub struct Grouped {
     /// The chunks of the last period (`..used`; the rest keep their memory).
     chunks: Vec<ChunkOut>,
     used: usize,
+    /// Receivers per bucket (≥ 1).
+    bucket: usize,
+    /// Buckets (receivers over `bucket`, rounded up).
+    buckets: usize,
 }
 
 /// One reception in a chunk: `(receiver, sender, message index into the chunk's messages)`.
 type Entry = (u32, u32, u32);
-
-/// A chunk's receptions for a range of receivers, and the chunk's messages.
-type Part<'a> = (&'a [Entry], &'a [Arc<Message>]);
 
 /// What one chunk of senders produced.
 #[derive(Default)]
@@ -43,10 +45,10 @@ struct ChunkOut {
     senders: Vec<(RadioCounters, bool)>,
     /// Its receptions ([`Entry`]), in delivery order.
     receptions: Vec<Entry>,
-    /// The same, stably sorted by receiver.
+    /// The same, stably partitioned by receiver bucket…
     sorted: Vec<Entry>,
-    /// Count per receiver from `lo` (the counting sort's scratch).
-    counts: Vec<usize>,
+    /// …bucket `b`'s being `sorted[bounds[b] .. bounds[b + 1]]`.
+    bounds: Vec<usize>,
     messages: Vec<Arc<Message>>,
 }
 
@@ -55,30 +57,26 @@ impl ChunkOut {
         self.senders.clear();
         self.receptions.clear();
         self.sorted.clear();
+        self.bounds.clear();
         self.messages.clear();
     }
 
-    /// `sorted` = `receptions` stably sorted by receiver (a counting sort over the
-    /// receivers' span, which in a spatially ordered net is a few rows of cells).
-    fn sort(&mut self) {
-        let (Some(lo), Some(hi)) = (
-            self.receptions.iter().map(|r| r.0).min(),
-            self.receptions.iter().map(|r| r.0).max(),
-        ) else {
-            return;
-        };
-        let span = (hi - lo) as usize + 1;
-        self.counts.clear();
-        self.counts.resize(span + 1, 0);
+    /// `sorted` and `bounds`: `receptions` stably partitioned into `buckets` buckets of
+    /// `bucket` receivers (a counting sort on the bucket).
+    fn partition(&mut self, bucket: usize, buckets: usize) {
+        self.bounds.clear();
+        self.bounds.resize(buckets + 1, 0);
+        let of = |r: &Entry| (r.0 as usize / bucket).min(buckets.saturating_sub(1));
         for r in &self.receptions {
-            self.counts[(r.0 - lo) as usize + 1] += 1;
+            self.bounds[of(r) + 1] += 1;
         }
-        for k in 0..span {
-            self.counts[k + 1] += self.counts[k];
+        for b in 0..buckets {
+            self.bounds[b + 1] += self.bounds[b];
         }
+        let mut cursor = self.bounds[..buckets].to_vec();
         self.sorted.resize(self.receptions.len(), (0, 0, 0));
         for &r in &self.receptions {
-            let at = &mut self.counts[(r.0 - lo) as usize];
+            let at = &mut cursor[of(&r)];
             self.sorted[*at] = r;
             *at += 1;
         }
@@ -103,39 +101,30 @@ impl Grouped {
             .sum()
     }
 
-    /// `f(receiver, sender index, message)` for every reception of the receivers `lo .. hi`,
-    /// receiver by receiver (ascending), each receiver's in delivery order.
-    pub fn each_in(&self, lo: usize, hi: usize, mut f: impl FnMut(usize, usize, &Message)) {
-        let mut parts: Vec<Part<'_>> = self.chunks[..self.used]
-            .iter()
-            .filter_map(|c| {
-                let s = &c.sorted;
-                let a = s.partition_point(|r| (r.0 as usize) < lo);
-                let b = s.partition_point(|r| (r.0 as usize) < hi);
-                (a < b).then(|| (&s[a..b], &c.messages[..]))
-            })
-            .collect();
-        while !parts.is_empty() {
-            let Some(k) = parts.iter().filter_map(|p| p.0.first()).map(|r| r.0).min() else {
-                break;
+    /// Receivers per bucket: bucket `b` holds receivers `b · len .. (b + 1) · len`.
+    #[must_use]
+    pub fn bucket_len(&self) -> usize {
+        self.bucket.max(1)
+    }
+
+    /// `f(receiver, sender index, message)` for every reception of bucket `b`'s receivers:
+    /// each receiver's in delivery order (receivers interleaved).
+    pub fn each_in_bucket(&self, b: usize, mut f: impl FnMut(usize, usize, &Message)) {
+        for c in &self.chunks[..self.used] {
+            let (Some(&lo), Some(&hi)) = (c.bounds.get(b), c.bounds.get(b + 1)) else {
+                continue;
             };
-            for (part, messages) in &mut parts {
-                while let Some((&(to, from, m), rest)) = part.split_first() {
-                    if to != k {
-                        break;
-                    }
-                    if let Some(message) = messages.get(m as usize) {
-                        f(k as usize, from as usize, message);
-                    }
-                    *part = rest;
+            for &(to, from, m) in &c.sorted[lo..hi] {
+                if let Some(message) = c.messages.get(m as usize) {
+                    f(to as usize, from as usize, message);
                 }
             }
-            parts.retain(|p| !p.0.is_empty());
         }
     }
 
-    /// `n` empty chunks for this period, their memory kept.
-    fn begin(&mut self, n: usize) {
+    /// `n` empty chunks for a period of `receivers` agents in buckets of `bucket`, their
+    /// memory kept.
+    fn begin(&mut self, n: usize, receivers: usize, bucket: usize) {
         if self.chunks.len() < n {
             self.chunks.resize_with(n, ChunkOut::default);
         }
@@ -143,6 +132,8 @@ impl Grouped {
             c.clear();
         }
         self.used = n;
+        self.bucket = bucket.max(1);
+        self.buckets = receivers.div_ceil(self.bucket).max(1);
     }
 }
 
@@ -162,8 +153,7 @@ impl Radio {
             self.parallel_period(positions, outbox, threads, pool, out);
             return;
         }
-        let _ = threads;
-        out.begin(1);
+        out.begin(1, positions.len(), threads.chunk_len(positions.len()));
         let c = &mut out.chunks[0];
         let (messages, receptions) = (&mut c.messages, &mut c.receptions);
         self.period_indexed_with(positions, outbox, |d: Delivery<'_>| {
@@ -173,7 +163,7 @@ impl Radio {
             let m = (messages.len() - 1) as u32;
             receptions.push((d.to_index as u32, d.from_index as u32, m));
         });
-        c.sort();
+        c.partition(out.bucket, out.buckets);
     }
 
     #[cfg(not(target_arch = "wasm32"))]
@@ -188,20 +178,21 @@ impl Radio {
         use rayon::prelude::*;
         self.clock += 1;
         self.air.clear();
-        out.begin(0);
+        let bucket = threads.chunk_len(positions.len());
+        out.begin(0, positions.len(), bucket);
         if outbox.is_empty() && self.is_idle() {
             return;
         }
         self.align(positions);
         // Encoding is per message: in parallel, queued in the outbox's order.
         let size = threads.chunk_len(outbox.len());
-        let encoded: Vec<(Option<usize>, Vec<u8>, Message)> = pool.install(|| {
+        let encoded: Vec<(Option<usize>, Vec<u8>, Arc<Message>)> = pool.install(|| {
             outbox
                 .par_drain(..)
                 .with_min_len(size)
                 .filter_map(|(i, m)| {
                     let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
-                    Some((ok.then_some(i), encode(&m).ok()?, m))
+                    Some((ok.then_some(i), encode(&m).ok()?, Arc::new(m)))
                 })
                 .collect()
         });
@@ -222,7 +213,8 @@ impl Radio {
             }
         }
         let size = threads.chunk_len(senders.len());
-        out.begin(senders.len().div_ceil(size));
+        out.begin(senders.len().div_ceil(size), positions.len(), bucket);
+        let buckets = out.buckets;
         pool.install(|| {
             states
                 .par_chunks_mut(size)
@@ -241,7 +233,7 @@ impl Radio {
                         });
                         o.senders.push((before, waits));
                     }
-                    o.sort();
+                    o.partition(bucket, buckets);
                 });
         });
         drop(states);

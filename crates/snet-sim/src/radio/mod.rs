@@ -347,7 +347,7 @@ impl Radio {
 
     /// Queues each encoded message with its sender's state (by index, or with the absent
     /// agents when the index is `None`), dropping the oldest beyond [`QUEUE_LIMIT`].
-    fn enqueue(&mut self, items: impl IntoIterator<Item = (Option<usize>, Vec<u8>, Message)>) {
+    fn enqueue(&mut self, items: impl IntoIterator<Item = (Option<usize>, Vec<u8>, Arc<Message>)>) {
         let mut added = false;
         for (index, bytes, m) in items {
             let from = m.sender();
@@ -362,7 +362,7 @@ impl Radio {
                 // Not on the air this period: it waits with the agent's state.
                 None => self.absent.entry(from).or_default(),
             };
-            a.queue.push_back((bytes, Arc::new(m), 0));
+            a.queue.push_back((bytes, m, 0));
             while a.queue.len() > QUEUE_LIMIT {
                 a.queue.pop_front();
                 a.counters.dropped += 1;
@@ -385,7 +385,7 @@ impl Radio {
         self.enqueue(
             outbox
                 .into_iter()
-                .filter_map(|(i, m)| Some((i, encode(&m).ok()?, m))),
+                .filter_map(|(i, m)| Some((i, encode(&m).ok()?, Arc::new(m)))),
         );
         if let Some(sh) = self.shared.as_deref_mut() {
             let p = shared::Period {
