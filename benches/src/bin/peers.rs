@@ -224,10 +224,11 @@ fn world_robots() -> Result<(), String> {
     Ok(())
 }
 
-/// The world step with 100 000 robots and 1 000 000 s-elements (same densities as
-/// [`world_selements`]).
+/// The world step with the most robots 16-bit robot IDs allow (65 535; issue 25 asks for
+/// 100 000, which the scenario check refuses) and ten s-elements each, 655 350 (same
+/// densities as [`world_selements`]).
 fn world_large() -> Result<(), String> {
-    world_selements_at(&[(100_000usize, 1_000_000u32)])
+    world_selements_at(&[(65_535usize, 655_350u32)])
 }
 
 fn world_selements() -> Result<(), String> {

@@ -286,6 +286,12 @@ impl Registry {
     pub fn check(&self, s: &Scenario) -> Vec<ScenarioIssue> {
         let mut issues = Vec::new();
         let mut push = |field: String, reason: String| issues.push(ScenarioIssue { field, reason });
+        // Once per scenario, not per robot spec (a scale run lists 100 000 robots).
+        let serves_path = s.robots.iter().any(|o| {
+            self.get(&o.behaviour)
+                .is_some_and(|d| d.requires.uses(Layer::Eikonal))
+        });
+        let teams = teams(s);
         for (k, r) in s.robots.iter().enumerate() {
             let f = |name: &str| format!("robots[{k}].{name}");
             let Some(decl) = self.get(&r.behaviour) else {
@@ -308,10 +314,6 @@ impl Registry {
                     );
                 }
             }
-            let serves_path = s.robots.iter().any(|o| {
-                self.get(&o.behaviour)
-                    .is_some_and(|d| d.requires.uses(Layer::Eikonal))
-            });
             if need.uses(Layer::Service) && !need.uses(Layer::Eikonal) && serves_path {
                 push(
                     f("behaviour"),
@@ -321,12 +323,7 @@ impl Registry {
                     ),
                 );
             }
-            let team: u64 = s
-                .robots
-                .iter()
-                .filter(|o| o.behaviour == r.behaviour)
-                .map(|o| u64::from(o.count))
-                .sum();
+            let team = teams.get(r.behaviour.as_str()).copied().unwrap_or(0);
             if team < u64::from(need.min_robots) {
                 push(
                     f("behaviour"),
@@ -437,9 +434,51 @@ fn number(x: f64) -> String {
     }
 }
 
+/// The robots running each behaviour (the sum of the specs' counts), by behaviour name.
+#[must_use]
+pub fn teams(s: &Scenario) -> BTreeMap<&str, u64> {
+    let mut teams = BTreeMap::new();
+    for o in &s.robots {
+        *teams.entry(o.behaviour.as_str()).or_insert(0) += u64::from(o.count);
+    }
+    teams
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A team is the robots of one behaviour summed over the specs that name it: two specs
+    /// of `surround-onboard` with counts 1 and 2 make the 3 it needs, one of count 2 does not.
+    #[test]
+    fn teams_sum_the_specs_of_each_behaviour() {
+        let text = r#"
+            version = 1
+            name = "teams"
+            time_limit = 10.0
+            world = { min = [-5.0, -5.0], max = [5.0, 5.0] }
+            sources = [{ position = [3.0, 2.0], intensity = 100.0 }]
+            robots = [
+                { start = [0.0, 0.0], behaviour = "surround-onboard", count = 2, spacing = 0.5 },
+                { start = [0.0, 2.0], behaviour = "to-source-onboard" },
+                { start = [0.0, -2.0], behaviour = "surround-onboard" },
+            ]
+        "#;
+        let s: Scenario = toml::from_str(text).unwrap_or_else(|e| panic!("{e}"));
+        let t = teams(&s);
+        assert_eq!(t.get("surround-onboard"), Some(&3));
+        assert_eq!(t.get("to-source-onboard"), Some(&1));
+        let r = Registry::builtin();
+        let short = |issues: &[ScenarioIssue]| {
+            issues
+                .iter()
+                .any(|i| i.reason.contains("needs at least 3 robots"))
+        };
+        assert!(!short(&r.check(&s)), "{:?}", r.check(&s));
+        let mut fewer = s.clone();
+        fewer.robots.pop();
+        assert!(short(&r.check(&fewer)), "{:?}", r.check(&fewer));
+    }
 
     #[test]
     fn builtin_names_are_distinct_and_registered() {

@@ -58,6 +58,7 @@ impl Simulation {
         let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
         let mut robots = Vec::new();
         let mut events = EventList::new();
+        let teams = crate::registry::teams(s);
         for spec in &s.robots {
             // `check` above found every behaviour.
             let Some(decl) = registry.get(&spec.behaviour) else {
@@ -70,12 +71,9 @@ impl Simulation {
                 }
                 _ => 1,
             };
-            let team = s
-                .robots
-                .iter()
-                .filter(|o| o.behaviour == spec.behaviour)
-                .map(|o| o.count as usize)
-                .sum();
+            let team = teams
+                .get(spec.behaviour.as_str())
+                .map_or(0, |&n| usize::try_from(n).unwrap_or(usize::MAX));
             for _ in 0..spec.count {
                 let id = RobotId(u16::try_from(robots.len()).unwrap_or(u16::MAX));
                 let behaviour = (decl.build)(&BuildContext {
