@@ -252,17 +252,28 @@ fn world_selements_at(sizes: &[(usize, u32)]) -> Result<(), String> {
         sim.set_threads(&threads);
         let t0 = std::time::Instant::now();
         let mut steps = 0u32;
+        let mut split = Split::default();
         while !sim.formation().is_some_and(|f| f.quiescent()) && steps < 20_000 {
-            sim.step().map_err(|e| e.to_string())?;
+            split.step(&mut sim)?;
             steps += 1;
         }
         let formation = t0.elapsed().as_secs_f64();
+        let forming = split.text(steps);
         let net = sim.formation().ok_or("no formation")?;
         let origins = net.programs().iter().filter(|p| p.is_origin()).count();
         let radio = net.radio().totals();
         let periods = net.periods();
         let t = chunked_step_time(&mut sim, chunks)?;
+        let mut formed = Split::default();
+        for _ in 0..40 {
+            formed.step(&mut sim)?;
+        }
         println!("snet_world_step {n} {count} {t:.6e}");
+        note(&format!(
+            "snet_world_step N={n} s={count} phases, {} threads: forming {forming}; formed {}",
+            threads.count(),
+            formed.text(40)
+        ));
         note(&format!(
             "snet_world_step N={n} s={count}: formed network {:.3} ms/step; formation took {steps} steps \
              ({} periods, {origins} cliques, {} messages, {} receptions) at {:.2} ms/step",
@@ -274,6 +285,41 @@ fn world_selements_at(sizes: &[(usize, u32)]) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// Seconds spent in each phase of the steps run through it ([`Simulation::step_marked`]).
+///
+/// [`Simulation::step_marked`]: snet_sim::sim::Simulation::step_marked
+#[derive(Default)]
+struct Split(std::collections::BTreeMap<snet_sim::sim::Phase, f64>);
+
+impl Split {
+    fn step(&mut self, sim: &mut snet_sim::sim::Simulation) -> Result<(), String> {
+        let mut last = std::time::Instant::now();
+        let split = &mut self.0;
+        sim.step_marked(|phase| {
+            let now = std::time::Instant::now();
+            *split.entry(phase).or_insert(0.0) += (now - last).as_secs_f64();
+            last = now;
+        })
+        .map_err(|e| e.to_string())
+    }
+
+    /// "phase ms/step (share %)", each phase.
+    fn text(&self, steps: u32) -> String {
+        let total: f64 = self.0.values().sum();
+        self.0
+            .iter()
+            .map(|(p, t)| {
+                format!(
+                    "{p:?} {:.2} ms ({:.0} %)",
+                    t / f64::from(steps.max(1)) * 1e3,
+                    100.0 * t / total.max(1e-12)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 /// S-clique formation over the radio alone, on the world-step layouts (10 s-elements per

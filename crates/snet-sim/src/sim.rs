@@ -91,6 +91,19 @@ fn odometry(
     }
 }
 
+/// A phase of one step, as [`Simulation::step_marked`] reports its end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Phase {
+    /// The events of one kind of the §2.4 list: `RunSElements` (the S-Net layers and the
+    /// service channel), `RunRobots` (sensing, decisions, primitives), `Broadcast` (the
+    /// robot-to-robot channel).
+    Event(EventKind),
+    /// The world's rapier step.
+    Physics,
+    /// Odometry estimates and distance metrics.
+    Odometry,
+}
+
 /// One run of a scenario.
 pub struct Simulation {
     pub(crate) world: World,
@@ -226,10 +239,26 @@ impl Simulation {
 
     /// One fixed step of the §2.4 loop.
     pub fn step(&mut self) -> Result<(), SimError> {
+        self.step_marked(|_| {})
+    }
+
+    /// [`Simulation::step`], calling `mark(phase)` as each phase of it ends: the event
+    /// list's kinds in turn (the s-elements' layers and service channel, the robots, the
+    /// robot-to-robot channel), then the world's physics and the odometry and metrics. A
+    /// profiler reads its clock in `mark` (`peers world`); the simulation reads none, and
+    /// the run is the same whatever `mark` does.
+    pub fn step_marked(&mut self, mut mark: impl FnMut(Phase)) -> Result<(), SimError> {
         let t = self.time();
         let end = (self.step + 1) as f64 * self.dt;
         let due: Vec<Event> = self.events.due().collect();
+        let mut last: Option<EventKind> = None;
         for e in due {
+            if let Some(k) = last
+                && k != e.kind
+            {
+                mark(Phase::Event(k));
+            }
+            last = Some(e.kind);
             match e.kind {
                 EventKind::RunSElements => {
                     let at = self.positions();
@@ -251,7 +280,11 @@ impl Simulation {
                 }
             }
         }
+        if let Some(k) = last {
+            mark(Phase::Event(k));
+        }
         self.world.step();
+        mark(Phase::Physics);
         self.step += 1;
         for (i, r) in self.robots.iter_mut().enumerate() {
             let p = self.world.place(i)?;
@@ -265,6 +298,7 @@ impl Simulation {
             }
             r.pose = p;
         }
+        mark(Phase::Odometry);
         Ok(())
     }
 
