@@ -52,6 +52,22 @@ struct ChunkOut {
     messages: Vec<Arc<Message>>,
 }
 
+/// Records one reception of `message` by `to` from `from`: the message is kept once per
+/// transmission (consecutive receptions of one transmission share it).
+fn record(
+    messages: &mut Vec<Arc<Message>>,
+    receptions: &mut Vec<Entry>,
+    to: usize,
+    from: usize,
+    message: &Arc<Message>,
+) {
+    if !messages.last().is_some_and(|l| Arc::ptr_eq(l, message)) {
+        messages.push(Arc::clone(message));
+    }
+    let at = (messages.len() - 1) as u32;
+    receptions.push((to as u32, from as u32, at));
+}
+
 impl ChunkOut {
     fn clear(&mut self) {
         self.senders.clear();
@@ -157,11 +173,7 @@ impl Radio {
         let c = &mut out.chunks[0];
         let (messages, receptions) = (&mut c.messages, &mut c.receptions);
         self.period_indexed_with(positions, outbox, |d: Delivery<'_>| {
-            if !messages.last().is_some_and(|m| Arc::ptr_eq(m, d.message)) {
-                messages.push(Arc::clone(d.message));
-            }
-            let m = (messages.len() - 1) as u32;
-            receptions.push((d.to_index as u32, d.from_index as u32, m));
+            record(messages, receptions, d.to_index, d.from_index, d.message);
         });
         c.partition(out.bucket, out.buckets);
     }
@@ -225,11 +237,7 @@ impl Radio {
                         let before = a.counters;
                         let (messages, receptions) = (&mut o.messages, &mut o.receptions);
                         let waits = cx.send_queue(a, i, positions, &lookup, near, |k, m| {
-                            if !messages.last().is_some_and(|l| Arc::ptr_eq(l, m)) {
-                                messages.push(Arc::clone(m));
-                            }
-                            let at = (messages.len() - 1) as u32;
-                            receptions.push((k as u32, i as u32, at));
+                            record(messages, receptions, k, i, m);
                         });
                         o.senders.push((before, waits));
                     }
