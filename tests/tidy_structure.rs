@@ -479,6 +479,7 @@ fn library_crates_hold_no_global_state() {
         "crates/snet-core/src",
         "crates/snet-sim/src",
         "crates/snet-viewer/src",
+        "crates/snet-py/src",
     ] {
         for (p, code) in library_code_under(dir) {
             for line in code.lines() {

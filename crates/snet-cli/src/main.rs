@@ -35,6 +35,7 @@
 mod campaign;
 mod chapter3;
 mod claim;
+mod columnar;
 mod experiment;
 mod io;
 mod plots;
@@ -135,6 +136,10 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "snet-out")]
         out: PathBuf,
+        /// The files `runs` and `summary` are written as (Parquet: typed columns, the design
+        /// as file metadata).
+        #[arg(long, value_enum, default_value_t)]
+        format: columnar::Format,
     },
     /// Run an experiment file: its modes (scenarios) over its factors on the campaign engine,
     /// then its figures, claims (`claims.json`) and `report.md` in --out (resumable).
@@ -150,6 +155,9 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "snet-campaign")]
         out: PathBuf,
+        /// The files each mode's `runs` and `summary` are written as.
+        #[arg(long, value_enum, default_value_t)]
+        format: columnar::Format,
     },
     /// Join the shard folders of one sweep (or of one campaign) into the files one machine
     /// would have written.
@@ -206,6 +214,10 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "snet-results")]
         out: PathBuf,
+        /// `parquet` or `both`: Parquet twins of the parts' tables (`thesis-5.3.parquet`, …)
+        /// beside their CSVs, and the experiments' `runs` and `summary` in that format.
+        #[arg(long, value_enum, default_value_t)]
+        format: columnar::Format,
     },
 }
 
@@ -265,6 +277,7 @@ fn main() -> ExitCode {
             jobs,
             shard,
             out,
+            format,
         } => (|| {
             let factors = vary
                 .iter()
@@ -283,6 +296,7 @@ fn main() -> ExitCode {
                 jobs,
                 shard,
                 out,
+                format,
             })
         })(),
         Command::Campaign {
@@ -290,6 +304,7 @@ fn main() -> ExitCode {
             jobs,
             shard,
             out,
+            format,
         } => shard
             .as_deref()
             .map(|t| campaign::parse_shard(t).map_err(input))
@@ -300,6 +315,7 @@ fn main() -> ExitCode {
                     jobs,
                     shard,
                     out,
+                    format,
                 })
             }),
         Command::Merge { dirs, out } => {
@@ -314,7 +330,8 @@ fn main() -> ExitCode {
             quick,
             only,
             out,
-        } => reproduce::reproduce(seeds, quick, &only, &out),
+            format,
+        } => reproduce::reproduce(seeds, quick, &only, format, &out),
         Command::Render(args) => view::render(&args),
         Command::View {
             scenario,

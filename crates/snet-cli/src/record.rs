@@ -20,15 +20,6 @@ struct Record<'a> {
     run: RunMetrics,
 }
 
-/// FNV-1a 64 of `bytes`, as 16 hex digits (the scenario hash of `design.json` too).
-pub fn fnv(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h = (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
 /// Runs `s` with `seed`, writing `metrics.json` and `trace.csv` into `out`.
 pub fn record(s: &Scenario, seed: u64, out: &Path) -> Result<()> {
     let mut s = s.clone();
@@ -55,7 +46,7 @@ pub fn record(s: &Scenario, seed: u64, out: &Path) -> Result<()> {
         seed,
         snet_version: env!("CARGO_PKG_VERSION"),
         scenario: &s.name,
-        scenario_hash: fnv(s.to_toml()?.as_bytes()),
+        scenario_hash: snet_sim::campaign::fnv(s.to_toml()?.as_bytes()),
         robots: sim.robot_metrics(),
         run: sim.run_metrics(),
     };

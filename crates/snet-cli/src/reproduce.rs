@@ -8,8 +8,15 @@ use std::path::Path;
 pub const PARTS: [&str; 6] = ["chapter3", "5.1", "5.1-sweeps", "5.2", "5.3", "experiments"];
 
 /// `snet reproduce`: the parts in `only` (every part when empty) over seeds `1..=seeds`,
-/// then `report.md` with the claims of the parts that ran.
-pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result<()> {
+/// then `report.md` with the claims of the parts that ran. `format`: Parquet twins of the
+/// parts' tables beside their CSVs, and the experiments' files in that format.
+pub fn reproduce(
+    seeds: u64,
+    quick: bool,
+    only: &[String],
+    format: crate::columnar::Format,
+    out: &Path,
+) -> Result<()> {
     anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
     for p in only {
         if !PARTS.contains(&p.as_str()) {
@@ -52,10 +59,27 @@ pub fn reproduce(seeds: u64, quick: bool, only: &[String], out: &Path) -> Result
         (Vec::new(), None)
     };
     let experiments = if run("experiments") {
-        crate::experiment::reproduce(seeds, out)?
+        crate::experiment::reproduce(seeds, format, out)?
     } else {
         Vec::new()
     };
+    if format.parquet() {
+        use crate::rows::{RobotRow, parquet_twin};
+        for (part, file) in [
+            ("5.1", "thesis-5.1.csv"),
+            ("5.1-sweeps", "thesis-5.1-sweeps.csv"),
+        ] {
+            if run(part) {
+                parquet_twin::<RobotRow>(&out.join(file))?;
+            }
+        }
+        if run("5.2") {
+            parquet_twin::<crate::thesis_5_2::SurroundRow>(&out.join("thesis-5.2.csv"))?;
+        }
+        if run("5.3") {
+            parquet_twin::<crate::thesis_5_3::ShuttleRow>(&out.join("thesis-5.3.csv"))?;
+        }
+    }
     crate::report::write(
         out,
         &crate::report::Results {

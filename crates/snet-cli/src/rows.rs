@@ -153,6 +153,32 @@ pub fn read_all<T: Row>(path: &Path, seeds: u64) -> Result<BTreeMap<String, Vec<
     Ok(rows)
 }
 
+/// Writes the Parquet twin of the CSV of `T` rows at `path` (`thesis-5.3.csv` →
+/// `thesis-5.3.parquet`): the same rows and columns, typed by `T`'s fields, the file name as
+/// `snet.table` metadata. The CSV stays: it is the part's resumable journal.
+pub fn parquet_twin<T: Row>(path: &Path) -> Result<()> {
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let rows = r
+        .deserialize::<T>()
+        .enumerate()
+        .map(|(k, rec)| rec.with_context(|| format!("{}: row {}", path.display(), k + 2)))
+        .collect::<Result<Vec<T>>>()?;
+    let head: Vec<String> = header::<T>()?.split(',').map(str::to_string).collect();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let bytes = crate::columnar::to_parquet(
+        &head,
+        &crate::columnar::rows_of(&rows)?,
+        &[("snet.table", name)],
+    )
+    .with_context(|| format!("{}: as Parquet", path.display()))?;
+    let twin = path.with_extension("parquet");
+    std::fs::write(&twin, bytes).with_context(|| format!("{}: cannot write", twin.display()))
+}
+
 /// The rows of `config` in rows grouped by [`read_all`] (none if it has none).
 pub fn of<'a, T>(rows: &'a BTreeMap<String, Vec<T>>, config: &str) -> &'a [T] {
     rows.get(config).map_or(&[], Vec::as_slice)

@@ -315,3 +315,66 @@ fn the_gnu_parallel_line_of_the_readme_runs_shards_that_merge() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--format`: `both` writes Parquet twins of `runs.csv` and `summary.csv` (the same bytes of
+/// CSV as `csv`); Parquet-only shards merge into the Parquet of one machine (and a merge of
+/// them to CSV gives its CSV); a Parquet-only sweep run again is complete and unchanged.
+#[test]
+fn parquet_results_are_written_merged_and_resumed() {
+    let scenario =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.1-onboard.toml");
+    let names = ["pq-csv", "pq-both", "pq-s1", "pq-s2", "pq-merged"];
+    let d: Vec<PathBuf> = names.iter().map(|n| scratch(n)).collect();
+    let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    succeed(&mut sweep_cmd(&scenario, &d[0], &[]));
+    succeed(&mut sweep_cmd(&scenario, &d[1], &["--format", "both"]));
+    for f in ["runs.csv", "summary.csv", "design.json"] {
+        assert_eq!(read(d[0].join(f)), read(d[1].join(f)), "{f}");
+    }
+    for f in ["runs.parquet", "summary.parquet"] {
+        let b = read(d[1].join(f));
+        assert!(b.starts_with(b"PAR1") && b.ends_with(b"PAR1"), "{f}");
+        assert!(!d[0].join(f).exists(), "{f} written without --format");
+    }
+    for (k, dir) in [(1, &d[2]), (2, &d[3])] {
+        succeed(&mut sweep_cmd(
+            &scenario,
+            dir,
+            &["--format", "parquet", "--shard", &format!("{k}/2")],
+        ));
+        assert!(!dir.join("runs.csv").exists());
+    }
+    succeed(
+        snet()
+            .arg("merge")
+            .arg(&d[2])
+            .arg(&d[3])
+            .arg("--out")
+            .arg(&d[4]),
+    );
+    for f in ["runs.parquet", "summary.parquet", "design.json"] {
+        assert_eq!(
+            read(d[1].join(f)),
+            read(d[4].join(f)),
+            "{f}: merged Parquet shards"
+        );
+    }
+    assert!(!d[4].join("runs.csv").exists());
+    // Run again on the Parquet-only folder: its runs are read back, nothing changes.
+    let before = read(d[4].join("runs.parquet"));
+    let out = output(
+        sweep_cmd(&scenario, &d[4], &["--format", "both"])
+            .arg("--jobs")
+            .arg("1"),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(before, read(d[4].join("runs.parquet")));
+    assert_eq!(read(d[0].join("runs.csv")), read(d[4].join("runs.csv")));
+    for dir in &d {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}

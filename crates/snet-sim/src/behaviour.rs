@@ -49,6 +49,20 @@ impl Primitives {
         Self { items }
     }
 
+    /// The primitives of `list`, in order; `None` when it holds more than
+    /// [`Self::CAPACITY`] (a decision made at run time, e.g. by a Python controller).
+    #[must_use]
+    pub fn from_slice(list: &[Primitive]) -> Option<Self> {
+        if list.len() > Self::CAPACITY {
+            return None;
+        }
+        let mut items = [None; Self::CAPACITY];
+        for (slot, p) in items.iter_mut().zip(list) {
+            *slot = Some(*p);
+        }
+        Some(Self { items })
+    }
+
     /// The primitives in order.
     pub fn iter(&self) -> impl Iterator<Item = Primitive> + '_ {
         self.items.iter().flatten().copied()
@@ -214,6 +228,14 @@ pub fn halt() -> Primitives {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn primitives_from_a_slice_equal_the_array_form_and_refuse_too_many() {
+        let list = [Primitive::StopGo, Primitive::Turn(TurnDirection::Clockwise)];
+        assert_eq!(Primitives::from_slice(&list), Some(Primitives::of(list)));
+        assert_eq!(Primitives::from_slice(&[]), Some(Primitives::default()));
+        assert_eq!(Primitives::from_slice(&[Primitive::GoForward; 5]), None);
+    }
 
     /// The trigonometry-free steering equals the angle rule `|e| > ALIGNED → turn towards e`
     /// away from the boundary `|e| = ALIGNED`.

@@ -28,7 +28,8 @@
 //!   requirements, constructor), [`onboard`], [`snet_hop`] (the §5.1 S-Net robot),
 //!   [`surround`] (§5.2), [`shuttle`] (§5.3), and [`builtin`], which lists them.
 //! - loop: [`sim`] (the §2.4 loop, [`sim::Simulation`]; it also takes the snapshots).
-//! - output: [`digest`] (the golden trajectory digest the native and the browser runs share).
+//! - output: [`digest`] (the golden trajectory digest the native and the browser runs share),
+//!   [`campaign`] (factorial designs, run ids and seeds, the reduction of a run to its row).
 //!
 //! ```
 //! use snet_sim::scenario::Scenario;
@@ -99,6 +100,7 @@
 pub mod assembly;
 pub mod behaviour;
 pub mod builtin;
+pub mod campaign;
 pub mod crew;
 pub mod digest;
 pub mod eikonal_net;

@@ -230,6 +230,22 @@ impl Simulation {
             .collect()
     }
 
+    /// Replaces robot `i`'s behaviour from the next decision on with `behaviour`: a controller
+    /// built outside its declaration's constructor (the Python package's controllers). The
+    /// robot keeps its declaration's name, task and physical limit.
+    pub fn set_behaviour(
+        &mut self,
+        i: usize,
+        behaviour: Box<dyn Behaviour>,
+    ) -> Result<(), SimError> {
+        let robot = self
+            .robots
+            .get_mut(i)
+            .ok_or(crate::world::WorldError::NoRobot(i))?;
+        robot.behaviour = behaviour;
+        Ok(())
+    }
+
     /// Runs the S-Net layers' periods from now on on `threads` (`crate::threads`): the run's
     /// results are the same bytes for any count; the world, the robots and the service
     /// channel stay on the calling thread.

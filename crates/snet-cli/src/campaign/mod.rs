@@ -3,7 +3,7 @@
 //! A design is the base scenario (its hash), the snet version, the factors (`--vary PATH=…`,
 //! each a TOML path of [`Scenario::with_number`] and its values), the replications and the
 //! master seed. Cells are the full factorial, the first factor varying slowest; run `r` of
-//! cell `c` has id `c·R + r` and seed [`run_seed`]`(master, r)`: every cell sees the same
+//! cell `c` has id `c·R + r` and seed [`snet_sim::campaign::run_seed`]`(master, r)`: every cell sees the same
 //! random streams at a replication (common random numbers). Every cell is built and validated
 //! before the first run.
 //!
@@ -18,11 +18,11 @@
 
 mod rows;
 
-pub use rows::{METRICS, RunKey, RunResult};
+pub use snet_sim::campaign::{Design, Factor, METRICS, RunKey, RunResult};
 
 use crate::io::Progress;
 use anyhow::{Context, Result, bail, ensure};
-use rows::{header, read_rows, simulate, write_atomic, write_results, write_row};
+use rows::{header, read_rows, read_table, simulate, write_atomic, write_results, write_row};
 use serde::{Deserialize, Serialize};
 use snet_sim::registry::Registry;
 use snet_sim::scenario::Scenario;
@@ -32,15 +32,6 @@ use std::path::{Path, PathBuf};
 
 /// A sweep's rows by run id.
 pub(crate) type Rows = BTreeMap<u64, (RunKey, RunResult)>;
-
-/// One factor: a scenario path and its values.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Factor {
-    /// The TOML path.
-    pub path: String,
-    /// Its values, in order.
-    pub values: Vec<f64>,
-}
 
 /// Parses `PATH=a,b,c` or `PATH=START:STOP:STEP` (STOP included when it falls on the grid).
 pub fn parse_factor(text: &str) -> Result<Factor> {
@@ -81,35 +72,6 @@ pub fn parse_factor(text: &str) -> Result<Factor> {
     Ok(Factor { path, values })
 }
 
-/// The seed of replication `r` under `master` (SplitMix64 of both): the same for every cell.
-#[must_use]
-pub fn run_seed(master: u64, r: u64) -> u64 {
-    let mut z = master ^ r.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// What a campaign runs; equal designs make mergeable shards.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Design {
-    /// The base scenario's name.
-    pub scenario: String,
-    /// FNV-1a 64 of its canonical TOML.
-    pub scenario_hash: String,
-    /// The snet version that ran it.
-    pub snet_version: String,
-    /// The master seed of the run seeds.
-    pub master_seed: u64,
-    /// Replications per cell.
-    pub replications: u64,
-    /// The factors, slowest first.
-    pub factors: Vec<Factor>,
-    /// Cells × replications.
-    pub runs: u64,
-}
-
 /// `design.json`: the design, and the shard this folder holds (none: all of it).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct DesignFile {
@@ -117,23 +79,6 @@ struct DesignFile {
     shard: Option<(u64, u64)>,
 }
 
-impl Design {
-    pub(crate) fn cells(&self) -> u64 {
-        self.factors.iter().map(|f| f.values.len() as u64).product()
-    }
-
-    /// The values of cell `c`, one per factor.
-    pub(crate) fn cell_values(&self, c: u64) -> Vec<f64> {
-        let mut rest = c;
-        let mut out = vec![0.0; self.factors.len()];
-        for (k, f) in self.factors.iter().enumerate().rev() {
-            let n = f.values.len() as u64;
-            out[k] = f.values[(rest % n) as usize];
-            rest /= n;
-        }
-        out
-    }
-}
 fn write_design(out: &Path, file: &DesignFile) -> Result<()> {
     let body = serde_json::to_string_pretty(file)? + "\n";
     write_atomic(&out.join("design.json"), body.as_bytes())
@@ -165,6 +110,8 @@ pub struct SweepArgs {
     pub shard: Option<(u64, u64)>,
     /// Output folder.
     pub out: PathBuf,
+    /// The files `runs` and `summary` are written as.
+    pub format: crate::columnar::Format,
 }
 
 /// Parses `K/N` (1 ≤ K ≤ N).
@@ -199,35 +146,16 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     };
     let registry = Registry::builtin();
     let base = Scenario::from_toml_with(&file, &text, &registry)?;
-    let design = Design {
-        scenario: base.name.clone(),
-        scenario_hash: crate::record::fnv(base.to_toml()?.as_bytes()),
-        snet_version: env!("CARGO_PKG_VERSION").to_string(),
-        master_seed: a.master_seed.unwrap_or(base.seed),
-        replications: a.seeds,
-        factors: a.factors.clone(),
-        runs: 0,
-    };
-    let design = Design {
-        runs: design.cells() * a.seeds,
-        ..design
-    };
+    let design = Design::new(&base, a.factors.clone(), a.seeds, a.master_seed)?;
     ensure!(
         design.runs <= 10_000_000,
         "the design has {} runs (limit 10 000 000)",
         design.runs
     );
     // Every cell, built and validated before the first run.
-    let mut cells = Vec::new();
-    for c in 0..design.cells() {
-        let mut s = base.clone();
-        for (f, v) in design.factors.iter().zip(design.cell_values(c)) {
-            s = s.with_number(&f.path, v, &registry).map_err(|i| {
-                crate::io::InputError(format!("{file}: --vary {}: {}", i.field, i.reason))
-            })?;
-        }
-        cells.push(s);
-    }
+    let cells = design
+        .cell_scenarios(&base, &registry)
+        .map_err(|i| crate::io::InputError(format!("{file}: --vary {}: {}", i.field, i.reason)))?;
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("{}: cannot create", a.out.display()))?;
     let df = DesignFile {
@@ -246,20 +174,12 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     }
     write_design(&a.out, &df)?;
     let journal = a.out.join("runs.journal.csv");
-    let mut rows = read_rows(&a.out.join("runs.csv"), &design)?;
+    let mut rows = read_table(&a.out, &design)?;
     rows.extend(read_rows(&journal, &design)?);
     let mine = |run: u64| a.shard.is_none_or(|(k, n)| run % n == k - 1);
     let pending: Vec<RunKey> = (0..design.runs)
         .filter(|&run| mine(run) && !rows.contains_key(&run))
-        .map(|run| {
-            let (cell, replication) = (run / a.seeds, run % a.seeds);
-            RunKey {
-                run,
-                cell,
-                replication,
-                seed: run_seed(design.master_seed, replication),
-            }
-        })
+        .map(|run| design.key(run))
         .collect();
     let total = (0..design.runs).filter(|&r| mine(r)).count() as u64;
     let bar = Progress::new(total);
@@ -344,14 +264,26 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     if let Some(e) = failure {
         return Err(e);
     }
-    write_results(&a.out, &design, &rows)?;
+    write_results(
+        &a.out,
+        &design,
+        &rows,
+        a.format,
+        &serde_json::to_string(&df)?,
+    )?;
     std::fs::remove_file(&journal)
         .with_context(|| format!("{}: cannot remove", journal.display()))?;
+    let ext = if a.format.csv() { "csv" } else { "parquet" };
     eprintln!(
-        "wrote {} ({} runs of {}), summary.csv and design.json",
-        a.out.join("runs.csv").display(),
+        "wrote {} ({} runs of {}), summary.{ext}{} and design.json",
+        a.out.join(format!("runs.{ext}")).display(),
         rows.len(),
-        design.runs
+        design.runs,
+        if a.format == crate::columnar::Format::Both {
+            ", their .parquet twins"
+        } else {
+            ""
+        }
     );
     Ok(())
 }
@@ -364,7 +296,7 @@ pub(crate) fn read_results(dir: &Path) -> Result<(Design, Rows)> {
         "{}: holds one shard only; merge the shards first (snet merge)",
         dir.display()
     );
-    let rows = read_rows(&dir.join("runs.csv"), &f.design)?;
+    let rows = read_table(dir, &f.design)?;
     ensure!(
         rows.len() as u64 == f.design.runs,
         "{}: {} of {} runs are done; run it again to finish",
@@ -401,7 +333,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
             d.display()
         );
         let Some(first) = &design else { continue };
-        for (run, row) in read_rows(&d.join("runs.csv"), first)? {
+        for (run, row) in read_table(d, first)? {
             if let Some(old) = rows.insert(run, row.clone()) {
                 ensure!(
                     old == row,
@@ -421,14 +353,21 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
         design.runs
     );
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
-    write_design(
-        out,
-        &DesignFile {
-            design: design.clone(),
-            shard: None,
-        },
-    )?;
-    write_results(out, &design, &rows)?;
+    let df = DesignFile {
+        design: design.clone(),
+        shard: None,
+    };
+    write_design(out, &df)?;
+    // The merged folder holds the formats the shards hold.
+    let format = match (
+        dirs.iter().any(|d| d.join("runs.csv").exists()),
+        dirs.iter().any(|d| d.join("runs.parquet").exists()),
+    ) {
+        (true, true) => crate::columnar::Format::Both,
+        (false, true) => crate::columnar::Format::Parquet,
+        _ => crate::columnar::Format::Csv,
+    };
+    write_results(out, &design, &rows, format, &serde_json::to_string(&df)?)?;
     eprintln!(
         "merged {} shards: {} runs into {}",
         dirs.len(),
@@ -467,32 +406,7 @@ mod tests {
     }
 
     #[test]
-    fn cells_enumerate_the_factorial_slowest_first() {
-        let d = Design {
-            scenario: "s".into(),
-            scenario_hash: String::new(),
-            snet_version: String::new(),
-            master_seed: 1,
-            replications: 2,
-            factors: vec![
-                Factor {
-                    path: "a".into(),
-                    values: vec![1.0, 2.0],
-                },
-                Factor {
-                    path: "b".into(),
-                    values: vec![10.0, 20.0, 30.0],
-                },
-            ],
-            runs: 12,
-        };
-        assert_eq!(d.cells(), 6);
-        assert_eq!(d.cell_values(0), vec![1.0, 10.0]);
-        assert_eq!(d.cell_values(2), vec![1.0, 30.0]);
-        assert_eq!(d.cell_values(3), vec![2.0, 10.0]);
-        // Common random numbers: the seed depends on the replication only.
-        assert_ne!(run_seed(1, 0), run_seed(1, 1));
-        assert_ne!(run_seed(1, 0), run_seed(2, 0));
+    fn shards_are_k_of_n() {
         assert_eq!(parse_shard("2/3").ok(), Some((2, 3)));
         assert!(parse_shard("0/3").is_err() && parse_shard("4/3").is_err());
     }

@@ -2,178 +2,20 @@
 //! is written from and read back into by column name), one run's simulation, and the
 //! `runs.csv` / `summary.csv` writers and reader.
 
-use super::Design;
+use super::{Design, Rows};
+use crate::columnar;
 use anyhow::{Context, Result, ensure};
-use serde::{Deserialize, Serialize};
+use snet_sim::campaign::{KEY_COLUMNS, METRICS, RunKey, RunResult};
 use snet_sim::registry::Registry;
 use snet_sim::scenario::Scenario;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// A run's identity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-pub struct RunKey {
-    /// Run id: `cell · replications + replication`.
-    pub run: u64,
-    /// Cell index.
-    pub cell: u64,
-    /// Replication index.
-    pub replication: u64,
-    /// The run's seed.
-    pub seed: u64,
-}
-
-/// A run's metrics: the one row type `runs.csv` is written from and read into.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunResult {
-    /// Robots in the run.
-    pub robots: u64,
-    /// Robots done ([`snet_sim::metrics::Outcome::Done`]).
-    pub done: u64,
-    /// Robots that succeeded (done within the success radius of a source).
-    pub successes: u64,
-    /// Robots still working at the time limit.
-    pub time_limit: u64,
-    /// Robots that gave up.
-    pub lost: u64,
-    /// Robots waiting for a radio that did not answer.
-    pub lost_contact: u64,
-    /// When the last robot finished (the time limit if one did not), s.
-    pub time_s: f64,
-    /// The run's physical limit, s ([`snet_sim::limit`]): the largest of its robots'.
-    pub limit_s: Option<f64>,
-    /// `time_s / limit_s`.
-    pub time_over_limit: Option<f64>,
-    /// Mean time per robot, s.
-    pub mean_time_s: f64,
-    /// Mean distance travelled per robot, m.
-    pub distance_m: f64,
-    /// Mean final distance per robot, m.
-    pub final_distance_m: f64,
-    /// Contact onsets, all robots.
-    pub collisions: u64,
-    /// Radio messages, every channel.
-    pub messages: u64,
-    /// Radio bits, every channel.
-    pub bits: u64,
-    /// Motion and radio energy, J.
-    pub energy_j: f64,
-    /// The final polygon's side spread (runs of ≥ 3 robots).
-    pub side_spread: Option<f64>,
-    /// The angular spread seen from the source (runs of ≥ 3 robots).
-    pub angle_spread: Option<f64>,
-    /// Mean time per robot moving, s ([`snet_sim::metrics::TimeSplit`]).
-    pub moving_s: f64,
-    /// Mean time per robot turning on the spot, s.
-    pub turning_s: f64,
-    /// Mean time per robot waiting for radio answers, s.
-    pub waiting_s: f64,
-    /// Mean time per robot exploring, s.
-    pub exploring_s: f64,
-    /// Mean time per robot standing otherwise, s.
-    pub idle_s: f64,
-}
-
-impl RunResult {
-    /// The value of metric `METRICS[k]` (`None` where the run has none or `k` is out of range).
-    #[must_use]
-    pub fn metric_at(&self, k: usize) -> Option<f64> {
-        self.measures().get(k).copied().flatten()
-    }
-
-    /// The metrics `summary.csv` summarises, in the order of [`METRICS`].
-    fn measures(&self) -> [Option<f64>; 23] {
-        let f = |x: u64| Some(x as f64);
-        [
-            f(self.robots),
-            f(self.done),
-            f(self.successes),
-            f(self.time_limit),
-            f(self.lost),
-            f(self.lost_contact),
-            Some(self.time_s),
-            self.limit_s,
-            self.time_over_limit,
-            Some(self.mean_time_s),
-            Some(self.distance_m),
-            Some(self.final_distance_m),
-            f(self.collisions),
-            f(self.messages),
-            f(self.bits),
-            Some(self.energy_j),
-            self.side_spread,
-            self.angle_spread,
-            Some(self.moving_s),
-            Some(self.turning_s),
-            Some(self.waiting_s),
-            Some(self.exploring_s),
-            Some(self.idle_s),
-        ]
-    }
-}
-
 pub(super) fn simulate(s: &Scenario, registry: &Registry) -> Result<RunResult> {
-    use snet_sim::metrics::Outcome;
-    let mut sim = crate::io::simulation_with(s, registry)?;
-    let robots = sim.run()?;
-    let run = sim.run_metrics();
-    let n = robots.len().max(1) as f64;
-    let count = |o: Outcome| robots.iter().filter(|m| m.outcome == o).count() as u64;
-    let time_s = robots.iter().map(|m| m.time).fold(0.0, f64::max);
-    Ok(RunResult {
-        robots: robots.len() as u64,
-        done: count(Outcome::Done),
-        successes: robots.iter().filter(|m| m.success()).count() as u64,
-        time_limit: count(Outcome::TimeLimit),
-        lost: count(Outcome::Lost),
-        lost_contact: count(Outcome::LostContact),
-        time_s,
-        limit_s: run.limit,
-        time_over_limit: run.limit.filter(|l| *l > 0.0).map(|l| time_s / l),
-        mean_time_s: robots.iter().map(|m| m.time).sum::<f64>() / n,
-        distance_m: robots.iter().map(|m| m.distance).sum::<f64>() / n,
-        final_distance_m: robots.iter().map(|m| m.final_distance).sum::<f64>() / n,
-        collisions: robots.iter().map(|m| m.collisions).sum(),
-        messages: run.radio.sent,
-        bits: run.radio.bits,
-        energy_j: run.energy,
-        side_spread: run.evenness.map(|e| e.side_spread),
-        angle_spread: run.evenness.map(|e| e.angle_spread),
-        moving_s: robots.iter().map(|m| m.split.moving).sum::<f64>() / n,
-        turning_s: robots.iter().map(|m| m.split.turning).sum::<f64>() / n,
-        waiting_s: robots.iter().map(|m| m.split.waiting).sum::<f64>() / n,
-        exploring_s: robots.iter().map(|m| m.split.exploring).sum::<f64>() / n,
-        idle_s: robots.iter().map(|m| m.split.idle).sum::<f64>() / n,
-    })
+    Ok(snet_sim::campaign::run(crate::io::simulation_with(
+        s, registry,
+    )?)?)
 }
-
-const KEY_COLUMNS: [&str; 4] = ["run", "cell", "replication", "seed"];
-/// The metric columns, as [`RunResult`]'s serde field names (a test checks they agree).
-pub const METRICS: [&str; 23] = [
-    "robots",
-    "done",
-    "successes",
-    "time_limit",
-    "lost",
-    "lost_contact",
-    "time_s",
-    "limit_s",
-    "time_over_limit",
-    "mean_time_s",
-    "distance_m",
-    "final_distance_m",
-    "collisions",
-    "messages",
-    "bits",
-    "energy_j",
-    "side_spread",
-    "angle_spread",
-    "moving_s",
-    "turning_s",
-    "waiting_s",
-    "exploring_s",
-    "idle_s",
-];
 
 pub(super) fn header(design: &Design) -> Vec<String> {
     KEY_COLUMNS
@@ -242,29 +84,61 @@ pub(super) fn read_rows(
     Ok(rows)
 }
 
-/// Writes `runs.csv` and `summary.csv` of `rows` (sorted by run id) into `out`, atomically.
-pub(super) fn write_results(
-    out: &Path,
-    design: &Design,
-    rows: &BTreeMap<u64, (RunKey, RunResult)>,
-) -> Result<()> {
-    let mut w = csv::WriterBuilder::new()
-        .has_headers(false)
-        .from_writer(Vec::new());
-    w.write_record(header(design))?;
-    for (key, result) in rows.values() {
-        write_row(&mut w, design, key, result)?;
+/// The rows of a finished folder `dir`: its `runs.csv`, else its `runs.parquet` (none if
+/// neither is there).
+pub(super) fn read_table(dir: &Path, design: &Design) -> Result<Rows> {
+    let parquet = dir.join("runs.parquet");
+    if dir.join("runs.csv").exists() || !parquet.exists() {
+        return read_rows(&dir.join("runs.csv"), design);
     }
-    let bytes = w.into_inner().context("runs.csv: buffer")?;
-    write_atomic(&out.join("runs.csv"), &bytes)?;
-    // Per cell: n, then mean, variance, 90 % interval of every metric.
-    let mut by_cell: BTreeMap<u64, Vec<&RunResult>> = BTreeMap::new();
-    for (key, result) in rows.values() {
-        by_cell.entry(key.cell).or_default().push(result);
+    let bytes =
+        std::fs::read(&parquet).with_context(|| format!("{}: cannot read", parquet.display()))?;
+    let (columns, table, _) =
+        columnar::from_parquet(bytes).with_context(|| format!("{}", parquet.display()))?;
+    let want = header(design);
+    ensure!(
+        columns == want,
+        "{}: the columns are not this design's ({})",
+        parquet.display(),
+        want.join(",")
+    );
+    let mut rows = Rows::new();
+    for (k, row) in table.into_iter().enumerate() {
+        let v = serde_json::Value::Object(row);
+        let key: RunKey = serde_json::from_value(v.clone())
+            .with_context(|| format!("{}: row {}: key", parquet.display(), k + 1))?;
+        let result: RunResult = serde_json::from_value(v)
+            .with_context(|| format!("{}: row {}: metrics", parquet.display(), k + 1))?;
+        rows.insert(key.run, (key, result));
     }
-    let mut w = csv::WriterBuilder::new()
-        .has_headers(false)
-        .from_writer(Vec::new());
+    Ok(rows)
+}
+
+/// `runs` rows as typed records, in `header(design)`'s columns.
+fn run_records(design: &Design, rows: &Rows) -> Result<Vec<columnar::Row>> {
+    let mut out = Vec::with_capacity(rows.len());
+    for (key, result) in rows.values() {
+        let mut r = columnar::Row::new();
+        for (name, v) in KEY_COLUMNS
+            .iter()
+            .zip([key.run, key.cell, key.replication, key.seed])
+        {
+            r.insert((*name).to_string(), v.into());
+        }
+        for (f, v) in design.factors.iter().zip(design.cell_values(key.cell)) {
+            r.insert(f.path.clone(), serde_json::Value::from(v));
+        }
+        let serde_json::Value::Object(m) = serde_json::to_value(result)? else {
+            anyhow::bail!("run {}: the metrics are not a record", key.run);
+        };
+        r.extend(m);
+        out.push(r);
+    }
+    Ok(out)
+}
+
+/// `summary` records: per cell n, then mean, variance and 90 % interval of every metric.
+fn summary_records(design: &Design, rows: &Rows) -> (Vec<String>, Vec<columnar::Row>) {
     let mut head: Vec<String> = vec!["cell".into()];
     head.extend(design.factors.iter().map(|f| f.path.clone()));
     head.push("n".into());
@@ -273,29 +147,115 @@ pub(super) fn write_results(
             head.push(format!("{m}_{s}"));
         }
     }
-    w.write_record(&head)?;
+    let mut by_cell: BTreeMap<u64, Vec<&RunResult>> = BTreeMap::new();
+    for (key, result) in rows.values() {
+        by_cell.entry(key.cell).or_default().push(result);
+    }
+    let mut out = Vec::with_capacity(by_cell.len());
     for (cell, results) in &by_cell {
-        let mut rec: Vec<String> = vec![cell.to_string()];
-        rec.extend(design.cell_values(*cell).iter().map(|v| format!("{v}")));
-        rec.push(results.len().to_string());
+        let mut values: Vec<serde_json::Value> = vec![(*cell).into()];
+        values.extend(
+            design
+                .cell_values(*cell)
+                .into_iter()
+                .map(serde_json::Value::from),
+        );
+        values.push((results.len() as u64).into());
         for (k, _) in METRICS.iter().enumerate() {
-            let xs: Vec<f64> = results.iter().filter_map(|r| r.measures()[k]).collect();
+            let xs: Vec<f64> = results.iter().filter_map(|r| r.metric_at(k)).collect();
             match snet_core::stats::Summary::of(&xs) {
                 Ok(s) => {
                     let (lo, hi) = s
                         .confidence_interval(0.90)
                         .map_or((s.mean, s.mean), |c| (c.lower(), c.upper()));
-                    for v in [s.mean, s.variance, lo, hi] {
-                        rec.push(format!("{v}"));
-                    }
+                    values.extend([s.mean, s.variance, lo, hi].map(serde_json::Value::from));
                 }
-                Err(_) => rec.extend(std::iter::repeat_n(String::new(), 4)),
+                Err(_) => values.extend(std::iter::repeat_n(serde_json::Value::Null, 4)),
             }
         }
-        w.write_record(&rec)?;
+        out.push(head.iter().cloned().zip(values).collect());
     }
-    let bytes = w.into_inner().context("summary.csv: buffer")?;
-    write_atomic(&out.join("summary.csv"), &bytes)
+    (head, out)
+}
+
+/// A record as CSV fields: numbers as Rust prints them (`{}` of the `f64` or integer), a
+/// missing value as an empty field.
+fn csv_line<W: std::io::Write>(
+    w: &mut csv::Writer<W>,
+    head: &[String],
+    r: &columnar::Row,
+) -> Result<()> {
+    for name in head {
+        match r.get(name) {
+            None | Some(serde_json::Value::Null) => w.write_field("")?,
+            Some(serde_json::Value::Number(n)) => match (n.as_u64(), n.as_f64()) {
+                (Some(u), _) if !n.is_f64() => w.write_field(u.to_string())?,
+                (_, Some(x)) => w.write_field(format!("{x}"))?,
+                _ => w.write_field(n.to_string())?,
+            },
+            Some(serde_json::Value::String(s)) => w.write_field(s)?,
+            Some(other) => w.write_field(other.to_string())?,
+        }
+    }
+    w.write_record(None::<&[u8]>)?;
+    Ok(())
+}
+
+/// Writes the results of `rows` (sorted by run id) into `out`, atomically: `runs` and
+/// `summary` as CSV and/or Parquet (`format`; the Parquet files carry `design_json` as their
+/// `snet.design` metadata).
+pub(super) fn write_results(
+    out: &Path,
+    design: &Design,
+    rows: &Rows,
+    format: columnar::Format,
+    design_json: &str,
+) -> Result<()> {
+    let runs = if format.parquet() {
+        run_records(design, rows)?
+    } else {
+        Vec::new()
+    };
+    let (summary_head, summary) = summary_records(design, rows);
+    let tables = [
+        ("runs", header(design), runs),
+        ("summary", summary_head, summary),
+    ];
+    for (name, head, records) in &tables {
+        if format.csv() {
+            let mut w = csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(Vec::new());
+            w.write_record(head)?;
+            if *name == "runs" {
+                // The journal's own row writer: runs.csv is the journal's lines, sorted.
+                for (key, result) in rows.values() {
+                    write_row(&mut w, design, key, result)?;
+                }
+            } else {
+                for r in records {
+                    csv_line(&mut w, head, r)?;
+                }
+            }
+            let bytes = w
+                .into_inner()
+                .with_context(|| format!("{name}.csv: buffer"))?;
+            write_atomic(&out.join(format!("{name}.csv")), &bytes)?;
+        }
+        if format.parquet() {
+            let bytes = columnar::to_parquet(
+                head,
+                records,
+                &[
+                    ("snet.design", design_json.to_string()),
+                    ("snet.table", (*name).to_string()),
+                ],
+            )
+            .with_context(|| format!("{name}.parquet"))?;
+            write_atomic(&out.join(format!("{name}.parquet")), &bytes)?;
+        }
+    }
+    Ok(())
 }
 
 pub(super) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {

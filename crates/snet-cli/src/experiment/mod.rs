@@ -464,6 +464,8 @@ pub struct CampaignArgs {
     pub shard: Option<(u64, u64)>,
     /// Output folder.
     pub out: PathBuf,
+    /// The files each mode's `runs` and `summary` are written as.
+    pub format: crate::columnar::Format,
 }
 
 /// `experiment.json`: what a campaign folder holds, for `snet merge` and resumes.
@@ -504,7 +506,7 @@ fn read_checked(dir: &Path) -> Result<Checked> {
 pub fn campaign(a: &CampaignArgs) -> Result<()> {
     anyhow::ensure!(a.jobs >= 1, "--jobs: at least 1");
     let c = load(&a.file)?;
-    run(&c, a.jobs, a.shard, &a.out)?;
+    run(&c, a.jobs, a.shard, a.format, &a.out)?;
     if a.shard.is_some() {
         eprintln!(
             "a shard: join the shard folders with `snet merge DIR… --out DIR` for the figures, claims and report"
@@ -515,7 +517,13 @@ pub fn campaign(a: &CampaignArgs) -> Result<()> {
 }
 
 /// Every mode of `c` (shard `shard` of it) on the campaign engine into `out/<mode>/`.
-pub(crate) fn run(c: &Checked, jobs: usize, shard: Option<(u64, u64)>, out: &Path) -> Result<()> {
+pub(crate) fn run(
+    c: &Checked,
+    jobs: usize,
+    shard: Option<(u64, u64)>,
+    format: crate::columnar::Format,
+    out: &Path,
+) -> Result<()> {
     write_checked(out, c)?;
     for (k, (m, scenario)) in c.experiment.modes.iter().zip(&c.scenarios).enumerate() {
         eprintln!("mode {}: {}", m.name, scenario.display());
@@ -528,6 +536,7 @@ pub(crate) fn run(c: &Checked, jobs: usize, shard: Option<(u64, u64)>, out: &Pat
             jobs,
             shard,
             out: out.join(&m.name),
+            format,
         })?;
     }
     Ok(())
@@ -535,7 +544,11 @@ pub(crate) fn run(c: &Checked, jobs: usize, shard: Option<(u64, u64)>, out: &Pat
 
 /// `snet reproduce`'s part `experiments`: every shipped experiment file, its replications
 /// capped at `seeds`, into `out/experiment-<stem>/` (`-r<R>` added where capped), concluded.
-pub(crate) fn reproduce(seeds: u64, out: &Path) -> Result<Vec<(String, Concluded)>> {
+pub(crate) fn reproduce(
+    seeds: u64,
+    format: crate::columnar::Format,
+    out: &Path,
+) -> Result<Vec<(String, Concluded)>> {
     let jobs = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     let mut done = Vec::new();
     for (name, text) in crate::shipped::EXPERIMENTS {
@@ -549,7 +562,7 @@ pub(crate) fn reproduce(seeds: u64, out: &Path) -> Result<Vec<(String, Concluded
             format!("experiment-{stem}")
         };
         let dir = out.join(&folder);
-        run(&c, jobs, None, &dir)?;
+        run(&c, jobs, None, format, &dir)?;
         let concluded = conclude(&c, &dir)?;
         done.push((folder, concluded));
     }
