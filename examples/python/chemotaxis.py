@@ -7,8 +7,10 @@ while); stop once the reading reaches a level. Declared once (name, summary, par
 units, defaults and ranges, task): validation, the simulation and the help read it.
 
 Run: python examples/python/chemotaxis.py   (with the package installed: maturin develop)
-It prints the run, and the cost of a Python decision beside snet's Rust on-board controller
-on the same scenario.
+It prints the run and what a step costs (median of 20 whole runs); the Rust example prints the
+same for the same controller in Rust, and the difference per step is the cost of a Python
+decision (one decision per step). For a figure, build both in release: `maturin develop
+--release` and `cargo run --release -p snet-sim --example custom_behaviour`.
 """
 
 import time
@@ -79,17 +81,9 @@ def main():
     )
     if not (m["finished"] and abs(m["final_distance"] - 0.75) < 0.1):
         raise SystemExit(f"the chemotaxis robot did not reach the 80-isotherm: {m}")
-    # The same world and time steps with snet's Rust on-board gradient controller: the
-    # difference per step is what the Python decision costs over a Rust one.
-    rust = snet.Scenario.from_toml(SCENARIO.replace('"run-and-tumble", params = { tumble = 0.25 }', '"to-source-onboard"'))
-    rust = rust.with_number("time_limit", m["time"])
-    t_rs, rsim = timed(rust)
-    per_py = t_py / sim.steps * 1e6
-    per_rs = t_rs / rsim.steps * 1e6
     print(
-        f"per step (median of 20 runs): Python controller {per_py:.1f} us ({sim.python_decisions} decisions, "
-        f"{sim.steps} steps), Rust on-board controller {per_rs:.1f} us ({rsim.steps} steps): "
-        f"a Python decision costs {per_py - per_rs:.1f} us more"
+        f"per step (median of 20 runs): {t_py / sim.steps * 1e6:.1f} us ({sim.steps} steps, "
+        f"{sim.python_decisions} Python decisions)"
     )
 
 

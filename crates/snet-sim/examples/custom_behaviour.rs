@@ -139,6 +139,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         m.distance,
         m.final_distance
     );
+    // What a run costs per step (median of 20 whole runs; examples/python/chemotaxis.py
+    // times the same controller written in Python the same way).
+    let mut times = Vec::new();
+    let mut steps = 0;
+    for _ in 0..20 {
+        let mut sim = Simulation::with_registry(&in_code, &registry)?;
+        let start = std::time::Instant::now();
+        steps = 0;
+        while !sim.over() {
+            sim.step()?;
+            steps += 1;
+        }
+        times.push(start.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "per step (median of 20 runs): {:.1} us ({steps} steps)",
+        times[times.len() / 2] / f64::from(steps) * 1e6
+    );
     // C/√(r²+1) = 80 at r = 0.75 m: the robot stops on that isotherm.
     if !(m.finished && (m.final_distance - 0.75).abs() < 0.1) {
         return Err(format!("the chemotaxis robot did not reach the 80-isotherm: {m:?}").into());
