@@ -218,3 +218,26 @@ def test_parquet_results_read_back_in_pandas_and_polars(tmp_path):
     meta = pq.read_metadata(out / "runs.parquet").metadata
     design = json.loads(meta[b"snet.design"])
     assert design == json.loads((out / "design.json").read_text())
+
+
+def test_a_sweep_runs_python_controllers_on_its_threads_with_the_same_rows():
+    reg = snet.Registry()
+    snet.register(chemotaxis.RunAndTumble, into=reg)
+    s = snet.Scenario.from_toml(chemotaxis.SCENARIO, registry=reg)
+    vary = {"robots[0].params.tumble": [0.15, 0.25, 0.4]}
+    one = snet.sweep(s, vary, seeds=2, jobs=1)
+    two = snet.sweep(s, vary, seeds=2, jobs=2)
+    pd.testing.assert_frame_equal(one, two)
+    # Every run's robot reaches the 80-isotherm, as the example's does.
+    assert len(one) == 6 and (one["done"] == 1).all() and (one["final_distance_m"] - 0.75).abs().max() < 0.1
+    # A controller that raises fails the sweep with its own exception.
+    class Broken(snet.Controller):
+        NAME = "broken-in-sweep"
+
+        def decide(self, obs):
+            raise RuntimeError("decide failed")
+
+    snet.register(Broken, into=reg)
+    bad = snet.Scenario.from_toml(chemotaxis.SCENARIO.replace('"run-and-tumble", params = { tumble = 0.25 }', '"broken-in-sweep"'), registry=reg)
+    with pytest.raises(RuntimeError, match="decide failed"):
+        snet.sweep(bad, {"time_limit": [1.0, 2.0]}, seeds=1, jobs=2)
