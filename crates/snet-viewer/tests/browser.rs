@@ -1,6 +1,6 @@
 //! The web viewer in headless Chromium (WebGL2 through SwiftShader): the bundle built by
-//! `scripts/build-web.sh` (folder `target/web`, or `SNET_WEB_DIR`) is served on 127.0.0.1 by a
-//! small server in this test; the page runs the simulation itself; the test drives Chromium
+//! `scripts/build-web.sh` (folder `target/web`, or `SNET_WEB_DIR`) is served on 127.0.0.1 under
+//! the subpath `/snet/` (as a project's GitHub Pages site) by a small server in this test; the page runs the simulation itself; the test drives Chromium
 //! through the DevTools protocol (real time, not `--virtual-time-budget`, under which
 //! Chromium draws few animation frames). Checks: the golden trajectory digest computed in the
 //! page equals the native one (`snet_sim::digest`), the simulated time advances between two
@@ -29,7 +29,8 @@ fn web_dir() -> PathBuf {
     )
 }
 
-/// Serves `dir` on 127.0.0.1 (a free port) from a background thread; returns the base URL.
+/// Serves `dir` under [`SITE`] on 127.0.0.1 (a free port) from a background thread; returns
+/// the page's URL.
 fn serve(dir: PathBuf) -> String {
     let listener = TcpListener::bind("127.0.0.1:0").unwrap_or_else(|e| panic!("{e}"));
     let port = listener
@@ -47,10 +48,11 @@ fn serve(dir: PathBuf) -> String {
                 }
                 let path = line.split_whitespace().nth(1).unwrap_or("/");
                 let path = path.split('?').next().unwrap_or("/");
-                let rel = if path == "/" {
-                    "index.html"
-                } else {
-                    path.trim_start_matches('/')
+                // Only under the site's subpath: a page that names an absolute path fails.
+                let rel = match path.strip_prefix(SITE) {
+                    Some("") => "index.html",
+                    Some(rest) => rest,
+                    None => "..",
                 };
                 let file = dir.join(rel);
                 let kind = match file.extension().and_then(|e| e.to_str()) {
@@ -80,8 +82,12 @@ fn serve(dir: PathBuf) -> String {
             });
         }
     });
-    format!("http://127.0.0.1:{port}/")
+    format!("http://127.0.0.1:{port}{SITE}")
 }
+
+/// The path the bundle is served under, as GitHub Pages serves a project's site
+/// (`https://OWNER.github.io/REPO/`): the bundle is a static site that works under any path.
+const SITE: &str = "/snet/";
 
 fn chromium() -> String {
     for c in ["chromium", "chromium-browser", "google-chrome"] {
