@@ -46,7 +46,7 @@ pub fn record(s: &Scenario, seed: u64, out: &Path) -> Result<()> {
         seed,
         snet_version: env!("CARGO_PKG_VERSION"),
         scenario: &s.name,
-        scenario_hash: snet_sim::campaign::fnv(s.to_toml()?.as_bytes()),
+        scenario_hash: snet_sim::campaign::scenario_hash(&s)?,
         robots: sim.robot_metrics(),
         run: sim.run_metrics(),
     };

@@ -85,6 +85,15 @@ fn column<'py, T: Copy, const N: usize>(
     (PyBytes::new(py, &out), dtype.to_string(), shape)
 }
 
+/// [`column`] of reals (`<f8`; NaN where a value is missing).
+fn reals<'py>(
+    py: Python<'py>,
+    values: impl Iterator<Item = f64>,
+    shape: Vec<usize>,
+) -> (Bound<'py, PyBytes>, String, Vec<usize>) {
+    column(py, values, f64::to_le_bytes, "<f8", shape)
+}
+
 #[pymethods]
 impl Simulation {
     /// The run of `scenario`; `threads`: the S-Net layers' thread count (0: every core; the
@@ -151,7 +160,6 @@ impl Simulation {
         let s = self.sim.snapshot();
         let d = PyDict::new(py);
         let (n, m) = (s.robots.len(), s.selements.len());
-        let f64s = |x: f64| x.to_le_bytes();
         let pose = |p: &snet_sim::snapshot::PoseSnap| [p.x, p.y, p.heading];
         d.set_item("time", s.time)?;
         d.set_item("step", s.step)?;
@@ -168,21 +176,13 @@ impl Simulation {
         )?;
         d.set_item(
             "robot_pose",
-            column(
-                py,
-                robots.iter().flat_map(|r| pose(&r.pose)),
-                f64s,
-                "<f8",
-                vec![n, 3],
-            ),
+            reals(py, robots.iter().flat_map(|r| pose(&r.pose)), vec![n, 3]),
         )?;
         d.set_item(
             "robot_estimate",
-            column(
+            reals(
                 py,
                 robots.iter().flat_map(|r| pose(&r.estimate)),
-                f64s,
-                "<f8",
                 vec![n, 3],
             ),
         )?;
@@ -210,23 +210,11 @@ impl Simulation {
         )?;
         d.set_item(
             "selement_position",
-            column(
-                py,
-                e.iter().flat_map(|x| x.position),
-                f64s,
-                "<f8",
-                vec![m, 2],
-            ),
+            reals(py, e.iter().flat_map(|x| x.position), vec![m, 2]),
         )?;
         d.set_item(
             "reading",
-            column(
-                py,
-                e.iter().map(|x| x.reading.unwrap_or(f64::NAN)),
-                f64s,
-                "<f8",
-                vec![m],
-            ),
+            reals(py, e.iter().map(|x| x.reading.unwrap_or(f64::NAN)), vec![m]),
         )?;
         d.set_item(
             "pattern",
@@ -240,13 +228,7 @@ impl Simulation {
         )?;
         d.set_item(
             "arrival",
-            column(
-                py,
-                e.iter().map(|x| x.arrival.unwrap_or(f64::NAN)),
-                f64s,
-                "<f8",
-                vec![m],
-            ),
+            reals(py, e.iter().map(|x| x.arrival.unwrap_or(f64::NAN)), vec![m]),
         )?;
         d.set_item(
             "clique",
@@ -271,24 +253,16 @@ impl Simulation {
         let k = s.sources.len();
         d.set_item(
             "source_position",
-            column(
-                py,
-                s.sources.iter().flat_map(|x| x.position),
-                f64s,
-                "<f8",
-                vec![k, 2],
-            ),
+            reals(py, s.sources.iter().flat_map(|x| x.position), vec![k, 2]),
         )?;
         let o = s.obstacles.len();
         d.set_item(
             "obstacle",
-            column(
+            reals(
                 py,
                 s.obstacles
                     .iter()
                     .flat_map(|x| [x.center[0], x.center[1], x.edge]),
-                f64s,
-                "<f8",
                 vec![o, 3],
             ),
         )?;

@@ -83,22 +83,24 @@ pub fn sweep_columns<'py>(
     });
     let rows: Vec<RunResult> = rows.into_iter().collect::<PyResult<_>>()?;
     let mut out: Vec<Column<'py>> = Vec::new();
-    let ints = |f: &dyn Fn(usize) -> u64| -> Vec<u8> {
-        (0..rows.len()).flat_map(|i| f(i).to_le_bytes()).collect()
+    let of_keys = |f: fn(&snet_sim::campaign::RunKey) -> u64| -> Vec<u8> {
+        keys.iter().flat_map(|k| f(k).to_le_bytes()).collect()
     };
     let key_values: [Vec<u8>; 4] = [
-        ints(&|i| keys[i].run),
-        ints(&|i| keys[i].cell),
-        ints(&|i| keys[i].replication),
-        ints(&|i| keys[i].seed),
+        of_keys(|k| k.run),
+        of_keys(|k| k.cell),
+        of_keys(|k| k.replication),
+        of_keys(|k| k.seed),
     ];
     for (name, bytes) in KEY_COLUMNS.iter().zip(key_values) {
         out.push((name.to_string(), PyBytes::new(py, &bytes), "<u8"));
     }
+    // Each cell's factor values, once per cell.
+    let values: Vec<Vec<f64>> = (0..design.cells()).map(|c| design.cell_values(c)).collect();
     for (k, f) in design.factors.iter().enumerate() {
         let bytes: Vec<u8> = keys
             .iter()
-            .flat_map(|key| design.cell_values(key.cell)[k].to_le_bytes())
+            .flat_map(|key| values[key.cell as usize][k].to_le_bytes())
             .collect();
         out.push((f.path.clone(), PyBytes::new(py, &bytes), "<f8"));
     }

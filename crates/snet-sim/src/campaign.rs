@@ -61,7 +61,7 @@ impl Design {
     ) -> Result<Self, toml::ser::Error> {
         let mut d = Self {
             scenario: base.name.clone(),
-            scenario_hash: fnv(base.to_toml()?.as_bytes()),
+            scenario_hash: scenario_hash(base)?,
             snet_version: env!("CARGO_PKG_VERSION").to_string(),
             master_seed: master_seed.unwrap_or(base.seed),
             replications,
@@ -122,15 +122,13 @@ impl Design {
     }
 }
 
-/// FNV-1a 64 of `bytes`, as 16 hex digits.
-#[must_use]
-pub fn fnv(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+/// The scenario hash of `design.json` and `metrics.json`: FNV-1a 64
+/// ([`crate::digest::fnv1a`]) of the canonical TOML, as 16 hex digits.
+pub fn scenario_hash(s: &Scenario) -> Result<String, toml::ser::Error> {
+    Ok(format!(
+        "{:016x}",
+        crate::digest::fnv1a(s.to_toml()?.as_bytes())
+    ))
 }
 
 /// A run's identity.
@@ -356,9 +354,10 @@ mod tests {
 
     #[test]
     fn fnv_matches_the_published_vectors() {
-        // FNV-1a 64 test vectors (Fowler, Noll, Vo): "" and "a".
-        assert_eq!(fnv(b""), "cbf29ce484222325");
-        assert_eq!(fnv(b"a"), "af63dc4c8601ec8c");
+        // FNV-1a 64 test vectors (Fowler, Noll, Vo): "" and "a", as the hash prints them.
+        let hex = |b: &[u8]| format!("{:016x}", crate::digest::fnv1a(b));
+        assert_eq!(hex(b""), "cbf29ce484222325");
+        assert_eq!(hex(b"a"), "af63dc4c8601ec8c");
     }
 
     #[test]
