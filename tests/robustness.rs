@@ -1,4 +1,4 @@
-//! Random mutations of the shipped scenarios: each either fails validation (or construction)
+//! Random mutations of the shipped scenarios (but the scale world): each either fails validation (or construction)
 //! with a named field, or runs; never a panic, and within 10 s.
 
 use proptest::prelude::*;
@@ -13,6 +13,13 @@ fn shipped() -> Vec<(String, String)> {
         .filter_map(Result::ok)
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        // Not the scale world (100 000 robots over 1 000 000 s-elements): building it takes
+        // minutes and gigabytes by design, so its mutants cannot run within the 10 s bound;
+        // its validation is `tests/scenarios.rs`'s, its run `peers world-snet`'s.
+        .filter(|p| {
+            !p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("scale-"))
+        })
         .map(|p| {
             let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{e}"));
             (p.display().to_string(), text)

@@ -35,8 +35,9 @@ fn outcome(s: &Scenario, threads: usize, steps: Option<usize>) -> String {
     });
     let radio = sim.formation().map(|f| f.radio().totals());
     let eikonal = sim.eikonal().map(|e| e.radio().totals());
+    let service = sim.service().map(|e| e.radio().totals());
     format!(
-        "{:?}\n{:?}\n{radio:?}\n{eikonal:?}\n{cliques:?}\n{:?}",
+        "{:?}\n{:?}\n{radio:?}\n{eikonal:?}\n{service:?}\n{cliques:?}\n{:?}",
         sim.robot_metrics(),
         sim.run_metrics(),
         sim.snapshot()
@@ -86,4 +87,39 @@ fn the_distributed_eikonal_run_is_the_same_on_3_threads() {
     assert!(one == three, "3 threads differ from 1");
     // The run did something worth comparing: the robot moved.
     assert!(one.contains("distance: "), "{}", &one[..200.min(one.len())]);
+}
+
+/// The service channel on the pool (issue 25): 24 S-Net robots of §5.1 on a grid asking
+/// 1 500 s-elements (surveys, fixes, resends through loss and bit errors, ranging noise),
+/// 400 steps: robots, the service channel's counters and the snapshot equal on 1, 2 and 3
+/// threads.
+#[test]
+fn many_snet_robots_on_the_service_channel_are_the_same_on_1_2_and_3_threads() {
+    let mut s = load("thesis-5.1-snet.toml");
+    s.radio.loss = 0.1;
+    s.radio.bit_error_rate = 1e-3;
+    s.radio.range = 0.7;
+    s.radio.bandwidth = 250_000.0;
+    if let Some(e) = s.selements.as_mut() {
+        e.count = Some(1500);
+        e.broadcast_range = 0.7;
+        e.ranging_sigma = 0.01;
+    }
+    let r = &mut s.robots[0];
+    r.start = [-1.5, -1.5];
+    r.count = 24;
+    r.columns = Some(6);
+    r.spacing = Some(0.5);
+    // 1 524 agents on the channel: two chunks or more run threaded (link/mod.rs).
+    const { assert!(1524 >= 2 * MIN_CHUNK) };
+    let one = outcome(&s, 1, Some(400));
+    assert!(
+        one.contains("delivered: "),
+        "{}",
+        &one[..200.min(one.len())]
+    );
+    for n in [2, 3] {
+        let many = outcome(&s, n, Some(400));
+        assert!(one == many, "{n} threads differ from 1");
+    }
 }

@@ -501,7 +501,9 @@ fn library_crates_hold_no_global_state() {
 /// One node-program driver: only `crates/snet-sim/src/node_net.rs` runs programs on the
 /// s-elements over a radio (`Radio::period_indexed_with`, or `Radio::period_grouped` on
 /// threads); the other radio users are the robot
-/// channels (`link`, `crew`), which call `Radio::period`.
+/// channels: `crew`, which calls `Radio::period`, and the service channel `link`, which
+/// calls `Radio::period_grouped` (its robots' links and s-elements' services, not node
+/// programs, on the channel's threads).
 #[test]
 fn one_driver_runs_the_node_programs() {
     let mut drivers = Vec::new();
@@ -521,12 +523,12 @@ fn one_driver_runs_the_node_programs() {
             periods.push(rel);
         }
     }
-    assert_eq!(drivers, ["crates/snet-sim/src/node_net.rs"]);
     assert_eq!(
-        periods,
+        drivers,
         [
-            "crates/snet-sim/src/crew.rs",
-            "crates/snet-sim/src/link/mod.rs"
+            "crates/snet-sim/src/link/mod.rs",
+            "crates/snet-sim/src/node_net.rs"
         ]
     );
+    assert_eq!(periods, ["crates/snet-sim/src/crew.rs"]);
 }

@@ -66,6 +66,7 @@ pub fn scenario(n: usize) -> Scenario {
                 params: Default::default(),
                 odometry_noise: 0.0,
                 spacing: None,
+                columns: None,
             });
         }
     }
@@ -104,5 +105,93 @@ pub fn scenario(n: usize) -> Scenario {
         energy: Default::default(),
         path: None,
         stripes: None,
+    }
+}
+
+/// `n` robots doing S-Net work over `10 n` s-elements (issue 25's `world-snet`; at
+/// `n = 100 000` it is the shipped `scenarios/scale-100k.toml`, a test checks): every robot
+/// runs `to-source-snet` (the §5.1 S-Net robot: no temperature sensor; it surveys the
+/// s-elements in radio range, localises in an s-clique's frame by ranging to its anchors and
+/// glides to the hottest s-element its s-cliques know, asking again on the way). The robots
+/// stand on a 2 m grid of `c = ⌈√n⌉` columns (one per 4 m², as [`scenario`]) in a square
+/// world of half side `h`, the least multiple of `2k` above `c` with `k = ⌈√(n/1000)⌉`, so
+/// that `k × k` sources (one per 1 000 robots, intensity 100) sit at round centres of a grid
+/// `2h/k` apart: every robot's nearest source is within ~0.7·2h/k (≈ 45 m at 100 000), where
+/// eq. 2.1's slope (≈ C/d² per m) still exceeds the 0.02 reading resolution across a 1 m
+/// range. The s-elements (≈ 2.4 per m², range 1 m) form their s-cliques over the radio
+/// inside the loop. No obstacles: the robots' grid fills the world.
+pub fn scenario_snet(n: usize) -> Scenario {
+    let c = (n as f64).sqrt().ceil() as u32;
+    let k = (n as f64 / 1000.0).sqrt().ceil().max(1.0) as u32;
+    let h = f64::from((c + 1).div_ceil(2 * k) * 2 * k);
+    let step = 2.0 * h / f64::from(k);
+    let sources = (0..k * k)
+        .map(|i| SourceSpec {
+            position: [
+                -h + step * (0.5 + f64::from(i % k)),
+                -h + step * (0.5 + f64::from(i / k)),
+            ],
+            intensity: 100.0,
+            decay_per_visit: 0.0,
+        })
+        .collect();
+    let mut robot = RobotSpec::new([-f64::from(c - 1), -f64::from(c - 1)], "to-source-snet");
+    robot.radius = 0.25;
+    robot.max_speed = 0.5;
+    robot.count = u32::try_from(n).unwrap_or(u32::MAX);
+    robot.spacing = Some(2.0);
+    robot.columns = Some(c);
+    Scenario {
+        version: 1,
+        name: format!("world-snet-{n}"),
+        description: "world-snet benchmark".into(),
+        seed: 1,
+        time_step: 1.0 / 60.0,
+        time_limit: 600.0,
+        world: WorldSpec {
+            min: [-h, -h],
+            max: [h, h],
+            obstacles: Vec::new(),
+            random_obstacles: None,
+            regions: Vec::new(),
+        },
+        sources,
+        selements: Some(SelementSpec {
+            count: Some(u32::try_from(10 * n).unwrap_or(u32::MAX)),
+            area: None,
+            positions: None,
+            broadcast_range: 1.0,
+            noise_variance: 1.0,
+            ranging_sigma: 0.0,
+            form_cliques_in_loop: true,
+        }),
+        robots: vec![robot],
+        radio: RadioSpec {
+            range: 1.0,
+            ..RadioSpec::default()
+        },
+        home: None,
+        energy: Default::default(),
+        path: None,
+        stripes: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The shipped `scenarios/scale-100k.toml` is [`super::scenario_snet`] at 100 000 robots
+    /// (but its name and description), so `snet run` and `peers world-snet` run one world.
+    #[test]
+    fn the_shipped_scale_scenario_is_the_world_snet_bench() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/scale-100k.toml");
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let shipped = snet_sim::scenario::Scenario::from_toml("scale-100k.toml", &text)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut bench = super::scenario_snet(100_000);
+        bench.name.clone_from(&shipped.name);
+        bench.description.clone_from(&shipped.description);
+        assert_eq!(shipped, bench);
+        assert_eq!(bench.sources.len(), 100);
+        assert_eq!(bench.world.max, [320.0, 320.0]);
     }
 }

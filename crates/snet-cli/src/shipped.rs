@@ -26,9 +26,13 @@ pub(crate) const THESIS_5_3_SNET_RD: &str =
 pub(crate) const THESIS_5_3_SNET: &str = include_str!("../../../scenarios/thesis-5.3-snet.toml");
 
 /// `scenarios/`: (file name, text).
-pub(crate) const SCENARIOS: [(&str, &str); 9] = [
+pub(crate) const SCENARIOS: [(&str, &str); 10] = [
     ("path-road.toml", PATH_ROAD),
     ("path-wall.toml", PATH_WALL),
+    (
+        "scale-100k.toml",
+        include_str!("../../../scenarios/scale-100k.toml"),
+    ),
     ("thesis-5.1-onboard.toml", THESIS_5_1_ONBOARD),
     ("thesis-5.1-snet.toml", THESIS_5_1_SNET),
     ("thesis-5.2-onboard.toml", THESIS_5_2_ONBOARD),

@@ -1,6 +1,7 @@
 //! Agent identifiers. Robot and s-element IDs are distinct types (thesis §2.4: "Robot IDs are
-//! distinguishable from s-element IDs"); on the wire both are two bytes (§2.2), and s-element
-//! IDs beyond 16 bits take four (the header's wide bit, `crate::protocol`).
+//! distinguishable from s-element IDs"); on the wire both are two bytes (§2.2), and IDs beyond
+//! 16 bits take four (the header's wide bits W for s-elements and R for robots,
+//! `crate::protocol`).
 
 use std::fmt;
 
@@ -9,9 +10,10 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct SElementId(pub u32);
 
-/// The ID of a mobile robot, two bytes on the wire.
+/// The ID of a mobile robot: two bytes on the wire up to 65 535, four beyond (snet extension:
+/// the thesis's 16-bit IDs cap a team at 65 536 robots; the 100 000-robot world needs more).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct RobotId(pub u16);
+pub struct RobotId(pub u32);
 
 /// Any agent: the header bit of a message (§2.2) tells which kind sent it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -39,6 +39,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cells;
 pub mod clique;
 pub mod cost;
 pub mod eikonal;

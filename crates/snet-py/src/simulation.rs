@@ -169,8 +169,8 @@ impl Simulation {
             column(
                 py,
                 robots.iter().map(|r| r.id),
-                u16::to_le_bytes,
-                "<u2",
+                u32::to_le_bytes,
+                "<u4",
                 vec![n],
             ),
         )?;

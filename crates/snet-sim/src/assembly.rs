@@ -79,6 +79,8 @@ pub struct SNetLayer {
     spec: ServiceSpec,
     service_periods: u64,
     period: f64,
+    /// The threads the layers and the service channel run on ([`Self::set_threads`]).
+    threads: crate::threads::Threads,
 }
 
 impl SNetLayer {
@@ -134,6 +136,7 @@ impl SNetLayer {
             spec,
             service_periods: 0,
             period: s.radio.period,
+            threads: crate::threads::Threads::default(),
         })
     }
 
@@ -247,7 +250,9 @@ impl SNetLayer {
             return;
         }
         let inputs = self.inputs(view);
-        self.service = Some(service_net(view, &inputs, robots, self.spec));
+        let mut net = service_net(view, &inputs, robots, self.spec);
+        net.set_threads(&self.threads);
+        self.service = Some(net);
         self.service_periods = self.layers().map(|l| l.periods()).max().unwrap_or(0);
     }
 
@@ -257,11 +262,15 @@ impl SNetLayer {
         self.view.is_some() || self.layers().next().is_some()
     }
 
-    /// Runs the layers' later periods on `threads` (the service channel stays sequential).
+    /// Runs the layers' later periods and the service channel's on `threads`.
     pub fn set_threads(&mut self, threads: &crate::threads::Threads) {
         for l in self.layers_mut() {
             l.set_threads(threads);
         }
+        if let Some(net) = &mut self.service {
+            net.set_threads(threads);
+        }
+        self.threads = threads.clone();
     }
 
     /// Runs every radio period that starts before `end` (s): each layer's, then the service

@@ -261,7 +261,7 @@ impl CrewNet {
     #[must_use]
     pub fn new(robots: usize, spec: RadioSpec, ranging_sigma: f64, seed: u64) -> Self {
         let ids: Vec<RobotId> = (0..robots)
-            .map(|i| RobotId(u16::try_from(i).unwrap_or(u16::MAX)))
+            .map(|i| RobotId(u32::try_from(i).unwrap_or(u32::MAX)))
             .collect();
         Self {
             radio: Radio::new(spec, seed).with_streams(Purpose::CrewRadio),
@@ -349,7 +349,7 @@ mod tests {
             Point::new(0.0, 0.4),
         ];
         let mut net = CrewNet::new(3, RadioSpec::default(), 0.0, 1);
-        let b = |a: u16, da: f64, c: u16, dc: f64| Beacon {
+        let b = |a: u32, da: f64, c: u32, dc: f64| Beacon {
             first: (RobotId(a), da),
             second: (RobotId(c), dc),
         };

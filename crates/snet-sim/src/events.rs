@@ -78,7 +78,7 @@ mod tests {
     use super::*;
     use snet_core::ids::{RobotId, SElementId};
 
-    fn r(i: u16) -> AgentId {
+    fn r(i: u32) -> AgentId {
         AgentId::Robot(RobotId(i))
     }
 

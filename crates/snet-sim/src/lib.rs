@@ -81,6 +81,7 @@
 //!         params: Default::default(),
 //!         odometry_noise: 0.0,
 //!         spacing: None,
+//!         columns: None,
 //!     }],
 //!     radio: RadioSpec::default(),
 //!     home: None,

@@ -291,7 +291,7 @@ impl Simulation {
                 }
                 EventKind::RunRobots => {
                     if let AgentId::Robot(RobotId(i)) = e.agent {
-                        self.run_robot(usize::from(i), t)?;
+                        self.run_robot(i as usize, t)?;
                     }
                 }
             }
@@ -424,7 +424,7 @@ impl Simulation {
                 m.robot_contacts = self.world.robot_contacts(i).unwrap_or(0);
                 m.trips = r.behaviour.trips();
                 m.motion_energy = m.distance * self.motion_per_metre;
-                let agent = AgentId::Robot(RobotId(u16::try_from(i).unwrap_or(u16::MAX)));
+                let agent = AgentId::Robot(RobotId(u32::try_from(i).unwrap_or(u32::MAX)));
                 let mut c = crate::radio::RadioCounters::default();
                 if let Some(net) = self.snet.service() {
                     c.add(&net.radio().counters(agent));

@@ -20,7 +20,7 @@ pub struct PoseSnap {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RobotSnap {
     /// Robot ID.
-    pub id: u16,
+    pub id: u32,
     /// Its behaviour's name.
     pub behaviour: String,
     /// Disc radius, m.

@@ -108,8 +108,8 @@ pub fn category(k: u32) -> Rgba {
 
 /// The colour of robot `id`.
 #[must_use]
-pub fn robot(id: u16) -> Rgba {
-    let [r, g, b] = CATEGORIES[usize::from(id) % CATEGORIES.len()];
+pub fn robot(id: u32) -> Rgba {
+    let [r, g, b] = CATEGORIES[id as usize % CATEGORIES.len()];
     [r, g, b, 255]
 }
 

@@ -86,7 +86,7 @@ fn fixture() -> (Snapshot, Trails) {
     let mut trails = Trails::new(400);
     for t in 0..=60 {
         let f = f64::from(t) / 60.0;
-        s.robots = (0..3u16)
+        s.robots = (0..3u32)
             .map(|i| {
                 let y0 = 3.0 + 4.0 * f64::from(i);
                 let (x, y) = (2.0 + 10.0 * f, y0 + 2.0 * f * f);

@@ -1,5 +1,6 @@
 //! Measured pairwise distances between s-elements within broadcast range.
 
+use crate::cells::CellGrid;
 use crate::ids::SElementId;
 use crate::math::Point;
 use rand::Rng;
@@ -96,7 +97,10 @@ impl RangeTable {
     /// Reference measurement model for tests and benches: every pair of `positions` (world
     /// frame, m) closer than `range` (m) is measured with additive Gaussian noise of standard
     /// deviation `sigma` (m; 0 for exact distances). Measured values are clamped to ≥ 1 mm.
-    /// This is O(n²); the simulator finds neighbours with a spatial grid.
+    /// The pairs are visited (and the noise drawn) in the order of the all-pairs loop —
+    /// `i` ascending, then `j > i` ascending — but found through a grid of range-sized cells,
+    /// so a layout of `n` s-elements costs O(n) rather than O(n²) (1 000 000 s-elements:
+    /// 5·10¹¹ pair tests before; a test checks the result equals the all-pairs loop's).
     pub fn measure(
         positions: &[(SElementId, Point)],
         range: f64,
@@ -116,19 +120,14 @@ impl RangeTable {
             });
         }
         let mut t = Self::new(positions.iter().map(|p| p.0))?;
-        for (i, (a, pa)) in positions.iter().enumerate() {
-            for (b, pb) in &positions[i + 1..] {
-                let d = (pa - pb).norm();
-                if d < range {
-                    let noisy = if sigma > 0.0 {
-                        d + sigma * standard_normal(rng)
-                    } else {
-                        d
-                    };
-                    t.insert(*a, *b, noisy.max(1e-3))?;
-                }
-            }
-        }
+        for_pairs_within(positions, range, |i, j, d| {
+            let noisy = if sigma > 0.0 {
+                d + sigma * standard_normal(rng)
+            } else {
+                d
+            };
+            t.insert(positions[i].0, positions[j].0, noisy.max(1e-3))
+        })?;
         Ok(t)
     }
 
@@ -200,6 +199,33 @@ impl RangeTable {
         }
         seen.iter().all(|&s| s)
     }
+}
+
+/// `f(i, j, |p_i − p_j|)` for every pair `i < j` of `positions` closer than `range`, in the
+/// order of the all-pairs loop (`i` ascending, then `j` ascending), found through a
+/// [`CellGrid`]. Stops at the first error of `f`.
+fn for_pairs_within(
+    positions: &[(SElementId, Point)],
+    range: f64,
+    mut f: impl FnMut(usize, usize, f64) -> Result<(), CliqueError>,
+) -> Result<(), CliqueError> {
+    let Some(grid) = CellGrid::new(positions.len(), |i| positions[i].1, range) else {
+        // No finite point: no pair is within any range.
+        return Ok(());
+    };
+    let mut near: Vec<(usize, f64)> = Vec::new();
+    for (i, (_, pa)) in positions.iter().enumerate() {
+        near.clear();
+        near.extend(grid.candidates(pa).filter(|&j| j > i).filter_map(|j| {
+            let d = (pa - positions[j].1).norm();
+            (d < range).then_some((j, d))
+        }));
+        near.sort_unstable_by_key(|&(j, _)| j);
+        for &(j, d) in &near {
+            f(i, j, d)?;
+        }
+    }
+    Ok(())
 }
 
 /// A standard normal draw by the Box–Muller transform (keeps core free of `rand_distr`).

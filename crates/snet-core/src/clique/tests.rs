@@ -308,3 +308,65 @@ fn noisy_ranges_still_form_frames() {
     }
     assert!(worst < 0.5, "worst origin-distance error {worst} m");
 }
+
+/// The all-pairs measurement loop `RangeTable::measure` was before its grid: the reference
+/// it must equal, noise draws included.
+fn measure_all_pairs(
+    positions: &[(SElementId, Point)],
+    range: f64,
+    sigma: f64,
+    rng: &mut ChaCha8Rng,
+) -> RangeTable {
+    let mut t = RangeTable::new(positions.iter().map(|p| p.0)).expect("distinct IDs");
+    for (i, (a, pa)) in positions.iter().enumerate() {
+        for (b, pb) in &positions[i + 1..] {
+            let d = (pa - pb).norm();
+            if d < range {
+                let noisy = if sigma > 0.0 {
+                    d + sigma * range_table::standard_normal(rng)
+                } else {
+                    d
+                };
+                t.insert(*a, *b, noisy.max(1e-3)).expect("in the table");
+            }
+        }
+    }
+    t
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The grid finds exactly the all-pairs loop's pairs in its order: equal tables, the
+    /// same noise on each pair, on uniform layouts, clustered ones (many s-elements per
+    /// cell) and long thin ones, in any ID order.
+    #[test]
+    fn measure_equals_the_all_pairs_loop(
+        n in 2usize..300,
+        seed in any::<u64>(),
+        range in 0.2f64..3.0,
+        shape in 0u8..3,
+        sigma in prop_oneof![Just(0.0), 0.001f64..0.05],
+    ) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (w, h) = match shape {
+            0 => (10.0, 10.0),
+            1 => (0.5, 0.5),
+            _ => (60.0, 0.3),
+        };
+        let mut positions: Vec<(SElementId, Point)> = (0..n)
+            .map(|i| {
+                let p = Point::new(w * rng.random::<f64>(), h * rng.random::<f64>());
+                (SElementId(i as u32), p)
+            })
+            .collect();
+        // IDs in a shuffled order: the loop follows the list, not the IDs.
+        positions.reverse();
+        let (mut a, mut b) = (ChaCha8Rng::seed_from_u64(seed ^ 7), ChaCha8Rng::seed_from_u64(seed ^ 7));
+        let grid = RangeTable::measure(&positions, range, sigma, &mut a).expect("valid");
+        let all = measure_all_pairs(&positions, range, sigma, &mut b);
+        prop_assert_eq!(grid, all);
+        // The same draws consumed: the streams stand at the same place.
+        prop_assert_eq!(a.random::<u64>(), b.random::<u64>());
+    }
+}

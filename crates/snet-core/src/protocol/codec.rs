@@ -3,14 +3,15 @@
 use super::OVERHEAD_BYTES;
 use super::crc::crc8;
 use super::fixed::{ArrivalTime, Coord, Distance, GradientComponent, HomeCoord, Reading};
-use super::message::{Message, RobotCommand, SElementCommand};
+use super::message::{IdWidths, Message, RobotCommand, SElementCommand};
 use crate::ids::{RobotId, SElementId};
 use thiserror::Error;
 
 const NEW_BIT: u8 = 0x80;
 const SELEMENT_BIT: u8 = 0x40;
 const WIDE_BIT: u8 = 0x20;
-const HEADER_RESERVED: u8 = 0x1F;
+const WIDE_ROBOT_BIT: u8 = 0x10;
+const HEADER_RESERVED: u8 = 0x0F;
 const COMMAND_RESERVED: u8 = 0x80;
 const CODE_MASK: u8 = 0x3F;
 
@@ -43,7 +44,7 @@ pub enum DecodeError {
         /// The CRC of the bytes before it.
         computed: u8,
     },
-    /// A reserved bit of the header (bits 5–0) or the command byte (bit 7) is set.
+    /// A reserved bit of the header (bits 3–0) or the command byte (bit 7) is set.
     #[error("reserved bits set: header {header:#04x}, command {command:#04x}")]
     ReservedBits {
         /// Header byte.
@@ -62,10 +63,13 @@ pub enum DecodeError {
     /// No command has this code.
     #[error("unknown command code {0:#04x}")]
     UnknownCommand(u8),
-    /// The wide-ID bit is set but every s-element ID of the message fits two bytes (the
+    /// The wide-ID bit W is set but every s-element ID of the message fits two bytes (the
     /// encoder sets it only when one does not, so each message has one encoding).
     #[error("wide s-element IDs flagged, but every s-element ID fits 16 bits")]
     NotWide,
+    /// The wide-robot-ID bit R is set but every robot ID of the message fits two bytes.
+    #[error("wide robot IDs flagged, but every robot ID fits 16 bits")]
+    NotWideRobot,
     /// A flag byte has bits set that no flag uses (each message has one encoding).
     #[error("command {command:#04x}: flag byte {flags:#04x} has unused bits set")]
     BadFlags {
@@ -113,7 +117,7 @@ pub fn encode_into(msg: &Message, out: &mut Vec<u8>) -> Result<(), EncodeError> 
     if listed > usize::from(u8::MAX) {
         return Err(EncodeError::TooManyTargets(listed));
     }
-    let w = Width::of(msg);
+    let w = msg.id_widths();
     let start = out.len();
     let (new, kind, code) = match msg {
         Message::Robot { new, command, .. } => (*new, 0, command.code()),
@@ -121,11 +125,12 @@ pub fn encode_into(msg: &Message, out: &mut Vec<u8>) -> Result<(), EncodeError> 
             (*new, SELEMENT_BIT, SELEMENT_BIT | command.code())
         }
     };
-    let wide = if w.0 == 4 { WIDE_BIT } else { 0 };
-    out.push(if new { NEW_BIT } else { 0 } | kind | wide);
+    let wide = if w.selement == 4 { WIDE_BIT } else { 0 };
+    let wide_robot = if w.robot == 4 { WIDE_ROBOT_BIT } else { 0 };
+    out.push(if new { NEW_BIT } else { 0 } | kind | wide | wide_robot);
     match msg {
-        Message::Robot { sender, .. } => put16(out, sender.0),
-        Message::SElement { sender, .. } => w.put(out, *sender),
+        Message::Robot { sender, .. } => put_rid(out, *sender, w),
+        Message::SElement { sender, .. } => put_sid(out, *sender, w),
     }
     out.push(code);
     match msg {
@@ -137,23 +142,22 @@ pub fn encode_into(msg: &Message, out: &mut Vec<u8>) -> Result<(), EncodeError> 
     Ok(())
 }
 
-/// Bytes per s-element ID in one message: 2, or 4 when the header's wide bit is set.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Width(usize);
+/// Writes an s-element ID in the message's width (narrow only when every s-element ID of
+/// the message fits 16 bits: [`Message::id_widths`]).
+fn put_sid(out: &mut Vec<u8>, id: SElementId, w: IdWidths) {
+    put_id(out, id.0, w.selement);
+}
 
-impl Width {
-    /// The width `msg` is encoded with: 4 bytes when any s-element ID in it exceeds 16 bits.
-    fn of(msg: &Message) -> Self {
-        Self(msg.id_bytes())
-    }
+/// Writes a robot ID in the message's width.
+fn put_rid(out: &mut Vec<u8>, id: RobotId, w: IdWidths) {
+    put_id(out, id.0, w.robot);
+}
 
-    fn put(self, out: &mut Vec<u8>, id: SElementId) {
-        if self.0 == 4 {
-            out.extend_from_slice(&id.0.to_le_bytes());
-        } else {
-            // Narrow only when every ID fits (Width::of).
-            put16(out, u16::try_from(id.0).unwrap_or(u16::MAX));
-        }
+fn put_id(out: &mut Vec<u8>, id: u32, bytes: usize) {
+    if bytes == 4 {
+        out.extend_from_slice(&id.to_le_bytes());
+    } else {
+        put16(out, u16::try_from(id).unwrap_or(u16::MAX));
     }
 }
 
@@ -165,31 +169,31 @@ fn puti16(out: &mut Vec<u8>, v: i16) {
     out.extend_from_slice(&v.to_le_bytes());
 }
 
-fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>, w: Width) {
+fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>, w: IdWidths) {
     match cmd {
         RobotCommand::Reset | RobotCommand::IsAnybodyThere | RobotCommand::IsHomeAround => {}
         RobotCommand::TalkToOrigin { first, second } => {
             for (id, x, y) in [first, second] {
-                w.put(out, *id);
+                put_sid(out, *id, w);
                 puti16(out, x.0);
                 puti16(out, y.0);
             }
         }
         RobotCommand::TalkToOne { targets } => put_id_list(out, targets, w),
         RobotCommand::LocalPosition { origin, x, y } => {
-            w.put(out, *origin);
+            put_sid(out, *origin, w);
             puti16(out, x.0);
             puti16(out, y.0);
         }
-        RobotCommand::TalkToBlackOrigin { target } => w.put(out, *target),
+        RobotCommand::TalkToBlackOrigin { target } => put_sid(out, *target, w),
         RobotCommand::Cooperation {
             first,
             second,
             distance_first,
             distance_second,
         } => {
-            put16(out, first.0);
-            put16(out, second.0);
+            put_rid(out, *first, w);
+            put_rid(out, *second, w);
             put16(out, distance_first.0);
             put16(out, distance_second.0);
         }
@@ -197,16 +201,16 @@ fn put_robot_fields(cmd: &RobotCommand, out: &mut Vec<u8>, w: Width) {
 }
 
 /// A counted list of s-element IDs: count byte, then the IDs (talk-to-one, located).
-fn put_id_list(out: &mut Vec<u8>, ids: &[SElementId], w: Width) {
+fn put_id_list(out: &mut Vec<u8>, ids: &[SElementId], w: IdWidths) {
     // Checked by encode_into: at most 255 IDs.
     out.push(u8::try_from(ids.len()).unwrap_or(u8::MAX));
     for id in ids {
-        w.put(out, *id);
+        put_sid(out, *id, w);
     }
 }
 
 /// Reads a counted ID list that must fill `fields` exactly.
-fn read_id_list(command: u8, fields: &[u8], w: Width) -> Result<Vec<SElementId>, DecodeError> {
+fn read_id_list(command: u8, fields: &[u8], w: IdWidths) -> Result<Vec<SElementId>, DecodeError> {
     let Some((&count, ids)) = fields.split_first() else {
         return Err(DecodeError::FieldLength {
             command,
@@ -214,7 +218,7 @@ fn read_id_list(command: u8, fields: &[u8], w: Width) -> Result<Vec<SElementId>,
             got: 0,
         });
     };
-    let expected = 1 + w.0 * usize::from(count);
+    let expected = 1 + w.selement * usize::from(count);
     if fields.len() != expected {
         return Err(DecodeError::FieldLength {
             command,
@@ -226,21 +230,21 @@ fn read_id_list(command: u8, fields: &[u8], w: Width) -> Result<Vec<SElementId>,
     Ok((0..count).map(|_| f.sid(w)).collect())
 }
 
-fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
+fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: IdWidths) {
     match cmd {
         SElementCommand::Reset
         | SElementCommand::RangeRequest
         | SElementCommand::OriginAssertion => {}
         SElementCommand::RangeResponse { asked, distance } => {
-            w.put(out, *asked);
+            put_sid(out, *asked, w);
             put16(out, distance.0);
         }
         SElementCommand::Gradient { robot, gx, gy } => {
-            put16(out, robot.0);
+            put_rid(out, *robot, w);
             puti16(out, gx.0);
             puti16(out, gy.0);
         }
-        SElementCommand::Member { origin } => w.put(out, *origin),
+        SElementCommand::Member { origin } => put_sid(out, *origin, w),
         SElementCommand::Located { members } => put_id_list(out, members, w),
         SElementCommand::Eligible => {}
         SElementCommand::Reading { value } => puti16(out, value.0),
@@ -258,9 +262,9 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
             puti16(out, far.0);
         }
         SElementCommand::Extremes { coldest, hottest } => {
-            w.put(out, coldest.0);
+            put_sid(out, coldest.0, w);
             puti16(out, coldest.1.0);
-            w.put(out, hottest.0);
+            put_sid(out, hottest.0, w);
             puti16(out, hottest.1.0);
         }
         SElementCommand::Morphogens { u, v } => {
@@ -268,14 +272,14 @@ fn put_selement_fields(cmd: &SElementCommand, out: &mut Vec<u8>, w: Width) {
             puti16(out, v.0);
         }
         SElementCommand::Frame { hottest, anchors } => {
-            w.put(out, hottest.0);
+            put_sid(out, hottest.0, w);
             puti16(out, hottest.1.0);
             puti16(out, hottest.2.0);
             puti16(out, hottest.3.0);
             // Checked by encode_into: at most 255 anchors.
             out.push(u8::try_from(anchors.len()).unwrap_or(u8::MAX));
             for (id, x, y) in anchors {
-                w.put(out, *id);
+                put_sid(out, *id, w);
                 puti16(out, x.0);
                 puti16(out, y.0);
             }
@@ -310,12 +314,20 @@ impl Fields<'_> {
         }
     }
 
-    fn sid(&mut self, w: Width) -> SElementId {
-        SElementId(if w.0 == 4 {
+    fn id(&mut self, bytes: usize) -> u32 {
+        if bytes == 4 {
             self.u32()
         } else {
             u32::from(self.u16())
-        })
+        }
+    }
+
+    fn sid(&mut self, w: IdWidths) -> SElementId {
+        SElementId(self.id(w.selement))
+    }
+
+    fn rid(&mut self, w: IdWidths) -> RobotId {
+        RobotId(self.id(w.robot))
     }
 
     fn skip(&mut self, n: usize) {
@@ -364,8 +376,11 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
     }
     let new = header & NEW_BIT != 0;
     let selement_sender = header & SELEMENT_BIT != 0;
-    let w = Width(if header & WIDE_BIT != 0 { 4 } else { 2 });
-    let id_len = if selement_sender { w.0 } else { 2 };
+    let w = IdWidths {
+        selement: if header & WIDE_BIT != 0 { 4 } else { 2 },
+        robot: if header & WIDE_ROBOT_BIT != 0 { 4 } else { 2 },
+    };
+    let id_len = if selement_sender { w.selement } else { w.robot };
     let (Some(id_bytes), Some((&command, fields))) = (
         rest.get(..id_len),
         rest.get(id_len..).and_then(<[u8]>::split_first),
@@ -403,7 +418,7 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
             0 => SElementCommand::Reset,
             1 => SElementCommand::RangeRequest,
             2 => {
-                expect_len(w.0 + 2)?;
+                expect_len(w.selement + 2)?;
                 SElementCommand::RangeResponse {
                     asked: f.sid(w),
                     distance: Distance(f.u16()),
@@ -411,15 +426,15 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
             }
             3 => SElementCommand::OriginAssertion,
             4 => {
-                expect_len(6)?;
+                expect_len(w.robot + 4)?;
                 SElementCommand::Gradient {
-                    robot: RobotId(f.u16()),
+                    robot: f.rid(w),
                     gx: GradientComponent(f.i16()),
                     gy: GradientComponent(f.i16()),
                 }
             }
             5 => {
-                expect_len(w.0)?;
+                expect_len(w.selement)?;
                 SElementCommand::Member { origin: f.sid(w) }
             }
             6 => SElementCommand::Located {
@@ -439,7 +454,7 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 }
             }
             12 => {
-                expect_len(2 * w.0 + 4)?;
+                expect_len(2 * w.selement + 4)?;
                 let coldest = (f.sid(w), Reading(f.i16()));
                 let hottest = (f.sid(w), Reading(f.i16()));
                 SElementCommand::Extremes { coldest, hottest }
@@ -467,8 +482,8 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 }
             }
             9 => {
-                let count = fields.get(w.0 + 6).map_or(0, |&c| usize::from(c));
-                expect_len(w.0 + 7 + (w.0 + 4) * count)?;
+                let count = fields.get(w.selement + 6).map_or(0, |&c| usize::from(c));
+                expect_len(w.selement + 7 + (w.selement + 4) * count)?;
                 let hottest = (f.sid(w), Coord(f.i16()), Coord(f.i16()), Reading(f.i16()));
                 f.skip(1);
                 let anchors = (0..count)
@@ -478,19 +493,19 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
             }
             _ => return Err(DecodeError::UnknownCommand(command)),
         };
-        expect_len(cmd.field_len_with(w.0))?;
+        expect_len(cmd.field_len_with(w))?;
         Message::SElement {
             new,
             sender,
             command: cmd,
         }
     } else {
-        let sender = RobotId(Fields { bytes: id_bytes }.u16());
+        let sender = Fields { bytes: id_bytes }.rid(w);
         let cmd = match code {
             0 => RobotCommand::Reset,
             1 => RobotCommand::IsAnybodyThere,
             2 => {
-                expect_len(2 * (w.0 + 4))?;
+                expect_len(2 * (w.selement + 4))?;
                 let mut one = || (f.sid(w), Coord(f.i16()), Coord(f.i16()));
                 let first = one();
                 let second = one();
@@ -500,7 +515,7 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
                 targets: read_id_list(command, fields, w)?,
             },
             4 => {
-                expect_len(w.0 + 4)?;
+                expect_len(w.selement + 4)?;
                 RobotCommand::LocalPosition {
                     origin: f.sid(w),
                     x: Coord(f.i16()),
@@ -509,30 +524,34 @@ pub fn decode(bytes: &[u8]) -> Result<Message, DecodeError> {
             }
             5 => RobotCommand::IsHomeAround,
             6 => {
-                expect_len(w.0)?;
+                expect_len(w.selement)?;
                 RobotCommand::TalkToBlackOrigin { target: f.sid(w) }
             }
             7 => {
-                expect_len(8)?;
+                expect_len(2 * w.robot + 4)?;
                 RobotCommand::Cooperation {
-                    first: RobotId(f.u16()),
-                    second: RobotId(f.u16()),
+                    first: f.rid(w),
+                    second: f.rid(w),
                     distance_first: Distance(f.u16()),
                     distance_second: Distance(f.u16()),
                 }
             }
             _ => return Err(DecodeError::UnknownCommand(command)),
         };
-        expect_len(cmd.field_len_with(w.0))?;
+        expect_len(cmd.field_len_with(w))?;
         Message::Robot {
             new,
             sender,
             command: cmd,
         }
     };
-    // One encoding per message: the wide bit only when an ID needs it.
-    if w.0 == 4 && Width::of(&msg).0 != 4 {
+    // One encoding per message: a wide bit only when an ID of its kind needs it.
+    let needed = msg.id_widths();
+    if w.selement == 4 && needed.selement != 4 {
         return Err(DecodeError::NotWide);
+    }
+    if w.robot == 4 && needed.robot != 4 {
+        return Err(DecodeError::NotWideRobot);
     }
     Ok(msg)
 }

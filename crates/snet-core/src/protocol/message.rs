@@ -189,27 +189,42 @@ impl Message {
         }
     }
 
-    /// Bytes per s-element ID on the wire: 4 when any s-element ID of the message (sender
-    /// or field) exceeds 16 bits, else 2 (see the wide bit in [`crate::protocol`]).
+    /// Bytes per ID on the wire, s-element and robot IDs separately: 4 when any ID of that
+    /// kind in the message (sender or field) exceeds 16 bits, else 2 (the wide bits W and R
+    /// in [`crate::protocol`]).
     #[must_use]
-    pub fn id_bytes(&self) -> usize {
-        let max = match self {
-            Self::Robot { command, .. } => command.max_selement_id(),
+    pub fn id_widths(&self) -> IdWidths {
+        let (selement, robot) = match self {
+            Self::Robot {
+                sender, command, ..
+            } => (
+                command.max_selement_id(),
+                command.max_robot_id().max(sender.0),
+            ),
             Self::SElement {
                 sender, command, ..
-            } => command.max_selement_id().max(sender.0),
+            } => (
+                command.max_selement_id().max(sender.0),
+                command.max_robot_id(),
+            ),
         };
-        if max > u32::from(u16::MAX) { 4 } else { 2 }
+        let bytes = |max: u32| if max > u32::from(u16::MAX) { 4 } else { 2 };
+        IdWidths {
+            selement: bytes(selement),
+            robot: bytes(robot),
+        }
     }
 
     /// Length of the encoded message, bytes.
     #[must_use]
     pub fn encoded_len(&self) -> usize {
-        let w = self.id_bytes();
+        let w = self.id_widths();
         match self {
-            Self::Robot { command, .. } => super::OVERHEAD_BYTES + command.field_len_with(w),
+            Self::Robot { command, .. } => {
+                super::OVERHEAD_BYTES + (w.robot - 2) + command.field_len_with(w)
+            }
             Self::SElement { command, .. } => {
-                super::OVERHEAD_BYTES + (w - 2) + command.field_len_with(w)
+                super::OVERHEAD_BYTES + (w.selement - 2) + command.field_len_with(w)
             }
         }
     }
@@ -229,10 +244,28 @@ impl Message {
     }
 }
 
-/// Field bytes of a command of `narrow` bytes with two-byte IDs, `ids` of them s-element
-/// IDs, when each s-element ID takes `id_bytes`.
-fn widened(narrow: usize, ids: usize, id_bytes: usize) -> usize {
-    narrow + id_bytes.saturating_sub(2) * ids
+/// Bytes per ID of each kind in one message: 2 (the thesis's width), or 4 when the header's
+/// wide bit of that kind is set ([`Message::id_widths`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct IdWidths {
+    /// Bytes per s-element ID (bit W).
+    pub selement: usize,
+    /// Bytes per robot ID (bit R).
+    pub robot: usize,
+}
+
+impl IdWidths {
+    /// Two bytes for every ID: the thesis's layout.
+    pub const NARROW: Self = Self {
+        selement: 2,
+        robot: 2,
+    };
+
+    /// Field bytes of a command of `narrow` bytes with two-byte IDs, `ids` of them s-element
+    /// IDs and `robots` robot IDs.
+    fn widened(self, narrow: usize, ids: usize, robots: usize) -> usize {
+        narrow + (self.selement - 2) * ids + (self.robot - 2) * robots
+    }
 }
 
 impl RobotCommand {
@@ -251,11 +284,10 @@ impl RobotCommand {
         }
     }
 
-    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs (2, or 4 with the
-    /// wide bit; [`Message::id_bytes`]).
+    /// Bytes of the command's fields with IDs of widths `w` ([`Message::id_widths`]).
     #[must_use]
-    pub fn field_len_with(&self, id_bytes: usize) -> usize {
-        widened(self.narrow_len(), self.selement_ids(), id_bytes)
+    pub fn field_len_with(&self, w: IdWidths) -> usize {
+        w.widened(self.narrow_len(), self.selement_ids(), self.robot_ids())
     }
 
     /// The largest s-element ID in the fields (0 without any).
@@ -275,6 +307,22 @@ impl RobotCommand {
             Self::TalkToOrigin { .. } => 2,
             Self::TalkToOne { targets } => targets.len(),
             Self::LocalPosition { .. } | Self::TalkToBlackOrigin { .. } => 1,
+            _ => 0,
+        }
+    }
+
+    /// The largest robot ID in the fields (0 without any).
+    #[must_use]
+    pub fn max_robot_id(&self) -> u32 {
+        match self {
+            Self::Cooperation { first, second, .. } => first.0.max(second.0),
+            _ => 0,
+        }
+    }
+
+    fn robot_ids(&self) -> usize {
+        match self {
+            Self::Cooperation { .. } => 2,
             _ => 0,
         }
     }
@@ -313,11 +361,10 @@ impl SElementCommand {
         }
     }
 
-    /// Bytes of the command's fields with `id_bytes`-byte s-element IDs (2, or 4 with the
-    /// wide bit; [`Message::id_bytes`]).
+    /// Bytes of the command's fields with IDs of widths `w` ([`Message::id_widths`]).
     #[must_use]
-    pub fn field_len_with(&self, id_bytes: usize) -> usize {
-        widened(self.narrow_len(), self.selement_ids(), id_bytes)
+    pub fn field_len_with(&self, w: IdWidths) -> usize {
+        w.widened(self.narrow_len(), self.selement_ids(), self.robot_ids())
     }
 
     /// The largest s-element ID in the fields (0 without any).
@@ -344,6 +391,22 @@ impl SElementCommand {
             Self::Located { members } => members.len(),
             Self::Frame { anchors, .. } => 1 + anchors.len(),
             Self::Extremes { .. } => 2,
+            _ => 0,
+        }
+    }
+
+    /// The largest robot ID in the fields (0 without any).
+    #[must_use]
+    pub fn max_robot_id(&self) -> u32 {
+        match self {
+            Self::Gradient { robot, .. } => robot.0,
+            _ => 0,
+        }
+    }
+
+    fn robot_ids(&self) -> usize {
+        match self {
+            Self::Gradient { .. } => 1,
             _ => 0,
         }
     }

@@ -4,8 +4,8 @@
 //!
 //! | byte | content |
 //! |---|---|
-//! | 0 | header: bit 7 **N** new message (the thesis's "X" bit), bit 6 **K** sender kind (1 = s-element, 0 = robot), bit 5 **W** wide s-element IDs (snet extension), bits 4–0 reserved, always 0 |
-//! | 1–2 | sender ID, `u16` little-endian (an s-element's: `u32`, bytes 1–4, when W is set; the layout below shifts by 2) |
+//! | 0 | header: bit 7 **N** new message (the thesis's "X" bit), bit 6 **K** sender kind (1 = s-element, 0 = robot), bit 5 **W** wide s-element IDs, bit 4 **R** wide robot IDs (both snet extensions), bits 3–0 reserved, always 0 |
+//! | 1–2 | sender ID, `u16` little-endian (`u32`, bytes 1–4, when the wide bit of the sender's kind is set, W for an s-element, R for a robot; the layout below shifts by 2) |
 //! | 3 | command: bit 7 reserved (0), bit 6 the table (1 = s-element command, must equal K), bits 5–0 the code |
 //! | 4 … n−2 | the command's fields, little-endian |
 //! | n−1 | CRC-8 of bytes 0 … n−2 (polynomial x⁸+x²+x+1 = 0x07, initial value 0, no reflection, no final xor: CRC-8/SMBUS) |
@@ -40,11 +40,13 @@
 //! | `0x4D` | morphogens (snet extension) | s-element | u 2, v 2 (readings) |
 //!
 //! **Wide IDs** (snet extension): the thesis's two-byte IDs cap a network at 65 536
-//! s-elements. When any s-element ID of a message (the sender's, or one in its fields)
-//! exceeds 16 bits the encoder sets W and writes *every* s-element ID of that message as
-//! `u32` little-endian (4 bytes); robot IDs stay `u16`. W is set only then, so each message
-//! has exactly one encoding (a decoder rejects W on a message whose IDs all fit 16 bits), and
-//! networks of up to 65 536 s-elements send exactly the thesis's layout.
+//! s-elements and a team at 65 536 robots. When any s-element ID of a message (the sender's, or
+//! one in its fields) exceeds 16 bits the encoder sets W and writes *every* s-element ID of that
+//! message as `u32` little-endian (4 bytes); likewise R for robot IDs (a robot sender, the
+//! gradient's addressee, the cooperating robots). Each bit is set only then, so each message has
+//! exactly one encoding (a decoder rejects W or R on a message whose IDs of that kind all fit 16
+//! bits), and networks of up to 65 536 s-elements and 65 536 robots send exactly the thesis's
+//! layout.
 //!
 //! The thesis leaves codes for "is home around", "talk to black origin" and the robot
 //! cooperation message open, and gives no byte count for the black origin's ID; the codes and
@@ -100,7 +102,7 @@ pub use crc::crc8;
 pub use fixed::{
     ArrivalTime, Coord, Distance, FixedPointError, GradientComponent, HomeCoord, Reading,
 };
-pub use message::{Message, RobotCommand, SElementCommand};
+pub use message::{IdWidths, Message, RobotCommand, SElementCommand};
 
 /// Bytes around the fields: header, two ID bytes, command byte, CRC byte.
 pub const OVERHEAD_BYTES: usize = 5;

@@ -118,7 +118,12 @@ fn arb_message() -> impl Strategy<Value = Message> {
             1 => any::<u32>().prop_map(SElementId),
         ]
     };
-    let rid = || any::<u16>().prop_map(RobotId);
+    let rid = || {
+        prop_oneof![
+            3 => any::<u16>().prop_map(|v| RobotId(u32::from(v))),
+            1 => any::<u32>().prop_map(RobotId),
+        ]
+    };
     let robot_cmd =
         prop_oneof![
             Just(RobotCommand::Reset),

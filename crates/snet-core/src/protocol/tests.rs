@@ -26,6 +26,19 @@ pub(super) fn golden() -> Vec<(Message, Vec<u8>)> {
             hex("C0 02 01 41 A9"),
         ),
         (
+            // Wide robot ID (bit R): robot 65 536 as four bytes.
+            Message::SElement {
+                new: true,
+                sender: SElementId(5),
+                command: SElementCommand::Gradient {
+                    robot: RobotId(65_536),
+                    gx: GradientComponent(1),
+                    gy: GradientComponent(-1),
+                },
+            },
+            hex("D0 05 00 44 00 00 01 00 01 00 FF FF 25"),
+        ),
+        (
             Message::Robot {
                 new: false,
                 sender: RobotId(7),
@@ -247,11 +260,10 @@ fn golden_byte_vectors() {
 fn every_command_round_trips() {
     for msg in every_command() {
         let bytes = encode(&msg).expect("encodable");
+        let w = msg.id_widths();
         let len = match &msg {
-            Message::Robot { command, .. } => command.field_len_with(msg.id_bytes()),
-            Message::SElement { command, .. } => {
-                msg.id_bytes() - 2 + command.field_len_with(msg.id_bytes())
-            }
+            Message::Robot { command, .. } => w.robot - 2 + command.field_len_with(w),
+            Message::SElement { command, .. } => w.selement - 2 + command.field_len_with(w),
         };
         assert_eq!(bytes.len(), OVERHEAD_BYTES + len);
         assert_eq!(bytes.len(), msg.encoded_len());
@@ -266,12 +278,10 @@ fn header_bits() {
         assert_eq!(b[0] & 0x80 != 0, msg.is_new());
         assert_eq!(b[0] & 0x40 != 0, matches!(msg, Message::SElement { .. }));
         let wide = b[0] & 0x20 != 0;
-        assert_eq!(b[0] & 0x1F, 0, "reserved header bits");
-        let command = if wide && msg.is_selement() {
-            b[5]
-        } else {
-            b[3]
-        };
+        let wide_robot = b[0] & 0x10 != 0;
+        assert_eq!(b[0] & 0x0F, 0, "reserved header bits");
+        let sender_wide = if msg.is_selement() { wide } else { wide_robot };
+        let command = if sender_wide { b[5] } else { b[3] };
         assert_eq!(command & 0x80, 0, "reserved command bit");
     }
 }
@@ -315,6 +325,66 @@ fn wide_selement_ids() {
     assert_eq!(
         decode(&sealed(&hex("60 01 00 00 00 41"))),
         Err(DecodeError::NotWide)
+    );
+}
+
+/// Robot IDs beyond 16 bits: the header's wide robot bit R, four bytes per robot ID (sender,
+/// gradient addressee, cooperating robots; s-element IDs keep their own width), and only
+/// when needed.
+#[test]
+fn wide_robot_ids() {
+    let gradient = |robot| Message::SElement {
+        new: true,
+        sender: SElementId(5),
+        command: SElementCommand::Gradient {
+            robot: RobotId(robot),
+            gx: GradientComponent(1),
+            gy: GradientComponent(-1),
+        },
+    };
+    let (n, w) = (
+        encode(&gradient(65_535)).expect("ok"),
+        encode(&gradient(65_536)).expect("ok"),
+    );
+    assert_eq!(n[0] & 0x30, 0);
+    assert_eq!(w[0] & 0x30, 0x10, "R only, not W");
+    assert_eq!(w.len(), n.len() + 2);
+    assert_eq!(&w[4..8], &65_536u32.to_le_bytes());
+    assert_eq!(decode(&w).expect("decodes"), gradient(65_536));
+    // A robot sender beyond 16 bits: its ID takes bytes 1–4, and the command byte follows.
+    let sender = Message::Robot {
+        new: false,
+        sender: RobotId(99_999),
+        command: RobotCommand::LocalPosition {
+            origin: SElementId(70_000),
+            x: Coord(1),
+            y: Coord(2),
+        },
+    };
+    let b = encode(&sender).expect("ok");
+    assert_eq!(b[0], 0x30, "both wide bits");
+    assert_eq!(&b[1..5], &99_999u32.to_le_bytes());
+    assert_eq!(b[5], 0x04);
+    assert_eq!(b.len(), OVERHEAD_BYTES + 2 + 4 + 4);
+    assert_eq!(b.len(), sender.encoded_len());
+    assert_eq!(decode(&b).expect("decodes"), sender);
+    let coop = Message::Robot {
+        new: true,
+        sender: RobotId(1),
+        command: RobotCommand::Cooperation {
+            first: RobotId(2),
+            second: RobotId(100_000),
+            distance_first: Distance(10),
+            distance_second: Distance(20),
+        },
+    };
+    let c = encode(&coop).expect("ok");
+    assert_eq!(c.len(), OVERHEAD_BYTES + 2 + 4 * 2 + 4);
+    assert_eq!(decode(&c).expect("decodes"), coop);
+    // R on a message whose robot IDs all fit 16 bits is not a valid encoding.
+    assert_eq!(
+        decode(&sealed(&hex("90 01 00 00 00 01"))),
+        Err(DecodeError::NotWideRobot)
     );
 }
 

@@ -70,6 +70,10 @@ pub struct ServiceNet {
     timing: Timing,
     /// Periods run.
     periods: u64,
+    /// The pool the receivers' handling runs on ([`ServiceNet::set_threads`]).
+    threads: crate::threads::Threads,
+    /// The last threaded period's receptions by receiver.
+    grouped: crate::radio::Grouped,
 }
 
 impl ServiceNet {
@@ -93,7 +97,7 @@ impl ServiceNet {
         let short_trip = periods(REQUEST_BYTES) + periods(GRADIENT_BYTES) + timing.listen_extra;
         let links = (0..robots.len())
             .map(|i| {
-                let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
+                let id = RobotId(u32::try_from(i).unwrap_or(u32::MAX));
                 let mut l = RobotLink::new(id, round_trip, short_trip);
                 l.ranging_sigma = ranging_sigma;
                 l.expect_range = EXPECT_WITHIN * spec.range;
@@ -109,7 +113,7 @@ impl ServiceNet {
             .iter()
             .enumerate()
             .map(|(i, p)| {
-                let id = RobotId(u16::try_from(i).unwrap_or(u16::MAX));
+                let id = RobotId(u32::try_from(i).unwrap_or(u32::MAX));
                 (AgentId::Robot(id), *p)
             })
             .collect();
@@ -130,7 +134,15 @@ impl ServiceNet {
             services: list,
             timing,
             periods: 0,
+            threads: crate::threads::Threads::default(),
+            grouped: crate::radio::Grouped::default(),
         }
+    }
+
+    /// Runs later periods' radio and receivers on `threads` (same receptions and state as
+    /// the sequential period: [`crate::radio::Radio::period_grouped`]).
+    pub fn set_threads(&mut self, threads: &crate::threads::Threads) {
+        self.threads = threads.clone();
     }
 
     /// The same channel counting `joules` per bit sent.
@@ -169,16 +181,22 @@ impl ServiceNet {
     }
 
     /// One period with the robots at `robots` (true positions, robot order): services and
-    /// links hand over their messages, the radio delivers them, robots measure ranges.
+    /// links hand over their messages (links, then the busy services ascending), the radio
+    /// delivers them grouped by receiver ([`crate::radio::Radio::period_grouped`]), each
+    /// receiver bucket's links and services handle theirs (in parallel on the channel's
+    /// threads, [`ServiceNet::set_threads`]; each receiver in the radio's delivery order,
+    /// robots measuring ranges with their own streams), and the services that woke join
+    /// `busy`.
     pub fn run_period(&mut self, robots: &[Point]) {
         let n = self.links.len();
         for (slot, p) in self.agents.iter_mut().zip(robots) {
             slot.1 = *p;
         }
-        let mut outbox: Vec<Message> = self
+        let mut outbox: Vec<(usize, Message)> = self
             .links
             .iter_mut()
-            .filter_map(RobotLink::take_outbox)
+            .enumerate()
+            .filter_map(|(i, l)| Some((i, l.take_outbox()?)))
             .collect();
         let now = self.periods;
         for &k in &self.busy {
@@ -186,46 +204,95 @@ impl ServiceNet {
                 s.set_now(now);
                 s.on_period()
             }) {
-                outbox.push(m);
+                outbox.push((n + k, m));
             }
         }
         let services = &self.services;
         self.busy
             .retain(|&k| services.get(k).is_some_and(|s| !s.is_quiet()));
-        let before = self.busy.len();
-        for r in self.radio.period(&self.agents, outbox) {
-            if r.to_index < n {
-                let (Some(&(_, pf)), Some(&(_, pt))) =
-                    (self.agents.get(r.from_index), self.agents.get(r.to_index))
-                else {
-                    continue;
-                };
-                let Some(link) = self.links.get_mut(r.to_index) else {
-                    continue;
-                };
-                let mut d = (pt - pf).norm();
-                if let Some(rng) = link.rng.as_deref_mut() {
-                    let z: f64 = rng.sample(rand_distr::StandardNormal);
-                    d = (d + link.ranging_sigma * z).max(1e-3);
-                }
-                link.on_receive(&r.message, d);
-            } else if let Some(s) = self.services.get_mut(r.to_index - n) {
-                let quiet = s.is_quiet();
-                s.set_now(now);
-                s.on_receive(&r.message);
-                if quiet && !s.is_quiet() {
-                    self.busy.push(r.to_index - n);
-                }
+        // Threads only for a channel of two chunks or more (as `NodeNet`'s nets).
+        let threads = if self.agents.len() >= 2 * crate::threads::MIN_CHUNK {
+            self.threads.clone()
+        } else {
+            crate::threads::Threads::default()
+        };
+        self.radio
+            .period_grouped(&self.agents, &mut outbox, &threads, &mut self.grouped);
+        if !self.grouped.is_empty() {
+            let woke = self.deliver(&threads, now);
+            let before = self.busy.len();
+            self.busy.extend(woke);
+            if self.busy.len() > before {
+                self.busy.sort_unstable();
+                self.busy.dedup();
             }
-        }
-        if self.busy.len() > before {
-            self.busy.sort_unstable();
-            self.busy.dedup();
         }
         for l in &mut self.links {
             l.end_period();
         }
         self.periods += 1;
+    }
+
+    /// The period's receptions (grouped by the radio) to their receivers, bucket by
+    /// bucket (bucket `b` covers agents `b·len .. (b + 1)·len`: its links, then its
+    /// services), on `threads`' pool when it has one. Returns the services that woke.
+    fn deliver(&mut self, threads: &crate::threads::Threads, now: u64) -> Vec<usize> {
+        let n = self.links.len();
+        let grouped = &self.grouped;
+        let size = grouped.bucket_len();
+        let total = self.agents.len();
+        let mut parts = Vec::with_capacity(total.div_ceil(size));
+        let (mut links, mut services) = (&mut self.links[..], &mut self.services[..]);
+        let mut lo = 0;
+        while lo < total {
+            let hi = (lo + size).min(total);
+            let (l, rest) = std::mem::take(&mut links).split_at_mut(hi.min(n) - lo.min(n));
+            links = rest;
+            let (sv, rest) =
+                std::mem::take(&mut services).split_at_mut(hi.saturating_sub(lo.max(n)));
+            services = rest;
+            parts.push((lo, l, sv));
+            lo = hi;
+        }
+        let agents = &self.agents;
+        let handle = |(b, (lo, links, services)): (
+            usize,
+            (usize, &mut [RobotLink], &mut [SElementService]),
+        )| {
+            let mut woke = Vec::new();
+            grouped.each_in_bucket(b, |k, from, message| {
+                let (Some(&(_, pt)), Some(&(_, pf))) = (agents.get(k), agents.get(from)) else {
+                    return;
+                };
+                if k < n {
+                    if let Some(link) = links.get_mut(k - lo) {
+                        let mut d = (pt - pf).norm();
+                        if let Some(rng) = link.rng.as_deref_mut() {
+                            let z: f64 = rng.sample(rand_distr::StandardNormal);
+                            d = (d + link.ranging_sigma * z).max(1e-3);
+                        }
+                        link.on_receive(message, d);
+                    }
+                } else if let Some(s) = services.get_mut(k - lo.max(n)) {
+                    let quiet = s.is_quiet();
+                    s.set_now(now);
+                    s.on_receive(message);
+                    if quiet && !s.is_quiet() {
+                        woke.push(k - n);
+                    }
+                }
+            });
+            woke
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(pool) = threads.pool() {
+            use rayon::prelude::*;
+            let woke: Vec<Vec<usize>> =
+                pool.install(|| parts.into_par_iter().enumerate().map(handle).collect());
+            return woke.concat();
+        }
+        let _ = threads;
+        parts.into_iter().enumerate().flat_map(handle).collect()
     }
 
     /// When its s-elements speak and how long its robots listen.

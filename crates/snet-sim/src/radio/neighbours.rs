@@ -4,6 +4,7 @@
 //! When only the first few agents move (the robots of the service channel, listed before
 //! its s-elements), the rest keep their lists among themselves and the movers are scanned.
 
+use snet_core::cells::CellGrid;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
 
@@ -38,22 +39,18 @@ pub(super) enum Lookup<'a> {
     Kept(&'a [usize], &'a [u32]),
     /// They moved: search the grid.
     Search(Grid),
-    /// Only agents `..first` moved: the stayers' kept lists and grid, the movers scanned.
-    Mixed(&'a Stayers),
+    /// Only agents `..first` moved: the stayers' kept lists and grid, and a grid of the
+    /// movers made for this period (a scan of every mover per sender made the service
+    /// channel quadratic in the robots: 41.7 % of a 10 000-robot `peers world-snet` step).
+    Mixed(&'a Stayers, Grid),
 }
 
 impl Neighbours {
     /// The lookup for this period's `positions` and `range`: the kept lists when nothing
-    /// moved since the last period (made on the second such period), else a grid search.
+    /// moved since the last period (made on the second such period), the mixed lookup while
+    /// only the agents in front move (or stand between their moves), else a grid search.
     pub(super) fn prepare(&mut self, positions: &[(AgentId, Point)], range: f64) -> Lookup<'_> {
-        let same = self.range.to_bits() == range.to_bits()
-            && self.last.len() == positions.len()
-            && self.last.iter().zip(positions).all(|(a, b)| {
-                a.0 == b.0
-                    && a.1.x.to_bits() == b.1.x.to_bits()
-                    && a.1.y.to_bits() == b.1.y.to_bits()
-            });
-        if !same {
+        if !self.same(positions, range) {
             // The first agent from which on every agent stayed (the movers come first).
             let stayed_from =
                 if self.range.to_bits() == range.to_bits() && self.last.len() == positions.len() {
@@ -81,21 +78,20 @@ impl Neighbours {
                 self.stayers = Some(Stayers::new(positions, stayed_from, range));
             }
             return match &self.stayers {
-                Some(s) => Lookup::Mixed(s),
+                Some(s) => Lookup::Mixed(s, Grid::new(&positions[..stayed_from], range)),
                 None => Lookup::Search(Grid::new(positions, range)),
             };
         }
-        let (start, items) = self.lists.get_or_insert_with(|| {
-            let grid = Grid::new(positions, range);
-            let (mut start, mut items) = (vec![0], Vec::new());
-            let mut near = Vec::new();
-            for (_, p) in positions {
-                grid.within(positions, p, range, &mut near);
-                items.extend_from_slice(&near);
-                start.push(items.len());
-            }
-            (start, items)
-        });
+        // Nothing moved since the last period, but the movers in front will again (the
+        // service channel's robots between two physics steps): the stayers' lists and a
+        // movers' grid, not every agent's lists made for one period and dropped at the next
+        // step (21 % of a 10 000-robot `peers world-snet` step).
+        if let Some(s) = &self.stayers {
+            return Lookup::Mixed(s, Grid::new(&positions[..s.first], range));
+        }
+        let (start, items) = self
+            .lists
+            .get_or_insert_with(|| full_lists(positions, range));
         Lookup::Kept(start, items)
     }
 }
@@ -103,22 +99,51 @@ impl Neighbours {
 impl Neighbours {
     /// Every agent's list of the agents strictly within `range` (itself included, ascending),
     /// compressed (agent `i`'s are `items[start[i] .. start[i + 1]]`): kept while the agents
-    /// stay, made again when they move.
+    /// stay, made again when any moves. (The shared medium's interference graph: it needs
+    /// every list, so it never takes [`Lookup::Mixed`]; before, a period in which the robots
+    /// in front had moved got no lists at all, and the service channel's transmissions then
+    /// interfered with none.)
     pub(super) fn lists(
         &mut self,
         positions: &[(AgentId, Point)],
         range: f64,
     ) -> (&[usize], &[u32]) {
-        if let Lookup::Search(_) = self.prepare(positions, range) {
-            // First period at these positions: list them now (prepare lists them on the
-            // second).
-            let _ = self.prepare(positions, range);
+        if !(self.same(positions, range) && self.lists.is_some()) {
+            self.last.clear();
+            self.last.extend_from_slice(positions);
+            self.range = range;
+            self.stayers = None;
+            self.lists = Some(full_lists(positions, range));
         }
         match &self.lists {
             Some((start, items)) => (start, items),
             None => (&[], &[]),
         }
     }
+
+    /// The agents and range are those of the last period, bit for bit.
+    fn same(&self, positions: &[(AgentId, Point)], range: f64) -> bool {
+        self.range.to_bits() == range.to_bits()
+            && self.last.len() == positions.len()
+            && self.last.iter().zip(positions).all(|(a, b)| {
+                a.0 == b.0
+                    && a.1.x.to_bits() == b.1.x.to_bits()
+                    && a.1.y.to_bits() == b.1.y.to_bits()
+            })
+    }
+}
+
+/// Every agent's receivers at `positions` (compressed, as [`Neighbours::lists`]).
+fn full_lists(positions: &[(AgentId, Point)], range: f64) -> (Vec<usize>, Vec<u32>) {
+    let grid = Grid::new(positions, range);
+    let (mut start, mut items) = (vec![0], Vec::new());
+    let mut near = Vec::new();
+    for (_, p) in positions {
+        grid.within(positions, p, range, &mut near);
+        items.extend_from_slice(&near);
+        start.push(items.len());
+    }
+    (start, items)
 }
 
 impl Lookup<'_> {
@@ -137,14 +162,10 @@ impl Lookup<'_> {
                 grid.within(positions, p, range, buf);
                 buf
             }
-            Lookup::Mixed(s) => {
-                // Movers first (their indices are the smallest), then the stayers.
-                buf.clear();
-                buf.extend(
-                    (0..s.first)
-                        .filter(|&k| (positions[k].1 - p).norm() < range)
-                        .map(|k| k as u32),
-                );
+            Lookup::Mixed(s, movers) => {
+                // Movers first (their indices are the smallest, ascending from their grid),
+                // then the stayers.
+                movers.within(&positions[..s.first], p, range, buf);
                 if i >= s.first {
                     buf.extend_from_slice(&s.items[s.start[i - s.first]..s.start[i - s.first + 1]]);
                 } else {
@@ -179,104 +200,25 @@ impl Stayers {
     }
 }
 
-/// Agents bucketed into a dense grid of square cells (side at least `range`, larger when the
-/// agents are sparse, so there are at most about 4 cells per agent): one counting sort to
-/// build, and each of a query's 3 × 3 cells is a contiguous slice.
-pub(super) struct Grid {
-    origin: (f64, f64),
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    /// `start[c] .. start[c + 1]` are cell `c`'s entries in `items`.
-    start: Vec<usize>,
-    items: Vec<usize>,
-}
+/// The agents in a [`CellGrid`] (none when no position is finite).
+pub(super) struct Grid(Option<CellGrid>);
 
 impl Grid {
     fn new(positions: &[(AgentId, Point)], range: f64) -> Self {
-        let (mut x0, mut y0, mut x1, mut y1) = (
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for (_, p) in positions {
-            x0 = x0.min(p.x);
-            y0 = y0.min(p.y);
-            x1 = x1.max(p.x);
-            y1 = y1.max(p.y);
-        }
-        if positions.is_empty()
-            || !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite())
-        {
-            return Self {
-                origin: (0.0, 0.0),
-                cell: range,
-                nx: 1,
-                ny: 1,
-                start: vec![0, 0],
-                items: Vec::new(),
-            };
-        }
-        // Cells no smaller than the range, and not many more than 4 per agent.
-        let area = ((x1 - x0) * (y1 - y0)).max(range * range);
-        let cell = range.max((area / (4.0 * positions.len() as f64)).sqrt());
-        let nx = ((x1 - x0) / cell).floor() as usize + 1;
-        let ny = ((y1 - y0) / cell).floor() as usize + 1;
-        let mut g = Self {
-            origin: (x0, y0),
-            cell,
-            nx,
-            ny,
-            start: vec![0; nx * ny + 1],
-            items: vec![0; positions.len()],
-        };
-        let cells: Vec<usize> = positions.iter().map(|(_, p)| g.cell_of(p)).collect();
-        for &c in &cells {
-            g.start[c + 1] += 1;
-        }
-        for c in 0..nx * ny {
-            g.start[c + 1] += g.start[c];
-        }
-        let mut fill = g.start.clone();
-        for (i, &c) in cells.iter().enumerate() {
-            g.items[fill[c]] = i;
-            fill[c] += 1;
-        }
-        g
-    }
-
-    fn coords(&self, p: &Point) -> (i64, i64) {
-        (
-            ((p.x - self.origin.0) / self.cell).floor() as i64,
-            ((p.y - self.origin.1) / self.cell).floor() as i64,
-        )
-    }
-
-    fn cell_of(&self, p: &Point) -> usize {
-        let (cx, cy) = self.coords(p);
-        let cx = cx.clamp(0, self.nx as i64 - 1) as usize;
-        let cy = cy.clamp(0, self.ny as i64 - 1) as usize;
-        cy * self.nx + cx
+        Self(CellGrid::new(positions.len(), |i| positions[i].1, range))
     }
 
     /// Indices of the agents strictly within `range` of `p`, ascending, into `out`.
     fn within(&self, positions: &[(AgentId, Point)], p: &Point, range: f64, out: &mut Vec<u32>) {
-        let (cx, cy) = self.coords(p);
         out.clear();
-        for y in (cy - 1).max(0)..=(cy + 1).min(self.ny as i64 - 1) {
-            for x in (cx - 1).max(0)..=(cx + 1).min(self.nx as i64 - 1) {
-                let c = y as usize * self.nx + x as usize;
-                out.extend(
-                    self.items[self.start[c]..self.start[c + 1]]
-                        .iter()
-                        .copied()
-                        .filter(|&i| (positions[i].1 - p).norm() < range)
-                        .map(|i| i as u32),
-                );
-            }
+        if let Some(g) = &self.0 {
+            out.extend(
+                g.candidates(p)
+                    .filter(|&i| (positions[i].1 - p).norm() < range)
+                    .map(|i| i as u32),
+            );
+            out.sort_unstable();
         }
-        out.sort_unstable();
     }
 }
 
@@ -322,9 +264,13 @@ mod tests {
         let after = lists(&moved, &pos);
         assert_eq!(after, lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos));
         assert!(after[0].contains(&7) && after[7].contains(&0));
-        // A new range lists again.
-        assert!(matches!(nb.prepare(&pos, 1.0), Lookup::Kept(..)));
+        // Agent 7 now stands: the mixed lookup (agents 0–7 in front, which moved) until a
+        // new range lists again.
+        let standing = nb.prepare(&pos, 1.0);
+        assert!(matches!(standing, Lookup::Mixed(..)));
+        assert_eq!(lists(&standing, &pos), after);
         assert!(matches!(nb.prepare(&pos, 2.0), Lookup::Search(_)));
+        assert!(matches!(nb.prepare(&pos, 2.0), Lookup::Kept(..)));
     }
 
     /// Movers in front (robots before s-elements): the mixed lookup gives exactly the full
@@ -345,7 +291,7 @@ mod tests {
                 a.1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
             }
             let mixed = nb.prepare(&pos, 1.0);
-            assert!(matches!(mixed, Lookup::Mixed(_)), "round {round}");
+            assert!(matches!(mixed, Lookup::Mixed(..)), "round {round}");
             let got = lists(&mixed, &pos);
             let want = lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos);
             assert_eq!(got, want, "round {round}");
@@ -357,5 +303,63 @@ mod tests {
             a.1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
         }
         assert!(matches!(nb.prepare(&pos, 1.0), Lookup::Search(_)));
+    }
+
+    /// The full lists (the shared medium's interference graph) after the agents in front
+    /// moved: every agent's receivers, never the empty lists of a mixed period.
+    #[test]
+    fn full_lists_follow_movers_in_front() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut pos: Vec<(AgentId, Point)> = (0..400u32)
+            .map(|i| {
+                let p = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
+                (AgentId::SElement(SElementId(i)), p)
+            })
+            .collect();
+        let mut nb = Neighbours::default();
+        for round in 0..4 {
+            if round % 2 == 1 {
+                pos[0].1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
+            }
+            let want = lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos);
+            let (start, items) = nb.lists(&pos, 1.0);
+            assert_eq!(start.len(), 401, "round {round}");
+            let got: Vec<Vec<u32>> = (0..400)
+                .map(|i| items[start[i]..start[i + 1]].to_vec())
+                .collect();
+            assert_eq!(got, want, "round {round}");
+        }
+    }
+
+    /// Many movers spread over a large world (the 10 000-robot service channel's case):
+    /// the movers' grid finds exactly the movers a scan of all of them finds.
+    #[test]
+    fn the_movers_grid_equals_a_scan_of_every_mover() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut pos: Vec<(AgentId, Point)> = (0..3000u32)
+            .map(|i| {
+                let p = Point::new(40.0 * rng.random::<f64>(), 40.0 * rng.random::<f64>());
+                (AgentId::SElement(SElementId(i)), p)
+            })
+            .collect();
+        let mut nb = Neighbours::default();
+        let _ = nb.prepare(&pos, 1.0);
+        for round in 0..3 {
+            for a in pos.iter_mut().take(300) {
+                a.1 = Point::new(40.0 * rng.random::<f64>(), 40.0 * rng.random::<f64>());
+            }
+            let mixed = nb.prepare(&pos, 1.0);
+            assert!(matches!(mixed, Lookup::Mixed(..)), "round {round}");
+            let got = lists(&mixed, &pos);
+            for (i, l) in got.iter().enumerate() {
+                let scan: Vec<u32> = (0..300)
+                    .filter(|&k| (pos[k].1 - pos[i].1).norm() < 1.0)
+                    .map(|k| k as u32)
+                    .collect();
+                let movers: Vec<u32> = l.iter().copied().filter(|&k| k < 300).collect();
+                assert_eq!(movers, scan, "round {round}, agent {i}");
+            }
+            assert_eq!(got, lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos));
+        }
     }
 }

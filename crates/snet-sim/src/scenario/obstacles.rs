@@ -8,7 +8,7 @@
 pub const PLACEMENT_BUDGET: u64 = 20_000_000;
 
 /// The scenario's random obstacles: `count` squares with centres uniform in the world, drawn
-/// from the run's layout stream; a square that would touch a robot's start disc is drawn
+/// from the run's layout stream; a square that would touch a robot's start disc (any copy's) is drawn
 /// again (at most 1000 tries each, then skipped), so a valid scenario stays feasible. The
 /// placement stops when it has spent [`PLACEMENT_BUDGET`].
 #[must_use]
@@ -19,15 +19,24 @@ pub fn random_obstacles(s: &super::Scenario) -> Vec<super::Obstacle> {
     };
     let mut rng = crate::rng::stream(s.seed, None, crate::rng::Purpose::Layout);
     let (min, max) = (s.world.min, s.world.max);
+    // Every copy's start disc (`RobotSpec::copy_offset`), not only the spec's first.
     let clear = |c: [f64; 2]| {
         s.robots.iter().all(|r| {
-            let dx = ((r.start[0] - c[0]).abs() - 0.5 * spec.edge).max(0.0);
-            let dy = ((r.start[1] - c[1]).abs() - 0.5 * spec.edge).max(0.0);
-            dx * dx + dy * dy >= r.radius * r.radius
+            (0..r.count).all(|k| {
+                let [ox, oy] = r.copy_offset(k);
+                let dx = ((r.start[0] + ox - c[0]).abs() - 0.5 * spec.edge).max(0.0);
+                let dy = ((r.start[1] + oy - c[1]).abs() - 0.5 * spec.edge).max(0.0);
+                dx * dx + dy * dy >= r.radius * r.radius
+            })
         })
     };
     let mut out = Vec::with_capacity(spec.count as usize);
-    let per_draw = s.robots.len().max(1) as u64;
+    let per_draw = s
+        .robots
+        .iter()
+        .map(|r| u64::from(r.count))
+        .sum::<u64>()
+        .max(1);
     let mut spent = 0u64;
     for _ in 0..spec.count {
         for _ in 0..1000 {

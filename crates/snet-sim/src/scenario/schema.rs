@@ -286,9 +286,15 @@ pub struct RobotSpec {
     #[serde(default = "default_count")]
     pub count: u32,
     /// Distance between the copies' centres, m: copy `k` starts at `start + (0, k·spacing)`
-    /// (default: one diameter, side by side).
+    /// (default: one diameter, side by side), or on a grid with `columns`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spacing: Option<f64>,
+    /// Copies per row of a grid: copy `k` starts at `start + ((k mod columns)·spacing,
+    /// ⌊k / columns⌋·spacing)` (default 1: one column along +y). Large teams (the
+    /// 100 000-robot `scale-100k` scenario) fit a square world this way. Robots queued at Home
+    /// by the stripes layer keep their queue along the Home → source line.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub columns: Option<u32>,
     /// Behaviour parameters by name: each behaviour declares its own, with unit, default and
     /// valid range, in the [`crate::registry`] (`snet behaviours` lists them).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
@@ -304,6 +310,14 @@ impl RobotSpec {
     #[must_use]
     pub fn copy_spacing(&self) -> f64 {
         self.spacing.unwrap_or(2.0 * self.radius)
+    }
+
+    /// Where copy `k` starts relative to `start`, m ([`Self::columns`]).
+    #[must_use]
+    pub fn copy_offset(&self, k: u32) -> [f64; 2] {
+        let columns = self.columns.unwrap_or(1).max(1);
+        let d = self.copy_spacing();
+        [d * f64::from(k % columns), d * f64::from(k / columns)]
     }
 }
 
@@ -545,6 +559,7 @@ impl RobotSpec {
             params: BTreeMap::new(),
             odometry_noise: 0.0,
             spacing: None,
+            columns: None,
         }
     }
 

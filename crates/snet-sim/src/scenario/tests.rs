@@ -228,8 +228,20 @@ fn limits_and_impossible_geometry_are_named() {
         (
             "",
             w,
-            "start = [5.0, 5.0], count = 70000",
-            "robots: 70000 robots is more than the limit 65535",
+            "start = [5.0, 5.0], count = 20000000",
+            "robots: 20000000 robots is more than the limit 10000000",
+        ),
+        (
+            "",
+            "min = [0.0, 0.0], max = [10.0, 10.0], obstacles = [{ center = [5.0, 7.5], edge = 1.0 }]",
+            "start = [5.0, 5.0], count = 3, spacing = 1.0",
+            "robots[0].start: its copy 2 overlaps world.obstacles[0]",
+        ),
+        (
+            "",
+            w,
+            "start = [1.0, 1.0], count = 4, columns = 0",
+            "robots[0].columns: 0 columns: at least one",
         ),
         (
             "",

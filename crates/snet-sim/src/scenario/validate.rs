@@ -10,8 +10,9 @@ pub const MAX_SELEMENTS: u64 = 10_000_000;
 /// The most random obstacles a scenario may ask for.
 pub const MAX_RANDOM_OBSTACLES: u32 = 100_000;
 
-/// The most robots of a scenario (robot IDs are 16 bits, §2.2).
-pub const MAX_ROBOTS: u64 = 65_535;
+/// The most robots a scenario may ask for (refused before anything is allocated; robot IDs
+/// beyond 16 bits take the protocol's wide robot IDs, `snet_core::protocol`).
+pub const MAX_ROBOTS: u64 = 10_000_000;
 
 /// The most fixed steps of a run (`time_limit / time_step`).
 pub const MAX_STEPS: f64 = 1e9;
@@ -348,7 +349,7 @@ impl Scenario {
         if robots > MAX_ROBOTS {
             v.push(
                 "robots",
-                format!("{robots} robots is more than the limit {MAX_ROBOTS} (16-bit robot IDs)"),
+                format!("{robots} robots is more than the limit {MAX_ROBOTS}"),
             );
         }
         for (k, src) in self.sources.iter().enumerate() {
@@ -365,8 +366,14 @@ impl Scenario {
         }
         for (k, r) in self.robots.iter().enumerate() {
             let f = |name: &str| format!("robots[{k}].{name}");
-            // The disc (and its copies, `copy_spacing` apart along +y) inside the walls.
-            let top = r.start[1] + r.copy_spacing() * f64::from(r.count.saturating_sub(1));
+            // The disc and its copies (`copy_offset`: a column along +y, or a grid) inside
+            // the walls: the last copy is the topmost, the last of the first row the rightmost.
+            let last = r.count.saturating_sub(1);
+            let top = r.start[1] + r.copy_offset(last)[1];
+            let right = r.start[0] + r.copy_offset(last.min(r.columns.unwrap_or(1).max(1) - 1))[0];
+            if r.columns == Some(0) {
+                v.push(&f("columns"), "0 columns: at least one".to_string());
+            }
             if let Some(d) = r.spacing
                 && !(d.is_finite() && d >= 2.0 * r.radius)
             {
@@ -382,7 +389,7 @@ impl Scenario {
                 && r.radius > 0.0
                 && r.start.iter().all(|x| x.is_finite())
                 && (r.start[0] - r.radius < w.min[0]
-                    || r.start[0] + r.radius > w.max[0]
+                    || right + r.radius > w.max[0]
                     || r.start[1] - r.radius < w.min[1]
                     || top + r.radius > w.max[1])
             {
@@ -410,15 +417,20 @@ impl Scenario {
             }
             if !(r.start.iter().all(|x| x.is_finite()) && inside(&r.start)) {
                 v.push(&f("start"), "lies outside the world".to_string());
-            } else if let Some(j) = w
-                .obstacles
-                .iter()
-                .position(|o| disc_hits_square(r.start, r.radius, o))
-            {
-                v.push(
-                    &f("start"),
-                    format!("the robot overlaps world.obstacles[{j}]"),
-                );
+            } else if let Some((k, j)) = (0..r.count).find_map(|k| {
+                let [dx, dy] = r.copy_offset(k);
+                let at = [r.start[0] + dx, r.start[1] + dy];
+                w.obstacles
+                    .iter()
+                    .position(|o| disc_hits_square(at, r.radius, o))
+                    .map(|j| (k, j))
+            }) {
+                let who = if k == 0 {
+                    "the robot".to_string()
+                } else {
+                    format!("its copy {k}")
+                };
+                v.push(&f("start"), format!("{who} overlaps world.obstacles[{j}]"));
             }
         }
         let radio = &self.radio;

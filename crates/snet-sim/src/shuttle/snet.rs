@@ -354,7 +354,7 @@ impl Behaviour for BackAndForthSNet {
         // Departures from Home one `stagger` apart, the front of the queue first (the
         // simulator queues the team from Home towards the source, the highest ID in front;
         // §5.3: the robots leave Home one after another), so no robot passes a waiting one.
-        let place = self.team.saturating_sub(1 + usize::from(self.me.0)) as f64;
+        let place = self.team.saturating_sub(1 + self.me.0 as usize) as f64;
         if self.leg == SNetLeg::Discover && obs.time < place * self.stagger {
             self.progress = obs.time;
             return Decision::stop(false);

@@ -75,7 +75,7 @@ impl Simulation {
                 .get(spec.behaviour.as_str())
                 .map_or(0, |&n| usize::try_from(n).unwrap_or(usize::MAX));
             for _ in 0..spec.count {
-                let id = RobotId(u16::try_from(robots.len()).unwrap_or(u16::MAX));
+                let id = RobotId(u32::try_from(robots.len()).unwrap_or(u32::MAX));
                 let behaviour = (decl.build)(&BuildContext {
                     scenario: s,
                     spec,

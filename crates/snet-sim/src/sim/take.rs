@@ -106,7 +106,7 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
         .iter()
         .enumerate()
         .map(|(i, r)| RobotSnap {
-            id: u16::try_from(i).unwrap_or(u16::MAX),
+            id: u32::try_from(i).unwrap_or(u32::MAX),
             behaviour: r.name.to_string(),
             radius: r.radius,
             pose: pose_of(&r.pose),

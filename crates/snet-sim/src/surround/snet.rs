@@ -402,7 +402,7 @@ mod tests {
             let robots: Vec<(RobotId, Point)> = (0..n)
                 .map(|k| {
                     let a = 0.3 + 1.7 * k as f64;
-                    (RobotId(k as u16), c + 0.4 * Vector::new(a.cos(), a.sin()))
+                    (RobotId(k as u32), c + 0.4 * Vector::new(a.cos(), a.sin()))
                 })
                 .collect();
             let v = vertices(&robots, c, 0.75);
@@ -437,7 +437,7 @@ mod tests {
         let on: Vec<(RobotId, Point)> = (0..4)
             .map(|k| {
                 let a = 0.2 + std::f64::consts::FRAC_PI_2 * f64::from(k);
-                (RobotId(k as u16), c + 0.75 * Vector::new(a.cos(), a.sin()))
+                (RobotId(k as u32), c + 0.75 * Vector::new(a.cos(), a.sin()))
             })
             .collect();
         let v = vertices(&on, c, 0.75);

@@ -132,17 +132,16 @@ pub struct World {
 }
 
 /// Where each robot of `s` starts by its spec (copies numbered consecutively, in spec order):
-/// `count` copies side by side, one `spacing` apart along +y from `start`.
+/// `count` copies side by side, one `spacing` apart along +y from `start` (or on a grid of
+/// `columns`: [`crate::scenario::RobotSpec::copy_offset`]).
 #[must_use]
 pub fn declared_starts(s: &Scenario) -> Vec<[f64; 2]> {
     s.robots
         .iter()
         .flat_map(|spec| {
             (0..spec.count).map(move |k| {
-                [
-                    spec.start[0],
-                    spec.start[1] + spec.copy_spacing() * f64::from(k),
-                ]
+                let [dx, dy] = spec.copy_offset(k);
+                [spec.start[0] + dx, spec.start[1] + dy]
             })
         })
         .collect()

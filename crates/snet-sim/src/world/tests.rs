@@ -208,6 +208,38 @@ fn an_infeasible_state_is_rolled_back() {
     );
 }
 
+/// Copies on a grid (`columns`): copy `k` at `start + ((k mod c)·d, ⌊k / c⌋·d)`, and random
+/// obstacles clear of every copy, not only the first.
+#[test]
+fn copies_on_a_grid_and_obstacles_clear_of_every_copy() {
+    let s = scenario(
+        ", random_obstacles = { count = 30, edge = 0.5 }",
+        "start = [-4.0, -4.0], count = 20, columns = 5, spacing = 2.0, radius = 0.2",
+    );
+    let starts = declared_starts(&s);
+    assert_eq!(starts.len(), 20);
+    assert_eq!(starts[0], [-4.0, -4.0]);
+    assert_eq!(starts[4], [4.0, -4.0]);
+    assert_eq!(starts[5], [-4.0, -2.0]);
+    assert_eq!(starts[19], [4.0, 2.0]);
+    let obstacles = random_obstacles(&s);
+    assert_eq!(obstacles.len(), 30);
+    for o in &obstacles {
+        for p in &starts {
+            let dx = ((p[0] - o.center[0]).abs() - 0.25).max(0.0);
+            let dy = ((p[1] - o.center[1]).abs() - 0.25).max(0.0);
+            assert!(dx.hypot(dy) >= 0.2, "{o:?} touches the copy at {p:?}");
+        }
+    }
+    // The grid must fit the walls: a sixth column would stand at x = 6 m.
+    let text = s
+        .to_toml()
+        .unwrap_or_default()
+        .replace("columns = 5", "columns = 6");
+    let err = Scenario::from_toml("w.toml", &text).expect_err("outside the walls");
+    assert!(err.to_string().contains("robots[0].start"), "{err}");
+}
+
 #[test]
 fn random_obstacles_are_seeded_and_clear_of_the_robots() {
     let s = scenario(

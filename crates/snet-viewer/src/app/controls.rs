@@ -151,7 +151,7 @@ pub(super) struct MetricsText {
     /// (step, wall time in s) they were made at.
     made: Option<(u64, f64)>,
     energy: String,
-    robots: Vec<(u16, String)>,
+    robots: Vec<(u32, String)>,
 }
 
 fn metrics(app: &mut ViewerApp, ui: &mut egui::Ui) {

@@ -21,6 +21,9 @@ use snet_sim::scenario::MediumKind;
 use std::hint::black_box;
 use std::process::ExitCode;
 
+mod world;
+use world::chunked_step_time;
+
 fn trilat() -> Result<(), String> {
     let mut out = Vec::new();
     for n in [1_000, 10_000, 100_000, 1_000_000] {
@@ -186,140 +189,6 @@ fn rd() -> Result<(), String> {
         ));
     }
     Ok(())
-}
-
-/// Median seconds per step over chunks of 20 steps after 3 warm-up chunks, as rapier_bench.
-fn chunked_step_time(sim: &mut snet_sim::sim::Simulation, chunks: usize) -> Result<f64, String> {
-    let mut samples = Vec::new();
-    for c in 0..chunks + 3 {
-        let t0 = std::time::Instant::now();
-        for _ in 0..20 {
-            sim.step().map_err(|e| e.to_string())?;
-        }
-        if c >= 3 {
-            samples.push(t0.elapsed().as_secs_f64() / 20.0);
-        }
-    }
-    samples.sort_by(f64::total_cmp);
-    Ok(samples[samples.len() / 2])
-}
-
-fn world() -> Result<(), String> {
-    world_robots()?;
-    world_selements()
-}
-
-fn world_robots() -> Result<(), String> {
-    for n in [1000usize, 10_000] {
-        let chunks = if n >= 10_000 { 8 } else { 15 };
-        let s = snet_benches::world::scenario(n);
-        let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
-        let t = chunked_step_time(&mut sim, chunks)?;
-        emit("snet_world_robots", n, t);
-        note(&format!(
-            "snet_world_robots N={n}: {:.3} ms/step (physics + 4 noisy sensors + behaviour per robot; no s-elements)",
-            t * 1e3
-        ));
-    }
-    Ok(())
-}
-
-/// The world step with the most robots 16-bit robot IDs allow (65 535; issue 25 asks for
-/// 100 000, which the scenario check refuses) and ten s-elements each, 655 350 (same
-/// densities as [`world_selements`]).
-fn world_large() -> Result<(), String> {
-    world_selements_at(&[(65_535usize, 655_350u32)])
-}
-
-fn world_selements() -> Result<(), String> {
-    // With 10 s-elements per robot at a constant density forming s-cliques over the radio in
-    // the loop: the formation phase, then the formed (silent) network. 100 000 s-elements
-    // need four-byte IDs on the wire.
-    world_selements_at(&[
-        (1000usize, 10_000u32),
-        (3000, 30_000),
-        (6553, 65_530),
-        (10_000, 100_000),
-    ])
-}
-
-fn world_selements_at(sizes: &[(usize, u32)]) -> Result<(), String> {
-    let threads = env_threads()?;
-    for &(n, count) in sizes {
-        let chunks = if n >= 10_000 { 8 } else { 15 };
-        let s = snet_benches::world::scenario_with_selements(n, count);
-        let mut sim = snet_sim::sim::Simulation::new(&s).map_err(|e| e.to_string())?;
-        sim.set_threads(&threads);
-        let t0 = std::time::Instant::now();
-        let mut steps = 0u32;
-        let mut split = Split::default();
-        while !sim.formation().is_some_and(|f| f.quiescent()) && steps < 20_000 {
-            split.step(&mut sim)?;
-            steps += 1;
-        }
-        let formation = t0.elapsed().as_secs_f64();
-        let forming = split.text(steps);
-        let net = sim.formation().ok_or("no formation")?;
-        let origins = net.programs().iter().filter(|p| p.is_origin()).count();
-        let radio = net.radio().totals();
-        let periods = net.periods();
-        let t = chunked_step_time(&mut sim, chunks)?;
-        let mut formed = Split::default();
-        for _ in 0..40 {
-            formed.step(&mut sim)?;
-        }
-        println!("snet_world_step {n} {count} {t:.6e}");
-        note(&format!(
-            "snet_world_step N={n} s={count} phases, {} threads: forming {forming}; formed {}",
-            threads.count(),
-            formed.text(40)
-        ));
-        note(&format!(
-            "snet_world_step N={n} s={count}: formed network {:.3} ms/step; formation took {steps} steps \
-             ({} periods, {origins} cliques, {} messages, {} receptions) at {:.2} ms/step",
-            t * 1e3,
-            periods,
-            radio.sent,
-            radio.delivered,
-            formation / f64::from(steps.max(1)) * 1e3
-        ));
-    }
-    Ok(())
-}
-
-/// Seconds spent in each phase of the steps run through it ([`Simulation::step_marked`]).
-///
-/// [`Simulation::step_marked`]: snet_sim::sim::Simulation::step_marked
-#[derive(Default)]
-struct Split(std::collections::BTreeMap<snet_sim::sim::Phase, f64>);
-
-impl Split {
-    fn step(&mut self, sim: &mut snet_sim::sim::Simulation) -> Result<(), String> {
-        let mut last = std::time::Instant::now();
-        let split = &mut self.0;
-        sim.step_marked(|phase| {
-            let now = std::time::Instant::now();
-            *split.entry(phase).or_insert(0.0) += (now - last).as_secs_f64();
-            last = now;
-        })
-        .map_err(|e| e.to_string())
-    }
-
-    /// "phase ms/step (share %)", each phase.
-    fn text(&self, steps: u32) -> String {
-        let total: f64 = self.0.values().sum();
-        self.0
-            .iter()
-            .map(|(p, t)| {
-                format!(
-                    "{p:?} {:.2} ms ({:.0} %)",
-                    t / f64::from(steps.max(1)) * 1e3,
-                    100.0 * t / total.max(1e-12)
-                )
-            })
-            .collect::<Vec<_>>()
-            .join(", ")
-    }
 }
 
 /// S-clique formation over the radio alone, on the world-step layouts (10 s-elements per
@@ -544,6 +413,7 @@ fn main() -> ExitCode {
                     | "formation-large"
                     | "formation-shared"
                     | "world-large"
+                    | "world-snet"
                     | "threads"
                     | "viewer"
             ))
@@ -556,12 +426,13 @@ fn main() -> ExitCode {
         ("fmm", fmm),
         ("fmm-accuracy", fmm_accuracy),
         ("rd", rd),
-        ("world", world),
-        ("world-robots", world_robots),
+        ("world", world::world),
+        ("world-robots", world::world_robots),
         ("formation", formation),
         ("formation-large", formation_large),
         ("formation-shared", formation_shared),
-        ("world-large", world_large),
+        ("world-large", world::world_large),
+        ("world-snet", world::world_snet),
         ("snapshot", snapshot),
         ("threads", threads),
         ("viewer", || {
