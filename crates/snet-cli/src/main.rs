@@ -409,7 +409,11 @@ fn validate(files: &[PathBuf]) -> Result<()> {
                     .map_err(|e| format!("{e:#}"))
             } else {
                 snet_sim::scenario::Scenario::from_toml(&name, &text)
-                    .map(|s| format!("{}, {} robots", s.name, s.robots.len()))
+                    .map(|s| {
+                        // Every copy counts (`count`): the robots the run will have.
+                        let robots: u64 = s.robots.iter().map(|r| u64::from(r.count)).sum();
+                        format!("{}, {robots} robots", s.name)
+                    })
                     .map_err(|e| e.to_string())
             }
         });

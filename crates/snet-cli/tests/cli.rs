@@ -140,10 +140,12 @@ fn validate_reports_every_problem_of_every_file() {
     .unwrap_or_else(|e| panic!("{e}"));
     let good =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis-5.2-snet.toml");
+    let scale = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/scale-100k.toml");
     let out = output(
         snet()
             .arg("validate")
             .arg(&good)
+            .arg(&scale)
             .arg(&bad)
             .arg(dir.join("missing.toml")),
     );
@@ -156,11 +158,16 @@ fn validate_reports_every_problem_of_every_file() {
         so.contains("thesis-5.2-snet.toml: ok (thesis-5.2-snet, 3 robots)"),
         "{so}"
     );
+    // Copies count: one robot spec of 100 000 copies on a grid.
+    assert!(
+        so.contains("scale-100k.toml: ok (scale-100k, 100000 robots)"),
+        "{so}"
+    );
     for needle in [
         "bad.toml: time_limit: -1 must be finite and > 0",
         "bad.toml: radio.loss: 2 is not a probability",
         "missing.toml: cannot read",
-        "2 of 3 files are invalid",
+        "2 of 4 files are invalid",
     ] {
         assert!(se.contains(needle), "{needle}: {se}");
     }

@@ -147,7 +147,7 @@ impl Split {
 /// `to-source-snet` over `10 n` s-elements ([`snet_benches::world::scenario_snet`]; at
 /// 100 000 the shipped `scenarios/scale-100k.toml`), the
 /// s-cliques forming over the radio in the loop while the robots already ask; then
-/// [`SNET_STEPS`] steps of the formed network with the robots still surveying, localising and
+/// [`SNET_STEPS`] steps of the formed network (a fifth of them at 100 000 robots) with the robots still surveying, localising and
 /// gliding. Prints both phases' ms per step and their split, the service channel's traffic,
 /// the robots done, and the process's peak RSS per s-element. Sizes by `PEERS_SIZES` (robot
 /// counts); threads by `SNET_THREADS`.
@@ -169,11 +169,16 @@ pub(crate) fn world_snet() -> Result<(), String> {
         }
         let formation = t0.elapsed().as_secs_f64();
         let mut formed = Split::default();
+        let formed_steps = if n >= 100_000 {
+            SNET_STEPS / 5
+        } else {
+            SNET_STEPS
+        };
         let t0 = std::time::Instant::now();
-        for _ in 0..SNET_STEPS {
+        for _ in 0..formed_steps {
             formed.step(&mut sim)?;
         }
-        let t = t0.elapsed().as_secs_f64() / f64::from(SNET_STEPS);
+        let t = t0.elapsed().as_secs_f64() / f64::from(formed_steps);
         let done = sim.robot_metrics().iter().filter(|m| m.finished).count();
         let service = sim.service().ok_or("no service channel")?.radio().totals();
         let cliques = sim
@@ -189,7 +194,7 @@ pub(crate) fn world_snet() -> Result<(), String> {
             threads.count(),
             t * 1e3,
             (1.0 / 60.0) / t,
-            formed.text(SNET_STEPS),
+            formed.text(formed_steps),
             formation / f64::from(steps.max(1)) * 1e3,
             forming.text(steps),
             service.sent,
