@@ -16,6 +16,7 @@
 //! | [`cost`] | §5.3 | the system cost model `C = N_r·C_r + N_s·C_s + a_t·tᵏ + a_d·dᵏ` |
 //! | [`levels`] | §3.3, figs 3.10–3.12 | contours of a sampled field by marching squares, the colour ramp of scalar layers |
 //! | [`flood`] | §5.3 | Home (the coldest s-clique's origin) and the hottest s-element by flooding extremes |
+//! | [`cells`] | §2.2 (broadcast range) | a grid of range-sized cells: every point within a range of a query in time proportional to the answer |
 //!
 //! Points are [`math::Point`] (`nalgebra::Point2<f64>`) in metres; every function says in which
 //! frame its points are expressed (world, or the local frame of an s-clique).
