@@ -44,10 +44,9 @@ fn outcome(s: &Scenario, threads: usize, steps: Option<usize>) -> String {
     )
 }
 
-/// §5.1's S-Net robot with 1 500 s-elements forming s-cliques in the loop over a lossy,
-/// noisy radio with ranging noise: the same run on 1, 2 and 3 threads.
-#[test]
-fn in_loop_formation_and_the_run_are_the_same_on_1_2_and_3_threads() {
+/// §5.1's S-Net scenario with 1 500 s-elements of range 0.7 m on a lossy radio with bit
+/// errors (250 kbit/s) and ranging noise.
+fn lossy_5_1() -> Scenario {
     let mut s = load("thesis-5.1-snet.toml");
     s.radio.loss = 0.1;
     s.radio.bit_error_rate = 1e-3;
@@ -56,8 +55,18 @@ fn in_loop_formation_and_the_run_are_the_same_on_1_2_and_3_threads() {
     if let Some(e) = s.selements.as_mut() {
         e.count = Some(1500);
         e.broadcast_range = 0.7;
-        e.form_cliques_in_loop = true;
         e.ranging_sigma = 0.01;
+    }
+    s
+}
+
+/// §5.1's S-Net robot with 1 500 s-elements forming s-cliques in the loop over a lossy,
+/// noisy radio with ranging noise: the same run on 1, 2 and 3 threads.
+#[test]
+fn in_loop_formation_and_the_run_are_the_same_on_1_2_and_3_threads() {
+    let mut s = lossy_5_1();
+    if let Some(e) = s.selements.as_mut() {
+        e.form_cliques_in_loop = true;
     }
     // Nets of two chunks or more run threaded (node_net.rs): three chunks here.
     const { assert!(1500 >= 2 * MIN_CHUNK) };
@@ -95,16 +104,7 @@ fn the_distributed_eikonal_run_is_the_same_on_3_threads() {
 /// threads.
 #[test]
 fn many_snet_robots_on_the_service_channel_are_the_same_on_1_2_and_3_threads() {
-    let mut s = load("thesis-5.1-snet.toml");
-    s.radio.loss = 0.1;
-    s.radio.bit_error_rate = 1e-3;
-    s.radio.range = 0.7;
-    s.radio.bandwidth = 250_000.0;
-    if let Some(e) = s.selements.as_mut() {
-        e.count = Some(1500);
-        e.broadcast_range = 0.7;
-        e.ranging_sigma = 0.01;
-    }
+    let mut s = lossy_5_1();
     let r = &mut s.robots[0];
     r.start = [-1.5, -1.5];
     r.count = 24;

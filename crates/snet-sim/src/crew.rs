@@ -22,7 +22,6 @@
 use crate::radio::Radio;
 use crate::rng::{AgentRng, Purpose, stream};
 use crate::scenario::RadioSpec;
-use rand::RngExt;
 use snet_core::ids::{AgentId, RobotId, SElementId};
 use snet_core::math::Point;
 use snet_core::protocol::{Coord, Distance, Message, RobotCommand};
@@ -231,8 +230,7 @@ impl CrewLink {
         };
         let mut range = true_distance;
         if let Some(rng) = self.rng.as_deref_mut() {
-            let z: f64 = rng.sample(rand_distr::StandardNormal);
-            range = (range + self.ranging_sigma * z).max(1e-3);
+            range = crate::rng::ranged(range, self.ranging_sigma, rng);
         }
         self.heard.insert(
             *sender,

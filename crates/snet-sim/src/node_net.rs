@@ -264,7 +264,7 @@ impl<P: NodeProgram> NodeNet<P> {
                 && *sigma > 0.0
                 && let Some(rng) = rngs.get_mut(k)
             {
-                distance = measured(distance, *sigma, rng);
+                distance = crate::rng::ranged(distance, *sigma, rng);
             }
             if let Some(p) = nodes.get_mut(k) {
                 let heard = Heard {
@@ -389,7 +389,7 @@ impl<P: NodeProgram> NodeNet<P> {
                             .as_deref_mut()
                             .and_then(|r| r.get_mut(k.wrapping_sub(lo)))
                         {
-                            distance = measured(distance, sigma, rng);
+                            distance = crate::rng::ranged(distance, sigma, rng);
                         }
                         p.on_receive(
                             message,
@@ -474,13 +474,6 @@ impl<P: NodeProgram> NodeNet<P> {
             })
             .collect()
     }
-}
-
-/// A distance measured with Gaussian noise of standard deviation `sigma` from the receiver's
-/// ranging stream `rng`, kept positive.
-fn measured(distance: f64, sigma: f64, rng: &mut AgentRng) -> f64 {
-    let z: f64 = rng.sample(rand_distr::StandardNormal);
-    (distance + sigma * z).max(1e-3)
 }
 
 #[cfg(test)]

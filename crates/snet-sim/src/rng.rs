@@ -11,6 +11,15 @@ use rand_pcg::Pcg64Mcg;
 pub type AgentRng = Pcg64Mcg;
 use snet_core::ids::AgentId;
 
+/// A range measured with additive Gaussian noise of standard deviation `sigma` (m), drawn from
+/// the receiver's ranging stream `rng`, kept at least 1 mm: the one ranging model of every
+/// channel (formation's node programs, the robot service, the robot-to-robot channel).
+pub(crate) fn ranged(distance: f64, sigma: f64, rng: &mut AgentRng) -> f64 {
+    use rand::RngExt;
+    let z: f64 = rng.sample(rand_distr::StandardNormal);
+    (distance + sigma * z).max(1e-3)
+}
+
 /// What a stream is used for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Purpose {

@@ -44,7 +44,6 @@ pub use timing::Timing;
 use crate::radio::Radio;
 use crate::rng::{Purpose, stream};
 use crate::scenario::RadioSpec;
-use rand::RngExt;
 use snet_core::ids::{AgentId, RobotId};
 use snet_core::math::Point;
 use snet_core::protocol::{Message, OVERHEAD_BYTES};
@@ -72,7 +71,7 @@ pub struct ServiceNet {
     periods: u64,
     /// The pool the receivers' handling runs on ([`ServiceNet::set_threads`]).
     threads: crate::threads::Threads,
-    /// The last threaded period's receptions by receiver.
+    /// The last period's receptions by receiver (memory kept between periods).
     grouped: crate::radio::Grouped,
 }
 
@@ -268,8 +267,7 @@ impl ServiceNet {
                     if let Some(link) = links.get_mut(k - lo) {
                         let mut d = (pt - pf).norm();
                         if let Some(rng) = link.rng.as_deref_mut() {
-                            let z: f64 = rng.sample(rand_distr::StandardNormal);
-                            d = (d + link.ranging_sigma * z).max(1e-3);
+                            d = crate::rng::ranged(d, link.ranging_sigma, rng);
                         }
                         link.on_receive(message, d);
                     }

@@ -2,7 +2,8 @@
 //! cells, and kept as lists while the agents stay where they are (s-elements do not move: a
 //! formation period then looks its senders' receivers up instead of searching for them).
 //! When only the first few agents move (the robots of the service channel, listed before
-//! its s-elements), the rest keep their lists among themselves and the movers are scanned.
+//! its s-elements), the rest keep their lists among themselves and the movers are found
+//! through a grid of their own, made each period.
 
 use snet_core::cells::CellGrid;
 use snet_core::ids::AgentId;
@@ -139,12 +140,21 @@ impl Neighbours {
 
 /// Every agent's receivers at `positions` (compressed, as [`Neighbours::lists`]).
 fn full_lists(positions: &[(AgentId, Point)], range: f64) -> (Vec<usize>, Vec<u32>) {
-    let grid = Grid::new(positions, range);
+    lists_in(&Grid::new(positions, range), positions, range, 0)
+}
+
+/// Every agent's receivers through `grid` (of `positions`), indices offset by `first`.
+fn lists_in(
+    grid: &Grid,
+    positions: &[(AgentId, Point)],
+    range: f64,
+    first: usize,
+) -> (Vec<usize>, Vec<u32>) {
     let (mut start, mut items) = (vec![0], Vec::new());
     let mut near = Vec::new();
     for (_, p) in positions {
         grid.within(positions, p, range, &mut near);
-        items.extend_from_slice(&near);
+        items.extend(near.iter().map(|&k| k + first as u32));
         start.push(items.len());
     }
     (start, items)
@@ -188,13 +198,7 @@ impl Stayers {
     fn new(positions: &[(AgentId, Point)], first: usize, range: f64) -> Self {
         let rest = &positions[first..];
         let grid = Grid::new(rest, range);
-        let (mut start, mut items) = (vec![0], Vec::new());
-        let mut near = Vec::new();
-        for (_, p) in rest {
-            grid.within(rest, p, range, &mut near);
-            items.extend(near.iter().map(|&k| k + first as u32));
-            start.push(items.len());
-        }
+        let (start, items) = lists_in(&grid, rest, range, first);
         Self {
             first,
             grid,
@@ -233,6 +237,16 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
     use snet_core::ids::SElementId;
 
+    /// `n` s-elements uniform on a `side` × `side` square (x then y drawn per agent).
+    fn agents(rng: &mut ChaCha8Rng, n: u32, side: f64) -> Vec<(AgentId, Point)> {
+        (0..n)
+            .map(|i| {
+                let p = Point::new(side * rng.random::<f64>(), side * rng.random::<f64>());
+                (AgentId::SElement(SElementId(i)), p)
+            })
+            .collect()
+    }
+
     fn lists(l: &Lookup<'_>, pos: &[(AgentId, Point)]) -> Vec<Vec<u32>> {
         let mut buf = Vec::new();
         (0..pos.len())
@@ -243,12 +257,7 @@ mod tests {
     #[test]
     fn kept_lists_equal_the_search_and_go_when_an_agent_moves() {
         let mut rng = ChaCha8Rng::seed_from_u64(4);
-        let mut pos: Vec<(AgentId, Point)> = (0..400u32)
-            .map(|i| {
-                let p = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
-                (AgentId::SElement(SElementId(i)), p)
-            })
-            .collect();
+        let mut pos = agents(&mut rng, 400, 12.0);
         let mut nb = Neighbours::default();
         let first = nb.prepare(&pos, 1.0);
         assert!(matches!(first, Lookup::Search(_)));
@@ -282,12 +291,7 @@ mod tests {
     #[test]
     fn movers_in_front_are_scanned_and_the_stayers_keep_their_lists() {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        let mut pos: Vec<(AgentId, Point)> = (0..400u32)
-            .map(|i| {
-                let p = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
-                (AgentId::SElement(SElementId(i)), p)
-            })
-            .collect();
+        let mut pos = agents(&mut rng, 400, 12.0);
         let mut nb = Neighbours::default();
         let _ = nb.prepare(&pos, 1.0);
         for round in 0..5 {
@@ -319,12 +323,7 @@ mod tests {
     #[test]
     fn full_lists_follow_movers_in_front() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        let mut pos: Vec<(AgentId, Point)> = (0..400u32)
-            .map(|i| {
-                let p = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
-                (AgentId::SElement(SElementId(i)), p)
-            })
-            .collect();
+        let mut pos = agents(&mut rng, 400, 12.0);
         let mut nb = Neighbours::default();
         for round in 0..4 {
             if round % 2 == 1 {
@@ -345,12 +344,7 @@ mod tests {
     #[test]
     fn the_movers_grid_equals_a_scan_of_every_mover() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let mut pos: Vec<(AgentId, Point)> = (0..3000u32)
-            .map(|i| {
-                let p = Point::new(40.0 * rng.random::<f64>(), 40.0 * rng.random::<f64>());
-                (AgentId::SElement(SElementId(i)), p)
-            })
-            .collect();
+        let mut pos = agents(&mut rng, 3000, 40.0);
         let mut nb = Neighbours::default();
         let _ = nb.prepare(&pos, 1.0);
         for round in 0..3 {

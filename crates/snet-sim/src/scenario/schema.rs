@@ -312,10 +312,16 @@ impl RobotSpec {
         self.spacing.unwrap_or(2.0 * self.radius)
     }
 
+    /// Copies per row ([`Self::columns`], at least 1).
+    #[must_use]
+    pub fn copy_columns(&self) -> u32 {
+        self.columns.unwrap_or(1).max(1)
+    }
+
     /// Where copy `k` starts relative to `start`, m ([`Self::columns`]).
     #[must_use]
     pub fn copy_offset(&self, k: u32) -> [f64; 2] {
-        let columns = self.columns.unwrap_or(1).max(1);
+        let columns = self.copy_columns();
         let d = self.copy_spacing();
         [d * f64::from(k % columns), d * f64::from(k / columns)]
     }

@@ -370,7 +370,7 @@ impl Scenario {
             // the walls: the last copy is the topmost, the last of the first row the rightmost.
             let last = r.count.saturating_sub(1);
             let top = r.start[1] + r.copy_offset(last)[1];
-            let right = r.start[0] + r.copy_offset(last.min(r.columns.unwrap_or(1).max(1) - 1))[0];
+            let right = r.start[0] + r.copy_offset(last.min(r.copy_columns() - 1))[0];
             if r.columns == Some(0) {
                 v.push(&f("columns"), "0 columns: at least one".to_string());
             }
