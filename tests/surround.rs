@@ -85,9 +85,8 @@ fn three_snet_robots_all_finish_at_loss_0_3_in_8_of_10_seeds() {
 /// Issue 22: the S-Net robots surround the s-element with the highest temperature (§4.2), as
 /// an even triangle, without back-off or holders. Over seeds 1–10: the polygon encloses the
 /// hottest s-element and its sides are equal within 10 % in at least 9 (the issue's must);
-/// the last robot's time against the run's limit averages at most 1.75 (the issue's must is
-/// 1.5, not met yet: 1.64 over 12 seeds; the margin still fails the back-off design, 2.16,
-/// and the hop approach, 4.06).
+/// the last robot's time against the run's limit averages at most 1.5 (the issue's must;
+/// 1.31 with the early announcement, 1.64 without it, 2.16 with the back-off design).
 #[test]
 fn three_snet_robots_surround_the_hottest_s_element_near_their_limit() {
     let mut ratios = Vec::new();
@@ -113,7 +112,7 @@ fn three_snet_robots_surround_the_hottest_s_element_near_their_limit() {
     let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
     eprintln!("time / limit {ratios:.3?}, mean {mean:.3}; {good}/10 around the hottest");
     assert!(good >= 9, "{good}/10");
-    assert!(mean <= 1.75, "{ratios:?}");
+    assert!(mean <= 1.5, "{ratios:?}");
 }
 
 #[test]

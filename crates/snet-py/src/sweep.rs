@@ -102,7 +102,7 @@ pub fn sweep_columns<'py>(
             .iter()
             .flat_map(|key| values[key.cell as usize][k].to_le_bytes())
             .collect();
-        out.push((f.path.clone(), PyBytes::new(py, &bytes), "<f8"));
+        out.push((f.column(), PyBytes::new(py, &bytes), "<f8"));
     }
     for (k, name) in METRICS.iter().enumerate() {
         let (bytes, dtype): (Vec<u8>, &'static str) = if metric_is_count(k) {

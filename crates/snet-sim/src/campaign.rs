@@ -21,6 +21,23 @@ pub struct Factor {
     pub values: Vec<f64>,
 }
 
+/// The prefix of a factor's column whose path is also a key or metric column's name.
+pub const FACTOR_PREFIX: &str = "vary.";
+
+impl Factor {
+    /// Its column in `runs` and `summary` tables: the path, or [`FACTOR_PREFIX`] + the path
+    /// where the path is also the name of a key column or a metric (`--vary time_limit=…`
+    /// beside the `time_limit` count of robots stopped by the time limit).
+    #[must_use]
+    pub fn column(&self) -> String {
+        if KEY_COLUMNS.contains(&self.path.as_str()) || METRICS.contains(&self.path.as_str()) {
+            format!("{FACTOR_PREFIX}{}", self.path)
+        } else {
+            self.path.clone()
+        }
+    }
+}
+
 /// The seed of replication `r` under `master` (SplitMix64 of both): the same for every cell.
 #[must_use]
 pub fn run_seed(master: u64, r: u64) -> u64 {
@@ -320,6 +337,18 @@ pub fn run(mut sim: Simulation) -> Result<RunResult, SimError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_factor_column_is_its_path_unless_a_key_or_metric_has_the_name() {
+        let f = |p: &str| Factor {
+            path: p.into(),
+            values: vec![1.0],
+        };
+        assert_eq!(f("selements.count").column(), "selements.count");
+        assert_eq!(f("time_limit").column(), "vary.time_limit");
+        assert_eq!(f("seed").column(), "vary.seed");
+        assert_eq!(f("robots[0].max_speed").column(), "robots[0].max_speed");
+    }
 
     #[test]
     fn cells_enumerate_the_factorial_slowest_first() {

@@ -21,7 +21,12 @@ pub(super) fn header(design: &Design) -> Vec<String> {
     KEY_COLUMNS
         .iter()
         .map(|s| (*s).to_string())
-        .chain(design.factors.iter().map(|f| f.path.clone()))
+        .chain(
+            design
+                .factors
+                .iter()
+                .map(snet_sim::campaign::Factor::column),
+        )
         .chain(METRICS.iter().map(|s| (*s).to_string()))
         .collect()
 }
@@ -126,7 +131,7 @@ fn run_records(design: &Design, rows: &Rows) -> Result<Vec<columnar::Row>> {
             r.insert((*name).to_string(), v.into());
         }
         for (f, v) in design.factors.iter().zip(design.cell_values(key.cell)) {
-            r.insert(f.path.clone(), serde_json::Value::from(v));
+            r.insert(f.column(), serde_json::Value::from(v));
         }
         let serde_json::Value::Object(m) = serde_json::to_value(result)? else {
             anyhow::bail!("run {}: the metrics are not a record", key.run);
@@ -140,7 +145,12 @@ fn run_records(design: &Design, rows: &Rows) -> Result<Vec<columnar::Row>> {
 /// `summary` records: per cell n, then mean, variance and 90 % interval of every metric.
 fn summary_records(design: &Design, rows: &Rows) -> (Vec<String>, Vec<columnar::Row>) {
     let mut head: Vec<String> = vec!["cell".into()];
-    head.extend(design.factors.iter().map(|f| f.path.clone()));
+    head.extend(
+        design
+            .factors
+            .iter()
+            .map(snet_sim::campaign::Factor::column),
+    );
     head.push("n".into());
     for m in METRICS {
         for s in ["mean", "variance", "ci90_low", "ci90_high"] {
@@ -313,5 +323,33 @@ mod tests {
             })
             .collect();
         assert_eq!(back, vec![r]);
+    }
+
+    /// A factor whose path is also a metric's name (`--vary time_limit=…`) gets its own
+    /// column: every column name of `runs` and `summary` is unique.
+    #[test]
+    fn a_factor_named_like_a_metric_gets_a_column_of_its_own() {
+        use snet_sim::campaign::Factor;
+        let base = Scenario::from_toml("thesis-5.1-snet.toml", crate::shipped::THESIS_5_1_SNET)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let factors = vec![
+            Factor {
+                path: "time_limit".into(),
+                values: vec![5.0, 10.0],
+            },
+            Factor {
+                path: "selements.count".into(),
+                values: vec![100.0],
+            },
+        ];
+        let design = Design::new(&base, factors, 1, None).unwrap_or_else(|e| panic!("{e}"));
+        let h = header(&design);
+        assert!(h.contains(&"vary.time_limit".to_string()), "{h:?}");
+        assert!(h.contains(&"selements.count".to_string()), "{h:?}");
+        let unique: std::collections::BTreeSet<&String> = h.iter().collect();
+        assert_eq!(unique.len(), h.len(), "{h:?}");
+        let (sh, _) = summary_records(&design, &Rows::new());
+        let unique: std::collections::BTreeSet<&String> = sh.iter().collect();
+        assert_eq!(unique.len(), sh.len(), "{sh:?}");
     }
 }

@@ -153,6 +153,9 @@ pub struct Glide {
     stride: f64,
     /// The search spiral ran out once: the next local maximum ends the task.
     searched: bool,
+    /// The last survey that found nothing hotter than the target: the target's ID and the
+    /// odometry it was made at ([`Glide::confirmed`]).
+    confirmed: Option<(SElementId, Point)>,
 }
 
 impl Default for Glide {
@@ -187,6 +190,7 @@ impl Glide {
             last_odo: None,
             stride: 0.0,
             searched: false,
+            confirmed: None,
         }
     }
 
@@ -201,6 +205,17 @@ impl Glide {
     #[must_use]
     pub fn frame(&self) -> Option<(FrameInfo, Option<RigidFit>)> {
         Some((self.frame?, self.map))
+    }
+
+    /// Driving to a mapped target that a survey made within `within` m of it (odometry)
+    /// confirmed: no clique heard there knew a hotter s-element and no s-element read hotter
+    /// by [`SEARCH_MARGIN`] — the arrival check, made on the way in.
+    #[must_use]
+    pub fn confirmed(&self, within: f64) -> bool {
+        let (Some(f), Some(m), Some((id, at))) = (self.frame, self.map, self.confirmed) else {
+            return false;
+        };
+        self.stage == Stage::Go && id == f.hottest.0 && (m.map(f.hottest.1) - at).norm() <= within
     }
 
     /// The last survey's answers.
@@ -275,11 +290,13 @@ impl Glide {
             .frame
             .is_none_or(|f| b.hottest.0 != f.hottest.0 && b.hottest.2 > f.hottest.2);
         if !hotter {
+            let target = self.frame.map_or(f64::INFINITY, |f| f.hottest.2);
+            let reads_hotter = reading.is_some_and(|r| r > target + SEARCH_MARGIN * target.abs());
+            if !reads_hotter {
+                self.confirmed = self.frame.map(|f| (f.hottest.0, odo));
+            }
             if self.stage == Stage::Check {
-                let target = self.frame.map_or(f64::INFINITY, |f| f.hottest.2);
-                self.stage = if !self.searched
-                    && reading.is_some_and(|r| r > target + SEARCH_MARGIN * target.abs())
-                {
+                self.stage = if !self.searched && reads_hotter {
                     self.explore = None;
                     Stage::Search
                 } else {

@@ -180,7 +180,14 @@ pub const SURROUND_SNET_DECL: BehaviourDecl = BehaviourDecl {
     )],
     requires: needs(true),
     task: crate::limit::Task::FinalPlace,
-    build: |c| Box::new(SurroundSNet::new(c.robot, c.team, c.params.get("radius"))),
+    build: |c| {
+        Box::new(SurroundSNet::new(
+            c.robot,
+            c.team,
+            c.params.get("radius"),
+            c.scenario.radio.range,
+        ))
+    },
 };
 
 /// `surround-onboard`.

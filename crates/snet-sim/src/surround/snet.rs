@@ -1,27 +1,31 @@
 //! `surround-snet`: the S-Net mode of the surround (see [`super`]).
 //!
-//! Every robot drives to the hottest s-element on one smooth path ([`Glide`]), stopping
-//! [`STANDOFF`] short of it. It then knows that s-element and itself in one s-clique's local
-//! frame, and announces its place in that frame to its teammates ([`CrewLink::set_place`]).
-//! The team's frame is the clique most robots announced (ties: the lower origin ID); a robot
-//! localised in another clique localises afresh in the team's ([`Glide::adopt`]) and
-//! announces again. Once every teammate's place is in the team's frame, each robot computes
-//! the same polygon from the same announced numbers ([`vertices`]): the regular N-gon of
-//! circumradius `radius` centred on the team clique's hottest member, rotated to the robots'
-//! angular order about it, each robot to the vertex of its rank; it maps its vertex into
-//! odometry through its clique map and drives there round the circle ([`along_circle`]).
-//! While it waits for its teammates it
-//! already drives out to the polygon's circle along the ray through its announced place (the
-//! polygon depends only on the places' angles about the centre). No robot holds or backs off: the polygon
-//! is centred on the s-element with the highest temperature by construction (§4.2 "surround
-//! the s-element with the highest temperature"), and its sides are equal up to the fixes'
-//! and odometry's errors.
+//! Every robot drives to the hottest s-element on one smooth path ([`Glide`]). Once its
+//! glide is mapped in an s-clique's local frame and a survey made near the target
+//! ([`early_within`]) found nothing hotter ([`Glide::confirmed`], the arrival check made on
+//! the way in), or at the latest [`STANDOFF`] short of the target, it announces its place
+//! in that frame to its teammates ([`CrewLink::set_place`]) — its angle about the centre is
+//! all the polygon needs. The team's frame is the clique most robots announced (ties: the
+//! lower origin ID); a robot localised in another clique localises afresh in the team's
+//! ([`Glide::adopt`]) and announces again. Once every teammate's place is in the team's
+//! frame, each robot computes the same polygon from the same announced numbers
+//! ([`vertices`]): the regular N-gon of circumradius `radius` centred on the team clique's
+//! hottest member, rotated to the robots' angular order about it, each robot to the vertex of
+//! its rank; it maps its vertex into odometry through its clique map and drives straight
+//! there, backing (the §2.1 Go Backward primitive) when the vertex lay behind it. While it
+//! waits for its teammates it drives to the polygon's circle along the ray through its
+//! announced place (a robot whose place is not yet in every teammate's frame goes on to
+//! [`STANDOFF`] from the centre, where the team's clique answers). No robot holds or backs
+//! off: the polygon is centred on the s-element with the highest temperature by
+//! construction (§4.2 "surround the s-element with the highest temperature"), and its sides
+//! are equal up to the fixes' and odometry's errors.
 
 use super::{VERTEX_TOLERANCE, stop, variant};
 use crate::behaviour::{Behaviour, Decision, Observation, Senses};
 use crate::crew::CrewLink;
 use crate::snet_hop::Glide;
 use crate::snet_hop::glide::Stage as GlideStage;
+use crate::snet_hop::steer;
 use snet_core::frames::RigidFit;
 use snet_core::ids::{RobotId, SElementId};
 use snet_core::math::{Point, Vector};
@@ -56,8 +60,8 @@ pub enum SNetPhase {
     Go {
         /// The vertex, odometry.
         to: Point,
-        /// The polygon's centre, odometry.
-        centre: Point,
+        /// Backing to the vertex (decided on the first step: the vertex lay behind).
+        reverse: Option<bool>,
     },
     /// At its vertex.
     Done,
@@ -68,6 +72,8 @@ pub struct SurroundSNet {
     me: RobotId,
     team: usize,
     radius: f64,
+    /// How near the target a robot announces ([`early_within`]), m.
+    early: f64,
     glide: Glide,
     phase: SNetPhase,
     /// Every place heard so far is in this robot's frame.
@@ -79,13 +85,15 @@ pub struct SurroundSNet {
 }
 
 impl SurroundSNet {
-    /// Robot `me` of a team of `team`, the polygon's circumradius `radius` m.
+    /// Robot `me` of a team of `team`, the polygon's circumradius `radius` m, the radio's
+    /// range `range` m.
     #[must_use]
-    pub fn new(me: RobotId, team: usize, radius: f64) -> Self {
+    pub fn new(me: RobotId, team: usize, radius: f64, range: f64) -> Self {
         Self {
             me,
             team,
             radius,
+            early: early_within(radius, range),
             glide: Glide::new().with_standoff(STANDOFF),
             phase: SNetPhase::Approach,
             agreed: false,
@@ -168,27 +176,9 @@ impl SurroundSNet {
         let mine = v.iter().find(|(r, _)| *r == self.me)?.1;
         Some(SNetPhase::Go {
             to: map.map(mine),
-            centre: map.map(centre),
+            reverse: None,
         })
     }
-}
-
-/// Where a robot at `at` steers to reach `to` on the circle of `radius` about `centre`: a
-/// point on the circle at most [`CARROT`] rad further round from the robot's own angle
-/// (the vertex itself once it is that close). Robots that keep their angular order and move
-/// round the circle do not cross each other's paths, as chords through the middle would.
-#[must_use]
-pub fn along_circle(at: Point, to: Point, centre: Point, radius: f64) -> Point {
-    let (a, v) = (at - centre, to - centre);
-    if a.norm() <= 1e-9 {
-        return to;
-    }
-    let delta = (a.x * v.y - a.y * v.x).atan2(a.dot(&v));
-    if delta.abs() <= CARROT {
-        return to;
-    }
-    let step = rotate(a, CARROT.copysign(delta));
-    centre + step * (radius / a.norm())
 }
 
 /// `v` turned by `angle` (rad, counter-clockwise).
@@ -197,9 +187,21 @@ fn rotate(v: Vector, angle: f64) -> Vector {
     Vector::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
-/// The lead of the steering point round the circle, rad: half the angle between neighbouring
-/// vertices of the pentagon (2π/5), so that the point never runs past a neighbour's vertex.
-pub const CARROT: f64 = std::f64::consts::PI / 5.0;
+/// How far outside the polygon's circle an approaching robot announces its place at most,
+/// m: its angle about the centre is all the polygon needs, and from there it drives straight
+/// to its vertex.
+pub const EARLY: f64 = 0.5;
+
+/// How near its target a robot announces its place, m: `radius +` [`EARLY`], but within
+/// `range − radius` of the target, from where its confirming survey still reaches the
+/// s-elements on the polygon circle's far side (at a short range a survey far from the
+/// target hears too few cliques to know that the target is the hottest: at range 1.5 m and
+/// `radius + EARLY`, 4 of 12 §5.2 runs announced a local maximum and never agreed); never
+/// nearer than the approach's own [`STANDOFF`].
+#[must_use]
+pub fn early_within(radius: f64, range: f64) -> f64 {
+    (range - radius).clamp(STANDOFF, radius + EARLY)
+}
 
 /// How far round the circle a relocalising robot drives to bend its baseline, rad.
 pub const RELOCALISE_ARC: f64 = 0.4;
@@ -297,6 +299,16 @@ impl Behaviour for SurroundSNet {
                 SNetPhase::Approach => {
                     let d = self.glide.decide(obs, senses);
                     if self.glide.stage() != GlideStage::Done {
+                        let within = self.early;
+                        let near = self.glide.confirmed(within)
+                            && self
+                                .glide
+                                .target()
+                                .is_some_and(|(_, t)| (t - odo).norm() <= within);
+                        if near && let Some(p) = senses.crew().and_then(|c| self.announce(c, odo)) {
+                            self.phase = p;
+                            continue;
+                        }
                         return Decision { done: false, ..d };
                     }
                     match senses.crew().and_then(|c| self.announce(c, odo)) {
@@ -352,34 +364,48 @@ impl Behaviour for SurroundSNet {
                             return stop(false);
                         }
                         return Decision {
-                            primitives: crate::snet_hop::steer::track(obs.heading_unit, to - odo),
+                            primitives: steer::track(obs.heading_unit, to - odo),
                             done: false,
                         };
                     }
-                    if !self.agreed {
-                        return stop(false);
-                    }
-                    // While the teammates come: out to the polygon's circle along the ray
-                    // through the announced place (its angle, all the polygon depends on).
                     let ray = at - centre;
-                    if ray.norm() <= 1e-9 {
+                    let goal = if self.agreed && ray.norm() > 1e-9 {
+                        // While the teammates come: to the polygon's circle along the ray
+                        // through the announced place (its angle, all the polygon depends
+                        // on).
+                        centre + ray * (self.radius / ray.norm())
+                    } else if ray.norm() > STANDOFF {
+                        // A robot that may have to localise in another clique goes on to
+                        // the s-elements near the centre, where the teammates' clique
+                        // answers.
+                        centre + ray * (STANDOFF / ray.norm())
+                    } else {
+                        return stop(false);
+                    };
+                    let d = map.map(goal) - odo;
+                    if d.norm() <= VERTEX_TOLERANCE {
                         return stop(false);
                     }
-                    let mut go = crate::onboard::GoTo {
-                        target: map.map(centre + ray * (self.radius / ray.norm())),
-                        tolerance: VERTEX_TOLERANCE,
+                    return Decision {
+                        primitives: steer::track(obs.heading_unit, d),
+                        done: false,
                     };
-                    let d = go.decide(obs, senses);
-                    return Decision { done: false, ..d };
                 }
-                SNetPhase::Go { to, centre } => {
+                SNetPhase::Go { to, reverse } => {
                     if (to - odo).norm() <= VERTEX_TOLERANCE {
                         self.phase = SNetPhase::Done;
                         continue;
                     }
-                    let d = along_circle(odo, to, centre, self.radius) - odo;
+                    // Straight to the vertex, backing when it lay behind at the start
+                    // (the robot faced the centre).
+                    let d = to - odo;
+                    let back = reverse.unwrap_or_else(|| steer::behind(obs.heading_unit, d));
+                    self.phase = SNetPhase::Go {
+                        to,
+                        reverse: Some(back),
+                    };
                     return Decision {
-                        primitives: crate::snet_hop::steer::track(obs.heading_unit, d),
+                        primitives: steer::track_end(obs.heading_unit, d, back),
                         done: false,
                     };
                 }
@@ -450,20 +476,13 @@ mod tests {
         }
     }
 
-    /// The steering point is on the circle, [`CARROT`] round from the robot towards the
-    /// vertex, on the shorter way; near the vertex it is the vertex.
     #[test]
-    fn the_carrot_leads_round_the_circle() {
-        let c = Point::new(1.0, 1.0);
-        let at = Point::new(1.5, 1.0);
-        let to = Point::new(1.0, 2.0);
-        let p = along_circle(at, to, c, 1.0);
-        assert_relative_eq!((p - c).norm(), 1.0, epsilon = 1e-12);
-        assert_relative_eq!((p.y - c.y).atan2(p.x - c.x), CARROT, epsilon = 1e-12);
-        let back = along_circle(at, Point::new(1.0, 0.0), c, 1.0);
-        assert_relative_eq!((back.y - c.y).atan2(back.x - c.x), -CARROT, epsilon = 1e-12);
-        let near = Point::new(1.0 + (0.2f64).cos(), 1.0 + (0.2f64).sin());
-        assert_eq!(along_circle(at, near, c, 1.0), near);
+    fn the_announcement_waits_for_a_survey_that_reaches_across_the_circle() {
+        // Range 2 m, radius 0.75: radius + EARLY (1.25) = range − radius.
+        assert_relative_eq!(early_within(0.75, 2.0), 1.25, epsilon = 1e-12);
+        assert_relative_eq!(early_within(0.75, 1.5), 0.75, epsilon = 1e-12);
+        assert_relative_eq!(early_within(0.75, 3.0), 0.75 + EARLY, epsilon = 1e-12);
+        assert_relative_eq!(early_within(0.75, 0.5), STANDOFF, epsilon = 1e-12);
     }
 
     #[test]
