@@ -27,7 +27,7 @@ use crate::common::load;
 #[test]
 fn every_shipped_scenario_is_valid_and_round_trips() {
     let files = scenario_files();
-    assert_eq!(files.len(), 10, "{files:?}");
+    assert_eq!(files.len(), 11, "{files:?}");
     for f in files {
         let name = f
             .file_name()

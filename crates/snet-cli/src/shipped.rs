@@ -16,6 +16,9 @@ pub(crate) const THESIS_5_2_ONBOARD: &str =
     include_str!("../../../scenarios/thesis-5.2-onboard.toml");
 /// `scenarios/thesis-5.2-snet.toml`.
 pub(crate) const THESIS_5_2_SNET: &str = include_str!("../../../scenarios/thesis-5.2-snet.toml");
+/// `scenarios/thesis-5.2-snet-5.toml`.
+pub(crate) const THESIS_5_2_SNET_5: &str =
+    include_str!("../../../scenarios/thesis-5.2-snet-5.toml");
 /// `scenarios/thesis-5.3-onboard.toml`.
 pub(crate) const THESIS_5_3_ONBOARD: &str =
     include_str!("../../../scenarios/thesis-5.3-onboard.toml");
@@ -26,7 +29,7 @@ pub(crate) const THESIS_5_3_SNET_RD: &str =
 pub(crate) const THESIS_5_3_SNET: &str = include_str!("../../../scenarios/thesis-5.3-snet.toml");
 
 /// `scenarios/`: (file name, text).
-pub(crate) const SCENARIOS: [(&str, &str); 10] = [
+pub(crate) const SCENARIOS: [(&str, &str); 11] = [
     ("path-road.toml", PATH_ROAD),
     ("path-wall.toml", PATH_WALL),
     (
@@ -36,6 +39,7 @@ pub(crate) const SCENARIOS: [(&str, &str); 10] = [
     ("thesis-5.1-onboard.toml", THESIS_5_1_ONBOARD),
     ("thesis-5.1-snet.toml", THESIS_5_1_SNET),
     ("thesis-5.2-onboard.toml", THESIS_5_2_ONBOARD),
+    ("thesis-5.2-snet-5.toml", THESIS_5_2_SNET_5),
     ("thesis-5.2-snet.toml", THESIS_5_2_SNET),
     ("thesis-5.3-onboard.toml", THESIS_5_3_ONBOARD),
     ("thesis-5.3-snet-rd.toml", THESIS_5_3_SNET_RD),

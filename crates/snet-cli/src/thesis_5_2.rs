@@ -1,6 +1,7 @@
 //! §5.2 in `snet reproduce`: three robots surround the source, with the S-Net
 //! (`surround-snet`) and without (`surround-onboard`), against the number of s-elements, the
-//! broadcast range and the noise variance (the thesis's sweeps, figures 5.22–5.27), seeds
+//! broadcast range and the noise variance (the thesis's sweeps, figures 5.22–5.27), and five
+//! S-Net robots clean and at noise variance 10 (`5.2-snet5-…`, snet's extension), seeds
 //! `1..=N` per point.
 //!
 //! Output in the reproduce folder: `thesis-5.2.csv` (one row per run: robots done, the time
@@ -39,6 +40,17 @@ const MODES: [(&str, &str, &str); 2] = [
         crate::shipped::THESIS_5_2_ONBOARD,
     ),
 ];
+
+/// Five S-Net robots (snet's extension, a regular pentagon; issue 22's 5-robot row), clean and
+/// at the thesis's noise level 10: the time-against-limit table only (no figure, no claim).
+const TEAM_5: [(&str, &str, &str); 1] = [(
+    "snet5",
+    "scenarios/thesis-5.2-snet-5.toml",
+    crate::shipped::THESIS_5_2_SNET_5,
+)];
+
+/// [`TEAM_5`]'s points.
+const TEAM_5_SWEEP: [(&str, &[f64]); 1] = [("selements.noise_variance", &[0.0, 10.0])];
 
 /// The thesis's §5.2 sweeps: s-elements 100–300, range 1–2.5 m, noise variance 0–25.
 const SWEEPS: [(&str, &[f64]); 3] = [
@@ -184,7 +196,8 @@ fn summarise(rows: &[SurroundRow], config: &str) -> Result<PointSummary> {
 pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Vec<PointSummary>> {
     let sweeps = if quick { &QUICK_SWEEPS } else { &SWEEPS };
     let csv = out.join("thesis-5.2.csv");
-    let points = sweep_points("5.2", &MODES, sweeps)?;
+    let mut points = sweep_points("5.2", &MODES, sweeps)?;
+    points.extend(sweep_points("5.2", &TEAM_5, &TEAM_5_SWEEP)?);
     run_points(&pairs(&points), seeds, &csv, |config, s| {
         Ok(vec![run_row(config, s)?])
     })?;

@@ -11,12 +11,13 @@ use std::path::{Path, PathBuf};
 /// reproduce folders: the same bytes, the expected shapes.
 fn same_outputs(a: &Path, b: &Path) {
     let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    // §5.2: one row per run, 2 modes × 15 sweep points × 2 seeds, the same bytes twice.
+    // §5.2: one row per run, (2 modes × 15 sweep points + the 5-robot team's 2 noise levels)
+    // × 2 seeds, the same bytes twice.
     let csv52 = read(a.join("thesis-5.2.csv"));
     assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
     assert_eq!(
         String::from_utf8_lossy(&csv52).lines().count(),
-        1 + 2 * 15 * 2
+        1 + (2 * 15 + 2) * 2
     );
     assert_eq!(
         read(a.join("thesis-5.2-summary.json")),

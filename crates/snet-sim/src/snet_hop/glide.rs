@@ -7,7 +7,7 @@
 //! of the clique frame with the odometry point the ranges were measured at; the least-squares
 //! rigid fit of the pairs ([`snet_core::frames::fit_either`], eq. 3.21 generalised) maps the
 //! clique's hottest member into odometry, and the robot steers there, correcting as fixes
-//! arrive. Until its fixes leave a line (their [`spread`] reaches
+//! arrive. Until its fixes leave a line (their [`spread`](snet_core::frames::spread) reaches
 //! [`SPREAD`], or the other handedness fits worse by [`DECIDE`]) the clique's handedness is
 //! open (§3.1.2): the robot arcs towards the goal the better-fitting handedness gives, which
 //! bends its path off the line, and the next fixes decide. Every [`SURVEY_EVERY`] of travel it surveys again; a clique whose hottest member
@@ -28,10 +28,13 @@ use super::{MAX_HOPS, SURVEYS};
 use crate::behaviour::{Behaviour, Decision, Observation, Primitives, Senses};
 use crate::link::{FrameInfo, Poll, RobotLink};
 use crate::metrics::{Activity, Outcome};
-use crate::world::{Primitive, TurnDirection};
-use snet_core::frames::{RigidFit, fit_either, fit_rigid, spread};
+use crate::world::Primitive;
+use snet_core::frames::RigidFit;
 use snet_core::ids::SElementId;
 use snet_core::math::Point;
+
+mod explore;
+mod fit;
 
 /// Fixes kept for the fit (the latest; older ones carry more odometry drift).
 pub const FIXES: usize = 24;
@@ -156,6 +159,9 @@ pub struct Glide {
     /// The last survey that found nothing hotter than the target: the target's ID and the
     /// odometry it was made at ([`Glide::confirmed`]).
     confirmed: Option<(SElementId, Point)>,
+    /// The map's handedness was taken because both handedness placed the target alike
+    /// ([`CLOSE`]): right for the target, not yet for points off the fixes' line.
+    by_target: bool,
 }
 
 impl Default for Glide {
@@ -191,6 +197,7 @@ impl Glide {
             stride: 0.0,
             searched: false,
             confirmed: None,
+            by_target: false,
         }
     }
 
@@ -218,6 +225,35 @@ impl Glide {
         self.stage == Stage::Go && id == f.hottest.0 && (m.map(f.hottest.1) - at).norm() <= within
     }
 
+    /// The clique→odometry map with its handedness decided by the fixes themselves (their
+    /// spread or residuals), not only by placing the target alike ([`CLOSE`]): a map that
+    /// may place other points of the clique frame (a polygon's vertex).
+    #[must_use]
+    pub fn handed_map(&self) -> Option<RigidFit> {
+        self.map.filter(|_| !self.by_target)
+    }
+
+    /// Goes on fixing in its clique while another controller steers (the surround's last
+    /// leg): a fix every [`FIX_EVERY`] of travel, refitting the map, and nothing else — no
+    /// survey, no change of clique or stage.
+    pub fn keep_fixing(&mut self, obs: &Observation, senses: &mut dyn Senses) {
+        let odo = obs.position;
+        let (Some(link), Some(f)) = (senses.link(), self.frame) else {
+            return;
+        };
+        if self.request != Some(Request::Fix) {
+            if self.fixed.is_some_and(|p| (odo - p).norm() < FIX_EVERY) {
+                return;
+            }
+            self.request = Some(Request::Fix);
+        }
+        if let Poll::Ready(fix) = link.fix(&f) {
+            self.request = None;
+            self.surveyed_last = false;
+            self.on_fix(fix, odo);
+        }
+    }
+
     /// The last survey's answers.
     #[must_use]
     pub fn heard(&self) -> &[FrameInfo] {
@@ -231,6 +267,7 @@ impl Glide {
         self.frame = Some(frame);
         self.fixes.clear();
         self.map = None;
+        self.by_target = false;
         self.guess = None;
         self.failures = 0;
         self.goal = Some(toward);
@@ -313,83 +350,11 @@ impl Glide {
         self.frame = Some(b);
         self.fixes.clear();
         self.map = None;
+        self.by_target = false;
         self.guess = None;
         self.failures = 0;
         self.explore = None;
         self.stage = Stage::Localise;
-    }
-
-    fn on_fix(&mut self, fix: Option<Point>, odo: Point) {
-        self.fixed = Some(odo);
-        let Some(c) = fix else {
-            self.failures += 1;
-            if self.map.is_none() && self.failures >= FIX_TRIES {
-                if let Some(f) = self.frame.take() {
-                    self.excluded.push(f.origin);
-                }
-                self.fixes.clear();
-                self.stage = Stage::Survey;
-            }
-            return;
-        };
-        self.failures = 0;
-        // A fix where the last one was (turning on the spot, waiting) replaces it: the window
-        // keeps the track's length, not its time.
-        match self.fixes.last_mut() {
-            Some(last) if (last.1 - odo).norm() < STEP => *last = (c, odo),
-            _ => {
-                if self.fixes.len() == FIXES {
-                    self.fixes.remove(0);
-                }
-                self.fixes.push((c, odo));
-            }
-        }
-        self.refit();
-    }
-
-    /// Fits the clique→odometry map to the fixes and sets the goal.
-    fn refit(&mut self) {
-        let Some(f) = self.frame else { return };
-        let (clique, odo): (Vec<Point>, Vec<Point>) = self.fixes.iter().copied().unzip();
-        let extent = match (odo.first(), odo.last()) {
-            (Some(a), Some(b)) => (b - a).norm(),
-            _ => 0.0,
-        };
-        if extent < BASELINE {
-            return;
-        }
-        let q = f.hottest.1;
-        let Ok((best, other)) = fit_either(&odo, &clique) else {
-            return;
-        };
-        if let Some(m) = self.map {
-            // A decided handedness stands unless its fixes stop fitting it.
-            let keep = if m.mirrored == best.mirrored || best.rms + RESIDUAL > other.rms {
-                fit_rigid(&odo, &clique, m.mirrored).ok()
-            } else {
-                Some(best)
-            };
-            if let Some(fit) = keep {
-                self.map = Some(fit);
-                self.goal = Some(fit.map(q));
-            }
-            return;
-        }
-        let (a, b) = (best.map(q), other.map(q));
-        if spread(&odo) >= SPREAD
-            || other.rms - best.rms >= DECIDE.max(2.0 * best.rms)
-            || (a - b).norm() <= CLOSE
-        {
-            self.map = Some(best);
-            self.guess = None;
-            self.excluded.clear();
-            self.stage = Stage::Go;
-            self.goal = Some(a);
-            return;
-        }
-        // Open handedness: steer by one guess, kept until the fixes leave their line.
-        let mirrored = *self.guess.get_or_insert(best.mirrored);
-        self.goal = Some(if mirrored == best.mirrored { a } else { b });
     }
 
     /// The next request, when none is in flight.
@@ -442,48 +407,6 @@ impl Glide {
                     }
                 }
             }
-        }
-    }
-
-    /// Nothing answers: a square spiral, legs growing by [`super::EXPLORE`] (the hop's
-    /// §3.1.2 exploration), surveying on the way; lost once a leg would pass
-    /// [`EXPLORE_LIMIT`].
-    fn exploring(&mut self, obs: &Observation) -> Decision {
-        let odo = obs.position;
-        let (from, length, heading) =
-            *self
-                .explore
-                .get_or_insert((odo, super::EXPLORE, obs.heading()));
-        if crate::behaviour::heading_error(obs.heading(), heading).abs() > 0.03 {
-            return Decision {
-                primitives: Primitives::of([
-                    Primitive::StopGo,
-                    Primitive::Turn(TurnDirection::CounterClockwise),
-                ]),
-                done: false,
-            };
-        }
-        if (odo - from).norm() >= length {
-            if self.stage == Stage::Search && length + super::EXPLORE > SEARCH_LIMIT {
-                // Nothing hotter found: back to the local maximum, where the task ends.
-                self.searched = true;
-                self.explore = None;
-                self.stage = Stage::Go;
-                return Decision::stop(false);
-            }
-            if length + super::EXPLORE > EXPLORE_LIMIT {
-                self.stage = Stage::Lost;
-                return Decision::stop(false);
-            }
-            self.explore = Some((
-                odo,
-                length + super::EXPLORE,
-                heading + std::f64::consts::FRAC_PI_2,
-            ));
-        }
-        Decision {
-            primitives: Primitives::of([Primitive::StopTurn, Primitive::GoForward]),
-            done: false,
         }
     }
 

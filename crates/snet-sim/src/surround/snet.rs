@@ -58,8 +58,10 @@ pub enum SNetPhase {
     },
     /// Going to its vertex along the polygon's circle (odometry).
     Go {
-        /// The vertex, odometry.
+        /// The vertex, odometry (by the latest map).
         to: Point,
+        /// The vertex, the team clique's frame.
+        vertex: Point,
         /// Backing to the vertex (decided on the first step: the vertex lay behind).
         reverse: Option<bool>,
     },
@@ -176,6 +178,7 @@ impl SurroundSNet {
         let mine = v.iter().find(|(r, _)| *r == self.me)?.1;
         Some(SNetPhase::Go {
             to: map.map(mine),
+            vertex: mine,
             reverse: None,
         })
     }
@@ -391,7 +394,19 @@ impl Behaviour for SurroundSNet {
                         done: false,
                     };
                 }
-                SNetPhase::Go { to, reverse } => {
+                SNetPhase::Go {
+                    to,
+                    vertex,
+                    reverse,
+                } => {
+                    // Fixes go on while it drives: the leg off the approach's line decides
+                    // a handedness that was taken for the centre alone, and the vertex
+                    // follows the map.
+                    self.glide.keep_fixing(obs, senses);
+                    let to = match self.glide.frame() {
+                        Some((_, Some(m))) => m.map(vertex),
+                        _ => to,
+                    };
                     if (to - odo).norm() <= VERTEX_TOLERANCE {
                         self.phase = SNetPhase::Done;
                         continue;
@@ -402,6 +417,7 @@ impl Behaviour for SurroundSNet {
                     let back = reverse.unwrap_or_else(|| steer::behind(obs.heading_unit, d));
                     self.phase = SNetPhase::Go {
                         to,
+                        vertex,
                         reverse: Some(back),
                     };
                     return Decision {
