@@ -284,11 +284,21 @@ impl RobotLink {
     /// says that a hotter clique lies beyond radio range).
     #[must_use]
     pub fn survey_hottest(&self) -> Option<f64> {
+        self.survey_hottest_at().map(|h| h.1)
+    }
+
+    /// [`RobotLink::survey_hottest`] with its sender and the range measured to it when the
+    /// reading arrived: `(s-element, reading, range m)`; ties: the lower ID.
+    #[must_use]
+    pub fn survey_hottest_at(&self) -> Option<(SElementId, f64, f64)> {
         self.readings
-            .values()
-            .filter(|(_, at)| *at >= self.survey_first)
-            .map(|(r, _)| *r)
-            .max_by(f64::total_cmp)
+            .iter()
+            .filter(|(_, (_, at))| *at >= self.survey_first)
+            .max_by(|a, b| a.1.0.total_cmp(&b.1.0).then(b.0.cmp(a.0)))
+            .and_then(|(id, (r, _))| {
+                let (d, at) = self.ranges.get(id)?;
+                (*at >= self.survey_first).then_some((*id, *r, *d))
+            })
     }
 
     /// Whether the range `r` (and the period it was heard in) belongs to an s-element that

@@ -159,6 +159,9 @@ pub struct Glide {
     /// The last survey that found nothing hotter than the target: the target's ID and the
     /// odometry it was made at ([`Glide::confirmed`]).
     confirmed: Option<(SElementId, Point)>,
+    /// At a local maximum of the s-clique graph: the s-element that reads hotter and the
+    /// ranges measured to it along the way, `(odometry, range)` ([`Glide::sample_hot`]).
+    hot: Option<(SElementId, Vec<(Point, f64)>)>,
     /// The map's handedness was taken because both handedness placed the target alike
     /// ([`CLOSE`]): right for the target, not yet for points off the fixes' line.
     by_target: bool,
@@ -198,6 +201,7 @@ impl Glide {
             searched: false,
             confirmed: None,
             by_target: false,
+            hot: None,
         }
     }
 
@@ -335,6 +339,7 @@ impl Glide {
             if self.stage == Stage::Check {
                 self.stage = if !self.searched && reads_hotter {
                     self.explore = None;
+                    self.hot = None;
                     Stage::Search
                 } else {
                     Stage::Done
@@ -386,7 +391,11 @@ impl Glide {
                     let Poll::Ready(heard) = answers else { return };
                     self.request = None;
                     self.surveyed_last = true;
-                    self.on_survey(&heard, link.survey_hottest(), odo);
+                    let hot = link.survey_hottest_at();
+                    self.on_survey(&heard, hot.map(|h| h.1), odo);
+                    if self.stage == Stage::Search {
+                        self.sample_hot(hot, odo);
+                    }
                 }
                 (Some(Request::Fix), Some(f)) => match link.fix(&f) {
                     Poll::Pending => return,
@@ -462,7 +471,7 @@ impl Behaviour for Glide {
         match self.stage {
             Stage::Done => return Decision::stop(true),
             Stage::Lost | Stage::Check => return Decision::stop(false),
-            Stage::Search => return self.exploring(obs),
+            Stage::Search => return self.searching(obs),
             _ => {}
         }
         let Some(goal) = self.goal else {

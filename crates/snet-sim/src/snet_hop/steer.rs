@@ -34,11 +34,16 @@ pub fn track(unit: Vector, d: Vector) -> Primitives {
 /// Go Backward primitive): a target behind the robot is reached without the half turn.
 #[must_use]
 pub fn track_end(unit: Vector, d: Vector, reverse: bool) -> Primitives {
-    if !reverse {
-        return track(unit, d);
+    if reverse {
+        // The back's heading is −unit; a turn turns the back the same way.
+        backward(track(-unit, d))
+    } else {
+        track(unit, d)
     }
-    // The back's heading is −unit; a turn turns the back the same way.
-    let p = track(-unit, d);
+}
+
+/// `p` with Go Forward replaced by Go Backward.
+fn backward(p: Primitives) -> Primitives {
     let mut items = [Primitive::StopGo; Primitives::CAPACITY];
     let mut n = 0;
     for (slot, x) in items.iter_mut().zip(p.iter()) {
