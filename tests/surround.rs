@@ -82,6 +82,36 @@ fn three_snet_robots_all_finish_at_loss_0_3_in_8_of_10_seeds() {
     assert!(all >= 8, "every robot done in {all} of 10 seeds");
 }
 
+/// Seeds 1–10 of a shipped S-Net surround file with `robots` robots: how many runs end with
+/// every robot done and a polygon that encloses the hottest s-element with sides equal
+/// within 10 %, and the mean over the runs of the last robot's time over the run's limit.
+fn around_the_hottest(file: &str, robots: usize) -> (usize, f64) {
+    let mut ratios = Vec::new();
+    let mut good = 0;
+    for seed in 1..=10u64 {
+        let mut s = load(file);
+        s.seed = seed;
+        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+        let ended = sim.run().unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(ended.len(), robots);
+        let run = sim.run_metrics();
+        let h = run
+            .around_hottest
+            .unwrap_or_else(|| panic!("seed {seed}: no hottest"));
+        let time = ended.iter().map(|m| m.time).fold(0.0, f64::max);
+        let limit = run.limit.unwrap_or_else(|| panic!("seed {seed}: no limit"));
+        ratios.push(time / limit);
+        let done = ended.iter().all(|m| m.finished);
+        eprintln!("seed {seed}: done {done}, {h:?}, time {time:.2} / limit {limit:.2}");
+        if done && h.encloses && h.side_spread <= 0.10 {
+            good += 1;
+        }
+    }
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    eprintln!("{file}: time / limit {ratios:.3?}, mean {mean:.3}; {good}/10 around the hottest");
+    (good, mean)
+}
+
 /// Issue 22: the S-Net robots surround the s-element with the highest temperature (§4.2), as
 /// an even triangle, without back-off or holders. Over seeds 1–10: the polygon encloses the
 /// hottest s-element and its sides are equal within 10 % in at least 9 (the issue's must);
@@ -89,30 +119,9 @@ fn three_snet_robots_all_finish_at_loss_0_3_in_8_of_10_seeds() {
 /// 1.31 with the early announcement, 1.64 without it, 2.16 with the back-off design).
 #[test]
 fn three_snet_robots_surround_the_hottest_s_element_near_their_limit() {
-    let mut ratios = Vec::new();
-    let mut good = 0;
-    for seed in 1..=10u64 {
-        let mut s = load("thesis-5.2-snet.toml");
-        s.seed = seed;
-        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
-        let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
-        let run = sim.run_metrics();
-        let h = run
-            .around_hottest
-            .unwrap_or_else(|| panic!("seed {seed}: no hottest"));
-        let time = robots.iter().map(|m| m.time).fold(0.0, f64::max);
-        let limit = run.limit.unwrap_or_else(|| panic!("seed {seed}: no limit"));
-        ratios.push(time / limit);
-        let done = robots.iter().all(|m| m.finished);
-        eprintln!("seed {seed}: done {done}, {h:?}, time {time:.2} / limit {limit:.2}");
-        if done && h.encloses && h.side_spread <= 0.10 {
-            good += 1;
-        }
-    }
-    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
-    eprintln!("time / limit {ratios:.3?}, mean {mean:.3}; {good}/10 around the hottest");
+    let (good, mean) = around_the_hottest("thesis-5.2-snet.toml", 3);
     assert!(good >= 9, "{good}/10");
-    assert!(mean <= 1.5, "{ratios:?}");
+    assert!(mean <= 1.5, "mean time / limit {mean}");
 }
 
 #[test]
@@ -126,33 +135,11 @@ fn three_robots_spread_evenly_on_an_isotherm_without_the_snet() {
 /// snet's extension for N > 3: five S-Net robots (`thesis-5.2-snet-5.toml`) end as a regular
 /// pentagon round the hottest s-element in at least 9 of seeds 1–10 (issue 22's bar for 3 and
 /// 5 robots), and their time against the limit averages at most 1.75: the issue's must is
-/// 1.5, not met for five (1.53 over seeds 1–12; 2.07 before the early announcement, which
-/// this bar fails).
+/// 1.5, not met for five (1.59 over these seeds, 1.56 over 1–12; 2.06 before the early
+/// announcement, which this bar fails).
 #[test]
 fn five_robots_form_a_regular_pentagon_with_the_snet() {
-    let mut ratios = Vec::new();
-    let mut good = 0;
-    for seed in 1..=10u64 {
-        let mut s = load("thesis-5.2-snet-5.toml");
-        s.seed = seed;
-        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
-        let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(robots.len(), 5);
-        let run = sim.run_metrics();
-        let h = run
-            .around_hottest
-            .unwrap_or_else(|| panic!("seed {seed}: no hottest"));
-        let time = robots.iter().map(|m| m.time).fold(0.0, f64::max);
-        let limit = run.limit.unwrap_or_else(|| panic!("seed {seed}: no limit"));
-        ratios.push(time / limit);
-        let done = robots.iter().all(|m| m.finished);
-        eprintln!("seed {seed}: done {done}, {h:?}, time {time:.2} / limit {limit:.2}");
-        if done && h.encloses && h.side_spread <= 0.10 {
-            good += 1;
-        }
-    }
-    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
-    eprintln!("time / limit {ratios:.3?}, mean {mean:.3}; {good}/10 around the hottest");
+    let (good, mean) = around_the_hottest("thesis-5.2-snet-5.toml", 5);
     assert!(good >= 9, "{good}/10");
-    assert!(mean <= 1.75, "{ratios:?}");
+    assert!(mean <= 1.75, "mean time / limit {mean}");
 }
