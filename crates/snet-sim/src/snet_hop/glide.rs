@@ -159,9 +159,10 @@ pub struct Glide {
     /// The last survey that found nothing hotter than the target: the target's ID and the
     /// odometry it was made at ([`Glide::confirmed`]).
     confirmed: Option<(SElementId, Point)>,
-    /// At a local maximum of the s-clique graph: the s-element that reads hotter and the
-    /// ranges measured to it along the way, `(odometry, range)` ([`Glide::sample_hot`]).
-    hot: Option<(SElementId, Vec<(Point, f64)>)>,
+    /// At a local maximum of the s-clique graph: the s-element that reads hotter, the
+    /// ranges measured to it along the way, `(odometry, range)`, and where they place it
+    /// ([`Glide::sample_hot`]).
+    hot: Option<explore::HotTrack>,
     /// The map's handedness was taken because both handedness placed the target alike
     /// ([`CLOSE`]): right for the target, not yet for points off the fixes' line.
     by_target: bool,
@@ -229,14 +230,6 @@ impl Glide {
         self.stage == Stage::Go && id == f.hottest.0 && (m.map(f.hottest.1) - at).norm() <= within
     }
 
-    /// The clique→odometry map with its handedness decided by the fixes themselves (their
-    /// spread or residuals), not only by placing the target alike ([`CLOSE`]): a map that
-    /// may place other points of the clique frame (a polygon's vertex).
-    #[must_use]
-    pub fn handed_map(&self) -> Option<RigidFit> {
-        self.map.filter(|_| !self.by_target)
-    }
-
     /// Goes on fixing in its clique while another controller steers (the surround's last
     /// leg): a fix every [`FIX_EVERY`] of travel, refitting the map, and nothing else — no
     /// survey, no change of clique or stage.
@@ -252,10 +245,15 @@ impl Glide {
             self.request = Some(Request::Fix);
         }
         if let Poll::Ready(fix) = link.fix(&f) {
-            self.request = None;
-            self.surveyed_last = false;
-            self.on_fix(fix, odo);
+            self.fix_answered(fix, odo);
         }
+    }
+
+    /// The fix in flight answered (`None`: it failed).
+    fn fix_answered(&mut self, fix: Option<Point>, odo: Point) {
+        self.request = None;
+        self.surveyed_last = false;
+        self.on_fix(fix, odo);
     }
 
     /// The last survey's answers.
@@ -399,11 +397,7 @@ impl Glide {
                 }
                 (Some(Request::Fix), Some(f)) => match link.fix(&f) {
                     Poll::Pending => return,
-                    Poll::Ready(fix) => {
-                        self.request = None;
-                        self.surveyed_last = false;
-                        self.on_fix(fix, odo);
-                    }
+                    Poll::Ready(fix) => self.fix_answered(fix, odo),
                 },
                 (Some(Request::Fix), None) => self.request = None,
                 (None, _) => {

@@ -9,6 +9,17 @@ use crate::world::{Primitive, TurnDirection};
 use snet_core::ids::SElementId;
 use snet_core::math::{Point, Vector};
 
+/// The s-element that reads hotter at a local maximum of the s-clique graph, as a search
+/// tracks it.
+#[derive(Clone, Debug)]
+pub(super) struct HotTrack {
+    id: SElementId,
+    /// `(odometry, range)` of each search survey that heard it hottest.
+    samples: Vec<(Point, f64)>,
+    /// Where the samples place it ([`hot_position`]).
+    at: Option<Point>,
+}
+
 /// Odometry span the range samples must cover before they place the hotter s-element, m.
 pub const HOT_BASELINE: f64 = 0.1;
 
@@ -51,9 +62,27 @@ impl Glide {
     pub(super) fn sample_hot(&mut self, hot: Option<(SElementId, f64, f64)>, odo: Point) {
         let Some((id, _, range)) = hot else { return };
         match &mut self.hot {
-            Some((h, samples)) if *h == id => samples.push((odo, range)),
-            _ => self.hot = Some((id, vec![(odo, range)])),
+            Some(h) if h.id == id => {
+                h.samples.push((odo, range));
+                h.at = hot_position(&h.samples);
+            }
+            _ => {
+                self.hot = Some(HotTrack {
+                    id,
+                    samples: vec![(odo, range)],
+                    at: None,
+                });
+            }
         }
+    }
+
+    /// The search found nothing hotter: back to the local maximum, where the task ends.
+    fn end_search(&mut self) -> Decision {
+        self.searched = true;
+        self.explore = None;
+        self.hot = None;
+        self.stage = Stage::Go;
+        Decision::stop(false)
     }
 
     /// At a local maximum of the s-clique graph: towards the s-element that reads hotter,
@@ -62,20 +91,17 @@ impl Glide {
     /// task ends. The spiral while the ranges do not place it.
     pub(super) fn searching(&mut self, obs: &Observation) -> Decision {
         let odo = obs.position;
-        let Some(at) = self.hot.as_ref().and_then(|(_, s)| hot_position(s)) else {
+        let Some((at, first)) = self
+            .hot
+            .as_ref()
+            .and_then(|h| Some((h.at?, h.samples.first()?.0)))
+        else {
             return self.exploring(obs);
         };
         let d = at - odo;
-        let travelled = self
-            .hot
-            .as_ref()
-            .map_or(0.0, |(_, s)| s.first().map_or(0.0, |f| (odo - f.0).norm()));
+        let travelled = (odo - first).norm();
         if d.norm() <= ARRIVAL.max(self.stride) || travelled > SEARCH_LIMIT {
-            self.searched = true;
-            self.explore = None;
-            self.hot = None;
-            self.stage = Stage::Go;
-            return Decision::stop(false);
+            return self.end_search();
         }
         // Tried: backing when the s-element lies behind, and arcs without stops (the
         // estimate moves as ranges come): §5.1 and §5.2 means within ±0.01 but one 5-robot
@@ -106,11 +132,7 @@ impl Glide {
         }
         if (odo - from).norm() >= length {
             if self.stage == Stage::Search && length + crate::snet_hop::EXPLORE > SEARCH_LIMIT {
-                // Nothing hotter found: back to the local maximum, where the task ends.
-                self.searched = true;
-                self.explore = None;
-                self.stage = Stage::Go;
-                return Decision::stop(false);
+                return self.end_search();
             }
             if length + crate::snet_hop::EXPLORE > EXPLORE_LIMIT {
                 self.stage = Stage::Lost;
