@@ -83,7 +83,7 @@ pub(crate) struct ShuttleRow {
     visits: u64,
     /// The farthest any visit was from the source ([`snet_sim::metrics::RobotMetrics::visit_miss`]), m.
     visit_miss_m: Option<f64>,
-    /// The farthest any return Home was from the robot's start ([`snet_sim::metrics::RobotMetrics::home_miss`]), m.
+    /// The farthest any return Home was from Home ([`snet_sim::metrics::RobotMetrics::home_miss`]), m.
     home_miss_m: Option<f64>,
     /// S-elements of the run (0 without the S-Net).
     selements: u32,

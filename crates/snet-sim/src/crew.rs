@@ -79,6 +79,8 @@ pub struct Place {
     pub origin: SElementId,
     /// The position in that clique's frame, m.
     pub at: Point,
+    /// The receiver's measured range to the sender at its arrival, m.
+    pub range: f64,
     /// The channel period it arrived in.
     pub period: u64,
 }
@@ -134,6 +136,20 @@ impl CrewLink {
             return None;
         };
         if self.place != Some((origin, x, y)) {
+            self.changed = true;
+        }
+        self.place = Some((origin, x, y));
+        Some(Point::new(x.metres(), y.metres()))
+    }
+
+    /// Announces this robot's place as [`Self::set_place`] does, for a robot that moves on:
+    /// sent at once only when the frame (`origin`) changed, else with the next regular
+    /// message (as new distances in a beacon), so a moving robot does not send every period.
+    pub fn track_place(&mut self, origin: SElementId, at: Point) -> Option<Point> {
+        let (Ok(x), Ok(y)) = (Coord::from_metres(at.x), Coord::from_metres(at.y)) else {
+            return None;
+        };
+        if self.place.map(|p| p.0) != Some(origin) {
             self.changed = true;
         }
         self.place = Some((origin, x, y));
@@ -201,6 +217,14 @@ impl CrewLink {
         })
     }
 
+    /// The range measured to a sender `true_distance` away (the scenario's ranging noise).
+    fn ranged(&mut self, true_distance: f64) -> f64 {
+        match self.rng.as_deref_mut() {
+            Some(rng) => crate::rng::ranged(true_distance, self.ranging_sigma, rng),
+            None => true_distance,
+        }
+    }
+
     fn on_receive(&mut self, m: &Message, true_distance: f64) {
         let Message::Robot {
             sender, command, ..
@@ -216,11 +240,13 @@ impl CrewLink {
                 distance_second,
             } => (first, second, distance_first, distance_second),
             RobotCommand::LocalPosition { origin, x, y } => {
+                let range = self.ranged(true_distance);
                 self.places.insert(
                     *sender,
                     Place {
                         origin: *origin,
                         at: Point::new(x.metres(), y.metres()),
+                        range,
                         period: self.periods,
                     },
                 );
@@ -228,10 +254,7 @@ impl CrewLink {
             }
             _ => return,
         };
-        let mut range = true_distance;
-        if let Some(rng) = self.rng.as_deref_mut() {
-            range = crate::rng::ranged(range, self.ranging_sigma, rng);
-        }
+        let range = self.ranged(true_distance);
         self.heard.insert(
             *sender,
             Heard {

@@ -128,9 +128,9 @@ pub struct RobotMetrics {
     pub visit_miss: Option<f64>,
     /// Round trips completed ([`crate::behaviour::Behaviour::trips`]).
     pub trips: u32,
-    /// The farthest a return Home was from the robot's start (its true position when its
-    /// behaviour counted the round trip), m: odometry that drifted shows here. `None` before
-    /// any round trip.
+    /// The farthest a return Home was from Home (the robot's start in a world without one;
+    /// its true position when its behaviour counted the round trip), m: odometry that
+    /// drifted shows here. `None` before any round trip.
     pub home_miss: Option<f64>,
     /// Energy of motion, J: distance travelled × the scenario's `energy.motion_per_metre`.
     pub motion_energy: f64,

@@ -372,7 +372,7 @@ impl Simulation {
         let trips = r.behaviour.trips();
         if trips > r.metrics.trips {
             r.metrics.trips = trips;
-            let miss = (centre - r.plan.start).norm();
+            let miss = (centre - self.known.home.unwrap_or(r.plan.start)).norm();
             r.metrics.home_miss = Some(r.metrics.home_miss.map_or(miss, |m| m.max(miss)));
         }
         for _ in 0..r.new_visits() {

@@ -21,18 +21,16 @@
 pub mod follow;
 pub mod onboard;
 pub mod snet;
+pub mod watch;
 
-use crate::crew::{Beacon, CrewLink};
+pub use watch::{HORIZON, PlaceWatch, Watch};
+
 use crate::registry::{ParamDecl, ParamDefault};
-use snet_core::ids::RobotId;
-use std::collections::BTreeMap;
 
 /// `|∇T|/T` above which the robot is near the source's peak region (`r` within 0.63–1.6 m).
 pub const PEAKED: f64 = 0.45;
 /// `|∇T|/T` below which, after [`PEAKED`], the robot has arrived (`r < 0.33` m).
 pub const ARRIVED: f64 = 0.3;
-/// Look-ahead of the collision prediction, s.
-pub const HORIZON: f64 = 0.25;
 
 /// The `trips` parameter both modes declare.
 pub const TRIPS: ParamDecl = ParamDecl::whole(
@@ -43,54 +41,3 @@ pub const TRIPS: ParamDecl = ParamDecl::whole(
     1.0,
     1000.0,
 );
-
-/// Predicts collisions from the ranges measured on the robot-to-robot channel.
-#[derive(Clone, Debug, Default)]
-pub struct Watch {
-    /// Per teammate: the last range and the channel period it was measured in.
-    last: BTreeMap<RobotId, (f64, u64)>,
-    /// Radio period, s.
-    period: f64,
-    /// Range below which a collision counts as predicted, m.
-    clearance: f64,
-}
-
-impl Watch {
-    /// A watch on a channel of `period` s for discs of `radius` m.
-    #[must_use]
-    pub fn new(period: f64, radius: f64) -> Self {
-        Self {
-            last: BTreeMap::new(),
-            period,
-            clearance: 2.0 * radius + 0.1,
-        }
-    }
-
-    /// Beacons this robot (a cooperation message naming only itself: shuttling robots do
-    /// not pair up) and returns the teammates it predicts a collision with: heard closing in,
-    /// their range extrapolated over [`HORIZON`] below the clearance.
-    pub fn predicted(&mut self, me: RobotId, crew: &mut CrewLink) -> Vec<RobotId> {
-        if crew.beacon().is_none() {
-            crew.set_beacon(Beacon {
-                first: (me, 0.0),
-                second: (me, 0.0),
-            });
-        }
-        let mut hit = Vec::new();
-        for (id, h) in crew.recent() {
-            let closing = match self.last.get(&id) {
-                Some(&(r0, p0)) if h.period > p0 => {
-                    let rate = (r0 - h.range) / ((h.period - p0) as f64 * self.period);
-                    rate > 0.0 && h.range - rate * HORIZON < self.clearance
-                }
-                Some(_) => continue,
-                None => h.range < self.clearance,
-            };
-            if closing {
-                hit.push(id);
-            }
-            self.last.insert(id, (h.range, h.period));
-        }
-        hit
-    }
-}

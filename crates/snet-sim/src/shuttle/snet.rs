@@ -24,15 +24,24 @@
 //! correct them: every round of "is Home around" answers gives the robot's offset across the
 //! stripes, and the difference from odometry's is its lateral error ([`LateralBias`]), which
 //! shifts the lanes and Home. With `follow = 0` the readings are off (open-loop lanes: the
-//! ablation). On a predicted collision ([`Watch`]) with a teammate that left Home before it
-//! (a larger ID: the front of the queue leaves first) the robot slows down (stops) until the
-//! prediction clears. Decision (issue 22): yield to the robots ahead. Yielding to a smaller
-//! ID, as before, let a robot drive into the orienting robot in front of it: 3 robots × 1
-//! trip, seeds 1–12, 0.25 s departures, every robot touched a teammate (1–3 contacts each);
-//! yielding to those ahead, none.
+//! ablation). Home in odometry is where the orienting fit puts Home's origin, not where the
+//! robot started: the copies queue from Home towards the source, and every trip ends at Home
+//! itself (the limit's Home; up to bd025e8 each robot's trips ended at its place in the
+//! queue, up to 5.4 m short of Home in a team of ten, under the limit it was measured by).
+//!
+//! Collisions (§5.3: "slow down" on a predicted collision): while orienting, by ranges
+//! ([`super::Watch`]) to the teammates that left Home before it (a larger ID: the front of
+//! the queue leaves first); once oriented the robot announces its place in Home's frame and
+//! stops for [`SLOW`] when [`super::PlaceWatch`] predicts a collision with a teammate ahead
+//! of it (head on: the smaller ID gives way). Decision (issue 22): give way by position, not
+//! by ID. Measured (seeds 1–12, mean over robots of time / limit, contact onsets in the 12
+//! runs): ten robots × ten trips 1.178× and 924 contacts with the range rule (a robot ahead
+//! with the smaller ID stopped and was run into from behind; at the queue's wrap the front
+//! robot caught up with the last one) → 1.100× and 10 with places; at noise variance 10
+//! 1.111×.
 
 use super::follow::{Lanes, LateralBias, measure};
-use super::{TRIPS, Watch};
+use super::{PlaceWatch, TRIPS, Watch};
 use crate::behaviour::{Behaviour, Decision, Observation, Senses, steer};
 use crate::layers::Layer;
 use crate::link::Poll;
@@ -40,7 +49,7 @@ use crate::metrics::Outcome;
 use crate::registry::{BehaviourDecl, ParamDecl, ParamDefault, Requirements};
 use crate::world::Primitive;
 use snet_core::frames::{fit_rigid, multilaterate};
-use snet_core::ids::RobotId;
+use snet_core::ids::{RobotId, SElementId};
 use snet_core::math::Point;
 
 /// Arrival radius at a lane's end points, m.
@@ -84,6 +93,13 @@ pub struct BackAndForthSNet {
     home: Option<Point>,
     source: Option<Point>,
     watch: Watch,
+    /// The collision prediction once the robot knows its place in Home's frame.
+    places: PlaceWatch,
+    /// The s-element the place announcements name: the answer nearest Home's origin when
+    /// the orienting fit was made.
+    anchor: Option<SElementId>,
+    /// `max_speed`, m/s.
+    speed: f64,
     slow_until: f64,
     visits: u32,
     trips: u32,
@@ -117,6 +133,7 @@ impl BackAndForthSNet {
     /// [`HEAD_START_STRIPES`] stripe widths of travel at full speed apart (issue 22: derived
     /// from the speed; the collision rule, [`Watch`], handles the rest): 0.25 s in §5.3, where
     /// a fixed 5 s made the tenth robot of a team wait 45 s. Measured with the orienting start
+    /// and the range rule (before the trips ended at Home and the place rule)
     /// (seeds 1–12, time / limit, contact onsets summed over the 12 runs): 3 robots × 1 trip
     /// 0.05 s 1.13× 4 contacts, 0.25 s 1.17× none; 10 × 1 1.23× 38 and 1.37× 6; 10 × 10
     /// 1.06× and 1.08×, all 120 robots done in each. Tried before it (the glide's first trip):
@@ -149,6 +166,9 @@ impl BackAndForthSNet {
             home: None,
             source: None,
             watch: Watch::new(period, radius),
+            places: PlaceWatch::new(period, radius),
+            anchor: None,
+            speed: max_speed,
             slow_until: f64::NEG_INFINITY,
             visits: 0,
             trips: 0,
@@ -191,6 +211,10 @@ impl BackAndForthSNet {
             return Some(drive);
         };
         let far = answers.first().map(|a| a.far);
+        let anchor = answers
+            .iter()
+            .min_by(|a, b| a.at.coords.norm().total_cmp(&b.at.coords.norm()))
+            .map(|a| a.id);
         let (at, ranges): (Vec<Point>, Vec<f64>) = answers.iter().map(|a| (a.at, a.range)).unzip();
         let Some(fix) = (at.len() >= 3)
             .then(|| multilaterate(&at, &ranges).ok())
@@ -213,8 +237,30 @@ impl BackAndForthSNet {
         let (Ok(map), Some(far)) = (fit_rigid(&odometry, &home_frame, false), far) else {
             return Some(drive);
         };
+        self.home = Some(map.map(Point::origin()));
         self.source = Some(map.map(Point::new(far, 0.0)));
+        self.anchor = anchor;
         None
+    }
+
+    /// Whether the robot gives way to a teammate now. Before it knows its place in Home's
+    /// frame (orienting), by ranges ([`Watch`]) to the teammates that left Home before it (a
+    /// larger ID); then by places ([`PlaceWatch`]): it announces its own (its odometry in the
+    /// lanes' frame, the lateral error taken off) and gives way to those ahead of it.
+    fn give_way(&mut self, obs: &Observation, senses: &mut dyn Senses) -> bool {
+        let me = self.me;
+        let Some(crew) = senses.crew() else {
+            return false;
+        };
+        let (Some(lanes), Some(anchor)) = (self.lanes(), self.anchor) else {
+            return self.watch.predicted(me, crew).iter().any(|r| r.0 > me.0);
+        };
+        let (s, y) = lanes.coords(obs.position);
+        let at = Point::new(s, y - self.bias.now());
+        let h = obs.heading_unit;
+        let velocity = snet_core::math::Vector::new(lanes.u.dot(&h), lanes.n.dot(&h)) * self.speed;
+        crew.track_place(anchor, at);
+        !self.places.give_way(me, at, velocity, crew).is_empty()
     }
 
     /// With the stripe readings on (`true`, the default) or off (open-loop lanes).
@@ -348,9 +394,6 @@ impl Behaviour for BackAndForthSNet {
         if self.done {
             return Decision::stop(true);
         }
-        // Home is where the robot starts (the copies queue on the line's extension beyond
-        // Home, so each one's lanes lie on the stripes and their ends do not coincide).
-        self.home.get_or_insert(obs.position);
         // Departures from Home one `stagger` apart, the front of the queue first (the
         // simulator queues the team from Home towards the source, the highest ID in front;
         // §5.3: the robots leave Home one after another), so no robot passes a waiting one.
@@ -363,11 +406,7 @@ impl Behaviour for BackAndForthSNet {
             // Lost control: no visit and no return Home for `lost_after` seconds.
             self.lost = true;
         }
-        let me = self.me;
-        let yield_to = senses
-            .crew()
-            .map_or(Vec::new(), |c| self.watch.predicted(me, c));
-        if yield_to.iter().any(|r| r.0 > me.0) {
+        if self.give_way(obs, senses) {
             self.slow_until = obs.time + SLOW;
         }
         if obs.time < self.slow_until {
