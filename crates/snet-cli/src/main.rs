@@ -9,7 +9,7 @@
 //! - `snet merge DIR… --out DIR`: joins the shards of one sweep or of one campaign.
 //! - `snet campaign FILE [--jobs N] [--shard K/N] [--out DIR]`: an experiment file
 //!   ([`experiment`]): its modes on the campaign engine, its figures, claims and `report.md`.
-//! - `snet reproduce [--seeds N] [--quick] [--out DIR]`: the thesis experiments this build can
+//! - `snet reproduce [--seeds N] [--quick] [--jobs N] [--out DIR]`: the thesis experiments this build can
 //!   run, over seeds `1..=N`: §5.1 both ways, without and with noise variance 10
 //!   ([`thesis_5_1`]: `thesis-5.1.csv`, `thesis-5.1-summary.json`, traces, mean times); the
 //!   §5.1 S-Net robot against the s-element count, radio bandwidth and period with its time
@@ -218,6 +218,9 @@ enum Command {
         /// beside their CSVs, and the experiments' `runs` and `summary` in that format.
         #[arg(long, value_enum, default_value_t)]
         format: columnar::Format,
+        /// Simulations at once (default: every core); the outputs do not depend on it.
+        #[arg(long)]
+        jobs: Option<usize>,
     },
 }
 
@@ -331,7 +334,15 @@ fn main() -> ExitCode {
             only,
             out,
             format,
-        } => reproduce::reproduce(seeds, quick, &only, format, &out),
+            jobs,
+        } => reproduce::reproduce(
+            seeds,
+            quick,
+            &only,
+            format,
+            jobs.unwrap_or_else(snet_sim::threads::available),
+            &out,
+        ),
         Command::Render(args) => view::render(&args),
         Command::View {
             scenario,

@@ -9,15 +9,18 @@ pub const PARTS: [&str; 6] = ["chapter3", "5.1", "5.1-sweeps", "5.2", "5.3", "ex
 
 /// `snet reproduce`: the parts in `only` (every part when empty) over seeds `1..=seeds`,
 /// then `report.md` with the claims of the parts that ran. `format`: Parquet twins of the
-/// parts' tables beside their CSVs, and the experiments' files in that format.
+/// parts' tables beside their CSVs, and the experiments' files in that format. `jobs`:
+/// simulations at once (the rayon pool every part runs on); the outputs do not depend on it.
 pub fn reproduce(
     seeds: u64,
     quick: bool,
     only: &[String],
     format: crate::columnar::Format,
+    jobs: usize,
     out: &Path,
 ) -> Result<()> {
     anyhow::ensure!(seeds >= 1, "--seeds: at least 1");
+    anyhow::ensure!(jobs >= 1, "--jobs: at least 1");
     for p in only {
         if !PARTS.contains(&p.as_str()) {
             return Err(crate::io::InputError(format!(
@@ -27,6 +30,22 @@ pub fn reproduce(
             .into());
         }
     }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .context("--jobs: cannot start the threads")?;
+    pool.install(|| parts(seeds, quick, only, format, jobs, out))
+}
+
+/// [`reproduce`]'s parts, on the current rayon pool, and `report.md`.
+fn parts(
+    seeds: u64,
+    quick: bool,
+    only: &[String],
+    format: crate::columnar::Format,
+    jobs: usize,
+    out: &Path,
+) -> Result<()> {
     let run = |part: &str| only.is_empty() || only.iter().any(|p| p == part);
     let seeds = if quick { seeds.min(3) } else { seeds };
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
@@ -59,7 +78,7 @@ pub fn reproduce(
         (Vec::new(), None)
     };
     let experiments = if run("experiments") {
-        crate::experiment::reproduce(seeds, format, out)?
+        crate::experiment::reproduce(seeds, jobs, format, out)?
     } else {
         Vec::new()
     };

@@ -141,26 +141,38 @@ pub(crate) fn sweep_points(
     Ok(points)
 }
 
-/// Runs every `(configuration, scenario)` with seeds `1..=seeds` not yet in `csv` (rows of type `T`,
-/// appended as each run ends, so an interrupted reproduce resumes).
-pub(crate) fn run_points<T: rows::Row>(
+/// Runs every `(configuration, scenario)` with seeds `1..=seeds` not yet in `csv` (rows of type `T`).
+/// A configuration's missing seeds run in parallel on the current rayon pool (`snet reproduce
+/// --jobs`) and are appended in seed order once all of them ended, so the bytes do not depend
+/// on the threads and an interrupted reproduce resumes at the configuration it was in.
+pub(crate) fn run_points<T: rows::Row + Send>(
     points: &[(&str, &Scenario)],
     seeds: u64,
     csv: &Path,
-    run: impl Fn(&str, &Scenario) -> Result<Vec<T>>,
+    run: impl Fn(&str, &Scenario) -> Result<Vec<T>> + Sync,
 ) -> Result<()> {
+    use rayon::prelude::*;
     let (done, mut f) = rows::open_resumable::<T>(csv)?;
     let bar = Progress::new(points.len() as u64 * seeds);
-    let mut k = 0;
-    for &(config, scenario) in points {
-        for seed in 1..=seeds {
-            k += 1;
-            if !done.contains(&(config.to_string(), seed)) {
-                bar.start(k, &format!("{config} seed {seed}"));
+    for (k, &(config, scenario)) in points.iter().enumerate() {
+        let todo: Vec<u64> = (1..=seeds)
+            .filter(|seed| !done.contains(&(config.to_string(), *seed)))
+            .collect();
+        for seed in &todo {
+            bar.start(k as u64 * seeds + seed, &format!("{config} seed {seed}"));
+        }
+        let results: Vec<Result<Vec<T>>> = todo
+            .par_iter()
+            .map(|&seed| {
                 let mut s = scenario.clone();
                 s.seed = seed;
-                rows::append(&mut f, csv, &run(config, &s)?)?;
-            }
+                run(config, &s)
+            })
+            .collect();
+        for r in results {
+            rows::append(&mut f, csv, &r?)?;
+        }
+        for _ in 0..seeds {
             bar.advance();
         }
     }

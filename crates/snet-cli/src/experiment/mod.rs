@@ -543,13 +543,14 @@ pub(crate) fn run(
 }
 
 /// `snet reproduce`'s part `experiments`: every shipped experiment file, its replications
-/// capped at `seeds`, into `out/experiment-<stem>/` (`-r<R>` added where capped), concluded.
+/// capped at `seeds`, into `out/experiment-<stem>/` (`-r<R>` added where capped), concluded,
+/// `jobs` runs at once.
 pub(crate) fn reproduce(
     seeds: u64,
+    jobs: usize,
     format: crate::columnar::Format,
     out: &Path,
 ) -> Result<Vec<(String, Concluded)>> {
-    let jobs = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     let mut done = Vec::new();
     for (name, text) in crate::shipped::EXPERIMENTS {
         let file = format!("experiments/{name}");
