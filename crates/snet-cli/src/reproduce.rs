@@ -34,83 +34,75 @@ pub fn reproduce(
         .num_threads(jobs)
         .build()
         .context("--jobs: cannot start the threads")?;
-    pool.install(|| parts(seeds, quick, only, format, jobs, out))
-}
-
-/// [`reproduce`]'s parts, on the current rayon pool, and `report.md`.
-fn parts(
-    seeds: u64,
-    quick: bool,
-    only: &[String],
-    format: crate::columnar::Format,
-    jobs: usize,
-    out: &Path,
-) -> Result<()> {
-    let run = |part: &str| only.is_empty() || only.iter().any(|p| p == part);
-    let seeds = if quick { seeds.min(3) } else { seeds };
-    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
-    let chapter3 = if run("chapter3") {
-        Some(crate::chapter3::reproduce(out)?)
-    } else {
-        None
-    };
-    let summaries = if run("5.1") {
-        crate::thesis_5_1::reproduce(seeds, out)?
-    } else {
-        Vec::new()
-    };
-    let sweeps = if run("5.1-sweeps") {
-        crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?
-    } else {
-        Vec::new()
-    };
-    let surround = if run("5.2") {
-        crate::thesis_5_2::reproduce(seeds, quick, out)?
-    } else {
-        Vec::new()
-    };
-    let (stripes, shuttle) = if run("5.3") {
-        (
-            crate::thesis_5_3_rd::reproduce(seeds, out)?,
-            Some(crate::thesis_5_3::reproduce(seeds, quick, out)?),
-        )
-    } else {
-        (Vec::new(), None)
-    };
-    let experiments = if run("experiments") {
-        crate::experiment::reproduce(seeds, jobs, format, out)?
-    } else {
-        Vec::new()
-    };
-    if format.parquet() {
-        use crate::rows::{RobotRow, parquet_twin};
-        for (part, file) in [
-            ("5.1", "thesis-5.1.csv"),
-            ("5.1-sweeps", "thesis-5.1-sweeps.csv"),
-        ] {
-            if run(part) {
-                parquet_twin::<RobotRow>(&out.join(file))?;
+    // `run_points` and §5.3's grid run on `pool`; the campaigns build pools of `jobs` threads.
+    pool.install(|| -> Result<()> {
+        let run = |part: &str| only.is_empty() || only.iter().any(|p| p == part);
+        let seeds = if quick { seeds.min(3) } else { seeds };
+        std::fs::create_dir_all(out)
+            .with_context(|| format!("{}: cannot create", out.display()))?;
+        let chapter3 = if run("chapter3") {
+            Some(crate::chapter3::reproduce(out)?)
+        } else {
+            None
+        };
+        let summaries = if run("5.1") {
+            crate::thesis_5_1::reproduce(seeds, out)?
+        } else {
+            Vec::new()
+        };
+        let sweeps = if run("5.1-sweeps") {
+            crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?
+        } else {
+            Vec::new()
+        };
+        let surround = if run("5.2") {
+            crate::thesis_5_2::reproduce(seeds, quick, out)?
+        } else {
+            Vec::new()
+        };
+        let (stripes, shuttle) = if run("5.3") {
+            (
+                crate::thesis_5_3_rd::reproduce(seeds, out)?,
+                Some(crate::thesis_5_3::reproduce(seeds, quick, out)?),
+            )
+        } else {
+            (Vec::new(), None)
+        };
+        let experiments = if run("experiments") {
+            crate::experiment::reproduce(seeds, jobs, format, out)?
+        } else {
+            Vec::new()
+        };
+        if format.parquet() {
+            use crate::rows::{RobotRow, parquet_twin};
+            for (part, file) in [
+                ("5.1", "thesis-5.1.csv"),
+                ("5.1-sweeps", "thesis-5.1-sweeps.csv"),
+            ] {
+                if run(part) {
+                    parquet_twin::<RobotRow>(&out.join(file))?;
+                }
+            }
+            if run("5.2") {
+                parquet_twin::<crate::thesis_5_2::SurroundRow>(&out.join("thesis-5.2.csv"))?;
+            }
+            if run("5.3") {
+                parquet_twin::<crate::thesis_5_3::ShuttleRow>(&out.join("thesis-5.3.csv"))?;
             }
         }
-        if run("5.2") {
-            parquet_twin::<crate::thesis_5_2::SurroundRow>(&out.join("thesis-5.2.csv"))?;
-        }
-        if run("5.3") {
-            parquet_twin::<crate::thesis_5_3::ShuttleRow>(&out.join("thesis-5.3.csv"))?;
-        }
-    }
-    crate::report::write(
-        out,
-        &crate::report::Results {
-            chapter3: chapter3.as_ref(),
-            s51: &summaries,
-            sweeps: &sweeps,
-            s52: &surround,
-            s53: shuttle.as_ref(),
-            stripes: &stripes,
-            experiments: &experiments,
-        },
-        seeds,
-        quick,
-    )
+        crate::report::write(
+            out,
+            &crate::report::Results {
+                chapter3: chapter3.as_ref(),
+                s51: &summaries,
+                sweeps: &sweeps,
+                s52: &surround,
+                s53: shuttle.as_ref(),
+                stripes: &stripes,
+                experiments: &experiments,
+            },
+            seeds,
+            quick,
+        )
+    })
 }
