@@ -132,9 +132,9 @@ impl BackAndForthSNet {
     /// readings are on ([`Self::following`] switches them off). Departures from Home are
     /// [`HEAD_START_STRIPES`] stripe widths of travel at full speed apart (issue 22: derived
     /// from the speed; the collision rule, [`Watch`], handles the rest): 0.25 s in §5.3, where
-    /// a fixed 5 s made the tenth robot of a team wait 45 s. Measured with the orienting start
-    /// and the range rule (before the trips ended at Home and the place rule)
-    /// (seeds 1–12, time / limit, contact onsets summed over the 12 runs): 3 robots × 1 trip
+    /// a fixed 5 s made the tenth robot of a team wait 45 s. Measured before the trips ended
+    /// at Home and before the place rule, so those figures flatter (seeds 1–12, time / limit,
+    /// contact onsets summed over the 12 runs): 3 robots × 1 trip
     /// 0.05 s 1.13× 4 contacts, 0.25 s 1.17× none; 10 × 1 1.23× 38 and 1.37× 6; 10 × 10
     /// 1.06× and 1.08×, all 120 robots done in each. Tried before it (the glide's first trip):
     /// 1 s (2 widths) lost none of 120, 0.2 s lost 2 in the crowd at Home.
