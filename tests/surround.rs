@@ -134,12 +134,12 @@ fn three_robots_spread_evenly_on_an_isotherm_without_the_snet() {
 
 /// snet's extension for N > 3: five S-Net robots (`thesis-5.2-snet-5.toml`) end as a regular
 /// pentagon round the hottest s-element in at least 9 of seeds 1–10 (issue 22's bar for 3 and
-/// 5 robots), and their time against the limit averages at most 1.75: the issue's must is
-/// 1.5, not met for five (1.59 over these seeds, 1.56 over 1–12; 2.06 before the early
-/// announcement, which this bar fails).
+/// 5 robots), and their time against the limit averages at most 1.5 (the issue's must; 1.41
+/// over these seeds with the search's clique localised on the way on, arcing relocalisation
+/// and either end leading on the last leg; 1.59 before them, which this bar fails).
 #[test]
 fn five_robots_form_a_regular_pentagon_with_the_snet() {
     let (good, mean) = around_the_hottest("thesis-5.2-snet-5.toml", 5);
     assert!(good >= 9, "{good}/10");
-    assert!(mean <= 1.75, "mean time / limit {mean}");
+    assert!(mean <= 1.5, "mean time / limit {mean}");
 }

@@ -18,7 +18,9 @@
 //! s-elements' readings, as for the hop), unless an s-element in range reads hotter than that
 //! (a local maximum of the s-clique graph: the hotter clique's origin is out of range): then
 //! it spirals out to [`SEARCH_LIMIT`], surveying, for a clique that knows a hotter s-element,
-//! and ends at the local maximum if none answers. A clique whose fixes fail [`FIX_TRIES`] times in a
+//! and ends at the local maximum if none answers. A clique the search finds is localised in
+//! on the way on to the s-element the search's ranges placed (arcing, so that the fixes leave
+//! a line), not on the way back to the local maximum, where its anchors are out of range. A clique whose fixes fail [`FIX_TRIES`] times in a
 //! row is passed over while others answer; when every clique that answers has failed, they are
 //! tried again from where the robot is (under loss, a failed fix is bad luck more often than a
 //! bad clique; before, the robot explored away and lost seconds).
@@ -166,6 +168,9 @@ pub struct Glide {
     /// The map's handedness was taken because both handedness placed the target alike
     /// ([`CLOSE`]): right for the target, not yet for points off the fixes' line.
     by_target: bool,
+    /// Localising in a clique given by [`Glide::adopt`]: the baseline leg arcs towards its
+    /// goal (no turn on the spot; the bend decides the handedness sooner).
+    adopted: bool,
 }
 
 impl Default for Glide {
@@ -203,6 +208,7 @@ impl Glide {
             confirmed: None,
             by_target: false,
             hot: None,
+            adopted: false,
         }
     }
 
@@ -275,6 +281,7 @@ impl Glide {
         self.goal = Some(toward);
         self.request = None;
         self.stage = Stage::Localise;
+        self.adopted = true;
     }
 
     /// Where it stands.
@@ -350,6 +357,14 @@ impl Glide {
             self.stage = Stage::Lost;
             return;
         }
+        if self.stage == Stage::Search
+            && let Some(at) = self.hot.as_ref().and_then(explore::HotTrack::at)
+        {
+            // The search found the hotter s-element's clique: on towards that s-element while
+            // the fixes place it (turned back to the local maximum, the robot leaves the new
+            // clique's anchors and its fixes fail).
+            self.goal = Some(at);
+        }
         self.frame = Some(b);
         self.fixes.clear();
         self.map = None;
@@ -358,6 +373,7 @@ impl Glide {
         self.failures = 0;
         self.explore = None;
         self.stage = Stage::Localise;
+        self.adopted = false;
     }
 
     /// The next request, when none is in flight.
@@ -506,10 +522,14 @@ impl Behaviour for Glide {
             }
             return Decision::stop(false);
         }
-        let primitives = if self.stage == Stage::Localise && self.guess.is_some() {
-            // A guess of open handedness: arc towards its side instead of turning to it on
-            // the spot; the bend decides the handedness within a few fixes, and a wrong guess
-            // costs the arc, not two turns.
+        let primitives = if self.stage == Stage::Localise
+            && (self.guess.is_some() || self.hot.is_some() || self.adopted)
+        {
+            // A guess of open handedness, the s-element a search placed, or an adopted
+            // clique's baseline leg: arc towards its side instead of turning to it on the
+            // spot; the bend decides the handedness within a few fixes, and a wrong guess
+            // costs the arc, not two turns. (Adopted legs: §5.2 five robots 1.480 → 1.453
+            // of the limit, 12 seeds.)
             arc(obs.heading_unit, d)
         } else {
             track(obs.heading_unit, d)

@@ -56,6 +56,14 @@ fn backward(p: Primitives) -> Primitives {
     Primitives::from_slice(&items[..n]).unwrap_or(p)
 }
 
+/// Whether [`track_end`] to `d` with the back leading when `reverse` turns on the spot: the
+/// leading end is more than [`ALIGNED`] off `d`.
+#[must_use]
+pub fn turns_on_the_spot(unit: Vector, d: Vector, reverse: bool) -> bool {
+    let lead = if reverse { -unit } else { unit };
+    lead.dot(&d) < ALIGNED.cos() * d.norm()
+}
+
 /// Whether the back should lead to `d`: the target lies behind the robot's side line.
 #[must_use]
 pub fn behind(unit: Vector, d: Vector) -> bool {

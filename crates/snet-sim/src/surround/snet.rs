@@ -412,9 +412,14 @@ impl Behaviour for SurroundSNet {
                         continue;
                     }
                     // Straight to the vertex, backing when it lay behind at the start
-                    // (the robot faced the centre).
+                    // (the robot faced the centre); the leading end changes only where the
+                    // one leading would have to turn on the spot (the vertex moved with the
+                    // map): then the end nearer the vertex's side leads.
                     let d = to - odo;
-                    let back = reverse.unwrap_or_else(|| steer::behind(obs.heading_unit, d));
+                    let back = match reverse {
+                        Some(b) if !steer::turns_on_the_spot(obs.heading_unit, d, b) => b,
+                        _ => steer::behind(obs.heading_unit, d),
+                    };
                     self.phase = SNetPhase::Go {
                         to,
                         vertex,

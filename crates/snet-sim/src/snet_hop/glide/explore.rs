@@ -20,6 +20,13 @@ pub(super) struct HotTrack {
     at: Option<Point>,
 }
 
+impl HotTrack {
+    /// Where the search's range samples place the s-element (odometry).
+    pub(super) fn at(&self) -> Option<Point> {
+        self.at
+    }
+}
+
 /// Odometry span the range samples must cover before they place the hotter s-element, m.
 pub const HOT_BASELINE: f64 = 0.1;
 

@@ -1,7 +1,9 @@
 //! The glide's fixes and the clique→odometry map fitted to them (eq. 3.21 generalised: the
 //! least-squares rigid fit of either handedness, [`snet_core::frames::fit_either`]).
 
-use super::{BASELINE, CLOSE, DECIDE, FIX_TRIES, FIXES, Glide, RESIDUAL, SPREAD, STEP, Stage};
+use super::{
+    BASELINE, CLOSE, DECIDE, FIX_TRIES, FIXES, Glide, RESIDUAL, SPREAD, STEP, Stage, explore,
+};
 use snet_core::frames::{fit_either, fit_rigid, spread};
 use snet_core::math::Point;
 
@@ -11,6 +13,16 @@ impl Glide {
         let Some(c) = fix else {
             self.failures += 1;
             if self.map.is_none() && self.failures >= FIX_TRIES {
+                if let Some(at) = self.hot.as_ref().and_then(explore::HotTrack::at) {
+                    self.hot = None;
+                    // The clique a search found next to the s-element that reads hotter:
+                    // its anchors are out of range where the robot is, so drive on to that
+                    // s-element (where the search heard its origin) and try again, rather
+                    // than return to the local maximum and search once more.
+                    self.goal = Some(at);
+                    self.failures = 0;
+                    return;
+                }
                 if let Some(f) = self.frame.take() {
                     self.excluded.push(f.origin);
                 }
