@@ -105,6 +105,26 @@ fn goes_to_a_point_given_in_a_clique_frame() {
         "ended at {p}, goal {goal}, {m:?}"
     );
     assert!((goal - start).norm() > 0.5, "a real trip: {goal}");
+    // Its limit (issue 22): the straight drive from the start to the member, turn included —
+    // the clique frame's fit to the true positions puts the member's local coordinates on
+    // the member itself (exact ranges).
+    let r = &s.robots[0];
+    let want = snet_sim::limit::route_time(
+        snet_core::math::Point::new(r.start[0], r.start[1]),
+        r.heading,
+        &[goal],
+        snet_sim::limit::Motion {
+            speed: r.max_speed,
+            turn_rate: r.max_turn_rate,
+        },
+    );
+    let limit = m
+        .limit
+        .unwrap_or_else(|| panic!("go-to-clique-point has a limit"));
+    assert!(
+        (limit - want).abs() < 1e-6,
+        "limit {limit}, straight drive {want}"
+    );
     // A missing origin is a named error.
     s.robots[0].params.remove("origin");
     assert!(

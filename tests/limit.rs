@@ -38,8 +38,8 @@ fn a_robot_that_knows_the_source_takes_its_limit() {
     }
 }
 
-/// Every built-in behaviour but the one whose goal is given in an s-clique's frame declares a
-/// task, and every shipped scenario's robots get a positive limit from it.
+/// Every built-in behaviour declares a task, and every shipped scenario's robots get a
+/// positive limit from it.
 #[test]
 fn every_shipped_run_has_a_limit() {
     let registry = Registry::builtin();
@@ -48,7 +48,7 @@ fn every_shipped_run_has_a_limit() {
         .filter(|d| d.task == Task::Open)
         .map(|d| d.name)
         .collect();
-    assert_eq!(open, ["go-to-clique-point"]);
+    assert!(open.is_empty(), "{open:?}");
     for name in [
         "thesis-5.1-snet.toml",
         "thesis-5.1-onboard.toml",

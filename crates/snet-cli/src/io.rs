@@ -24,8 +24,18 @@ pub fn set_threads(threads: Threads) {
 /// The run of `s` with `registry`'s behaviours, on the process's threads: every part of
 /// snet-cli builds its simulations here.
 pub(crate) fn simulation_with(s: &Scenario, registry: &Registry) -> Result<Simulation> {
-    let mut sim =
-        Simulation::with_registry(s, registry).with_context(|| format!("scenario {:?}", s.name))?;
+    simulation_reusing(s, registry, None)
+}
+
+/// [`simulation_with`], the reaction–diffusion stripes taken from `grown` when they were grown
+/// from the same inputs ([`Simulation::with_registry_reusing`]: the same run, faster).
+pub(crate) fn simulation_reusing(
+    s: &Scenario,
+    registry: &Registry,
+    grown: Option<&snet_sim::rd_stripes::Grown>,
+) -> Result<Simulation> {
+    let mut sim = Simulation::with_registry_reusing(s, registry, grown)
+        .with_context(|| format!("scenario {:?}", s.name))?;
     if let Some(t) = THREADS.get() {
         sim.set_threads(t);
     }

@@ -12,6 +12,7 @@
 //! - `snet reproduce [--seeds N] [--quick] [--jobs N] [--out DIR]`: the thesis experiments this build can
 //!   run, over seeds `1..=N`: §5.1 both ways, without and with noise variance 10
 //!   ([`thesis_5_1`]: `thesis-5.1.csv`, `thesis-5.1-summary.json`, traces, mean times); the
+//!   S-Net behaviours no thesis part runs against their limit ([`limits`]); the
 //!   §5.1 S-Net robot against the s-element count, radio bandwidth and period with its time
 //!   split ([`thesis_5_1_sweeps`]); §5.2 both ways ([`thesis_5_2`]); `report.md`
 //!   ([`report`]). Rows are serde types read back by column name ([`rows`]); an interrupted
@@ -38,6 +39,7 @@ mod claim;
 mod columnar;
 mod experiment;
 mod io;
+mod limits;
 mod plots;
 mod record;
 mod report;
@@ -208,7 +210,7 @@ enum Command {
         /// At most 3 seeds and fewer points: every claim of the report, in seconds.
         #[arg(long)]
         quick: bool,
-        /// Only these parts (comma-separated: chapter3, 5.1, 5.1-sweeps, 5.2, 5.3, experiments; default all).
+        /// Only these parts (comma-separated: chapter3, 5.1, limits, 5.1-sweeps, 5.2, 5.3, experiments; default all).
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
         /// Output folder.

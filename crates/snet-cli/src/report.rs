@@ -344,6 +344,8 @@ fn experiments_section(experiments: &[(String, crate::experiment::Concluded)]) -
 pub struct Results<'a> {
     pub(crate) chapter3: Option<&'a crate::chapter3::Chapter3>,
     pub(crate) s51: &'a [ConfigSummary],
+    /// The S-Net behaviours no thesis part runs ([`crate::limits`]).
+    pub(crate) limits: &'a [ConfigSummary],
     pub(crate) sweeps: &'a [SweepSummary],
     pub(crate) s52: &'a [PointSummary],
     pub(crate) s53: Option<&'a crate::thesis_5_3::Shuttle>,
@@ -375,7 +377,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     for c in &claims {
         md.push_str(&c.markdown());
     }
-    md.push_str(&crate::report_limit::section(s51, s52, r.s53));
+    md.push_str(&crate::report_limit::section(s51, r.limits, s52, r.s53));
     md.push_str(&crate::thesis_5_3_rd::section(r.stripes, r.s53));
     if !sweeps.is_empty() {
         md.push_str(&radio_section(sweeps));

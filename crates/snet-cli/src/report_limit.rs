@@ -31,21 +31,34 @@ fn row(
     );
 }
 
-/// The section: §5.1's configurations, §5.2's noise sweep and §5.3's corner cells (1 robot ×
-/// 1 trip and the largest team × the most trips), both modes each.
+/// The section: §5.1's configurations, the behaviours no thesis part runs
+/// ([`crate::limits`]), §5.2's noise sweep and §5.3's corner cells (1 robot × 1 trip and the
+/// largest team × the most trips), both modes each.
 pub(crate) fn section(
     s51: &[ConfigSummary],
+    limits: &[ConfigSummary],
     s52: &[PointSummary],
     s53: Option<&Shuttle>,
 ) -> String {
     let mut md = String::from(
-        "## Time against the physical limit\n\nThe limit of a run is what a robot with perfect knowledge would need: straight segments at `max_speed` between the points its task must visit (§5.1: start → the hottest s-element, or the source without the S-Net; §5.2: each robot's start → where it ended, the largest; §5.3: start → out → Home per round trip), plus the turns on the spot at `max_turn_rate`. `time / limit` is per run (§5.1: per robot and run); mean and 90 % interval.\n\n| part | configuration | runs | time (s) | limit (s) | time / limit |\n|---|---|---|---|---|---|\n",
+        "## Time against the physical limit\n\nThe limit of a run is what a robot with perfect knowledge would need: straight segments at `max_speed` between the points its task must visit (§5.1 and `to-source-snet-gradient`: start → the hottest s-element, or the source without the S-Net; `follow-path-snet`: the grid fast-marching time of the fastest path to the `[path]` target; `go-to-clique-point`: start → where the clique's frame puts the point; §5.2: each robot's start → where it ended, the largest; §5.3: start → out → Home per round trip), plus the turns on the spot at `max_turn_rate`. `time / limit` is per run (§5.1 and other: per robot and run); mean and 90 % interval.\n\n| part | configuration | runs | time (s) | limit (s) | time / limit |\n|---|---|---|---|---|---|\n",
     );
     for c in s51 {
         row(
             &mut md,
             "§5.1",
             &c.config,
+            c.runs,
+            &c.time_s,
+            c.limit_s.as_ref(),
+            c.time_over_limit.as_ref(),
+        );
+    }
+    for c in limits {
+        row(
+            &mut md,
+            "other",
+            c.config.trim_start_matches("limits-"),
             c.runs,
             &c.time_s,
             c.limit_s.as_ref(),

@@ -5,7 +5,15 @@ use anyhow::{Context, Result};
 use std::path::Path;
 
 /// The parts of `snet reproduce`, for `--only`.
-pub const PARTS: [&str; 6] = ["chapter3", "5.1", "5.1-sweeps", "5.2", "5.3", "experiments"];
+pub const PARTS: [&str; 7] = [
+    "chapter3",
+    "5.1",
+    "limits",
+    "5.1-sweeps",
+    "5.2",
+    "5.3",
+    "experiments",
+];
 
 /// `snet reproduce`: the parts in `only` (every part when empty) over seeds `1..=seeds`,
 /// then `report.md` with the claims of the parts that ran. `format`: Parquet twins of the
@@ -50,6 +58,11 @@ pub fn reproduce(
         } else {
             Vec::new()
         };
+        let limits = if run("limits") {
+            crate::limits::reproduce(seeds, out)?
+        } else {
+            Vec::new()
+        };
         let sweeps = if run("5.1-sweeps") {
             crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?
         } else {
@@ -77,6 +90,7 @@ pub fn reproduce(
             use crate::rows::{RobotRow, parquet_twin};
             for (part, file) in [
                 ("5.1", "thesis-5.1.csv"),
+                ("limits", "limits.csv"),
                 ("5.1-sweeps", "thesis-5.1-sweeps.csv"),
             ] {
                 if run(part) {
@@ -95,6 +109,7 @@ pub fn reproduce(
             &crate::report::Results {
                 chapter3: chapter3.as_ref(),
                 s51: &summaries,
+                limits: &limits,
                 sweeps: &sweeps,
                 s52: &surround,
                 s53: shuttle.as_ref(),

@@ -1,7 +1,8 @@
 //! §5.3 in `snet reproduce`: robots shuttle between Home and the source, with the S-Net
 //! (`back-and-forth-snet`, on its stripes: mode `snet` on the analytic stripes, `snet-rd` on
-//! stripes grown by reaction–diffusion over the radio, for the sub-grid [`RD_ROBOTS`] ×
-//! [`RD_TRIPS`]) and without (`back-and-forth-onboard`), for 1–10 robots × 1–10 round trips, `--seeds` layouts per cell (default [`REPLICATIONS`], the
+//! stripes grown by reaction–diffusion over the radio) and without
+//! (`back-and-forth-onboard`), each for 1–10 robots × 1–10 round trips (issue 22: both stripe
+//! kinds on the whole grid), `--seeds` layouts per cell (default [`REPLICATIONS`], the
 //! thesis's twelve; the stochastic part is the s-element layout), and the §5.3 cost model on
 //! the results.
 //!
@@ -43,12 +44,6 @@ const MODES: [(&str, &str, &str); 3] = [
         crate::shipped::THESIS_5_3_ONBOARD,
     ),
 ];
-
-/// The robot and trip counts the S-Net runs on reaction–diffusion stripes (`snet-rd`) cover:
-/// a sub-grid of the full one (each run first grows its stripes over the radio; the whole
-/// 10 × 10 grid would add 1 200 growths).
-const RD_ROBOTS: [u32; 4] = [1, 3, 5, 10];
-const RD_TRIPS: [u32; 3] = [1, 5, 10];
 
 /// Unit costs of the cost model: only `C_s-el` matters (both systems have the same robots),
 /// so coefficients are given in units of `C_s-el` per s² (k = 2: per s²·m²).
@@ -101,8 +96,16 @@ impl rows::Row for ShuttleRow {
     }
 }
 
-fn run(config: &str, mode: &str, s: &Scenario) -> Result<ShuttleRow> {
-    let mut sim = crate::io::simulation(s)?;
+/// One run of a cell; `grown`: its layout's reaction–diffusion stripes from an earlier run
+/// (the same run either way, [`snet_sim::rd_stripes::grow`]).
+fn run(
+    config: &str,
+    mode: &str,
+    s: &Scenario,
+    grown: Option<&snet_sim::rd_stripes::Grown>,
+) -> Result<ShuttleRow> {
+    let registry = snet_sim::registry::Registry::builtin();
+    let mut sim = crate::io::simulation_reusing(s, &registry, grown)?;
     let robots = sim.run()?;
     let run = sim.run_metrics();
     let n = robots.len().max(1) as f64;
@@ -195,9 +198,8 @@ fn cells(robots: &[u32], trips: &[u32]) -> Result<Vec<Cell>> {
     let mut out = Vec::new();
     for (mode, file, text) in MODES {
         let base = Scenario::from_toml(file, text)?;
-        let rd = mode == "snet-rd";
-        for &n in robots.iter().filter(|n| !rd || RD_ROBOTS.contains(n)) {
-            for &k in trips.iter().filter(|k| !rd || RD_TRIPS.contains(k)) {
+        for &n in robots {
+            for &k in trips {
                 let mut s = base.clone();
                 s.robots[0].count = n;
                 s.robots[0].params.insert("trips".into(), f64::from(k));
@@ -267,6 +269,22 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
     let (done, mut f) = rows::open_resumable::<ShuttleRow>(&csv)?;
     let all = cells(&robots, &trips)?;
     let started = std::time::Instant::now();
+    // Each layout's RD stripes grown once (a team of one, seeds in parallel), reused by every
+    // `snet-rd` cell of that layout.
+    let grown: Vec<Option<snet_sim::rd_stripes::Grown>> =
+        match all.iter().find(|c| c.mode == "snet-rd") {
+            Some(c) => (1..=reps)
+                .into_par_iter()
+                .map(|seed| -> Result<Option<snet_sim::rd_stripes::Grown>> {
+                    let mut s = c.scenario.clone();
+                    s.seed = seed;
+                    s.robots[0].count = 1;
+                    let sim = crate::io::simulation(&s)?;
+                    Ok(sim.stripes().and_then(|p| p.grown.clone()))
+                })
+                .collect::<Result<_>>()?,
+            None => Vec::new(),
+        };
     let bar = crate::io::Progress::new(all.len() as u64);
     for (k, c) in all.iter().enumerate() {
         bar.start(k as u64 + 1, &c.config);
@@ -278,7 +296,15 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
             .map(|&seed| {
                 let mut s = c.scenario.clone();
                 s.seed = seed;
-                run(&c.config, c.mode, &s)
+                let reuse = if c.mode == "snet-rd" {
+                    usize::try_from(seed - 1)
+                        .ok()
+                        .and_then(|k| grown.get(k))
+                        .and_then(Option::as_ref)
+                } else {
+                    None
+                };
+                run(&c.config, c.mode, &s, reuse)
             })
             .collect();
         let rows_done: Vec<ShuttleRow> = results.into_iter().collect::<Result<_>>()?;

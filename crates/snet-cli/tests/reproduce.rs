@@ -32,6 +32,23 @@ fn same_outputs(a: &Path, b: &Path) {
         report.contains("## How much of the §5.1 S-Net time is the radio"),
         "{report}"
     );
+    // The S-Net behaviours no thesis part runs, each with its limit (issue 22): 4 × 2 seeds,
+    // the same bytes twice, and a row with a time / limit in the report for each.
+    let limits = read(a.join("limits.csv"));
+    assert_eq!(limits, read(b.join("limits.csv")));
+    assert_eq!(String::from_utf8_lossy(&limits).lines().count(), 1 + 4 * 2);
+    for b in [
+        "follow-path-snet-wall",
+        "follow-path-snet-road",
+        "to-source-snet-gradient",
+        "go-to-clique-point",
+    ] {
+        let line = report
+            .lines()
+            .find(|l| l.starts_with(&format!("| other | {b} |")))
+            .unwrap_or_else(|| panic!("no limit row for {b}: {report}"));
+        assert!(!line.ends_with("| — | — |"), "{line}");
+    }
     // The shipped experiment files, on the campaign engine (2 seeds cap their replications).
     assert!(report.contains("## Experiment files"), "{report}");
     for f in [
@@ -83,7 +100,7 @@ fn same_outputs(a: &Path, b: &Path) {
 }
 
 /// Every part of `snet reproduce` but §5.3 (its own test runs it `--quick`).
-const PARTS: &str = "chapter3,5.1,5.1-sweeps,5.2,experiments";
+const PARTS: &str = "chapter3,5.1,limits,5.1-sweeps,5.2,experiments";
 
 #[test]
 fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
@@ -253,10 +270,10 @@ fn reproduce_5_3_quick_is_byte_identical_and_resumes() {
     ] {
         assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
     }
-    // 2 modes × robots {1, 3} × trips {1, 3} × 3 seeds, and the S-Net on RD stripes for
-    // robots {1, 3} × trips {1} (its sub-grid) × 3 seeds.
+    // 3 modes (S-Net on analytic and on RD stripes, on board) × robots {1, 3} × trips {1, 3}
+    // × 3 seeds.
     let text = String::from_utf8_lossy(&read(a.join("thesis-5.3.csv"))).to_string();
-    assert_eq!(text.lines().count(), 1 + 2 * 2 * 2 * 3 + 2 * 3, "{text}");
+    assert_eq!(text.lines().count(), 1 + 3 * 2 * 2 * 3, "{text}");
     let tables = String::from_utf8_lossy(&read(a.join("thesis-5.3-tables.md"))).to_string();
     assert_eq!(tables.matches("### ").count(), 6, "{tables}");
     // Both stripe methods on every seed: 3 layouts × 2.

@@ -88,13 +88,15 @@ impl SNetLayer {
     /// S-Net ([`crate::view`]) when they use the service or the stripes, Home and the stripes
     /// ([`crate::stripes`]) when they use them, the distributed Eikonal from `[path]` (for
     /// robots of `path_speed`) when they use it, and the in-loop formation when the scenario
-    /// runs it. Built before the world and the robots; the service channel opens at
-    /// [`Self::start`].
+    /// runs it; reaction–diffusion stripes are taken from `reuse` when it was grown from the
+    /// same inputs ([`crate::rd_stripes::grow`]). Built before the world and the
+    /// robots; the service channel opens at [`Self::start`].
     pub fn build(
         s: &Scenario,
         field: &SourceField,
         layers: &BTreeSet<Layer>,
         path_speed: Option<f64>,
+        reuse: Option<&crate::rd_stripes::Grown>,
     ) -> Result<Self, SimError> {
         let wants_view = layers.contains(&Layer::Service) || layers.contains(&Layer::Stripes);
         let view = if wants_view {
@@ -103,7 +105,9 @@ impl SNetLayer {
             None
         };
         let stripes = match &view {
-            Some(v) if layers.contains(&Layer::Stripes) => StripePattern::build(s, v)?,
+            Some(v) if layers.contains(&Layer::Stripes) => {
+                StripePattern::build_reusing(s, v, reuse)?
+            }
             _ => None,
         };
         let eikonal = match (&view, path_speed, layers.contains(&Layer::Eikonal)) {

@@ -50,6 +50,19 @@ pub enum Task {
     /// speed regions (§3.3): the grid fast-marching reference time from the start, plus the
     /// turn onto the path.
     PathTarget,
+    /// Reach a point given in an s-clique's local frame (`go-to-clique-point`): start → the
+    /// point where that frame, as the s-elements formed it, lies in the world (the rigid fit,
+    /// either handedness, of the clique's located members' local coordinates to their true
+    /// positions, eq. 3.21 generalised). The parameters name the clique's origin and the
+    /// point's local coordinates.
+    CliquePoint {
+        /// The parameter that holds the clique's origin ID.
+        origin_param: &'static str,
+        /// The parameters that hold the point's local `x` and `y`, m.
+        x_param: &'static str,
+        /// See `x_param`.
+        y_param: &'static str,
+    },
 }
 
 /// The points of the world a task may name, as they are (perfect knowledge); `None` where the
@@ -104,14 +117,22 @@ pub struct Plan {
     /// The reference time of a [`Task::PathTarget`], turn included (`None` otherwise or when
     /// the target cannot be reached).
     pub path_time: Option<f64>,
+    /// The world point of a [`Task::CliquePoint`] (`None` otherwise, or when the run has no
+    /// such clique frame).
+    pub clique_point: Option<Point>,
 }
 
 impl Plan {
     /// The limit, s, for a robot that ended at `ended` in a world of `known` points.
     #[must_use]
     pub fn limit(&self, known: &Known, ended: Point) -> Option<f64> {
-        if self.task == Task::PathTarget {
-            return self.path_time;
+        match self.task {
+            Task::PathTarget => return self.path_time,
+            Task::CliquePoint { .. } => {
+                let p = self.clique_point?;
+                return Some(route_time(self.start, self.heading, &[p], self.motion));
+            }
+            _ => {}
         }
         let points = route(self.task, known, self.trips, ended)?;
         Some(route_time(self.start, self.heading, &points, self.motion))
@@ -144,12 +165,12 @@ pub fn route_time(start: Point, heading: f64, points: &[Point], m: Motion) -> f6
 }
 
 /// The points `task` visits after the start, with `trips` round trips and the robot's final
-/// position `ended`; `None` for [`Task::Open`] and [`Task::PathTarget`], or when a point is
-/// unknown.
+/// position `ended`; `None` for [`Task::Open`], [`Task::PathTarget`] and
+/// [`Task::CliquePoint`] (resolved per robot, [`Plan`]), or when a point is unknown.
 #[must_use]
 pub fn route(task: Task, known: &Known, trips: u32, ended: Point) -> Option<Vec<Point>> {
     match task {
-        Task::Open | Task::PathTarget => None,
+        Task::Open | Task::PathTarget | Task::CliquePoint { .. } => None,
         Task::Reach(t) => Some(vec![known.of(t)?]),
         Task::FinalPlace => Some(vec![ended]),
         Task::RoundTrips { out, .. } => {

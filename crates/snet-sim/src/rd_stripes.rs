@@ -102,7 +102,7 @@ impl NodeProgram for MorphogenNode {
 pub type RdNet = NodeNet<MorphogenNode>;
 
 /// What the growth needs beside the layout: the line, the width and the radio.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Growth {
     /// Home's position, m.
     pub home: Point,
@@ -127,11 +127,33 @@ pub struct Grown {
     pub radio: crate::radio::RadioCounters,
     /// The Thomas scale `γ` used.
     pub gamma: f64,
+    /// Everything the growth depended on ([`grow`]'s `reuse`).
+    pub inputs: GrowthInputs,
+}
+
+/// Every input of one growth: the layout and its neighbour lists, the line, the radio, the
+/// streams' seed and the energy per bit. Two growths with equal inputs grow the same bits with
+/// the same counters (the growth is deterministic), so one may stand for the other
+/// ([`grow`]'s `reuse`). Joules compare as numbers (`NaN` never reuses).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GrowthInputs {
+    /// The s-elements, their positions and neighbour lists, by ID.
+    pub layout: Vec<(SElementId, Point, Vec<SElementId>)>,
+    /// The line, width and range.
+    pub growth: Growth,
+    /// The radio.
+    pub spec: RadioSpec,
+    /// The streams' seed.
+    pub seed: u64,
+    /// Joules per bit.
+    pub joules: f64,
 }
 
 /// Grows the stripes on the s-elements at `positions` with their measured `neighbours`
-/// (`(id, distance)` lists; line of sight), on a radio with `spec`, streams of `seed`,
-/// `joules` per bit.
+/// (line of sight), on a radio with `spec`, streams of `seed`, `joules` per bit — or copies
+/// `reuse` when it was grown from the same inputs ([`GrowthInputs`]): the same bits and
+/// counters without running the growth again (§5.3's grid grows each layout's stripes once,
+/// not once per cell).
 pub fn grow(
     positions: &BTreeMap<SElementId, Point>,
     neighbours: impl Fn(SElementId) -> Vec<SElementId>,
@@ -139,15 +161,31 @@ pub fn grow(
     spec: RadioSpec,
     seed: u64,
     joules: f64,
+    reuse: Option<&Grown>,
 ) -> Result<Grown, RdError> {
+    let layout: Vec<(SElementId, Point, Vec<SElementId>)> = positions
+        .iter()
+        .map(|(&id, &p)| (id, p, neighbours(id)))
+        .collect();
+    let inputs = GrowthInputs {
+        layout,
+        growth: g,
+        spec,
+        seed,
+        joules,
+    };
+    if let Some(r) = reuse.filter(|r| r.inputs == inputs) {
+        return Ok(r.clone());
+    }
     let ids: Vec<SElementId> = positions.keys().copied().collect();
     let index = |id: SElementId| ids.binary_search(&id).ok();
     // Uniform weights: every neighbour at "distance" R.
-    let lists: Vec<Vec<(usize, f64)>> = ids
+    let lists: Vec<Vec<(usize, f64)>> = inputs
+        .layout
         .iter()
-        .map(|&a| {
-            neighbours(a)
-                .into_iter()
+        .map(|(_, _, list)| {
+            list.iter()
+                .copied()
                 .filter_map(index)
                 .map(|j| (j, g.range))
                 .collect()
@@ -208,6 +246,7 @@ pub fn grow(
         stable,
         radio: net.radio().totals(),
         gamma,
+        inputs,
     })
 }
 

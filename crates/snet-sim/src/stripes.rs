@@ -104,6 +104,16 @@ impl StripePattern {
         s: &crate::scenario::Scenario,
         view: &crate::view::SNetView,
     ) -> Result<Option<Self>, snet_core::rd::RdError> {
+        Self::build_reusing(s, view, None)
+    }
+
+    /// [`Self::build`], taking the reaction–diffusion bits from `reuse` when it was grown from
+    /// the same inputs ([`crate::rd_stripes::grow`]; the same pattern either way).
+    pub fn build_reusing(
+        s: &crate::scenario::Scenario,
+        view: &crate::view::SNetView,
+        reuse: Option<&crate::rd_stripes::Grown>,
+    ) -> Result<Option<Self>, snet_core::rd::RdError> {
         let Some(st) = s.stripes else {
             return Ok(None);
         };
@@ -132,6 +142,7 @@ impl StripePattern {
                 s.radio,
                 s.seed,
                 s.energy.radio_per_bit,
+                reuse,
             )?;
             pattern.bits.clone_from(&grown.bits);
             pattern.grown = Some(grown);

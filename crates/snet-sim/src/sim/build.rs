@@ -26,6 +26,25 @@ impl Simulation {
     /// Builds the run, taking each robot's behaviour from `registry` (its declaration's
     /// parameters, defaults and constructor).
     pub fn with_registry(s: &Scenario, registry: &Registry) -> Result<Self, SimError> {
+        Self::with_registry_reusing(s, registry, None)
+    }
+
+    /// [`Self::new`], its reaction–diffusion stripes taken from `grown` when they were grown
+    /// from the same inputs (another run of the same layout: [`crate::rd_stripes::grow`]);
+    /// the run is the same either way, only faster.
+    pub fn reusing(
+        s: &Scenario,
+        grown: Option<&crate::rd_stripes::Grown>,
+    ) -> Result<Self, SimError> {
+        Self::with_registry_reusing(s, &Registry::builtin(), grown)
+    }
+
+    /// [`Self::with_registry`] with [`Self::reusing`]'s `grown`.
+    pub fn with_registry_reusing(
+        s: &Scenario,
+        registry: &Registry,
+        grown: Option<&crate::rd_stripes::Grown>,
+    ) -> Result<Self, SimError> {
         let issues = s.validate_with(registry);
         if !issues.is_empty() {
             let text: Vec<String> = issues
@@ -52,7 +71,7 @@ impl Simulation {
                 }
             }
         }
-        let mut snet = SNetLayer::build(s, &field, &layers, path_speed)?;
+        let mut snet = SNetLayer::build(s, &field, &layers, path_speed, grown)?;
         let starts = robot_starts(s, registry, &field, snet.stripes())?;
         let world = World::with_starts(s, &starts)?;
         let variance = s.selements.as_ref().map_or(0.0, |e| e.noise_variance);
@@ -126,6 +145,7 @@ impl Simulation {
                         },
                         trips,
                         path_time: None,
+                        clique_point: None,
                     },
                 });
             }
@@ -151,8 +171,27 @@ impl Simulation {
                 .iter()
                 .flat_map(|spec| std::iter::repeat_n(spec, spec.count as usize)),
         ) {
-            if r.plan.task == crate::limit::Task::PathTarget {
-                r.plan.path_time = path_time(s, &r.plan, spec.radius);
+            match r.plan.task {
+                crate::limit::Task::PathTarget => {
+                    r.plan.path_time = path_time(s, &r.plan, spec.radius);
+                }
+                crate::limit::Task::CliquePoint {
+                    origin_param,
+                    x_param,
+                    y_param,
+                } => {
+                    let params = registry
+                        .get(&spec.behaviour)
+                        .map(|decl| Registry::resolve(decl, s, spec));
+                    r.plan.clique_point = params.and_then(|p| {
+                        clique_point(
+                            snet.view(),
+                            SElementId(p.get(origin_param) as u32),
+                            Point::new(p.get(x_param), p.get(y_param)),
+                        )
+                    });
+                }
+                _ => {}
             }
         }
         let ranging_sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
@@ -223,6 +262,27 @@ fn known_points(
             .map(|p| p.home_at)
             .or_else(|| s.home.map(|h| Point::new(h.position[0], h.position[1]))),
     }
+}
+
+/// Where the point `local` of the s-clique of `origin`'s local frame lies in the world: the
+/// rigid fit of the frame's located members (either handedness, the smaller residual) to
+/// their true positions ([`crate::limit::Task::CliquePoint`]). `None` without the view, the
+/// clique or its frame.
+fn clique_point(
+    view: Option<&crate::view::SNetView>,
+    origin: SElementId,
+    local: Point,
+) -> Option<Point> {
+    let view = view?;
+    let clique = view.cliques.cliques().iter().find(|c| c.origin == origin)?;
+    let frame = clique.frame.as_ref()?;
+    let (world, coords): (Vec<Point>, Vec<Point>) = frame
+        .coordinates
+        .iter()
+        .filter_map(|(id, c)| Some((*view.positions.get(id)?, *c)))
+        .unzip();
+    let (best, _) = snet_core::frames::fit_either(&world, &coords).ok()?;
+    Some(best.map(local))
 }
 
 /// The [`crate::limit::Task::PathTarget`] limit of `plan`: the fast-marching reference time

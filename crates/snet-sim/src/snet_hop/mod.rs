@@ -116,7 +116,11 @@ pub const CLIQUE_POINT_DECL: BehaviourDecl = BehaviourDecl {
         ),
     ],
     requires: HOP_NEEDS,
-    task: crate::limit::Task::Open,
+    task: crate::limit::Task::CliquePoint {
+        origin_param: "origin",
+        x_param: "x",
+        y_param: "y",
+    },
     build: |c| {
         Box::new(SNetHop::with_goal(Goal::CliquePoint {
             origin: SElementId(c.params.get("origin") as u32),
