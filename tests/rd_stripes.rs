@@ -90,3 +90,39 @@ fn every_s_element_sends_its_morphogens_each_period_and_the_run_counts_them() {
     assert!(a.stripes().is_some_and(|p| p.grown.is_none()));
     assert_eq!(a.run_metrics().radio.sent + g.radio.sent, run.radio.sent);
 }
+
+/// A growth passed for reuse (`Simulation::reusing`) is copied only when it was grown from the
+/// same inputs, and then the run is the run that grows its own: the same pattern and the same
+/// robot metrics. A copy is what is taken (a planted change of its bits shows up in the
+/// pattern), and a growth of another layout is not (the run grows its own).
+#[test]
+fn a_reused_growth_is_the_growth_of_the_same_inputs_only() {
+    let mut s = rd_scenario(1, 0.0);
+    s.robots[0].params.insert("trips".into(), 1.0);
+    let mut fresh = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    let grown = fresh
+        .stripes()
+        .and_then(|p| p.grown.clone())
+        .unwrap_or_else(|| panic!("an RD run has a growth"));
+    let mut reused = Simulation::reusing(&s, Some(&grown)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(fresh.stripes(), reused.stripes());
+    let a = fresh.run().unwrap_or_else(|e| panic!("{e}"));
+    let b = reused.run().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(a, b);
+    // The copy is taken: its (planted) bits become the run's.
+    let mut planted = grown.clone();
+    for bit in planted.bits.values_mut() {
+        *bit = !*bit;
+    }
+    let copied = Simulation::reusing(&s, Some(&planted)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(copied.stripes().map(|p| &p.bits), Some(&planted.bits));
+    // Another layout (seed 2) grows its own.
+    let other = rd_scenario(2, 0.0);
+    let own = Simulation::new(&other).unwrap_or_else(|e| panic!("{e}"));
+    let offered = Simulation::reusing(&other, Some(&grown)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(own.stripes(), offered.stripes());
+    assert_ne!(
+        offered.stripes().and_then(|p| p.grown.as_ref()),
+        Some(&grown)
+    );
+}
