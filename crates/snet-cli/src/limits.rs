@@ -107,16 +107,16 @@ pub(crate) fn reproduce(seeds: u64, out: &Path) -> Result<Vec<ConfigSummary>> {
                 r.behaviour = b.into();
             }
         }
-        scenarios.push((c.name, s, c.behaviour == Some(CLIQUE_POINT)));
+        scenarios.push((c.name, s));
     }
-    let pairs: Vec<(&str, &Scenario)> = scenarios.iter().map(|(n, s, _)| (*n, s)).collect();
-    let per_layout: Vec<&str> = scenarios
-        .iter()
-        .filter(|(_, _, p)| *p)
-        .map(|(n, _, _)| *n)
-        .collect();
+    let pairs: Vec<(&str, &Scenario)> = scenarios.iter().map(|(n, s)| (*n, s)).collect();
+    let per_layout = |config: &str| {
+        CONFIGS
+            .iter()
+            .any(|c| c.name == config && c.behaviour == Some(CLIQUE_POINT))
+    };
     run_points::<RobotRow>(&pairs, seeds, &csv, |config, s| {
-        if per_layout.contains(&config) {
+        if per_layout(config) {
             robot_rows(config, &clique_point(s)?)
         } else {
             robot_rows(config, s)

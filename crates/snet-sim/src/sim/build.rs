@@ -145,7 +145,18 @@ impl Simulation {
                         },
                         trips,
                         path_time: None,
-                        clique_point: None,
+                        clique_point: match decl.task {
+                            crate::limit::Task::CliquePoint {
+                                origin_param,
+                                x_param,
+                                y_param,
+                            } => clique_point(
+                                snet.view(),
+                                SElementId(params.get(origin_param) as u32),
+                                Point::new(params.get(x_param), params.get(y_param)),
+                            ),
+                            _ => None,
+                        },
                     },
                 });
             }
@@ -171,27 +182,8 @@ impl Simulation {
                 .iter()
                 .flat_map(|spec| std::iter::repeat_n(spec, spec.count as usize)),
         ) {
-            match r.plan.task {
-                crate::limit::Task::PathTarget => {
-                    r.plan.path_time = path_time(s, &r.plan, spec.radius);
-                }
-                crate::limit::Task::CliquePoint {
-                    origin_param,
-                    x_param,
-                    y_param,
-                } => {
-                    let params = registry
-                        .get(&spec.behaviour)
-                        .map(|decl| Registry::resolve(decl, s, spec));
-                    r.plan.clique_point = params.and_then(|p| {
-                        clique_point(
-                            snet.view(),
-                            SElementId(p.get(origin_param) as u32),
-                            Point::new(p.get(x_param), p.get(y_param)),
-                        )
-                    });
-                }
-                _ => {}
+            if r.plan.task == crate::limit::Task::PathTarget {
+                r.plan.path_time = path_time(s, &r.plan, spec.radius);
             }
         }
         let ranging_sigma = s.selements.as_ref().map_or(0.0, |e| e.ranging_sigma);
