@@ -60,9 +60,10 @@ fn stop_temperature_parameter_is_honoured() {
     assert!((near - src).norm() < 0.45, "{near}");
 }
 
-#[test]
-fn goes_to_a_point_given_in_a_clique_frame() {
-    let mut s = load("thesis-5.1-snet.toml");
+/// The §5.1 layout of `s` with its robot sent to a point in the local frame of the clique whose
+/// origin is nearest the start: that clique's located member farthest from the start (whose
+/// true position is the point). Returns the scenario and the point's true position.
+fn clique_point_task(mut s: Scenario) -> (Scenario, snet_core::math::Point) {
     let positions = selement_positions(&s).unwrap_or_else(|| panic!("layout"));
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
     let table =
@@ -99,6 +100,13 @@ fn goes_to_a_point_given_in_a_clique_frame() {
     s.robots[0].params.insert("x".into(), local.x);
     s.robots[0].params.insert("y".into(), local.y);
     assert!(s.validate().is_empty(), "{:?}", s.validate());
+    (s, goal)
+}
+
+#[test]
+fn goes_to_a_point_given_in_a_clique_frame() {
+    let (mut s, goal) = clique_point_task(load("thesis-5.1-snet.toml"));
+    let start = snet_core::math::Point::new(0.0, 0.0);
     let (p, m) = final_position(&s);
     assert!(
         m.finished && (p - goal).norm() < 0.3,
@@ -136,6 +144,33 @@ fn goes_to_a_point_given_in_a_clique_frame() {
 
 use rand::SeedableRng;
 
+/// Issue 22: `go-to-clique-point` drives on one smooth path (the glide), fixing in the
+/// clique's frame while it moves. Over layouts 1–12 every robot ends within 0.1 m of its point
+/// (the glide's arrival radius 0.04 m plus a margin for the fit) and the time against the
+/// physical limit averages at most 1.3 (the issue's goal; measured 1.15 with the glide, 1.50
+/// with the stop-and-go hop it replaced, which this bar fails).
+#[test]
+fn goes_to_a_clique_point_near_its_limit_in_every_layout() {
+    let mut ratios = Vec::new();
+    for seed in 1..=12u64 {
+        let mut s = load("thesis-5.1-snet.toml");
+        s.seed = seed;
+        let (s, goal) = clique_point_task(s);
+        let (p, m) = final_position(&s);
+        assert!(
+            m.finished && (p - goal).norm() < 0.1,
+            "seed {seed}: ended at {p}, goal {goal}, {m:?}"
+        );
+        assert!(
+            m.final_distance < 0.1,
+            "final distance is from the point: {m:?}"
+        );
+        let limit = m.limit.unwrap_or_else(|| panic!("a limit"));
+        ratios.push(m.time / limit);
+    }
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    assert!(mean <= 1.3, "time / limit {ratios:?}, mean {mean}");
+}
 #[test]
 fn odometry_noise_separates_the_estimate_from_the_true_pose() {
     // S-Net localisation works on odometry: with 5 % odometry noise the robot still reaches

@@ -113,7 +113,9 @@ pub struct RobotMetrics {
     pub time: f64,
     /// Distance travelled, m.
     pub distance: f64,
-    /// Final distance to the nearest source, m.
+    /// Final distance to the task's goal, m: the point a `go-to-clique-point` robot was sent
+    /// to (where the clique's frame, fitted to its members' true positions, puts it), else
+    /// the `[path]` target, else the nearest source.
     pub final_distance: f64,
     /// Contact onsets with obstacles, walls or robots.
     pub collisions: u64,

@@ -440,7 +440,7 @@ impl Simulation {
                     m.outcome = r.behaviour.unfinished();
                 }
                 m.limit = r.plan.limit(&self.known, r.last);
-                m.final_distance = match self.goal {
+                m.final_distance = match r.plan.clique_point.or(self.goal) {
                     Some(g) => (g - r.last).norm(),
                     None => self
                         .field

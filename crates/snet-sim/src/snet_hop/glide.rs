@@ -171,6 +171,9 @@ pub struct Glide {
     /// Localising in a clique given by [`Glide::adopt`]: the baseline leg arcs towards its
     /// goal (no turn on the spot; the bend decides the handedness sooner).
     adopted: bool,
+    /// [`Glide::to_clique_point`]: the one clique (its origin) and the point in its frame
+    /// that stand for the hottest s-element.
+    point: Option<(SElementId, Point)>,
 }
 
 impl Default for Glide {
@@ -209,6 +212,20 @@ impl Glide {
             by_target: false,
             hot: None,
             adopted: false,
+            point: None,
+        }
+    }
+
+    /// A robot going to `point` in the local frame of the s-clique whose origin is `origin`
+    /// (§4.1 "go to a certain location", `go-to-clique-point`), on one smooth path as for the
+    /// hottest s-element: every survey hears only that clique, its target is `point` (read as
+    /// hotter than anything, so no other clique replaces it and no search starts), and the
+    /// robot is done when a survey at the point still hears the clique.
+    #[must_use]
+    pub fn to_clique_point(origin: SElementId, point: Point) -> Self {
+        Self {
+            point: Some((origin, point)),
+            ..Self::new()
         }
     }
 
@@ -301,7 +318,24 @@ impl Glide {
     /// A survey's answers, and the hottest plain reading heard with them.
     fn on_survey(&mut self, heard: &[FrameInfo], reading: Option<f64>, odo: Point) {
         self.surveyed = Some(odo);
-        self.heard = heard.to_vec();
+        self.heard = match self.point {
+            None => heard.to_vec(),
+            Some((origin, point)) => heard
+                .iter()
+                .filter(|f| f.origin == origin)
+                .map(|f| FrameInfo {
+                    hottest: (origin, point, f64::INFINITY),
+                    ..*f
+                })
+                .collect(),
+        };
+        let heard = std::mem::take(&mut self.heard);
+        self.on_heard(&heard, reading, odo);
+        self.heard = heard;
+    }
+
+    /// [`Glide::on_survey`] on the answers that count.
+    fn on_heard(&mut self, heard: &[FrameInfo], reading: Option<f64>, odo: Point) {
         if !heard.is_empty() && heard.iter().all(|f| self.excluded.contains(&f.origin)) {
             // Every clique that answers failed its fixes (answers lost, or the robot was
             // where too few of its anchors reach): try them again from here rather than

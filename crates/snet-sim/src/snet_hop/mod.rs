@@ -12,9 +12,9 @@
 //! is the hottest of every clique that answers (a local maximum of the s-elements' readings).
 //! While it waits for answers it stands still.
 //!
-//! The same localisation drives [`Goal::CliquePoint`]: go to a point given in an s-clique's
-//! local frame (§4.1; that clique's origin must answer where the robot starts), and
-//! [`Goal::Gradient`]: walk up the gradient the origins give (`X1000100`).
+//! The same localisation drives [`Goal::Gradient`]: walk up the gradient the origins give
+//! (`X1000100`). `to-source-snet` and `go-to-clique-point` drive on one smooth path instead
+//! ([`Glide`]); the hop is `follow-path-snet`'s and the gradient walk's.
 
 pub mod glide;
 mod phase;
@@ -82,7 +82,7 @@ pub const FOLLOW_PATH_DECL: BehaviourDecl = BehaviourDecl {
     build: |_| Box::new(SNetHop::with_goal(Goal::HottestSElement)),
 };
 
-/// `go-to-clique-point`: [`SNetHop`] with [`Goal::CliquePoint`].
+/// `go-to-clique-point`: [`Glide::to_clique_point`].
 pub const CLIQUE_POINT_DECL: BehaviourDecl = BehaviourDecl {
     name: "go-to-clique-point",
     summary: "Go to a point given in an s-clique's local frame (§4.1 \"go to a certain location\"); that origin must answer where the robot starts.",
@@ -122,15 +122,14 @@ pub const CLIQUE_POINT_DECL: BehaviourDecl = BehaviourDecl {
         y_param: "y",
     },
     build: |c| {
-        Box::new(SNetHop::with_goal(Goal::CliquePoint {
-            origin: SElementId(c.params.get("origin") as u32),
-            point: Point::new(c.params.get("x"), c.params.get("y")),
-        }))
+        Box::new(Glide::to_clique_point(
+            SElementId(c.params.get("origin") as u32),
+            Point::new(c.params.get("x"), c.params.get("y")),
+        ))
     },
 };
 
-/// The S-Net hop behaviour (`to-source-snet`, `go-to-clique-point`,
-/// `to-source-snet-gradient`).
+/// The S-Net hop behaviour (`follow-path-snet`, `to-source-snet-gradient`).
 pub struct SNetHop {
     goal: Goal,
     phase: Phase,
@@ -193,7 +192,7 @@ impl SNetHop {
 
     /// The clique to localise in among the last survey's answers (not yet failed): for the
     /// hottest s-element, the one whose hottest member reads highest (ties: the nearer origin,
-    /// then the lower ID); for a clique point, that clique.
+    /// then the lower ID).
     fn choose(&self) -> Option<FrameInfo> {
         let open = self
             .heard
@@ -209,16 +208,12 @@ impl SNetHop {
                         .then(b.origin.cmp(&a.origin))
                 })
                 .copied(),
-            Goal::CliquePoint { origin, .. } => {
-                open.into_iter().find(|f| f.origin == origin).copied()
-            }
         }
     }
 
     fn goal_in(&self, f: &FrameInfo) -> (Option<SElementId>, Point) {
         match self.goal {
             Goal::HottestSElement => (Some(f.hottest.0), f.hottest.1),
-            Goal::CliquePoint { point, .. } => (None, point),
             // Not reached: the gradient walk asks for the gradient instead.
             Goal::Gradient => (None, Point::origin()),
         }

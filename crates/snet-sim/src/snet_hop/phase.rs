@@ -166,14 +166,6 @@ pub fn map_point(t: &(Pose, bool), p: Point) -> Point {
 pub enum Goal {
     /// The hottest s-element it can reach, hop by hop (`to-source-snet`).
     HottestSElement,
-    /// A point given in the local frame of the s-clique whose origin is `origin`
-    /// (`go-to-clique-point`).
-    CliquePoint {
-        /// The clique's origin s-element.
-        origin: SElementId,
-        /// The point in that clique's frame, m.
-        point: Point,
-    },
     /// Up the gradient the origins give (`X1000100`, `to-source-snet-gradient`; §4.1 "with
     /// the S-Nets, the robot will obtain the gradient information from the scattered
     /// s-elements"): steps of [`super::GRADIENT_STEP`] along it; each time the gradient turns back
