@@ -147,9 +147,13 @@ fn the_snet_robot_drives_near_its_physical_limit() {
     }
 }
 
-/// §4.1's other S-Net robot: it follows the gradient the origins fit to their members'
-/// readings (`X1000100`) instead of hopping to the hottest s-element. Noise-free, seeds 1–10:
-/// at least 8 reach the source region, and every robot that stops stops within 0.3 m of it.
+/// §4.1's other S-Net robot: it steers up the gradient the origins fit to their members'
+/// readings at its place (`X1000100`), on one smooth path, to the hottest s-element.
+/// Noise-free, seeds 1–10: at least 8 reach the source region, every robot that stops is a
+/// success (within the thesis's 0.5 m of the source: it ends at the hottest s-element, as the
+/// §5.1 glide does, no longer at the walk's turning point), and the time against the limit
+/// averages at most 1.5 (issue 22's must; 1.20 over seeds 1–12 measured, 3.12 with the
+/// stop-and-go walk it replaced, which this bar fails).
 #[test]
 fn the_gradient_walk_reaches_the_source() {
     let runs: Vec<RobotMetrics> = (1..=10u64)
@@ -172,9 +176,15 @@ fn the_gradient_walk_reaches_the_source() {
     eprintln!("gradient walk: {ok}/10 succeed: {runs:?}");
     assert!(ok >= 8, "{runs:?}");
     for m in runs.iter().filter(|m| m.finished) {
-        assert!(m.final_distance < 0.3, "{m:?}");
+        assert!(m.success(), "{m:?}");
         assert!(m.messages > 0);
     }
+    let ratios: Vec<f64> = runs
+        .iter()
+        .map(|m| m.time / m.limit.unwrap_or_else(|| panic!("a limit")))
+        .collect();
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    assert!(mean <= 1.5, "time / limit {ratios:?}, mean {mean}");
 }
 
 /// The time split (issue 10): its parts add up to the robot's time (each step counted once);

@@ -35,8 +35,11 @@ use snet_core::frames::RigidFit;
 use snet_core::ids::SElementId;
 use snet_core::math::Point;
 
+mod descent;
+mod detour;
 mod explore;
 mod fit;
+mod survey;
 
 /// Fixes kept for the fit (the latest; older ones carry more odometry drift).
 pub const FIXES: usize = 24;
@@ -174,6 +177,15 @@ pub struct Glide {
     /// [`Glide::to_clique_point`]: the one clique (its origin) and the point in its frame
     /// that stand for the hottest s-element.
     point: Option<(SElementId, Point)>,
+    /// [`Glide::on_path`]: a block short of the goal starts a detour ([`detour`]).
+    detours: bool,
+    /// The detour in progress, and the side detours take (+1 left of the goal's direction,
+    /// −1 right).
+    detour: Option<detour::Detour>,
+    side: f64,
+    /// [`Glide::on_path`], [`Glide::down_gradient`]: steering down the field's local
+    /// gradient while the target is far ([`descent`]).
+    descent: Option<descent::Descent>,
 }
 
 impl Default for Glide {
@@ -213,6 +225,33 @@ impl Glide {
             hot: None,
             adopted: false,
             point: None,
+            detours: false,
+            detour: None,
+            side: 1.0,
+            descent: None,
+        }
+    }
+
+    /// A robot descending the s-elements' arrival time `T` (their readings are `−T`, §3.3:
+    /// `follow-path-snet`) on one smooth path: down `T`'s local gradient (`glide/descent.rs`)
+    /// to the member of least `T`, with a detour (`glide/detour.rs`) wherever an obstacle
+    /// blocks the way.
+    #[must_use]
+    pub fn on_path() -> Self {
+        Self {
+            detours: true,
+            descent: Some(descent::Descent::default()),
+            ..Self::new()
+        }
+    }
+
+    /// A robot walking up the temperature's local gradient to the hottest s-element on one
+    /// smooth path (`to-source-snet-gradient`, §4.1; `glide/descent.rs`).
+    #[must_use]
+    pub fn down_gradient() -> Self {
+        Self {
+            descent: Some(descent::Descent::default()),
+            ..Self::new()
         }
     }
 
@@ -277,6 +316,9 @@ impl Glide {
         self.request = None;
         self.surveyed_last = false;
         self.on_fix(fix, odo);
+        if let (Some(d), Some(c), Some(_)) = (self.descent.as_mut(), fix, self.map) {
+            d.owed = Some((c, odo));
+        }
     }
 
     /// The last survey's answers.
@@ -289,16 +331,27 @@ impl Glide {
     /// (odometry) to build the fixes' baseline; [`Glide::frame`] gives the map once decided.
     /// The robot's target becomes that clique's hottest member.
     pub fn adopt(&mut self, frame: FrameInfo, toward: Point) {
+        self.localise_in(frame, true);
+        self.goal = Some(toward);
+        self.request = None;
+    }
+
+    /// Starts localising in `frame`: its fixes and map afresh (`adopted`: by [`Glide::adopt`]).
+    fn localise_in(&mut self, frame: FrameInfo, adopted: bool) {
         self.frame = Some(frame);
         self.fixes.clear();
         self.map = None;
         self.by_target = false;
         self.guess = None;
         self.failures = 0;
-        self.goal = Some(toward);
-        self.request = None;
         self.stage = Stage::Localise;
-        self.adopted = true;
+        self.adopted = adopted;
+        if let Some(d) = &mut self.descent {
+            // The last gradient steers on (odometry) while the new clique is placed; a new
+            // clique, a new stretch of the field: the descent may steer again.
+            d.owed = None;
+            d.peak = None;
+        }
     }
 
     /// Where it stands.
@@ -313,101 +366,6 @@ impl Glide {
         let f = self.frame?;
         let m = self.map?;
         Some((f.hottest.0, m.map(f.hottest.1)))
-    }
-
-    /// A survey's answers, and the hottest plain reading heard with them.
-    fn on_survey(&mut self, heard: &[FrameInfo], reading: Option<f64>, odo: Point) {
-        self.surveyed = Some(odo);
-        self.heard = match self.point {
-            None => heard.to_vec(),
-            Some((origin, point)) => heard
-                .iter()
-                .filter(|f| f.origin == origin)
-                .map(|f| FrameInfo {
-                    hottest: (origin, point, f64::INFINITY),
-                    ..*f
-                })
-                .collect(),
-        };
-        let heard = std::mem::take(&mut self.heard);
-        self.on_heard(&heard, reading, odo);
-        self.heard = heard;
-    }
-
-    /// [`Glide::on_survey`] on the answers that count.
-    fn on_heard(&mut self, heard: &[FrameInfo], reading: Option<f64>, odo: Point) {
-        if !heard.is_empty() && heard.iter().all(|f| self.excluded.contains(&f.origin)) {
-            // Every clique that answers failed its fixes (answers lost, or the robot was
-            // where too few of its anchors reach): try them again from here rather than
-            // explore away from them.
-            self.excluded.clear();
-        }
-        let best = heard
-            .iter()
-            .filter(|f| !self.excluded.contains(&f.origin))
-            // Ties: the lower origin, wherever the robot stands (teammates at the same
-            // s-element then tend to pick the same clique: the surround's shared frame).
-            .max_by(|a, b| {
-                a.hottest
-                    .2
-                    .total_cmp(&b.hottest.2)
-                    .then(b.origin.cmp(&a.origin))
-            })
-            .copied();
-        let Some(b) = best else {
-            self.silent += 1;
-            if self.stage == Stage::Check {
-                // Nobody answers at the goal: the goal stands.
-                self.stage = Stage::Done;
-            }
-            return;
-        };
-        self.silent = 0;
-        if self.stage != Stage::Search {
-            self.explore = None;
-        }
-        let hotter = self
-            .frame
-            .is_none_or(|f| b.hottest.0 != f.hottest.0 && b.hottest.2 > f.hottest.2);
-        if !hotter {
-            let target = self.frame.map_or(f64::INFINITY, |f| f.hottest.2);
-            let reads_hotter = reading.is_some_and(|r| r > target + SEARCH_MARGIN * target.abs());
-            if !reads_hotter {
-                self.confirmed = self.frame.map(|f| (f.hottest.0, odo));
-            }
-            if self.stage == Stage::Check {
-                self.stage = if !self.searched && reads_hotter {
-                    self.explore = None;
-                    self.hot = None;
-                    Stage::Search
-                } else {
-                    Stage::Done
-                };
-            }
-            return;
-        }
-        self.hops += 1;
-        if self.hops > MAX_HOPS {
-            self.stage = Stage::Lost;
-            return;
-        }
-        if self.stage == Stage::Search
-            && let Some(at) = self.hot.as_ref().and_then(explore::HotTrack::at)
-        {
-            // The search found the hotter s-element's clique: on towards that s-element while
-            // the fixes place it (turned back to the local maximum, the robot leaves the new
-            // clique's anchors and its fixes fail).
-            self.goal = Some(at);
-        }
-        self.frame = Some(b);
-        self.fixes.clear();
-        self.map = None;
-        self.by_target = false;
-        self.guess = None;
-        self.failures = 0;
-        self.explore = None;
-        self.stage = Stage::Localise;
-        self.adopted = false;
     }
 
     /// The next request, when none is in flight.
@@ -451,7 +409,7 @@ impl Glide {
                 },
                 (Some(Request::Fix), None) => self.request = None,
                 (None, _) => {
-                    if matches!(self.stage, Stage::Done | Stage::Lost) {
+                    if matches!(self.stage, Stage::Done | Stage::Lost) || self.ask_gradient(link) {
                         return;
                     }
                     self.request = self.next_request(odo);
@@ -518,6 +476,11 @@ impl Behaviour for Glide {
             Stage::Search => return self.searching(obs),
             _ => {}
         }
+        if self.detours
+            && let Some(step) = self.detour_step(obs)
+        {
+            return step;
+        }
         let Some(goal) = self.goal else {
             if self.frame.is_none() && self.silent >= SURVEYS {
                 return self.exploring(obs);
@@ -535,8 +498,17 @@ impl Behaviour for Glide {
                 Decision::stop(false)
             };
         };
+        let (steer, along_from) = self.descent_goal(odo, goal);
+        // Not steering down a gradient, the robot drives to its target: the goal, or the
+        // peak its gradient walk passed.
+        let goal = if along_from.is_none() { steer } else { goal };
         let d = goal - odo;
-        let blocked = self.stalled(goal, d.norm(), obs.time);
+        // Steering down the gradient the robot may draw away from the goal (round a wall):
+        // blocked then means no travel from the fix the gradient came from.
+        let blocked = match along_from {
+            Some(at) => self.stalled(at, -(odo - at).norm(), obs.time),
+            None => self.stalled(goal, d.norm(), obs.time),
+        };
         // A fast robot moves more than ARRIVAL in a step: one step's travel counts as there.
         let arrival = ARRIVAL.max(self.stride);
         let reach = if self.stage == Stage::Go {
@@ -544,6 +516,10 @@ impl Behaviour for Glide {
         } else {
             arrival
         };
+        if blocked && self.detours && d.norm() > detour::NEAR {
+            self.start_detour(odo, d);
+            return Decision::stop(false);
+        }
         if d.norm() <= reach || blocked {
             if self.stage == Stage::Go {
                 self.stage = Stage::Check;
@@ -564,9 +540,9 @@ impl Behaviour for Glide {
             // spot; the bend decides the handedness within a few fixes, and a wrong guess
             // costs the arc, not two turns. (Adopted legs: §5.2 five robots 1.480 → 1.453
             // of the limit, 12 seeds.)
-            arc(obs.heading_unit, d)
+            arc(obs.heading_unit, steer - odo)
         } else {
-            track(obs.heading_unit, d)
+            track(obs.heading_unit, steer - odo)
         };
         if primitives.iter().any(|p| p == Primitive::StopGo) {
             // Turning on the spot makes no progress and is no sign of a block.
