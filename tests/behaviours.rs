@@ -151,7 +151,7 @@ use rand::SeedableRng;
 /// with the stop-and-go hop it replaced, which this bar fails).
 #[test]
 fn goes_to_a_clique_point_near_its_limit_in_every_layout() {
-    let mut ratios = Vec::new();
+    let mut runs = Vec::new();
     for seed in 1..=12u64 {
         let mut s = load("thesis-5.1-snet.toml");
         s.seed = seed;
@@ -165,10 +165,9 @@ fn goes_to_a_clique_point_near_its_limit_in_every_layout() {
             m.final_distance < 0.1,
             "final distance is from the point: {m:?}"
         );
-        let limit = m.limit.unwrap_or_else(|| panic!("a limit"));
-        ratios.push(m.time / limit);
+        runs.push(m);
     }
-    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    let (ratios, mean) = crate::common::over_limit(&runs);
     assert!(mean <= 1.3, "time / limit {ratios:?}, mean {mean}");
 }
 #[test]

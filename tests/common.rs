@@ -12,3 +12,18 @@ pub fn load(name: &str) -> Scenario {
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     Scenario::from_toml(name, &text).unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// Each run's time over its physical limit (issue 22's yardstick), and their mean; a run
+/// without a limit fails the test.
+pub fn over_limit(runs: &[snet_sim::metrics::RobotMetrics]) -> (Vec<f64>, f64) {
+    let ratios: Vec<f64> = runs
+        .iter()
+        .map(|m| {
+            m.time
+                / m.limit
+                    .unwrap_or_else(|| panic!("a run without a limit: {m:?}"))
+        })
+        .collect();
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    (ratios, mean)
+}

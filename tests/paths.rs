@@ -195,15 +195,15 @@ fn a_faster_road_is_taken_when_it_is_quicker() {
 /// took 2.35, which fails it.
 #[test]
 fn the_path_follower_goes_round_the_wall_near_its_limit() {
-    let mut ratios = Vec::new();
+    let mut runs = Vec::new();
     for seed in 1..=12u64 {
         let mut s = load("path-wall.toml");
         s.seed = seed;
         let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
         let m = sim.run().unwrap_or_else(|e| panic!("{e}"))[0];
         assert!(m.success(), "seed {seed}: {m:?}");
-        ratios.push(m.time / m.limit.unwrap_or_else(|| panic!("a limit")));
+        runs.push(m);
     }
-    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    let (ratios, mean) = crate::common::over_limit(&runs);
     assert!(mean <= 1.5, "time / limit {ratios:?}, mean {mean}");
 }

@@ -179,11 +179,7 @@ fn the_gradient_walk_reaches_the_source() {
         assert!(m.success(), "{m:?}");
         assert!(m.messages > 0);
     }
-    let ratios: Vec<f64> = runs
-        .iter()
-        .map(|m| m.time / m.limit.unwrap_or_else(|| panic!("a limit")))
-        .collect();
-    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    let (ratios, mean) = crate::common::over_limit(&runs);
     assert!(mean <= 1.5, "time / limit {ratios:?}, mean {mean}");
 }
 

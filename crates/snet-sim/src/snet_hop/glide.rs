@@ -174,18 +174,39 @@ pub struct Glide {
     /// Localising in a clique given by [`Glide::adopt`]: the baseline leg arcs towards its
     /// goal (no turn on the spot; the bend decides the handedness sooner).
     adopted: bool,
-    /// [`Glide::to_clique_point`]: the one clique (its origin) and the point in its frame
-    /// that stand for the hottest s-element.
-    point: Option<(SElementId, Point)>,
-    /// [`Glide::on_path`]: a block short of the goal starts a detour ([`detour`]).
-    detours: bool,
-    /// The detour in progress, and the side detours take (+1 left of the goal's direction,
-    /// −1 right).
+    /// What the robot is after.
+    aim: Aim,
+    /// The detour in progress ([`Aim::Path`]), and the side detours take (+1 left of the
+    /// goal's direction, −1 right).
     detour: Option<detour::Detour>,
     side: f64,
-    /// [`Glide::on_path`], [`Glide::down_gradient`]: steering down the field's local
-    /// gradient while the target is far ([`descent`]).
-    descent: Option<descent::Descent>,
+    /// The descent's state ([`Aim::Gradient`], [`Aim::Path`]: steering down the field's local
+    /// gradient while the target is far).
+    descent: descent::Descent,
+}
+
+/// What a glide is after: each constructor's one choice, read wherever the behaviours differ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Aim {
+    /// The hottest s-element, straight at it ([`Glide::new`]).
+    Hottest,
+    /// A point in the frame of the clique whose origin is given; the point stands in for the
+    /// hottest member ([`Glide::to_clique_point`]).
+    CliquePoint(SElementId, Point),
+    /// Up the temperature's local gradient to the hottest s-element; a gradient that turns
+    /// back marks the peak ([`Glide::down_gradient`]).
+    Gradient,
+    /// Down the arrival time's local gradient (the readings are `−T`), with detours round
+    /// obstacles ([`Glide::on_path`]).
+    Path,
+}
+
+impl Aim {
+    /// Steers down a local gradient.
+    #[must_use]
+    pub fn descends(self) -> bool {
+        matches!(self, Self::Gradient | Self::Path)
+    }
 }
 
 impl Default for Glide {
@@ -224,11 +245,10 @@ impl Glide {
             by_target: false,
             hot: None,
             adopted: false,
-            point: None,
-            detours: false,
+            aim: Aim::Hottest,
             detour: None,
             side: 1.0,
-            descent: None,
+            descent: descent::Descent::default(),
         }
     }
 
@@ -239,8 +259,7 @@ impl Glide {
     #[must_use]
     pub fn on_path() -> Self {
         Self {
-            detours: true,
-            descent: Some(descent::Descent::default()),
+            aim: Aim::Path,
             ..Self::new()
         }
     }
@@ -250,7 +269,7 @@ impl Glide {
     #[must_use]
     pub fn down_gradient() -> Self {
         Self {
-            descent: Some(descent::Descent::default()),
+            aim: Aim::Gradient,
             ..Self::new()
         }
     }
@@ -263,7 +282,7 @@ impl Glide {
     #[must_use]
     pub fn to_clique_point(origin: SElementId, point: Point) -> Self {
         Self {
-            point: Some((origin, point)),
+            aim: Aim::CliquePoint(origin, point),
             ..Self::new()
         }
     }
@@ -316,8 +335,8 @@ impl Glide {
         self.request = None;
         self.surveyed_last = false;
         self.on_fix(fix, odo);
-        if let (Some(d), Some(c), Some(_)) = (self.descent.as_mut(), fix, self.map) {
-            d.owed = Some((c, odo));
+        if let (true, Some(c), Some(_)) = (self.aim.descends(), fix, self.map) {
+            self.descent.owed = Some((c, odo));
         }
     }
 
@@ -346,12 +365,10 @@ impl Glide {
         self.failures = 0;
         self.stage = Stage::Localise;
         self.adopted = adopted;
-        if let Some(d) = &mut self.descent {
-            // The last gradient steers on (odometry) while the new clique is placed; a new
-            // clique, a new stretch of the field: the descent may steer again.
-            d.owed = None;
-            d.peak = None;
-        }
+        // The last gradient steers on (odometry) while the new clique is placed; a new clique,
+        // a new stretch of the field: the descent may steer again.
+        self.descent.owed = None;
+        self.descent.peak = None;
     }
 
     /// Where it stands.
@@ -476,7 +493,7 @@ impl Behaviour for Glide {
             Stage::Search => return self.searching(obs),
             _ => {}
         }
-        if self.detours
+        if self.aim == Aim::Path
             && let Some(step) = self.detour_step(obs)
         {
             return step;
@@ -516,7 +533,7 @@ impl Behaviour for Glide {
         } else {
             arrival
         };
-        if blocked && self.detours && d.norm() > detour::NEAR {
+        if blocked && self.aim == Aim::Path && d.norm() > detour::NEAR {
             self.start_detour(odo, d);
             return Decision::stop(false);
         }

@@ -11,7 +11,7 @@
 //! that place), asked after every fix and mapped into odometry by the fix's clique→odometry
 //! map; within [`END`] it drives to the target itself, as the glide does.
 
-use super::Glide;
+use super::{Aim, Glide};
 use crate::link::{Poll, RobotLink};
 use snet_core::math::{Point, Vector};
 
@@ -52,10 +52,11 @@ impl Glide {
     pub(super) fn ask_gradient(&mut self, link: &mut RobotLink) -> bool {
         // `T` has no ridge or peak short of the target (§3.3: the arrival time of one front):
         // on a path a gradient that turns back is noise by a wall, not a passed peak.
-        let peaks = !self.detours;
-        let (Some(d), Some(f), Some(m)) = (self.descent.as_mut(), self.frame, self.map) else {
+        let peaks = self.aim == Aim::Gradient;
+        let (true, Some(f), Some(m)) = (self.aim.descends(), self.frame, self.map) else {
             return false;
         };
+        let d = &mut self.descent;
         let Some((c, odo)) = d.owed else {
             return false;
         };
@@ -84,9 +85,10 @@ impl Glide {
     /// that gradient was fitted at; else the target itself (`None`): the peak the gradient
     /// turned back at, or `goal`.
     pub(super) fn descent_goal(&self, odo: Point, goal: Point) -> (Point, Option<Point>) {
-        let Some(d) = self.descent else {
+        let d = self.descent;
+        if !self.aim.descends() {
             return (goal, None);
-        };
+        }
         if let Some(peak) = d.peak {
             return (peak, None);
         }

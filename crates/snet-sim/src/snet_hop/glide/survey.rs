@@ -3,7 +3,7 @@
 //! the hottest member), the arrival check at the goal, and the search from a local maximum of
 //! the s-clique graph.
 
-use super::{Glide, MAX_HOPS, SEARCH_MARGIN, Stage, explore};
+use super::{Aim, Glide, MAX_HOPS, SEARCH_MARGIN, Stage, explore};
 use crate::link::FrameInfo;
 use snet_core::math::Point;
 
@@ -11,9 +11,8 @@ impl Glide {
     /// A survey's answers, and the hottest plain reading heard with them.
     pub(super) fn on_survey(&mut self, heard: &[FrameInfo], reading: Option<f64>, odo: Point) {
         self.surveyed = Some(odo);
-        self.heard = match self.point {
-            None => heard.to_vec(),
-            Some((origin, point)) => heard
+        let heard: Vec<FrameInfo> = match self.aim {
+            Aim::CliquePoint(origin, point) => heard
                 .iter()
                 .filter(|f| f.origin == origin)
                 .map(|f| FrameInfo {
@@ -21,8 +20,8 @@ impl Glide {
                     ..*f
                 })
                 .collect(),
+            _ => heard.to_vec(),
         };
-        let heard = std::mem::take(&mut self.heard);
         self.on_heard(&heard, reading, odo);
         self.heard = heard;
     }
