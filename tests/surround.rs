@@ -2,7 +2,7 @@
 //! `surround-onboard`), over the robot-to-robot channel.
 
 use snet_sim::metrics::Evenness;
-use snet_sim::scenario::Scenario;
+use snet_sim::scenario::{MediumKind, Scenario};
 use snet_sim::sim::Simulation;
 
 use crate::common::load;
@@ -62,24 +62,56 @@ fn a_robot_at_a_local_maximum_of_the_clique_graph_searches_on() {
     assert!(h.is_some_and(|h| h.encloses), "{h:?}");
 }
 
+/// The same layout on the shared medium (IEEE 802.15.4's 250 kbit/s): there only origins
+/// answer surveys, so no plain reading shows robot 0 the hotter s-element in range and the
+/// glide's search does not start; robot 0 announces its local maximum and hears no teammate.
+/// Before the surround's patience (`surround::snet::PATIENCE`) the team waited for it until
+/// the time limit (0 of 3 done, every robot `lost-contact`); now robot 0 searches on after
+/// 4 s unheard, finds the teammates' clique and all three finish (at 16.7 s).
+#[test]
+fn a_robot_unheard_by_its_teammates_searches_on_over_the_shared_medium() {
+    let mut s = load("thesis-5.2-snet.toml");
+    s.seed = 4_638_043_754_431_676_516;
+    s.radio.medium = MediumKind::Shared;
+    s.radio.bandwidth = 250_000.0;
+    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+    let done = robots.iter().filter(|m| m.finished).count();
+    assert_eq!(done, 3, "{robots:?}");
+    let h = sim.run_metrics().around_hottest;
+    assert!(h.is_some_and(|h| h.encloses), "{h:?}");
+}
+
 /// Issue 23's bar for §5.2 under message loss: every S-Net robot done in at least 8 of 10 seeds
 /// at loss 0.3 (ideal medium, the scenario's 9 600 bit/s). Before the checked survey and the
 /// retried cliques (`link::robot`, `snet_hop::glide`) all three were done in 5 of these 10
-/// seeds. (The shared medium at 250 kbit/s: 3 → 7 of 10, below the bar, not tested.)
+/// seeds. The same bar on the shared medium at IEEE 802.15.4's 250 kbit/s, where the
+/// answers to a robot are acknowledged and retried (`radio::Outgoing`) and a robot unheard by
+/// its teammates searches on (`surround::snet::PATIENCE`): before those two, 7 of 10 (the
+/// robustness table's replications; these seeds were not measured then).
 #[test]
-fn three_snet_robots_all_finish_at_loss_0_3_in_8_of_10_seeds() {
-    let mut all = 0;
-    for seed in 1..=10u64 {
-        let mut s = load("thesis-5.2-snet.toml");
-        s.seed = seed;
-        s.radio.loss = 0.3;
-        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
-        let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
-        if robots.iter().all(|m| m.finished) {
-            all += 1;
+fn three_snet_robots_all_finish_at_loss_0_3_in_8_of_10_seeds_on_both_media() {
+    for shared in [false, true] {
+        let mut all = 0;
+        for seed in 1..=10u64 {
+            let mut s = load("thesis-5.2-snet.toml");
+            s.seed = seed;
+            s.radio.loss = 0.3;
+            if shared {
+                s.radio.medium = MediumKind::Shared;
+                s.radio.bandwidth = 250_000.0;
+            }
+            let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+            let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
+            if robots.iter().all(|m| m.finished) {
+                all += 1;
+            }
         }
+        assert!(
+            all >= 8,
+            "shared {shared}: every robot done in {all} of 10 seeds"
+        );
     }
-    assert!(all >= 8, "every robot done in {all} of 10 seeds");
 }
 
 /// Seeds 1–10 of a shipped S-Net surround file with `robots` robots: how many runs end with

@@ -14,6 +14,12 @@
 //! | local position (`0x04`) | the named origin | gradient (`0x44`), fitted by [`snet_core::gradient`] |
 //! | is Home around (`0x05`) | every s-element in range holding a stripe pattern (§5.3) | stripe (`0x4B`): its bit, whether it belongs to Home's s-clique, whether it is the hottest s-element |
 //!
+//! Each answer goes to the robot that asked at the MAC layer ([`crate::radio::Outgoing`];
+//! to everyone when two robots asked for the same answer): on the shared medium with
+//! `[radio] acks` the robot acknowledges it and the s-element retries it (IEEE 802.15.4's
+//! macMaxFrameRetries), as deployed sensor networks make request/answer robust; every
+//! other agent in range still overhears it. The ideal radio sends the same bytes either way.
+//!
 //! The robot measures its range to an s-element when it hears it (true distance plus the
 //! scenario's ranging noise), so three or more answers give the §3.1.3 fix. The thesis has
 //! the robot range to "the three s-elements that form the s-clique frame"; from far out in a
@@ -191,19 +197,19 @@ impl ServiceNet {
         for (slot, p) in self.agents.iter_mut().zip(robots) {
             slot.1 = *p;
         }
-        let mut outbox: Vec<(usize, Message)> = self
+        let mut outbox: Vec<(usize, Message, Option<AgentId>)> = self
             .links
             .iter_mut()
             .enumerate()
-            .filter_map(|(i, l)| Some((i, l.take_outbox()?)))
+            .filter_map(|(i, l)| Some((i, l.take_outbox()?, None)))
             .collect();
         let now = self.periods;
         for &k in &self.busy {
-            if let Some(m) = self.services.get_mut(k).and_then(|s| {
+            if let Some((m, to)) = self.services.get_mut(k).and_then(|s| {
                 s.set_now(now);
                 s.on_period()
             }) {
-                outbox.push((n + k, m));
+                outbox.push((n + k, m, to.map(AgentId::Robot)));
             }
         }
         let services = &self.services;

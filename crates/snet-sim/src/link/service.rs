@@ -46,7 +46,7 @@ pub struct SElementService {
     /// Gradient bandwidth `h`, m.
     bandwidth: f64,
     /// Replies owed, oldest first; one goes out per period.
-    replies: VecDeque<SElementCommand>,
+    replies: VecDeque<Owed>,
     announced: u64,
     /// Its part of the stripe pattern, on a `[stripes]` run.
     stripe: Option<StripeState>,
@@ -186,39 +186,42 @@ impl SElementService {
         }
     }
 
-    /// The message for this period, if any: an announcement while they last, else the oldest
-    /// reply owed.
-    pub fn on_period(&mut self) -> Option<Message> {
-        if let Some(j) = self.jitter.as_deref_mut() {
-            let command = j.next(&mut self.announced, self.reading)?;
-            return Some(Message::SElement {
-                new: true,
-                sender: self.id,
-                command,
-            });
-        }
-        let command = if self.announced < ANNOUNCEMENTS {
+    /// The message for this period, if any, with the robot it answers: an announcement
+    /// while they last (to everyone), else the oldest reply owed (to the robot that asked,
+    /// or to everyone when several robots asked for the same answer). The address is the
+    /// MAC frame's ([`crate::radio::Outgoing`]): the shared medium acknowledges and retries
+    /// an answer to one robot.
+    pub fn on_period(&mut self) -> Option<(Message, Option<RobotId>)> {
+        let owed = if let Some(j) = self.jitter.as_deref_mut() {
+            j.next(&mut self.announced, self.reading)?
+        } else if self.announced < ANNOUNCEMENTS {
             self.announced += 1;
-            SElementCommand::Reading {
-                value: self.reading,
-            }
+            Owed::announcement(self.reading)
         } else {
             self.replies.pop_front()?
         };
-        Some(Message::SElement {
+        let m = Message::SElement {
             new: true,
             sender: self.id,
-            command,
-        })
+            command: owed.command,
+        };
+        Some((m, owed.to))
     }
 
-    fn owe(&mut self, c: SElementCommand) {
+    /// Owes `command` to `robot` (once: a second robot asking for an answer still owed
+    /// makes it an answer to everyone).
+    fn owe(&mut self, command: SElementCommand, robot: RobotId) {
         if let Some(j) = self.jitter.as_deref_mut() {
-            j.owe(c);
+            j.owe(command, robot);
             return;
         }
-        if !self.replies.contains(&c) {
-            self.replies.push_back(c);
+        if let Some(o) = self.replies.iter_mut().find(|o| o.command == command) {
+            o.also(robot);
+        } else {
+            self.replies.push_back(Owed {
+                command,
+                to: Some(robot),
+            });
         }
     }
 
@@ -256,16 +259,19 @@ impl SElementService {
                 let reply = self.frame_reply().unwrap_or(SElementCommand::Reading {
                     value: self.reading,
                 });
-                self.owe(reply);
+                self.owe(reply, robot);
             }
             RobotCommand::TalkToOne { targets } if targets.contains(&self.id) => {
-                self.owe(SElementCommand::Reading {
-                    value: self.reading,
-                });
+                self.owe(
+                    SElementCommand::Reading {
+                        value: self.reading,
+                    },
+                    robot,
+                );
             }
             RobotCommand::IsHomeAround => {
                 if let Some(st) = self.stripe {
-                    self.owe(SElementCommand::Stripe {
+                    let stripe = SElementCommand::Stripe {
                         white: st.white,
                         home: st.home,
                         hottest: st.hottest,
@@ -274,12 +280,13 @@ impl SElementService {
                             HomeCoord::saturating(st.at.y),
                         ),
                         far: HomeCoord::saturating(st.far),
-                    });
+                    };
+                    self.owe(stripe, robot);
                 }
             }
             RobotCommand::LocalPosition { origin, x, y } if *origin == self.id => {
                 if let Some((gx, gy)) = self.gradient_at(Point::new(x.metres(), y.metres())) {
-                    self.owe(SElementCommand::Gradient { robot, gx, gy });
+                    self.owe(SElementCommand::Gradient { robot, gx, gy }, robot);
                 }
             }
             _ => {}
@@ -334,16 +341,41 @@ struct Jitter {
     /// Periods (from the channel's start) of the announcements not yet made, ascending.
     announce_at: Vec<u64>,
     /// Answers owed: (due period, answer), ascending by due period then order owed.
-    owed: Vec<(u64, SElementCommand)>,
+    owed: Vec<(u64, Owed)>,
+}
+
+/// An answer owed and the robot it is for (`None`: several robots asked, or an
+/// announcement: everyone).
+#[derive(Clone, Debug, PartialEq)]
+struct Owed {
+    command: SElementCommand,
+    to: Option<RobotId>,
+}
+
+impl Owed {
+    fn announcement(value: Reading) -> Self {
+        Self {
+            command: SElementCommand::Reading { value },
+            to: None,
+        }
+    }
+
+    /// `robot` asks for the same answer: it goes to everyone unless `robot` already has it
+    /// coming.
+    fn also(&mut self, robot: RobotId) {
+        if self.to != Some(robot) {
+            self.to = None;
+        }
+    }
 }
 
 impl Jitter {
     /// The message due now: an announcement, else the earliest answer due.
-    fn next(&mut self, announced: &mut u64, reading: Reading) -> Option<SElementCommand> {
+    fn next(&mut self, announced: &mut u64, reading: Reading) -> Option<Owed> {
         if self.announce_at.first().is_some_and(|&t| t <= self.now) {
             self.announce_at.remove(0);
             *announced += 1;
-            return Some(SElementCommand::Reading { value: reading });
+            return Some(Owed::announcement(reading));
         }
         if self.owed.first().is_some_and(|(t, _)| *t <= self.now) {
             return Some(self.owed.remove(0).1);
@@ -353,12 +385,59 @@ impl Jitter {
 
     /// Owes `c` after a random delay in the reply window (once: a repeated request for an
     /// answer still owed keeps its delay).
-    fn owe(&mut self, c: SElementCommand) {
-        if self.owed.iter().any(|(_, o)| *o == c) {
+    fn owe(&mut self, command: SElementCommand, robot: RobotId) {
+        if let Some((_, o)) = self.owed.iter_mut().find(|(_, o)| o.command == command) {
+            o.also(robot);
             return;
         }
         let due = self.now + self.rng.random_range(0..self.timing.reply_window);
         let at = self.owed.partition_point(|(t, _)| *t <= due);
-        self.owed.insert(at, (due, c));
+        let to = Some(robot);
+        self.owed.insert(at, (due, Owed { command, to }));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ask(s: &mut SElementService, robot: u32, command: RobotCommand) {
+        s.on_receive(&Message::Robot {
+            new: true,
+            sender: RobotId(robot),
+            command,
+        });
+    }
+
+    /// Announcements go to everyone; an answer to the robot that asked; an answer two robots
+    /// asked for, to everyone (one frame serves both, as on the ideal radio).
+    #[test]
+    fn answers_are_addressed_to_the_robot_that_asked() {
+        let mut s = SElementService::new(SElementId(4), 30.0, None, 2.0);
+        let talk = || RobotCommand::TalkToOne {
+            targets: vec![SElementId(4)],
+        };
+        ask(&mut s, 7, talk());
+        for _ in 0..ANNOUNCEMENTS {
+            let (m, to) = s.on_period().unwrap_or_else(|| panic!("an announcement"));
+            assert!(matches!(
+                m,
+                Message::SElement {
+                    command: SElementCommand::Reading { .. },
+                    ..
+                }
+            ));
+            assert_eq!(to, None);
+        }
+        assert_eq!(s.on_period().map(|(_, to)| to), Some(Some(RobotId(7))));
+        assert_eq!(s.on_period(), None);
+        ask(&mut s, 7, talk());
+        ask(&mut s, 7, talk());
+        assert_eq!(s.on_period().map(|(_, to)| to), Some(Some(RobotId(7))));
+        assert_eq!(s.on_period(), None, "the same robot's repeat is one answer");
+        ask(&mut s, 7, talk());
+        ask(&mut s, 9, talk());
+        assert_eq!(s.on_period().map(|(_, to)| to), Some(None));
+        assert_eq!(s.on_period(), None);
     }
 }

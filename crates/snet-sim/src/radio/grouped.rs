@@ -10,11 +10,11 @@
 //! shared medium's schedule is one sequence of events; on it (and without a pool) the
 //! sequential period runs and its receptions are grouped the same way.
 
-use super::{AIR_LIMIT, AgentRadio, Delivery, Radio, RadioCounters, SendContext};
+use super::{AIR_LIMIT, AgentRadio, Delivery, Outgoing, Queued, Radio, RadioCounters, SendContext};
 use crate::threads::Threads;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
-use snet_core::protocol::{Message, encode};
+use snet_core::protocol::Message;
 use std::sync::Arc;
 
 /// The receptions of one period by receiver bucket (receivers `b · len .. (b + 1) · len`,
@@ -157,10 +157,10 @@ impl Radio {
     /// As [`Radio::period_indexed_with`], the receptions written into `out` grouped by
     /// receiver instead of handed over one by one, the senders run on `threads` (module
     /// doc). Counters, queues, the air and every reception equal the sequential period's.
-    pub fn period_grouped(
+    pub fn period_grouped<O: Outgoing + Send>(
         &mut self,
         positions: &[(AgentId, Point)],
-        outbox: &mut Vec<(usize, Message)>,
+        outbox: &mut Vec<O>,
         threads: &Threads,
         out: &mut Grouped,
     ) {
@@ -179,10 +179,10 @@ impl Radio {
     }
 
     #[cfg(not(target_arch = "wasm32"))]
-    fn parallel_period(
+    fn parallel_period<O: Outgoing + Send>(
         &mut self,
         positions: &[(AgentId, Point)],
-        outbox: &mut Vec<(usize, Message)>,
+        outbox: &mut Vec<O>,
         threads: &Threads,
         pool: &rayon::ThreadPool,
         out: &mut Grouped,
@@ -198,13 +198,14 @@ impl Radio {
         self.align(positions);
         // Encoding is per message: in parallel, queued in the outbox's order.
         let size = threads.chunk_len(outbox.len());
-        let encoded: Vec<(Option<usize>, Vec<u8>, Arc<Message>)> = pool.install(|| {
+        let encoded: Vec<(Option<usize>, Queued)> = pool.install(|| {
             outbox
                 .par_drain(..)
                 .with_min_len(size)
-                .filter_map(|(i, m)| {
+                .filter_map(|o| {
+                    let (i, m, to) = o.into_parts();
                     let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
-                    Some((ok.then_some(i), encode(&m).ok()?, Arc::new(m)))
+                    Some((ok.then_some(i), Queued::encode(m, to)?))
                 })
                 .collect()
         });

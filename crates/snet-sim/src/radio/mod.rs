@@ -110,11 +110,46 @@ pub struct Radio {
 /// period at 100 000 s-elements has far more).
 pub const AIR_LIMIT: usize = 4096;
 
+/// A message waiting to be sent: its encoded bytes, the message, how often it was resent,
+/// and its MAC destination.
+struct Queued {
+    bytes: Vec<u8>,
+    message: Arc<Message>,
+    tries: u8,
+    /// The one agent the frame is addressed to ([`Outgoing`]); `None`: whatever
+    /// [`unicast_to`] says of the message.
+    to: Option<AgentId>,
+}
+
+/// One message handed to the radio: its sender's index in the `positions` of the period,
+/// the message, and the agent its frame is addressed to at the MAC layer (as the
+/// destination address of an IEEE 802.15.4 frame's MAC header: not part of the S-Net
+/// message's bytes). Only the shared medium reads the address: it acknowledges and
+/// retries frames addressed to one agent (`[radio] acks`); the ideal radio sends every
+/// message to every agent in range alike. A message without an address is unicast when
+/// [`unicast_to`] names its addressee.
+pub trait Outgoing {
+    /// Sender index, message, MAC destination.
+    fn into_parts(self) -> (usize, Message, Option<AgentId>);
+}
+
+impl Outgoing for (usize, Message) {
+    fn into_parts(self) -> (usize, Message, Option<AgentId>) {
+        (self.0, self.1, None)
+    }
+}
+
+impl Outgoing for (usize, Message, Option<AgentId>) {
+    fn into_parts(self) -> (usize, Message, Option<AgentId>) {
+        self
+    }
+}
+
 /// One agent's side of the radio.
 #[derive(Default)]
 struct AgentRadio {
-    /// Encoded bytes, the message, and how often it was resent.
-    queue: VecDeque<(Vec<u8>, Arc<Message>, u8)>,
+    /// Messages waiting, oldest first.
+    queue: VecDeque<Queued>,
     /// Loss and bit-error draws, created on first send.
     rng: Option<AgentRng>,
     counters: RadioCounters,
@@ -287,8 +322,10 @@ impl Radio {
             }
             (positions.get(cursor).map(|(b, _)| *b) == Some(a)).then_some(cursor)
         };
-        let indexed: Vec<(Option<usize>, Message)> =
-            outbox.into_iter().map(|m| (find(m.sender()), m)).collect();
+        let indexed: Vec<(Option<usize>, Message, Option<AgentId>)> = outbox
+            .into_iter()
+            .map(|m| (find(m.sender()), m, None))
+            .collect();
         let mut out = Vec::new();
         self.transmit(positions, indexed, &mut |d| out.push(d.to_reception()));
         out
@@ -326,10 +363,10 @@ impl Radio {
     /// (in the same order), without collecting them: a caller that handles receptions at
     /// once saves writing and re-reading them (half a million per formation period at
     /// 100 000 s-elements) and a reference count per reception.
-    pub fn period_indexed_with(
+    pub fn period_indexed_with<O: Outgoing>(
         &mut self,
         positions: &[(AgentId, Point)],
-        outbox: &mut Vec<(usize, Message)>,
+        outbox: &mut Vec<O>,
         mut deliver: impl FnMut(Delivery<'_>),
     ) {
         self.clock += 1;
@@ -338,19 +375,20 @@ impl Radio {
             return;
         }
         self.align(positions);
-        let indexed = outbox.drain(..).map(|(i, m)| {
+        let indexed = outbox.drain(..).map(|o| {
+            let (i, m, to) = o.into_parts();
             let ok = positions.get(i).is_some_and(|p| p.0 == m.sender());
-            (ok.then_some(i), m)
+            (ok.then_some(i), m, to)
         });
         self.transmit(positions, indexed, &mut deliver);
     }
 
     /// Queues each encoded message with its sender's state (by index, or with the absent
     /// agents when the index is `None`), dropping the oldest beyond [`QUEUE_LIMIT`].
-    fn enqueue(&mut self, items: impl IntoIterator<Item = (Option<usize>, Vec<u8>, Arc<Message>)>) {
+    fn enqueue(&mut self, items: impl IntoIterator<Item = (Option<usize>, Queued)>) {
         let mut added = false;
-        for (index, bytes, m) in items {
-            let from = m.sender();
+        for (index, q) in items {
+            let from = q.message.sender();
             let a = match index {
                 Some(i) => {
                     if self.state[i].queue.is_empty() {
@@ -362,7 +400,7 @@ impl Radio {
                 // Not on the air this period: it waits with the agent's state.
                 None => self.absent.entry(from).or_default(),
             };
-            a.queue.push_back((bytes, m, 0));
+            a.queue.push_back(q);
             while a.queue.len() > QUEUE_LIMIT {
                 a.queue.pop_front();
                 a.counters.dropped += 1;
@@ -379,13 +417,13 @@ impl Radio {
     fn transmit(
         &mut self,
         positions: &[(AgentId, Point)],
-        outbox: impl IntoIterator<Item = (Option<usize>, Message)>,
+        outbox: impl IntoIterator<Item = (Option<usize>, Message, Option<AgentId>)>,
         deliver: &mut impl FnMut(Delivery<'_>),
     ) {
         self.enqueue(
             outbox
                 .into_iter()
-                .filter_map(|(i, m)| Some((i, encode(&m).ok()?, Arc::new(m)))),
+                .filter_map(|(i, m, to)| Some((i, Queued::encode(m, to)?))),
         );
         if let Some(sh) = self.shared.as_deref_mut() {
             let p = shared::Period {
@@ -477,14 +515,20 @@ impl SendContext {
         // longer than one period's budget goes out once enough has accumulated.
         let mut avail = self.budget + a.credit;
         let mut resend = Vec::new();
-        while let Some((bytes, _, _)) = a.queue.front() {
-            let bits = 8 * bytes.len() as u64;
+        while let Some(q) = a.queue.front() {
+            let bits = 8 * q.bytes.len() as u64;
             if bits > avail {
                 break;
             }
-            let Some((bytes, sent, tries)) = a.queue.pop_front() else {
+            let Some(q) = a.queue.pop_front() else {
                 break;
             };
+            let Queued {
+                bytes,
+                message: sent,
+                tries,
+                to,
+            } = q;
             avail -= bits;
             let rng = a
                 .rng
@@ -508,7 +552,12 @@ impl SendContext {
                 }
             }
             if detected && tries < MAX_RESENDS {
-                resend.push((bytes, sent, tries + 1));
+                resend.push(Queued {
+                    bytes,
+                    message: sent,
+                    tries: tries + 1,
+                    to,
+                });
             }
         }
         // Detected corruptions are resent next period, ahead of newer messages.
@@ -521,7 +570,7 @@ impl SendContext {
         }
         // Credit carries over only while something waits, and never beyond one budget plus
         // the longest waiting message (so an idle agent cannot save up a burst).
-        match a.queue.front().map(|(b, _, _)| 8 * b.len() as u64) {
+        match a.queue.front().map(|q| 8 * q.bytes.len() as u64) {
             Some(bits) => {
                 a.credit = avail.min(bits.max(self.budget));
                 true
@@ -548,6 +597,18 @@ pub use grouped::Grouped;
 use reception::{Heard, hear};
 
 pub use shared::{ACK_BITS, unicast_to};
+
+impl Queued {
+    /// `m` encoded, not yet resent, addressed to `to`; `None` when it cannot be encoded.
+    fn encode(m: Message, to: Option<AgentId>) -> Option<Self> {
+        Some(Self {
+            bytes: encode(&m).ok()?,
+            message: Arc::new(m),
+            tries: 0,
+            to,
+        })
+    }
+}
 
 #[cfg(test)]
 mod tests;

@@ -371,6 +371,17 @@ impl Glide {
         self.descent.peak = None;
     }
 
+    /// Searches on from where it stands: the spiral of [`Stage::Search`], surveying, the
+    /// next clique that knows a hotter s-element localised in; back to the goal, where the
+    /// task ends again, when none answers. For a behaviour whose task waits on something the
+    /// place reached does not give (the surround's teammates, never heard there).
+    pub fn search_on(&mut self) {
+        self.stage = Stage::Search;
+        self.explore = None;
+        self.hot = None;
+        self.searched = false;
+    }
+
     /// Where it stands.
     #[must_use]
     pub fn stage(&self) -> Stage {

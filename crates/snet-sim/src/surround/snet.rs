@@ -84,6 +84,9 @@ pub struct SurroundSNet {
     need_survey: bool,
     /// The answers of this robot's own surveys after its approach.
     heard: Vec<crate::link::FrameInfo>,
+    /// Since when (simulated time, s) the robot has waited in [`SNetPhase::Announce`] with
+    /// fewer teammates' places heard than the team has.
+    waiting_since: Option<f64>,
 }
 
 impl SurroundSNet {
@@ -101,6 +104,7 @@ impl SurroundSNet {
             agreed: false,
             need_survey: false,
             heard: Vec::new(),
+            waiting_since: None,
         }
     }
 
@@ -205,6 +209,15 @@ pub const EARLY: f64 = 0.5;
 pub fn early_within(radius: f64, range: f64) -> f64 {
     (range - radius).clamp(STANDOFF, radius + EARLY)
 }
+
+/// How long a robot that announced its place waits for teammates it has not heard before it
+/// searches on for a hotter clique, s. A robot at a local maximum of the s-clique graph
+/// that the search did not catch (on the shared medium only origins answer surveys, so no
+/// plain reading shows a hotter s-element in range) waits there for teammates that gathered
+/// elsewhere, out of its radio range; in §5.2's runs a team's last robot announces within
+/// about 3 s of the first (three robots starting 3–4 m from the centre at 0.5 m/s), so a
+/// robot unheard by all its teammates for longer is almost surely elsewhere.
+pub const PATIENCE: f64 = 4.0;
 
 /// How far round the circle a relocalising robot drives to bend its baseline, rad.
 pub const RELOCALISE_ARC: f64 = 0.4;
@@ -349,8 +362,22 @@ impl Behaviour for SurroundSNet {
                         return stop(false);
                     };
                     if let Some(p) = self.decide_places(crew, origin, at, centre, map) {
+                        self.waiting_since = None;
                         self.phase = p;
                         continue;
+                    }
+                    if crew.places().len() + 1 < self.team {
+                        let since = *self.waiting_since.get_or_insert(obs.time);
+                        if obs.time - since > PATIENCE {
+                            // Teammates unheard this long: this robot's clique is a local
+                            // maximum the others did not reach (out of their radio range).
+                            self.waiting_since = None;
+                            self.glide.search_on();
+                            self.phase = SNetPhase::Approach;
+                            continue;
+                        }
+                    } else {
+                        self.waiting_since = None;
                     }
                     if std::mem::take(&mut self.need_survey) {
                         if let Some(crate::link::Poll::Ready(h)) =

@@ -1,8 +1,10 @@
 //! The radio on a shared medium (`[radio] medium = "shared"`, issue 23): each period, every
 //! agent with a message waiting and no frame on the medium hands its oldest one to
 //! [`Medium`]; frames get on the air by IEEE 802.15.4 unslotted CSMA/CA, collide at
-//! receivers within the interference range, and messages addressed to one agent
-//! ([`unicast_to`]) are acknowledged and retried. Frames, backoffs and acknowledgements
+//! receivers within the interference range, and frames addressed to one agent (a MAC
+//! address handed over with the message, [`super::Outgoing`], or a message that names its
+//! addressee, [`unicast_to`]) are acknowledged and retried (not resent again when a
+//! bystander's CRC fails: the addressee has it). Frames, backoffs and acknowledgements
 //! carry over from period to period (one continuous schedule).
 //!
 //! Timing: the radio's clock is its count of periods (`period` s each); agent `i`'s frames
@@ -15,7 +17,7 @@
 use super::medium::{Access, Acks, CsmaCa, Ended, Fate, Frame, Graph, Medium};
 use super::neighbours::Neighbours;
 use super::{
-    AIR_LIMIT, AgentRadio, Delivery, Heard, MAX_RESENDS, QUEUE_LIMIT, RadioCounters, hear,
+    AIR_LIMIT, AgentRadio, Delivery, Heard, MAX_RESENDS, QUEUE_LIMIT, Queued, RadioCounters, hear,
 };
 use crate::rng::{AgentRng, Purpose, stream};
 use crate::scenario::RadioSpec;
@@ -55,9 +57,7 @@ pub fn unicast_to(m: &Message) -> Option<AgentId> {
 /// A frame on the medium: the bytes, the message, its resends, and (for acknowledged
 /// unicast) the receivers that already have it.
 struct Payload {
-    bytes: Vec<u8>,
-    message: Arc<Message>,
-    tries: u8,
+    queued: Queued,
     got: Vec<u32>,
     detected: bool,
 }
@@ -153,13 +153,14 @@ impl Shared {
             let from = positions[i].0;
             let a = &mut p.state[i];
             if on_medium.binary_search(&i).is_err()
-                && let Some((bytes, message, tries)) = a.queue.pop_front()
+                && let Some(queued) = a.queue.pop_front()
             {
                 let rng = a
                     .rng
                     .get_or_insert_with(|| stream(p.seed, Some(from), p.purpose));
                 let phase = *a.phase.get_or_insert_with(|| rng.random::<f64>());
-                let to = match (self.acks, unicast_to(&message)) {
+                let address = queued.to.or_else(|| unicast_to(&queued.message));
+                let to = match (self.acks, address) {
                     (Some(_), Some(id)) => index
                         .get_or_insert_with(|| {
                             positions
@@ -175,13 +176,11 @@ impl Shared {
                 new.push(Frame {
                     sender: i,
                     ready: start + phase * period,
-                    airtime: 8.0 * bytes.len() as f64 / p.spec.bandwidth,
+                    airtime: 8.0 * queued.bytes.len() as f64 / p.spec.bandwidth,
                     to,
                 });
                 self.payloads.push(Payload {
-                    bytes,
-                    message,
-                    tries,
+                    queued,
                     got: Vec::new(),
                     detected: false,
                 });
@@ -223,7 +222,7 @@ impl Shared {
             let Some(pl) = payloads.get_mut(e.tx.frame) else {
                 return false;
             };
-            let bits = 8 * pl.bytes.len() as u64;
+            let bits = 8 * pl.queued.bytes.len() as u64;
             c.sent += 1;
             c.bits += bits;
             c.energy += bits as f64 * energy_per_bit;
@@ -246,13 +245,13 @@ impl Shared {
                     continue;
                 }
                 let corrupted;
-                let message = match hear(&spec, &pl.bytes, &pl.message, rng, c) {
+                let message = match hear(&spec, &pl.queued.bytes, &pl.queued.message, rng, c) {
                     Heard::Lost => continue,
                     Heard::Detected => {
                         pl.detected = true;
                         continue;
                     }
-                    Heard::Clean => &pl.message,
+                    Heard::Clean => &pl.queued.message,
                     Heard::Decoded(m) => {
                         corrupted = Arc::new(m);
                         &corrupted
@@ -312,9 +311,14 @@ impl Shared {
                 Fate::NoAck => a.counters.no_ack += 1,
                 Fate::Sent => {}
             }
-            if pl.detected && pl.tries < MAX_RESENDS && fate == Fate::Sent {
+            // (An acknowledged frame is not: its addressee has it; a bystander's failed CRC
+            // is the bystander's loss.)
+            let acknowledged = span.frames[i].to.is_some();
+            if pl.detected && pl.queued.tries < MAX_RESENDS && fate == Fate::Sent && !acknowledged {
                 resent.push(sender);
-                a.queue.push_front((pl.bytes, pl.message, pl.tries + 1));
+                let mut q = pl.queued;
+                q.tries += 1;
+                a.queue.push_front(q);
                 while a.queue.len() > QUEUE_LIMIT {
                     a.queue.pop_back();
                     a.counters.dropped += 1;

@@ -195,3 +195,66 @@ fn acknowledged_unicast_recovers_losses_and_drops_duplicates() {
     // Every frame delivered was acknowledged at least once.
     assert!(t.acks >= (with * n as f64) as u64);
 }
+
+/// A reading (a broadcast by its content, [`unicast_to`] names nobody) handed to the radio
+/// with a MAC address ([`super::super::Outgoing`]): on the shared medium with
+/// acknowledgements it is retried like the gradient, while a second robot in range still
+/// overhears it; the ideal radio sends the same bytes whatever the address.
+#[test]
+fn a_frame_addressed_at_the_mac_layer_is_acknowledged_and_still_overheard() {
+    let reading = Message::SElement {
+        new: true,
+        sender: SElementId(0),
+        command: SElementCommand::Reading {
+            value: snet_core::protocol::Reading::from_value(21.5).unwrap_or_default(),
+        },
+    };
+    assert_eq!(unicast_to(&reading), None);
+    let pos = vec![
+        (AgentId::Robot(RobotId(0)), Point::new(1.0, 0.0)),
+        (AgentId::Robot(RobotId(1)), Point::new(0.0, 1.0)),
+        (AgentId::SElement(SElementId(0)), Point::new(0.0, 0.0)),
+    ];
+    let run = |spec: RadioSpec, address: Option<AgentId>| {
+        let mut radio = Radio::new(spec, 5);
+        let (mut addressee, mut bystander) = (0usize, 0usize);
+        let n = 2000;
+        for k in 0..5 * n + 20 {
+            let mut out = Vec::new();
+            if k % 5 == 0 && k < 5 * n {
+                out.push((2usize, reading.clone(), address));
+            }
+            radio.period_indexed_with(&pos, &mut out, |d| match d.to {
+                AgentId::Robot(RobotId(0)) => addressee += 1,
+                _ => bystander += 1,
+            });
+        }
+        let t = radio.totals();
+        adds_up(&t);
+        (addressee as f64 / n as f64, bystander as f64 / n as f64, t)
+    };
+    let to = Some(AgentId::Robot(RobotId(0)));
+    let (a, b, t) = run(shared(0.3, 250_000.0, true), to);
+    println!("addressed, acks: addressee {a}, bystander {b}, {t:?}");
+    // Four tries: 1 − 0.3⁴ ≈ 0.992 reach the addressee. A try ends the frame when the frame
+    // and its acknowledgement both arrive (0.7² = 0.49), so it takes K tries, K geometric
+    // with p = 0.49 capped at 4, and the bystander, hearing each try with probability 0.7,
+    // misses the frame with probability E[0.3^K] = 0.49·0.3 + 0.51·0.49·0.09 +
+    // 0.51²·0.49·0.027 + 0.51³·0.0081 ≈ 0.174: it hears 0.826 (more than the 0.7 of one try).
+    assert!((0.98..=1.0).contains(&a), "addressee {a}");
+    assert!((b - 0.826).abs() < 0.03, "bystander {b}");
+    assert!(t.acks > 0 && t.retries > 0 && t.duplicates > 0, "{t:?}");
+    let (a, b, t) = run(shared(0.3, 250_000.0, true), None);
+    assert!((a - 0.7).abs() < 0.04 && (b - 0.7).abs() < 0.04, "{a} {b}");
+    assert_eq!((t.acks, t.retries), (0, 0));
+    let ideal = RadioSpec {
+        medium: MediumKind::Ideal,
+        ..shared(0.3, 250_000.0, true)
+    };
+    let (a1, b1, t1) = run(ideal, to);
+    let (a2, b2, t2) = run(ideal, None);
+    assert_eq!(
+        (a1, b1, t1.bits, t1.delivered),
+        (a2, b2, t2.bits, t2.delivered)
+    );
+}
