@@ -6,11 +6,14 @@ use super::{Graph, Transmission};
 
 /// Per agent, its transmissions in start order, and the longest airtime so far (a
 /// transmission that started more than that before `s` is over by `s`).
+#[derive(Default)]
 pub(super) struct OnAir {
     by_agent: Vec<Vec<usize>>,
     /// Every transmission in start order (for one collision domain).
     all: Vec<usize>,
     longest: f64,
+    /// The agents whose lists are not empty (what [`OnAir::reset`] clears).
+    touched: Vec<usize>,
 }
 
 impl OnAir {
@@ -19,13 +22,33 @@ impl OnAir {
             by_agent: vec![Vec::new(); agents],
             all: Vec::new(),
             longest: 0.0,
+            touched: Vec::new(),
         }
+    }
+
+    /// Empty again for `agents` agents, keeping the memory: a span at 100 000 s-elements
+    /// has a few hundred transmissions, and allocating a list per agent every span was
+    /// most of its cost.
+    pub(super) fn reset(&mut self, agents: usize) {
+        for a in self.touched.drain(..) {
+            if let Some(l) = self.by_agent.get_mut(a) {
+                l.clear();
+            }
+        }
+        if self.by_agent.len() < agents {
+            self.by_agent.resize_with(agents, Vec::new);
+        }
+        self.all.clear();
+        self.longest = 0.0;
     }
 
     /// Records transmission `k` of `txs` (kept in start order per agent).
     pub(super) fn add(&mut self, txs: &[Transmission], k: usize) {
         let t = &txs[k];
         self.longest = self.longest.max(t.end - t.start);
+        if self.by_agent[t.sender].is_empty() {
+            self.touched.push(t.sender);
+        }
         for list in [&mut self.by_agent[t.sender], &mut self.all] {
             let at = list.partition_point(|&j| txs[j].start <= t.start);
             list.insert(at, k);

@@ -124,6 +124,9 @@ pub struct Medium {
     transmissions: Vec<Transmission>,
     /// Pending events in the order they would be taken.
     events: Vec<(f64, Step, usize)>,
+    /// The per-agent memory of the last span, kept for the next (empty).
+    spare_air: OnAir,
+    spare_queue: Vec<VecDeque<usize>>,
 }
 
 impl Medium {
@@ -247,11 +250,16 @@ impl Medium {
             .chain(std::iter::once(graph.agents()))
             .max()
             .unwrap_or(0);
-        let mut air = OnAir::new(agents);
+        let mut air = std::mem::take(&mut self.spare_air);
+        air.reset(agents);
         for k in 0..transmissions.len() {
             air.add(&transmissions, k);
         }
-        let mut queue = vec![VecDeque::new(); agents];
+        // Every list empty (`carry` clears those it used).
+        let mut queue = std::mem::take(&mut self.spare_queue);
+        if queue.len() < agents {
+            queue.resize_with(agents, VecDeque::new);
+        }
         for (i, f) in frames.iter().enumerate() {
             queue[f.sender].push_back(i);
         }
@@ -351,6 +359,13 @@ impl Medium {
                 self.events.push((t, step, j));
             }
         }
+        for f in &run.frames {
+            if let Some(q) = run.queue.get_mut(f.sender) {
+                q.clear();
+            }
+        }
+        self.spare_queue = std::mem::take(&mut run.queue);
+        self.spare_air = std::mem::take(&mut run.air);
         Span {
             finished,
             carried,
