@@ -3,7 +3,8 @@
 //! behaviours' outcomes over loss × bit-error rate with acknowledgements on and off.
 //!
 //! Run: `cargo run --release -p snet-sim --example shared_medium [formation|behaviours] [SEEDS]
-//! [BANDWIDTH]` (behaviours: the scenarios' bandwidth unless given, bit/s).
+//! [BANDWIDTH | N]` (behaviours: the scenarios' bandwidth unless given, bit/s; formation: the
+//! three default cases, or N s-elements at 250 kbit/s when given).
 
 use snet_core::ids::SElementId;
 use snet_core::math::Point;
@@ -50,12 +51,16 @@ fn partition(
     (p, run.periods, run.radio)
 }
 
-fn formation(seeds: u64) {
+fn formation(seeds: u64, n: Option<u32>) {
     println!("formation: n s-elements on a square at density 1.5 per m², range 2 m");
     println!(
         "n | bandwidth | medium | layouts equal to ideal | periods (mean) | messages (mean) | collided share | access failed"
     );
-    for (n, bandwidth) in [(150u32, 250_000.0), (150, 9_600.0), (1_000, 250_000.0)] {
+    let cases = match n {
+        Some(n) => vec![(n, 250_000.0)],
+        None => vec![(150u32, 250_000.0), (150, 9_600.0), (1_000, 250_000.0)],
+    };
+    for (n, bandwidth) in cases {
         let side = (f64::from(n) / 1.5).sqrt();
         let ideal = RadioSpec {
             range: 2.0,
@@ -73,6 +78,11 @@ fn formation(seeds: u64) {
             let (a, pa, ra) = partition(&pos, ideal, seed);
             let (b, pb, rb) = partition(&pos, shared, seed);
             equal += usize::from(a == b);
+            if a != b {
+                let differ = a.iter().filter(|(o, m)| b.get(*o) != Some(*m)).count()
+                    + b.keys().filter(|o| !a.contains_key(*o)).count();
+                println!("  layout {seed}: {differ} of {} cliques differ", a.len());
+            }
             periods += pb;
             sent += rb.sent;
             coll += rb.collided;
@@ -166,7 +176,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let what = args.first().map_or("formation", String::as_str);
     let seeds: u64 = args.get(1).and_then(|x| x.parse().ok()).unwrap_or(5);
     match what {
-        "formation" => formation(seeds),
+        "formation" => formation(seeds, args.get(2).and_then(|x| x.parse().ok())),
         "behaviours" => behaviours(seeds, args.get(2).and_then(|x| x.parse().ok()))?,
         other => return Err(format!("unknown part {other}: formation | behaviours").into()),
     }

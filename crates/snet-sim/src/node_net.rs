@@ -19,7 +19,8 @@
 //! On the shared medium (`[radio] medium = "shared"`) the programs that ask for it
 //! ([`NodeProgram::DILATE_ON_SHARED`]: formation, reaction–diffusion) run **dilated**
 //! ([`Dilation`]): a program period lasts `k` radio periods and each node speaks in its own
-//! slot of the `k` (drawn once), so the offered load of an interference neighbourhood drops
+//! slot of the `k` (drawn anew every program period, so that two hidden terminals that share
+//! a slot once do not collide at their common neighbours every time), so the offered load of an interference neighbourhood drops
 //! by `k`; `k` is sized so that every node speaking once a program period offers
 //! [`load::TARGET_LOAD`] (0.25 frames per frame time, as the robot service's reply windows). The
 //! programs' schedules (in their periods) are unchanged; they take `k` times as long in
@@ -100,8 +101,17 @@ pub struct NodeNet<P> {
 pub struct Dilation {
     /// Radio periods per program period.
     pub k: u64,
-    /// Each node's slot in `0 .. k`, in node order.
+    /// Each node's slot in `0 .. k` in the current program period, in node order.
     pub slots: Vec<u64>,
+    /// Each node's key for its slots (drawn once from its stream): the slot of program
+    /// period `t` is a hash of the key and `t` ([`Dilation::slot`]).
+    keys: Vec<u64>,
+    /// The program period `slots` is for.
+    drawn_for: u64,
+    /// The nodes of each slot of the current program period, ascending (`by_slot[starts[s]
+    /// .. starts[s + 1]]`).
+    by_slot: Vec<u32>,
+    starts: Vec<u32>,
 }
 
 /// Bytes of the frame a dilation is sized for (a short S-Net message with its header and CRC).
@@ -130,11 +140,69 @@ impl Dilation {
         if k <= 1 {
             return None;
         }
-        let slots = agents
+        let keys = agents
             .iter()
-            .map(|&(a, _)| stream(seed, Some(a), purpose).random_range(0..k))
+            .map(|&(a, _)| stream(seed, Some(a), purpose).random::<u64>())
             .collect();
-        Some(Self { k, slots })
+        let mut d = Self {
+            k,
+            slots: Vec::new(),
+            keys,
+            drawn_for: u64::MAX,
+            by_slot: Vec::new(),
+            starts: Vec::new(),
+        };
+        d.draw(0);
+        Some(d)
+    }
+
+    /// Node `key`'s slot in program period `t`: SplitMix64 of the key and `t`, reduced to
+    /// `0 .. k` (stateless: the same on any thread, in any order).
+    fn slot(key: u64, t: u64, k: u64) -> u64 {
+        let mut x = key ^ t.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        x ^= x >> 31;
+        ((u128::from(x) * u128::from(k)) >> 64) as u64
+    }
+
+    /// The slots of program period `t` (kept until `t` changes).
+    fn draw(&mut self, t: u64) {
+        if self.drawn_for == t {
+            return;
+        }
+        self.drawn_for = t;
+        let k = self.k;
+        self.slots.clear();
+        self.slots
+            .extend(self.keys.iter().map(|&key| Self::slot(key, t, k)));
+        // Counting sort by slot: ascending node index within each slot.
+        let slots = usize::try_from(k).unwrap_or(usize::MAX);
+        self.starts.clear();
+        self.starts.resize(slots + 1, 0);
+        for &s in &self.slots {
+            self.starts[s as usize + 1] += 1;
+        }
+        for i in 0..slots {
+            self.starts[i + 1] += self.starts[i];
+        }
+        let mut next = self.starts.clone();
+        self.by_slot.clear();
+        self.by_slot.resize(self.slots.len(), 0);
+        for (i, &s) in self.slots.iter().enumerate() {
+            let at = &mut next[s as usize];
+            self.by_slot[*at as usize] = u32::try_from(i).unwrap_or(u32::MAX);
+            *at += 1;
+        }
+    }
+
+    /// The nodes whose slot is `phase` in the current program period, ascending.
+    fn speakers(&self, phase: u64) -> &[u32] {
+        let p = phase as usize;
+        match (self.starts.get(p), self.starts.get(p + 1)) {
+            (Some(&a), Some(&b)) => &self.by_slot[a as usize..b as usize],
+            _ => &[],
+        }
     }
 }
 
@@ -227,11 +295,13 @@ impl<P: NodeProgram> NodeNet<P> {
             return;
         }
         // The program period, and who speaks in this radio period.
-        let (now, phase, k) = match &self.dilation {
-            Some(d) => (real / d.k, real % d.k, d.k),
+        let (now, phase, k) = match &mut self.dilation {
+            Some(d) => {
+                d.draw(real / d.k);
+                (real / d.k, real % d.k, d.k)
+            }
             None => (real, 0, 1),
         };
-        let slots = self.dilation.as_ref().map(|d| &d.slots);
         let mut outbox = std::mem::take(&mut self.outbox);
         // Below two chunks a pool only adds its hand-offs (the results are the same).
         #[cfg(not(target_arch = "wasm32"))]
@@ -239,17 +309,16 @@ impl<P: NodeProgram> NodeNet<P> {
             let sent = self.threaded_period(&mut outbox, now, phase);
             return self.end_period(outbox, sent, now, phase, k);
         }
-        outbox.extend(
-            self.nodes
-                .iter_mut()
-                .zip(&self.agents)
-                .enumerate()
-                .filter(|(i, _)| slots.is_none_or(|s| s.get(*i) == Some(&phase)))
-                .filter_map(|(i, (p, a))| match a.0 {
-                    AgentId::SElement(id) => Some((i, p.on_period(id, now)?)),
-                    AgentId::Robot(_) => None,
-                }),
-        );
+        let (nodes, agents) = (&mut self.nodes, &self.agents);
+        let mut speak = |i: usize| match (agents.get(i).map(|a| a.0), nodes.get_mut(i)) {
+            (Some(AgentId::SElement(id)), Some(p)) => Some((i, p.on_period(id, now)?)),
+            _ => None,
+        };
+        match &self.dilation {
+            // Dilated: only this slot's speakers (not a pass over every node).
+            Some(d) => outbox.extend(d.speakers(phase).iter().filter_map(|&i| speak(i as usize))),
+            None => outbox.extend((0..agents.len()).filter_map(speak)),
+        }
         let sent = !outbox.is_empty();
         let (agents, nodes, ranging) = (&self.agents, &mut self.nodes, &mut self.ranging);
         self.radio.period_indexed_with(agents, &mut outbox, |r| {

@@ -60,9 +60,16 @@ impl FormationNet {
         let cell = if spec.range > 0.0 { spec.range } else { 1.0 };
         let key = |p: &Point| ((p.y / cell).floor() as i64, (p.x / cell).floor() as i64);
         sorted.sort_by(|a, b| key(&a.1).cmp(&key(&b.1)).then(a.0.cmp(&b.0)));
+        // On the shared medium collisions lose ranging messages: renew them (the ideal
+        // radio keeps the thesis's schedule and its bytes).
+        let renew = spec.medium == crate::scenario::MediumKind::Shared;
+        let program = |id| {
+            let p = CliqueProgram::new(id);
+            if renew { p.with_ranging_renewals() } else { p }
+        };
         let nodes = sorted
             .into_iter()
-            .map(|(id, p)| (id, p, CliqueProgram::new(id)))
+            .map(|(id, p)| (id, p, program(id)))
             .collect();
         NodeNet::from_nodes(nodes, spec, seed, Purpose::Radio).with_ranging(ranging_sigma, seed)
     }
@@ -277,6 +284,46 @@ mod tests {
         assert!(compared > 20, "only {compared} cliques compared");
         assert!(rule2 > 0, "no layout exercised rule 2");
         assert!(rule2 > 0, "no layout exercised rule 2");
+    }
+
+    /// On the shared medium (IEEE 802.15.4 CSMA/CA at 250 kbit/s, collisions within twice
+    /// the range, the dilated schedule) formation gives the ideal radio's partition: the
+    /// same origins with the same members. Before the ranging renewals and the slots drawn
+    /// anew every program period 0 of 5 layouts of 1 000 s-elements and 4 of 5 of 150 were
+    /// equal (`examples/shared_medium.rs formation`); a hidden terminal in a node's slot
+    /// collided with its range request and its list at the same neighbours every time.
+    #[test]
+    fn the_shared_medium_forms_the_ideal_radios_cliques() {
+        let partition = |pos: &[(SElementId, Point)], spec: RadioSpec, seed: u64| {
+            let run = form_cliques_over_radio(pos, spec, 0.0, seed, 1000);
+            let cliques: Vec<(SElementId, Vec<SElementId>)> = run
+                .programs
+                .values()
+                .filter(|p| p.is_origin())
+                .map(|p| {
+                    let mut m: Vec<SElementId> = p.neighbours().chain([p.id()]).collect();
+                    m.sort();
+                    (p.id(), m)
+                })
+                .collect();
+            (cliques, run.radio)
+        };
+        let ideal = RadioSpec {
+            range: 2.0,
+            bandwidth: 250_000.0,
+            ..RadioSpec::default()
+        };
+        let shared = RadioSpec {
+            medium: crate::scenario::MediumKind::Shared,
+            ..ideal
+        };
+        for seed in 0..4u64 {
+            let pos = layout(150, 10.0, seed);
+            let (want, _) = partition(&pos, ideal, seed);
+            let (got, t) = partition(&pos, shared, seed);
+            assert!(t.collided > 0, "{t:?}");
+            assert_eq!(got, want, "layout {seed}: {t:?}");
+        }
     }
 
     #[test]

@@ -22,6 +22,14 @@
 //!
 //! Decided s-elements repeat their assertion, list or membership every period, so losses
 //! delay the election but do not stall it. The phases follow a fixed schedule of periods.
+//!
+//! *Ranging renewals* ([`CliqueProgram::with_ranging_renewals`], snet's choice for a medium
+//! that loses messages, e.g. to collisions on a shared channel): the range request is sent
+//! again at [`RENEWED_REQUEST_AT`] (answered only by those that had not heard it), and an
+//! s-element whose responses are all out sends them again, round robin, for the rest of the
+//! ranging periods, so that a request or response lost at one listener is heard the next
+//! time. Without them (the default, the thesis's schedule) one loss in ranging leaves a
+//! distance out of a table for good.
 
 use super::few_map::FewMap;
 use super::{CliqueFrame, RangeTable, clique_frame};
@@ -38,6 +46,10 @@ pub const ELECTION_PERIODS: u64 = 128;
 /// Periods for the frames' "located" lists to arrive before rule-2 candidates announce
 /// themselves, and again before they decide.
 pub const RULE2_SETTLE: u64 = 16;
+
+/// The ranging period in which an s-element with ranging renewals sends its range request
+/// again (half-way through ranging: the responses to the first have mostly gone out).
+pub const RENEWED_REQUEST_AT: u64 = RANGING_PERIODS / 2;
 
 /// Periods a decided s-element keeps renewing its announcement after its status last changed,
 /// once the schedule is over; then it falls silent (the network is formed, and a silent radio
@@ -84,6 +96,9 @@ pub struct CliqueProgram {
     /// The latest period seen, and the period of the last status change.
     now: u64,
     changed_at: u64,
+    /// With ranging renewals: the responses sent, `(asked, metres)` in order, and the next
+    /// to send again; `None`: the thesis's schedule (each response once).
+    renewals: Option<(Vec<(SElementId, f64)>, usize)>,
 }
 
 impl CliqueProgram {
@@ -102,7 +117,15 @@ impl CliqueProgram {
             frame: None,
             now: 0,
             changed_at: 0,
+            renewals: None,
         }
+    }
+
+    /// The same program with ranging renewals (the module doc).
+    #[must_use]
+    pub fn with_ranging_renewals(mut self) -> Self {
+        self.renewals = Some((Vec::new(), 0));
+        self
     }
 
     /// Decided, past the schedule and [`RENEWALS`] periods after its last change: it sends
@@ -172,11 +195,23 @@ impl CliqueProgram {
             sender: id,
             command,
         };
-        if period == 0 {
+        if period == 0 || (period == RENEWED_REQUEST_AT && self.renewals.is_some()) {
             return Some(msg(SElementCommand::RangeRequest));
         }
         if period < RANGING_PERIODS {
-            let (asked, d) = self.pending.pop_front()?;
+            let (asked, d) = match (self.pending.pop_front(), &mut self.renewals) {
+                (Some(r), None) => r,
+                (Some(r), Some((sent, _))) => {
+                    sent.push(r);
+                    r
+                }
+                (None, Some((sent, next))) if !sent.is_empty() => {
+                    let r = sent[*next % sent.len()];
+                    *next += 1;
+                    r
+                }
+                (None, _) => return None,
+            };
             let distance = Distance::from_metres(d).ok()?;
             return Some(msg(SElementCommand::RangeResponse { asked, distance }));
         }
@@ -248,6 +283,11 @@ impl CliqueProgram {
                 let Ok(d) = Distance::from_metres(measured) else {
                     return;
                 };
+                if self.renewals.is_some() && self.answered(from) {
+                    // A renewed request already answered (or whose answer waits): the
+                    // round robin sends the answer again.
+                    return;
+                }
                 self.neighbours.insert(from, ());
                 self.record(self.id, from, d.metres());
                 self.pending.push_back((from, d.metres()));
@@ -285,6 +325,15 @@ impl CliqueProgram {
             | SElementCommand::Morphogens { .. }
             | SElementCommand::Frame { .. } => {}
         }
+    }
+
+    /// A response to `from`'s request is sent or waiting.
+    fn answered(&self, from: SElementId) -> bool {
+        self.pending.iter().any(|(a, _)| *a == from)
+            || self
+                .renewals
+                .as_ref()
+                .is_some_and(|(sent, _)| sent.iter().any(|(a, _)| *a == from))
     }
 
     fn heard_origin(&mut self, from: SElementId) {
@@ -326,5 +375,67 @@ impl CliqueProgram {
         self.frame
             .clone()
             .or_else(|| clique_frame(&self.local_table()?, self.id))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request(from: u32) -> Message {
+        Message::SElement {
+            new: true,
+            sender: SElementId(from),
+            command: SElementCommand::RangeRequest,
+        }
+    }
+
+    fn response_to(m: Option<Message>) -> Option<SElementId> {
+        match m? {
+            Message::SElement {
+                command: SElementCommand::RangeResponse { asked, .. },
+                ..
+            } => Some(asked),
+            _ => None,
+        }
+    }
+
+    /// The thesis's schedule: one request, one response per request heard. With renewals:
+    /// the request again at `RENEWED_REQUEST_AT`, a renewed request already answered not
+    /// answered twice, and the responses sent again round robin once all are out.
+    #[test]
+    fn ranging_renewals_repeat_the_request_and_the_responses() {
+        let mut plain = CliqueProgram::new(SElementId(5));
+        let mut renew = CliqueProgram::new(SElementId(5)).with_ranging_renewals();
+        for p in [&mut plain, &mut renew] {
+            assert!(matches!(
+                p.on_period(0),
+                Some(Message::SElement {
+                    command: SElementCommand::RangeRequest,
+                    ..
+                })
+            ));
+            p.on_receive(&request(1), 1.0);
+            p.on_receive(&request(2), 1.5);
+            p.on_receive(&request(1), 1.0);
+        }
+        // Plain: three requests heard, three responses (the repeat answered again), then
+        // nothing.
+        let got: Vec<_> = (1..6).map(|t| response_to(plain.on_period(t))).collect();
+        let (one, two) = (Some(SElementId(1)), Some(SElementId(2)));
+        assert_eq!(got, [one, two, one, None, None]);
+        // Renewals: the repeat is not queued; after both responses, both again in turn.
+        let got: Vec<_> = (1..7).map(|t| response_to(renew.on_period(t))).collect();
+        assert_eq!(got, [one, two, one, two, one, two]);
+        assert!(matches!(
+            renew.on_period(RENEWED_REQUEST_AT),
+            Some(Message::SElement {
+                command: SElementCommand::RangeRequest,
+                ..
+            })
+        ));
+        assert!(response_to(plain.on_period(RENEWED_REQUEST_AT)).is_none());
+        // Past ranging nothing of it goes out.
+        assert!(response_to(renew.on_period(RANGING_PERIODS)).is_none());
     }
 }

@@ -186,3 +186,46 @@ fn ranging_noise_comes_from_the_receivers_streams() {
         "each receiver draws from its own stream"
     );
 }
+
+/// The dilation's slots: every node speaks exactly once a program period (the speakers of
+/// the `k` slots partition the nodes, ascending within a slot), and the slots are drawn
+/// anew each program period (two nodes sharing a slot once rarely share the next).
+#[test]
+fn dilated_slots_partition_the_nodes_and_change_every_program_period() {
+    let agents: Vec<(AgentId, Point)> = (0..400u32)
+        .map(|i| {
+            let p = Point::new(0.5 * f64::from(i % 20), 0.5 * f64::from(i / 20));
+            (AgentId::SElement(SElementId(i)), p)
+        })
+        .collect();
+    let spec = RadioSpec {
+        bandwidth: 250_000.0,
+        medium: crate::scenario::MediumKind::Shared,
+        ..spec()
+    };
+    let mut d = Dilation::for_radio(&spec, &agents, 7, Purpose::Radio)
+        .unwrap_or_else(|| panic!("a dilation"));
+    let mut previous: Option<Vec<u64>> = None;
+    for t in 0..4 {
+        d.draw(t);
+        let mut seen = vec![0u32; agents.len()];
+        for phase in 0..d.k {
+            let s = d.speakers(phase);
+            assert!(
+                s.windows(2).all(|w| w[0] < w[1]),
+                "ascending in slot {phase}"
+            );
+            for &i in s {
+                assert_eq!(d.slots[i as usize], phase);
+                seen[i as usize] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1), "period {t}: {seen:?}");
+        if let Some(p) = &previous {
+            // Same slot twice by chance: 1 / k of the nodes (k ≈ 90 here).
+            let same = p.iter().zip(&d.slots).filter(|(a, b)| a == b).count();
+            assert!(same * 20 < agents.len(), "{same} kept their slot");
+        }
+        previous = Some(d.slots.clone());
+    }
+}
