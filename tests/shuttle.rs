@@ -191,6 +191,28 @@ fn snet_robots_under_loss_and_bit_errors() {
     }
 }
 
+/// On the shared medium (IEEE 802.15.4's 250 kbit/s) the answers to "is Home around" come
+/// over the service's reply window, at 10 m/s a metre of travel: the robots orient standing
+/// still for each round (`shuttle::snet::ORIENT_STEP`) and drive the orienting leg back when
+/// its far end gives no fix. This layout (replication 3 of `experiments/radio-snet.toml`)
+/// lost robot 0 before: one fix on the way out, too few answers at the leg's end, and a
+/// fit through fixes taken while driving that turned its lanes by 90°.
+#[test]
+fn snet_robots_orient_over_the_shared_medium() {
+    let mut s = load("thesis-5.3-snet.toml");
+    s.seed = 7_862_637_804_313_477_842;
+    s.radio.medium = snet_sim::scenario::MediumKind::Shared;
+    s.radio.bandwidth = 250_000.0;
+    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    let m = sim.run().unwrap_or_else(|e| panic!("{e}"));
+    for r in &m {
+        assert!(r.finished && r.trips == 2, "{r:?}");
+        let limit = r.limit.unwrap_or(f64::NAN);
+        // Within issue 22's 1.5 × the limit (1.14 over the experiment's twelve layouts).
+        assert!(r.time <= 1.5 * limit, "{} s, limit {limit} s", r.time);
+    }
+}
+
 /// Home is found over the radio: the flood's Home (where the robots start) is the origin with
 /// the lowest reading on the wire's fixed point (ties: the smaller ID), on a lossless radio
 /// and with loss 0.3; the flood's messages are on the run's radio counters before the first

@@ -442,6 +442,9 @@ fn architecture_names_only_existing_items() {
         let ok = needs.iter().enumerate().all(|(k, n)| {
             if k == 0 && n.starts_with(' ') {
                 declared(n)
+            } else if let Some(f) = n.strip_prefix("fn ").and_then(|f| f.strip_suffix('(')) {
+                // A method, generic or not.
+                code.contains(n.as_str()) || code.contains(&format!("fn {f}<"))
             } else {
                 code.contains(n.as_str())
             }

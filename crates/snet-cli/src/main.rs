@@ -210,7 +210,7 @@ enum Command {
         /// At most 3 seeds and fewer points: every claim of the report, in seconds.
         #[arg(long)]
         quick: bool,
-        /// Only these parts (comma-separated: chapter3, 5.1, limits, 5.1-sweeps, 5.2, 5.3, experiments; default all).
+        /// Only these parts (comma-separated: chapter3, 5.1, limits, 5.1-sweeps, 5.2, 5.3, radio, experiments; default all).
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
         /// Output folder.

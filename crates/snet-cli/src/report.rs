@@ -319,7 +319,7 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
 /// The shipped experiment files' verdicts, each with the link to its own report.
 fn experiments_section(experiments: &[(String, crate::experiment::Concluded)]) -> String {
     let mut md = String::from(
-        "## Experiment files\n\nThe files of `experiments/`, each run by the campaign engine as `snet campaign` runs it (its own report, figures and `claims.json` in its folder).\n\n",
+        "## Experiment files\n\nThe other files of `experiments/`, each run by the campaign engine as `snet campaign` runs it (its own report, figures and `claims.json` in its folder).\n\n",
     );
     for (folder, c) in experiments {
         let agree = c.claims.iter().filter(|(_, a)| *a).count();
@@ -340,6 +340,27 @@ fn experiments_section(experiments: &[(String, crate::experiment::Concluded)]) -
     md
 }
 
+/// The part `radio`: each claim of its experiment files with its numbers, so the report
+/// says how much of each S-Net result depends on the ideal medium.
+fn radio_medium_section(radio: &[(String, crate::experiment::Concluded)]) -> String {
+    let mut md = String::from(
+        "## The S-Net on the shared radio medium\n\nThe thesis's radio is ideal: every agent its own bandwidth, no collisions. These runs repeat the S-Net parts on IEEE 802.15.4's shared medium (CSMA/CA at 250 kbit/s, collisions within twice the range, the robot service's answers acknowledged and retried), with and without faults (`experiments/radio-*.toml`, `--only radio`).\n\n",
+    );
+    for (folder, c) in radio {
+        let _ = writeln!(
+            md,
+            "### {} ([{folder}/report.md]({folder}/report.md))\n",
+            c.name
+        );
+        for ((name, agrees), numbers) in c.claims.iter().zip(&c.numbers) {
+            let verdict = if *agrees { "agrees" } else { "differs" };
+            let _ = writeln!(md, "- **{name}** ({verdict}): {numbers}.");
+        }
+        md.push('\n');
+    }
+    md
+}
+
 /// Everything `snet reproduce` measured.
 pub struct Results<'a> {
     pub(crate) chapter3: Option<&'a crate::chapter3::Chapter3>,
@@ -352,6 +373,8 @@ pub struct Results<'a> {
     /// §5.3's stripes by both methods, per layout.
     pub(crate) stripes: &'a [crate::thesis_5_3_rd::StripeStat],
     /// The shipped experiment files: (folder, what each concluded).
+    /// The part `radio`: the S-Net on the ideal and the shared medium.
+    pub(crate) radio: &'a [(String, crate::experiment::Concluded)],
     pub(crate) experiments: &'a [(String, crate::experiment::Concluded)],
 }
 
@@ -384,6 +407,9 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     }
     if let Some(c) = chapter3 {
         md.push_str(&chapter3_section(c));
+    }
+    if !r.radio.is_empty() {
+        md.push_str(&radio_medium_section(r.radio));
     }
     if !r.experiments.is_empty() {
         md.push_str(&experiments_section(r.experiments));

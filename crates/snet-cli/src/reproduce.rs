@@ -5,13 +5,14 @@ use anyhow::{Context, Result};
 use std::path::Path;
 
 /// The parts of `snet reproduce`, for `--only`.
-pub const PARTS: [&str; 7] = [
+pub const PARTS: [&str; 8] = [
     "chapter3",
     "5.1",
     "limits",
     "5.1-sweeps",
     "5.2",
     "5.3",
+    "radio",
     "experiments",
 ];
 
@@ -81,8 +82,13 @@ pub fn reproduce(
         } else {
             (Vec::new(), None)
         };
+        let radio = if run("radio") {
+            crate::experiment::reproduce("radio", seeds, jobs, format, out)?
+        } else {
+            Vec::new()
+        };
         let experiments = if run("experiments") {
-            crate::experiment::reproduce(seeds, jobs, format, out)?
+            crate::experiment::reproduce("experiments", seeds, jobs, format, out)?
         } else {
             Vec::new()
         };
@@ -114,6 +120,7 @@ pub fn reproduce(
                 s52: &surround,
                 s53: shuttle.as_ref(),
                 stripes: &stripes,
+                radio: &radio,
                 experiments: &experiments,
             },
             seeds,

@@ -46,15 +46,24 @@ pub(crate) const SCENARIOS: [(&str, &str); 11] = [
     ("thesis-5.3-snet.toml", THESIS_5_3_SNET),
 ];
 
-/// `experiments/`: (file name, text).
-pub(crate) const EXPERIMENTS: [(&str, &str); 2] = [
+/// `experiments/`: (file name, the `snet reproduce` part that runs it, text). The part
+/// `radio` is how much of each S-Net result depends on an ideal medium (issue 23);
+/// `experiments` the rest.
+pub(crate) const EXPERIMENTS: [(&str, &str, &str); 3] = [
     (
         "bandwidth-noise.toml",
+        "experiments",
         include_str!("../../../experiments/bandwidth-noise.toml"),
     ),
     (
         "radio-medium.toml",
+        "radio",
         include_str!("../../../experiments/radio-medium.toml"),
+    ),
+    (
+        "radio-snet.toml",
+        "radio",
+        include_str!("../../../experiments/radio-snet.toml"),
     ),
 ];
 
@@ -95,7 +104,13 @@ mod tests {
         let listed =
             |l: &[(&str, &str)]| l.iter().map(|(n, _)| (*n).to_string()).collect::<Vec<_>>();
         assert_eq!(listed(&SCENARIOS), names("scenarios"));
-        assert_eq!(listed(&EXPERIMENTS), names("experiments"));
+        let experiments: Vec<String> = EXPERIMENTS.iter().map(|e| e.0.to_string()).collect();
+        assert_eq!(experiments, names("experiments"));
+        assert!(
+            EXPERIMENTS
+                .iter()
+                .all(|e| crate::reproduce::PARTS.contains(&e.1))
+        );
         assert!(scenario(std::path::Path::new("../scenarios/thesis-5.1-snet.toml")).is_some());
         assert!(scenario(std::path::Path::new("scenarios/thesis-5.1-snet.toml")).is_none());
     }

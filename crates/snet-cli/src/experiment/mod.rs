@@ -542,17 +542,18 @@ pub(crate) fn run(
     Ok(())
 }
 
-/// `snet reproduce`'s part `experiments`: every shipped experiment file, its replications
-/// capped at `seeds`, into `out/experiment-<stem>/` (`-r<R>` added where capped), concluded,
-/// `jobs` runs at once.
+/// `snet reproduce`'s parts `experiments` and `radio`: every shipped experiment file of
+/// `part` ([`crate::shipped::EXPERIMENTS`]), its replications capped at `seeds`, into
+/// `out/experiment-<stem>/` (`-r<R>` added where capped), concluded, `jobs` runs at once.
 pub(crate) fn reproduce(
+    part: &str,
     seeds: u64,
     jobs: usize,
     format: crate::columnar::Format,
     out: &Path,
 ) -> Result<Vec<(String, Concluded)>> {
     let mut done = Vec::new();
-    for (name, text) in crate::shipped::EXPERIMENTS {
+    for (name, _, text) in crate::shipped::EXPERIMENTS.iter().filter(|e| e.1 == part) {
         let file = format!("experiments/{name}");
         let mut c = parse(&file, text, &Source::Shipped)?;
         let stem = name.trim_end_matches(".toml");

@@ -223,6 +223,8 @@ pub(crate) struct Concluded {
     pub(crate) name: String,
     /// (claim, agrees), in the file's order.
     pub(crate) claims: Vec<(String, bool)>,
+    /// Each claim's comparison with its numbers, as its report states it.
+    pub(crate) numbers: Vec<String>,
 }
 
 /// The figures, `claims.json` and `report.md` of the finished campaign in `out`.
@@ -269,6 +271,7 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
     }
     let agree = verdicts.iter().filter(|v| v.agrees).count();
     let _ = writeln!(md, "\n{agree} of {} claims agree.\n", verdicts.len());
+    let mut numbers = Vec::new();
     for (v, cl) in verdicts.iter().zip(&e.claims) {
         let figure = cl
             .figure
@@ -280,17 +283,19 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
         } else {
             format!("{} × {}", v.times, side_text(&v.right))
         };
+        let line = format!(
+            "mean {} of {} {} {}",
+            v.metric,
+            side_text(&v.left),
+            v.op,
+            rhs
+        );
+        numbers.push(line.clone());
         md.push_str(
             &Claim {
                 section: v.name.to_string(),
                 quote: v.statement.to_string(),
-                numbers: format!(
-                    "mean {} of {} {} {}",
-                    v.metric,
-                    side_text(&v.left),
-                    v.op,
-                    rhs
-                ),
+                numbers: line,
                 agrees: v.agrees,
                 reason: if v.agrees {
                     String::new()
@@ -323,5 +328,6 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
             .iter()
             .map(|v| (v.name.to_string(), v.agrees))
             .collect(),
+        numbers,
     })
 }

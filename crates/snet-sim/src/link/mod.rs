@@ -107,6 +107,7 @@ impl ServiceNet {
                 l.ranging_sigma = ranging_sigma;
                 l.expect_range = EXPECT_WITHIN * spec.range;
                 l.expect_periods = (EXPECT_SECONDS / spec.period).ceil() as u64;
+                l.answer_spread = timing.reply_window;
                 if ranging_sigma > 0.0 {
                     let agent = Some(AgentId::Robot(id));
                     l.rng = Some(Box::new(stream(seed, agent, Purpose::Ranging)));

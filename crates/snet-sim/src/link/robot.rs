@@ -113,6 +113,9 @@ pub struct RobotLink {
     stripes: BTreeMap<SElementId, (StripeAnswer, u64)>,
     pub(super) ranging_sigma: f64,
     pub(super) rng: Option<Box<AgentRng>>,
+    /// Periods over which the answers to one request arrive (the shared medium's reply
+    /// window; 1 on the ideal radio).
+    pub(super) answer_spread: u64,
 }
 
 impl RobotLink {
@@ -137,7 +140,17 @@ impl RobotLink {
             stripes: BTreeMap::new(),
             ranging_sigma: 0.0,
             rng: None,
+            answer_spread: 1,
         }
+    }
+
+    /// The answers to one request arrive over several periods (the shared medium's reply
+    /// window): ranges measured while the robot drives then come from points up to the
+    /// window's travel apart, and a robot that needs them from one place stands still for
+    /// them.
+    #[must_use]
+    pub fn answers_spread(&self) -> bool {
+        self.answer_spread > 1
     }
 
     /// The robot's message for this period, if any.

@@ -20,7 +20,7 @@ use crate::rng::{Purpose, stream};
 use crate::scenario::{MediumKind, RadioSpec};
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
-use snet_core::protocol::{Message, encode};
+use snet_core::protocol::Message;
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 
@@ -109,41 +109,6 @@ pub struct Radio {
 /// The most receptions of one period [`Radio::air`] keeps (a viewer draws them; a formation
 /// period at 100 000 s-elements has far more).
 pub const AIR_LIMIT: usize = 4096;
-
-/// A message waiting to be sent: its encoded bytes, the message, how often it was resent,
-/// and its MAC destination.
-struct Queued {
-    bytes: Vec<u8>,
-    message: Arc<Message>,
-    tries: u8,
-    /// The one agent the frame is addressed to ([`Outgoing`]); `None`: whatever
-    /// [`unicast_to`] says of the message.
-    to: Option<AgentId>,
-}
-
-/// One message handed to the radio: its sender's index in the `positions` of the period,
-/// the message, and the agent its frame is addressed to at the MAC layer (as the
-/// destination address of an IEEE 802.15.4 frame's MAC header: not part of the S-Net
-/// message's bytes). Only the shared medium reads the address: it acknowledges and
-/// retries frames addressed to one agent (`[radio] acks`); the ideal radio sends every
-/// message to every agent in range alike. A message without an address is unicast when
-/// [`unicast_to`] names its addressee.
-pub trait Outgoing {
-    /// Sender index, message, MAC destination.
-    fn into_parts(self) -> (usize, Message, Option<AgentId>);
-}
-
-impl Outgoing for (usize, Message) {
-    fn into_parts(self) -> (usize, Message, Option<AgentId>) {
-        (self.0, self.1, None)
-    }
-}
-
-impl Outgoing for (usize, Message, Option<AgentId>) {
-    fn into_parts(self) -> (usize, Message, Option<AgentId>) {
-        self
-    }
-}
 
 /// One agent's side of the radio.
 #[derive(Default)]
@@ -589,26 +554,17 @@ mod grouped;
 pub mod load;
 pub mod medium;
 mod neighbours;
+mod outgoing;
 mod reception;
 mod shared;
 
 pub use counters::RadioCounters;
 pub use grouped::Grouped;
+pub use outgoing::Outgoing;
+use outgoing::Queued;
 use reception::{Heard, hear};
 
 pub use shared::{ACK_BITS, unicast_to};
-
-impl Queued {
-    /// `m` encoded, not yet resent, addressed to `to`; `None` when it cannot be encoded.
-    fn encode(m: Message, to: Option<AgentId>) -> Option<Self> {
-        Some(Self {
-            bytes: encode(&m).ok()?,
-            message: Arc::new(m),
-            tries: 0,
-            to,
-        })
-    }
-}
 
 #[cfg(test)]
 mod tests;

@@ -65,9 +65,14 @@ pub const LOOK: f64 = 1.5;
 /// source, m (at 10 m/s, 0.05 s of travel; a fix's error over this baseline turns the line by
 /// about error / baseline).
 pub const ORIENT_BASELINE: f64 = 0.5;
+/// How far the robot drives between "is Home around" rounds while it orients when the answers
+/// come spread over time (it stands still for each), m: three rounds span
+/// [`ORIENT_BASELINE`].
+pub const ORIENT_STEP: f64 = ORIENT_BASELINE / 2.0;
 /// Fixes the orienting fit is over at most (the latest).
 pub const ORIENT_FIXES: usize = 8;
-/// Farthest the robot drives straight on while it orients, m; it then waits for fixes.
+/// Farthest the robot drives straight on while it orients before it turns back along the
+/// leg, m.
 pub const ORIENT_LEG: f64 = 2.0;
 
 /// Where a shuttling S-Net robot is going.
@@ -123,6 +128,11 @@ pub struct BackAndForthSNet {
     /// and where the robot started driving (odometry).
     fixes: Vec<(Point, Point)>,
     orient_from: Option<Point>,
+    /// Orienting on the way back along the leg ([`ORIENT_LEG`]).
+    orient_back: bool,
+    /// Where the last "is Home around" round ended (odometry), when the answers come
+    /// spread over time ([`crate::link::RobotLink::answers_spread`]).
+    round_end: Option<Point>,
 }
 
 impl BackAndForthSNet {
@@ -183,33 +193,54 @@ impl BackAndForthSNet {
             answers: (0.0, 0),
             fixes: Vec::new(),
             orient_from: None,
+            orient_back: false,
+            round_end: None,
         }
     }
 
-    /// Orients at the start: drives straight on (at most [`ORIENT_LEG`]) while each round of
-    /// "is Home around" answers with three or more positions fixes the robot in Home's
-    /// frame; once the fixes span [`ORIENT_BASELINE`] their rigid fit places the hottest
-    /// s-element in odometry ([`Self::lanes`]). `Some` decision while orienting.
+    /// Orients at the start: drives straight on while each round of "is Home around" answers
+    /// with three or more positions fixes the robot in Home's frame; once the fixes span
+    /// [`ORIENT_BASELINE`] their rigid fit places the hottest s-element in odometry
+    /// ([`Self::lanes`]). At the end of an [`ORIENT_LEG`] without enough fixes it drives the
+    /// leg back (and so on): where fewer than three stripe s-elements answer (at the leg's far
+    /// end on some layouts, or where answers were lost) waiting brings no fix. `Some`
+    /// decision while orienting.
     fn orient(&mut self, obs: &Observation, senses: &mut dyn Senses) -> Option<Decision> {
         let odo = obs.position;
         let from = *self.orient_from.get_or_insert(odo);
-        let drive = if (odo - from).norm() < ORIENT_LEG {
-            Decision {
-                primitives: crate::behaviour::Primitives::of([
-                    Primitive::StopTurn,
-                    Primitive::GoForward,
-                ]),
-                done: false,
-            }
+        if (odo - from).norm() >= ORIENT_LEG {
+            self.orient_from = Some(odo);
+            self.orient_back = !self.orient_back;
+        }
+        let go = if self.orient_back {
+            Primitive::GoBackward
         } else {
-            Decision::stop(false)
+            Primitive::GoForward
+        };
+        let drive = Decision {
+            primitives: crate::behaviour::Primitives::of([Primitive::StopTurn, go]),
+            done: false,
         };
         let Some(link) = senses.link() else {
             return Some(Decision::stop(false));
         };
-        let Poll::Ready(answers) = link.stripes_around() else {
+        // Answers spread over time (the shared medium): a round from one place, standing
+        // still, every ORIENT_STEP of the leg (driving through a round, its ranges came from
+        // points up to a metre apart at 10 m/s and the fixes turned the lanes by up to 90°).
+        let spread = link.answers_spread();
+        if spread
+            && self
+                .round_end
+                .is_some_and(|p| (odo - p).norm() < ORIENT_STEP)
+        {
             return Some(drive);
+        }
+        let Poll::Ready(answers) = link.stripes_around() else {
+            return Some(if spread { Decision::stop(false) } else { drive });
         };
+        if spread {
+            self.round_end = Some(odo);
+        }
         let far = answers.first().map(|a| a.far);
         let anchor = answers
             .iter()
