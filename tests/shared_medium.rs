@@ -97,3 +97,49 @@ fn the_snet_robot_of_5_1_is_done_at_loss_0_3_on_both_media() {
         assert!(done >= 9, "shared {shared}: done in {done} of 10 seeds");
     }
 }
+
+/// The viewer's collision marks come from the snapshot: on the shared medium some steps'
+/// snapshots hold receptions lost to collisions, each at a receiver's position inside the
+/// world; on the ideal medium none ever does.
+#[test]
+fn snapshots_mark_collisions_on_the_shared_medium_only() {
+    let marks = |shared: bool| {
+        let mut s = load("thesis-5.1-snet.toml");
+        if shared {
+            s.radio.bandwidth = 250_000.0;
+            s.radio.medium = MediumKind::Shared;
+        }
+        let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+        let mut marks = Vec::new();
+        while !sim.over() {
+            sim.step().unwrap_or_else(|e| panic!("{e}"));
+            let snap = sim.snapshot();
+            let (lo, hi) = snap.world;
+            for c in &snap.collisions {
+                assert!(
+                    (lo[0]..=hi[0]).contains(&c.at[0]) && (lo[1]..=hi[1]).contains(&c.at[1]),
+                    "{c:?} outside {lo:?}–{hi:?}"
+                );
+            }
+            marks.extend(snap.collisions);
+        }
+        (marks, sim.run_metrics().channels.service.collided)
+    };
+    let (ideal, _) = marks(false);
+    assert!(
+        ideal.is_empty(),
+        "{} marks on the ideal medium",
+        ideal.len()
+    );
+    let (shared, collided) = marks(true);
+    // Every collided reception of the robot service's channel after the start is marked
+    // (the announcements before the first step collide too, and no snapshot sees those).
+    let service = shared
+        .iter()
+        .filter(|c| c.channel == snet_sim::snapshot::Channel::Service)
+        .count() as u64;
+    assert!(
+        service > 0 && service <= collided,
+        "{service} of {collided}"
+    );
+}

@@ -127,6 +127,16 @@ pub struct MessageSnap {
     pub to: [f64; 2],
 }
 
+/// A reception lost to a collision in the last radio period (the shared medium): where its
+/// receiver is.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CollisionSnap {
+    /// Its channel.
+    pub channel: Channel,
+    /// Receiver position, m.
+    pub at: [f64; 2],
+}
+
 /// One step of a run as plain data.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Snapshot {
@@ -151,6 +161,9 @@ pub struct Snapshot {
     /// Messages received in each channel's last radio period (at most
     /// [`crate::radio::AIR_LIMIT`] a channel).
     pub messages: Vec<MessageSnap>,
+    /// Receptions lost to collisions in each channel's last radio period (at most
+    /// [`crate::radio::AIR_LIMIT`] a channel; none on the ideal medium).
+    pub collisions: Vec<CollisionSnap>,
 }
 
 /// The s-elements and s-clique origins of an assembled S-Net, without arrival times: what

@@ -81,6 +81,8 @@ pub const OUTLINE: Rgba = [20, 20, 20, 255];
 pub const PLANNED: Rgba = [60, 60, 60, 200];
 /// Messages in flight.
 pub const MESSAGE: Rgba = [30, 140, 255, 120];
+/// A reception lost to a collision (shared medium): a ring at the receiver.
+pub const COLLISION: Rgba = [220, 30, 200, 230];
 
 /// Categorical colours (s-cliques, robots): twelve hues that stay apart on white.
 const CATEGORIES: [[u8; 3]; 12] = [

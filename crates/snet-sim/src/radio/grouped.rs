@@ -190,6 +190,7 @@ impl Radio {
         use rayon::prelude::*;
         self.clock += 1;
         self.air.clear();
+        self.collided_at.clear();
         let bucket = threads.chunk_len(positions.len());
         out.begin(0, positions.len(), bucket);
         if outbox.is_empty() && self.is_idle() {

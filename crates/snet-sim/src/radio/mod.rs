@@ -96,6 +96,9 @@ pub struct Radio {
     purpose: Purpose,
     /// Sender and receiver positions of the last period's receptions (at most [`AIR_LIMIT`]).
     air: Vec<[Point; 2]>,
+    /// Receiver positions of the last period's collided receptions (shared medium; at most
+    /// [`AIR_LIMIT`]).
+    collided_at: Vec<Point>,
     /// The sum of every agent's counters, kept as they grow ([`Radio::running_totals`]).
     running: RadioCounters,
     /// Receivers in range, kept while the agents stay put.
@@ -140,6 +143,7 @@ impl Radio {
             energy_per_bit: ENERGY_PER_BIT,
             purpose: Purpose::Radio,
             air: Vec::new(),
+            collided_at: Vec::new(),
             running: RadioCounters::default(),
             neighbours: neighbours::Neighbours::default(),
             shared: (spec.medium == MediumKind::Shared)
@@ -173,6 +177,13 @@ impl Radio {
     #[must_use]
     pub fn air(&self) -> &[[Point; 2]] {
         &self.air
+    }
+
+    /// Receiver positions (world frame) of the last period's receptions lost to a collision,
+    /// the first [`AIR_LIMIT`] of them: empty on the ideal radio, which has none.
+    #[must_use]
+    pub fn collisions(&self) -> &[Point] {
+        &self.collided_at
     }
 
     /// Counters of one agent.
@@ -258,6 +269,7 @@ impl Radio {
     ) -> Vec<Reception> {
         self.clock += 1;
         self.air.clear();
+        self.collided_at.clear();
         if outbox.is_empty() && self.is_idle() {
             return Vec::new();
         }
@@ -336,6 +348,7 @@ impl Radio {
     ) {
         self.clock += 1;
         self.air.clear();
+        self.collided_at.clear();
         if outbox.is_empty() && self.is_idle() {
             return;
         }
@@ -400,6 +413,7 @@ impl Radio {
                 pending: &mut self.pending,
                 neighbours: &mut self.neighbours,
                 air: &mut self.air,
+                collided_at: &mut self.collided_at,
                 running: &mut self.running,
                 clock: self.clock,
             };

@@ -5,8 +5,8 @@
 
 use super::Simulation;
 use crate::snapshot::{
-    Channel, CliqueSnap, MessageSnap, ObstacleSnap, PoseSnap, RadioSnap, RobotSnap, SElementBase,
-    SElementSnap, Snapshot, SourceSnap,
+    Channel, CliqueSnap, CollisionSnap, MessageSnap, ObstacleSnap, PoseSnap, RadioSnap, RobotSnap,
+    SElementBase, SElementSnap, Snapshot, SourceSnap,
 };
 use snet_core::ids::SElementId;
 
@@ -139,6 +139,7 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
     }
     let mut radio = RadioSnap::default();
     let mut messages = Vec::new();
+    let mut collisions = Vec::new();
     for (channel, r) in &channels {
         let slot = match channel {
             Channel::Formation => &mut radio.formation,
@@ -151,6 +152,10 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
             channel: *channel,
             from: [a.x, a.y],
             to: [b.x, b.y],
+        }));
+        collisions.extend(r.collisions().iter().map(|p| CollisionSnap {
+            channel: *channel,
+            at: [p.x, p.y],
         }));
     }
     Snapshot {
@@ -179,6 +184,7 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
             .collect(),
         radio,
         messages,
+        collisions,
     }
 }
 

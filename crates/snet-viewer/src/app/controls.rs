@@ -119,6 +119,7 @@ fn layers(app: &mut ViewerApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut o.isotherms, "isotherms (eq. 2.1)");
     ui.checkbox(&mut o.arrival_contours, "contours of T");
     ui.checkbox(&mut o.messages, "messages in flight");
+    ui.checkbox(&mut o.collisions, "collisions (shared medium)");
 }
 
 fn legend(app: &ViewerApp, ui: &mut egui::Ui) {

@@ -24,6 +24,9 @@ pub struct Options {
     pub arrival_contours: bool,
     /// Messages received in the last radio period, as lines sender → receiver.
     pub messages: bool,
+    /// Receptions lost to collisions in the last radio period (the shared medium), as rings
+    /// at the receivers.
+    pub collisions: bool,
 }
 
 impl Default for Options {
@@ -36,6 +39,7 @@ impl Default for Options {
             isotherms: true,
             arrival_contours: false,
             messages: false,
+            collisions: true,
         }
     }
 }
@@ -44,6 +48,8 @@ impl Default for Options {
 const SELEMENT: (f32, f32) = (0.06, 1.5);
 /// Drawn radius of an s-clique origin, m, and its floor, px.
 const ORIGIN: (f32, f32) = (0.12, 3.0);
+/// Drawn radius of a collision's ring at its receiver, m, and its floor, px.
+const COLLISION: (f32, f32) = (0.15, 4.0);
 /// Width of thin strokes (ranges, contours, paths), m.
 const THIN: f32 = 0.025;
 /// Samples of the longer world side for isotherms and T contours.
@@ -125,6 +131,15 @@ fn finish(
         }));
     }
     selements(snap, opts, &mut scene);
+    if opts.collisions {
+        scene.discs.extend(snap.collisions.iter().map(|c| Disc {
+            center: f32x2(c.at),
+            radius: COLLISION.0,
+            ring: THIN,
+            min_px: COLLISION.1,
+            colour: palette::COLLISION,
+        }));
+    }
     sources(snap, &mut scene);
     robots(snap, opts, &mut scene);
     scene
@@ -443,6 +458,19 @@ mod tests {
             },
         );
         assert_eq!(plain.discs.len(), 100 + 2 + 2 + 2);
+        // Collisions (the shared medium): one ring each, drawn when asked.
+        let mut s = s;
+        s.collisions = vec![snet_sim::snapshot::CollisionSnap::default(); 3];
+        let with = build(&s, &Trails::new(10), &[], &opts);
+        assert_eq!(with.discs.len(), scene.discs.len() + 3);
+        let without = Options {
+            collisions: false,
+            ..opts
+        };
+        assert_eq!(
+            build(&s, &Trails::new(10), &[], &without).discs.len(),
+            scene.discs.len()
+        );
         assert_eq!(plain.over.len(), 1);
     }
 

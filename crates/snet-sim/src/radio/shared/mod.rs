@@ -126,6 +126,7 @@ pub(super) struct Period<'a> {
     pub(super) pending: &'a mut Vec<usize>,
     pub(super) neighbours: &'a mut Neighbours,
     pub(super) air: &'a mut Vec<[Point; 2]>,
+    pub(super) collided_at: &'a mut Vec<Point>,
     pub(super) running: &'a mut RadioCounters,
     /// The period is `[clock − 1, clock) · period`.
     pub(super) clock: u64,
@@ -192,7 +193,7 @@ impl Shared {
         let spec = *p.spec;
         let mut near = Vec::new();
         let payloads = &mut self.payloads;
-        let (state, air, running) = (p.state, p.air, p.running);
+        let (state, air, running, collided_at) = (p.state, p.air, p.running, p.collided_at);
         let energy_per_bit = p.energy_per_bit;
         let on_end = |e: &Ended<'_>| -> bool {
             let sender = e.tx.sender;
@@ -235,6 +236,9 @@ impl Shared {
                 c.receptions += 1;
                 if !e.clean_at(k as usize) {
                     c.collided += 1;
+                    if collided_at.len() < AIR_LIMIT {
+                        collided_at.push(positions[k as usize].1);
+                    }
                     continue;
                 }
                 if pl.got.contains(&k) {
