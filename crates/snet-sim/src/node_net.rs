@@ -93,6 +93,7 @@ pub struct NodeNet<P> {
     /// The threads its periods run on (sequential unless [`NodeNet::set_threads`]).
     threads: Threads,
     /// The last period's receptions by receiver (threaded periods), kept for their memory.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     grouped: crate::radio::Grouped,
 }
 

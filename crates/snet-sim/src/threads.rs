@@ -54,6 +54,8 @@ impl Threads {
     /// [`ThreadsError::Pool`] when the worker threads cannot be started.
     pub fn new(n: usize) -> Result<Self, ThreadsError> {
         let n = if n == 0 { available() } else { n };
+        #[cfg(target_arch = "wasm32")]
+        let _ = n;
         #[cfg(not(target_arch = "wasm32"))]
         if n > 1 {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -10,7 +10,10 @@
 //! shared medium's schedule is one sequence of events; on it (and without a pool) the
 //! sequential period runs and its receptions are grouped the same way.
 
-use super::{AIR_LIMIT, AgentRadio, Delivery, Outgoing, Queued, Radio, RadioCounters, SendContext};
+use super::{Delivery, Outgoing, Radio, RadioCounters};
+// The parallel period (not on wasm32, which has no threads).
+#[cfg(not(target_arch = "wasm32"))]
+use super::{AIR_LIMIT, AgentRadio, Queued, SendContext};
 use crate::threads::Threads;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
