@@ -98,7 +98,7 @@ fn the_snet_robot_of_5_1_is_done_at_loss_0_3_on_both_media() {
     }
 }
 
-/// The viewer's collision marks come from the snapshot: on the shared medium some steps'
+/// The viewer's collision marks and channel-busy shares come from the snapshot: on the shared medium some steps'
 /// snapshots hold receptions lost to collisions, each at a receiver's position inside the
 /// world; on the ideal medium none ever does.
 #[test]
@@ -123,7 +123,31 @@ fn snapshots_mark_collisions_on_the_shared_medium_only() {
             }
             marks.extend(snap.collisions);
         }
-        (marks, sim.run_metrics().channels.service.collided)
+        // The channel-busy share per s-clique (the viewer's layer `air`): one value per
+        // clique, its members' airtime over the time, so over the cliques it sums to at
+        // most every channel's airtime (robots' frames and s-elements in no clique not in
+        // it); none on the ideal medium.
+        let snap = sim.snapshot();
+        let mut share: std::collections::BTreeMap<u32, f64> = std::collections::BTreeMap::new();
+        for e in &snap.selements {
+            match (shared, e.clique, e.air) {
+                (false, _, air) => assert_eq!(air, None, "{e:?}"),
+                (true, Some(c), Some(a)) => {
+                    let before = *share.entry(c).or_insert(a);
+                    assert_eq!(before, a, "clique {c}");
+                }
+                (true, None, air) => assert_eq!(air, None, "{e:?}"),
+                (true, Some(_), None) => panic!("no share: {e:?}"),
+            }
+        }
+        let m = sim.run_metrics();
+        if shared {
+            let c = m.channels;
+            let air = c.formation.airtime + c.service.airtime + c.eikonal.airtime;
+            let busy: f64 = share.values().sum::<f64>() * snap.time;
+            assert!(busy > 0.0 && busy <= air + 1e-9, "{busy} of {air}");
+        }
+        (marks, m.channels.service.collided)
     };
     let (ideal, _) = marks(false);
     assert!(

@@ -180,7 +180,7 @@ enum Command {
         /// Seed (default: the scenario's seed).
         #[arg(long)]
         seed: Option<u64>,
-        /// S-element layer: clique, reading, pattern or arrival.
+        /// S-element layer: clique, reading, pattern, arrival or air (the shared medium's channel-busy share per s-clique).
         #[arg(long)]
         layer: Option<String>,
         /// Start paused.

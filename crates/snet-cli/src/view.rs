@@ -25,7 +25,7 @@ pub(crate) struct RenderArgs {
     /// Frame size in px, WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600")]
     pub size: String,
-    /// S-element layer: clique, reading, pattern or arrival.
+    /// S-element layer: clique, reading, pattern, arrival or air (the shared medium's channel-busy share per s-clique).
     #[arg(long, default_value = "clique")]
     pub layer: String,
     /// At most this many frames.

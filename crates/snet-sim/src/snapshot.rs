@@ -56,6 +56,10 @@ pub struct SElementSnap {
     pub clique: Option<u32>,
     /// It is an s-clique origin.
     pub origin: bool,
+    /// On the shared medium: the channel-busy share of its s-clique — the airtime of the
+    /// clique's members' frames on every channel so far over the run's time (0.1: a tenth
+    /// of the time one of them was on the air, on average). `None` on the ideal medium.
+    pub air: Option<f64>,
 }
 
 /// One s-clique: its origin and range.

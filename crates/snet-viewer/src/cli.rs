@@ -15,7 +15,7 @@ struct Args {
     /// Seed (the scenario's own when not given).
     #[arg(long)]
     seed: Option<u64>,
-    /// S-element layer: clique, reading, pattern or arrival.
+    /// S-element layer: clique, reading, pattern, arrival or air (the shared medium's channel-busy share per s-clique).
     #[arg(long, default_value = "clique")]
     layer: String,
     /// Simulated seconds per real second: 0.25, 0.5, 1, 2, 4, 8, 16, 32 or 64.

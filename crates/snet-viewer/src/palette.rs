@@ -17,15 +17,19 @@ pub enum Layer {
     /// S-clique membership (§3.1): one colour per origin.
     #[default]
     Clique,
+    /// The channel-busy share of each s-clique on the shared medium (its members' airtime
+    /// over the run's time), dark idle to light busy.
+    Air,
 }
 
 impl Layer {
     /// Every layer, in menu order.
-    pub const ALL: [Layer; 4] = [
+    pub const ALL: [Layer; 5] = [
         Layer::Clique,
         Layer::Reading,
         Layer::Pattern,
         Layer::Arrival,
+        Layer::Air,
     ];
 
     /// Its name in menus, legends and `snet render --layer`.
@@ -36,6 +40,7 @@ impl Layer {
             Layer::Pattern => "pattern",
             Layer::Arrival => "arrival",
             Layer::Clique => "clique",
+            Layer::Air => "air",
         }
     }
 
@@ -53,6 +58,9 @@ impl Layer {
             Layer::Pattern => "pattern bit: white stripe gold, black stripe dark (grey: none)",
             Layer::Arrival => "arrival time T: dark early to light late (grey: not reached)",
             Layer::Clique => "s-clique: one colour per origin (grey: no clique yet)",
+            Layer::Air => {
+                "channel-busy share of the s-clique (its members' airtime over the time): dark idle to light busy (grey: the ideal medium, or no clique)"
+            }
         }
     }
 }
@@ -166,6 +174,7 @@ impl Colouring {
         let range = match layer {
             Layer::Reading => Range::of(snap, |e| e.reading),
             Layer::Arrival => Range::of(snap, |e| e.arrival),
+            Layer::Air => Range::of(snap, |e| e.air),
             Layer::Pattern | Layer::Clique => None,
         };
         Self { layer, range }
@@ -190,6 +199,7 @@ impl Colouring {
         match self.layer {
             Layer::Reading => scalar(e.reading),
             Layer::Arrival => scalar(e.arrival),
+            Layer::Air => scalar(e.air),
             Layer::Pattern => match e.pattern {
                 Some(true) => WHITE_BIT,
                 Some(false) => BLACK_BIT,
@@ -242,5 +252,26 @@ mod tests {
         assert_eq!(c.of(&snap.selements[1]), [r1, g1, b1, 255]);
         assert_eq!(c.of(&snap.selements[2]), NONE);
         assert_eq!(c.of(&snap.selements[3]), NONE);
+    }
+
+    /// The layer `air` colours s-elements by their clique's channel-busy share on the ramp
+    /// (the busiest lightest), grey where there is none (the ideal medium).
+    #[test]
+    fn the_air_layer_ramps_the_busy_share() {
+        let mut snap = Snapshot::default();
+        for (k, air) in [(0u32, Some(0.01)), (1, Some(0.2)), (2, None)] {
+            snap.selements.push(SElementSnap {
+                id: k,
+                clique: Some(k),
+                air,
+                ..SElementSnap::default()
+            });
+        }
+        let c = Colouring::new(Layer::Air, &snap);
+        let [idle, busy, none] = [0, 1, 2].map(|k| c.of(&snap.selements[k]));
+        assert_ne!(idle, busy);
+        assert_eq!(none, NONE);
+        let lum = |c: Rgba| u32::from(c[0]) + u32::from(c[1]) + u32::from(c[2]);
+        assert!(lum(busy) > lum(idle), "{idle:?} {busy:?}");
     }
 }

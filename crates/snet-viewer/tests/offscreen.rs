@@ -63,6 +63,7 @@ fn fixture() -> (Snapshot, Trails) {
             arrival: Some(p[0].hypot(p[1])),
             clique,
             origin: origin.is_some(),
+            air: None,
         });
     }
     s.cliques = origins

@@ -179,6 +179,22 @@ impl Radio {
         &self.air
     }
 
+    /// Each agent's time on the air so far (s), agents with none left out; empty on the
+    /// ideal radio (which counts no airtime).
+    #[must_use]
+    pub fn airtimes(&self) -> Vec<(AgentId, f64)> {
+        if self.shared.is_none() {
+            return Vec::new();
+        }
+        self.ids
+            .iter()
+            .zip(&self.state)
+            .map(|(id, a)| (*id, a.counters.airtime))
+            .chain(self.absent.iter().map(|(id, a)| (*id, a.counters.airtime)))
+            .filter(|(_, t)| *t > 0.0)
+            .collect()
+    }
+
     /// Receiver positions (world frame) of the last period's receptions lost to a collision,
     /// the first [`AIR_LIMIT`] of them: empty on the ideal radio, which has none.
     #[must_use]

@@ -86,6 +86,7 @@ fn base_of(view: &crate::view::SNetView) -> SElementBase {
             arrival: None,
             clique: Some(clique_of[i]).filter(|&c| c != u32::MAX),
             origin: origin[i],
+            air: None,
         })
         .collect();
     SElementBase { selements, cliques }
@@ -158,6 +159,7 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
             at: [p.x, p.y],
         }));
     }
+    air_shares(&channels, sim.time(), &mut selements);
     Snapshot {
         time: sim.time(),
         step: sim.step,
@@ -185,6 +187,40 @@ pub(crate) fn take(sim: &Simulation, with_selements: bool) -> Snapshot {
         radio,
         messages,
         collisions,
+    }
+}
+
+/// Each s-element's [`SElementSnap::air`]: its clique's members' airtime on the `channels`
+/// over `time` (only channels on the shared medium count airtime).
+fn air_shares(
+    channels: &[(Channel, &crate::radio::Radio)],
+    time: f64,
+    selements: &mut [SElementSnap],
+) {
+    if selements.is_empty() {
+        return;
+    }
+    let mut airtime: std::collections::BTreeMap<u32, f64> = std::collections::BTreeMap::new();
+    for (_, r) in channels {
+        for (agent, t) in r.airtimes() {
+            if let snet_core::ids::AgentId::SElement(id) = agent {
+                *airtime.entry(id.0).or_default() += t;
+            }
+        }
+    }
+    if airtime.is_empty() || time <= 0.0 {
+        return;
+    }
+    let mut by_clique: std::collections::BTreeMap<u32, f64> = std::collections::BTreeMap::new();
+    for e in selements.iter() {
+        if let (Some(c), Some(t)) = (e.clique, airtime.get(&e.id)) {
+            *by_clique.entry(c).or_default() += t;
+        }
+    }
+    for e in selements.iter_mut() {
+        e.air = e
+            .clique
+            .map(|c| by_clique.get(&c).copied().unwrap_or(0.0) / time);
     }
 }
 
@@ -219,6 +255,7 @@ mod tests {
                 arrival: arrival.get(id).copied(),
                 clique: clique_of.get(id).copied(),
                 origin: origins.contains(&id.0),
+                air: None,
             })
             .collect()
     }
