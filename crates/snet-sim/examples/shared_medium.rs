@@ -38,17 +38,7 @@ fn partition(
     seed: u64,
 ) -> (Partition, u64, RadioCounters) {
     let run = form_cliques_over_radio(pos, spec, 0.0, seed, 3000);
-    let p = run
-        .programs
-        .values()
-        .filter(|p| p.is_origin())
-        .map(|p| {
-            let mut m: Vec<SElementId> = p.neighbours().chain([p.id()]).collect();
-            m.sort();
-            (p.id(), m)
-        })
-        .collect();
-    (p, run.periods, run.radio)
+    (run.partition(), run.periods, run.radio)
 }
 
 fn formation(seeds: u64, n: Option<u32>) {

@@ -157,6 +157,23 @@ pub struct FormationRun {
     pub radio: RadioCounters,
 }
 
+impl FormationRun {
+    /// The partition it formed: each origin with the s-elements it heard and itself,
+    /// ascending (what two runs on the same layout are compared by).
+    #[must_use]
+    pub fn partition(&self) -> BTreeMap<SElementId, Vec<SElementId>> {
+        self.programs
+            .values()
+            .filter(|p| p.is_origin())
+            .map(|p| {
+                let mut m: Vec<SElementId> = p.neighbours().chain([p.id()]).collect();
+                m.sort();
+                (p.id(), m)
+            })
+            .collect()
+    }
+}
+
 /// Runs clique formation for s-elements at `positions` (world frame) over a radio with
 /// `spec`, with Gaussian ranging noise of standard deviation `ranging_sigma` (m), until no
 /// candidate is left after the schedule (or `max_periods`; both in program periods, which on
@@ -296,17 +313,7 @@ mod tests {
     fn the_shared_medium_forms_the_ideal_radios_cliques() {
         let partition = |pos: &[(SElementId, Point)], spec: RadioSpec, seed: u64| {
             let run = form_cliques_over_radio(pos, spec, 0.0, seed, 1000);
-            let cliques: Vec<(SElementId, Vec<SElementId>)> = run
-                .programs
-                .values()
-                .filter(|p| p.is_origin())
-                .map(|p| {
-                    let mut m: Vec<SElementId> = p.neighbours().chain([p.id()]).collect();
-                    m.sort();
-                    (p.id(), m)
-                })
-                .collect();
-            (cliques, run.radio)
+            (run.partition(), run.radio)
         };
         let ideal = RadioSpec {
             range: 2.0,
