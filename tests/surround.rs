@@ -54,12 +54,7 @@ fn three_robots_form_an_equilateral_triangle_with_the_snet() {
 fn a_robot_at_a_local_maximum_of_the_clique_graph_searches_on() {
     let mut s = load("thesis-5.2-snet.toml");
     s.seed = 4_638_043_754_431_676_516;
-    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
-    let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
-    let done = robots.iter().filter(|m| m.finished).count();
-    assert_eq!(done, 3, "{robots:?}");
-    let h = sim.run_metrics().around_hottest;
-    assert!(h.is_some_and(|h| h.encloses), "{h:?}");
+    all_three_enclose_the_hottest(&s);
 }
 
 /// The same layout on the shared medium (IEEE 802.15.4's 250 kbit/s): there only origins
@@ -74,7 +69,12 @@ fn a_robot_unheard_by_its_teammates_searches_on_over_the_shared_medium() {
     s.seed = 4_638_043_754_431_676_516;
     s.radio.medium = MediumKind::Shared;
     s.radio.bandwidth = 250_000.0;
-    let mut sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{e}"));
+    all_three_enclose_the_hottest(&s);
+}
+
+/// `s` runs to its end with all three robots done around the hottest s-element.
+fn all_three_enclose_the_hottest(s: &Scenario) {
+    let mut sim = Simulation::new(s).unwrap_or_else(|e| panic!("{e}"));
     let robots = sim.run().unwrap_or_else(|e| panic!("{e}"));
     let done = robots.iter().filter(|m| m.finished).count();
     assert_eq!(done, 3, "{robots:?}");

@@ -96,9 +96,21 @@ pub struct CliqueProgram {
     /// The latest period seen, and the period of the last status change.
     now: u64,
     changed_at: u64,
-    /// With ranging renewals: the responses sent, `(asked, metres)` in order, and the next
-    /// to send again; `None`: the thesis's schedule (each response once).
-    renewals: Option<(Vec<(SElementId, f64)>, usize)>,
+    /// With ranging renewals, their state; `None`: the thesis's schedule (each response
+    /// once).
+    renewals: Option<Renewals>,
+}
+
+/// An s-element's ranging renewals ([`CliqueProgram::with_ranging_renewals`]).
+#[derive(Clone, Debug, PartialEq)]
+struct Renewals {
+    /// The responses sent, `(asked, metres)`, in order.
+    sent: Vec<(SElementId, f64)>,
+    /// The next of them to send again.
+    next: usize,
+    /// The requesters answered or to answer (a renewed request is looked up on every
+    /// reception).
+    answered: FewMap<()>,
 }
 
 impl CliqueProgram {
@@ -124,7 +136,11 @@ impl CliqueProgram {
     /// The same program with ranging renewals (the module doc).
     #[must_use]
     pub fn with_ranging_renewals(mut self) -> Self {
-        self.renewals = Some((Vec::new(), 0));
+        self.renewals = Some(Renewals {
+            sent: Vec::new(),
+            next: 0,
+            answered: FewMap::new(()),
+        });
         self
     }
 
@@ -201,13 +217,13 @@ impl CliqueProgram {
         if period < RANGING_PERIODS {
             let (asked, d) = match (self.pending.pop_front(), &mut self.renewals) {
                 (Some(r), None) => r,
-                (Some(r), Some((sent, _))) => {
-                    sent.push(r);
+                (Some(r), Some(rn)) => {
+                    rn.sent.push(r);
                     r
                 }
-                (None, Some((sent, next))) if !sent.is_empty() => {
-                    let r = sent[*next % sent.len()];
-                    *next += 1;
+                (None, Some(rn)) if !rn.sent.is_empty() => {
+                    let r = rn.sent[rn.next % rn.sent.len()];
+                    rn.next += 1;
                     r
                 }
                 (None, _) => return None,
@@ -283,10 +299,13 @@ impl CliqueProgram {
                 let Ok(d) = Distance::from_metres(measured) else {
                     return;
                 };
-                if self.renewals.is_some() && self.answered(from) {
-                    // A renewed request already answered (or whose answer waits): the
-                    // round robin sends the answer again.
-                    return;
+                if let Some(Renewals { answered, .. }) = &mut self.renewals {
+                    if answered.contains_key(from) {
+                        // A renewed request already answered (or whose answer waits):
+                        // the round robin sends the answer again.
+                        return;
+                    }
+                    answered.insert(from, ());
                 }
                 self.neighbours.insert(from, ());
                 self.record(self.id, from, d.metres());
@@ -325,15 +344,6 @@ impl CliqueProgram {
             | SElementCommand::Morphogens { .. }
             | SElementCommand::Frame { .. } => {}
         }
-    }
-
-    /// A response to `from`'s request is sent or waiting.
-    fn answered(&self, from: SElementId) -> bool {
-        self.pending.iter().any(|(a, _)| *a == from)
-            || self
-                .renewals
-                .as_ref()
-                .is_some_and(|(sent, _)| sent.iter().any(|(a, _)| *a == from))
     }
 
     fn heard_origin(&mut self, from: SElementId) {

@@ -214,9 +214,11 @@ pub fn early_within(radius: f64, range: f64) -> f64 {
 /// searches on for a hotter clique, s. A robot at a local maximum of the s-clique graph
 /// that the search did not catch (on the shared medium only origins answer surveys, so no
 /// plain reading shows a hotter s-element in range) waits there for teammates that gathered
-/// elsewhere, out of its radio range; in §5.2's runs a team's last robot announces within
-/// about 3 s of the first (three robots starting 3–4 m from the centre at 0.5 m/s), so a
-/// robot unheard by all its teammates for longer is almost surely elsewhere.
+/// elsewhere, out of its radio range. A margin over the announcements' spread, not a
+/// derived bound: in the §5.2 layout where it was found (seed 4638043754431676516 on the
+/// shared medium) the team's announcements spread over 0.61–3.58 s, about 3 s; a robot
+/// unheard by all its teammates for 4 s is taken to be elsewhere (a wrong call costs one
+/// search spiral, ≤ 1 m legs).
 pub const PATIENCE: f64 = 4.0;
 
 /// How far round the circle a relocalising robot drives to bend its baseline, rad.
