@@ -77,24 +77,38 @@ impl CellGrid {
         )
     }
 
-    fn cell_of(&self, p: &Point) -> usize {
+    /// The cell `p` falls in (`0 .. cells()`; a point outside the box, or not finite, in a
+    /// border cell).
+    #[must_use]
+    pub fn cell_of(&self, p: &Point) -> usize {
         let (cx, cy) = self.coords(p);
         let cx = cx.clamp(0, self.nx as i64 - 1) as usize;
         let cy = cy.clamp(0, self.ny as i64 - 1) as usize;
         cy * self.nx + cx
     }
 
-    /// The points that may lie within the range of `p`: those of `p`'s cell and the eight
-    /// around it (cell by cell, each ascending). Every point within the range is among them.
-    pub fn candidates(&self, p: &Point) -> impl Iterator<Item = usize> + '_ {
+    /// Cells in the grid.
+    #[must_use]
+    pub fn cells(&self) -> usize {
+        self.nx * self.ny
+    }
+
+    /// `p`'s cell and the eight around it (those in the grid), row by row: every point
+    /// within the range of `p`, this grid's or any other bucketed by [`CellGrid::cell_of`],
+    /// lies in one of them.
+    pub fn around<'g>(&'g self, p: &Point) -> impl Iterator<Item = usize> + use<'g> {
         let (cx, cy) = self.coords(p);
         let (nx, ny) = (self.nx as i64, self.ny as i64);
         ((cy - 1).max(0)..=(cy + 1).min(ny - 1)).flat_map(move |y| {
-            ((cx - 1).max(0)..=(cx + 1).min(nx - 1)).flat_map(move |x| {
-                let c = y as usize * self.nx + x as usize;
-                self.items[self.start[c]..self.start[c + 1]].iter().copied()
-            })
+            ((cx - 1).max(0)..=(cx + 1).min(nx - 1)).map(move |x| y as usize * self.nx + x as usize)
         })
+    }
+
+    /// The points that may lie within the range of `p`: those of `p`'s cell and the eight
+    /// around it (cell by cell, each ascending). Every point within the range is among them.
+    pub fn candidates(&self, p: &Point) -> impl Iterator<Item = usize> + '_ {
+        self.around(p)
+            .flat_map(|c| self.items[self.start[c]..self.start[c + 1]].iter().copied())
     }
 }
 

@@ -34,6 +34,7 @@ use rand::RngExt;
 use snet_core::ids::{AgentId, SElementId};
 use snet_core::math::Point;
 use snet_core::protocol::Message;
+use std::sync::Arc;
 
 /// Mixed into the seed of the dilation slots' streams.
 const DILATION_SALT: u64 = 0xD11A_7E5E_ED00_0001;
@@ -77,8 +78,9 @@ pub trait NodeProgram: Send {
 pub struct NodeNet<P> {
     /// One program per node, in the net's node order (also the radio's agent order).
     nodes: Vec<P>,
-    /// `(agent, position)` of every node, in node order.
-    agents: Vec<(AgentId, Point)>,
+    /// `(agent, position)` of every node, in node order: the radio's fixed agent list
+    /// ([`Radio::fix_agents`]: s-elements do not move, so a period does not check them).
+    agents: Arc<[(AgentId, Point)]>,
     radio: Radio,
     /// Per node: its ranging stream, when the net measures distances with noise.
     ranging: Option<(f64, Vec<AgentRng>)>,
@@ -223,10 +225,13 @@ impl<P: NodeProgram> NodeNet<P> {
             agents.push((AgentId::SElement(id), p));
             programs.push(program);
         }
+        let agents: Arc<[(AgentId, Point)]> = agents.into();
+        let mut radio = Radio::new(spec, seed).with_streams(purpose);
+        radio.fix_agents(Arc::clone(&agents));
         Self {
             nodes: programs,
             agents,
-            radio: Radio::new(spec, seed).with_streams(purpose),
+            radio,
             ranging: None,
             period: 0,
             quiescent: false,
@@ -536,9 +541,9 @@ impl<P: NodeProgram> NodeNet<P> {
     #[must_use]
     pub fn into_nodes(self) -> Vec<(SElementId, P)> {
         self.agents
-            .into_iter()
+            .iter()
             .zip(self.nodes)
-            .filter_map(|((a, _), n)| match a {
+            .filter_map(|(&(a, _), n)| match a {
                 AgentId::SElement(id) => Some((id, n)),
                 AgentId::Robot(_) => None,
             })

@@ -219,7 +219,9 @@ impl Radio {
         }
         let cx = SendContext::of(self);
         let senders = std::mem::take(&mut self.pending);
-        let lookup = self.neighbours.prepare(positions, self.spec.range);
+        let lookup = self
+            .neighbours
+            .prepare(positions, self.spec.range, self.is_fixed(positions));
         // Each sender's state, borrowed apart (`senders` is ascending).
         let mut states: Vec<&mut AgentRadio> = Vec::with_capacity(senders.len());
         let mut wanted = senders.iter().peekable();

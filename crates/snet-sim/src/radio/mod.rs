@@ -16,7 +16,7 @@
 //! `energy.radio_per_bit` says otherwise).
 
 use crate::rng::AgentRng;
-use crate::rng::{Purpose, stream};
+use crate::rng::Purpose;
 use crate::scenario::{MediumKind, RadioSpec};
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
@@ -107,6 +107,10 @@ pub struct Radio {
     shared: Option<Box<shared::Shared>>,
     /// Periods run (the shared medium's clock).
     clock: u64,
+    /// The agent list every period is handed, when the caller fixed it ([`Radio::fix_agents`]).
+    fixed: Option<Arc<[(AgentId, Point)]>>,
+    /// The state is aligned with [`Radio::fixed`]'s list.
+    aligned_to_fixed: bool,
 }
 
 /// The most receptions of one period [`Radio::air`] keeps (a viewer draws them; a formation
@@ -149,6 +153,8 @@ impl Radio {
             shared: (spec.medium == MediumKind::Shared)
                 .then(|| Box::new(shared::Shared::new(&spec, seed, Purpose::Radio))),
             clock: 0,
+            fixed: None,
+            aligned_to_fixed: false,
         }
     }
 
@@ -242,8 +248,31 @@ impl Radio {
         self.running
     }
 
+    /// Fixes the agent list: a period handed `agents` itself (the same allocation) skips the
+    /// checks that the agents and their positions are those of the last period, which are a
+    /// pass over every agent (a shared-medium formation period at 100 000 s-elements has a
+    /// few hundred receptions, and three such passes were most of its cost). Sound: the radio
+    /// holds the list, so nothing can change it, and only a slice of that very list passes.
+    /// Periods handed another list work as before.
+    pub fn fix_agents(&mut self, agents: Arc<[(AgentId, Point)]>) {
+        self.fixed = Some(agents);
+        self.aligned_to_fixed = false;
+    }
+
+    /// `positions` is the fixed list ([`Radio::fix_agents`]).
+    fn is_fixed(&self, positions: &[(AgentId, Point)]) -> bool {
+        self.fixed.as_ref().is_some_and(|f| {
+            std::ptr::eq(f.as_ptr(), positions.as_ptr()) && f.len() == positions.len()
+        })
+    }
+
     /// Aligns the state with this period's agent list (a no-op while it is unchanged).
     fn align(&mut self, positions: &[(AgentId, Point)]) {
+        let fixed = self.is_fixed(positions);
+        if fixed && self.aligned_to_fixed {
+            return;
+        }
+        self.aligned_to_fixed = fixed;
         let same = self.ids.len() == positions.len()
             && self.ids.iter().zip(positions).all(|(a, (b, _))| a == b);
         if same {
@@ -419,6 +448,7 @@ impl Radio {
                 .into_iter()
                 .filter_map(|(i, m, to)| Some((i, Queued::encode(m, to)?))),
         );
+        let fixed = self.is_fixed(positions);
         if let Some(sh) = self.shared.as_deref_mut() {
             let p = shared::Period {
                 spec: &self.spec,
@@ -432,6 +462,7 @@ impl Radio {
                 collided_at: &mut self.collided_at,
                 running: &mut self.running,
                 clock: self.clock,
+                fixed,
             };
             sh.period(p, positions, deliver);
             return;
@@ -440,7 +471,7 @@ impl Radio {
             return;
         }
         let cx = SendContext::of(self);
-        let lookup = self.neighbours.prepare(positions, self.spec.range);
+        let lookup = self.neighbours.prepare(positions, self.spec.range, fixed);
         let senders = std::mem::take(&mut self.pending);
         let mut still = Vec::with_capacity(senders.len());
         let mut near = Vec::new();
@@ -468,119 +499,10 @@ impl Radio {
     }
 }
 
-/// What every sender of one ideal-radio period shares: the spec, the seed and purpose of the
-/// streams, the energy per bit and the period's bit budget.
-#[derive(Clone, Copy)]
-struct SendContext {
-    spec: RadioSpec,
-    seed: u64,
-    energy_per_bit: f64,
-    purpose: Purpose,
-    budget: u64,
-}
-
-impl SendContext {
-    fn of(radio: &Radio) -> Self {
-        Self {
-            spec: radio.spec,
-            seed: radio.seed,
-            energy_per_bit: radio.energy_per_bit,
-            purpose: radio.purpose,
-            budget: (radio.spec.bandwidth * radio.spec.period).floor() as u64,
-        }
-    }
-
-    /// Sender `i` (agent state `a`) sends what its budget allows this period to every agent
-    /// within range, through loss and bit errors; `emit(receiver index, message)` for each
-    /// reception, in receiver order, message by message. Counts into `a`; returns whether a
-    /// message still waits. The one place the ideal radio sends: the sequential period and
-    /// the parallel one ([`Radio::period_grouped`]) both call it.
-    fn send_queue(
-        &self,
-        a: &mut AgentRadio,
-        i: usize,
-        positions: &[(AgentId, Point)],
-        lookup: &neighbours::Lookup<'_>,
-        near: &mut Vec<u32>,
-        mut emit: impl FnMut(usize, &Arc<Message>),
-    ) -> bool {
-        let (from, p) = positions[i];
-        let spec = &self.spec;
-        // Budget this period plus what was saved while a long message waited: a message
-        // longer than one period's budget goes out once enough has accumulated.
-        let mut avail = self.budget + a.credit;
-        let mut resend = Vec::new();
-        while let Some(q) = a.queue.front() {
-            let bits = 8 * q.bytes.len() as u64;
-            if bits > avail {
-                break;
-            }
-            let Some(q) = a.queue.pop_front() else {
-                break;
-            };
-            let Queued {
-                bytes,
-                message: sent,
-                tries,
-                to,
-            } = q;
-            avail -= bits;
-            let rng = a
-                .rng
-                .get_or_insert_with(|| stream(self.seed, Some(from), self.purpose));
-            let c = &mut a.counters;
-            c.sent += 1;
-            c.bits += bits;
-            c.energy += bits as f64 * self.energy_per_bit;
-            let mut detected = false;
-            for &k in lookup.within(positions, i, &p, spec.range, near) {
-                let k = k as usize;
-                if positions[k].0 == from {
-                    continue;
-                }
-                c.receptions += 1;
-                match hear(spec, &bytes, &sent, rng, c) {
-                    Heard::Lost => {}
-                    Heard::Detected => detected = true,
-                    Heard::Clean => emit(k, &sent),
-                    Heard::Decoded(m) => emit(k, &Arc::new(m)),
-                }
-            }
-            if detected && tries < MAX_RESENDS {
-                resend.push(Queued {
-                    bytes,
-                    message: sent,
-                    tries: tries + 1,
-                    to,
-                });
-            }
-        }
-        // Detected corruptions are resent next period, ahead of newer messages.
-        for r in resend.into_iter().rev() {
-            a.queue.push_front(r);
-        }
-        while a.queue.len() > QUEUE_LIMIT {
-            a.queue.pop_back();
-            a.counters.dropped += 1;
-        }
-        // Credit carries over only while something waits, and never beyond one budget plus
-        // the longest waiting message (so an idle agent cannot save up a burst).
-        match a.queue.front().map(|q| 8 * q.bytes.len() as u64) {
-            Some(bits) => {
-                a.credit = avail.min(bits.max(self.budget));
-                true
-            }
-            None => {
-                a.credit = 0;
-                false
-            }
-        }
-    }
-}
-
 mod counters;
 pub mod energy;
 mod grouped;
+mod ideal;
 pub mod load;
 pub mod medium;
 mod neighbours;
@@ -590,6 +512,7 @@ mod shared;
 
 pub use counters::RadioCounters;
 pub use grouped::Grouped;
+use ideal::SendContext;
 pub use outgoing::Outgoing;
 use outgoing::Queued;
 use reception::{Heard, hear};

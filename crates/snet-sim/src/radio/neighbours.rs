@@ -5,17 +5,58 @@
 //! its s-elements), the rest keep their lists among themselves and the movers are found
 //! through a grid of their own, made each period.
 
+use super::medium::Disc;
 use snet_core::cells::CellGrid;
 use snet_core::ids::AgentId;
 use snet_core::math::Point;
+
+/// The agent list of the last period and the range it was used for, to tell whether this
+/// period's is the same.
+#[derive(Default)]
+struct Seen {
+    last: Vec<(AgentId, Point)>,
+    range: f64,
+    /// `last` is the radio's fixed agent list (`Radio::fix_agents`): a period handed that
+    /// list again has the same positions without comparing them.
+    last_fixed: bool,
+}
+
+impl Seen {
+    /// The agents and range are those of the last period, bit for bit (`fixed`: `positions`
+    /// is the radio's fixed list, which holds still).
+    fn same(&mut self, positions: &[(AgentId, Point)], range: f64, fixed: bool) -> bool {
+        if self.range.to_bits() != range.to_bits() {
+            return false;
+        }
+        if fixed && self.last_fixed {
+            return true;
+        }
+        let same = self.last.len() == positions.len()
+            && self.last.iter().zip(positions).all(|(a, b)| {
+                a.0 == b.0
+                    && a.1.x.to_bits() == b.1.x.to_bits()
+                    && a.1.y.to_bits() == b.1.y.to_bits()
+            });
+        // The same content as the fixed list: later periods handed it need not compare.
+        self.last_fixed = same && fixed;
+        same
+    }
+
+    /// This period's agents.
+    fn record(&mut self, positions: &[(AgentId, Point)], range: f64, fixed: bool) {
+        self.last.clear();
+        self.last.extend_from_slice(positions);
+        self.range = range;
+        self.last_fixed = fixed;
+    }
+}
 
 /// The receivers of each sender, by index into the period's `positions`.
 #[derive(Default)]
 pub(super) struct Neighbours {
     /// The positions of the last period, and the range they were listed for.
-    last: Vec<(AgentId, Point)>,
-    range: f64,
-    /// The lists for `last` once it held for two periods in a row: agent `i`'s receivers
+    seen: Seen,
+    /// The lists for `seen` once it held for two periods in a row: agent `i`'s receivers
     /// are `items[start[i]..start[i + 1]]`.
     lists: Option<(Vec<usize>, Vec<u32>)>,
     /// With movers in front: the first agent that stayed, the stayers' grid and their lists
@@ -50,14 +91,21 @@ impl Neighbours {
     /// The lookup for this period's `positions` and `range`: the kept lists when nothing
     /// moved since the last period (made on the second such period), the mixed lookup while
     /// only the agents in front move (or stand between their moves), else a grid search.
-    pub(super) fn prepare(&mut self, positions: &[(AgentId, Point)], range: f64) -> Lookup<'_> {
-        if !self.same(positions, range) {
+    /// `fixed`: `positions` is the radio's fixed agent list.
+    pub(super) fn prepare(
+        &mut self,
+        positions: &[(AgentId, Point)],
+        range: f64,
+        fixed: bool,
+    ) -> Lookup<'_> {
+        if !self.seen.same(positions, range, fixed) {
             // The first agent from which on every agent stayed (the movers come first).
+            let last = &self.seen.last;
             let stayed_from =
-                if self.range.to_bits() == range.to_bits() && self.last.len() == positions.len() {
+                if self.seen.range.to_bits() == range.to_bits() && last.len() == positions.len() {
                     let n = positions.len();
                     let moved = |k: usize| {
-                        let (a, b) = (&self.last[k], &positions[k]);
+                        let (a, b) = (&last[k], &positions[k]);
                         a.0 != b.0
                             || a.1.x.to_bits() != b.1.x.to_bits()
                             || a.1.y.to_bits() != b.1.y.to_bits()
@@ -66,9 +114,7 @@ impl Neighbours {
                 } else {
                     positions.len()
                 };
-            self.last.clear();
-            self.last.extend_from_slice(positions);
-            self.range = range;
+            self.seen.record(positions, range, fixed);
             self.lists = None;
             let n = positions.len();
             if stayed_from * MOVERS_SHARE > n || stayed_from == 0 {
@@ -101,44 +147,35 @@ impl Neighbours {
     }
 }
 
-impl Neighbours {
-    /// Every agent's list of the agents strictly within `range` (itself included, ascending),
-    /// compressed (agent `i`'s are `items[start[i] .. start[i + 1]]`): kept while the agents
-    /// stay, made again when any moves. (The shared medium's interference graph: it needs
-    /// every list, so it never takes [`Lookup::Mixed`]; before, a period in which the robots
-    /// in front had moved got no lists at all, and the service channel's transmissions then
-    /// interfered with none.)
-    pub(super) fn lists(
+/// The shared medium's interference graph ([`Disc`]), kept while the agents stay (made again
+/// when any moves). Before, it was every agent's list of the agents within interference
+/// range, and each reception looked at every one of them.
+#[derive(Default)]
+pub(super) struct Interference {
+    seen: Seen,
+    disc: Option<Disc>,
+}
+
+impl Interference {
+    /// The graph for this period's `positions` and interference `range` (`fixed`: the
+    /// radio's fixed agent list).
+    pub(super) fn disc(
         &mut self,
         positions: &[(AgentId, Point)],
         range: f64,
-    ) -> (&[usize], &[u32]) {
-        if !(self.same(positions, range) && self.lists.is_some()) {
-            self.last.clear();
-            self.last.extend_from_slice(positions);
-            self.range = range;
-            self.stayers = None;
-            self.lists = Some(full_lists(positions, range));
+        fixed: bool,
+    ) -> &Disc {
+        if !(self.seen.same(positions, range, fixed) && self.disc.is_some()) {
+            self.seen.record(positions, range, fixed);
+            self.disc = None;
         }
-        match &self.lists {
-            Some((start, items)) => (start, items),
-            None => (&[], &[]),
-        }
-    }
-
-    /// The agents and range are those of the last period, bit for bit.
-    fn same(&self, positions: &[(AgentId, Point)], range: f64) -> bool {
-        self.range.to_bits() == range.to_bits()
-            && self.last.len() == positions.len()
-            && self.last.iter().zip(positions).all(|(a, b)| {
-                a.0 == b.0
-                    && a.1.x.to_bits() == b.1.x.to_bits()
-                    && a.1.y.to_bits() == b.1.y.to_bits()
-            })
+        self.disc
+            .get_or_insert_with(|| Disc::new(positions.iter().map(|a| a.1).collect(), range))
     }
 }
 
-/// Every agent's receivers at `positions` (compressed, as [`Neighbours::lists`]).
+/// Every agent's receivers at `positions`, compressed (agent `i`'s are
+/// `items[start[i] .. start[i + 1]]`).
 fn full_lists(positions: &[(AgentId, Point)], range: f64) -> (Vec<usize>, Vec<u32>) {
     lists_in(&Grid::new(positions, range), positions, range, 0)
 }
@@ -259,31 +296,31 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(4);
         let mut pos = agents(&mut rng, 400, 12.0);
         let mut nb = Neighbours::default();
-        let first = nb.prepare(&pos, 1.0);
+        let first = nb.prepare(&pos, 1.0, false);
         assert!(matches!(first, Lookup::Search(_)));
         let searched = lists(&first, &pos);
         // 400 agents on 144 m² within 1 m: about 1 + π·400/144 ≈ 9.7 each away from the
         // border, ≈ 3 900 in all; half of that says the search found real neighbourhoods.
         assert!(searched.iter().map(Vec::len).sum::<usize>() > 2000);
         for _ in 0..2 {
-            let again = nb.prepare(&pos, 1.0);
+            let again = nb.prepare(&pos, 1.0, false);
             assert!(matches!(again, Lookup::Kept(..)));
             assert_eq!(lists(&again, &pos), searched);
         }
         // Agent 7 moves next to agent 0: the search comes back and sees it there.
         pos[7].1 = pos[0].1 + snet_core::math::Vector::new(0.1, 0.0);
-        let moved = nb.prepare(&pos, 1.0);
+        let moved = nb.prepare(&pos, 1.0, false);
         assert!(!matches!(moved, Lookup::Kept(..)));
         let after = lists(&moved, &pos);
         assert_eq!(after, lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos));
         assert!(after[0].contains(&7) && after[7].contains(&0));
         // Agent 7 now stands: the mixed lookup (agents 0–7 in front, which moved) until a
         // new range lists again.
-        let standing = nb.prepare(&pos, 1.0);
+        let standing = nb.prepare(&pos, 1.0, false);
         assert!(matches!(standing, Lookup::Mixed(..)));
         assert_eq!(lists(&standing, &pos), after);
-        assert!(matches!(nb.prepare(&pos, 2.0), Lookup::Search(_)));
-        assert!(matches!(nb.prepare(&pos, 2.0), Lookup::Kept(..)));
+        assert!(matches!(nb.prepare(&pos, 2.0, false), Lookup::Search(_)));
+        assert!(matches!(nb.prepare(&pos, 2.0, false), Lookup::Kept(..)));
     }
 
     /// Movers in front (robots before s-elements): the mixed lookup gives exactly the full
@@ -293,14 +330,14 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
         let mut pos = agents(&mut rng, 400, 12.0);
         let mut nb = Neighbours::default();
-        let _ = nb.prepare(&pos, 1.0);
+        let _ = nb.prepare(&pos, 1.0, false);
         for round in 0..5 {
             // Odd rounds: only the first 4 of the 10 movers move; the stayers from 10 on hold.
             let moving = if round % 2 == 0 { 10 } else { 4 };
             for a in pos.iter_mut().take(moving) {
                 a.1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
             }
-            let mixed = nb.prepare(&pos, 1.0);
+            let mixed = nb.prepare(&pos, 1.0, false);
             assert!(
                 matches!(mixed, Lookup::Mixed(s, _) if s.first == 10),
                 "round {round}"
@@ -315,26 +352,25 @@ mod tests {
         for a in pos.iter_mut().take(10) {
             a.1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
         }
-        assert!(matches!(nb.prepare(&pos, 1.0), Lookup::Search(_)));
+        assert!(matches!(nb.prepare(&pos, 1.0, false), Lookup::Search(_)));
     }
 
-    /// The full lists (the shared medium's interference graph) after the agents in front
-    /// moved: every agent's receivers, never the empty lists of a mixed period.
+    /// The shared medium's interference graph after the agents in front moved: every
+    /// agent's receivers, as a search finds them, never the empty lists of a mixed period.
     #[test]
-    fn full_lists_follow_movers_in_front() {
+    fn the_interference_disc_follows_movers_in_front() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let mut pos = agents(&mut rng, 400, 12.0);
-        let mut nb = Neighbours::default();
+        let mut nb = Interference::default();
         for round in 0..4 {
             if round % 2 == 1 {
                 pos[0].1 = Point::new(12.0 * rng.random::<f64>(), 12.0 * rng.random::<f64>());
             }
             let want = lists(&Lookup::Search(Grid::new(&pos, 1.0)), &pos);
-            let (start, items) = nb.lists(&pos, 1.0);
-            assert_eq!(start.len(), 401, "round {round}");
-            let got: Vec<Vec<u32>> = (0..400)
-                .map(|i| items[start[i]..start[i + 1]].to_vec())
-                .collect();
+            let disc = nb.disc(&pos, 1.0, false);
+            let graph = super::super::medium::Graph::disc(disc);
+            assert_eq!(graph.agents(), 400, "round {round}");
+            let got: Vec<Vec<u32>> = (0..400).map(|i| graph.reaching(i).to_vec()).collect();
             assert_eq!(got, want, "round {round}");
         }
     }
@@ -346,12 +382,12 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let mut pos = agents(&mut rng, 3000, 40.0);
         let mut nb = Neighbours::default();
-        let _ = nb.prepare(&pos, 1.0);
+        let _ = nb.prepare(&pos, 1.0, false);
         for round in 0..3 {
             for a in pos.iter_mut().take(300) {
                 a.1 = Point::new(40.0 * rng.random::<f64>(), 40.0 * rng.random::<f64>());
             }
-            let mixed = nb.prepare(&pos, 1.0);
+            let mixed = nb.prepare(&pos, 1.0, false);
             assert!(matches!(mixed, Lookup::Mixed(..)), "round {round}");
             let got = lists(&mixed, &pos);
             for (i, l) in got.iter().enumerate() {

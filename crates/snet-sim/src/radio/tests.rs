@@ -1,6 +1,7 @@
 //! Tests of [`super`].
 use super::reception::flip_bits;
 use super::*;
+use crate::rng::stream;
 use rand::RngExt;
 use rand::SeedableRng;
 use snet_core::ids::SElementId;

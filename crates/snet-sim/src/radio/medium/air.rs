@@ -2,61 +2,91 @@
 //! two questions the medium asks of them — did a receiver get a transmission cleanly
 //! ([`clean`]), does a sender sense the channel busy ([`busy`]).
 
+use super::graph::Kind;
 use super::{Graph, Transmission};
 
 /// Per agent, its transmissions in start order, and the longest airtime so far (a
-/// transmission that started more than that before `s` is over by `s`).
+/// transmission that started more than that before `s` is over by `s`); for one collision
+/// domain every transmission, for a disc graph those of each cell's senders, in start order.
 #[derive(Default)]
 pub(super) struct OnAir {
     by_agent: Vec<Vec<usize>>,
     /// Every transmission in start order (for one collision domain).
     all: Vec<usize>,
+    /// Per cell of a [`super::Disc`], its senders' transmissions in start order.
+    by_cell: Vec<Vec<usize>>,
     longest: f64,
     /// The agents whose lists are not empty (what [`OnAir::reset`] clears).
     touched: Vec<usize>,
+    /// The cells whose lists are not empty.
+    touched_cells: Vec<usize>,
 }
 
 impl OnAir {
-    pub(super) fn new(agents: usize) -> Self {
-        Self {
-            by_agent: vec![Vec::new(); agents],
-            all: Vec::new(),
-            longest: 0.0,
-            touched: Vec::new(),
-        }
-    }
-
-    /// Empty again for `agents` agents, keeping the memory: a span at 100 000 s-elements
-    /// has a few hundred transmissions, and allocating a list per agent every span was
-    /// most of its cost.
-    pub(super) fn reset(&mut self, agents: usize) {
+    /// Empty again for `agents` agents on `graph`, keeping the memory: a span at 100 000
+    /// s-elements has a few hundred transmissions, and allocating a list per agent every
+    /// span was most of its cost.
+    pub(super) fn reset(&mut self, agents: usize, graph: &Graph<'_>) {
         for a in self.touched.drain(..) {
             if let Some(l) = self.by_agent.get_mut(a) {
+                l.clear();
+            }
+        }
+        for c in self.touched_cells.drain(..) {
+            if let Some(l) = self.by_cell.get_mut(c) {
                 l.clear();
             }
         }
         if self.by_agent.len() < agents {
             self.by_agent.resize_with(agents, Vec::new);
         }
+        if let Kind::Disc(d) = graph.kind()
+            && self.by_cell.len() < d.cells()
+        {
+            self.by_cell.resize_with(d.cells(), Vec::new);
+        }
         self.all.clear();
         self.longest = 0.0;
     }
 
-    /// Records transmission `k` of `txs` (kept in start order per agent).
-    pub(super) fn add(&mut self, txs: &[Transmission], k: usize) {
+    /// Records transmission `k` of `txs` (kept in start order per list).
+    pub(super) fn add(&mut self, txs: &[Transmission], k: usize, graph: &Graph<'_>) {
         let t = &txs[k];
         self.longest = self.longest.max(t.end - t.start);
+        if self.by_agent.len() <= t.sender {
+            self.by_agent.resize_with(t.sender + 1, Vec::new);
+        }
         if self.by_agent[t.sender].is_empty() {
             self.touched.push(t.sender);
         }
-        for list in [&mut self.by_agent[t.sender], &mut self.all] {
-            let at = list.partition_point(|&j| txs[j].start <= t.start);
-            list.insert(at, k);
+        insert(&mut self.by_agent[t.sender], txs, k);
+        match graph.kind() {
+            Kind::Everyone => insert(&mut self.all, txs, k),
+            Kind::Disc(d) => {
+                if let Some(list) = d.cell(t.sender).and_then(|c| {
+                    let l = self.by_cell.get_mut(c)?;
+                    if l.is_empty() {
+                        self.touched_cells.push(c);
+                    }
+                    Some(l)
+                }) {
+                    insert(list, txs, k);
+                }
+            }
+            Kind::Lists { .. } => {}
         }
     }
 
-    /// `list` (in start order) has a transmission other than `except` overlapping `[s, e)`.
-    fn any_in(&self, list: &[usize], txs: &[Transmission], s: f64, e: f64, except: usize) -> bool {
+    /// `list` (in start order) has a transmission `j` overlapping `[s, e)` for which
+    /// `keep(j, its transmission)`.
+    fn any_in(
+        &self,
+        list: &[usize],
+        txs: &[Transmission],
+        s: f64,
+        e: f64,
+        keep: impl Fn(usize, &Transmission) -> bool,
+    ) -> bool {
         // The transmissions that start before `e`, latest first, back to the longest airtime
         // before `s`.
         let before = list.partition_point(|&k| txs[k].start < e);
@@ -65,7 +95,7 @@ impl OnAir {
             .rev()
             .map(|&k| (k, &txs[k]))
             .take_while(|(_, t)| t.start + self.longest > s)
-            .any(|(k, t)| k != except && t.end > s)
+            .any(|(k, t)| t.end > s && keep(k, t))
     }
 
     /// Agent `a` has a transmission (other than `except`) overlapping `[s, e)`.
@@ -79,7 +109,7 @@ impl OnAir {
     ) -> bool {
         self.by_agent
             .get(a)
-            .is_some_and(|list| self.any_in(list, txs, s, e, except))
+            .is_some_and(|list| self.any_in(list, txs, s, e, |k, _| k != except))
     }
 
     /// The end of `a`'s transmissions (0 without one).
@@ -88,6 +118,13 @@ impl OnAir {
             .get(a)
             .map_or(0.0, |l| l.iter().map(|&k| txs[k].end).fold(0.0, f64::max))
     }
+}
+
+/// Inserts `k` into `list`, kept in start order (equal starts in the order added).
+fn insert(list: &mut Vec<usize>, txs: &[Transmission], k: usize) {
+    let start = txs[k].start;
+    let at = list.partition_point(|&j| txs[j].start <= start);
+    list.insert(at, k);
 }
 
 /// Whether `r` receives transmission `k` cleanly: `r` sends nothing during it and no other
@@ -101,16 +138,22 @@ pub(super) fn clean(
     k: usize,
 ) -> bool {
     let t = &txs[k];
-    if air.overlaps(txs, r, t.start, t.end, usize::MAX) {
+    let (s, e) = (t.start, t.end);
+    if air.overlaps(txs, r, s, e, usize::MAX) {
         return false;
     }
-    if graph.is_everyone() {
-        return !air.any_in(&air.all, txs, t.start, t.end, k);
+    match graph.kind() {
+        Kind::Everyone => !air.any_in(&air.all, txs, s, e, |j, _| j != k),
+        Kind::Lists { .. } => graph
+            .reaching(r)
+            .iter()
+            .all(|&b| !air.overlaps(txs, b as usize, s, e, k)),
+        Kind::Disc(d) => d.around(r).all(|c| {
+            !air.any_in(&air.by_cell[c], txs, s, e, |j, tj| {
+                j != k && d.reaches(tj.sender, r)
+            })
+        }),
     }
-    graph
-        .reaching(r)
-        .iter()
-        .all(|&b| !air.overlaps(txs, b as usize, t.start, t.end, k))
 }
 
 /// Whether `a` senses the channel busy at some time in `[s, e]`: a transmission that reaches
@@ -123,18 +166,18 @@ pub(super) fn busy(
     (s, e): (f64, f64),
     sense_delay: f64,
 ) -> bool {
-    if graph.is_everyone() {
-        return air.overlaps(txs, a, s, e, usize::MAX)
-            || air.any_in(&air.all, txs, s - sense_delay, e - sense_delay, usize::MAX);
+    if air.overlaps(txs, a, s, e, usize::MAX) {
+        return true;
     }
-    air.overlaps(txs, a, s, e, usize::MAX)
-        || graph.reaching(a).iter().any(|&b| {
-            air.overlaps(
-                txs,
-                b as usize,
-                s - sense_delay,
-                e - sense_delay,
-                usize::MAX,
-            )
-        })
+    let (s, e) = (s - sense_delay, e - sense_delay);
+    match graph.kind() {
+        Kind::Everyone => air.any_in(&air.all, txs, s, e, |_, _| true),
+        Kind::Lists { .. } => graph
+            .reaching(a)
+            .iter()
+            .any(|&b| air.overlaps(txs, b as usize, s, e, usize::MAX)),
+        Kind::Disc(d) => d
+            .around(a)
+            .any(|c| air.any_in(&air.by_cell[c], txs, s, e, |_, tj| d.reaches(tj.sender, a))),
+    }
 }

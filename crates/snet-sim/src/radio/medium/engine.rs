@@ -251,9 +251,9 @@ impl Medium {
             .max()
             .unwrap_or(0);
         let mut air = std::mem::take(&mut self.spare_air);
-        air.reset(agents);
+        air.reset(agents, graph);
         for k in 0..transmissions.len() {
-            air.add(&transmissions, k);
+            air.add(&transmissions, k, graph);
         }
         // Every list empty (`carry` clears those it used).
         let mut queue = std::mem::take(&mut self.spare_queue);
@@ -496,7 +496,7 @@ impl<F: FnMut(&Ended<'_>) -> bool> Run<'_, F> {
             end: start + airtime,
             ack,
         });
-        self.air.add(&self.transmissions, k);
+        self.air.add(&self.transmissions, k, self.graph);
         self.events.push(start + airtime, Step::End, k);
     }
 

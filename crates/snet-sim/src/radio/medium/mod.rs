@@ -27,11 +27,12 @@
 
 mod air;
 mod engine;
+mod graph;
 
 use air::{OnAir, clean};
 pub use engine::{Ended, Medium, Span};
+pub use graph::{Disc, Graph};
 use rand::Rng;
-use std::borrow::Cow;
 
 /// IEEE 802.15.4 unslotted CSMA/CA (§7.5.1.4) with its PHY timing in symbols.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -114,76 +115,6 @@ impl Acks {
             wait: 54.0 * symbol,
             max_retries: 3,
         }
-    }
-}
-
-/// Who hears whom: for each agent `r`, the agents whose transmissions reach it (it collides
-/// with them as a receiver and senses them as a sender), as one list per agent (compressed:
-/// agent `r`'s are `items[start[r] .. start[r + 1]]`); or one collision domain, where every
-/// transmission reaches every agent.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Graph<'a> {
-    start: Cow<'a, [usize]>,
-    items: Cow<'a, [u32]>,
-    everyone: bool,
-}
-
-impl<'a> Graph<'a> {
-    /// One collision domain.
-    #[must_use]
-    pub fn everyone() -> Self {
-        Self {
-            start: Cow::Owned(vec![0]),
-            items: Cow::Owned(Vec::new()),
-            everyone: true,
-        }
-    }
-
-    /// From one list per agent.
-    #[must_use]
-    pub fn from_lists(lists: &[Vec<usize>]) -> Graph<'static> {
-        let mut start = vec![0];
-        let mut items = Vec::new();
-        for l in lists {
-            items.extend(l.iter().map(|&a| a as u32));
-            start.push(items.len());
-        }
-        Graph {
-            start: Cow::Owned(start),
-            items: Cow::Owned(items),
-            everyone: false,
-        }
-    }
-
-    /// From compressed lists (`start.len()` = agents + 1), borrowed.
-    #[must_use]
-    pub fn from_compressed(start: &'a [usize], items: &'a [u32]) -> Self {
-        Self {
-            start: Cow::Borrowed(start),
-            items: Cow::Borrowed(items),
-            everyone: false,
-        }
-    }
-
-    /// Every agent hears every other.
-    #[must_use]
-    pub fn is_everyone(&self) -> bool {
-        self.everyone
-    }
-
-    /// The agents whose transmissions reach `r` (none beyond the lists).
-    #[must_use]
-    pub fn reaching(&self, r: usize) -> &[u32] {
-        match (self.start.get(r), self.start.get(r + 1)) {
-            (Some(&a), Some(&b)) => &self.items[a..b],
-            _ => &[],
-        }
-    }
-
-    /// Agents listed.
-    #[must_use]
-    pub fn agents(&self) -> usize {
-        self.start.len().saturating_sub(1)
     }
 }
 
@@ -306,9 +237,10 @@ pub fn received_by(s: &Schedule, graph: &Graph<'_>, r: usize) -> Vec<bool> {
         .chain([graph.agents(), r + 1])
         .max()
         .unwrap_or(0);
-    let mut air = OnAir::new(agents);
+    let mut air = OnAir::default();
+    air.reset(agents, graph);
     for k in 0..s.transmissions.len() {
-        air.add(&s.transmissions, k);
+        air.add(&s.transmissions, k, graph);
     }
     (0..s.transmissions.len())
         .map(|k| clean(&s.transmissions, &air, graph, r, k))

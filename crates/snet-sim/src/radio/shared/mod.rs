@@ -15,7 +15,7 @@
 //! simply not acknowledged. Capture is not modelled: any overlap loses both.
 
 use super::medium::{Access, Acks, CsmaCa, Ended, Fate, Frame, Graph, Medium};
-use super::neighbours::Neighbours;
+use super::neighbours::{Interference, Neighbours};
 use super::{
     AIR_LIMIT, AgentRadio, Delivery, Heard, MAX_RESENDS, QUEUE_LIMIT, Queued, RadioCounters, hear,
 };
@@ -67,7 +67,7 @@ pub(super) struct Shared {
     medium: Medium,
     /// Aligned with the medium's frames in progress.
     payloads: Vec<Payload>,
-    interference: Neighbours,
+    interference: Interference,
     interference_range: f64,
     access: Access,
     acks: Option<Acks>,
@@ -94,7 +94,7 @@ impl Shared {
         Self {
             medium: Medium::new(),
             payloads: Vec::new(),
-            interference: Neighbours::default(),
+            interference: Interference::default(),
             interference_range: spec.interference_range.unwrap_or(2.0 * spec.range),
             access: Access::CsmaCa(csma),
             acks,
@@ -130,6 +130,8 @@ pub(super) struct Period<'a> {
     pub(super) running: &'a mut RadioCounters,
     /// The period is `[clock − 1, clock) · period`.
     pub(super) clock: u64,
+    /// `positions` is the radio's fixed agent list ([`super::Radio::fix_agents`]).
+    pub(super) fixed: bool,
 }
 
 impl Shared {
@@ -187,9 +189,11 @@ impl Shared {
                 });
             }
         }
-        let (istart, items) = self.interference.lists(positions, self.interference_range);
-        let graph = Graph::from_compressed(istart, items);
-        let lookup = p.neighbours.prepare(positions, p.spec.range);
+        let disc = self
+            .interference
+            .disc(positions, self.interference_range, p.fixed);
+        let graph = Graph::disc(disc);
+        let lookup = p.neighbours.prepare(positions, p.spec.range, p.fixed);
         let spec = *p.spec;
         let mut near = Vec::new();
         let payloads = &mut self.payloads;
