@@ -93,6 +93,22 @@ impl CellGrid {
         self.nx * self.ny
     }
 
+    /// Cell `c`'s column and row.
+    #[must_use]
+    pub fn column_row(&self, c: usize) -> (usize, usize) {
+        (c % self.nx, c / self.nx)
+    }
+
+    /// The cells within `radius` columns and rows of cell `c` (those in the grid), row by
+    /// row: for `radius` 1 the same as [`CellGrid::around`] a point of `c`.
+    pub fn block(&self, c: usize, radius: usize) -> impl Iterator<Item = usize> + use<'_> {
+        let (cx, cy) = self.column_row(c);
+        let (nx, ny) = (self.nx, self.ny);
+        (cy.saturating_sub(radius)..=(cy + radius).min(ny - 1)).flat_map(move |y| {
+            (cx.saturating_sub(radius)..=(cx + radius).min(nx - 1)).map(move |x| y * nx + x)
+        })
+    }
+
     /// `p`'s cell and the eight around it (those in the grid), row by row: every point
     /// within the range of `p`, this grid's or any other bucketed by [`CellGrid::cell_of`],
     /// lies in one of them.

@@ -77,6 +77,25 @@ impl OnAir {
         }
     }
 
+    /// The transmissions of `list` (in start order) overlapping `[s, e)`, latest start first.
+    fn overlapping<'l>(
+        &'l self,
+        list: &'l [usize],
+        txs: &'l [Transmission],
+        s: f64,
+        e: f64,
+    ) -> impl Iterator<Item = (usize, &'l Transmission)> + 'l {
+        // The transmissions that start before `e`, latest first, back to the longest airtime
+        // before `s`.
+        let before = list.partition_point(|&k| txs[k].start < e);
+        list[..before]
+            .iter()
+            .rev()
+            .map(move |&k| (k, &txs[k]))
+            .take_while(move |(_, t)| t.start + self.longest > s)
+            .filter(move |(_, t)| t.end > s)
+    }
+
     /// `list` (in start order) has a transmission `j` overlapping `[s, e)` for which
     /// `keep(j, its transmission)`.
     fn any_in(
@@ -87,15 +106,30 @@ impl OnAir {
         e: f64,
         keep: impl Fn(usize, &Transmission) -> bool,
     ) -> bool {
-        // The transmissions that start before `e`, latest first, back to the longest airtime
-        // before `s`.
-        let before = list.partition_point(|&k| txs[k].start < e);
-        list[..before]
-            .iter()
-            .rev()
-            .map(|&k| (k, &txs[k]))
-            .take_while(|(_, t)| t.start + self.longest > s)
-            .any(|(k, t)| t.end > s && keep(k, t))
+        self.overlapping(list, txs, s, e).any(|(k, t)| keep(k, t))
+    }
+
+    /// On a disc graph, every transmission overlapping transmission `k` whose sender's cell
+    /// is within two columns and rows of `k`'s sender's ([`super::Disc::block`]), `k`
+    /// included, into `out` (cleared first): all that can reach a receiver in a cell next to
+    /// the sender's ([`Near`]).
+    pub(super) fn near(
+        &self,
+        txs: &[Transmission],
+        graph: &Graph<'_>,
+        k: usize,
+        out: &mut Vec<usize>,
+    ) {
+        out.clear();
+        let Kind::Disc(d) = graph.kind() else {
+            return;
+        };
+        let t = &txs[k];
+        for c in d.block(t.sender) {
+            if let Some(list) = self.by_cell.get(c) {
+                out.extend(self.overlapping(list, txs, t.start, t.end).map(|(j, _)| j));
+            }
+        }
     }
 
     /// Agent `a` has a transmission (other than `except`) overlapping `[s, e)`.
@@ -127,17 +161,37 @@ fn insert(list: &mut Vec<usize>, txs: &[Transmission], k: usize) {
     list.insert(at, k);
 }
 
+/// The transmissions that can reach the receivers of one transmission `k` next to its
+/// sender ([`OnAir::near`]): made once per transmission, so that each of its receivers looks
+/// at these few instead of the nine cells around it.
+pub(super) struct Near<'a> {
+    pub(super) k: usize,
+    pub(super) list: &'a [usize],
+}
+
 /// Whether `r` receives transmission `k` cleanly: `r` sends nothing during it and no other
 /// transmission that reaches `r` overlaps it. Complete once every transmission starting
-/// before `k`'s end is in `txs`.
+/// before `k`'s end is in `txs`. With `near` for `k` on a disc graph, a receiver in a cell
+/// next to the sender's is judged from it (the same rule: `r`'s own transmissions and those
+/// of the agents within range of `r`, all of them in the block).
 pub(super) fn clean(
     txs: &[Transmission],
     air: &OnAir,
     graph: &Graph<'_>,
     r: usize,
     k: usize,
+    near: Option<&Near<'_>>,
 ) -> bool {
     let t = &txs[k];
+    if let (Kind::Disc(d), Some(n)) = (graph.kind(), near)
+        && n.k == k
+        && d.next_to(r, t.sender)
+    {
+        return !n.list.iter().any(|&j| {
+            let sender = txs[j].sender;
+            sender == r || (j != k && d.reaches(sender, r))
+        });
+    }
     let (s, e) = (t.start, t.end);
     if air.overlaps(txs, r, s, e, usize::MAX) {
         return false;

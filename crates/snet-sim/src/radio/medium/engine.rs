@@ -3,7 +3,7 @@
 //! progress carried over, so a run's periods make one continuous schedule (at §2.2's
 //! 9 600 bit/s a frame and its backoffs outlast a 10 ms period).
 
-use super::air::{OnAir, busy, clean};
+use super::air::{Near, OnAir, busy, clean};
 use super::{Access, Acks, Fate, Frame, Graph, MacCounters, Transmission};
 use rand::{Rng, RngExt};
 use std::cmp::Reverse;
@@ -68,6 +68,22 @@ impl Events {
     fn pop(&mut self) -> Option<(f64, Step, usize)> {
         self.heap.pop().map(|Reverse((At(t), s, i, _))| (t, s, i))
     }
+
+    /// Renumbers the pending events (`frame(i)` for a frame's step, `tx(i)` for a
+    /// transmission's end; `usize::MAX`: dropped) in place. Both maps keep the order of the
+    /// indices they keep, so the events are taken in the same order as before.
+    fn renumber(&mut self, frame: impl Fn(usize) -> usize, tx: impl Fn(usize) -> usize) {
+        let mut v = std::mem::take(&mut self.heap).into_vec();
+        v.retain_mut(|Reverse((_, step, i, _))| {
+            *i = if *step == Step::End {
+                tx(*i)
+            } else {
+                frame(*i)
+            };
+            *i != usize::MAX
+        });
+        self.heap = BinaryHeap::from(v);
+    }
 }
 
 /// A transmission that has just ended, as the medium hands it to its caller: who got it
@@ -85,6 +101,7 @@ pub struct Ended<'a> {
     txs: &'a [Transmission],
     air: &'a OnAir,
     graph: &'a Graph<'a>,
+    near: Near<'a>,
 }
 
 impl Ended<'_> {
@@ -92,7 +109,7 @@ impl Ended<'_> {
     /// rules; whether `r` is in range is the caller's to say).
     #[must_use]
     pub fn clean_at(&self, r: usize) -> bool {
-        clean(self.txs, self.air, self.graph, r, self.k)
+        clean(self.txs, self.air, self.graph, r, self.k, Some(&self.near))
     }
 }
 
@@ -116,17 +133,31 @@ pub struct Span {
 
 /// Medium access in progress between spans: the frames not yet finished, their tries, the
 /// transmissions still on the air or recent enough to overlap one that is, and the pending
-/// events.
+/// events (numbered for the next span: the frames carried, then the transmissions kept).
+/// The last span and the memory of every list are kept for the next: a span at 100 000
+/// s-elements has a few dozen frames, and making its lists anew (and re-sorting the pending
+/// events) was most of its cost.
 #[derive(Default)]
 pub struct Medium {
     frames: Vec<Frame>,
     tries: Vec<Try>,
     transmissions: Vec<Transmission>,
-    /// Pending events in the order they would be taken.
-    events: Vec<(f64, Step, usize)>,
+    events: Events,
+    /// The last span ([`Medium::advance`]'s answer).
+    span: Span,
     /// The per-agent memory of the last span, kept for the next (empty).
     spare_air: OnAir,
     spare_queue: Vec<VecDeque<usize>>,
+    spare: Spare,
+}
+
+/// Lists a span uses and drops, kept for their memory.
+#[derive(Default)]
+struct Spare {
+    tries: Vec<Try>,
+    fates: Vec<Option<Fate>>,
+    renum: Vec<usize>,
+    tx_renum: Vec<usize>,
 }
 
 impl Medium {
@@ -203,17 +234,10 @@ impl Medium {
                 _ => tx_keep.push(None),
             }
         }
-        self.events = std::mem::take(&mut self.events)
-            .into_iter()
-            .filter_map(|(t, step, i)| {
-                let j = if step == Step::End {
-                    tx_keep[i]
-                } else {
-                    keep[i]
-                };
-                j.map(|j| (t, step, j))
-            })
-            .collect();
+        self.events.renumber(
+            |i| keep[i].unwrap_or(usize::MAX),
+            |i| tx_keep[i].unwrap_or(usize::MAX),
+        );
         self.frames = frames;
         self.tries = tries;
         self.transmissions = txs;
@@ -236,13 +260,19 @@ impl Medium {
         acks: Option<Acks>,
         rng: &mut impl Rng,
         on_end: impl FnMut(&Ended<'_>) -> bool,
-    ) -> Span {
+    ) -> &Span {
         let carried_in = self.frames.len();
-        let mut frames = std::mem::take(&mut self.frames);
+        let mut frames = std::mem::take(&mut self.span.frames);
+        frames.clear();
+        frames.extend_from_slice(&self.frames);
         frames.extend_from_slice(new);
-        let mut tries = std::mem::take(&mut self.tries);
+        let mut tries = std::mem::take(&mut self.spare.tries);
+        tries.clear();
+        tries.extend_from_slice(&self.tries);
         tries.resize(frames.len(), Try::default());
-        let transmissions = std::mem::take(&mut self.transmissions);
+        let mut transmissions = std::mem::take(&mut self.span.transmissions);
+        transmissions.clear();
+        transmissions.extend_from_slice(&self.transmissions);
         let agents = frames
             .iter()
             .map(|f| f.sender.max(f.to.unwrap_or(0)) + 1)
@@ -263,17 +293,17 @@ impl Medium {
         for (i, f) in frames.iter().enumerate() {
             queue[f.sender].push_back(i);
         }
-        let mut events = Events::default();
-        for (t, step, i) in std::mem::take(&mut self.events) {
-            events.push(t, step, i);
-        }
+        let mut events = std::mem::take(&mut self.events);
         for (i, f) in frames.iter().enumerate().skip(carried_in) {
             if queue[f.sender].front() == Some(&i) {
                 events.push(f.ready, Step::Ready, i);
             }
         }
+        let mut fates = std::mem::take(&mut self.spare.fates);
+        fates.clear();
+        fates.resize(frames.len(), None);
         let mut run = Run {
-            fates: vec![None; frames.len()],
+            fates,
             frames,
             graph,
             access,
@@ -286,6 +316,7 @@ impl Medium {
             tries,
             events,
             on_end,
+            near: Vec::new(),
         };
         while let Some(t) = run.events.next_time() {
             if t >= until {
@@ -307,22 +338,29 @@ impl Medium {
         self.carry(run, until)
     }
 
-    /// Keeps what the next span needs of `run` and returns the span.
-    fn carry<F>(&mut self, mut run: Run<'_, F>, until: f64) -> Span {
-        let mut finished = Vec::new();
-        let mut carried = Vec::new();
-        let mut renum = vec![usize::MAX; run.frames.len()];
+    /// Keeps what the next span needs of `run` (numbered for it) and returns the span.
+    fn carry<F>(&mut self, mut run: Run<'_, F>, until: f64) -> &Span {
+        let mut span = std::mem::take(&mut self.span);
+        span.finished.clear();
+        span.carried.clear();
+        let mut renum = std::mem::take(&mut self.spare.renum);
+        renum.clear();
+        renum.resize(run.frames.len(), usize::MAX);
         for (i, fate) in run.fates.iter().enumerate() {
             match fate {
-                Some(f) => finished.push((i, *f)),
+                Some(f) => span.finished.push((i, *f)),
                 None => {
-                    renum[i] = carried.len();
-                    carried.push(i);
+                    renum[i] = span.carried.len();
+                    span.carried.push(i);
                 }
             }
         }
-        self.frames = carried.iter().map(|&i| run.frames[i]).collect();
-        self.tries = carried.iter().map(|&i| run.tries[i]).collect();
+        self.frames.clear();
+        self.frames
+            .extend(span.carried.iter().map(|&i| run.frames[i]));
+        self.tries.clear();
+        self.tries
+            .extend(span.carried.iter().map(|&i| run.tries[i]));
         // Transmissions that can still overlap one on the air or a later assessment, and the
         // frames' own while they wait for an acknowledgement.
         let longest = run
@@ -335,7 +373,9 @@ impl Medium {
             _ => 0.0,
         };
         let after = until - 2.0 * longest - cca - run.sense_delay;
-        let mut tx_renum = vec![usize::MAX; run.transmissions.len()];
+        let mut tx_renum = std::mem::take(&mut self.spare.tx_renum);
+        tx_renum.clear();
+        tx_renum.resize(run.transmissions.len(), usize::MAX);
         self.transmissions.clear();
         for (k, t) in run.transmissions.iter().enumerate() {
             let frame = if t.frame == usize::MAX {
@@ -348,17 +388,8 @@ impl Medium {
                 self.transmissions.push(Transmission { frame, ..*t });
             }
         }
-        self.events.clear();
-        while let Some((t, step, i)) = run.events.pop() {
-            let j = if step == Step::End {
-                tx_renum[i]
-            } else {
-                renum[i]
-            };
-            if j != usize::MAX {
-                self.events.push((t, step, j));
-            }
-        }
+        run.events.renumber(|i| renum[i], |i| tx_renum[i]);
+        self.events = std::mem::take(&mut run.events);
         for f in &run.frames {
             if let Some(q) = run.queue.get_mut(f.sender) {
                 q.clear();
@@ -366,13 +397,15 @@ impl Medium {
         }
         self.spare_queue = std::mem::take(&mut run.queue);
         self.spare_air = std::mem::take(&mut run.air);
-        Span {
-            finished,
-            carried,
-            counters: run.counters,
-            transmissions: std::mem::take(&mut run.transmissions),
-            frames: std::mem::take(&mut run.frames),
-        }
+        self.spare.tries = std::mem::take(&mut run.tries);
+        self.spare.fates = std::mem::take(&mut run.fates);
+        self.spare.renum = renum;
+        self.spare.tx_renum = tx_renum;
+        span.counters = run.counters;
+        span.transmissions = std::mem::take(&mut run.transmissions);
+        span.frames = std::mem::take(&mut run.frames);
+        self.span = span;
+        &self.span
     }
 }
 
@@ -393,6 +426,8 @@ struct Run<'a, F> {
     tries: Vec<Try>,
     events: Events,
     on_end: F,
+    /// The ended transmission's [`Near`] list (its memory kept).
+    near: Vec<usize>,
 }
 
 impl<F: FnMut(&Ended<'_>) -> bool> Run<'_, F> {
@@ -509,6 +544,8 @@ impl<F: FnMut(&Ended<'_>) -> bool> Run<'_, F> {
             (false, Some(_)) => f.to,
             (false, None) => None,
         };
+        let mut near = std::mem::take(&mut self.near);
+        self.air.near(&self.transmissions, self.graph, k, &mut near);
         let got = (self.on_end)(&Ended {
             tx: t,
             frame: f,
@@ -517,7 +554,9 @@ impl<F: FnMut(&Ended<'_>) -> bool> Run<'_, F> {
             txs: &self.transmissions,
             air: &self.air,
             graph: self.graph,
+            near: Near { k, list: &near },
         });
+        self.near = near;
         match (t.ack, acked) {
             // An acknowledgement ends: the try succeeded if the frame's sender got it.
             (true, Some(a)) => {

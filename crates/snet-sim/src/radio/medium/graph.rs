@@ -155,6 +155,24 @@ impl Disc {
         self.cell.get(a).map(|&c| c as usize)
     }
 
+    /// The cells within two columns and rows of agent `a`'s: they hold the cells around
+    /// every agent whose cell is next to `a`'s ([`Disc::next_to`]).
+    pub(super) fn block(&self, a: usize) -> impl Iterator<Item = usize> + '_ {
+        let c = self.cell(a);
+        self.grid.iter().zip(c).flat_map(|(g, c)| g.block(c, 2))
+    }
+
+    /// Agent `r`'s cell is `a`'s or one of the eight around it.
+    pub(super) fn next_to(&self, r: usize, a: usize) -> bool {
+        match (&self.grid, self.cell(r), self.cell(a)) {
+            (Some(g), Some(cr), Some(ca)) => {
+                let ((xr, yr), (xa, ya)) = (g.column_row(cr), g.column_row(ca));
+                xr.abs_diff(xa) <= 1 && yr.abs_diff(ya) <= 1
+            }
+            _ => false,
+        }
+    }
+
     /// The cells around agent `r`: every agent that reaches it is in one of them.
     pub(super) fn around(&self, r: usize) -> impl Iterator<Item = usize> + '_ {
         let p = self.points.get(r).copied();

@@ -212,10 +212,10 @@ pub fn schedule(
         |e| e.addressee.is_none_or(|r| e.clean_at(r)),
     );
     let mut fates = vec![Fate::AccessFailed; frames.len()];
-    for (i, f) in span.finished {
+    for &(i, f) in &span.finished {
         fates[i] = f;
     }
-    let mut transmissions = span.transmissions;
+    let mut transmissions = span.transmissions.clone();
     // Start order; equal starts in the order they were made (a stable sort).
     transmissions.sort_by(|a, b| a.start.total_cmp(&b.start));
     Schedule {
@@ -243,7 +243,7 @@ pub fn received_by(s: &Schedule, graph: &Graph<'_>, r: usize) -> Vec<bool> {
         air.add(&s.transmissions, k, graph);
     }
     (0..s.transmissions.len())
-        .map(|k| clean(&s.transmissions, &air, graph, r, k))
+        .map(|k| clean(&s.transmissions, &air, graph, r, k, None))
         .collect()
 }
 

@@ -366,7 +366,7 @@ fn in_spans(
                 e.addressee.is_none_or(|r| e.clean_at(r))
             },
         );
-        for (i, f) in s.finished {
+        for &(i, f) in &s.finished {
             fates[ids[i]] = f;
         }
         ids = s.carried.iter().map(|&i| ids[i]).collect();
@@ -405,5 +405,96 @@ proptest::proptest! {
         proptest::prop_assert_eq!(&once.0, &spans.0);
         proptest::prop_assert_eq!(&once.1, &spans.1);
         proptest::prop_assert!(once.1.iter().any(|f| *f != Fate::Sent), "a load with losses");
+    }
+}
+
+/// Every transmission's end, with whether each of the `n` agents got it cleanly, handing
+/// `frames` to one [`Medium`] in spans of `span` s.
+fn clean_sets(
+    frames: &[Frame],
+    n: usize,
+    graph: &Graph<'_>,
+    span: f64,
+    seed: u64,
+) -> Vec<(EndSeen, Vec<bool>)> {
+    let bandwidth = 9_600.0;
+    let access = Access::CsmaCa(CsmaCa::ieee802154(bandwidth));
+    let acks = Some(Acks::ieee802154(bandwidth));
+    let mut rng = stream(seed, None, Purpose::Radio);
+    let mut medium = Medium::new();
+    let mut seen = Vec::new();
+    let mut next = 0;
+    let mut k = 0u32;
+    while next < frames.len() || medium.in_progress() > 0 {
+        let until = f64::from(k + 1) * span;
+        let first = next;
+        while next < frames.len() && frames[next].ready < until {
+            next += 1;
+        }
+        medium.advance(
+            &frames[first..next],
+            until,
+            graph,
+            access,
+            0.0,
+            acks,
+            &mut rng,
+            |e| {
+                let end = (
+                    e.tx.sender,
+                    e.tx.start.to_bits(),
+                    e.tx.end.to_bits(),
+                    e.tx.ack,
+                );
+                seen.push((end, (0..n).map(|r| e.clean_at(r)).collect()));
+                e.addressee.is_none_or(|r| e.clean_at(r))
+            },
+        );
+        k += 1;
+        assert!(k < 1_000_000, "the medium never drained");
+    }
+    seen
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+    /// The disc graph (transmissions by their sender's cell, each ended transmission's
+    /// block of cells) judges every receiver as the lists of every agent within the
+    /// interference range do, searched pair by pair: the same transmissions, the same clean
+    /// receptions at every agent, on layouts that span many cells, one agent without a
+    /// position among them.
+    #[test]
+    fn the_disc_graph_judges_as_the_lists_within_range(seed in 0u64..1_000, side in 2.0f64..12.0) {
+        let mut rng = stream(seed, None, Purpose::Layout);
+        let n = 40;
+        let range = 1.5;
+        let mut points: Vec<snet_core::math::Point> = (0..n)
+            .map(|_| snet_core::math::Point::new(side * rng.random::<f64>(), side * rng.random::<f64>()))
+            .collect();
+        points[7] = snet_core::math::Point::new(f64::NAN, 0.0);
+        let lists: Vec<Vec<usize>> = (0..n)
+            .map(|r| (0..n).filter(|&b| (points[b] - points[r]).norm() < range).collect())
+            .collect();
+        let disc = Disc::new(points, range);
+        let by_disc = Graph::disc(&disc);
+        for (r, l) in lists.iter().enumerate() {
+            let want: Vec<u32> = l.iter().map(|&b| b as u32).collect();
+            proptest::prop_assert_eq!(by_disc.reaching(r).to_vec(), want);
+        }
+        let bandwidth = 9_600.0;
+        let mut frames: Vec<Frame> = (0..150)
+            .map(|_| {
+                let sender = rng.random_range(0..n);
+                let to = rng.random_bool(0.3).then(|| (sender + 1) % n);
+                Frame { sender, ready: rng.random::<f64>() * 0.6, airtime: 72.0 / bandwidth, to }
+            })
+            .collect();
+        frames.sort_by(|a, b| a.ready.total_cmp(&b.ready));
+        let by_lists = Graph::from_lists(&lists);
+        let a = clean_sets(&frames, n, &by_lists, 0.01, seed);
+        let b = clean_sets(&frames, n, &by_disc, 0.01, seed);
+        proptest::prop_assert!(a.iter().any(|(_, c)| c.iter().any(|ok| !ok)), "some collisions");
+        proptest::prop_assert_eq!(a, b);
     }
 }
