@@ -207,18 +207,32 @@ fn formation_large() -> Result<(), String> {
     formation_at(&[(100_000usize, 1_000_000u32)])
 }
 
-/// Formation on the shared medium (`[radio] medium = "shared"`, issue 23), 10 000 and
-/// 100 000 s-elements, the first [`SHARED_PERIODS`] periods (it does not settle there: the
-/// cost per reception is the figure), beside the ideal radio's same periods.
+/// Formation on the shared medium (`[radio] medium = "shared"`, issue 23) beside the ideal
+/// radio, each to quiescence (the same program periods: on the shared medium a program
+/// period is `k` radio periods, the dilation), at 10 000 s-elements and at
+/// `SNET_SHARED_MAX` (default 100 000; 10 000 alone when set to it): seconds per reception
+/// on each medium, and their ratio (issue 23's bound: ≤ 2).
 fn formation_shared() -> Result<(), String> {
-    for &(n, count) in &[(1000usize, 10_000u32), (10_000, 100_000)] {
-        for medium in [MediumKind::Ideal, MediumKind::Shared] {
+    let max = match std::env::var("SNET_SHARED_MAX") {
+        Ok(v) => v
+            .parse::<u32>()
+            .map_err(|e| format!("SNET_SHARED_MAX={v:?}: {e}"))?,
+        Err(_) => 100_000,
+    };
+    let sizes = [(1000usize, 10_000u32), (10_000, 100_000)];
+    for &(n, count) in sizes.iter().filter(|s| s.1 <= max) {
+        let mut per_reception = [0.0; 2];
+        for (m, medium) in [MediumKind::Ideal, MediumKind::Shared]
+            .into_iter()
+            .enumerate()
+        {
             let s = snet_benches::world::scenario_with_selements(n, count);
             let spec = snet_sim::scenario::RadioSpec { medium, ..s.radio };
             let positions = snet_sim::assembly::selement_positions(&s).ok_or("layout")?;
             let mut net = snet_sim::programs::FormationNet::new(&positions, spec, 0.0, s.seed);
+            let k = net.dilation().map_or(1, |d| d.k);
             let t0 = std::time::Instant::now();
-            while net.periods() < SHARED_PERIODS {
+            while !net.quiescent() && net.program_periods() < SHARED_PROGRAM_PERIODS {
                 net.run_period();
             }
             let total = t0.elapsed().as_secs_f64();
@@ -227,22 +241,32 @@ fn formation_shared() -> Result<(), String> {
                 MediumKind::Ideal => "snet_formation_ideal_reception",
                 MediumKind::Shared => "snet_formation_shared_reception",
             };
-            emit(name, count as usize, total / r.receptions.max(1) as f64);
+            per_reception[m] = total / r.receptions.max(1) as f64;
+            emit(name, count as usize, per_reception[m]);
             note(&format!(
-                "{name} s={count}: {SHARED_PERIODS} periods {:.2} s, {} messages, {} receptions ({} collided), {:.1} ns per reception",
+                "{name} s={count}: {} radio periods (k = {k}, {} program periods, quiescent: {}) {:.2} s, \
+                 {} messages, {} receptions ({} collided), {:.1} ns per reception",
+                net.periods(),
+                net.program_periods(),
+                net.quiescent(),
                 total,
                 r.sent,
                 r.receptions,
                 r.collided,
-                total / r.receptions.max(1) as f64 * 1e9
+                per_reception[m] * 1e9
             ));
         }
+        note(&format!(
+            "snet_formation_shared_reception s={count}: {:.2}x the ideal radio per reception",
+            per_reception[1] / per_reception[0]
+        ));
     }
     Ok(())
 }
 
-/// Periods of [`formation_shared`].
-const SHARED_PERIODS: u64 = 100;
+/// The most program periods [`formation_shared`] runs (formation at these layouts is
+/// quiescent after about 270).
+const SHARED_PROGRAM_PERIODS: u64 = 1_000;
 
 fn formation_at(sizes: &[(usize, u32)]) -> Result<(), String> {
     let threads = env_threads()?;

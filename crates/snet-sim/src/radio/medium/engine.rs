@@ -10,6 +10,7 @@ use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(u8)]
 enum Step {
     /// The frame is ready for its (next) try: draw its backoff or sense.
     Ready,
@@ -28,45 +29,47 @@ struct Try {
     retries: u8,
 }
 
-/// Time in an order `BinaryHeap` accepts (`f64::total_cmp`).
-#[derive(Clone, Copy, Debug)]
-struct At(f64);
-impl PartialEq for At {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o).is_eq()
-    }
-}
-impl Eq for At {}
-impl PartialOrd for At {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for At {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
-}
-
-/// The event list: a min-heap by time, then step, then index, then insertion.
+/// The event list: a min-heap by time, then step, then index, each event one integer key
+/// (the time's bits, which order as the times do for the non-negative times it holds, then
+/// the step and the index). Two events with the same key are the same event (one frame's
+/// step at one time), so their order cannot matter.
 #[derive(Default)]
 struct Events {
-    heap: BinaryHeap<Reverse<(At, Step, usize, u64)>>,
-    seq: u64,
+    heap: BinaryHeap<Reverse<u128>>,
+}
+
+/// Bits of the index in an event's key (the step above them).
+const INDEX_BITS: u32 = 62;
+
+fn key(t: f64, step: Step, i: usize) -> u128 {
+    // At or after 0 (−0 and NaN to 0): then the bits order as the times.
+    let t = t.max(0.0);
+    let t = if t == 0.0 { 0.0 } else { t };
+    (u128::from(t.to_bits()) << 64) | (u128::from(step as u8) << INDEX_BITS) | i as u128
+}
+
+fn unkey(k: u128) -> (f64, Step, usize) {
+    let t = f64::from_bits((k >> 64) as u64);
+    let step = match (k >> INDEX_BITS) & 3 {
+        0 => Step::Ready,
+        1 => Step::Assess,
+        2 => Step::Send,
+        _ => Step::End,
+    };
+    (t, step, (k & ((1u128 << INDEX_BITS) - 1)) as usize)
 }
 
 impl Events {
     fn push(&mut self, t: f64, step: Step, i: usize) {
-        self.seq += 1;
-        self.heap.push(Reverse((At(t.max(0.0)), step, i, self.seq)));
+        self.heap.push(Reverse(key(t, step, i)));
     }
 
     fn next_time(&self) -> Option<f64> {
-        self.heap.peek().map(|Reverse((At(t), ..))| *t)
+        self.heap.peek().map(|Reverse(k)| unkey(*k).0)
     }
 
     fn pop(&mut self) -> Option<(f64, Step, usize)> {
-        self.heap.pop().map(|Reverse((At(t), s, i, _))| (t, s, i))
+        self.heap.pop().map(|Reverse(k)| unkey(k))
     }
 
     /// Renumbers the pending events (`frame(i)` for a frame's step, `tx(i)` for a
@@ -74,13 +77,11 @@ impl Events {
     /// indices they keep, so the events are taken in the same order as before.
     fn renumber(&mut self, frame: impl Fn(usize) -> usize, tx: impl Fn(usize) -> usize) {
         let mut v = std::mem::take(&mut self.heap).into_vec();
-        v.retain_mut(|Reverse((_, step, i, _))| {
-            *i = if *step == Step::End {
-                tx(*i)
-            } else {
-                frame(*i)
-            };
-            *i != usize::MAX
+        v.retain_mut(|Reverse(k)| {
+            let (t, step, i) = unkey(*k);
+            let j = if step == Step::End { tx(i) } else { frame(i) };
+            *k = key(t, step, j);
+            j != usize::MAX
         });
         self.heap = BinaryHeap::from(v);
     }

@@ -65,8 +65,11 @@ struct Payload {
 /// The shared medium's side of a [`super::Radio`].
 pub(super) struct Shared {
     medium: Medium,
-    /// Aligned with the medium's frames in progress.
-    payloads: Vec<Payload>,
+    /// Aligned with the medium's frames in progress (a finished frame's taken out, then
+    /// the list closed up as the medium numbers its carried frames).
+    payloads: Vec<Option<Payload>>,
+    /// Per agent: it has a frame on the medium (hands over no other meanwhile).
+    on_medium: Vec<bool>,
     interference: Interference,
     interference_range: f64,
     access: Access,
@@ -94,6 +97,7 @@ impl Shared {
         Self {
             medium: Medium::new(),
             payloads: Vec::new(),
+            on_medium: Vec::new(),
             interference: Interference::default(),
             interference_range: spec.interference_range.unwrap_or(2.0 * spec.range),
             access: Access::CsmaCa(csma),
@@ -111,8 +115,15 @@ impl Shared {
     /// The agent list changed: `map(old index) → new index`.
     pub(super) fn renumber(&mut self, map: impl Fn(usize) -> Option<usize>) {
         let kept = self.medium.renumber(map);
-        let mut old: Vec<Option<Payload>> = self.payloads.drain(..).map(Some).collect();
-        self.payloads = kept.iter().filter_map(|&i| old[i].take()).collect();
+        let mut old = std::mem::take(&mut self.payloads);
+        self.payloads = kept.iter().map(|&i| old[i].take()).collect();
+        self.on_medium.clear();
+        for f in self.medium.frames() {
+            if self.on_medium.len() <= f.sender {
+                self.on_medium.resize(f.sender + 1, false);
+            }
+            self.on_medium[f.sender] = true;
+        }
     }
 }
 
@@ -146,16 +157,16 @@ impl Shared {
         let start = (p.clock.saturating_sub(1)) as f64 * period;
         let until = p.clock as f64 * period;
         // Each waiting sender without a frame on the medium hands over its oldest message.
-        // (Frames in progress are few: a sorted list, not a flag per agent.)
-        let mut on_medium: Vec<usize> = self.medium.frames().iter().map(|f| f.sender).collect();
-        on_medium.sort_unstable();
+        if self.on_medium.len() < positions.len() {
+            self.on_medium.resize(positions.len(), false);
+        }
         let mut index: Option<BTreeMap<AgentId, usize>> = None;
         let mut new = Vec::new();
         let senders = std::mem::take(p.pending);
         for &i in &senders {
             let from = positions[i].0;
             let a = &mut p.state[i];
-            if on_medium.binary_search(&i).is_err()
+            if !self.on_medium.get(i).copied().unwrap_or(true)
                 && let Some(queued) = a.queue.pop_front()
             {
                 let rng = a
@@ -182,11 +193,12 @@ impl Shared {
                     airtime: 8.0 * queued.bytes.len() as f64 / p.spec.bandwidth,
                     to,
                 });
-                self.payloads.push(Payload {
+                self.on_medium[i] = true;
+                self.payloads.push(Some(Payload {
                     queued,
                     got: Vec::new(),
                     detected: false,
-                });
+                }));
             }
         }
         let disc = self
@@ -224,7 +236,7 @@ impl Shared {
                 running.grow(&before, c);
                 return ok;
             }
-            let Some(pl) = payloads.get_mut(e.tx.frame) else {
+            let Some(Some(pl)) = payloads.get_mut(e.tx.frame) else {
                 return false;
             };
             let bits = 8 * pl.queued.bytes.len() as u64;
@@ -305,11 +317,15 @@ impl Shared {
         running.add(&channel);
         // Finished frames: their fates counted by sender, a broadcast that a CRC rejected
         // resent as on the ideal radio.
-        let mut old: Vec<Option<Payload>> = self.payloads.drain(..).map(Some).collect();
         let mut resent = Vec::new();
         for &(i, fate) in &span.finished {
-            let Some(pl) = old[i].take() else { continue };
             let sender = span.frames[i].sender;
+            if let Some(b) = self.on_medium.get_mut(sender) {
+                *b = false;
+            }
+            let Some(pl) = self.payloads.get_mut(i).and_then(Option::take) else {
+                continue;
+            };
             let Some(a) = state.get_mut(sender) else {
                 continue;
             };
@@ -334,7 +350,8 @@ impl Shared {
             }
             running.grow(&before, &a.counters);
         }
-        self.payloads = span.carried.iter().filter_map(|&i| old[i].take()).collect();
+        // The carried frames are the unfinished ones, in order: the payloads left.
+        self.payloads.retain(Option::is_some);
         // Agents with a message waiting, ascending: the senders whose queue still holds one,
         // and those a resend made wait again (no other agent has a message queued).
         let pending = p.pending;
