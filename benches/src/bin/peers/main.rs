@@ -211,7 +211,8 @@ fn formation_large() -> Result<(), String> {
 /// radio, each to quiescence (the same program periods: on the shared medium a program
 /// period is `k` radio periods, the dilation), at 10 000 s-elements and at
 /// `SNET_SHARED_MAX` (default 100 000; 10 000 alone when set to it): seconds per reception
-/// on each medium, and their ratio (issue 23's bound: ≤ 2).
+/// on each medium, and their ratio (issue 23's bound: ≤ 2); and the ideal radio with its
+/// programs in random memory order, the cost of a reception without memory locality.
 fn formation_shared() -> Result<(), String> {
     let max = match std::env::var("SNET_SHARED_MAX") {
         Ok(v) => v
@@ -221,15 +222,40 @@ fn formation_shared() -> Result<(), String> {
     };
     let sizes = [(1000usize, 10_000u32), (10_000, 100_000)];
     for &(n, count) in sizes.iter().filter(|s| s.1 <= max) {
-        let mut per_reception = [0.0; 2];
-        for (m, medium) in [MediumKind::Ideal, MediumKind::Shared]
+        let s = snet_benches::world::scenario_with_selements(n, count);
+        let positions = snet_sim::assembly::selement_positions(&s).ok_or("layout")?;
+        let mut per_reception = [0.0; 3];
+        for (m, run) in ["ideal", "shared", "ideal-shuffled"]
             .into_iter()
             .enumerate()
         {
-            let s = snet_benches::world::scenario_with_selements(n, count);
+            let medium = if run == "shared" {
+                MediumKind::Shared
+            } else {
+                MediumKind::Ideal
+            };
             let spec = snet_sim::scenario::RadioSpec { medium, ..s.radio };
-            let positions = snet_sim::assembly::selement_positions(&s).ok_or("layout")?;
-            let mut net = snet_sim::programs::FormationNet::new(&positions, spec, 0.0, s.seed);
+            let mut net = if run == "ideal-shuffled" {
+                // The ideal radio with its programs in random memory order: what a reception
+                // costs when each touches a program far from the last one's, as on the
+                // dilated shared medium, where each radio period's few speakers are spread
+                // over the whole layout.
+                use rand::seq::SliceRandom;
+                let mut p = positions.clone();
+                p.shuffle(&mut ChaCha8Rng::seed_from_u64(s.seed));
+                let nodes = p
+                    .into_iter()
+                    .map(|(id, q)| (id, q, snet_core::clique::program::CliqueProgram::new(id)))
+                    .collect();
+                snet_sim::node_net::NodeNet::from_nodes(
+                    nodes,
+                    spec,
+                    s.seed,
+                    snet_sim::rng::Purpose::Radio,
+                )
+            } else {
+                snet_sim::programs::FormationNet::new(&positions, spec, 0.0, s.seed)
+            };
             let k = net.dilation().map_or(1, |d| d.k);
             let t0 = std::time::Instant::now();
             while !net.quiescent() && net.program_periods() < SHARED_PROGRAM_PERIODS {
@@ -237,12 +263,9 @@ fn formation_shared() -> Result<(), String> {
             }
             let total = t0.elapsed().as_secs_f64();
             let r = net.radio().totals();
-            let name = match medium {
-                MediumKind::Ideal => "snet_formation_ideal_reception",
-                MediumKind::Shared => "snet_formation_shared_reception",
-            };
+            let name = format!("snet_formation_{}_reception", run.replace('-', "_"));
             per_reception[m] = total / r.receptions.max(1) as f64;
-            emit(name, count as usize, per_reception[m]);
+            emit(&name, count as usize, per_reception[m]);
             note(&format!(
                 "{name} s={count}: {} radio periods (k = {k}, {} program periods, quiescent: {}) {:.2} s, \
                  {} messages, {} receptions ({} collided), {:.1} ns per reception",
@@ -257,8 +280,10 @@ fn formation_shared() -> Result<(), String> {
             ));
         }
         note(&format!(
-            "snet_formation_shared_reception s={count}: {:.2}x the ideal radio per reception",
-            per_reception[1] / per_reception[0]
+            "snet_formation_shared_reception s={count}: {:.2}x the ideal radio per reception, \
+             {:.2}x the ideal radio in random memory order",
+            per_reception[1] / per_reception[0],
+            per_reception[1] / per_reception[2]
         ));
     }
     Ok(())

@@ -268,3 +268,61 @@ fn running_totals_equal_the_sum_over_agents() {
     // Summed in another order: equal to a few ulps.
     approx::assert_relative_eq!(t.energy, r.energy, max_relative = 1e-12);
 }
+
+/// The fixed agent list (`Radio::fix_agents`): periods handed it deliver exactly what periods
+/// handed an equal copy deliver, on both media; a period handed another list (one agent
+/// moved next to another) is not mistaken for it, and the moved agent is heard where it is.
+#[test]
+fn the_fixed_agent_list_skips_only_checks() {
+    use crate::scenario::MediumKind;
+    for medium in [MediumKind::Ideal, MediumKind::Shared] {
+        let s = RadioSpec {
+            medium,
+            ..spec(0.1, 0.0, 9_600.0)
+        };
+        let pos = layout(80, 3);
+        let fixed: Arc<[(AgentId, Point)]> = pos.clone().into();
+        let mut a = Radio::new(s, 5);
+        a.fix_agents(Arc::clone(&fixed));
+        let mut b = Radio::new(s, 5);
+        let key = |r: &Reception| (r.to_index, r.from_index, r.message.sender());
+        for round in 0..6 {
+            let out: Vec<(usize, Message)> = (0..80u16)
+                .filter(|i| (i + round) % 3 == 0)
+                .map(|i| (usize::from(i), request(i)))
+                .collect();
+            let ra = a.period_indexed(&fixed, out.clone());
+            let rb = b.period_indexed(&pos, out);
+            assert_eq!(
+                ra.iter().map(key).collect::<Vec<_>>(),
+                rb.iter().map(key).collect::<Vec<_>>(),
+                "{medium:?}, round {round}"
+            );
+        }
+        // Agent 0 moves onto agent 40: a new list, whose receptions follow the move.
+        let mut moved = pos.clone();
+        moved[0].1 = pos[40].1 + snet_core::math::Vector::new(0.01, 0.0);
+        let far_from_40: Vec<usize> = (1..80)
+            .filter(|&k| {
+                (pos[k].1 - pos[0].1).norm() < 2.0 && (pos[k].1 - moved[0].1).norm() >= 2.0
+            })
+            .collect();
+        assert!(
+            !far_from_40.is_empty(),
+            "agent 0 moves out of someone's range"
+        );
+        let mut heard_by = Vec::new();
+        for _ in 0..40 {
+            let rx = a.period_indexed(&moved, vec![(0, request(0))]);
+            heard_by.extend(rx.iter().filter(|r| r.from_index == 0).map(|r| r.to_index));
+        }
+        assert!(
+            heard_by.contains(&40),
+            "{medium:?}: agent 0 heard next to agent 40"
+        );
+        assert!(
+            heard_by.iter().all(|k| !far_from_40.contains(k)),
+            "{medium:?}: agent 0 heard where it was"
+        );
+    }
+}
