@@ -266,7 +266,6 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
         ((1..=10).collect(), (1..=10).collect())
     };
     let csv = out.join("thesis-5.3.csv");
-    let (done, mut f) = rows::open_resumable::<ShuttleRow>(&csv)?;
     let all = cells(&robots, &trips)?;
     let started = std::time::Instant::now();
     // Each layout's RD stripes grown once (a team of one, seeds in parallel), reused by every
@@ -285,33 +284,26 @@ pub fn reproduce(seeds: u64, quick: bool, out: &Path) -> Result<Shuttle> {
                 .collect::<Result<_>>()?,
             None => Vec::new(),
         };
-    let bar = crate::io::Progress::new(all.len() as u64);
-    for (k, c) in all.iter().enumerate() {
-        bar.start(k as u64 + 1, &c.config);
-        let todo: Vec<u64> = (1..=reps)
-            .filter(|seed| !done.contains(&(c.config.clone(), *seed)))
-            .collect();
-        let results: Vec<Result<ShuttleRow>> = todo
-            .par_iter()
-            .map(|&seed| {
-                let mut s = c.scenario.clone();
-                s.seed = seed;
-                let reuse = if c.mode == "snet-rd" {
-                    usize::try_from(seed - 1)
-                        .ok()
-                        .and_then(|k| grown.get(k))
-                        .and_then(Option::as_ref)
-                } else {
-                    None
-                };
-                run(&c.config, c.mode, &s, reuse)
-            })
-            .collect();
-        let rows_done: Vec<ShuttleRow> = results.into_iter().collect::<Result<_>>()?;
-        rows::append(&mut f, &csv, &rows_done)?;
-        bar.advance();
-    }
-    bar.finish();
+    // The one runner of the reproduce parts: each cell's missing seeds in parallel, appended
+    // in seed order; a cell's mode by its configuration.
+    let mode_of: std::collections::BTreeMap<&str, &'static str> =
+        all.iter().map(|c| (c.config.as_str(), c.mode)).collect();
+    let points: Vec<(&str, &Scenario)> = all
+        .iter()
+        .map(|c| (c.config.as_str(), &c.scenario))
+        .collect();
+    crate::runner::run_points(&points, reps, &csv, |config, s| {
+        let mode = mode_of.get(config).copied().unwrap_or_default();
+        let reuse = if mode == "snet-rd" {
+            usize::try_from(s.seed.saturating_sub(1))
+                .ok()
+                .and_then(|k| grown.get(k))
+                .and_then(Option::as_ref)
+        } else {
+            None
+        };
+        Ok(vec![run(config, mode, s, reuse)?])
+    })?;
     eprintln!(
         "§5.3: {} runs in {:.1} s",
         all.len() as u64 * reps,
