@@ -329,6 +329,19 @@ fn in_spans(
     span: f64,
     seed: u64,
 ) -> (Vec<EndSeen>, Vec<Fate>) {
+    in_spans_seen(frames, graph, access, acks, span, seed, |_| ())
+}
+
+/// [`in_spans`], handing every ended transmission to `seen` too.
+fn in_spans_seen(
+    frames: &[Frame],
+    graph: &Graph<'_>,
+    access: Access,
+    acks: Option<Acks>,
+    span: f64,
+    seed: u64,
+    mut seen: impl FnMut(&Ended<'_>),
+) -> (Vec<EndSeen>, Vec<Fate>) {
     let mut rng = stream(seed, None, Purpose::Radio);
     let mut medium = Medium::new();
     let mut ended = Vec::new();
@@ -363,6 +376,7 @@ fn in_spans(
                     e.tx.end.to_bits(),
                     e.tx.ack,
                 ));
+                seen(e);
                 e.addressee.is_none_or(|r| e.clean_at(r))
             },
         );
@@ -409,7 +423,8 @@ proptest::proptest! {
 }
 
 /// Every transmission's end, with whether each of the `n` agents got it cleanly, handing
-/// `frames` to one [`Medium`] in spans of `span` s.
+/// `frames` to one [`Medium`] in spans of `span` s ([`in_spans`], CSMA/CA with
+/// acknowledgements at 9 600 bit/s).
 fn clean_sets(
     frames: &[Frame],
     n: usize,
@@ -420,40 +435,11 @@ fn clean_sets(
     let bandwidth = 9_600.0;
     let access = Access::CsmaCa(CsmaCa::ieee802154(bandwidth));
     let acks = Some(Acks::ieee802154(bandwidth));
-    let mut rng = stream(seed, None, Purpose::Radio);
-    let mut medium = Medium::new();
-    let mut seen = Vec::new();
-    let mut next = 0;
-    let mut k = 0u32;
-    while next < frames.len() || medium.in_progress() > 0 {
-        let until = f64::from(k + 1) * span;
-        let first = next;
-        while next < frames.len() && frames[next].ready < until {
-            next += 1;
-        }
-        medium.advance(
-            &frames[first..next],
-            until,
-            graph,
-            access,
-            0.0,
-            acks,
-            &mut rng,
-            |e| {
-                let end = (
-                    e.tx.sender,
-                    e.tx.start.to_bits(),
-                    e.tx.end.to_bits(),
-                    e.tx.ack,
-                );
-                seen.push((end, (0..n).map(|r| e.clean_at(r)).collect()));
-                e.addressee.is_none_or(|r| e.clean_at(r))
-            },
-        );
-        k += 1;
-        assert!(k < 1_000_000, "the medium never drained");
-    }
-    seen
+    let mut cleans = Vec::new();
+    let (ended, _) = in_spans_seen(frames, graph, access, acks, span, seed, |e| {
+        cleans.push((0..n).map(|r| e.clean_at(r)).collect());
+    });
+    ended.into_iter().zip(cleans).collect()
 }
 
 proptest::proptest! {
