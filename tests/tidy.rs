@@ -403,7 +403,8 @@ fn the_viewer_reads_only_snapshots() {
     assert!(bad.is_empty(), "the viewer reads snapshots only: {bad:#?}");
 }
 
-/// Browser and window glue lives in one module: `platform.rs` (and `lib.rs`, gating modules).
+/// Browser and window glue lives in the desktop's `platform.rs` and the page's `web/` (and
+/// `lib.rs`, gating modules).
 #[test]
 fn viewer_platform_code_is_in_platform_rs() {
     let src = root().join("crates/snet-viewer/src");
@@ -412,7 +413,9 @@ fn viewer_platform_code_is_in_platform_rs() {
     let mut seen = 0;
     let mut bad = Vec::new();
     for p in &files {
-        let allowed = p.ends_with("platform.rs") || p.ends_with("src/lib.rs");
+        let allowed = p.ends_with("platform.rs")
+            || p.ends_with("src/lib.rs")
+            || p.components().any(|c| c.as_os_str() == "web");
         for (k, line) in read(p).lines().enumerate() {
             if ["target_arch = \"wasm32\"", "wasm_bindgen", "web_sys"]
                 .iter()
@@ -428,8 +431,50 @@ fn viewer_platform_code_is_in_platform_rs() {
     assert!(seen >= 3, "found the platform words only {seen} times");
     assert!(
         bad.is_empty(),
-        "platform code outside platform.rs: {bad:#?}"
+        "platform code outside platform.rs and web/: {bad:#?}"
     );
+}
+
+/// Every element the page's code looks up by id (`element("…")`, `set_text("…")`, …) is in
+/// `web/index.html`: a renamed control fails here, not silently in a browser.
+#[test]
+fn the_page_has_every_element_its_code_names() {
+    let dir = root().join("crates/snet-viewer/src/web");
+    let page = read(&root().join("crates/snet-viewer/web/index.html"));
+    let mut files = Vec::new();
+    walk(&dir, &[".rs"], &mut files);
+    let mut named = Vec::new();
+    for p in &files {
+        let text = read(p);
+        for call in [
+            "element(\"",
+            "set_text(\"",
+            "fill(\"",
+            "rows(\"",
+            "set_value(\"",
+            "on_element(page, \"",
+        ] {
+            for (i, _) in text.match_indices(call) {
+                // A call of its own (not `create_element("div")`).
+                let before = text[..i].chars().next_back().unwrap_or(' ');
+                if before.is_alphanumeric() || before == '_' {
+                    continue;
+                }
+                let rest = &text[i + call.len()..];
+                if let Some(end) = rest.find('"') {
+                    named.push(rest[..end].to_string());
+                }
+            }
+        }
+    }
+    named.sort();
+    named.dedup();
+    assert!(named.len() >= 12, "found only {named:?}");
+    let missing: Vec<_> = named
+        .iter()
+        .filter(|id| !page.contains(&format!("id=\"{id}\"")))
+        .collect();
+    assert!(missing.is_empty(), "index.html lacks ids {missing:?}");
 }
 
 /// snet-sim takes a parsed scenario and returns data: it opens no file and prints nothing.

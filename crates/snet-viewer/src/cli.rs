@@ -1,7 +1,7 @@
 //! The desktop viewer's command line (`snet-viewer`, and `snet view` which starts it).
 
-use crate::app::{Launch, SPEEDS};
 use crate::palette::Layer;
+use crate::session::{Launch, SPEEDS};
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -9,12 +9,14 @@
 //! | [`palette`] | the s-element layers (reading, pattern bit, arrival time, s-clique) and fixed colours |
 //! | [`trails`] | robots' fading trails |
 //! | [`player`] | a running simulation for a viewer: steps by simulated time, trails, recent messages, errors |
+//! | [`session`] | a viewer's state between frames (player, seed, play and speed, options, camera, metrics' lines), driven by the window and the page alike |
 //! | [`offscreen`] | drawing into a texture and reading it back (native), PNG frames and GIF movies |
 //! | [`movie`] | a run drawn offscreen frame by frame (`snet render`) |
 //! | [`scenarios`] | the shipped scenario files, compiled in (the web viewer's menu) |
-//! | `app` | the interactive viewer (egui through eframe), feature `app` |
-//! | `platform` | the native window and the browser canvas: the only platform-specific code |
+//! | `app` | the desktop viewer (egui through eframe), feature `app`, native only |
+//! | `platform` | the desktop window and its files (open, drop, save PNG, record) |
 //! | `cli` | the desktop viewer's command line |
+//! | `web` | the browser page (wasm32 only): wgpu on a canvas, HTML controls, no egui |
 //!
 //! The viewer sees snapshots only: no rapier types, no simulation logic beyond calling
 //! `Simulation::step`.
@@ -24,6 +26,7 @@ pub mod palette;
 pub mod player;
 pub mod scenarios;
 pub mod scene;
+pub mod session;
 pub mod trails;
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -31,9 +34,11 @@ pub mod movie;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
 
-#[cfg(feature = "app")]
+#[cfg(all(feature = "app", not(target_arch = "wasm32")))]
 pub mod app;
 #[cfg(all(feature = "app", not(target_arch = "wasm32")))]
 pub mod cli;
-#[cfg(feature = "app")]
+#[cfg(all(feature = "app", not(target_arch = "wasm32")))]
 pub mod platform;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

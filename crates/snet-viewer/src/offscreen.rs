@@ -6,7 +6,7 @@
 
 use crate::camera::Camera;
 use crate::scene::Scene;
-use crate::scene::renderer::SceneRenderer;
+use crate::scene::renderer::{SceneRenderer, clear_colour};
 use image::RgbaImage;
 use std::path::{Path, PathBuf};
 
@@ -171,15 +171,6 @@ impl Offscreen {
                 label: Some("snet frame"),
             });
         {
-            let [r, g, b, a] = background.map(|c| f64::from(c) / 255.0);
-            // The clear colour is linear; the background is given in sRGB.
-            let lin = |c: f64| {
-                if c <= 0.04045 {
-                    c / 12.92
-                } else {
-                    ((c + 0.055) / 1.055).powf(2.4)
-                }
-            };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("snet scene"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -187,12 +178,7 @@ impl Offscreen {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: lin(r),
-                            g: lin(g),
-                            b: lin(b),
-                            a,
-                        }),
+                        load: wgpu::LoadOp::Clear(clear_colour(background, FORMAT.is_srgb())),
                         store: wgpu::StoreOp::Store,
                     },
                 })],

@@ -210,6 +210,34 @@ impl Colouring {
     }
 }
 
+/// The legend rows of `layer` (colour, text) under its sentence [`Layer::legend`]: the
+/// ramp's ends and middle with their values for a scalar layer of `snap`, the two bits for the
+/// pattern, then the fixed colours. The desktop panel and the web page both show these.
+#[must_use]
+pub fn legend(layer: Layer, snap: Option<&Snapshot>) -> Vec<(Rgba, String)> {
+    let mut rows = Vec::new();
+    if let Some(r) = snap.and_then(|s| Colouring::new(layer, s).range()) {
+        for k in [0.0, 0.5, 1.0] {
+            let [red, g, b] = snet_core::levels::ramp(k);
+            let v = r.min + k * (r.max - r.min);
+            rows.push(([red, g, b, 255], format!("{v:.3}")));
+        }
+    }
+    if layer == Layer::Pattern {
+        rows.push((WHITE_BIT, "white".to_string()));
+        rows.push((BLACK_BIT, "black".to_string()));
+    }
+    for (c, text) in [
+        (RANGE, "s-clique origin's range"),
+        (SOURCE, "source (area grows with intensity C)"),
+        (OBSTACLE, "obstacle"),
+        (MESSAGE, "message: sender to receiver"),
+    ] {
+        rows.push((c, text.to_string()));
+    }
+    rows
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,6 +1,9 @@
-//! The web viewer in headless Chromium (WebGL2 through SwiftShader): the bundle built by
-//! `scripts/build-web.sh` (folder `target/web`, or `SNET_WEB_DIR`) is served on 127.0.0.1 under
-//! the subpath `/snet/` (as a project's GitHub Pages site) by a small server in this test; the page runs the simulation itself; the test drives Chromium
+//! The web viewer in headless Chromium, both bundles: WebGPU (Chromium's SwiftShader adapter,
+//! exposed by `--enable-unsafe-webgpu`) and, without that flag, the WebGL2 fallback (through
+//! SwiftShader too; the page says which in `#backend`). The bundles built by
+//! `scripts/build-web.sh` (folder `target/web`, or `SNET_WEB_DIR`) are served on 127.0.0.1
+//! under the subpath `/snet/` (as a project's GitHub Pages site) by a small server in this
+//! test; the page runs the simulation itself; the test drives Chromium
 //! through the DevTools protocol (real time, not `--virtual-time-budget`, under which
 //! Chromium draws few animation frames). Checks: the golden trajectory digest computed in the
 //! page equals the native one (`snet_sim::digest`), the simulated time advances between two
@@ -112,16 +115,21 @@ struct Browser {
     profile: PathBuf,
 }
 
+/// Browsers opened by this process (each its own profile: two tests run at once).
+static PROFILES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 impl Browser {
-    fn open(url: &str) -> Self {
-        let profile = Path::new(env!("CARGO_TARGET_TMPDIR"))
-            .join(format!("chromium-profile-{}", std::process::id()));
+    fn open(url: &str, flags: &[&str]) -> Self {
+        let profile = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+            "chromium-profile-{}-{}",
+            std::process::id(),
+            PROFILES.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+        ));
         let _ = std::fs::remove_dir_all(&profile);
         let mut child = Command::new(chromium())
             .args([
                 "--headless",
                 "--no-sandbox",
-                "--disable-gpu",
                 "--disable-quic",
                 "--no-first-run",
                 "--disable-background-networking",
@@ -133,6 +141,7 @@ impl Browser {
                 "--v=0",
                 "--remote-debugging-port=0",
             ])
+            .args(flags)
             .arg(format!("--user-data-dir={}", profile.display()))
             .arg(url)
             .stdout(Stdio::null())
@@ -303,17 +312,43 @@ fn console_errors(stderr: &str) -> Vec<&str> {
         .collect()
 }
 
+/// Chromium's flags for WebGPU without a GPU: `--enable-unsafe-webgpu` exposes its software
+/// (SwiftShader) adapter — without it headless Chromium offers none and the page loads the
+/// WebGL2 bundle — and Vulkan on SwiftShader with ANGLE on Vulkan gives the WebGPU canvas a
+/// way to the screen (without them, or with `--disable-gpu`, the swap chain finds no
+/// shared-image backing, "Could not find SharedImageBackingFactory", and the canvas stays
+/// blank in screenshots).
+const WEBGPU: [&str; 4] = [
+    "--enable-unsafe-webgpu",
+    "--enable-features=Vulkan",
+    "--use-vulkan=swiftshader",
+    "--use-angle=vulkan",
+];
+
 #[test]
 #[ignore = "needs Chromium and the web bundle (scripts/build-web.sh); .ci/run builds, installs and runs it"]
 fn the_web_viewer_runs_the_native_simulation_in_the_page() {
+    runs_the_native_simulation(&WEBGPU, "webgpu");
+}
+
+#[test]
+#[ignore = "needs Chromium and the web bundle (scripts/build-web.sh); .ci/run builds, installs and runs it"]
+fn without_webgpu_the_page_runs_the_webgl2_bundle() {
+    runs_the_native_simulation(&["--disable-gpu"], "webgl2");
+}
+
+/// The page in Chromium started with `flags` draws with `backend` and runs the native run.
+fn runs_the_native_simulation(flags: &[&str], backend: &str) {
     let dir = web_dir();
-    assert!(
-        dir.join("pkg/snet_viewer_bg.wasm").is_file(),
-        "no web bundle in {}: run bash scripts/build-web.sh",
-        dir.display()
-    );
+    for kind in ["pkg", "pkg-gl"] {
+        assert!(
+            dir.join(kind).join("snet_viewer_bg.wasm").is_file(),
+            "no web bundle {kind} in {}: run bash scripts/build-web.sh",
+            dir.display()
+        );
+    }
     let url = serve(dir);
-    let mut browser = Browser::open(&url);
+    let mut browser = Browser::open(&url, flags);
     // Wait (real time) for the first frame.
     let start = Instant::now();
     while browser.text("status").is_empty() && browser.text("failure").is_empty() {
@@ -331,26 +366,42 @@ fn the_web_viewer_runs_the_native_simulation_in_the_page() {
         browser.log()
     );
 
+    eprintln!(
+        "first frame {} ms after navigation start, backend {}",
+        browser.text("first-frame"),
+        browser.text("backend")
+    );
+    assert_eq!(browser.text("backend"), backend, "{}", browser.log());
+
     // The page's run is the native run.
     let text = snet_viewer::scenarios::shipped("thesis-5.1-onboard.toml").unwrap_or_default();
     let s = snet_sim::scenario::Scenario::from_toml("thesis-5.1-onboard.toml", text)
         .unwrap_or_else(|e| panic!("{e}"));
     let (size, digest) = snet_sim::digest::golden(&s).unwrap_or_else(|e| panic!("{e}"));
+    // The page computes it after its first frame.
+    while browser.text("digest").is_empty() {
+        assert!(
+            start.elapsed() < Duration::from_secs(90),
+            "no digest in 90 s:\n{}",
+            browser.log()
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
     assert_eq!(browser.text("digest"), format!("{size} {digest:#018x}"));
 
     // Two screenshots 3 s apart: the scene shows, the simulated time advances, the robot moves.
     let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
-    let (a, b) = (tmp.join("browser-1.png"), tmp.join("browser-2.png"));
+    let (a, b) = (
+        tmp.join(format!("browser-{backend}-1.png")),
+        tmp.join(format!("browser-{backend}-2.png")),
+    );
     std::thread::sleep(Duration::from_secs(2));
     let s1 = browser.text("status");
     browser.screenshot(&a);
     std::thread::sleep(Duration::from_secs(3));
     let s2 = browser.text("status");
     browser.screenshot(&b);
-    eprintln!(
-        "first frame {} ms after navigation start\nstatus: {s1}\nthen:   {s2}",
-        browser.text("first-frame")
-    );
+    eprintln!("{backend}: status: {s1}\nthen:   {s2}");
     let (t1, t2) = (field(&s1, "time"), field(&s2, "time"));
     assert!(
         t1 > 0.0 && t2 > t1,

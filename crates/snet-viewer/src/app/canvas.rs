@@ -50,7 +50,7 @@ pub(super) fn central(app: &mut ViewerApp, ui: &mut egui::Ui) {
         ];
         app.canvas = size;
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        let Some(p) = app.player.as_ref() else {
+        let Some(camera) = app.session.camera_for(size) else {
             ui.painter()
                 .rect_filled(rect, 0.0, egui::Color32::from_gray(240));
             ui.painter().text(
@@ -62,10 +62,6 @@ pub(super) fn central(app: &mut ViewerApp, ui: &mut egui::Ui) {
             );
             return;
         };
-        let snap = p.snapshot();
-        let camera = app
-            .camera
-            .get_or_insert_with(|| Camera::fit(snap.world.0, snap.world.1, size));
         if response.dragged() {
             let d = response.drag_delta();
             camera.pan([f64::from(d.x), f64::from(d.y)]);
@@ -86,11 +82,11 @@ pub(super) fn central(app: &mut ViewerApp, ui: &mut egui::Ui) {
                 camera.zoom_at(factor, px, size);
             }
         }
-        let scene =
-            Arc::new(
-                app.builder
-                    .build(snap, p.trails(), &p.recent_messages(), &app.options),
-            );
+        let camera = *camera;
+        let Some(scene) = app.session.scene() else {
+            return;
+        };
+        let scene = Arc::new(scene);
         let [r, g, b, _] = scene.background;
         ui.painter()
             .rect_filled(rect, 0.0, egui::Color32::from_rgb(r, g, b));
@@ -98,7 +94,7 @@ pub(super) fn central(app: &mut ViewerApp, ui: &mut egui::Ui) {
             rect,
             Draw {
                 scene: Arc::clone(&scene),
-                camera: *camera,
+                camera,
                 size,
             },
         ));

@@ -44,6 +44,26 @@ impl Default for Options {
     }
 }
 
+impl Options {
+    /// The on/off options as (key, label, flag), in menu order: the desktop panel's
+    /// checkboxes and the web page's (`#opt-KEY`) both come from this list.
+    pub fn toggles(&mut self) -> [(&'static str, &'static str, &mut bool); 7] {
+        [
+            ("ranges", "s-clique ranges", &mut self.ranges),
+            ("trails", "trails", &mut self.trails),
+            ("planned", "planned paths", &mut self.planned),
+            ("isotherms", "isotherms (eq. 2.1)", &mut self.isotherms),
+            ("contours", "contours of T", &mut self.arrival_contours),
+            ("messages", "messages in flight", &mut self.messages),
+            (
+                "collisions",
+                "collisions (shared medium)",
+                &mut self.collisions,
+            ),
+        ]
+    }
+}
+
 /// Drawn radius of an s-element, m, and its floor, px.
 const SELEMENT: (f32, f32) = (0.06, 1.5);
 /// Drawn radius of an s-clique origin, m, and its floor, px.
@@ -387,6 +407,39 @@ fn strokes(lines: Vec<[[f64; 2]; 2]>, colour: crate::scene::Rgba, scene: &mut Sc
 mod tests {
     use super::*;
     use snet_sim::snapshot::{CliqueSnap, ObstacleSnap, RobotSnap, SourceSnap};
+
+    /// Every toggle has its own key (the web page's `#opt-KEY` ids) and sets its own flag.
+    #[test]
+    fn each_toggle_sets_its_own_option() {
+        let mut keys: Vec<&str> = Options::default()
+            .toggles()
+            .iter()
+            .map(|(k, _, _)| *k)
+            .collect();
+        keys.sort_unstable();
+        keys.dedup();
+        assert_eq!(keys.len(), 7);
+        for i in 0..7 {
+            let mut o = Options::default();
+            let before = o;
+            for (k, (_, _, on)) in o.toggles().into_iter().enumerate() {
+                if k == i {
+                    *on = !*on;
+                }
+            }
+            let changed = [
+                o.ranges != before.ranges,
+                o.trails != before.trails,
+                o.planned != before.planned,
+                o.isotherms != before.isotherms,
+                o.arrival_contours != before.arrival_contours,
+                o.messages != before.messages,
+                o.collisions != before.collisions,
+            ];
+            assert_eq!(changed.iter().filter(|c| **c).count(), 1, "toggle {i}");
+            assert!(changed[i], "toggle {i}");
+        }
+    }
 
     fn snap() -> Snapshot {
         let mut s = Snapshot {

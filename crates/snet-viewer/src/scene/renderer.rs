@@ -10,6 +10,29 @@ use wgpu::util::DeviceExt;
 /// The draw calls of one frame (the `under` strokes, the discs, the `over` strokes).
 pub const DRAW_CALLS: usize = 3;
 
+/// The clear colour of a frame on `background` (sRGB-encoded): linear for an sRGB target (the
+/// GPU encodes it on the way out), as given for a plain one (the shaders encode too).
+#[must_use]
+pub fn clear_colour(background: super::Rgba, srgb_target: bool) -> wgpu::Color {
+    let lin = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if !srgb_target {
+            c
+        } else if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let [r, g, b, a] = background;
+    wgpu::Color {
+        r: lin(r),
+        g: lin(g),
+        b: lin(b),
+        a: f64::from(a) / 255.0,
+    }
+}
+
 /// GPU state for drawing scenes into targets of one format.
 pub struct SceneRenderer {
     discs: wgpu::RenderPipeline,
