@@ -6,7 +6,7 @@
 
 use crate::camera::Camera;
 use crate::scene::Scene;
-use crate::scene::renderer::{SceneRenderer, clear_colour};
+use crate::scene::renderer::SceneRenderer;
 use image::RgbaImage;
 use std::path::{Path, PathBuf};
 
@@ -166,29 +166,8 @@ impl Offscreen {
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
         let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("snet frame"),
-            });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("snet scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear_colour(background, FORMAT.is_srgb())),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.renderer.paint(&mut pass);
-        }
+            .renderer
+            .encode_frame(&self.device, &view, background, true);
         let row = padded_row(self.size[0]);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {

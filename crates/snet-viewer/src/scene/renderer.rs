@@ -13,7 +13,7 @@ pub const DRAW_CALLS: usize = 3;
 /// The clear colour of a frame on `background` (sRGB-encoded): linear for an sRGB target (the
 /// GPU encodes it on the way out), as given for a plain one (the shaders encode too).
 #[must_use]
-pub fn clear_colour(background: super::Rgba, srgb_target: bool) -> wgpu::Color {
+fn clear_colour(background: super::Rgba, srgb_target: bool) -> wgpu::Color {
     let lin = |c: u8| {
         let c = f64::from(c) / 255.0;
         if !srgb_target {
@@ -220,6 +220,43 @@ impl SceneRenderer {
             count(scene.discs.len()),
             count(scene.over.len()),
         ];
+    }
+
+    /// A frame's commands so far: `view` (of `format`) cleared to `background`, then, when
+    /// `paint`, the scene of the last [`SceneRenderer::prepare`] drawn over it. The caller adds
+    /// what follows (a read-back copy) and submits.
+    pub fn encode_frame(
+        &self,
+        device: &wgpu::Device,
+        view: &wgpu::TextureView,
+        background: super::Rgba,
+        paint: bool,
+    ) -> wgpu::CommandEncoder {
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("snet frame"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("snet scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear_colour(background, self.srgb)),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if paint {
+                self.paint(&mut pass);
+            }
+        }
+        encoder
     }
 
     /// Records the frame's draw calls into `pass` (always [`DRAW_CALLS`] of them).

@@ -19,7 +19,7 @@ mod controls;
 
 use crate::camera::Camera;
 use crate::scene::Scene;
-use crate::scene::renderer::{SceneRenderer, clear_colour};
+use crate::scene::renderer::SceneRenderer;
 use crate::session::{Launch, Session};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -163,35 +163,9 @@ impl Gpu {
             format: Some(self.view_format),
             ..wgpu::TextureViewDescriptor::default()
         });
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("snet frame"),
-            });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("snet scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear_colour(
-                            background,
-                            self.view_format.is_srgb(),
-                        )),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            if frame.is_some() {
-                self.renderer.paint(&mut pass);
-            }
-        }
+        let encoder = self
+            .renderer
+            .encode_frame(&self.device, &view, background, frame.is_some());
         self.queue.submit([encoder.finish()]);
         self.queue.present(texture);
     }
