@@ -143,7 +143,7 @@ impl Browser {
             ])
             .args(flags)
             .arg(format!("--user-data-dir={}", profile.display()))
-            .arg(url)
+            .arg("about:blank")
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
@@ -183,13 +183,33 @@ impl Browser {
             })
             .unwrap_or_else(|| panic!("no page target at {host}"));
         let (socket, _) = tungstenite::connect(page_ws.as_str()).unwrap_or_else(|e| panic!("{e}"));
-        Self {
+        let mut browser = Self {
             child,
             log,
             socket,
             next_id: 1,
             profile,
+        };
+        // SNET_BROWSER_KBPS=N: the page loads over a link of N kbit/s with 40 ms latency
+        // (a measurement of the first frame over a real network; the test's server does not
+        // compress).
+        if let Some(kbps) = std::env::var("SNET_BROWSER_KBPS")
+            .ok()
+            .and_then(|v| v.parse::<f64>().ok())
+        {
+            browser.call("Network.enable", json!({}));
+            browser.call(
+                "Network.emulateNetworkConditions",
+                json!({
+                    "offline": false,
+                    "latency": 40,
+                    "downloadThroughput": kbps * 1000.0 / 8.0,
+                    "uploadThroughput": kbps * 1000.0 / 8.0,
+                }),
+            );
         }
+        browser.call("Page.navigate", json!({ "url": url }));
+        browser
     }
 
     /// Sends a DevTools command and returns its result (events in between are skipped).
