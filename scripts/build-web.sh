@@ -2,8 +2,8 @@
 # Builds the browser viewer into a folder to serve (default target/web):
 #   bash scripts/build-web.sh [OUT]
 #   python3 -m http.server 8000 --bind 127.0.0.1 --directory target/web   # then open http://127.0.0.1:8000/
-# Two bundles: OUT/pkg (WebGPU, the light one) and OUT/pkg-gl (feature `webgl`: WebGL2 for
-# browsers without WebGPU); index.html loads the one the browser can run.
+# Two bundles: OUT/pkg (feature `webgpu`, the light one) and OUT/pkg-gl (feature `webgl`: WebGL2
+# for browsers without WebGPU); index.html loads the one the browser can run.
 # Needs the wasm32-unknown-unknown target, wasm-bindgen-cli of the same version as the
 # wasm-bindgen crate in Cargo.lock, and npm (for binaryen's wasm-opt, installed into
 # target/binaryen when missing: Debian's binaryen 108 cannot read current wasm-bindgen output).
@@ -35,8 +35,8 @@ mkdir -p "$out"
 features=(--enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext
   --enable-mutable-globals --enable-reference-types --enable-multivalue)
 for kind in pkg pkg-gl; do
-  flags=(--no-default-features)
-  [ "$kind" = pkg-gl ] && flags+=(--features webgl)
+  flags=(--no-default-features --features webgpu)
+  [ "$kind" = pkg-gl ] && flags=(--no-default-features --features webgl)
   cargo build --profile web --target wasm32-unknown-unknown -p snet-viewer --lib "${flags[@]}"
   wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section \
     --out-dir "$out/$kind" "$wasm"

@@ -10,10 +10,10 @@
 //! [`crate::session::Status::line`] of each frame, and `#failure` why it could not start
 //! (written by the page's script).
 //!
-//! Two bundles are built from this module (`scripts/build-web.sh`): `pkg/` with WebGPU only
-//! (wgpu's browser backend is a thin layer over the browser's own), and `pkg-gl/` with the
-//! feature `webgl` (wgpu-core, its GLES backend and naga translating the shaders) for browsers
-//! without WebGPU; the page's script picks one.
+//! Two bundles are built from this module (`scripts/build-web.sh`): `pkg/` with the feature
+//! `webgpu` (wgpu's browser backend, a thin layer over the browser's own), and `pkg-gl/` with
+//! `webgl` (wgpu-core, its GLES backend and naga translating the shaders) for browsers without
+//! WebGPU; the page's script picks one.
 
 mod controls;
 
