@@ -51,6 +51,14 @@ fn now_ms() -> f64 {
         .map_or(0.0, |p| p.now())
 }
 
+/// Whether the browser has `navigator.gpu` (a WebGPU instance without it cannot be made).
+fn has_webgpu() -> bool {
+    web_sys::window().is_some_and(|w| {
+        js_sys::Reflect::get(&w.navigator(), &JsValue::from_str("gpu"))
+            .is_ok_and(|g| !g.is_undefined() && !g.is_null())
+    })
+}
+
 /// The GPU side: a surface on the canvas, its device and the scene renderer.
 struct Gpu {
     surface: wgpu::Surface<'static>,
@@ -68,18 +76,21 @@ impl Gpu {
         canvas: &web_sys::HtmlCanvasElement,
         size: [u32; 2],
     ) -> Result<(Self, &'static str), JsValue> {
-        // Without the `webgl` feature this bundle has no other way to draw: say so (the page
-        // loads the WebGL2 bundle where the browser lacks WebGPU).
-        if cfg!(not(feature = "webgl")) && !wgpu::util::is_browser_webgpu_supported().await {
+        // One backend per bundle, and no probing here (the page's script probed WebGPU to
+        // choose the bundle; every adapter request costs time before the first frame).
+        let backends = if cfg!(feature = "webgl") {
+            wgpu::Backends::GL
+        } else if has_webgpu() {
+            wgpu::Backends::BROWSER_WEBGPU
+        } else {
             return Err(error(
                 "this bundle draws with WebGPU, which this browser does not offer (pkg-gl/ is the WebGL2 bundle)",
             ));
-        }
-        let instance = wgpu::util::new_instance_with_webgpu_detection(wgpu::InstanceDescriptor {
-            backends: wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL,
+        };
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends,
             ..wgpu::InstanceDescriptor::new_without_display_handle()
-        })
-        .await;
+        });
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
             .map_err(error)?;
