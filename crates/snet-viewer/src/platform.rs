@@ -1,6 +1,6 @@
 //! The desktop window's platform code: starting the egui viewer in a native window, and
 //! [`Files`] — opening a path, dropping a file, saving PNGs and recording with the offscreen
-//! recorder on the window's own device. The browser page is [`crate::web`].
+//! recorder on the window's own device. The browser page is the `web` module (wasm32 only).
 
 use crate::app::{Launch, ViewerApp};
 use crate::scene::Scene;

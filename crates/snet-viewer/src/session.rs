@@ -244,7 +244,7 @@ impl Session {
         Some(format!("t = {:.2} s, step {}{state}", s.time, s.step))
     }
 
-    /// The metrics' lines, remade at most every [`METRICS_EVERY`] wall-clock seconds while
+    /// The metrics' lines, remade at most every `METRICS_EVERY` (0.25) wall-clock seconds while
     /// playing (`now`, s), at once when paused, stepped or restarted.
     pub fn metrics(&mut self, now: f64) -> &MetricsText {
         let Some(p) = &self.player else {
