@@ -367,7 +367,13 @@ fn runs_the_native_simulation(flags: &[&str], backend: &str) {
             dir.display()
         );
     }
-    let url = serve(dir);
+    // SNET_BROWSER_SCENARIO=NAME.toml: the page plays that shipped scenario (`?scenario=`)
+    // instead of its default §5.1 S-Net run; the screenshots are then only checked to differ.
+    let scenario = std::env::var("SNET_BROWSER_SCENARIO").ok();
+    let url = match &scenario {
+        Some(name) => format!("{}?scenario={name}", serve(dir)),
+        None => serve(dir),
+    };
     let mut browser = Browser::open(&url, flags);
     // Wait (real time) for the first frame.
     let start = Instant::now();
@@ -429,6 +435,9 @@ fn runs_the_native_simulation(flags: &[&str], backend: &str) {
     );
     assert!(s2.contains("error none"), "{s2}");
     for shot in [&a, &b] {
+        if scenario.is_some() {
+            break;
+        }
         match common::shows_the_scene(shot, 5) {
             Ok(found) => eprintln!("browser screenshot: {found}"),
             Err(e) => panic!("{e}; screenshot {}", shot.display()),
