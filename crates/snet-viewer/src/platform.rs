@@ -154,11 +154,10 @@ mod native {
             renderer: eframe::Renderer::Wgpu,
             ..eframe::NativeOptions::default()
         };
-        let hook: Option<crate::app::StatusHook> = None;
         eframe::run_native(
             &title,
             options,
-            Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, launch, hook)))),
+            Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, launch)))),
         )
     }
 }

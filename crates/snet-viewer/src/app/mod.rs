@@ -8,12 +8,9 @@ mod canvas;
 mod controls;
 
 use crate::scene::renderer::SceneRenderer;
+pub use crate::session::Launch;
 use crate::session::Session;
-pub use crate::session::{Launch, Status};
 use std::sync::Arc;
-
-/// Called with every frame's [`Status`] (the web page writes it into its DOM).
-pub type StatusHook = Box<dyn FnMut(&Status)>;
 
 /// The viewer's state: the [`Session`] and what only the desktop window has.
 pub struct ViewerApp {
@@ -21,7 +18,6 @@ pub struct ViewerApp {
     /// Canvas size in points, last frame.
     canvas: [u32; 2],
     quit_after: Option<f64>,
-    status_hook: Option<StatusHook>,
     /// Platform services: opening, dropping, saving files.
     files: crate::platform::Files,
     /// A line telling what the last save or recording did.
@@ -32,11 +28,7 @@ pub struct ViewerApp {
 
 impl ViewerApp {
     /// The viewer in the creation context `cc` (its wgpu render state gets the renderer).
-    pub fn new(
-        cc: &eframe::CreationContext<'_>,
-        launch: Launch,
-        status_hook: Option<StatusHook>,
-    ) -> Self {
+    pub fn new(cc: &eframe::CreationContext<'_>, launch: Launch) -> Self {
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             let renderer = SceneRenderer::new(&rs.device, rs.target_format);
             rs.renderer.write().callback_resources.insert(renderer);
@@ -45,7 +37,6 @@ impl ViewerApp {
             session: Session::new(&launch),
             canvas: [1, 1],
             quit_after: launch.quit_after,
-            status_hook,
             files: crate::platform::Files::new(cc),
             note: None,
             scene: Arc::default(),
@@ -104,10 +95,6 @@ impl eframe::App for ViewerApp {
         controls::panel(self, ui, frame);
         canvas::central(self, ui);
         self.session.frames += 1;
-        let status = self.session.status();
-        if let Some(hook) = self.status_hook.as_mut() {
-            hook(&status);
-        }
         if self.session.playing {
             ctx.request_repaint();
         }

@@ -25,6 +25,8 @@ pub(crate) struct Shown {
     file: Option<String>,
     seed: Option<u64>,
     legend: Vec<(Rgba, String)>,
+    /// The layer and the run (file, step) the legend was made for.
+    legend_of: Option<(Layer, Option<(String, u64)>)>,
     metrics: Vec<String>,
 }
 
@@ -365,11 +367,22 @@ pub(crate) fn show(page: &mut Page, now: f64) {
         set_value("seed", &s.seed.to_string());
         shown.seed = Some(s.seed);
     }
-    let legend = palette::legend(s.options.layer, s.player.as_ref().map(|p| p.snapshot()));
-    if shown.legend != legend {
-        let lines: Vec<_> = legend.iter().map(|(c, t)| (Some(*c), t.as_str())).collect();
-        let _ = rows("legend", &lines);
-        shown.legend = legend;
+    // The legend reads every s-element (a scalar layer's range): only when the layer, the
+    // run or its step changed.
+    let key = (
+        s.options.layer,
+        s.player
+            .as_ref()
+            .map(|p| (p.file().to_string(), p.snapshot().step)),
+    );
+    if shown.legend_of.as_ref() != Some(&key) {
+        let legend = palette::legend(s.options.layer, s.player.as_ref().map(|p| p.snapshot()));
+        if shown.legend != legend {
+            let lines: Vec<_> = legend.iter().map(|(c, t)| (Some(*c), t.as_str())).collect();
+            let _ = rows("legend", &lines);
+            shown.legend = legend;
+        }
+        shown.legend_of = Some(key);
     }
     let m = s.metrics(now);
     let mut text: Vec<String> = m.lines.clone();
