@@ -57,6 +57,7 @@
 mod few_map;
 mod formation;
 mod graph;
+mod heard;
 pub mod program;
 mod range_table;
 

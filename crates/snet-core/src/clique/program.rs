@@ -32,6 +32,7 @@
 //! distance out of a table for good.
 
 use super::few_map::FewMap;
+use super::heard::HeardDistances;
 use super::{CliqueFrame, RangeTable, clique_frame};
 use crate::ids::SElementId;
 use crate::protocol::{Distance, Message, SElementCommand};
@@ -84,9 +85,9 @@ pub struct CliqueProgram {
     neighbours: FewMap<()>,
     /// The neighbours that announced a decision, and which.
     decided: FewMap<Status>,
-    /// Every distance heard, `((smaller ID, larger ID), metres)` in arrival order; pairs heard
-    /// more than once are averaged in that order when a table is made ([`Self::local_table`]).
-    heard: Vec<((SElementId, SElementId), f64)>,
+    /// Every distance heard, per pair; pairs heard more than once are averaged in arrival
+    /// order when a table is made ([`Self::local_table`]).
+    heard: HeardDistances,
     pending: VecDeque<(SElementId, f64)>,
     /// The origin whose "located" list named this s-element, if any.
     located_by: Option<SElementId>,
@@ -122,7 +123,7 @@ impl CliqueProgram {
             status: Status::Candidate,
             neighbours: FewMap::new(()),
             decided: FewMap::new(Status::Candidate),
-            heard: Vec::new(),
+            heard: HeardDistances::default(),
             pending: VecDeque::new(),
             located_by: None,
             eligible: BTreeMap::new(),
@@ -184,7 +185,7 @@ impl CliqueProgram {
     }
 
     fn record(&mut self, a: SElementId, b: SElementId, d: f64) {
-        self.heard.push(((a.min(b), a.max(b)), d));
+        self.heard.record(a, b, d);
     }
 
     fn become_origin(&mut self, rule2: bool) {
@@ -361,17 +362,10 @@ impl CliqueProgram {
             .collect();
         let mut t = RangeTable::new(ids).ok()?;
         let known = |x: SElementId| x == self.id || self.neighbours.contains_key(x);
-        let mut pairs: Vec<_> = self
-            .heard
-            .iter()
-            .filter(|((a, b), _)| known(*a) && known(*b))
-            .collect();
-        // A stable sort keeps each pair's arrival order: its sum is added up as it was heard.
-        pairs.sort_by_key(|(k, _)| *k);
-        for group in pairs.chunk_by(|x, y| x.0 == y.0) {
-            let (a, b) = group[0].0;
-            let sum = group.iter().fold(0.0, |s, (_, d)| s + d);
-            t.insert(a, b, sum / group.len() as f64).ok()?;
+        for ((a, b), sum, count) in self.heard.sums() {
+            if known(a) && known(b) {
+                t.insert(a, b, sum / f64::from(count)).ok()?;
+            }
         }
         Some(t)
     }
