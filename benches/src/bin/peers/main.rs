@@ -213,7 +213,9 @@ fn formation_large() -> Result<(), String> {
 /// `SNET_SHARED_MAX` (default 100 000; 10 000 alone when set to it): seconds per reception
 /// on each medium, and their ratio (issue 23's bound: ≤ 2); and the ideal radio with its
 /// programs in random memory order, the cost of a reception without memory locality.
+/// `SNET_SHARED_ONLY=1`: the shared medium alone (for its peak memory under `time -v`).
 fn formation_shared() -> Result<(), String> {
+    let shared_only = std::env::var_os("SNET_SHARED_ONLY").is_some();
     let max = match std::env::var("SNET_SHARED_MAX") {
         Ok(v) => v
             .parse::<u32>()
@@ -229,6 +231,9 @@ fn formation_shared() -> Result<(), String> {
             .into_iter()
             .enumerate()
         {
+            if shared_only && run != "shared" {
+                continue;
+            }
             let medium = if run == "shared" {
                 MediumKind::Shared
             } else {
@@ -279,12 +284,14 @@ fn formation_shared() -> Result<(), String> {
                 per_reception[m] * 1e9
             ));
         }
-        note(&format!(
-            "snet_formation_shared_reception s={count}: {:.2}x the ideal radio per reception, \
-             {:.2}x the ideal radio in random memory order",
-            per_reception[1] / per_reception[0],
-            per_reception[1] / per_reception[2]
-        ));
+        if !shared_only {
+            note(&format!(
+                "snet_formation_shared_reception s={count}: {:.2}x the ideal radio per reception, \
+                 {:.2}x the ideal radio in random memory order",
+                per_reception[1] / per_reception[0],
+                per_reception[1] / per_reception[2]
+            ));
+        }
     }
     Ok(())
 }

@@ -54,7 +54,7 @@
 //!
 //! [`Handedness`]: crate::frames::Handedness
 
-mod few_map;
+mod few_set;
 mod formation;
 mod graph;
 mod heard;

@@ -31,7 +31,7 @@
 //! time. Without them (the default, the thesis's schedule) one loss in ranging leaves a
 //! distance out of a table for good.
 
-use super::few_map::FewMap;
+use super::few_set::FewSet;
 use super::heard::HeardDistances;
 use super::{CliqueFrame, RangeTable, clique_frame};
 use crate::ids::SElementId;
@@ -82,9 +82,9 @@ pub struct CliqueProgram {
     id: SElementId,
     status: Status,
     /// The s-elements heard (its radio neighbours).
-    neighbours: FewMap<()>,
-    /// The neighbours that announced a decision, and which.
-    decided: FewMap<Status>,
+    neighbours: FewSet,
+    /// The neighbours that announced a decision (as origin or member).
+    decided: FewSet,
     /// Every distance heard, per pair; pairs heard more than once are averaged in arrival
     /// order when a table is made ([`Self::local_table`]).
     heard: HeardDistances,
@@ -111,7 +111,7 @@ struct Renewals {
     next: usize,
     /// The requesters answered or to answer (a renewed request is looked up on every
     /// reception).
-    answered: FewMap<()>,
+    answered: FewSet,
 }
 
 impl CliqueProgram {
@@ -121,8 +121,8 @@ impl CliqueProgram {
         Self {
             id,
             status: Status::Candidate,
-            neighbours: FewMap::new(()),
-            decided: FewMap::new(Status::Candidate),
+            neighbours: FewSet::default(),
+            decided: FewSet::default(),
             heard: HeardDistances::default(),
             pending: VecDeque::new(),
             located_by: None,
@@ -140,7 +140,7 @@ impl CliqueProgram {
         self.renewals = Some(Renewals {
             sent: Vec::new(),
             next: 0,
-            answered: FewMap::new(()),
+            answered: FewSet::default(),
         });
         self
     }
@@ -181,7 +181,7 @@ impl CliqueProgram {
 
     /// The s-elements heard so far (its radio neighbours).
     pub fn neighbours(&self) -> impl Iterator<Item = SElementId> + '_ {
-        self.neighbours.entries().iter().map(|e| e.0)
+        self.neighbours.ids().iter().copied()
     }
 
     fn record(&mut self, a: SElementId, b: SElementId, d: f64) {
@@ -238,7 +238,7 @@ impl CliqueProgram {
                 .neighbours
                 .below(self.id)
                 .iter()
-                .any(|n| !self.decided.contains_key(n.0));
+                .any(|&n| !self.decided.contains(n));
             if !smaller_undecided {
                 self.become_origin(false);
             }
@@ -301,19 +301,19 @@ impl CliqueProgram {
                     return;
                 };
                 if let Some(Renewals { answered, .. }) = &mut self.renewals {
-                    if answered.contains_key(from) {
+                    if answered.contains(from) {
                         // A renewed request already answered (or whose answer waits):
                         // the round robin sends the answer again.
                         return;
                     }
-                    answered.insert(from, ());
+                    answered.insert(from);
                 }
-                self.neighbours.insert(from, ());
+                self.neighbours.insert(from);
                 self.record(self.id, from, d.metres());
                 self.pending.push_back((from, d.metres()));
             }
             SElementCommand::RangeResponse { asked, distance } => {
-                self.neighbours.insert(from, ());
+                self.neighbours.insert(from);
                 self.record(from, *asked, distance.metres());
             }
             SElementCommand::OriginAssertion => self.heard_origin(from),
@@ -326,8 +326,8 @@ impl CliqueProgram {
                     self.located_by = Some(from);
                 }
             }
-            SElementCommand::Member { origin } => {
-                self.decided.insert(from, Status::Member(*origin));
+            SElementCommand::Member { .. } => {
+                self.decided.insert(from);
                 if let Some(done) = self.eligible.get_mut(&from) {
                     *done = true;
                 }
@@ -348,7 +348,7 @@ impl CliqueProgram {
     }
 
     fn heard_origin(&mut self, from: SElementId) {
-        self.decided.insert(from, Status::Origin { rule2: false });
+        self.decided.insert(from);
         if self.status == Status::Candidate {
             self.set_status(Status::Member(from));
         }
@@ -358,10 +358,10 @@ impl CliqueProgram {
     #[must_use]
     pub fn local_table(&self) -> Option<RangeTable> {
         let ids: Vec<SElementId> = std::iter::once(self.id)
-            .chain(self.neighbours.entries().iter().map(|e| e.0))
+            .chain(self.neighbours.ids().iter().copied())
             .collect();
         let mut t = RangeTable::new(ids).ok()?;
-        let known = |x: SElementId| x == self.id || self.neighbours.contains_key(x);
+        let known = |x: SElementId| x == self.id || self.neighbours.contains(x);
         for ((a, b), sum, count) in self.heard.sums() {
             if known(a) && known(b) {
                 t.insert(a, b, sum / f64::from(count)).ok()?;
