@@ -5,10 +5,10 @@
 //! plain log of every distance grows without bound when responses are repeated (ranging
 //! renewals on a lossy medium: about 470 distances for 52 pairs per s-element at 10 000
 //! s-elements on the shared medium, 7.5 KB each, touched by every reception). This log
-//! merges itself when it is long ([`MERGE_AT`], or twice its merged pairs): each pair's distances so far become one entry
-//! holding their sum (added in arrival order) and count, and later distances are appended
-//! raw, so that a later merge adds them to that sum in the order heard — the same
-//! floating-point sum as adding up the whole log, bit for bit.
+//! merges itself when it is long ([`MERGE_AT`], or twice its merged pairs): each pair's
+//! distances so far become one entry holding their sum (added in arrival order) and count,
+//! and later distances are appended raw, so that a later merge adds them to that sum in the
+//! order heard — the same floating-point sum as adding up the whole log, bit for bit.
 
 use crate::ids::SElementId;
 
@@ -16,9 +16,10 @@ use crate::ids::SElementId;
 pub(crate) type Pair = (SElementId, SElementId);
 
 /// The shortest log that merges (then twice the merged pairs, when that is more): on an
-/// ideal radio at the thesis's density an s-element hears about 80 distances in all and
-/// never merges; with renewals on the shared medium, about 470.
-const MERGE_AT: usize = 128;
+/// ideal radio at the thesis's density an s-element hears about 78 distances of 52 pairs
+/// and merges once (its log then stays within 64 entries); with renewals on the shared
+/// medium, about 470.
+const MERGE_AT: usize = 64;
 
 /// Distances heard, per pair (the module doc).
 #[derive(Clone, Debug, Default, PartialEq)]
