@@ -16,9 +16,9 @@ use crate::ids::SElementId;
 pub(crate) type Pair = (SElementId, SElementId);
 
 /// The shortest log that merges (then twice the merged pairs, when that is more): on an
-/// ideal radio at the thesis's density an s-element hears about 78 distances of 52 pairs
-/// and merges once (its log then stays within 64 entries); with renewals on the shared
-/// medium, about 470.
+/// ideal radio at the thesis's density an s-element hears about 78 distances of 52 pairs,
+/// so it merges once at 64 and its log ends below 64 + the 14 distances after it; with
+/// renewals on the shared medium it hears about 470.
 const MERGE_AT: usize = 64;
 
 /// Distances heard, per pair (the module doc).
