@@ -92,6 +92,8 @@ pub struct NodeNet<P> {
     dilation: Option<Dilation>,
     /// Some node sent in this program period so far (dilated nets).
     block_sent: bool,
+    /// A dilated net's receptions of this program period, handed over at its end.
+    deferred: deferred::Deferred,
     /// The threads its periods run on (sequential unless [`NodeNet::set_threads`]).
     threads: Threads,
     /// The last period's receptions by receiver (threaded periods), kept for their memory.
@@ -238,6 +240,7 @@ impl<P: NodeProgram> NodeNet<P> {
             outbox: Vec::new(),
             dilation: None,
             block_sent: false,
+            deferred: deferred::Deferred::default(),
             threads: Threads::sequential(),
             grouped: crate::radio::Grouped::default(),
         }
@@ -326,6 +329,14 @@ impl<P: NodeProgram> NodeNet<P> {
             None => outbox.extend((0..agents.len()).filter_map(speak)),
         }
         let sent = !outbox.is_empty();
+        if self.dilation.is_some() {
+            let deferred = &mut self.deferred;
+            self.radio
+                .period_indexed_with(&self.agents, &mut outbox, |r| {
+                    deferred.record(r.to_index, r.from_index, r.message);
+                });
+            return self.end_period(outbox, sent, now, phase, k);
+        }
         let (agents, nodes, ranging) = (&self.agents, &mut self.nodes, &mut self.ranging);
         self.radio.period_indexed_with(agents, &mut outbox, |r| {
             let (Some(&(_, pf)), Some(&(_, pt))) =
@@ -363,6 +374,15 @@ impl<P: NodeProgram> NodeNet<P> {
         k: u64,
     ) {
         self.outbox = outbox;
+        if self.dilation.is_some() && phase + 1 == k {
+            self.deferred.hand_over(
+                &mut self.nodes,
+                &self.agents,
+                &mut self.ranging,
+                now,
+                &self.threads,
+            );
+        }
         // Dilated, the net can only rest at the end of a program period (every node has
         // had its slot).
         let sent = sent || self.block_sent;
@@ -430,6 +450,13 @@ impl<P: NodeProgram> NodeNet<P> {
         });
         outbox.extend(said.into_iter().flatten());
         let sent = !outbox.is_empty();
+        if self.dilation.is_some() {
+            let deferred = &mut self.deferred;
+            self.radio.period_indexed_with(agents, outbox, |r| {
+                deferred.record(r.to_index, r.from_index, r.message);
+            });
+            return sent;
+        }
         self.radio
             .period_grouped(agents, outbox, &self.threads, &mut self.grouped);
         let grouped = &self.grouped;
@@ -551,5 +578,6 @@ impl<P: NodeProgram> NodeNet<P> {
     }
 }
 
+mod deferred;
 #[cfg(test)]
 mod tests;
