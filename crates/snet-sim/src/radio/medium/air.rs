@@ -18,8 +18,12 @@ pub(super) struct OnAir {
     longest: f64,
     /// The agents whose lists are not empty (what [`OnAir::reset`] clears).
     touched: Vec<usize>,
-    /// The cells whose lists are not empty.
+    /// The cells whose lists are not empty…
     touched_cells: Vec<usize>,
+    /// …and the same as bits (cell `c` is bit `c % 64` of word `c / 64`): most of the
+    /// cells a question looks at are empty, and this small set answers without touching
+    /// their lists.
+    occupied: Vec<u64>,
 }
 
 impl OnAir {
@@ -36,6 +40,9 @@ impl OnAir {
             if let Some(l) = self.by_cell.get_mut(c) {
                 l.clear();
             }
+            if let Some(w) = self.occupied.get_mut(c / 64) {
+                *w = 0;
+            }
         }
         if self.by_agent.len() < agents {
             self.by_agent.resize_with(agents, Vec::new);
@@ -44,6 +51,7 @@ impl OnAir {
             && self.by_cell.len() < d.cells()
         {
             self.by_cell.resize_with(d.cells(), Vec::new);
+            self.occupied.resize(d.cells().div_ceil(64), 0);
         }
         self.all.clear();
         self.longest = 0.0;
@@ -67,6 +75,9 @@ impl OnAir {
                     let l = self.by_cell.get_mut(c)?;
                     if l.is_empty() {
                         self.touched_cells.push(c);
+                        if let Some(w) = self.occupied.get_mut(c / 64) {
+                            *w |= 1 << (c % 64);
+                        }
                     }
                     Some(l)
                 }) {
@@ -126,9 +137,22 @@ impl OnAir {
         };
         let t = &txs[k];
         for c in d.block(t.sender) {
-            if let Some(list) = self.by_cell.get(c) {
+            let list = self.in_cell(c);
+            if !list.is_empty() {
                 out.extend(self.overlapping(list, txs, t.start, t.end).map(|(j, _)| j));
             }
+        }
+    }
+
+    /// Cell `c`'s transmissions in start order (none for a cell beyond the grid).
+    fn in_cell(&self, c: usize) -> &[usize] {
+        let occupied = self
+            .occupied
+            .get(c / 64)
+            .is_some_and(|w| w & (1 << (c % 64)) != 0);
+        match self.by_cell.get(c) {
+            Some(l) if occupied => l,
+            _ => &[],
         }
     }
 
@@ -203,7 +227,7 @@ pub(super) fn clean(
             .iter()
             .all(|&b| !air.overlaps(txs, b as usize, s, e, k)),
         Kind::Disc(d) => d.around(r).all(|c| {
-            !air.any_in(&air.by_cell[c], txs, s, e, |j, tj| {
+            !air.any_in(air.in_cell(c), txs, s, e, |j, tj| {
                 j != k && d.reaches(tj.sender, r)
             })
         }),
@@ -232,6 +256,6 @@ pub(super) fn busy(
             .any(|&b| air.overlaps(txs, b as usize, s, e, usize::MAX)),
         Kind::Disc(d) => d
             .around(a)
-            .any(|c| air.any_in(&air.by_cell[c], txs, s, e, |_, tj| d.reaches(tj.sender, a))),
+            .any(|c| air.any_in(air.in_cell(c), txs, s, e, |_, tj| d.reaches(tj.sender, a))),
     }
 }

@@ -216,11 +216,14 @@ impl Shared {
             let Some(a) = state.get_mut(sender) else {
                 return false;
             };
-            let before = a.counters;
             let rng = a
                 .rng
                 .get_or_insert_with(|| stream(p.seed, Some(positions[sender].0), p.purpose));
-            let c = &mut a.counters;
+            // This transmission's counts, added to the sender's and the running totals at
+            // the end (copying the sender's counters first, to add the difference, was 9 %
+            // of a shared formation: its radio state is rarely in cache).
+            let mut d = RadioCounters::default();
+            let c = &mut d;
             c.airtime += e.tx.end - e.tx.start;
             if e.tx.ack {
                 c.acks += 1;
@@ -233,10 +236,13 @@ impl Shared {
                     && !(spec.bit_error_rate > 0.0
                         && rng.random::<f64>()
                             >= (1.0 - spec.bit_error_rate).powi(ACK_BITS as i32));
-                running.grow(&before, c);
+                a.counters.add(&d);
+                running.add(&d);
                 return ok;
             }
             let Some(Some(pl)) = payloads.get_mut(e.tx.frame) else {
+                a.counters.add(&d);
+                running.add(&d);
                 return false;
             };
             let bits = 8 * pl.queued.bytes.len() as u64;
@@ -293,7 +299,8 @@ impl Shared {
                     message,
                 });
             }
-            running.grow(&before, c);
+            a.counters.add(&d);
+            running.add(&d);
             addressee_got
         };
         let span = self.medium.advance(
@@ -329,10 +336,10 @@ impl Shared {
             let Some(a) = state.get_mut(sender) else {
                 continue;
             };
-            let before = a.counters;
+            let mut d = RadioCounters::default();
             match fate {
-                Fate::AccessFailed => a.counters.access_failed += 1,
-                Fate::NoAck => a.counters.no_ack += 1,
+                Fate::AccessFailed => d.access_failed += 1,
+                Fate::NoAck => d.no_ack += 1,
                 Fate::Sent => {}
             }
             // (An acknowledged frame is not: its addressee has it; a bystander's failed CRC
@@ -345,10 +352,11 @@ impl Shared {
                 a.queue.push_front(q);
                 while a.queue.len() > QUEUE_LIMIT {
                     a.queue.pop_back();
-                    a.counters.dropped += 1;
+                    d.dropped += 1;
                 }
             }
-            running.grow(&before, &a.counters);
+            a.counters.add(&d);
+            running.add(&d);
         }
         // The carried frames are the unfinished ones, in order: the payloads left.
         self.payloads.retain(Option::is_some);
