@@ -345,20 +345,12 @@ impl<P: NodeProgram> NodeNet<P> {
                 return;
             };
             let k = r.to_index;
-            let mut distance = (pt - pf).norm();
-            if let Some((sigma, rngs)) = ranging
-                && *sigma > 0.0
-                && let Some(rng) = rngs.get_mut(k)
-            {
-                distance = crate::rng::ranged(distance, *sigma, rng);
-            }
+            let noise = match ranging {
+                Some((sigma, rngs)) if *sigma > 0.0 => rngs.get_mut(k).map(|g| (*sigma, g)),
+                _ => None,
+            };
             if let Some(p) = nodes.get_mut(k) {
-                let heard = Heard {
-                    from: r.from_index,
-                    distance,
-                    now,
-                };
-                p.on_receive(r.message, heard);
+                hand_over(p, r.message, r.from_index, (pt, pf), noise, now);
             }
         });
         self.end_period(outbox, sent, now, phase, k);
@@ -463,14 +455,9 @@ impl<P: NodeProgram> NodeNet<P> {
         if grouped.is_empty() {
             return sent;
         }
-        let sigma = self.ranging.as_ref().map_or(0.0, |r| r.0);
         // Receivers in the radio's buckets: bucket b is node chunk b.
         let size = grouped.bucket_len();
-        let mut rngs: Vec<Option<&mut [AgentRng]>> = match &mut self.ranging {
-            Some((_, rngs)) if sigma > 0.0 => rngs.chunks_mut(size).map(Some).collect(),
-            _ => Vec::new(),
-        };
-        rngs.resize_with(self.nodes.len().div_ceil(size), || None);
+        let (sigma, rngs) = handing::ranging_chunks(&mut self.ranging, size, self.nodes.len());
         pool.install(|| {
             self.nodes
                 .par_chunks_mut(size)
@@ -486,21 +473,11 @@ impl<P: NodeProgram> NodeNet<P> {
                         ) else {
                             return;
                         };
-                        let mut distance = (pt - pf).norm();
-                        if let Some(rng) = rngs
+                        let noise = rngs
                             .as_deref_mut()
                             .and_then(|r| r.get_mut(k.wrapping_sub(lo)))
-                        {
-                            distance = crate::rng::ranged(distance, sigma, rng);
-                        }
-                        p.on_receive(
-                            message,
-                            Heard {
-                                from,
-                                distance,
-                                now,
-                            },
-                        );
+                            .map(|g| (sigma, g));
+                        hand_over(p, message, from, (pt, pf), noise, now);
                     });
                 });
         });
@@ -579,5 +556,7 @@ impl<P: NodeProgram> NodeNet<P> {
 }
 
 mod deferred;
+mod handing;
+use handing::hand_over;
 #[cfg(test)]
 mod tests;

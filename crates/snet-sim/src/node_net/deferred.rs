@@ -12,7 +12,7 @@
 //! program period than the one it was sent in (backoffs, retries) is handed over at the end
 //! of the period it ended in.
 
-use super::{Heard, NodeProgram};
+use super::NodeProgram;
 use crate::rng::AgentRng;
 use crate::threads::Threads;
 use snet_core::ids::AgentId;
@@ -93,13 +93,8 @@ impl Deferred {
             return;
         }
         self.sort(nodes.len());
-        let sigma = ranging.as_ref().map_or(0.0, |r| r.0);
-        let rngs: Option<&mut [AgentRng]> = match ranging {
-            Some((_, rngs)) if sigma > 0.0 => Some(rngs),
-            _ => None,
-        };
         let this = &*self;
-        let chunk = |lo: usize, nodes: &mut [P], mut rngs: Option<&mut [AgentRng]>| {
+        let chunk = |lo: usize, nodes: &mut [P], sigma: f64, mut rngs: Option<&mut [AgentRng]>| {
             let hi = lo + nodes.len();
             let (Some(&a), Some(&b)) = (this.bounds.get(lo), this.bounds.get(hi)) else {
                 return;
@@ -114,18 +109,11 @@ impl Deferred {
                 ) else {
                     continue;
                 };
-                let mut distance = (pt - pf).norm();
-                if let Some(rng) = rngs.as_deref_mut().and_then(|r| r.get_mut(to - lo)) {
-                    distance = crate::rng::ranged(distance, sigma, rng);
-                }
-                p.on_receive(
-                    message,
-                    Heard {
-                        from,
-                        distance,
-                        now,
-                    },
-                );
+                let noise = rngs
+                    .as_deref_mut()
+                    .and_then(|r| r.get_mut(to - lo))
+                    .map(|g| (sigma, g));
+                super::handing::hand_over(p, message, from, (pt, pf), noise, now);
             }
         };
         #[cfg(not(target_arch = "wasm32"))]
@@ -134,24 +122,25 @@ impl Deferred {
         {
             use rayon::prelude::*;
             let size = threads.chunk_len(nodes.len());
-            let mut rngs: Vec<Option<&mut [AgentRng]>> = match rngs {
-                Some(r) => r.chunks_mut(size).map(Some).collect(),
-                None => Vec::new(),
-            };
-            rngs.resize_with(nodes.len().div_ceil(size), || None);
+            let (sigma, rngs) = super::handing::ranging_chunks(ranging, size, nodes.len());
             pool.install(|| {
                 nodes
                     .par_chunks_mut(size)
                     .zip(rngs.into_par_iter())
                     .enumerate()
-                    .for_each(|(c, (nodes, rngs))| chunk(c * size, nodes, rngs));
+                    .for_each(|(c, (nodes, rngs))| chunk(c * size, nodes, sigma, rngs));
             });
             self.clear();
             return;
         }
         #[cfg(target_arch = "wasm32")]
         let _ = threads;
-        chunk(0, nodes, rngs);
+        let sigma = ranging.as_ref().map_or(0.0, |r| r.0);
+        let rngs = match ranging {
+            Some((_, rngs)) if sigma > 0.0 => Some(rngs.as_mut_slice()),
+            _ => None,
+        };
+        chunk(0, nodes, sigma, rngs);
         self.clear();
     }
 

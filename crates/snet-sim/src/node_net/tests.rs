@@ -229,3 +229,78 @@ fn dilated_slots_partition_the_nodes_and_change_every_program_period() {
         previous = Some(d.slots.clone());
     }
 }
+
+/// A dilated program period's receptions reach the programs at its end (`deferred.rs`): no
+/// node has heard anything of the period when its own slot comes, every reception carries
+/// the period its frame ended in, and the programs hear the same receptions, distances (ranging
+/// noise from the receivers' streams) and order on one thread as on two and three.
+#[test]
+fn a_dilated_period_hands_its_receptions_over_at_its_end_alike_on_any_thread_count() {
+    /// What a node heard (sender, distance bits, period), and how much it had heard when
+    /// it spoke.
+    #[derive(Default)]
+    struct Log {
+        heard: Vec<(usize, u64, u64)>,
+        before_speaking: Option<usize>,
+    }
+    impl NodeProgram for Log {
+        const DILATE_ON_SHARED: bool = true;
+        fn on_period(&mut self, me: SElementId, now: u64) -> Option<Message> {
+            (now == 0).then(|| {
+                self.before_speaking = Some(self.heard.len());
+                Message::SElement {
+                    new: true,
+                    sender: me,
+                    command: SElementCommand::RangeRequest,
+                }
+            })
+        }
+        fn on_receive(&mut self, _: &Message, heard: Heard) {
+            self.heard
+                .push((heard.from, heard.distance.to_bits(), heard.now));
+        }
+        fn is_quiet(&self, now: u64) -> bool {
+            now > 0
+        }
+    }
+    let run = |threads: usize| {
+        // 1 200 nodes: over two chunks of `MIN_CHUNK`, so a pool hands over in parallel.
+        let nodes = (0..1_200u32)
+            .map(|i| {
+                let p = Point::new(0.5 * f64::from(i % 40), 0.5 * f64::from(i / 40));
+                (SElementId(i), p, Log::default())
+            })
+            .collect();
+        let spec = RadioSpec {
+            bandwidth: 250_000.0,
+            medium: crate::scenario::MediumKind::Shared,
+            ..spec()
+        };
+        let mut net = NodeNet::from_nodes(nodes, spec, 7, Purpose::Radio).with_ranging(0.05, 11);
+        if threads > 1 {
+            net.set_threads(&Threads::new(threads).unwrap_or_else(|e| panic!("{e}")));
+        }
+        let k = net.dilation().map_or(1, |d| d.k);
+        assert!(k > 1, "dilated");
+        net.run_to_quiescence(4 * k);
+        net.nodes()
+            .iter()
+            .map(|l| (l.heard.clone(), l.before_speaking))
+            .collect::<Vec<_>>()
+    };
+    let one = run(1);
+    for (heard, before) in &one {
+        assert_eq!(
+            *before,
+            Some(0),
+            "a node hears its period's receptions only at its end"
+        );
+        assert!(!heard.is_empty(), "every node has neighbours in range");
+        // Heard in the period the frame ended in: 0, or 1 for a frame whose backoffs carried
+        // it past 0's end (nothing is sent in 1), in that order.
+        assert!(heard.iter().all(|h| h.2 <= 1), "{heard:?}");
+        assert!(heard.windows(2).all(|w| w[0].2 <= w[1].2), "{heard:?}");
+    }
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+}
