@@ -194,12 +194,28 @@ fn rd() -> Result<(), String> {
 /// S-clique formation over the radio alone, on the world-step layouts (10 s-elements per
 /// robot's 4 m², range 1 m): seconds per radio period until quiescent.
 fn formation() -> Result<(), String> {
-    formation_at(&[
+    let sizes = [
         (1000usize, 10_000u32),
         (3000, 30_000),
         (6553, 65_530),
         (10_000, 100_000),
-    ])
+    ];
+    // `SNET_FORMATION_ONLY=S`: the one size of S s-elements (an A/B of two builds).
+    match std::env::var("SNET_FORMATION_ONLY") {
+        Ok(v) => {
+            let only = v
+                .parse::<u32>()
+                .map_err(|e| format!("SNET_FORMATION_ONLY={v:?}: {e}"))?;
+            let size: Vec<_> = sizes.into_iter().filter(|s| s.1 == only).collect();
+            if size.is_empty() {
+                return Err(format!(
+                    "SNET_FORMATION_ONLY={v:?}: one of 10000, 30000, 65530, 100000"
+                ));
+            }
+            formation_at(&size)
+        }
+        Err(_) => formation_at(&sizes),
+    }
 }
 
 /// Formation at 1 000 000 s-elements (four-byte IDs on the wire).

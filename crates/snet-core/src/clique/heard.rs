@@ -1,80 +1,163 @@
 //! [`HeardDistances`]: the distances an s-element has heard during ranging (§2.2, §3.1),
 //! per pair of s-elements, as the sums and counts a local table averages.
 //!
-//! Formation averages every distance heard for a pair, added up in the order heard. A
-//! plain log of every distance grows without bound when responses are repeated (ranging
-//! renewals on a lossy medium: about 470 distances for 52 pairs per s-element at 10 000
-//! s-elements on the shared medium, 7.5 KB each, touched by every reception). This log
-//! merges itself when it is long ([`MERGE_AT`], or twice its merged pairs): each pair's
-//! distances so far become one entry holding their sum (added in arrival order) and count,
-//! and later distances are appended raw, so that a later merge adds them to that sum in the
-//! order heard — the same floating-point sum as adding up the whole log, bit for bit.
+//! Formation averages every distance heard for a pair, added up in the order heard. The
+//! pairs are kept sorted, each with the running sum of its distances (from `+0`, each one
+//! added in the order heard: the same floating-point sum as adding up a log of every
+//! distance, bit for bit) and their number, so the memory is that of the pairs: about 52
+//! pairs an s-element at the thesis's density, 20 bytes each, however often responses are
+//! repeated (ranging renewals on a lossy medium). A distance is first appended to a short
+//! log ([`LOG`] entries), merged into the pairs when full, when ranging is over
+//! ([`HeardDistances::settle`], which also gives the log's room back) and when the sums
+//! are read: appending touches one cache line of an s-element no cache holds, where an
+//! insertion into the sorted pairs touched several (at 100 000 s-elements that cost 10 % of
+//! formation's time). Before, one log merged itself when twice as long as its pairs, and
+//! its doubling held up to 128 entries of 16 bytes: 1.66 KB an s-element at 100 000
+//! s-elements (heaptrack), against about 1.1 KB now.
 
 use crate::ids::SElementId;
 
 /// The pair of a distance, smaller ID first.
 pub(crate) type Pair = (SElementId, SElementId);
 
-/// The shortest log that merges (then twice the merged pairs, when that is more): on an
-/// ideal radio at the thesis's density an s-element hears about 78 distances of 52 pairs,
-/// so it merges once at 64 and its log ends below 64 + the 14 distances after it; with
-/// renewals on the shared medium it hears about 470.
-const MERGE_AT: usize = 64;
+/// Distances appended before they are merged into the pairs.
+const LOG: usize = 16;
 
-/// Distances heard, per pair (the module doc).
+/// The room for pairs made at the first merge: most s-elements hear 40–60 pairs at the
+/// thesis's density.
+const FIRST_ROOM: usize = 32;
+
+/// More room is made at least this many pairs at a time (not by doubling): the lists stay
+/// within this of their pairs, and an s-element's lists grow two or three times.
+const GROW_BY: usize = 16;
+
+/// Distances heard, per pair (the module doc). The three lists are aligned: pair `i`, the
+/// sum of its distances in the order heard, their number; `log` holds the distances heard
+/// since the last merge, in the order heard.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct HeardDistances {
-    /// The first `counts.len()` entries: one per pair, in pair order, each the sum of the
-    /// pair's distances before the last merge; then one entry per distance heard since, in
-    /// arrival order.
-    entries: Vec<(Pair, f64)>,
-    /// How many distances each merged entry sums.
+    /// Ascending.
+    pairs: Vec<Pair>,
+    sums: Vec<f64>,
     counts: Vec<u32>,
+    log: Vec<(Pair, f64)>,
 }
 
 impl HeardDistances {
     /// Records distance `d` (m) between `a` and `b`.
     pub(crate) fn record(&mut self, a: SElementId, b: SElementId, d: f64) {
-        // `0.0 + d` is the first step of the sum a merge makes (−0 becomes +0 there too).
-        self.entries.push(((a.min(b), a.max(b)), 0.0 + d));
-        if self.entries.len() >= MERGE_AT.max(2 * self.counts.len()) {
-            let merged = merged(&self.entries, &self.counts);
-            self.entries.clear();
-            self.counts.clear();
-            for (pair, sum, count) in merged {
-                self.entries.push((pair, sum));
-                self.counts.push(count);
-            }
+        if self.log.len() >= LOG {
+            self.merge();
         }
+        if self.log.capacity() == 0 {
+            self.log.reserve_exact(LOG);
+        }
+        self.log.push(((a.min(b), a.max(b)), d));
+    }
+
+    /// Merges the log and gives its room back (ranging is over: few distances, if any,
+    /// follow).
+    pub(crate) fn settle(&mut self) {
+        if self.log.capacity() == 0 {
+            return;
+        }
+        self.merge();
+        self.log = Vec::new();
     }
 
     /// Every pair heard, in pair order, with the sum of its distances in the order heard
     /// and their number.
     pub(crate) fn sums(&self) -> Vec<(Pair, f64, u32)> {
-        merged(&self.entries, &self.counts)
+        let merged;
+        let h = if self.log.is_empty() {
+            self
+        } else {
+            let mut m = self.clone();
+            m.merge();
+            merged = m;
+            &merged
+        };
+        h.pairs
+            .iter()
+            .zip(&h.sums)
+            .zip(&h.counts)
+            .map(|((&p, &s), &c)| (p, s, c))
+            .collect()
     }
-}
 
-/// The entries merged (the module doc): sorted stably by pair, so that a pair's merged
-/// entry (heard first) leads its raw ones (in arrival order), then each pair's run added up.
-fn merged(entries: &[(Pair, f64)], counts: &[u32]) -> Vec<(Pair, f64, u32)> {
-    let mut all: Vec<(Pair, f64, u32)> = entries
-        .iter()
-        .enumerate()
-        .map(|(i, &(pair, sum))| (pair, sum, counts.get(i).copied().unwrap_or(1)))
-        .collect();
-    all.sort_by_key(|e| e.0);
-    let mut out: Vec<(Pair, f64, u32)> = Vec::with_capacity(all.len());
-    for (pair, sum, count) in all {
-        match out.last_mut() {
-            Some(last) if last.0 == pair => {
-                last.1 += sum;
-                last.2 += count;
+    /// Adds the log to the pairs: each of its pairs' distances in the order heard (a stable
+    /// sort keeps it), after those merged before.
+    fn merge(&mut self) {
+        if self.log.is_empty() {
+            return;
+        }
+        self.log.sort_by_key(|e| e.0);
+        // The log's pairs not yet known, with their sums from `+0` and counts (the log
+        // holds at most `LOG`: it merges when full).
+        let none = (SElementId(0), SElementId(0));
+        let mut fresh = [(none, 0.0, 0u32); LOG];
+        let mut k = 0;
+        let mut at = 0;
+        for run in self.log.chunk_by(|x, y| x.0 == y.0) {
+            let pair = run[0].0;
+            // Runs come in pair order: search from the last one found.
+            match self.pairs[at..].binary_search(&pair) {
+                Ok(i) => {
+                    at += i;
+                    for &(_, d) in run {
+                        self.sums[at] += d;
+                    }
+                    self.counts[at] = self.counts[at].saturating_add(run.len() as u32);
+                }
+                Err(i) => {
+                    at += i;
+                    // `0.0 + d`: the first step of a sum from zero (−0 becomes +0).
+                    let sum = run.iter().fold(0.0, |s, &(_, d)| s + d);
+                    if let Some(f) = fresh.get_mut(k) {
+                        *f = (pair, sum, run.len() as u32);
+                        k += 1;
+                    }
+                }
             }
-            _ => out.push((pair, sum, count)),
+        }
+        self.log.clear();
+        if k == 0 {
+            return;
+        }
+        let n = self.pairs.len();
+        if n + k > self.pairs.capacity() {
+            let more = if n == 0 { FIRST_ROOM } else { GROW_BY }.max(k);
+            self.pairs.reserve_exact(more);
+            self.sums.reserve_exact(more);
+            self.counts.reserve_exact(more);
+        }
+        // Merged from the back into the room at the end: both runs ascending.
+        self.pairs.resize(n + k, fresh[0].0);
+        self.sums.resize(n + k, 0.0);
+        self.counts.resize(n + k, 0);
+        let (mut i, mut j) = (n, k);
+        while j > 0 {
+            let w = i + j - 1;
+            if i > 0 && self.pairs[i - 1] > fresh[j - 1].0 {
+                self.pairs[w] = self.pairs[i - 1];
+                self.sums[w] = self.sums[i - 1];
+                self.counts[w] = self.counts[i - 1];
+                i -= 1;
+            } else {
+                let (p, s, c) = fresh[j - 1];
+                self.pairs[w] = p;
+                self.sums[w] = s;
+                self.counts[w] = c;
+                j -= 1;
+            }
         }
     }
-    out
+
+    /// Room held, in pairs (at least the pairs merged).
+    #[cfg(test)]
+    fn capacity(&self) -> usize {
+        self.pairs.capacity()
+    }
 }
 
 #[cfg(test)]
@@ -92,8 +175,8 @@ mod tests {
     }
 
     proptest! {
-        /// After any sequence of distances, across any number of merges, the sums are the
-        /// plain log's bit for bit (distances of many magnitudes, so that the order of
+        /// After any sequence of distances, across any number of merges and settles, the
+        /// sums are the plain log's bit for bit (distances of many magnitudes, so that the order of
         /// addition shows in the last bits).
         #[test]
         fn sums_equal_the_plain_logs(
@@ -104,6 +187,10 @@ mod tests {
             for (a, b, d, e) in heard {
                 let d = d * 10f64.powi(e);
                 h.record(SElementId(a), SElementId(b), d);
+                if e == 5 {
+                    // Ranging over, now and then (more distances may follow).
+                    h.settle();
+                }
                 log.push(((SElementId(a.min(b)), SElementId(a.max(b))), d));
                 let got = h.sums();
                 let want = by_log(&log);
@@ -117,16 +204,20 @@ mod tests {
         }
     }
 
-    /// Repeats of few pairs keep the log short: below the merge length.
+    /// Repeats of few pairs keep the memory to the pairs: 21 pairs heard 10 000 times take
+    /// the first room alone.
     #[test]
-    fn repeats_keep_the_log_short() {
+    fn repeats_keep_the_memory_to_the_pairs() {
         let mut h = HeardDistances::default();
         for i in 0..10_000u32 {
             h.record(SElementId(i % 7), SElementId(7 + i % 3), f64::from(i));
         }
         let pairs = h.sums().len();
         assert_eq!(pairs, 21);
-        assert!(h.entries.len() < MERGE_AT, "{}", h.entries.len());
-        assert_eq!(h.counts.len(), pairs);
+        h.settle();
+        assert_eq!(h.capacity(), FIRST_ROOM);
+        assert_eq!(h.log.capacity(), 0);
+        let total: u32 = h.sums().iter().map(|e| e.2).sum();
+        assert_eq!(total, 10_000);
     }
 }

@@ -93,13 +93,15 @@ pub struct CliqueProgram {
     located_by: Option<SElementId>,
     /// Neighbours that announced rule-2 eligibility, and whether they have decided since.
     eligible: BTreeMap<SElementId, bool>,
-    frame: Option<CliqueFrame>,
+    /// Boxed, as the renewals: an origin's alone (a quarter of the s-elements), 136 bytes
+    /// that every program would carry inline.
+    frame: Option<Box<CliqueFrame>>,
     /// The latest period seen, and the period of the last status change.
     now: u64,
     changed_at: u64,
     /// With ranging renewals, their state; `None`: the thesis's schedule (each response
     /// once).
-    renewals: Option<Renewals>,
+    renewals: Option<Box<Renewals>>,
 }
 
 /// An s-element's ranging renewals ([`CliqueProgram::with_ranging_renewals`]).
@@ -137,11 +139,11 @@ impl CliqueProgram {
     /// The same program with ranging renewals (the module doc).
     #[must_use]
     pub fn with_ranging_renewals(mut self) -> Self {
-        self.renewals = Some(Renewals {
+        self.renewals = Some(Box::new(Renewals {
             sent: Vec::new(),
             next: 0,
             answered: FewSet::default(),
-        });
+        }));
         self
     }
 
@@ -194,7 +196,10 @@ impl CliqueProgram {
 
     fn located_list(&mut self) -> Vec<SElementId> {
         if self.frame.is_none() {
-            self.frame = self.local_table().and_then(|t| clique_frame(&t, self.id));
+            self.frame = self
+                .local_table()
+                .and_then(|t| clique_frame(&t, self.id))
+                .map(Box::new);
         }
         self.frame
             .as_ref()
@@ -216,7 +221,7 @@ impl CliqueProgram {
             return Some(msg(SElementCommand::RangeRequest));
         }
         if period < RANGING_PERIODS {
-            let (asked, d) = match (self.pending.pop_front(), &mut self.renewals) {
+            let (asked, d) = match (self.pending.pop_front(), self.renewals.as_deref_mut()) {
                 (Some(r), None) => r,
                 (Some(r), Some(rn)) => {
                     rn.sent.push(r);
@@ -232,6 +237,13 @@ impl CliqueProgram {
             let distance = Distance::from_metres(d).ok()?;
             return Some(msg(SElementCommand::RangeResponse { asked, distance }));
         }
+        // Ranging is over: no response is sent any more, so the requests' list goes (its
+        // room was 17 MB of 260 at 100 000 s-elements, heaptrack), and the distances' log
+        // is merged.
+        if self.pending.capacity() > 0 {
+            self.pending = VecDeque::new();
+        }
+        self.heard.settle();
         // Rule 1: no smaller-ID neighbour undecided, none of them an origin.
         if self.status == Status::Candidate {
             let smaller_undecided = self
@@ -300,7 +312,7 @@ impl CliqueProgram {
                 let Ok(d) = Distance::from_metres(measured) else {
                     return;
                 };
-                if let Some(Renewals { answered, .. }) = &mut self.renewals {
+                if let Some(Renewals { answered, .. }) = self.renewals.as_deref_mut() {
                     if answered.contains(from) {
                         // A renewed request already answered (or whose answer waits):
                         // the round robin sends the answer again.
@@ -310,7 +322,9 @@ impl CliqueProgram {
                 }
                 self.neighbours.insert(from);
                 self.record(self.id, from, d.metres());
-                self.pending.push_back((from, d.metres()));
+                if self.now < RANGING_PERIODS {
+                    self.pending.push_back((from, d.metres()));
+                }
             }
             SElementCommand::RangeResponse { asked, distance } => {
                 self.neighbours.insert(from);
@@ -377,7 +391,8 @@ impl CliqueProgram {
             return None;
         }
         self.frame
-            .clone()
+            .as_deref()
+            .cloned()
             .or_else(|| clique_frame(&self.local_table()?, self.id))
     }
 }
