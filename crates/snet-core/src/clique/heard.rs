@@ -85,39 +85,46 @@ impl HeardDistances {
             .collect()
     }
 
-    /// Adds the log to the pairs: each of its pairs' distances in the order heard (a stable
-    /// sort keeps it), after those merged before.
+    /// Adds the log to the pairs: each pair's distances in the order heard, after those
+    /// merged before.
     fn merge(&mut self) {
         if self.log.is_empty() {
             return;
         }
-        self.log.sort_by_key(|e| e.0);
-        // The log's pairs not yet known, with their sums from `+0` and counts (the log
-        // holds at most `LOG`: it merges when full).
+        // Each distance of a known pair added in the order heard; the others set aside.
         let none = (SElementId(0), SElementId(0));
+        let mut new = [(none, 0.0); LOG];
+        let mut m = 0;
+        for &(pair, d) in &self.log {
+            match self.pairs.binary_search(&pair) {
+                Ok(i) => {
+                    self.sums[i] += d;
+                    self.counts[i] = self.counts[i].saturating_add(1);
+                }
+                Err(_) => {
+                    if let Some(e) = new.get_mut(m) {
+                        *e = (pair, d);
+                        m += 1;
+                    }
+                }
+            }
+        }
+        // The pairs not yet known (the log holds at most `LOG`: it merges when full), in
+        // pair order (a stable sort: each pair's distances stay in the order heard), with
+        // their sums from `+0` (−0 becomes +0, as the first step of any sum from zero)
+        // and counts.
+        let new = &mut new[..m];
+        new.sort_by_key(|e| e.0);
         let mut fresh = [(none, 0.0, 0u32); LOG];
         let mut k = 0;
-        let mut at = 0;
-        for run in self.log.chunk_by(|x, y| x.0 == y.0) {
-            let pair = run[0].0;
-            // Runs come in pair order: search from the last one found.
-            match self.pairs[at..].binary_search(&pair) {
-                Ok(i) => {
-                    at += i;
-                    for &(_, d) in run {
-                        self.sums[at] += d;
-                    }
-                    self.counts[at] = self.counts[at].saturating_add(run.len() as u32);
-                }
-                Err(i) => {
-                    at += i;
-                    // `0.0 + d`: the first step of a sum from zero (−0 becomes +0).
-                    let sum = run.iter().fold(0.0, |s, &(_, d)| s + d);
-                    if let Some(f) = fresh.get_mut(k) {
-                        *f = (pair, sum, run.len() as u32);
-                        k += 1;
-                    }
-                }
+        for run in new.chunk_by(|x, y| x.0 == y.0) {
+            if let Some(f) = fresh.get_mut(k) {
+                *f = (
+                    run[0].0,
+                    run.iter().fold(0.0, |s, &(_, d)| s + d),
+                    run.len() as u32,
+                );
+                k += 1;
             }
         }
         self.log.clear();
