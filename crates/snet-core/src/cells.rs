@@ -102,7 +102,16 @@ impl CellGrid {
     /// The cells within `radius` columns and rows of cell `c` (those in the grid), row by
     /// row: for `radius` 1 the same as [`CellGrid::around`] a point of `c`.
     pub fn block(&self, c: usize, radius: usize) -> impl Iterator<Item = usize> + use<'_> {
-        let (cx, cy) = self.column_row(c);
+        self.block_at(self.column_row(c), radius)
+    }
+
+    /// [`CellGrid::block`] of the cell at column `cx`, row `cy` (for a caller that keeps
+    /// its cells' columns and rows: no division).
+    pub fn block_at(
+        &self,
+        (cx, cy): (usize, usize),
+        radius: usize,
+    ) -> impl Iterator<Item = usize> + use<'_> {
         let (nx, ny) = (self.nx, self.ny);
         (cy.saturating_sub(radius)..=(cy + radius).min(ny - 1)).flat_map(move |y| {
             (cx.saturating_sub(radius)..=(cx + radius).min(nx - 1)).map(move |x| y * nx + x)

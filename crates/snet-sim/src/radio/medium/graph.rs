@@ -124,8 +124,12 @@ pub struct Disc {
     range: f64,
     /// `None` when no point is finite (then no agent reaches another).
     grid: Option<CellGrid>,
-    /// Each agent's cell.
+    /// Each agent's cell, and its column and row (kept: each reception's collision test
+    /// asks whether the receiver's cell is next to the sender's; dividing both cell
+    /// indices by the columns there was 1.8 % of a shared formation's instructions at
+    /// 10 000 s-elements, cachegrind).
     cell: Vec<u32>,
+    column_row: Vec<(u32, u32)>,
 }
 
 impl Disc {
@@ -133,8 +137,18 @@ impl Disc {
     #[must_use]
     pub fn new(points: Vec<Point>, range: f64) -> Self {
         let grid = CellGrid::new(points.len(), |i| points[i], range);
-        let cell = match &grid {
+        let cell: Vec<u32> = match &grid {
             Some(g) => points.iter().map(|p| g.cell_of(p) as u32).collect(),
+            None => Vec::new(),
+        };
+        let column_row = match &grid {
+            Some(g) => cell
+                .iter()
+                .map(|&c| {
+                    let (x, y) = g.column_row(c as usize);
+                    (x as u32, y as u32)
+                })
+                .collect(),
             None => Vec::new(),
         };
         Self {
@@ -142,6 +156,7 @@ impl Disc {
             range,
             grid,
             cell,
+            column_row,
         }
     }
 
@@ -158,17 +173,20 @@ impl Disc {
     /// The cells within two columns and rows of agent `a`'s: they hold the cells around
     /// every agent whose cell is next to `a`'s ([`Disc::next_to`]).
     pub(super) fn block(&self, a: usize) -> impl Iterator<Item = usize> + '_ {
-        let c = self.cell(a);
-        self.grid.iter().zip(c).flat_map(|(g, c)| g.block(c, 2))
+        let at = self
+            .column_row
+            .get(a)
+            .map(|&(x, y)| (x as usize, y as usize));
+        self.grid
+            .iter()
+            .zip(at)
+            .flat_map(|(g, at)| g.block_at(at, 2))
     }
 
     /// Agent `r`'s cell is `a`'s or one of the eight around it.
     pub(super) fn next_to(&self, r: usize, a: usize) -> bool {
-        match (&self.grid, self.cell(r), self.cell(a)) {
-            (Some(g), Some(cr), Some(ca)) => {
-                let ((xr, yr), (xa, ya)) = (g.column_row(cr), g.column_row(ca));
-                xr.abs_diff(xa) <= 1 && yr.abs_diff(ya) <= 1
-            }
+        match (self.column_row.get(r), self.column_row.get(a)) {
+            (Some(&(xr, yr)), Some(&(xa, ya))) => xr.abs_diff(xa) <= 1 && yr.abs_diff(ya) <= 1,
             _ => false,
         }
     }
