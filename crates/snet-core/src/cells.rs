@@ -99,15 +99,16 @@ impl CellGrid {
         (c % self.nx, c / self.nx)
     }
 
-    /// The cells within `radius` columns and rows of cell `c` (those in the grid), row by
-    /// row: for `radius` 1 the same as [`CellGrid::around`] a point of `c`.
-    pub fn block(&self, c: usize, radius: usize) -> impl Iterator<Item = usize> + use<'_> {
-        self.block_at(self.column_row(c), radius)
+    /// The cell at column `x`, row `y` (the inverse of [`CellGrid::column_row`]).
+    #[must_use]
+    pub fn cell_at(&self, (x, y): (usize, usize)) -> usize {
+        y * self.nx + x
     }
 
-    /// [`CellGrid::block`] of the cell at column `cx`, row `cy` (for a caller that keeps
-    /// its cells' columns and rows: no division).
-    pub fn block_at(
+    /// The cells within `radius` columns and rows of the cell at column `cx`, row `cy`
+    /// (those in the grid), row by row: for `radius` 1 the same as [`CellGrid::around`] a
+    /// point of that cell. By column and row, so a caller that keeps them divides nothing.
+    pub fn block(
         &self,
         (cx, cy): (usize, usize),
         radius: usize,
@@ -188,6 +189,27 @@ mod tests {
                 .filter(|&i| (pts[i] - Point::origin()).norm() < 1.0)
                 .collect();
             assert_eq!(near, vec![0, 3]);
+        }
+    }
+
+    /// `cell_at` undoes `column_row` for every cell, and a point's cell is among its
+    /// `around` cells, the centre of its block of radius 1.
+    #[test]
+    fn cells_round_trip_through_columns_and_rows() {
+        let pts: Vec<Point> = (0..60)
+            .map(|i| Point::new(f64::from(i % 10) * 0.7, f64::from(i / 10) * 1.3))
+            .collect();
+        let Some(g) = CellGrid::new(pts.len(), |i| pts[i], 1.0) else {
+            panic!("finite points make a grid");
+        };
+        for c in 0..g.cells() {
+            assert_eq!(g.cell_at(g.column_row(c)), c);
+        }
+        for p in &pts {
+            let c = g.cell_of(p);
+            let around: Vec<usize> = g.around(p).collect();
+            let block: Vec<usize> = g.block(g.column_row(c), 1).collect();
+            assert_eq!(around, block);
         }
     }
 }

@@ -208,8 +208,10 @@ fn formation() -> Result<(), String> {
                 .map_err(|e| format!("SNET_FORMATION_ONLY={v:?}: {e}"))?;
             let size: Vec<_> = sizes.into_iter().filter(|s| s.1 == only).collect();
             if size.is_empty() {
+                let known: Vec<String> = sizes.iter().map(|s| s.1.to_string()).collect();
                 return Err(format!(
-                    "SNET_FORMATION_ONLY={v:?}: one of 10000, 30000, 65530, 100000"
+                    "SNET_FORMATION_ONLY={v:?}: one of {}",
+                    known.join(", ")
                 ));
             }
             formation_at(&size)

@@ -183,8 +183,8 @@ mod tests {
 
     proptest! {
         /// After any sequence of distances, across any number of merges and settles, the
-        /// sums are the plain log's bit for bit (distances of many magnitudes, so that the order of
-        /// addition shows in the last bits).
+        /// sums are the plain log's bit for bit (distances of many magnitudes, so that the
+        /// order of addition shows in the last bits).
         #[test]
         fn sums_equal_the_plain_logs(
             heard in proptest::collection::vec((0u32..9, 0u32..9, 0.0f64..1e3, -6i32..6), 0..400)

@@ -124,11 +124,10 @@ pub struct Disc {
     range: f64,
     /// `None` when no point is finite (then no agent reaches another).
     grid: Option<CellGrid>,
-    /// Each agent's cell, and its column and row (kept: each reception's collision test
-    /// asks whether the receiver's cell is next to the sender's; dividing both cell
+    /// Each agent's cell as its column and row (kept so: each reception's collision test
+    /// asks whether the receiver's cell is next to the sender's, and dividing both cell
     /// indices by the columns there was 1.8 % of a shared formation's instructions at
-    /// 10 000 s-elements, cachegrind).
-    cell: Vec<u32>,
+    /// 10 000 s-elements, cachegrind; the cell index is one multiply away).
     column_row: Vec<(u32, u32)>,
 }
 
@@ -137,15 +136,11 @@ impl Disc {
     #[must_use]
     pub fn new(points: Vec<Point>, range: f64) -> Self {
         let grid = CellGrid::new(points.len(), |i| points[i], range);
-        let cell: Vec<u32> = match &grid {
-            Some(g) => points.iter().map(|p| g.cell_of(p) as u32).collect(),
-            None => Vec::new(),
-        };
         let column_row = match &grid {
-            Some(g) => cell
+            Some(g) => points
                 .iter()
-                .map(|&c| {
-                    let (x, y) = g.column_row(c as usize);
+                .map(|p| {
+                    let (x, y) = g.column_row(g.cell_of(p));
                     (x as u32, y as u32)
                 })
                 .collect(),
@@ -155,7 +150,6 @@ impl Disc {
             points,
             range,
             grid,
-            cell,
             column_row,
         }
     }
@@ -167,7 +161,8 @@ impl Disc {
 
     /// Agent `a`'s cell (`None` without a grid or beyond the agents).
     pub(super) fn cell(&self, a: usize) -> Option<usize> {
-        self.cell.get(a).map(|&c| c as usize)
+        let (g, &(x, y)) = (self.grid.as_ref()?, self.column_row.get(a)?);
+        Some(g.cell_at((x as usize, y as usize)))
     }
 
     /// The cells within two columns and rows of agent `a`'s: they hold the cells around
@@ -177,10 +172,7 @@ impl Disc {
             .column_row
             .get(a)
             .map(|&(x, y)| (x as usize, y as usize));
-        self.grid
-            .iter()
-            .zip(at)
-            .flat_map(|(g, at)| g.block_at(at, 2))
+        self.grid.iter().zip(at).flat_map(|(g, at)| g.block(at, 2))
     }
 
     /// Agent `r`'s cell is `a`'s or one of the eight around it.
