@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+#[derive(Clone)]
 pub(crate) struct Claim {
     pub(crate) section: String,
     pub(crate) quote: String,

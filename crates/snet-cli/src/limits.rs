@@ -4,7 +4,7 @@
 //! gradient) and `go-to-clique-point` (a point given in the local frame of the s-clique nearest
 //! the start) on the §5.1 layout, `--seeds` layouts each.
 //!
-//! Output: `limits.csv` (one robot row per run, the columns of `thesis-5.1.csv`; resumable) and
+//! Output: `limits.csv` (one robot row per run, the columns of `snet run`'s rows; resumable) and
 //! `limits-summary.json`; their rows in report.md's "Time against the physical limit".
 
 use crate::rows::RobotRow;

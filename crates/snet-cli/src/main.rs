@@ -11,7 +11,7 @@
 //!   ([`experiment`]): its modes on the campaign engine, its figures, claims and `report.md`.
 //! - `snet reproduce [--seeds N] [--quick] [--jobs N] [--out DIR]`: the thesis experiments this build can
 //!   run, over seeds `1..=N`: §5.1 both ways, without and with noise variance 10
-//!   ([`thesis_5_1`]: `thesis-5.1.csv`, `thesis-5.1-summary.json`, traces, mean times); the
+//!   (`experiments/thesis-5.1.toml` on the campaign engine: `thesis-5.1/`, [`experiment`]); the
 //!   S-Net behaviours no thesis part runs against their limit ([`limits`]); the
 //!   §5.1 S-Net robot against the s-element count, radio bandwidth and period with its time
 //!   split ([`thesis_5_1_sweeps`]); §5.2 both ways ([`thesis_5_2`]); `report.md`
@@ -50,7 +50,6 @@ mod rows;
 mod runner;
 mod shipped;
 mod summaries;
-mod thesis_5_1;
 mod thesis_5_1_sweeps;
 mod thesis_5_2;
 mod thesis_5_3;

@@ -10,10 +10,6 @@ use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
 
-fn find<'a>(s: &'a [ConfigSummary], name: &str) -> Option<&'a ConfigSummary> {
-    s.iter().find(|c| c.config == name)
-}
-
 fn point<'a>(s: &'a [PointSummary], name: &str) -> Option<&'a PointSummary> {
     s.iter().find(|c| c.config == name)
 }
@@ -146,50 +142,8 @@ fn chapter3_section(c: &crate::chapter3::Chapter3) -> String {
     md
 }
 
-fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) -> Vec<Claim> {
+fn claims(sweeps: &[SweepSummary], s52: &[PointSummary]) -> Vec<Claim> {
     let mut out = Vec::new();
-    if let (Some(on), Some(net)) = (find(s51, "5.1-onboard-clean"), find(s51, "5.1-snet-clean")) {
-        let agrees = net.time_s.mean > on.time_s.mean && net.distance_m.mean > on.distance_m.mean;
-        out.push(Claim {
-            section: "§5.1, no noise".into(),
-            quote:
-                "in ideal situation, which means no noise, the S-Net takes more time and distance"
-                    .into(),
-            numbers: format!(
-                "time {:.2} s with the S-Net vs {:.2} s on board; distance {:.2} m vs {:.2} m",
-                net.time_s.mean, on.time_s.mean, net.distance_m.mean, on.distance_m.mean
-            ),
-            agrees,
-            reason: if agrees {
-                String::new()
-            } else {
-                "the S-Net robot was not slower and longer here".to_string()
-            },
-            figure: "thesis-5.1-time.png".into(),
-        });
-    }
-    if let (Some(on), Some(net)) = (
-        find(s51, "5.1-onboard-noise10"),
-        find(s51, "5.1-snet-noise10"),
-    ) {
-        let agrees = net.successes > on.successes;
-        out.push(Claim {
-            section: "§5.1, noise variance 10".into(),
-            quote: "when the noise is added in, it displayed that the S-Net system is more robust".into(),
-            numbers: format!(
-                "successes {}/{} with the S-Net vs {}/{} on board; final distance {:.2} m vs {:.2} m",
-                net.successes, net.runs, on.successes, on.runs, net.final_distance_m.mean,
-                on.final_distance_m.mean
-            ),
-            agrees,
-            reason: if agrees {
-                String::new()
-            } else {
-                "the on-board robot did as well under noise".to_string()
-            },
-            figure: "thesis-5.1-onboard-noise10-trace.png".into(),
-        });
-    }
     count_claims(sweeps, &mut out);
     let key = |mode: &str, param: &str, v: &str| format!("5.2-{mode}-{param}={v}");
     if let (Some(net), Some(on)) = (
@@ -316,17 +270,21 @@ fn claims(s51: &[ConfigSummary], sweeps: &[SweepSummary], s52: &[PointSummary]) 
     out
 }
 
+fn verdict(agrees: bool) -> &'static str {
+    if agrees { "agrees" } else { "differs" }
+}
+
 /// The shipped experiment files' verdicts, each with the link to its own report.
 fn experiments_section(experiments: &[(String, crate::experiment::Concluded)]) -> String {
     let mut md = String::from(
         "## Experiment files\n\nThe other files of `experiments/`, each run by the campaign engine as `snet campaign` runs it (its own report, figures and `claims.json` in its folder).\n\n",
     );
     for (folder, c) in experiments {
-        let agree = c.claims.iter().filter(|(_, a)| *a).count();
+        let agree = c.claims.iter().filter(|c| c.agrees).count();
         let claims: Vec<String> = c
             .claims
             .iter()
-            .map(|(n, a)| format!("{n} ({})", if *a { "agrees" } else { "differs" }))
+            .map(|c| format!("{} ({})", c.section, verdict(c.agrees)))
             .collect();
         let _ = writeln!(
             md,
@@ -352,9 +310,14 @@ fn radio_medium_section(radio: &[(String, crate::experiment::Concluded)]) -> Str
             "### {} ([{folder}/report.md]({folder}/report.md))\n",
             c.name
         );
-        for ((name, agrees), numbers) in c.claims.iter().zip(&c.numbers) {
-            let verdict = if *agrees { "agrees" } else { "differs" };
-            let _ = writeln!(md, "- **{name}** ({verdict}): {numbers}.");
+        for c in &c.claims {
+            let _ = writeln!(
+                md,
+                "- **{}** ({}): {}.",
+                c.section,
+                verdict(c.agrees),
+                c.numbers
+            );
         }
         md.push('\n');
     }
@@ -364,7 +327,8 @@ fn radio_medium_section(radio: &[(String, crate::experiment::Concluded)]) -> Str
 /// Everything `snet reproduce` measured.
 pub struct Results<'a> {
     pub(crate) chapter3: Option<&'a crate::chapter3::Chapter3>,
-    pub(crate) s51: &'a [ConfigSummary],
+    /// §5.1 (`experiments/thesis-5.1.toml` on the campaign engine): (folder, what it concluded).
+    pub(crate) s51: &'a [(String, crate::experiment::Concluded)],
     /// The S-Net behaviours no thesis part runs ([`crate::limits`]).
     pub(crate) limits: &'a [ConfigSummary],
     pub(crate) sweeps: &'a [SweepSummary],
@@ -384,14 +348,24 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1-summary.json`, `thesis-5.1-sweeps-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3: `thesis-5.3-summary.json` and `thesis-5.3-tables.md`.\n",
+        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1/` (the campaign engine's `runs.csv`, `summary.csv` and `claims.json` per mode), `thesis-5.1-sweeps-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3: `thesis-5.3-summary.json` and `thesis-5.3-tables.md`.\n",
         if quick {
             " (`--quick`: fewer points)"
         } else {
             ""
         }
     );
-    let mut claims = claims(s51, sweeps, s52);
+    // The thesis parts run as experiment files first, their figures linked into their folder.
+    let mut claims: Vec<Claim> = s51
+        .iter()
+        .flat_map(|(folder, c)| {
+            c.claims.iter().map(move |cl| Claim {
+                figure: format!("{folder}/{}", cl.figure),
+                ..cl.clone()
+            })
+        })
+        .collect();
+    claims.extend(self::claims(sweeps, s52));
     if let Some(s53) = r.s53 {
         crate::report_5_3::claims(s53, &mut claims);
     }

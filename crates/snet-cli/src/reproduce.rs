@@ -1,5 +1,6 @@
-//! `snet reproduce`: the parts of the thesis this build runs, the shipped experiment files
-//! (`experiments/`, on the campaign engine), then `report.md`.
+//! `snet reproduce`: the parts of the thesis this build runs (§5.1 as the shipped experiment
+//! file `experiments/thesis-5.1.toml`), the other shipped experiment files (`experiments/`),
+//! all of those on the campaign engine, then `report.md`.
 
 use anyhow::{Context, Result};
 use std::path::Path;
@@ -54,8 +55,8 @@ pub fn reproduce(
         } else {
             None
         };
-        let summaries = if run("5.1") {
-            crate::thesis_5_1::reproduce(seeds, out)?
+        let s51 = if run("5.1") {
+            crate::experiment::reproduce("5.1", seeds, jobs, format, out)?
         } else {
             Vec::new()
         };
@@ -95,7 +96,6 @@ pub fn reproduce(
         if format.parquet() {
             use crate::rows::{RobotRow, parquet_twin};
             for (part, file) in [
-                ("5.1", "thesis-5.1.csv"),
                 ("limits", "limits.csv"),
                 ("5.1-sweeps", "thesis-5.1-sweeps.csv"),
             ] {
@@ -114,7 +114,7 @@ pub fn reproduce(
             out,
             &crate::report::Results {
                 chapter3: chapter3.as_ref(),
-                s51: &summaries,
+                s51: &s51,
                 limits: &limits,
                 sweeps: &sweeps,
                 s52: &surround,

@@ -25,7 +25,7 @@ pub fn r4(x: f64) -> f64 {
     (x * 1e4).round() / 1e4
 }
 
-/// One robot's metrics in one run (`snet run`, `thesis-5.1.csv`).
+/// One robot's metrics in one run (`snet run`, `limits.csv`, the §5.1 sweeps).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RobotRow {
     /// Configuration (scenario name in `snet run`).

@@ -22,7 +22,13 @@ fn text(p: &Path) -> String {
 
 /// The shipped file with its scenario paths made absolute, written into `dir`, with `edit`.
 fn copy_of_example(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
-    let original = text(&repo().join("experiments/bandwidth-noise.toml"));
+    copy_of("bandwidth-noise.toml", dir, edit)
+}
+
+/// The shipped experiment file `name`, its scenario paths made absolute, written into `dir`
+/// as `experiment.toml`, with `edit`.
+fn copy_of(name: &str, dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    let original = text(&repo().join("experiments").join(name));
     let scenarios = repo().join("scenarios");
     let t = original.replace("\"../scenarios/", &format!("\"{}/", scenarios.display()));
     std::fs::create_dir_all(dir).unwrap_or_else(|e| panic!("{e}"));
@@ -105,20 +111,14 @@ fn the_readme_experiment_runs_and_its_verdict_follows_the_comparison() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn campaigns_are_the_same_bytes_on_one_or_two_threads_and_in_merged_shards() {
-    let dir = scratch("experiment-shards");
-    // A smaller copy: 2 replications, the second factor one value.
-    let file = copy_of_example(&dir, |t| {
-        t.replace("replications = 4", "replications = 2")
-            .replace("values = [0, 10]", "values = [10]")
-    });
+/// `file` at `--jobs 1`, `--jobs 2` and as two shards merged: `files` the same bytes in all.
+fn same_on_threads_and_shards(dir: &Path, file: &Path, files: &[&str]) {
     let run = |name: &str, extra: &[&str]| {
         let out = dir.join(name);
         succeed(
             snet()
                 .arg("campaign")
-                .arg(&file)
+                .arg(file)
                 .args(extra)
                 .arg("--out")
                 .arg(&out),
@@ -139,14 +139,7 @@ fn campaigns_are_the_same_bytes_on_one_or_two_threads_and_in_merged_shards() {
             .arg("--out")
             .arg(&merged),
     );
-    for f in [
-        "claims.json",
-        "report.md",
-        "time-vs-bandwidth.svg",
-        "snet/runs.csv",
-        "snet/summary.csv",
-        "onboard/runs.csv",
-    ] {
+    for f in files {
         let a = read(&one.join(f));
         assert_eq!(a, read(&two.join(f)), "{f}: jobs 1 vs 2");
         assert_eq!(
@@ -154,6 +147,92 @@ fn campaigns_are_the_same_bytes_on_one_or_two_threads_and_in_merged_shards() {
             read(&merged.join(f)),
             "{f}: merged shards vs one machine"
         );
+    }
+}
+
+#[test]
+fn campaigns_are_the_same_bytes_on_one_or_two_threads_and_in_merged_shards() {
+    let dir = scratch("experiment-shards");
+    // A smaller copy: 2 replications, the second factor one value.
+    let file = copy_of_example(&dir, |t| {
+        t.replace("replications = 4", "replications = 2")
+            .replace("values = [0, 10]", "values = [10]")
+    });
+    same_on_threads_and_shards(
+        &dir,
+        &file,
+        &[
+            "claims.json",
+            "report.md",
+            "time-vs-bandwidth.svg",
+            "snet/runs.csv",
+            "snet/summary.csv",
+            "onboard/runs.csv",
+        ],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A thesis part as `snet reproduce` runs it (§5.1, `experiments/thesis-5.1.toml`, at 2
+/// replications): one machine, two threads and two merged shards give the same rows, claims,
+/// figures and traces (the merge draws the traces from the scenarios `experiment.json` keeps).
+#[test]
+fn the_thesis_5_1_file_is_the_same_bytes_in_merged_shards() {
+    let dir = scratch("experiment-thesis-5.1");
+    let file = copy_of("thesis-5.1.toml", &dir, |t| {
+        t.replace("replications = 10", "replications = 2")
+    });
+    same_on_threads_and_shards(
+        &dir,
+        &file,
+        &[
+            "claims.json",
+            "report.md",
+            "time.svg",
+            "snet-clean-trace.svg",
+            "onboard-noise10-trace.png",
+            "snet/runs.csv",
+            "onboard/runs.csv",
+        ],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A trace names one run: every factor given a value from its list, a mode of the file, a
+/// replication below `replications`, a name no figure has.
+#[test]
+fn bad_traces_name_the_field() {
+    let dir = scratch("experiment-bad-traces");
+    let cases: [(&str, &str); 5] = [
+        (
+            "name = \"t\"\nmode = \"snet\"\nat = { \"radio.bandwidth\" = 1200 }",
+            "traces[0].at: give selements.noise_variance a value",
+        ),
+        (
+            "name = \"t\"\nmode = \"ship\"",
+            "traces[0].mode: unknown mode \"ship\"",
+        ),
+        (
+            "name = \"t\"\nmode = \"snet\"\nat = { \"radio.bandwidth\" = 1200, \"selements.noise_variance\" = 5 }",
+            "traces[0].at: selements.noise_variance = 5 is not one of its values",
+        ),
+        (
+            "name = \"t\"\nmode = \"snet\"\nreplication = 4\nat = { \"radio.bandwidth\" = 1200, \"selements.noise_variance\" = 0 }",
+            "traces[0].replication: 4 is not below replications = 4",
+        ),
+        (
+            "name = \"time-vs-bandwidth\"\nmode = \"snet\"\nat = { \"radio.bandwidth\" = 1200, \"selements.noise_variance\" = 0 }",
+            "traces[0].name: \"time-vs-bandwidth\" is named twice",
+        ),
+    ];
+    for (k, (trace, want)) in cases.iter().enumerate() {
+        let file = copy_of_example(&dir.join(k.to_string()), |t| {
+            format!("{t}\n[[traces]]\n{trace}\n")
+        });
+        let o = output(snet().arg("validate").arg(&file));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{trace}: {err}");
+        assert!(err.contains(want), "{trace}: wanted {want:?} in\n{err}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

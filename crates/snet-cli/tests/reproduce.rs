@@ -6,7 +6,7 @@ mod common;
 use common::{output, scratch, snet, succeed};
 use std::path::{Path, PathBuf};
 
-/// The §5.2 rows and summary, the report (8 verdicts without §5.3, the radio section, the
+/// The §5.2 rows and summary, the report (9 verdicts without §5.3, the radio section, the
 /// range claim) and the §5.1 sweep rows (each robot's time the sum of its parts) of two
 /// reproduce folders: the same bytes, the expected shapes.
 fn same_outputs(a: &Path, b: &Path) {
@@ -27,7 +27,7 @@ fn same_outputs(a: &Path, b: &Path) {
     let report = read(a.join("report.md"));
     assert_eq!(report, read(b.join("report.md")));
     let report = String::from_utf8_lossy(&report);
-    assert_eq!(report.matches("**Verdict: ").count(), 8, "{report}");
+    assert_eq!(report.matches("**Verdict: ").count(), 9, "{report}");
     assert!(
         report.contains("## How much of the §5.1 S-Net time is the radio"),
         "{report}"
@@ -114,10 +114,19 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         assert!(st.success());
     }
     let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    let csv = read(a.join("thesis-5.1.csv"));
-    let json = read(a.join("thesis-5.1-summary.json"));
-    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
-    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    // §5.1 on the campaign engine (`experiments/thesis-5.1.toml`): each mode's rows, the
+    // claims and the report, the same bytes twice.
+    let s51 = [
+        "thesis-5.1/onboard/runs.csv",
+        "thesis-5.1/snet/runs.csv",
+        "thesis-5.1/snet/summary.csv",
+        "thesis-5.1/claims.json",
+        "thesis-5.1/report.md",
+    ];
+    let first: Vec<Vec<u8>> = s51.iter().map(|f| read(a.join(f))).collect();
+    for (f, bytes) in s51.iter().zip(&first) {
+        assert_eq!(bytes, &read(b.join(f)), "{f}");
+    }
     same_outputs(&a, &b);
     // Chapter 3: both figures the same bytes twice; the numbers against their closed forms.
     for fig in [
@@ -170,11 +179,11 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         assert_eq!(bytes, read(b.join(fig)), "{fig}");
     }
     for fig in [
-        "thesis-5.1-time.svg",
-        "thesis-5.1-time.png",
-        "thesis-5.1-snet-clean-trace.svg",
-        "thesis-5.1-snet-clean-trace.png",
-        "thesis-5.1-onboard-noise10-trace.svg",
+        "thesis-5.1/time.svg",
+        "thesis-5.1/time.png",
+        "thesis-5.1/snet-clean-trace.svg",
+        "thesis-5.1/snet-clean-trace.png",
+        "thesis-5.1/onboard-noise10-trace.svg",
     ] {
         let bytes = read(a.join(fig));
         assert!(
@@ -184,31 +193,44 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         assert_eq!(bytes, read(b.join(fig)), "{fig} differs between runs");
     }
     let snet_trace =
-        String::from_utf8(read(a.join("thesis-5.1-snet-clean-trace.svg"))).unwrap_or_default();
+        String::from_utf8(read(a.join("thesis-5.1/snet-clean-trace.svg"))).unwrap_or_default();
     assert!(
         snet_trace.contains("<polyline") && snet_trace.matches("<circle").count() >= 200,
         "a path and at least the 200 s-elements"
     );
-    let text = String::from_utf8(csv.clone()).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(text.lines().count(), 1 + 4 * 2, "{text}");
-    // Noise-free on-board runs succeed (the §5.1 finding).
+    // Each mode: 2 noise levels × 2 seeds; noise-free on-board runs succeed (the §5.1 finding).
+    let onboard = String::from_utf8(first[0].clone()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(onboard.lines().count(), 1 + 2 * 2, "{onboard}");
+    let head: Vec<&str> = onboard
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap_or(usize::MAX);
+    let clean: Vec<&str> = onboard
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(col("selements.noise_variance")) == Some("0"))
+        .collect();
+    assert_eq!(clean.len(), 2, "{onboard}");
     assert!(
-        text.lines()
-            .filter(|l| l.starts_with("5.1-onboard-clean,"))
-            .all(|l| l.split(',').nth(3) == Some("1"))
+        clean
+            .iter()
+            .all(|l| l.split(',').nth(col("successes")) == Some("1")),
+        "{onboard}"
     );
 
-    // Interrupt: keep the header, three runs and half a line; the rerun completes the rest.
-    let lines: Vec<&str> = text.lines().collect();
-    let cut = format!(
-        "{}\n{}\n{}\n{}\n{}",
-        lines[0],
-        lines[1],
-        lines[2],
-        lines[3],
-        &lines[4][..10]
-    );
-    std::fs::write(b.join("thesis-5.1.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
+    // Interrupt the S-Net mode: its runs.csv gone, the journal holding the header, one run
+    // and half a line; the rerun runs the other three and writes the same bytes.
+    let snet_runs = String::from_utf8(first[1].clone()).unwrap_or_else(|e| panic!("{e}"));
+    let lines: Vec<&str> = snet_runs.lines().collect();
+    let mode = b.join("thesis-5.1/snet");
+    for f in ["runs.csv", "summary.csv"] {
+        std::fs::remove_file(mode.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+    }
+    let cut = format!("{}\n{}\n{}", lines[0], lines[1], &lines[2][..10]);
+    std::fs::write(mode.join("runs.journal.csv"), cut).unwrap_or_else(|e| panic!("{e}"));
     let out = output(
         snet()
             .args(["reproduce", "--seeds", "2", "--only", PARTS, "--out"])
@@ -217,12 +239,13 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     assert!(out.status.success());
     let log = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
-        log.matches("] 5.1-").count(),
-        5,
+        log.matches("] run ").count(),
+        3,
         "only the missing runs ran: {log}"
     );
-    assert_eq!(csv, read(b.join("thesis-5.1.csv")));
-    assert_eq!(json, read(b.join("thesis-5.1-summary.json")));
+    for (f, bytes) in s51.iter().zip(&first) {
+        assert_eq!(bytes, &read(b.join(f)), "{f} after the resume");
+    }
     same_outputs(&a, &b);
     for fig in [
         "thesis-5.2-snet-trace.svg",

@@ -10,18 +10,18 @@
 //! metric or value, a figure or claim naming what the file does not declare — each error
 //! names the file, the field (`claims[0].left.at`) and the reason.
 
+mod check;
 mod report;
 mod set;
+mod trace;
 
 pub(crate) use report::{Concluded, conclude};
 
-use crate::campaign::{self, Factor, METRICS};
+use crate::campaign::{self, Factor};
 use crate::io::InputError;
 use anyhow::{Context, Result};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
-use snet_sim::registry::Registry;
-use snet_sim::scenario::Scenario;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -50,6 +50,29 @@ pub struct Experiment {
     /// The claims.
     #[serde(default)]
     pub claims: Vec<ClaimSpec>,
+    /// Trace figures: one run's robot paths over its world, drawn by running it again.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub traces: Vec<TraceSpec>,
+}
+
+/// A trace figure: the paths of the robots of one run (a mode, a value of every factor, a
+/// replication) over its world, s-elements, s-clique origins, sources and obstacles, in the
+/// thesis's style. The run is simulated again from its seed when the campaign concludes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TraceSpec {
+    /// File stem: `NAME.png` and `NAME.svg` in the output folder.
+    pub name: String,
+    /// The mode.
+    pub mode: String,
+    /// A value of every factor (factor path → value).
+    #[serde(default)]
+    pub at: BTreeMap<String, f64>,
+    /// The replication (0-based, as `runs.csv` numbers them; default 0).
+    #[serde(default)]
+    pub replication: u64,
+    /// The title (default: `NAME: MODE at …, replication R`).
+    pub title: Option<String>,
 }
 
 fn one() -> u64 {
@@ -210,8 +233,9 @@ pub struct Checked {
     pub factors: Vec<Factor>,
     /// Each mode's scenario file, resolved against the experiment file's folder.
     pub scenarios: Vec<PathBuf>,
-    /// Each mode's scenario text, its overrides written in (read once, when checked).
-    #[serde(skip)]
+    /// Each mode's scenario text, its overrides written in (read once, when checked; kept
+    /// in `experiment.json` so a merge can draw the traces).
+    #[serde(default)]
     pub texts: Vec<String>,
 }
 
@@ -256,204 +280,10 @@ pub fn load(path: &Path) -> Result<Checked> {
 pub(crate) fn parse(file: &str, text: &str, source: &Source<'_>) -> Result<Checked> {
     let experiment: Experiment =
         toml::from_str(text).map_err(|e| InputError(format!("{file}: {e}")))?;
-    check(source, experiment).map_err(|e| InputError(format!("{file}: {e}")).into())
+    check::check(source, experiment).map_err(|e| InputError(format!("{file}: {e}")).into())
 }
 
 /// `field: reason`.
-fn bad(field: impl std::fmt::Display, reason: impl std::fmt::Display) -> String {
-    format!("{field}: {reason}")
-}
-
-fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, String> {
-    if e.name.trim().is_empty() {
-        return Err(bad("name", "is empty"));
-    }
-    if e.replications == 0 {
-        return Err(bad("replications", "must be at least 1"));
-    }
-    if e.modes.is_empty() {
-        return Err(bad("modes", "name at least one mode (a scenario file)"));
-    }
-    let registry = Registry::builtin();
-    let mut factors = Vec::new();
-    for (k, f) in e.factors.iter().enumerate() {
-        let field = format!("factors[{k}]");
-        let factor = match (&f.range, f.values.is_empty()) {
-            (Some(r), true) => campaign::parse_factor(&format!("{}={r}", f.path))
-                .map_err(|x| bad(format!("{field}.range"), format!("{x:#}")))?,
-            (None, false) => Factor {
-                path: f.path.clone(),
-                values: f.values.clone(),
-            },
-            _ => return Err(bad(&field, "give either values or range")),
-        };
-        if factor.values.iter().any(|v| !v.is_finite()) {
-            return Err(bad(format!("{field}.values"), "not finite"));
-        }
-        if factors.iter().any(|g: &Factor| g.path == factor.path) {
-            return Err(bad(format!("{field}.path"), "is varied twice"));
-        }
-        factors.push(factor);
-    }
-    let mut scenarios = Vec::new();
-    let mut texts = Vec::new();
-    for (k, m) in e.modes.iter().enumerate() {
-        let field = format!("modes[{k}]");
-        if m.name.is_empty()
-            || !m
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-            || m.name == "mode"
-        {
-            return Err(bad(
-                format!("{field}.name"),
-                format!(
-                    "{:?}: use letters, digits, '-', '_' or '.' (a folder name), not \"mode\"",
-                    m.name
-                ),
-            ));
-        }
-        if e.modes[..k].iter().any(|o| o.name == m.name) {
-            return Err(bad(
-                format!("{field}.name"),
-                format!("{:?} is named twice", m.name),
-            ));
-        }
-        let (p, text) = match source {
-            Source::Files(dir) => {
-                let p = dir.join(&m.scenario);
-                let text = std::fs::read_to_string(&p).map_err(|x| {
-                    bad(
-                        format!("{field}.scenario"),
-                        format!("{}: cannot read: {x}", p.display()),
-                    )
-                })?;
-                (p, text)
-            }
-            Source::Shipped => {
-                let text = crate::shipped::scenario(&m.scenario).ok_or_else(|| {
-                    bad(
-                        format!("{field}.scenario"),
-                        format!(
-                            "{}: not a shipped scenario (../scenarios/NAME)",
-                            m.scenario.display()
-                        ),
-                    )
-                })?;
-                (m.scenario.clone(), text.to_string())
-            }
-        };
-        let text = set::apply(&text, &m.set).map_err(|x| bad(format!("{field}.set"), x))?;
-        let base = Scenario::from_toml_with(&p.display().to_string(), &text, &registry)
-            .map_err(|x| bad(format!("{field}.scenario"), x))?;
-        texts.push(text);
-        // Every value of every factor applies to this mode's scenario.
-        for (j, f) in factors.iter().enumerate() {
-            for &v in &f.values {
-                base.with_number(&f.path, v, &registry).map_err(|i| {
-                    bad(
-                        format!("factors[{j}]"),
-                        format!(
-                            "{} = {v} in mode {:?}: {}: {}",
-                            f.path, m.name, i.field, i.reason
-                        ),
-                    )
-                })?;
-            }
-        }
-        scenarios.push(p);
-    }
-
-    let metric = |field: String, m: &str| -> Result<(), String> {
-        if METRICS.contains(&m) {
-            Ok(())
-        } else {
-            Err(bad(
-                field,
-                format!("unknown metric {m:?} (metrics: {})", METRICS.join(", ")),
-            ))
-        }
-    };
-    let factor = |field: String, path: &str| -> Result<&Factor, String> {
-        factors.iter().find(|f| f.path == path).ok_or_else(|| {
-            let names: Vec<&str> = factors.iter().map(|f| f.path.as_str()).collect();
-            bad(
-                field,
-                format!("{path:?} is not a factor (factors: {})", names.join(", ")),
-            )
-        })
-    };
-    for (k, f) in e.figures.iter().enumerate() {
-        let field = format!("figures[{k}]");
-        if f.name.is_empty() || f.name.contains(['/', '\\']) {
-            return Err(bad(format!("{field}.name"), "a file stem without folders"));
-        }
-        if e.figures[..k].iter().any(|o| o.name == f.name) {
-            return Err(bad(
-                format!("{field}.name"),
-                format!("{:?} is named twice", f.name),
-            ));
-        }
-        metric(format!("{field}.metric"), &f.metric)?;
-        factor(format!("{field}.x"), &f.x)?;
-        if f.series != "mode" {
-            factor(format!("{field}.series"), &f.series)?;
-            if f.series == f.x {
-                return Err(bad(format!("{field}.series"), "is the x factor"));
-            }
-        }
-    }
-    let selection = |field: String, s: &Selection| -> Result<(), String> {
-        if !e.modes.iter().any(|m| m.name == s.mode) {
-            let names: Vec<&str> = e.modes.iter().map(|m| m.name.as_str()).collect();
-            return Err(bad(
-                format!("{field}.mode"),
-                format!("unknown mode {:?} (modes: {})", s.mode, names.join(", ")),
-            ));
-        }
-        for (path, v) in &s.at {
-            let f = factor(format!("{field}.at"), path)?;
-            if !f.values.contains(v) {
-                return Err(bad(
-                    format!("{field}.at"),
-                    format!("{path} = {v} is not one of its values {:?}", f.values),
-                ));
-            }
-        }
-        Ok(())
-    };
-    for (k, c) in e.claims.iter().enumerate() {
-        let field = format!("claims[{k}]");
-        metric(format!("{field}.metric"), &c.metric)?;
-        selection(format!("{field}.left"), &c.left)?;
-        match (&c.right, c.value) {
-            (Some(r), None) => selection(format!("{field}.right"), r)?,
-            (None, Some(v)) if v.is_finite() => {}
-            _ => {
-                return Err(bad(
-                    &field,
-                    "give either right (a selection) or value (a number)",
-                ));
-            }
-        }
-        if !c.times.is_finite() {
-            return Err(bad(format!("{field}.times"), "not finite"));
-        }
-        if let Some(f) = &c.figure
-            && !e.figures.iter().any(|g| &g.name == f)
-        {
-            return Err(bad(format!("{field}.figure"), format!("no figure {f:?}")));
-        }
-    }
-    Ok(Checked {
-        experiment: e,
-        factors,
-        scenarios,
-        texts,
-    })
-}
-
 /// Options of `snet campaign`.
 pub struct CampaignArgs {
     /// The experiment file.
@@ -542,9 +372,10 @@ pub(crate) fn run(
     Ok(())
 }
 
-/// `snet reproduce`'s parts `experiments` and `radio`: every shipped experiment file of
-/// `part` ([`crate::shipped::EXPERIMENTS`]), its replications capped at `seeds`, into
-/// `out/experiment-<stem>/` (`-r<R>` added where capped), concluded, `jobs` runs at once.
+/// `snet reproduce`'s parts that run shipped experiment files ([`crate::shipped::EXPERIMENTS`]):
+/// every file of `part`, concluded, `jobs` runs at once. A thesis file (`thesis-*.toml`) runs
+/// `seeds` replications into `out/<stem>/`; the others cap their replications at `seeds`,
+/// into `out/experiment-<stem>/` (`-r<R>` added where capped).
 pub(crate) fn reproduce(
     part: &str,
     seeds: u64,
@@ -555,14 +386,20 @@ pub(crate) fn reproduce(
     let mut done = Vec::new();
     for (name, _, text) in crate::shipped::EXPERIMENTS.iter().filter(|e| e.1 == part) {
         let file = format!("experiments/{name}");
-        let mut c = parse(&file, text, &Source::Shipped)?;
+        let mut e: Experiment =
+            toml::from_str(text).map_err(|x| InputError(format!("{file}: {x}")))?;
         let stem = name.trim_end_matches(".toml");
-        let folder = if seeds < c.experiment.replications {
-            c.experiment.replications = seeds;
+        let folder = if stem.starts_with("thesis-") {
+            e.replications = seeds;
+            stem.to_string()
+        } else if seeds < e.replications {
+            e.replications = seeds;
             format!("experiment-{stem}-r{seeds}")
         } else {
             format!("experiment-{stem}")
         };
+        let c =
+            check::check(&Source::Shipped, e).map_err(|x| InputError(format!("{file}: {x}")))?;
         let dir = out.join(&folder);
         run(&c, jobs, None, format, &dir)?;
         let concluded = conclude(&c, &dir)?;

@@ -6,7 +6,7 @@ use super::{Checked, ClaimSpec, Figure, Selection};
 use crate::campaign::{self, Design, METRICS, Rows};
 use crate::claim::Claim;
 use crate::plots::{Point, Series};
-use crate::summaries::{Estimate, estimate};
+use crate::summaries::{Estimate, estimate, estimate_all};
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -217,14 +217,68 @@ fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
     )
 }
 
-/// What a concluded campaign found: each claim's name and verdict.
+/// What a concluded campaign found.
 pub(crate) struct Concluded {
     /// The experiment's name.
     pub(crate) name: String,
-    /// (claim, agrees), in the file's order.
-    pub(crate) claims: Vec<(String, bool)>,
-    /// Each claim's comparison with its numbers, as its report states it.
-    pub(crate) numbers: Vec<String>,
+    /// Each claim as its `report.md` states it, in the file's order (figure links relative
+    /// to the campaign folder).
+    pub(crate) claims: Vec<Claim>,
+    /// Every mode × cell's time, physical limit and time over the limit, in mode then cell
+    /// order.
+    pub(crate) cells: Vec<CellTimes>,
+}
+
+/// One mode × cell's times (`snet reproduce`'s table of times against the physical limit).
+pub(crate) struct CellTimes {
+    /// `MODE, PATH = V, …`.
+    pub(crate) config: String,
+    /// Runs.
+    pub(crate) runs: usize,
+    /// `time_s`.
+    pub(crate) time_s: Estimate,
+    /// `limit_s` (none when a run has none).
+    pub(crate) limit_s: Option<Estimate>,
+    /// `time_over_limit` (none when a run has none).
+    pub(crate) time_over_limit: Option<Estimate>,
+}
+
+fn cell_times(modes: &[ModeRuns]) -> Result<Vec<CellTimes>> {
+    let metric = |name: &str| {
+        METRICS
+            .iter()
+            .position(|m| *m == name)
+            .context(name.to_string())
+    };
+    let (time, limit, ratio) = (
+        metric("time_s")?,
+        metric("limit_s")?,
+        metric("time_over_limit")?,
+    );
+    let mut out = Vec::new();
+    for m in modes {
+        for cell in 0..m.design.cells() {
+            let runs: Vec<_> = m.rows.values().filter(|(k, _)| k.cell == cell).collect();
+            if runs.is_empty() {
+                continue;
+            }
+            let col = |k: usize| -> Vec<Option<f64>> {
+                runs.iter().map(|(_, r)| r.metric_at(k)).collect()
+            };
+            let mut config = m.name.clone();
+            for (f, v) in m.design.factors.iter().zip(m.design.cell_values(cell)) {
+                let _ = write!(config, ", {} = {v}", f.path);
+            }
+            out.push(CellTimes {
+                config,
+                runs: runs.len(),
+                time_s: estimate(&col(time).into_iter().flatten().collect::<Vec<_>>())?,
+                limit_s: estimate_all(&col(limit))?,
+                time_over_limit: estimate_all(&col(ratio))?,
+            });
+        }
+    }
+    Ok(out)
 }
 
 /// The figures, `claims.json` and `report.md` of the finished campaign in `out`.
@@ -240,6 +294,9 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
     }
     for f in &c.experiment.figures {
         draw(&modes, c, f, out).with_context(|| format!("figure {:?}", f.name))?;
+    }
+    for t in &c.experiment.traces {
+        super::trace::draw(c, t, out).with_context(|| format!("trace {:?}", t.name))?;
     }
     let verdicts = c
         .experiment
@@ -271,7 +328,7 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
     }
     let agree = verdicts.iter().filter(|v| v.agrees).count();
     let _ = writeln!(md, "\n{agree} of {} claims agree.\n", verdicts.len());
-    let mut numbers = Vec::new();
+    let mut claims = Vec::new();
     for (v, cl) in verdicts.iter().zip(&e.claims) {
         let figure = cl
             .figure
@@ -290,27 +347,26 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
             v.op,
             rhs
         );
-        numbers.push(line.clone());
-        md.push_str(
-            &Claim {
-                section: v.name.to_string(),
-                quote: v.statement.to_string(),
-                numbers: line,
-                agrees: v.agrees,
-                reason: if v.agrees {
-                    String::new()
-                } else {
-                    cl.reason.trim().to_string()
-                },
-                figure,
-            }
-            .markdown(),
-        );
+        let claim = Claim {
+            section: v.name.to_string(),
+            quote: v.statement.to_string(),
+            numbers: line,
+            agrees: v.agrees,
+            reason: if v.agrees {
+                String::new()
+            } else {
+                cl.reason.trim().to_string()
+            },
+            figure,
+        };
+        md.push_str(&claim.markdown());
+        claims.push(claim);
     }
-    if !e.figures.is_empty() {
+    if !e.figures.is_empty() || !e.traces.is_empty() {
         md.push_str("## Figures\n\n");
-        for f in &e.figures {
-            let _ = writeln!(md, "- [{0}.png]({0}.png) ([svg]({0}.svg))", f.name);
+        let names = e.figures.iter().map(|f| &f.name);
+        for name in names.chain(e.traces.iter().map(|t| &t.name)) {
+            let _ = writeln!(md, "- [{name}.png]({name}.png) ([svg]({name}.svg))");
         }
         md.push('\n');
     }
@@ -320,14 +376,11 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
         "wrote {} ({agree} of {} claims agree), claims.json and {} figures",
         p.display(),
         verdicts.len(),
-        2 * e.figures.len()
+        2 * (e.figures.len() + e.traces.len())
     );
     Ok(Concluded {
         name: e.name.clone(),
-        claims: verdicts
-            .iter()
-            .map(|v| (v.name.to_string(), v.agrees))
-            .collect(),
-        numbers,
+        claims,
+        cells: cell_times(&modes)?,
     })
 }

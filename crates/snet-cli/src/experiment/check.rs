@@ -1,0 +1,241 @@
+//! The checks of an experiment file against its scenarios, before the first run: every name
+//! it uses declared, every factor value valid in every mode, each error naming the field
+//! (`claims[0].left.at`) and the reason.
+
+use super::{Checked, Experiment, Selection, Source, set};
+use crate::campaign::{self, Factor, METRICS};
+use snet_sim::registry::Registry;
+use snet_sim::scenario::Scenario;
+
+fn bad(field: impl std::fmt::Display, reason: impl std::fmt::Display) -> String {
+    format!("{field}: {reason}")
+}
+
+pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, String> {
+    if e.name.trim().is_empty() {
+        return Err(bad("name", "is empty"));
+    }
+    if e.replications == 0 {
+        return Err(bad("replications", "must be at least 1"));
+    }
+    if e.modes.is_empty() {
+        return Err(bad("modes", "name at least one mode (a scenario file)"));
+    }
+    let registry = Registry::builtin();
+    let mut factors = Vec::new();
+    for (k, f) in e.factors.iter().enumerate() {
+        let field = format!("factors[{k}]");
+        let factor = match (&f.range, f.values.is_empty()) {
+            (Some(r), true) => campaign::parse_factor(&format!("{}={r}", f.path))
+                .map_err(|x| bad(format!("{field}.range"), format!("{x:#}")))?,
+            (None, false) => Factor {
+                path: f.path.clone(),
+                values: f.values.clone(),
+            },
+            _ => return Err(bad(&field, "give either values or range")),
+        };
+        if factor.values.iter().any(|v| !v.is_finite()) {
+            return Err(bad(format!("{field}.values"), "not finite"));
+        }
+        if factors.iter().any(|g: &Factor| g.path == factor.path) {
+            return Err(bad(format!("{field}.path"), "is varied twice"));
+        }
+        factors.push(factor);
+    }
+    let mut scenarios = Vec::new();
+    let mut texts = Vec::new();
+    for (k, m) in e.modes.iter().enumerate() {
+        let field = format!("modes[{k}]");
+        if m.name.is_empty()
+            || !m
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+            || m.name == "mode"
+        {
+            return Err(bad(
+                format!("{field}.name"),
+                format!(
+                    "{:?}: use letters, digits, '-', '_' or '.' (a folder name), not \"mode\"",
+                    m.name
+                ),
+            ));
+        }
+        if e.modes[..k].iter().any(|o| o.name == m.name) {
+            return Err(bad(
+                format!("{field}.name"),
+                format!("{:?} is named twice", m.name),
+            ));
+        }
+        let (p, text) = match source {
+            Source::Files(dir) => {
+                let p = dir.join(&m.scenario);
+                let text = std::fs::read_to_string(&p).map_err(|x| {
+                    bad(
+                        format!("{field}.scenario"),
+                        format!("{}: cannot read: {x}", p.display()),
+                    )
+                })?;
+                (p, text)
+            }
+            Source::Shipped => {
+                let text = crate::shipped::scenario(&m.scenario).ok_or_else(|| {
+                    bad(
+                        format!("{field}.scenario"),
+                        format!(
+                            "{}: not a shipped scenario (../scenarios/NAME)",
+                            m.scenario.display()
+                        ),
+                    )
+                })?;
+                (m.scenario.clone(), text.to_string())
+            }
+        };
+        let text = set::apply(&text, &m.set).map_err(|x| bad(format!("{field}.set"), x))?;
+        let base = Scenario::from_toml_with(&p.display().to_string(), &text, &registry)
+            .map_err(|x| bad(format!("{field}.scenario"), x))?;
+        texts.push(text);
+        // Every value of every factor applies to this mode's scenario.
+        for (j, f) in factors.iter().enumerate() {
+            for &v in &f.values {
+                base.with_number(&f.path, v, &registry).map_err(|i| {
+                    bad(
+                        format!("factors[{j}]"),
+                        format!(
+                            "{} = {v} in mode {:?}: {}: {}",
+                            f.path, m.name, i.field, i.reason
+                        ),
+                    )
+                })?;
+            }
+        }
+        scenarios.push(p);
+    }
+
+    let metric = |field: String, m: &str| -> Result<(), String> {
+        if METRICS.contains(&m) {
+            Ok(())
+        } else {
+            Err(bad(
+                field,
+                format!("unknown metric {m:?} (metrics: {})", METRICS.join(", ")),
+            ))
+        }
+    };
+    let factor = |field: String, path: &str| -> Result<&Factor, String> {
+        factors.iter().find(|f| f.path == path).ok_or_else(|| {
+            let names: Vec<&str> = factors.iter().map(|f| f.path.as_str()).collect();
+            bad(
+                field,
+                format!("{path:?} is not a factor (factors: {})", names.join(", ")),
+            )
+        })
+    };
+    for (k, f) in e.figures.iter().enumerate() {
+        let field = format!("figures[{k}]");
+        if f.name.is_empty() || f.name.contains(['/', '\\']) {
+            return Err(bad(format!("{field}.name"), "a file stem without folders"));
+        }
+        if e.figures[..k].iter().any(|o| o.name == f.name) {
+            return Err(bad(
+                format!("{field}.name"),
+                format!("{:?} is named twice", f.name),
+            ));
+        }
+        metric(format!("{field}.metric"), &f.metric)?;
+        factor(format!("{field}.x"), &f.x)?;
+        if f.series != "mode" {
+            factor(format!("{field}.series"), &f.series)?;
+            if f.series == f.x {
+                return Err(bad(format!("{field}.series"), "is the x factor"));
+            }
+        }
+    }
+    let selection = |field: String, s: &Selection| -> Result<(), String> {
+        if !e.modes.iter().any(|m| m.name == s.mode) {
+            let names: Vec<&str> = e.modes.iter().map(|m| m.name.as_str()).collect();
+            return Err(bad(
+                format!("{field}.mode"),
+                format!("unknown mode {:?} (modes: {})", s.mode, names.join(", ")),
+            ));
+        }
+        for (path, v) in &s.at {
+            let f = factor(format!("{field}.at"), path)?;
+            if !f.values.contains(v) {
+                return Err(bad(
+                    format!("{field}.at"),
+                    format!("{path} = {v} is not one of its values {:?}", f.values),
+                ));
+            }
+        }
+        Ok(())
+    };
+    for (k, c) in e.claims.iter().enumerate() {
+        let field = format!("claims[{k}]");
+        metric(format!("{field}.metric"), &c.metric)?;
+        selection(format!("{field}.left"), &c.left)?;
+        match (&c.right, c.value) {
+            (Some(r), None) => selection(format!("{field}.right"), r)?,
+            (None, Some(v)) if v.is_finite() => {}
+            _ => {
+                return Err(bad(
+                    &field,
+                    "give either right (a selection) or value (a number)",
+                ));
+            }
+        }
+        if !c.times.is_finite() {
+            return Err(bad(format!("{field}.times"), "not finite"));
+        }
+        if let Some(f) = &c.figure
+            && !e.figures.iter().any(|g| &g.name == f)
+        {
+            return Err(bad(format!("{field}.figure"), format!("no figure {f:?}")));
+        }
+    }
+    for (k, t) in e.traces.iter().enumerate() {
+        let field = format!("traces[{k}]");
+        if t.name.is_empty() || t.name.contains(['/', '\\']) {
+            return Err(bad(format!("{field}.name"), "a file stem without folders"));
+        }
+        if e.traces[..k].iter().any(|o| o.name == t.name)
+            || e.figures.iter().any(|f| f.name == t.name)
+        {
+            return Err(bad(
+                format!("{field}.name"),
+                format!(
+                    "{:?} is named twice (figures and traces share the folder)",
+                    t.name
+                ),
+            ));
+        }
+        selection(
+            field.clone(),
+            &Selection {
+                mode: t.mode.clone(),
+                at: t.at.clone(),
+            },
+        )?;
+        if let Some(f) = factors.iter().find(|f| !t.at.contains_key(&f.path)) {
+            return Err(bad(
+                format!("{field}.at"),
+                format!("give {} a value (a trace is one run)", f.path),
+            ));
+        }
+        if t.replication >= e.replications {
+            return Err(bad(
+                format!("{field}.replication"),
+                format!(
+                    "{} is not below replications = {} (0-based)",
+                    t.replication, e.replications
+                ),
+            ));
+        }
+    }
+    Ok(Checked {
+        experiment: e,
+        factors,
+        scenarios,
+        texts,
+    })
+}
