@@ -4,7 +4,6 @@
 
 use crate::claim::Claim;
 use crate::summaries::ConfigSummary;
-use crate::thesis_5_1_sweeps::SweepSummary;
 use crate::thesis_5_2::PointSummary;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
@@ -14,98 +13,52 @@ fn point<'a>(s: &'a [PointSummary], name: &str) -> Option<&'a PointSummary> {
     s.iter().find(|c| c.config == name)
 }
 
-/// The §5.1 S-Net sweep points of `param`, in the order run.
-fn swept<'a>(s: &'a [SweepSummary], param: &str) -> Vec<&'a SweepSummary> {
-    s.iter().filter(|p| p.param == param).collect()
-}
-
-/// The §5.1 claims on the number of s-elements (figs 5.3–5.5), from the ends of the sweep.
-fn count_claims(sweeps: &[SweepSummary], out: &mut Vec<Claim>) {
-    let counts = swept(sweeps, "selements.count");
-    let (Some(lo), Some(hi)) = (counts.first(), counts.last()) else {
-        return;
-    };
-    if counts.len() < 2 {
-        return;
-    }
-    let agrees = hi.time_s.mean > lo.time_s.mean && hi.distance_m.mean > lo.distance_m.mean;
-    out.push(Claim {
-        section: "§5.1, number of s-elements: time and distance".into(),
-        quote: "more s-elements will cause an increase in both time used and distance traveled by the robot".into(),
-        numbers: format!(
-            "{} → {} s-elements: time {:.2} → {:.2} s (moving {:.2} → {:.2} s, waiting {:.2} → {:.2} s), distance {:.2} → {:.2} m, s-cliques formed {:.1} → {:.1}, successes {}/{} → {}/{}",
-            lo.value, hi.value, lo.time_s.mean, hi.time_s.mean, lo.moving_s.mean, hi.moving_s.mean,
-            lo.waiting_s.mean, hi.waiting_s.mean, lo.distance_m.mean, hi.distance_m.mean,
-            lo.cliques.mean, hi.cliques.mean, lo.successes, lo.runs, hi.successes, hi.runs
-        ),
-        agrees,
-        reason: if agrees {
-            String::new()
-        } else {
-            format!(
-                "the thesis explains its rise by more s-cliques, hence more frame transformations and a more zigzag path; in snet's election (the lowest-ID rule) every s-element within range of an origin joins it, so origins lie more than a broadcast range apart and their number is set by the area and the range, not by the density ({:.1} → {:.1}): the robot makes no more hops, and a denser layout puts the hottest s-element nearer the source, so the path gets shorter. Its radio wait does not grow either: every s-element in range answers a survey, but each has its own bandwidth budget per period (snet's radio has no shared-medium contention), so the answers arrive within the same round trip",
-                lo.cliques.mean, hi.cliques.mean
-            )
-        },
-        figure: "thesis-5.1-selements.count-time-split.png".into(),
-    });
-    // "Dramatically" is not quantified in the thesis's text; snet's stated threshold is a fall
-    // of at least a third over the sweep.
-    let agrees = hi.final_distance_m.mean <= lo.final_distance_m.mean * (2.0 / 3.0);
-    out.push(Claim {
-        section: "§5.1, number of s-elements: final distance".into(),
-        quote: "when the number of s-elements increases, the final distance of the robot from the temperature source decreases dramatically".into(),
-        numbers: format!(
-            "final distance {:.3} m [{:.3}, {:.3}] at {} s-elements vs {:.3} m [{:.3}, {:.3}] at {} (verdict: agrees when it falls by at least a third)",
-            lo.final_distance_m.mean, lo.final_distance_m.ci90_low, lo.final_distance_m.ci90_high, lo.value,
-            hi.final_distance_m.mean, hi.final_distance_m.ci90_low, hi.final_distance_m.ci90_high, hi.value
-        ),
-        agrees,
-        reason: if agrees {
-            String::new()
-        } else {
-            "the robot did not end much nearer the source with more s-elements".to_string()
-        },
-        figure: "thesis-5.1-selements.count-time-split.png".into(),
-    });
-}
-
 /// How much of the §5.1 S-Net time is the radio (not a thesis claim: the thesis gives no
-/// bandwidth): the time and its waiting part at both ends of the bandwidth and period sweeps.
-fn radio_section(sweeps: &[SweepSummary]) -> String {
+/// bandwidth): every cell of the §5.1 sweeps with its time split, and per swept field the
+/// time and its waiting part at both ends.
+fn time_split_section(sweeps: &[(String, crate::experiment::Concluded)]) -> String {
     let mut md = String::from("## How much of the §5.1 S-Net time is the radio
 
-The thesis gives no radio bandwidth; snet ships 9600 bit/s and a period of 0.01 s. The S-Net robot (noise-free) against each, with its time split into moving, turning, waiting for radio answers and exploring:
+The thesis gives no radio bandwidth; snet ships 9600 bit/s and a period of 0.01 s. The S-Net robot (noise-free) against each and against the number of s-elements, one field at a time, with its time split into moving, turning, waiting for radio answers and exploring:
 
-| parameter | value | time s | moving s | turning s | waiting s | exploring s | successes |\n|---|---|---|---|---|---|---|---|\n");
-    for p in sweeps.iter().filter(|p| p.param.starts_with("radio.")) {
-        let _ = writeln!(
-            md,
-            "| `{}` | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {}/{} |",
-            p.param,
-            p.value,
-            p.time_s.mean,
-            p.moving_s.mean,
-            p.turning_s.mean,
-            p.waiting_s.mean,
-            p.exploring_s.mean,
-            p.successes,
-            p.runs
-        );
-    }
-    for param in ["radio.bandwidth", "radio.period"] {
-        let v = swept(sweeps, param);
-        if let (Some(a), Some(b)) = (v.first(), v.last()) {
+| field | value | runs | time s | moving s | turning s | waiting s | exploring s | successes |\n|---|---|---|---|---|---|---|---|---|\n");
+    let mean = |c: &crate::experiment::CellSummary, m: &str| c.get(m).map_or(f64::NAN, |e| e.mean);
+    for (folder, c) in sweeps {
+        for cell in &c.cells {
+            let Some((path, value)) = cell.values.last() else {
+                continue;
+            };
             let _ = writeln!(
                 md,
-                "\n`{param}` {} → {}: time {:.2} → {:.2} s, of which waiting {:.2} → {:.2} s; moving and turning change by {:+.2} s. Figure: [thesis-5.1-{param}-time-split.png](thesis-5.1-{param}-time-split.png)",
-                a.value,
-                b.value,
-                a.time_s.mean,
-                b.time_s.mean,
-                a.waiting_s.mean,
-                b.waiting_s.mean,
-                (b.moving_s.mean + b.turning_s.mean) - (a.moving_s.mean + a.turning_s.mean)
+                "| `{path}` | {value} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.0} |",
+                cell.runs,
+                mean(cell, "time_s"),
+                mean(cell, "moving_s"),
+                mean(cell, "turning_s"),
+                mean(cell, "waiting_s"),
+                mean(cell, "exploring_s"),
+                mean(cell, "successes") * cell.runs as f64,
+            );
+        }
+        let mut modes: Vec<&str> = c.cells.iter().map(|x| x.mode.as_str()).collect();
+        modes.dedup();
+        for mode in modes {
+            let of: Vec<_> = c.cells.iter().filter(|x| x.mode == mode).collect();
+            let (Some(a), Some(b)) = (of.first(), of.last()) else {
+                continue;
+            };
+            let (Some((path, va)), Some((_, vb))) = (a.values.last(), b.values.last()) else {
+                continue;
+            };
+            let _ = writeln!(
+                md,
+                "\n`{path}` {va} → {vb}: time {:.2} → {:.2} s, of which waiting {:.2} → {:.2} s; moving and turning change by {:+.2} s. Figure: [{folder}/{path}-time-split.png]({folder}/{path}-time-split.png)",
+                mean(a, "time_s"),
+                mean(b, "time_s"),
+                mean(a, "waiting_s"),
+                mean(b, "waiting_s"),
+                (mean(b, "moving_s") + mean(b, "turning_s"))
+                    - (mean(a, "moving_s") + mean(a, "turning_s"))
             );
         }
     }
@@ -142,9 +95,8 @@ fn chapter3_section(c: &crate::chapter3::Chapter3) -> String {
     md
 }
 
-fn claims(sweeps: &[SweepSummary], s52: &[PointSummary]) -> Vec<Claim> {
+fn claims(s52: &[PointSummary]) -> Vec<Claim> {
     let mut out = Vec::new();
-    count_claims(sweeps, &mut out);
     let key = |mode: &str, param: &str, v: &str| format!("5.2-{mode}-{param}={v}");
     if let (Some(net), Some(on)) = (
         point(s52, &key("snet", "selements.noise_variance", "0")),
@@ -331,7 +283,8 @@ pub struct Results<'a> {
     pub(crate) s51: &'a [(String, crate::experiment::Concluded)],
     /// The S-Net behaviours no thesis part runs ([`crate::limits`]).
     pub(crate) limits: &'a [ConfigSummary],
-    pub(crate) sweeps: &'a [SweepSummary],
+    /// The §5.1 sweeps (`experiments/thesis-5.1-sweeps.toml`): (folder, what it concluded).
+    pub(crate) sweeps: &'a [(String, crate::experiment::Concluded)],
     pub(crate) s52: &'a [PointSummary],
     pub(crate) s53: Option<&'a crate::thesis_5_3::Shuttle>,
     /// §5.3's stripes by both methods, per layout.
@@ -348,7 +301,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1/` (the campaign engine's `runs.csv`, `summary.csv` and `claims.json` per mode), `thesis-5.1-sweeps-summary.json` and `thesis-5.2-summary.json` in this folder. §5.3: `thesis-5.3-summary.json` and `thesis-5.3-tables.md`.\n",
+        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1/` and `thesis-5.1-sweeps/` (the campaign engine's `runs.csv` and `summary.csv` per mode, `claims.json`) and `thesis-5.2-summary.json` in this folder. §5.3: `thesis-5.3-summary.json` and `thesis-5.3-tables.md`.\n",
         if quick {
             " (`--quick`: fewer points)"
         } else {
@@ -358,6 +311,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     // The thesis parts run as experiment files first, their figures linked into their folder.
     let mut claims: Vec<Claim> = s51
         .iter()
+        .chain(sweeps)
         .flat_map(|(folder, c)| {
             c.claims.iter().map(move |cl| Claim {
                 figure: format!("{folder}/{}", cl.figure),
@@ -365,7 +319,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
             })
         })
         .collect();
-    claims.extend(self::claims(sweeps, s52));
+    claims.extend(self::claims(s52));
     if let Some(s53) = r.s53 {
         crate::report_5_3::claims(s53, &mut claims);
     }
@@ -377,7 +331,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     md.push_str(&crate::report_limit::section(s51, r.limits, s52, r.s53));
     md.push_str(&crate::thesis_5_3_rd::section(r.stripes, r.s53));
     if !sweeps.is_empty() {
-        md.push_str(&radio_section(sweeps));
+        md.push_str(&time_split_section(sweeps));
     }
     if let Some(c) = chapter3 {
         md.push_str(&chapter3_section(c));

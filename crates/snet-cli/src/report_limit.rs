@@ -44,15 +44,17 @@ pub(crate) fn section(
         "## Time against the physical limit\n\nThe limit of a run is what a robot with perfect knowledge would need: straight segments at `max_speed` between the points its task must visit (§5.1 and `to-source-snet-gradient`: start → the hottest s-element, or the source without the S-Net; `follow-path-snet`: the grid fast-marching time of the fastest path to the `[path]` target; `go-to-clique-point`: start → where the clique's frame puts the point; §5.2: each robot's start → where it ended, the largest; §5.3: start → out → Home per round trip), plus the turns on the spot at `max_turn_rate`. `time / limit` is per run (§5.1 and other: per robot and run); mean and 90 % interval.\n\n| part | configuration | runs | time (s) | limit (s) | time / limit |\n|---|---|---|---|---|---|\n",
     );
     for c in s51.iter().flat_map(|(_, c)| &c.cells) {
-        row(
-            &mut md,
-            "§5.1",
-            &c.config,
-            c.runs,
-            &c.time_s,
-            c.limit_s.as_ref(),
-            c.time_over_limit.as_ref(),
-        );
+        if let Some(time) = c.get("time_s") {
+            row(
+                &mut md,
+                "§5.1",
+                &c.config,
+                c.runs,
+                time,
+                c.get("limit_s"),
+                c.get("time_over_limit"),
+            );
+        }
     }
     for c in limits {
         row(

@@ -1,5 +1,5 @@
-//! `snet reproduce`: the parts of the thesis this build runs (§5.1 as the shipped experiment
-//! file `experiments/thesis-5.1.toml`), the other shipped experiment files (`experiments/`),
+//! `snet reproduce`: the parts of the thesis this build runs (§5.1 and its sweeps as the shipped
+//! experiment files `experiments/thesis-5.1*.toml`), the other shipped experiment files (`experiments/`),
 //! all of those on the campaign engine, then `report.md`.
 
 use anyhow::{Context, Result};
@@ -56,7 +56,7 @@ pub fn reproduce(
             None
         };
         let s51 = if run("5.1") {
-            crate::experiment::reproduce("5.1", seeds, jobs, format, out)?
+            crate::experiment::reproduce("5.1", seeds, quick, jobs, format, out)?
         } else {
             Vec::new()
         };
@@ -66,7 +66,7 @@ pub fn reproduce(
             Vec::new()
         };
         let sweeps = if run("5.1-sweeps") {
-            crate::thesis_5_1_sweeps::reproduce(seeds, quick, out)?
+            crate::experiment::reproduce("5.1-sweeps", seeds, quick, jobs, format, out)?
         } else {
             Vec::new()
         };
@@ -84,21 +84,18 @@ pub fn reproduce(
             (Vec::new(), None)
         };
         let radio = if run("radio") {
-            crate::experiment::reproduce("radio", seeds, jobs, format, out)?
+            crate::experiment::reproduce("radio", seeds, quick, jobs, format, out)?
         } else {
             Vec::new()
         };
         let experiments = if run("experiments") {
-            crate::experiment::reproduce("experiments", seeds, jobs, format, out)?
+            crate::experiment::reproduce("experiments", seeds, quick, jobs, format, out)?
         } else {
             Vec::new()
         };
         if format.parquet() {
             use crate::rows::{RobotRow, parquet_twin};
-            for (part, file) in [
-                ("limits", "limits.csv"),
-                ("5.1-sweeps", "thesis-5.1-sweeps.csv"),
-            ] {
+            for (part, file) in [("limits", "limits.csv")] {
                 if run(part) {
                     parquet_twin::<RobotRow>(&out.join(file))?;
                 }

@@ -48,8 +48,8 @@ pub(crate) const SCENARIOS: [(&str, &str); 11] = [
 
 /// `experiments/`: (file name, the `snet reproduce` part that runs it, text). The part
 /// `radio` is how much of each S-Net result depends on an ideal medium (issue 23); a
-/// thesis part (`5.1`) its `thesis-*.toml`; `experiments` the rest.
-pub(crate) const EXPERIMENTS: [(&str, &str, &str); 4] = [
+/// thesis part (`5.1`, `5.1-sweeps`) its `thesis-*.toml`; `experiments` the rest.
+pub(crate) const EXPERIMENTS: [(&str, &str, &str); 5] = [
     (
         "bandwidth-noise.toml",
         "experiments",
@@ -64,6 +64,11 @@ pub(crate) const EXPERIMENTS: [(&str, &str, &str); 4] = [
         "radio-snet.toml",
         "radio",
         include_str!("../../../experiments/radio-snet.toml"),
+    ),
+    (
+        "thesis-5.1-sweeps.toml",
+        "5.1-sweeps",
+        include_str!("../../../experiments/thesis-5.1-sweeps.toml"),
     ),
     (
         "thesis-5.1.toml",

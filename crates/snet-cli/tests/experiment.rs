@@ -367,3 +367,100 @@ fn validate_checks_experiment_files_too() {
     assert!(err.contains("figures[0].metric: unknown metric"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A one-factor-at-a-time file written from scratch: each mode its own factor. Its names are
+/// checked per mode (a selection's factor, a figure's x, a metric figure of one mode, a
+/// factor varied twice), and `snet campaign` runs each mode over its own factor only.
+#[test]
+fn modes_with_their_own_factors_are_checked_and_run_alone() {
+    let dir = scratch("experiment-own-factors");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let scenario = repo().join("scenarios/thesis-5.1-onboard.toml");
+    let good = format!(
+        r#"name = "one factor at a time"
+replications = 2
+
+[[modes]]
+name = "range"
+scenario = "{s}"
+factors = [{{ path = "selements.broadcast_range", values = [1.5, 2.0] }}]
+
+[[modes]]
+name = "noise"
+scenario = "{s}"
+factors = [{{ path = "selements.noise_variance", values = [0, 10, 20], quick = [0, 20] }}]
+
+[[figures]]
+name = "split"
+metrics = ["time_s", "moving_s", "turning_s"]
+modes = ["noise"]
+x = "selements.noise_variance"
+
+[[claims]]
+name = "noise slows the on-board robot"
+statement = "At noise variance 20 the on-board robot needs more time than without noise"
+metric = "time_s"
+left = {{ mode = "noise", at = {{ "selements.noise_variance" = 20 }} }}
+op = ">"
+right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+"#,
+        s = scenario.display()
+    );
+    let cases: [(&str, &str, &str); 4] = [
+        (
+            "left = { mode = \"noise\"",
+            "left = { mode = \"range\"",
+            "claims[0].left.at: \"selements.noise_variance\" is not a factor of mode \"range\"",
+        ),
+        (
+            "modes = [\"noise\"]",
+            "modes = [\"noise\", \"range\"]",
+            "figures[0].metrics: a line per metric is of one mode",
+        ),
+        (
+            "metrics = [\"time_s\", \"moving_s\", \"turning_s\"]\nmodes = [\"noise\"]",
+            "metric = \"time_s\"",
+            "figures[0].x: \"selements.noise_variance\" is not a factor of mode \"range\"",
+        ),
+        (
+            "path = \"selements.broadcast_range\", values = [1.5, 2.0] }",
+            "path = \"selements.broadcast_range\", values = [1.5] }, { path = \"selements.broadcast_range\", values = [2.0] }",
+            "modes[0].factors[1].path: is varied twice",
+        ),
+    ];
+    for (k, (from, to, want)) in cases.iter().enumerate() {
+        assert!(good.contains(from), "{from}");
+        let file = dir.join(format!("bad-{k}.toml"));
+        std::fs::write(&file, good.replacen(from, to, 1)).unwrap_or_else(|e| panic!("{e}"));
+        let o = output(snet().arg("validate").arg(&file));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(err.contains(want), "{to}: wanted {want:?} in\n{err}");
+    }
+    let file = dir.join("good.toml");
+    std::fs::write(&file, &good).unwrap_or_else(|e| panic!("{e}"));
+    let out = dir.join("out");
+    succeed(snet().arg("campaign").arg(&file).arg("--out").arg(&out));
+    // Each mode ran its own cells only: 2 ranges, 3 noise levels (no --quick here), 2 each.
+    for (mode, column, cells) in [
+        ("range", "selements.broadcast_range", 2),
+        ("noise", "selements.noise_variance", 3),
+    ] {
+        let runs = text(&out.join(mode).join("runs.csv"));
+        let head = runs.lines().next().unwrap_or_default();
+        assert!(head.contains(column), "{head}");
+        assert_eq!(runs.lines().count(), 1 + cells * 2, "{runs}");
+    }
+    let svg = text(&out.join("split.svg"));
+    for m in ["time_s", "moving_s", "turning_s"] {
+        assert!(svg.contains(m), "the legend names {m}");
+    }
+    // The on-board robot fails at noise variance 20 (the §5.1 finding at 10): the claim holds.
+    assert_eq!(verdicts(&out), vec![true]);
+    let report = text(&out.join("report.md"));
+    assert!(
+        report.contains("- factor `selements.noise_variance` of mode `noise`: 0, 10, 20"),
+        "{report}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -6,7 +6,7 @@ mod common;
 use common::{output, scratch, snet, succeed};
 use std::path::{Path, PathBuf};
 
-/// The §5.2 rows and summary, the report (9 verdicts without §5.3, the radio section, the
+/// The §5.2 rows and summary, the report (10 verdicts without §5.3, the radio section, the
 /// range claim) and the §5.1 sweep rows (each robot's time the sum of its parts) of two
 /// reproduce folders: the same bytes, the expected shapes.
 fn same_outputs(a: &Path, b: &Path) {
@@ -27,7 +27,7 @@ fn same_outputs(a: &Path, b: &Path) {
     let report = read(a.join("report.md"));
     assert_eq!(report, read(b.join("report.md")));
     let report = String::from_utf8_lossy(&report);
-    assert_eq!(report.matches("**Verdict: ").count(), 9, "{report}");
+    assert_eq!(report.matches("**Verdict: ").count(), 10, "{report}");
     assert!(
         report.contains("## How much of the §5.1 S-Net time is the radio"),
         "{report}"
@@ -59,39 +59,47 @@ fn same_outputs(a: &Path, b: &Path) {
     ] {
         assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
     }
-    // §5.1 sweeps: one row per run, (5 counts + 6 bandwidths + 5 periods) × 2 seeds; each
-    // robot's time is the sum of its parts (within the 4-decimal rounding of the rows).
-    let sweeps = read(a.join("thesis-5.1-sweeps.csv"));
-    assert_eq!(sweeps, read(b.join("thesis-5.1-sweeps.csv")));
-    let sweeps = String::from_utf8_lossy(&sweeps);
-    assert_eq!(sweeps.lines().count(), 1 + 16 * 2, "{sweeps}");
-    let head: Vec<&str> = sweeps
-        .lines()
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .collect();
-    let col = |name: &str| {
-        head.iter()
-            .position(|h| *h == name)
-            .unwrap_or_else(|| panic!("no column {name}"))
-    };
-    for line in sweeps.lines().skip(1) {
-        let v: Vec<f64> = line
-            .split(',')
-            .map(|x| x.parse().unwrap_or(f64::NAN))
-            .collect();
-        let parts: f64 = [
-            "moving_s",
-            "turning_s",
-            "waiting_s",
-            "exploring_s",
-            "idle_s",
-        ]
-        .iter()
-        .map(|c| v[col(c)])
-        .sum();
-        assert!((parts - v[col("time_s")]).abs() <= 0.011, "{line}");
+    // §5.1 sweeps on the campaign engine, a mode per swept field: one row per run, (5 counts
+    // + 6 bandwidths + 5 periods) × 2 seeds, the same bytes twice; each robot's time is the
+    // sum of its parts (the parts are counted in time steps of 0.01 s: within 1e-6).
+    let mut rows = 0;
+    for (mode, cells) in [("count", 5), ("bandwidth", 6), ("period", 5)] {
+        let f = format!("thesis-5.1-sweeps/{mode}/runs.csv");
+        let bytes = read(a.join(&f));
+        assert_eq!(bytes, read(b.join(&f)), "{f}");
+        let runs = String::from_utf8_lossy(&bytes).into_owned();
+        assert_eq!(runs.lines().count(), 1 + cells * 2, "{runs}");
+        let head: Vec<&str> = runs.lines().next().unwrap_or_default().split(',').collect();
+        let col = |name: &str| {
+            head.iter()
+                .position(|h| *h == name)
+                .unwrap_or_else(|| panic!("no column {name}"))
+        };
+        for line in runs.lines().skip(1) {
+            let v: Vec<f64> = line
+                .split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect();
+            let parts: f64 = [
+                "moving_s",
+                "turning_s",
+                "waiting_s",
+                "exploring_s",
+                "idle_s",
+            ]
+            .iter()
+            .map(|c| v[col(c)])
+            .sum();
+            assert!((parts - v[col("time_s")]).abs() <= 1e-6, "{line}");
+            rows += 1;
+        }
+    }
+    assert_eq!(rows, 16 * 2);
+    for f in [
+        "thesis-5.1-sweeps/claims.json",
+        "thesis-5.1-sweeps/radio.bandwidth-time-split.svg",
+    ] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
     }
     assert!(
         report.contains("> range does not affect the results much"),

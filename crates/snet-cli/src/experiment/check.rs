@@ -2,7 +2,7 @@
 //! it uses declared, every factor value valid in every mode, each error naming the field
 //! (`claims[0].left.at`) and the reason.
 
-use super::{Checked, Experiment, Selection, Source, set};
+use super::{Checked, Experiment, FactorSpec, Selection, Source, set};
 use crate::campaign::{self, Factor, METRICS};
 use snet_sim::registry::Registry;
 use snet_sim::scenario::Scenario;
@@ -22,28 +22,10 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
         return Err(bad("modes", "name at least one mode (a scenario file)"));
     }
     let registry = Registry::builtin();
-    let mut factors = Vec::new();
-    for (k, f) in e.factors.iter().enumerate() {
-        let field = format!("factors[{k}]");
-        let factor = match (&f.range, f.values.is_empty()) {
-            (Some(r), true) => campaign::parse_factor(&format!("{}={r}", f.path))
-                .map_err(|x| bad(format!("{field}.range"), format!("{x:#}")))?,
-            (None, false) => Factor {
-                path: f.path.clone(),
-                values: f.values.clone(),
-            },
-            _ => return Err(bad(&field, "give either values or range")),
-        };
-        if factor.values.iter().any(|v| !v.is_finite()) {
-            return Err(bad(format!("{field}.values"), "not finite"));
-        }
-        if factors.iter().any(|g: &Factor| g.path == factor.path) {
-            return Err(bad(format!("{field}.path"), "is varied twice"));
-        }
-        factors.push(factor);
-    }
+    let shared = factors_of("factors", &e.factors, &[])?;
     let mut scenarios = Vec::new();
     let mut texts = Vec::new();
+    let mut modes_factors: Vec<Vec<Factor>> = Vec::new();
     for (k, m) in e.modes.iter().enumerate() {
         let field = format!("modes[{k}]");
         if m.name.is_empty()
@@ -92,15 +74,22 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
             }
         };
         let text = set::apply(&text, &m.set).map_err(|x| bad(format!("{field}.set"), x))?;
+        let own = factors_of(&format!("{field}.factors"), &m.factors, &shared)?;
+        let factors: Vec<Factor> = shared.iter().cloned().chain(own).collect();
         let base = Scenario::from_toml_with(&p.display().to_string(), &text, &registry)
             .map_err(|x| bad(format!("{field}.scenario"), x))?;
         texts.push(text);
         // Every value of every factor applies to this mode's scenario.
         for (j, f) in factors.iter().enumerate() {
+            let place = if j < shared.len() {
+                format!("factors[{j}]")
+            } else {
+                format!("{field}.factors[{}]", j - shared.len())
+            };
             for &v in &f.values {
                 base.with_number(&f.path, v, &registry).map_err(|i| {
                     bad(
-                        format!("factors[{j}]"),
+                        &place,
                         format!(
                             "{} = {v} in mode {:?}: {}: {}",
                             f.path, m.name, i.field, i.reason
@@ -110,6 +99,7 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
             }
         }
         scenarios.push(p);
+        modes_factors.push(factors);
     }
 
     let metric = |field: String, m: &str| -> Result<(), String> {
@@ -122,12 +112,27 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
             ))
         }
     };
-    let factor = |field: String, path: &str| -> Result<&Factor, String> {
-        factors.iter().find(|f| f.path == path).ok_or_else(|| {
-            let names: Vec<&str> = factors.iter().map(|f| f.path.as_str()).collect();
+    let mode_index = |field: String, name: &str| -> Result<usize, String> {
+        e.modes.iter().position(|m| m.name == name).ok_or_else(|| {
+            let names: Vec<&str> = e.modes.iter().map(|m| m.name.as_str()).collect();
             bad(
                 field,
-                format!("{path:?} is not a factor (factors: {})", names.join(", ")),
+                format!("unknown mode {name:?} (modes: {})", names.join(", ")),
+            )
+        })
+    };
+    // A factor of mode `k` by its path.
+    let factor = |field: String, k: usize, path: &str| -> Result<&Factor, String> {
+        let fs = &modes_factors[k];
+        fs.iter().find(|f| f.path == path).ok_or_else(|| {
+            let names: Vec<&str> = fs.iter().map(|f| f.path.as_str()).collect();
+            bad(
+                field,
+                format!(
+                    "{path:?} is not a factor of mode {:?} (its factors: {})",
+                    e.modes[k].name,
+                    names.join(", ")
+                ),
             )
         })
     };
@@ -142,25 +147,43 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
                 format!("{:?} is named twice", f.name),
             ));
         }
-        metric(format!("{field}.metric"), &f.metric)?;
-        factor(format!("{field}.x"), &f.x)?;
-        if f.series != "mode" {
-            factor(format!("{field}.series"), &f.series)?;
-            if f.series == f.x {
-                return Err(bad(format!("{field}.series"), "is the x factor"));
+        match (f.metric.is_empty(), f.metrics.is_empty()) {
+            (false, true) => metric(format!("{field}.metric"), &f.metric)?,
+            (true, false) => {
+                for m in &f.metrics {
+                    metric(format!("{field}.metrics"), m)?;
+                }
+            }
+            _ => return Err(bad(&field, "give either metric or metrics")),
+        }
+        let drawn: Vec<usize> = if f.modes.is_empty() {
+            (0..e.modes.len()).collect()
+        } else {
+            f.modes
+                .iter()
+                .map(|m| mode_index(format!("{field}.modes"), m))
+                .collect::<Result<_, _>>()?
+        };
+        if !f.metrics.is_empty() && (drawn.len() != 1 || f.series != "mode") {
+            return Err(bad(
+                format!("{field}.metrics"),
+                "a line per metric is of one mode (give modes = [one]) and no series",
+            ));
+        }
+        for &m in &drawn {
+            factor(format!("{field}.x"), m, &f.x)?;
+            if f.series != "mode" {
+                factor(format!("{field}.series"), m, &f.series)?;
+                if f.series == f.x {
+                    return Err(bad(format!("{field}.series"), "is the x factor"));
+                }
             }
         }
     }
-    let selection = |field: String, s: &Selection| -> Result<(), String> {
-        if !e.modes.iter().any(|m| m.name == s.mode) {
-            let names: Vec<&str> = e.modes.iter().map(|m| m.name.as_str()).collect();
-            return Err(bad(
-                format!("{field}.mode"),
-                format!("unknown mode {:?} (modes: {})", s.mode, names.join(", ")),
-            ));
-        }
+    let selection = |field: String, s: &Selection| -> Result<usize, String> {
+        let k = mode_index(format!("{field}.mode"), &s.mode)?;
         for (path, v) in &s.at {
-            let f = factor(format!("{field}.at"), path)?;
+            let f = factor(format!("{field}.at"), k, path)?;
             if !f.values.contains(v) {
                 return Err(bad(
                     format!("{field}.at"),
@@ -168,14 +191,16 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
                 ));
             }
         }
-        Ok(())
+        Ok(k)
     };
     for (k, c) in e.claims.iter().enumerate() {
         let field = format!("claims[{k}]");
         metric(format!("{field}.metric"), &c.metric)?;
         selection(format!("{field}.left"), &c.left)?;
         match (&c.right, c.value) {
-            (Some(r), None) => selection(format!("{field}.right"), r)?,
+            (Some(r), None) => {
+                selection(format!("{field}.right"), r)?;
+            }
             (None, Some(v)) if v.is_finite() => {}
             _ => {
                 return Err(bad(
@@ -209,14 +234,17 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
                 ),
             ));
         }
-        selection(
+        let m = selection(
             field.clone(),
             &Selection {
                 mode: t.mode.clone(),
                 at: t.at.clone(),
             },
         )?;
-        if let Some(f) = factors.iter().find(|f| !t.at.contains_key(&f.path)) {
+        if let Some(f) = modes_factors[m]
+            .iter()
+            .find(|f| !t.at.contains_key(&f.path))
+        {
             return Err(bad(
                 format!("{field}.at"),
                 format!("give {} a value (a trace is one run)", f.path),
@@ -234,8 +262,34 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
     }
     Ok(Checked {
         experiment: e,
-        factors,
+        factors: modes_factors,
         scenarios,
         texts,
     })
+}
+
+/// The factors `specs` (at `field`), parsed: a list or a range each, finite values, no path
+/// twice and none of `before`'s paths again.
+fn factors_of(field: &str, specs: &[FactorSpec], before: &[Factor]) -> Result<Vec<Factor>, String> {
+    let mut factors: Vec<Factor> = Vec::new();
+    for (k, f) in specs.iter().enumerate() {
+        let field = format!("{field}[{k}]");
+        let factor = match (&f.range, f.values.is_empty()) {
+            (Some(r), true) => campaign::parse_factor(&format!("{}={r}", f.path))
+                .map_err(|x| bad(format!("{field}.range"), format!("{x:#}")))?,
+            (None, false) => Factor {
+                path: f.path.clone(),
+                values: f.values.clone(),
+            },
+            _ => return Err(bad(&field, "give either values or range")),
+        };
+        if factor.values.iter().any(|v| !v.is_finite()) {
+            return Err(bad(format!("{field}.values"), "not finite"));
+        }
+        if before.iter().chain(&factors).any(|g| g.path == factor.path) {
+            return Err(bad(format!("{field}.path"), "is varied twice"));
+        }
+        factors.push(factor);
+    }
+    Ok(factors)
 }

@@ -15,7 +15,7 @@ mod report;
 mod set;
 mod trace;
 
-pub(crate) use report::{Concluded, conclude};
+pub(crate) use report::{CellSummary, Concluded, conclude};
 
 use crate::campaign::{self, Factor};
 use crate::io::InputError;
@@ -79,6 +79,19 @@ fn one() -> u64 {
     1
 }
 
+impl Experiment {
+    /// `snet reproduce --quick`: every factor with a `quick` list runs those values instead.
+    pub fn quick(&mut self) {
+        let specs = self.factors.iter_mut();
+        for f in specs.chain(self.modes.iter_mut().flat_map(|m| m.factors.iter_mut())) {
+            if let Some(q) = f.quick.take() {
+                f.values = q;
+                f.range = None;
+            }
+        }
+    }
+}
+
 /// A mode: a name and its scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -92,6 +105,10 @@ pub struct Mode {
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     #[schemars(with = "BTreeMap<String, serde_json::Value>")]
     pub set: BTreeMap<String, toml::Value>,
+    /// This mode's own factors, after the file's (a one-factor-at-a-time design is one mode
+    /// per factor on the same scenario).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub factors: Vec<FactorSpec>,
 }
 
 /// A factor: a numeric scenario field by its TOML path (as `snet sweep --vary`) and its
@@ -106,23 +123,35 @@ pub struct FactorSpec {
     pub values: Vec<f64>,
     /// Or `START:STOP:STEP` (STOP included when it falls on the grid).
     pub range: Option<String>,
+    /// The values `snet reproduce --quick` runs instead (default: all of them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quick: Option<Vec<f64>>,
 }
 
 /// A figure: the mean of `metric` (90 % interval as error bars) against the factor `x`, one
-/// line per mode (`series = "mode"`, the default) or per value of another factor; runs of the
-/// factors on neither are pooled.
+/// line per mode (`series = "mode"`, the default), per value of another factor, or (with
+/// `metrics`, of one mode) per metric; runs of the factors on neither are pooled.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Figure {
     /// File stem: `NAME.png` and `NAME.svg` in the output folder.
     pub name: String,
     /// The metric (a `runs.csv` column: `time_s`, `time_over_limit`, …).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
     pub metric: String,
+    /// Or several metrics of one unit, a line each (`["time_s", "moving_s", "waiting_s"]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub metrics: Vec<String>,
+    /// The modes drawn (default: every mode; each must have the factor `x`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub modes: Vec<String>,
     /// The factor on the x axis.
     pub x: String,
     /// `mode` or another factor's path.
     #[serde(default = "mode_key")]
     pub series: String,
+    /// The y axis's label (default: `METRIC, mean and 90 % interval`).
+    pub y_label: Option<String>,
     /// The title (default: `NAME: METRIC against X`).
     pub title: Option<String>,
     /// Logarithmic x axis (default: when the values are positive and span a decade or more).
@@ -229,8 +258,8 @@ pub fn json_schema() -> schemars::Schema {
 pub struct Checked {
     /// The file as written.
     pub experiment: Experiment,
-    /// The factors, slowest first.
-    pub factors: Vec<Factor>,
+    /// Each mode's factors, slowest first: the file's, then the mode's own.
+    pub factors: Vec<Vec<Factor>>,
     /// Each mode's scenario file, resolved against the experiment file's folder.
     pub scenarios: Vec<PathBuf>,
     /// Each mode's scenario text, its overrides written in (read once, when checked; kept
@@ -243,8 +272,8 @@ impl Checked {
     /// Runs in all: modes × cells × replications.
     #[must_use]
     pub fn runs(&self) -> u64 {
-        let cells: u64 = self.factors.iter().map(|f| f.values.len() as u64).product();
-        self.experiment.modes.len() as u64 * cells * self.experiment.replications
+        let cells = |fs: &[Factor]| -> u64 { fs.iter().map(|f| f.values.len() as u64).product() };
+        self.factors.iter().map(|fs| cells(fs)).sum::<u64>() * self.experiment.replications
     }
 
     /// Whether `other` runs the same simulations (mode names, factors, replications, master
@@ -360,7 +389,7 @@ pub(crate) fn run(
         campaign::sweep(&campaign::SweepArgs {
             scenario: scenario.clone(),
             text: c.texts.get(k).cloned(),
-            factors: c.factors.clone(),
+            factors: c.factors[k].clone(),
             seeds: c.experiment.replications,
             master_seed: Some(c.experiment.master_seed),
             jobs,
@@ -373,12 +402,13 @@ pub(crate) fn run(
 }
 
 /// `snet reproduce`'s parts that run shipped experiment files ([`crate::shipped::EXPERIMENTS`]):
-/// every file of `part`, concluded, `jobs` runs at once. A thesis file (`thesis-*.toml`) runs
+/// every file of `part`, concluded, `jobs` runs at once (`quick`: each factor's `quick` values). A thesis file (`thesis-*.toml`) runs
 /// `seeds` replications into `out/<stem>/`; the others cap their replications at `seeds`,
 /// into `out/experiment-<stem>/` (`-r<R>` added where capped).
 pub(crate) fn reproduce(
     part: &str,
     seeds: u64,
+    quick: bool,
     jobs: usize,
     format: crate::columnar::Format,
     out: &Path,
@@ -388,6 +418,9 @@ pub(crate) fn reproduce(
         let file = format!("experiments/{name}");
         let mut e: Experiment =
             toml::from_str(text).map_err(|x| InputError(format!("{file}: {x}")))?;
+        if quick {
+            e.quick();
+        }
         let stem = name.trim_end_matches(".toml");
         let folder = if stem.starts_with("thesis-") {
             e.replications = seeds;
@@ -432,4 +465,39 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
         campaign::merge(&parts, &out.join(&m.name))?;
     }
     conclude(&c, out).map(|_| ())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--quick` swaps in each factor's `quick` values (the file's and the modes' own), drops
+    /// a range so the values are what runs, and leaves a factor without `quick` alone.
+    #[test]
+    fn quick_swaps_in_the_quick_values_only_where_given() {
+        let text = r#"
+            name = "q"
+            replications = 1
+            [[factors]]
+            path = "radio.period"
+            range = "0.01:0.05:0.01"
+            quick = [0.01]
+            [[factors]]
+            path = "radio.bandwidth"
+            values = [1200, 9600]
+            [[modes]]
+            name = "a"
+            scenario = "../scenarios/thesis-5.1-snet.toml"
+            factors = [{ path = "selements.count", values = [100, 200, 300], quick = [100, 300] }]
+        "#;
+        let mut e: Experiment = toml::from_str(text).unwrap_or_else(|x| panic!("{x}"));
+        e.quick();
+        assert_eq!(e.factors[0].values, vec![0.01]);
+        assert_eq!(e.factors[0].range, None);
+        assert_eq!(e.factors[1].values, vec![1200.0, 9600.0]);
+        assert_eq!(e.modes[0].factors[0].values, vec![100.0, 300.0]);
+        // What runs: 1 period × 2 bandwidths × 2 counts, one replication.
+        let c = check::check(&Source::Shipped, e).unwrap_or_else(|x| panic!("{x}"));
+        assert_eq!(c.runs(), 4);
+    }
 }

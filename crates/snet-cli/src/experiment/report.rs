@@ -3,7 +3,7 @@
 //! `runs.csv`.
 
 use super::{Checked, ClaimSpec, Figure, Selection};
-use crate::campaign::{self, Design, METRICS, Rows};
+use crate::campaign::{self, Design, Factor, METRICS, Rows};
 use crate::claim::Claim;
 use crate::plots::{Point, Series};
 use crate::summaries::{Estimate, estimate, estimate_all};
@@ -140,49 +140,61 @@ fn side_text(s: &Side) -> String {
     }
 }
 
-fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
-    let xf = c
+/// The factor `path` of mode `m` (its design's).
+fn factor_of<'m>(m: &'m ModeRuns, path: &str) -> Result<&'m Factor> {
+    m.design
         .factors
         .iter()
-        .find(|g| g.path == f.x)
-        .context("the x factor")?;
-    // The series: the modes, or the values of another factor in the first mode… in every mode.
-    let mut series: Vec<(String, Vec<Point>)> = Vec::new();
-    // (legend, the mode's runs, the series factor's value)
-    type Group<'m> = (String, &'m ModeRuns, Option<(&'m str, f64)>);
-    let groups: Vec<Group<'_>> = if f.series == "mode" {
-        modes.iter().map(|m| (m.name.clone(), m, None)).collect()
-    } else {
-        let sf = c
-            .factors
-            .iter()
-            .find(|g| g.path == f.series)
-            .context("the series factor")?;
-        modes
-            .iter()
-            .flat_map(|m| {
-                sf.values.iter().map(move |&v| {
-                    let name = if modes.len() > 1 {
-                        format!("{}, {} = {v}", m.name, sf.path)
-                    } else {
-                        format!("{} = {v}", sf.path)
-                    };
-                    (name, m, Some((sf.path.as_str(), v)))
-                })
-            })
-            .collect()
-    };
-    let auto = crate::plots::Axis::auto(&xf.values);
+        .find(|g| g.path == path)
+        .with_context(|| format!("mode {:?} has no factor {path}", m.name))
+}
+
+fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
+    let drawn: Vec<&ModeRuns> = modes
+        .iter()
+        .filter(|m| f.modes.is_empty() || f.modes.contains(&m.name))
+        .collect();
+    // (legend, the mode's runs, the metric, the series factor's value)
+    type Group<'m> = (String, &'m ModeRuns, &'m str, Option<(&'m str, f64)>);
+    let mut groups: Vec<Group<'_>> = Vec::new();
+    for &m in &drawn {
+        if !f.metrics.is_empty() {
+            groups.extend(f.metrics.iter().map(|k| (k.clone(), m, k.as_str(), None)));
+        } else if f.series == "mode" {
+            groups.push((m.name.clone(), m, f.metric.as_str(), None));
+        } else {
+            let sf = factor_of(m, &f.series)?;
+            for &v in &sf.values {
+                let name = if drawn.len() > 1 {
+                    format!("{}, {} = {v}", m.name, sf.path)
+                } else {
+                    format!("{} = {v}", sf.path)
+                };
+                groups.push((name, m, f.metric.as_str(), Some((sf.path.as_str(), v))));
+            }
+        }
+    }
+    // The x values: every drawn mode's, in order of first appearance.
+    let mut xs_all: Vec<f64> = Vec::new();
+    for &m in &drawn {
+        for &x in &factor_of(m, &f.x)?.values {
+            if !xs_all.contains(&x) {
+                xs_all.push(x);
+            }
+        }
+    }
+    let auto = crate::plots::Axis::auto(&xs_all);
     let axis = crate::plots::Axis {
         log: f.log_x.unwrap_or(auto.log),
         ..auto
     };
-    for (name, m, extra) in groups {
+    let mut series: Vec<(String, Vec<Point>)> = Vec::new();
+    for (name, m, metric, extra) in groups {
         let mut pts = Vec::new();
-        for &x in &xf.values {
+        for &x in &factor_of(m, &f.x)?.values {
             let mut at = vec![(f.x.as_str(), x)];
             at.extend(extra);
-            let xs = m.values(&f.metric, &at);
+            let xs = m.values(metric, &at);
             if xs.is_empty() {
                 continue;
             }
@@ -203,15 +215,24 @@ fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
             points: pts.clone(),
         })
         .collect();
+    let what = if f.metrics.is_empty() {
+        f.metric.clone()
+    } else {
+        f.metrics.join(", ")
+    };
     let title = f
         .title
         .clone()
-        .unwrap_or_else(|| format!("{}: {} against {}", c.experiment.name, f.metric, f.x));
+        .unwrap_or_else(|| format!("{}: {what} against {}", c.experiment.name, f.x));
+    let y = f
+        .y_label
+        .clone()
+        .unwrap_or_else(|| format!("{what}, mean and 90 % interval"));
     crate::plots::line_axes(
         &out.join(&f.name),
         &format!("{title} ({} replications)", c.experiment.replications),
         &f.x,
-        &format!("{}, mean and 90 % interval", f.metric),
+        &y,
         &series,
         axis,
     )
@@ -224,37 +245,34 @@ pub(crate) struct Concluded {
     /// Each claim as its `report.md` states it, in the file's order (figure links relative
     /// to the campaign folder).
     pub(crate) claims: Vec<Claim>,
-    /// Every mode × cell's time, physical limit and time over the limit, in mode then cell
-    /// order.
-    pub(crate) cells: Vec<CellTimes>,
+    /// Every mode × cell's estimates, in mode then cell order.
+    pub(crate) cells: Vec<CellSummary>,
 }
 
-/// One mode × cell's times (`snet reproduce`'s table of times against the physical limit).
-pub(crate) struct CellTimes {
+/// One mode × cell's runs summarised (`snet reproduce`'s tables: the times against the
+/// physical limit, the time split).
+pub(crate) struct CellSummary {
     /// `MODE, PATH = V, …`.
     pub(crate) config: String,
+    /// The mode.
+    pub(crate) mode: String,
+    /// The cell's factor values (path, value).
+    pub(crate) values: Vec<(String, f64)>,
     /// Runs.
     pub(crate) runs: usize,
-    /// `time_s`.
-    pub(crate) time_s: Estimate,
-    /// `limit_s` (none when a run has none).
-    pub(crate) limit_s: Option<Estimate>,
-    /// `time_over_limit` (none when a run has none).
-    pub(crate) time_over_limit: Option<Estimate>,
+    /// Each metric's estimate, in [`METRICS`] order (none when a run has no value).
+    estimates: Vec<Option<Estimate>>,
 }
 
-fn cell_times(modes: &[ModeRuns]) -> Result<Vec<CellTimes>> {
-    let metric = |name: &str| {
-        METRICS
-            .iter()
-            .position(|m| *m == name)
-            .context(name.to_string())
-    };
-    let (time, limit, ratio) = (
-        metric("time_s")?,
-        metric("limit_s")?,
-        metric("time_over_limit")?,
-    );
+impl CellSummary {
+    /// The estimate of `metric` (none for an unknown metric or a run without a value).
+    pub(crate) fn get(&self, metric: &str) -> Option<&Estimate> {
+        let k = METRICS.iter().position(|m| *m == metric)?;
+        self.estimates.get(k)?.as_ref()
+    }
+}
+
+fn cell_summaries(modes: &[ModeRuns]) -> Result<Vec<CellSummary>> {
     let mut out = Vec::new();
     for m in modes {
         for cell in 0..m.design.cells() {
@@ -262,19 +280,28 @@ fn cell_times(modes: &[ModeRuns]) -> Result<Vec<CellTimes>> {
             if runs.is_empty() {
                 continue;
             }
-            let col = |k: usize| -> Vec<Option<f64>> {
-                runs.iter().map(|(_, r)| r.metric_at(k)).collect()
-            };
+            let estimates = (0..METRICS.len())
+                .map(|k| {
+                    estimate_all(&runs.iter().map(|(_, r)| r.metric_at(k)).collect::<Vec<_>>())
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let values: Vec<(String, f64)> = m
+                .design
+                .factors
+                .iter()
+                .zip(m.design.cell_values(cell))
+                .map(|(f, v)| (f.path.clone(), v))
+                .collect();
             let mut config = m.name.clone();
-            for (f, v) in m.design.factors.iter().zip(m.design.cell_values(cell)) {
-                let _ = write!(config, ", {} = {v}", f.path);
+            for (p, v) in &values {
+                let _ = write!(config, ", {p} = {v}");
             }
-            out.push(CellTimes {
+            out.push(CellSummary {
                 config,
+                mode: m.name.clone(),
+                values,
                 runs: runs.len(),
-                time_s: estimate(&col(time).into_iter().flatten().collect::<Vec<_>>())?,
-                limit_s: estimate_all(&col(limit))?,
-                time_over_limit: estimate_all(&col(ratio))?,
+                estimates,
             });
         }
     }
@@ -322,9 +349,26 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
             .map_or_else(String::new, |f| f.to_string_lossy().into_owned());
         let _ = writeln!(md, "- mode `{}`: `{file}` (runs in `{}/`)", m.name, m.name);
     }
-    for f in &c.factors {
-        let vals: Vec<String> = f.values.iter().map(|v| format!("{v}")).collect();
-        let _ = writeln!(md, "- factor `{}`: {}", f.path, vals.join(", "));
+    // The file's factors (every mode's first ones), then each mode's own.
+    let shared = e.factors.len();
+    let values = |f: &Factor| f.values.iter().map(|v| format!("{v}")).collect::<Vec<_>>();
+    for f in c
+        .factors
+        .first()
+        .map_or(&[][..], |fs| &fs[..shared.min(fs.len())])
+    {
+        let _ = writeln!(md, "- factor `{}`: {}", f.path, values(f).join(", "));
+    }
+    for (m, fs) in e.modes.iter().zip(&c.factors) {
+        for f in fs.iter().skip(shared) {
+            let _ = writeln!(
+                md,
+                "- factor `{}` of mode `{}`: {}",
+                f.path,
+                m.name,
+                values(f).join(", ")
+            );
+        }
     }
     let agree = verdicts.iter().filter(|v| v.agrees).count();
     let _ = writeln!(md, "\n{agree} of {} claims agree.\n", verdicts.len());
@@ -381,6 +425,6 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
     Ok(Concluded {
         name: e.name.clone(),
         claims,
-        cells: cell_times(&modes)?,
+        cells: cell_summaries(&modes)?,
     })
 }

@@ -26,7 +26,7 @@ pub(super) fn scenario(c: &Checked, t: &TraceSpec) -> Result<Scenario> {
     let registry = Registry::builtin();
     let file = c.scenarios[k].display().to_string();
     let mut s = Scenario::from_toml_with(&file, text, &registry)?;
-    for f in &c.factors {
+    for f in &c.factors[k] {
         let v = *t
             .at
             .get(&f.path)
