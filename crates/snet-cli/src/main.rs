@@ -14,7 +14,7 @@
 //!   (`experiments/thesis-5.1.toml` on the campaign engine: `thesis-5.1/`, [`experiment`]); the
 //!   S-Net behaviours no thesis part runs against their limit ([`limits`]); the
 //!   §5.1 S-Net robot against the s-element count, radio bandwidth and period with its time
-//!   split (`experiments/thesis-5.1-sweeps.toml`); §5.2 both ways ([`thesis_5_2`]); `report.md`
+//!   split (`experiments/thesis-5.1-sweeps.toml`); §5.2 both ways (`experiments/thesis-5.2.toml`); `report.md`
 //!   ([`report`]). Rows are serde types read back by column name ([`rows`]); an interrupted
 //!   run resumes: rows already in a CSV are kept and not run again.
 //!
@@ -50,7 +50,6 @@ mod rows;
 mod runner;
 mod shipped;
 mod summaries;
-mod thesis_5_2;
 mod thesis_5_3;
 mod thesis_5_3_rd;
 mod view;

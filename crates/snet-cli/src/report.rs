@@ -4,14 +4,9 @@
 
 use crate::claim::Claim;
 use crate::summaries::ConfigSummary;
-use crate::thesis_5_2::PointSummary;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
-
-fn point<'a>(s: &'a [PointSummary], name: &str) -> Option<&'a PointSummary> {
-    s.iter().find(|c| c.config == name)
-}
 
 /// How much of the §5.1 S-Net time is the radio (not a thesis claim: the thesis gives no
 /// bandwidth): every cell of the §5.1 sweeps with its time split, and per swept field the
@@ -95,133 +90,6 @@ fn chapter3_section(c: &crate::chapter3::Chapter3) -> String {
     md
 }
 
-fn claims(s52: &[PointSummary]) -> Vec<Claim> {
-    let mut out = Vec::new();
-    let key = |mode: &str, param: &str, v: &str| format!("5.2-{mode}-{param}={v}");
-    if let (Some(net), Some(on)) = (
-        point(s52, &key("snet", "selements.noise_variance", "0")),
-        point(s52, &key("onboard", "selements.noise_variance", "0")),
-    ) {
-        let agrees = net.time_s.mean > on.time_s.mean;
-        out.push(Claim {
-            section: "§5.2, no noise".into(),
-            quote: "for the first two behaviors, the S-Net system does not perform better under ideal situation".into(),
-            numbers: format!(
-                "time {:.2} s with the S-Net vs {:.2} s on board; sides equal within 10 % in {}/{} vs {}/{}",
-                net.time_s.mean, on.time_s.mean, net.successes, net.runs, on.successes, on.runs
-            ),
-            agrees,
-            reason: if agrees { String::new() } else { "the S-Net team was faster".to_string() },
-            figure: "thesis-5.2-selements.noise_variance-time.png".into(),
-        });
-    }
-    let noisy: Vec<&PointSummary> = s52
-        .iter()
-        .filter(|p| p.config.starts_with("5.2-snet-selements.noise_variance="))
-        .collect();
-    if let Some(base) = noisy.first() {
-        let worst = noisy
-            .iter()
-            .map(|p| (p.time_s.mean / base.time_s.mean - 1.0).abs())
-            .fold(0.0, f64::max);
-        let successes: Vec<String> = noisy
-            .iter()
-            .map(|p| format!("{}/{}", p.successes, p.runs))
-            .collect();
-        let agrees = worst <= 0.10 && noisy.iter().all(|p| p.successes + 1 >= base.successes);
-        out.push(Claim {
-            section: "§5.2, with the S-Net under noise".into(),
-            quote: "when the noise variance is above 10, for the mobile robot that utilizes the S-Net, the result does not change much".into(),
-            numbers: format!(
-                "mean time within {:.1} % of the noise-free {:.2} s over every noise level; even triangles {}",
-                100.0 * worst,
-                base.time_s.mean,
-                successes.join(", ")
-            ),
-            agrees,
-            reason: if agrees { String::new() } else { "the S-Net result moved with the noise".to_string() },
-            figure: "thesis-5.2-selements.noise_variance-time.png".into(),
-        });
-    }
-    let loud: Vec<&PointSummary> = s52
-        .iter()
-        .filter(|p| {
-            p.config
-                .strip_prefix("5.2-onboard-selements.noise_variance=")
-                .and_then(|v| v.parse::<f64>().ok())
-                .is_some_and(|v| v >= 10.0)
-        })
-        .collect();
-    if !loud.is_empty() {
-        let around: usize = loud.iter().map(|p| p.surrounding).sum();
-        let runs: usize = loud.iter().map(|p| p.runs).sum();
-        let agrees = around * 5 <= runs;
-        out.push(Claim {
-            section: "§5.2, on board under noise".into(),
-            quote: "for the mobile robot that uses on-board sensors, the robot can not surround the temperature source correctly".into(),
-            numbers: format!(
-                "at noise variance ≥ 10 the on-board robots surrounded the source (angular gaps within ±50 %) in {around} of {runs} runs; they end as a small even cluster beside it"
-            ),
-            agrees,
-            reason: if agrees { String::new() } else { "the on-board robots still surrounded the source".to_string() },
-            figure: "thesis-5.2-selements.noise_variance-final-distance.png".into(),
-        });
-    }
-    let ranges: Vec<&PointSummary> = s52
-        .iter()
-        .filter(|p| p.config.starts_with("5.2-snet-selements.broadcast_range="))
-        .collect();
-    if let Some(two) = ranges.iter().find(|p| p.config.ends_with("=2")) {
-        let spread = ranges
-            .iter()
-            .map(|p| (p.time_s.mean / two.time_s.mean - 1.0).abs())
-            .fold(0.0, f64::max);
-        let low: Vec<String> = ranges
-            .iter()
-            .filter(|p| p.successes * 2 < p.runs)
-            .map(|p| {
-                p.config
-                    .trim_start_matches("5.2-snet-selements.broadcast_range=")
-                    .to_string()
-            })
-            .collect();
-        let agrees = spread <= 0.25 && low.is_empty();
-        out.push(Claim {
-            section: "§5.2, broadcast range".into(),
-            quote: "range does not affect the results much".into(),
-            numbers: ranges
-                .iter()
-                .map(|p| {
-                    format!(
-                        "{} m: {:.2} s, {}/{} even",
-                        p.config.trim_start_matches("5.2-snet-selements.broadcast_range="),
-                        p.time_s.mean,
-                        p.successes,
-                        p.runs
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join("; "),
-            agrees,
-            reason: if agrees {
-                String::new()
-            } else if low.is_empty() {
-                format!(
-                    "the time to surround changes by up to {:.0} % across the ranges against 2 m's (the claim allows 25 %)",
-                    spread * 100.0
-                )
-            } else {
-                format!(
-                    "at {} m the team fails: the robot-to-robot radio shares the s-elements' range, and the robots waiting around the hottest s-element are farther apart than that, so they never all hear each other",
-                    low.join(", ")
-                )
-            },
-            figure: "thesis-5.2-selements.broadcast_range-time.png".into(),
-        });
-    }
-    out
-}
-
 fn verdict(agrees: bool) -> &'static str {
     if agrees { "agrees" } else { "differs" }
 }
@@ -285,7 +153,8 @@ pub struct Results<'a> {
     pub(crate) limits: &'a [ConfigSummary],
     /// The §5.1 sweeps (`experiments/thesis-5.1-sweeps.toml`): (folder, what it concluded).
     pub(crate) sweeps: &'a [(String, crate::experiment::Concluded)],
-    pub(crate) s52: &'a [PointSummary],
+    /// §5.2 (`experiments/thesis-5.2.toml`): (folder, what it concluded).
+    pub(crate) s52: &'a [(String, crate::experiment::Concluded)],
     pub(crate) s53: Option<&'a crate::thesis_5_3::Shuttle>,
     /// §5.3's stripes by both methods, per layout.
     pub(crate) stripes: &'a [crate::thesis_5_3_rd::StripeStat],
@@ -301,7 +170,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1/` and `thesis-5.1-sweeps/` (the campaign engine's `runs.csv` and `summary.csv` per mode, `claims.json`) and `thesis-5.2-summary.json` in this folder. §5.3: `thesis-5.3-summary.json` and `thesis-5.3-tables.md`.\n",
+        "# snet reproduce: the thesis's chapter-5 claims\n\nSeeds 1..={seeds} per point{}; numbers from `thesis-5.1/`, `thesis-5.1-sweeps/` and `thesis-5.2/` in this folder (the campaign engine's `runs.csv` and `summary.csv` per mode, `claims.json`). §5.3: `thesis-5.3-summary.json` and `thesis-5.3-tables.md`.\n",
         if quick {
             " (`--quick`: fewer points)"
         } else {
@@ -312,6 +181,7 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
     let mut claims: Vec<Claim> = s51
         .iter()
         .chain(sweeps)
+        .chain(s52)
         .flat_map(|(folder, c)| {
             c.claims.iter().map(move |cl| Claim {
                 figure: format!("{folder}/{}", cl.figure),
@@ -319,7 +189,6 @@ pub fn write(out: &Path, r: &Results<'_>, seeds: u64, quick: bool) -> Result<()>
             })
         })
         .collect();
-    claims.extend(self::claims(s52));
     if let Some(s53) = r.s53 {
         crate::report_5_3::claims(s53, &mut claims);
     }

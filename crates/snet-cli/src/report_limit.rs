@@ -2,7 +2,6 @@
 //! ([`snet_sim::limit`]): what a robot with perfect knowledge would need on the same run.
 
 use crate::summaries::{ConfigSummary, Estimate};
-use crate::thesis_5_2::PointSummary;
 use crate::thesis_5_3::Shuttle;
 use std::fmt::Write as _;
 
@@ -32,12 +31,12 @@ fn row(
 }
 
 /// The section: §5.1's configurations, the behaviours no thesis part runs
-/// ([`crate::limits`]), §5.2's noise sweep and §5.3's corner cells (1 robot × 1 trip and the
+/// ([`crate::limits`]), every §5.2 cell and §5.3's corner cells (1 robot × 1 trip and the
 /// largest team × the most trips), both modes each.
 pub(crate) fn section(
     s51: &[(String, crate::experiment::Concluded)],
     limits: &[ConfigSummary],
-    s52: &[PointSummary],
+    s52: &[(String, crate::experiment::Concluded)],
     s53: Option<&Shuttle>,
 ) -> String {
     let mut md = String::from(
@@ -67,16 +66,18 @@ pub(crate) fn section(
             c.time_over_limit.as_ref(),
         );
     }
-    for p in s52.iter().filter(|p| p.config.contains("noise_variance")) {
-        row(
-            &mut md,
-            "§5.2",
-            &p.config,
-            p.runs,
-            &p.time_s,
-            p.limit_s.as_ref(),
-            p.time_over_limit.as_ref(),
-        );
+    for c in s52.iter().flat_map(|(_, c)| &c.cells) {
+        if let Some(time) = c.get("time_s") {
+            row(
+                &mut md,
+                "§5.2",
+                &c.config,
+                c.runs,
+                time,
+                c.get("limit_s"),
+                c.get("time_over_limit"),
+            );
+        }
     }
     if let Some(s) = s53 {
         let corners = [

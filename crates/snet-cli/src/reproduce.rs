@@ -1,5 +1,5 @@
-//! `snet reproduce`: the parts of the thesis this build runs (§5.1 and its sweeps as the shipped
-//! experiment files `experiments/thesis-5.1*.toml`), the other shipped experiment files (`experiments/`),
+//! `snet reproduce`: the parts of the thesis this build runs (§5.1, its sweeps and §5.2 as the
+//! shipped experiment files `experiments/thesis-5.*.toml`), the other shipped experiment files (`experiments/`),
 //! all of those on the campaign engine, then `report.md`.
 
 use anyhow::{Context, Result};
@@ -71,7 +71,7 @@ pub fn reproduce(
             Vec::new()
         };
         let surround = if run("5.2") {
-            crate::thesis_5_2::reproduce(seeds, quick, out)?
+            crate::experiment::reproduce("5.2", seeds, quick, jobs, format, out)?
         } else {
             Vec::new()
         };
@@ -99,9 +99,6 @@ pub fn reproduce(
                 if run(part) {
                     parquet_twin::<RobotRow>(&out.join(file))?;
                 }
-            }
-            if run("5.2") {
-                parquet_twin::<crate::thesis_5_2::SurroundRow>(&out.join("thesis-5.2.csv"))?;
             }
             if run("5.3") {
                 parquet_twin::<crate::thesis_5_3::ShuttleRow>(&out.join("thesis-5.3.csv"))?;

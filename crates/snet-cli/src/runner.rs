@@ -1,5 +1,5 @@
 //! The runner of `snet run` and `snet reproduce`: one run of a scenario reduced to robot rows,
-//! the points of one-factor-at-a-time sweeps, and the loop that runs the missing
+//! and the loop that runs the missing
 //! `(configuration, seed)` pairs of a batch, appending rows as each ends (resume), and the trace
 //! figures of one run.
 
@@ -101,46 +101,6 @@ pub(crate) fn run_file(path: &Path, seeds: Option<Vec<u64>>, out: &Path) -> Resu
     Ok(())
 }
 
-/// One point of a one-factor-at-a-time sweep of a thesis experiment: a mode's scenario with
-/// `param` set to `value`, its rows under `config`.
-pub(crate) struct SweepPoint {
-    pub(crate) mode: &'static str,
-    pub(crate) param: &'static str,
-    pub(crate) value: f64,
-    pub(crate) config: String,
-    pub(crate) scenario: Scenario,
-}
-
-/// Every point of every sweep of every mode `(mode, file, text)`, configs named
-/// `{prefix}-{mode}-{param}={value}`, each checked (the field exists, the value is valid)
-/// before the first run.
-pub(crate) fn sweep_points(
-    prefix: &str,
-    modes: &[(&'static str, &'static str, &'static str)],
-    sweeps: &[(&'static str, &[f64])],
-) -> Result<Vec<SweepPoint>> {
-    let registry = snet_sim::registry::Registry::builtin();
-    let mut points = Vec::new();
-    for &(mode, file, text) in modes {
-        let base = Scenario::from_toml(file, text)?;
-        for &(param, values) in sweeps {
-            for &value in values {
-                let scenario = base
-                    .with_number(param, value, &registry)
-                    .map_err(|i| anyhow::anyhow!("{file}: {}: {}", i.field, i.reason))?;
-                points.push(SweepPoint {
-                    mode,
-                    param,
-                    value,
-                    config: format!("{prefix}-{mode}-{param}={value}"),
-                    scenario,
-                });
-            }
-        }
-    }
-    Ok(points)
-}
-
 /// Runs every `(configuration, scenario)` with seeds `1..=seeds` not yet in `csv` (rows of type `T`).
 /// A configuration's missing seeds run in parallel on the current rayon pool (`snet reproduce
 /// --jobs`) and are appended in seed order once all of them ended, so the bytes do not depend
@@ -178,12 +138,4 @@ pub(crate) fn run_points<T: rows::Row + Send>(
     }
     bar.finish();
     Ok(())
-}
-
-/// The `(configuration, scenario)` pairs of sweep points, for [`run_points`].
-pub(crate) fn pairs(points: &[SweepPoint]) -> Vec<(&str, &Scenario)> {
-    points
-        .iter()
-        .map(|p| (p.config.as_str(), &p.scenario))
-        .collect()
 }

@@ -48,8 +48,8 @@ pub(crate) const SCENARIOS: [(&str, &str); 11] = [
 
 /// `experiments/`: (file name, the `snet reproduce` part that runs it, text). The part
 /// `radio` is how much of each S-Net result depends on an ideal medium (issue 23); a
-/// thesis part (`5.1`, `5.1-sweeps`) its `thesis-*.toml`; `experiments` the rest.
-pub(crate) const EXPERIMENTS: [(&str, &str, &str); 5] = [
+/// thesis part (`5.1`, `5.1-sweeps`, `5.2`) its `thesis-*.toml`; `experiments` the rest.
+pub(crate) const EXPERIMENTS: [(&str, &str, &str); 6] = [
     (
         "bandwidth-noise.toml",
         "experiments",
@@ -74,6 +74,11 @@ pub(crate) const EXPERIMENTS: [(&str, &str, &str); 5] = [
         "thesis-5.1.toml",
         "5.1",
         include_str!("../../../experiments/thesis-5.1.toml"),
+    ),
+    (
+        "thesis-5.2.toml",
+        "5.2",
+        include_str!("../../../experiments/thesis-5.2.toml"),
     ),
 ];
 

@@ -403,10 +403,69 @@ metric = "time_s"
 left = {{ mode = "noise", at = {{ "selements.noise_variance" = 20 }} }}
 op = ">"
 right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+
+[[claims]]
+name = "each: never faster than without noise"
+statement = "at every noise level at least the noise-free time"
+metric = "time_s"
+left = {{ mode = "noise" }}
+each = "selements.noise_variance"
+op = ">="
+right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+
+[[claims]]
+name = "each: never slower than without noise"
+statement = "at every noise level at most the noise-free time (fails where noise slows it)"
+metric = "time_s"
+left = {{ mode = "noise" }}
+each = "selements.noise_variance"
+op = "<="
+right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+
+[[claims]]
+name = "bounds pool the noisy runs"
+statement = "at noise variance 10 or more, more time than without noise"
+metric = "time_s"
+left = {{ mode = "noise", at = {{ "selements.noise_variance" = {{ min = 10 }} }} }}
+op = ">"
+right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+
+[[claims]]
+name = "plus raises the right side"
+statement = "the noise-free time is at least itself plus half a second (false)"
+metric = "time_s"
+left = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+op = ">="
+right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+plus = 0.5
+
+[[claims]]
+name = "plus lowers the right side"
+statement = "the noise-free time is at least itself minus half a second"
+metric = "time_s"
+left = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+op = ">="
+right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
+plus = -0.5
 "#,
         s = scenario.display()
     );
-    let cases: [(&str, &str, &str); 4] = [
+    let cases: [(&str, &str, &str); 7] = [
+        (
+            "left = { mode = \"noise\" }\neach",
+            "left = { mode = \"noise\", at = { \"selements.noise_variance\" = 0 } }\neach",
+            "claims[1].each: selements.noise_variance is fixed by left.at",
+        ),
+        (
+            "= { min = 10 }",
+            "= { max = -1 }",
+            "claims[3].left.at: selements.noise_variance ≤ -1 takes none of its values",
+        ),
+        (
+            "= { min = 10 }",
+            "= { }",
+            "claims[3].left.at: selements.noise_variance: give min or max",
+        ),
         (
             "left = { mode = \"noise\"",
             "left = { mode = \"range\"",
@@ -455,12 +514,30 @@ right = {{ mode = "noise", at = {{ "selements.noise_variance" = 0 }} }}
     for m in ["time_s", "moving_s", "turning_s"] {
         assert!(svg.contains(m), "the legend names {m}");
     }
-    // The on-board robot fails at noise variance 20 (the §5.1 finding at 10): the claim holds.
-    assert_eq!(verdicts(&out), vec![true]);
+    // The on-board robot fails at noise variance 20 (the §5.1 finding at 10) and needs more
+    // time at every noise level than without: the claims hold where they say so, `each`
+    // fails where one value fails (marked ✗), and `plus` moves the right side.
+    assert_eq!(verdicts(&out), vec![true, true, false, true, false, true]);
+    let claims: serde_json::Value =
+        serde_json::from_slice(&read(&out.join("claims.json"))).unwrap_or_else(|e| panic!("{e}"));
+    let at = |k: usize| -> Vec<bool> {
+        claims[k]["each"]
+            .as_array()
+            .map(|a| a.iter().filter_map(|e| e["agrees"].as_bool()).collect())
+            .unwrap_or_default()
+    };
+    assert_eq!(at(1), vec![true, true, true]);
+    assert_eq!(at(2), vec![true, false, false]);
+    assert_eq!(
+        claims[3]["left"]["n"].as_u64(),
+        Some(4),
+        "noise 10 and 20, 2 runs each"
+    );
     let report = text(&out.join("report.md"));
     assert!(
         report.contains("- factor `selements.noise_variance` of mode `noise`: 0, 10, 20"),
         "{report}"
     );
+    assert!(report.contains("(n = 2) ✗"), "{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -6,28 +6,41 @@ mod common;
 use common::{output, scratch, snet, succeed};
 use std::path::{Path, PathBuf};
 
-/// The §5.2 rows and summary, the report (10 verdicts without §5.3, the radio section, the
+/// The §5.2 rows and summary, the report (14 verdicts without §5.3, the radio section, the
 /// range claim) and the §5.1 sweep rows (each robot's time the sum of its parts) of two
 /// reproduce folders: the same bytes, the expected shapes.
 fn same_outputs(a: &Path, b: &Path) {
     let read = |p: PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    // §5.2: one row per run, (2 modes × 15 sweep points + the 5-robot team's 2 noise levels)
-    // × 2 seeds, the same bytes twice.
-    let csv52 = read(a.join("thesis-5.2.csv"));
-    assert_eq!(csv52, read(b.join("thesis-5.2.csv")));
-    assert_eq!(
-        String::from_utf8_lossy(&csv52).lines().count(),
-        1 + (2 * 15 + 2) * 2
-    );
-    assert_eq!(
-        read(a.join("thesis-5.2-summary.json")),
-        read(b.join("thesis-5.2-summary.json"))
-    );
+    // §5.2 on the campaign engine, a mode per mode and swept field: one row per run, (2
+    // modes × 15 sweep points + the 5-robot team's 2 noise levels) × 2 seeds, the same bytes
+    // twice.
+    let mut rows52 = 0;
+    for mode in [
+        "snet-count",
+        "snet-range",
+        "snet-noise",
+        "onboard-count",
+        "onboard-range",
+        "onboard-noise",
+        "snet5",
+    ] {
+        let f = format!("thesis-5.2/{mode}/runs.csv");
+        let bytes = read(a.join(&f));
+        assert_eq!(bytes, read(b.join(&f)), "{f}");
+        rows52 += String::from_utf8_lossy(&bytes).lines().count() - 1;
+    }
+    assert_eq!(rows52, (2 * 15 + 2) * 2);
+    for f in [
+        "thesis-5.2/claims.json",
+        "thesis-5.2/snet-noise/summary.csv",
+    ] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
+    }
     // The report: every testable claim quoted with a verdict, the same bytes twice.
     let report = read(a.join("report.md"));
     assert_eq!(report, read(b.join("report.md")));
     let report = String::from_utf8_lossy(&report);
-    assert_eq!(report.matches("**Verdict: ").count(), 10, "{report}");
+    assert_eq!(report.matches("**Verdict: ").count(), 14, "{report}");
     assert!(
         report.contains("## How much of the §5.1 S-Net time is the radio"),
         "{report}"
@@ -174,10 +187,10 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
         assert!(len >= straight, "{ch3}");
     }
     for fig in [
-        "thesis-5.2-snet-trace.svg",
-        "thesis-5.2-snet-trace.png",
-        "thesis-5.2-selements.noise_variance-time.svg",
-        "thesis-5.2-selements.noise_variance-time.png",
+        "thesis-5.2/snet-trace.svg",
+        "thesis-5.2/snet-trace.png",
+        "thesis-5.2/selements.noise_variance-time.svg",
+        "thesis-5.2/selements.noise_variance-time.png",
     ] {
         let bytes = read(a.join(fig));
         assert!(
@@ -256,10 +269,10 @@ fn reproduce_is_byte_identical_and_resumes_after_an_interruption() {
     }
     same_outputs(&a, &b);
     for fig in [
-        "thesis-5.2-snet-trace.svg",
-        "thesis-5.2-snet-trace.png",
-        "thesis-5.2-selements.noise_variance-time.svg",
-        "thesis-5.2-selements.noise_variance-time.png",
+        "thesis-5.2/snet-trace.svg",
+        "thesis-5.2/snet-trace.png",
+        "thesis-5.2/selements.noise_variance-time.svg",
+        "thesis-5.2/selements.noise_variance-time.png",
     ] {
         let bytes = read(a.join(fig));
         assert!(

@@ -214,10 +214,20 @@ pub struct RunResult {
     pub exploring_s: f64,
     /// Mean time per robot standing otherwise, s.
     pub idle_s: f64,
+    /// 1 when every robot is done and the final polygon's sides are equal within
+    /// [`crate::metrics::EVEN`] of their mean, else 0 (runs of ≥ 3 robots; the mean over runs
+    /// is the share of even surrounds).
+    pub even: Option<f64>,
+    /// 1 when the run is even and the robots' angular gaps seen from the source are equal
+    /// within [`crate::metrics::AROUND`] of an even gap (they surround it), else 0.
+    pub surrounds: Option<f64>,
+    /// 1 when the run is even and its polygon encloses the hottest s-element (§4.2), else 0
+    /// (runs of ≥ 3 robots with s-elements).
+    pub encircles_hottest: Option<f64>,
 }
 
 /// The metric columns, as [`RunResult`]'s serde field names (a test checks they agree).
-pub const METRICS: [&str; 23] = [
+pub const METRICS: [&str; 26] = [
     "robots",
     "done",
     "successes",
@@ -241,6 +251,9 @@ pub const METRICS: [&str; 23] = [
     "waiting_s",
     "exploring_s",
     "idle_s",
+    "even",
+    "surrounds",
+    "encircles_hottest",
 ];
 
 /// Whether metric `METRICS[k]` is a count (an integer column); the others are reals.
@@ -262,6 +275,11 @@ impl RunResult {
             robots.iter().map(f).sum::<f64>() / n
         };
         let time_s = robots.iter().map(|m| m.time).fold(0.0, f64::max);
+        let all_done = count(Outcome::Done) == robots.len() as u64;
+        let even = run
+            .evenness
+            .map(|e| all_done && e.side_spread <= crate::metrics::EVEN);
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
         Self {
             robots: robots.len() as u64,
             done: count(Outcome::Done),
@@ -286,6 +304,13 @@ impl RunResult {
             waiting_s: mean(&|m| m.split.waiting),
             exploring_s: mean(&|m| m.split.exploring),
             idle_s: mean(&|m| m.split.idle),
+            even: even.map(flag),
+            surrounds: even
+                .zip(run.evenness)
+                .map(|(ok, e)| flag(ok && e.angle_spread <= crate::metrics::AROUND)),
+            encircles_hottest: even
+                .zip(run.around_hottest)
+                .map(|(ok, h)| flag(ok && h.encloses)),
         }
     }
 
@@ -297,7 +322,7 @@ impl RunResult {
 
     /// Every metric, in the order of [`METRICS`].
     #[must_use]
-    pub fn measures(&self) -> [Option<f64>; 23] {
+    pub fn measures(&self) -> [Option<f64>; 26] {
         let f = |x: u64| Some(x as f64);
         [
             f(self.robots),
@@ -323,6 +348,9 @@ impl RunResult {
             Some(self.waiting_s),
             Some(self.exploring_s),
             Some(self.idle_s),
+            self.even,
+            self.surrounds,
+            self.encircles_hottest,
         ]
     }
 }

@@ -168,6 +168,16 @@ impl RobotMetrics {
     }
 }
 
+/// §5.2's "evenly": a surround succeeds when every robot is done and the final polygon's
+/// sides are equal within this share of their mean ([`Evenness::side_spread`]).
+pub const EVEN: f64 = 0.10;
+
+/// A surround also *surrounds the source* when, seen from the source, the largest angular gap
+/// between robots exceeds the smallest by at most this share of an even gap 2π/N
+/// ([`Evenness::angle_spread`]): an equilateral triangle off to one side of the source is even
+/// but does not surround it.
+pub const AROUND: f64 = 0.5;
+
 /// How evenly a team surrounds a point (§5.2 "surround … evenly").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Evenness {

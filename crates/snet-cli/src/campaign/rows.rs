@@ -305,6 +305,9 @@ mod tests {
             waiting_s: 0.125,
             exploring_s: 0.0,
             idle_s: 0.5,
+            even: Some(1.0),
+            surrounds: Some(0.0),
+            encircles_hottest: None,
         };
         let mut w = csv::WriterBuilder::new()
             .has_headers(false)

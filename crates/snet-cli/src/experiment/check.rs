@@ -2,7 +2,7 @@
 //! it uses declared, every factor value valid in every mode, each error naming the field
 //! (`claims[0].left.at`) and the reason.
 
-use super::{Checked, Experiment, FactorSpec, Selection, Source, set};
+use super::{At, Checked, Experiment, FactorSpec, Selection, Source, set};
 use crate::campaign::{self, Factor, METRICS};
 use snet_sim::registry::Registry;
 use snet_sim::scenario::Scenario;
@@ -182,13 +182,34 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
     }
     let selection = |field: String, s: &Selection| -> Result<usize, String> {
         let k = mode_index(format!("{field}.mode"), &s.mode)?;
-        for (path, v) in &s.at {
+        for (path, at) in &s.at {
             let f = factor(format!("{field}.at"), k, path)?;
-            if !f.values.contains(v) {
-                return Err(bad(
-                    format!("{field}.at"),
-                    format!("{path} = {v} is not one of its values {:?}", f.values),
-                ));
+            match *at {
+                At::Value(v) if !f.values.contains(&v) => {
+                    return Err(bad(
+                        format!("{field}.at"),
+                        format!("{path} = {v} is not one of its values {:?}", f.values),
+                    ));
+                }
+                At::Within { min, max } => {
+                    if min.is_none() && max.is_none() {
+                        return Err(bad(
+                            format!("{field}.at"),
+                            format!("{path}: give min or max"),
+                        ));
+                    }
+                    if !f.values.iter().any(|&v| at.takes(v)) {
+                        return Err(bad(
+                            format!("{field}.at"),
+                            format!(
+                                "{} takes none of its values {:?}",
+                                at.describe(path),
+                                f.values
+                            ),
+                        ));
+                    }
+                }
+                At::Value(_) => {}
             }
         }
         Ok(k)
@@ -196,7 +217,19 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
     for (k, c) in e.claims.iter().enumerate() {
         let field = format!("claims[{k}]");
         metric(format!("{field}.metric"), &c.metric)?;
-        selection(format!("{field}.left"), &c.left)?;
+        let left = selection(format!("{field}.left"), &c.left)?;
+        if let Some(path) = &c.each {
+            factor(format!("{field}.each"), left, path)?;
+            if c.left.at.contains_key(path) {
+                return Err(bad(
+                    format!("{field}.each"),
+                    format!("{path} is fixed by left.at: vary it or fix it, not both"),
+                ));
+            }
+        }
+        if !c.plus.is_finite() {
+            return Err(bad(format!("{field}.plus"), "not finite"));
+        }
         match (&c.right, c.value) {
             (Some(r), None) => {
                 selection(format!("{field}.right"), r)?;
@@ -238,7 +271,11 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
             field.clone(),
             &Selection {
                 mode: t.mode.clone(),
-                at: t.at.clone(),
+                at: t
+                    .at
+                    .iter()
+                    .map(|(p, v)| (p.clone(), At::Value(*v)))
+                    .collect(),
             },
         )?;
         if let Some(f) = modes_factors[m]

@@ -162,7 +162,9 @@ fn mode_key() -> String {
     "mode".into()
 }
 
-/// A claim: `mean(metric over left) OP times × mean(metric over right)`, or `OP value`.
+/// A claim: `mean(metric over left) OP times × mean(metric over right) + plus`, or
+/// `OP value`; with `each`, decided at every value of that factor of the left mode and held
+/// when it holds at all of them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ClaimSpec {
@@ -183,6 +185,14 @@ pub struct ClaimSpec {
     /// The right side's multiplier (default 1).
     #[serde(default = "unit")]
     pub times: f64,
+    /// Added to the right side after `times` (default 0): `"-0.1"` on a share allows a tenth
+    /// less.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub plus: f64,
+    /// A factor of the left mode: the claim is decided at each of its values (the left side
+    /// there, the right side as written) and holds when it holds at every one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub each: Option<String>,
     /// The figure that shows it (default: the first).
     pub figure: Option<String>,
     /// What the report says when the claim does not hold (the reason found, or what to
@@ -195,15 +205,60 @@ fn unit() -> f64 {
     1.0
 }
 
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
 /// The runs of one mode at some factor values (factors not named are pooled).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Selection {
     /// The mode.
     pub mode: String,
-    /// Factor path → value.
+    /// Factor path → a value, or bounds (`{ min = 10 }`) that pool the values within them.
     #[serde(default)]
-    pub at: BTreeMap<String, f64>,
+    pub at: BTreeMap<String, At>,
+}
+
+/// What a selection takes of a factor: one value, or the values within bounds (pooled).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum At {
+    /// One of the factor's values.
+    Value(f64),
+    /// Every value `min ≤ v ≤ max` (either bound may be left out).
+    Within {
+        /// The least value taken.
+        min: Option<f64>,
+        /// The greatest value taken.
+        max: Option<f64>,
+    },
+}
+
+impl At {
+    /// Whether the factor value `v` is taken.
+    #[must_use]
+    pub fn takes(self, v: f64) -> bool {
+        match self {
+            At::Value(x) => v == x,
+            At::Within { min, max } => min.is_none_or(|m| v >= m) && max.is_none_or(|m| v <= m),
+        }
+    }
+
+    /// `PATH = V`, `PATH ≥ MIN`, `MIN ≤ PATH ≤ MAX`.
+    #[must_use]
+    pub fn describe(self, path: &str) -> String {
+        match self {
+            At::Value(x) => format!("{path} = {x}"),
+            At::Within {
+                min: Some(a),
+                max: Some(b),
+            } => format!("{a} ≤ {path} ≤ {b}"),
+            At::Within { min: Some(a), .. } => format!("{path} ≥ {a}"),
+            At::Within { max: Some(b), .. } => format!("{path} ≤ {b}"),
+            At::Within { .. } => format!("every {path}"),
+        }
+    }
 }
 
 /// A comparison.

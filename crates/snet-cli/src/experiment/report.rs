@@ -2,7 +2,7 @@
 //! claim's two sides as typed summaries and its verdict) and `report.md`, all from the modes'
 //! `runs.csv`.
 
-use super::{Checked, ClaimSpec, Figure, Selection};
+use super::{At, Checked, ClaimSpec, Figure, Selection};
 use crate::campaign::{self, Design, Factor, METRICS, Rows};
 use crate::claim::Claim;
 use crate::plots::{Point, Series};
@@ -20,12 +20,13 @@ struct ModeRuns {
 }
 
 impl ModeRuns {
-    /// The values of `metric` over the runs at `at` (factor path → value; others pooled).
-    fn values(&self, metric: &str, at: &[(&str, f64)]) -> Vec<f64> {
+    /// The values of `metric` over the runs at `at` (factor path → what it takes; others
+    /// pooled).
+    fn values(&self, metric: &str, at: &[(&str, At)]) -> Vec<f64> {
         let Some(m) = METRICS.iter().position(|x| *x == metric) else {
             return Vec::new();
         };
-        let index: Vec<(usize, f64)> = at
+        let index: Vec<(usize, At)> = at
             .iter()
             .filter_map(|(p, v)| {
                 self.design
@@ -39,7 +40,7 @@ impl ModeRuns {
         let matches: Vec<bool> = (0..self.design.cells())
             .map(|c| {
                 let cell = self.design.cell_values(c);
-                index.iter().all(|&(k, v)| cell[k] == v)
+                index.iter().all(|&(k, v)| v.takes(cell[k]))
             })
             .collect();
         self.rows
@@ -70,14 +71,26 @@ struct Verdict<'a> {
     left: Side,
     op: &'static str,
     times: f64,
+    plus: f64,
     right: Side,
+    /// With `each`: the left side and the verdict at each value of the factor.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    each: Vec<EachVerdict>,
+    agrees: bool,
+}
+
+/// The left side of an `each` claim at one value, and whether the comparison holds there.
+#[derive(Serialize)]
+struct EachVerdict {
+    value: f64,
+    left: Side,
     agrees: bool,
 }
 
 fn describe(s: &Selection) -> String {
     let mut t = s.mode.clone();
     for (p, v) in &s.at {
-        let _ = write!(t, ", {p} = {v}");
+        let _ = write!(t, ", {}", v.describe(p));
     }
     t
 }
@@ -87,7 +100,7 @@ fn side(modes: &[ModeRuns], metric: &str, s: &Selection) -> Result<Side> {
         .iter()
         .find(|m| m.name == s.mode)
         .with_context(|| format!("mode {:?} has no runs", s.mode))?;
-    let at: Vec<(&str, f64)> = s.at.iter().map(|(p, v)| (p.as_str(), *v)).collect();
+    let at: Vec<(&str, At)> = s.at.iter().map(|(p, v)| (p.as_str(), *v)).collect();
     let xs = m.values(metric, &at);
     Ok(Side {
         what: describe(s),
@@ -113,9 +126,31 @@ fn decide<'a>(modes: &[ModeRuns], c: &'a ClaimSpec) -> Result<Verdict<'a>> {
             }
         }
     };
-    let agrees = match (&left.estimate, &right.estimate) {
-        (Some(l), Some(r)) => c.op.holds(l.mean, c.times * r.mean),
+    let holds = |l: &Side| match (&l.estimate, &right.estimate) {
+        (Some(l), Some(r)) => c.op.holds(l.mean, c.times * r.mean + c.plus),
         _ => false,
+    };
+    let mut each = Vec::new();
+    if let Some(path) = &c.each {
+        let m = modes
+            .iter()
+            .find(|m| m.name == c.left.mode)
+            .with_context(|| format!("mode {:?} has no runs", c.left.mode))?;
+        for &v in &factor_of(m, path)?.values {
+            let mut at = c.left.clone();
+            at.at.insert(path.clone(), At::Value(v));
+            let l = side(modes, &c.metric, &at)?;
+            each.push(EachVerdict {
+                value: v,
+                agrees: holds(&l),
+                left: l,
+            });
+        }
+    }
+    let agrees = if c.each.is_some() {
+        !each.is_empty() && each.iter().all(|e| e.agrees)
+    } else {
+        holds(&left)
     };
     Ok(Verdict {
         name: &c.name,
@@ -124,7 +159,9 @@ fn decide<'a>(modes: &[ModeRuns], c: &'a ClaimSpec) -> Result<Verdict<'a>> {
         left,
         op: c.op.symbol(),
         times: c.times,
+        plus: c.plus,
         right,
+        each,
         agrees,
     })
 }
@@ -192,8 +229,8 @@ fn draw(modes: &[ModeRuns], c: &Checked, f: &Figure, out: &Path) -> Result<()> {
     for (name, m, metric, extra) in groups {
         let mut pts = Vec::new();
         for &x in &factor_of(m, &f.x)?.values {
-            let mut at = vec![(f.x.as_str(), x)];
-            at.extend(extra);
+            let mut at = vec![(f.x.as_str(), At::Value(x))];
+            at.extend(extra.map(|(p, v)| (p, At::Value(v))));
             let xs = m.values(metric, &at);
             if xs.is_empty() {
                 continue;
@@ -379,18 +416,40 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
             .as_ref()
             .or(e.figures.first().map(|f| &f.name))
             .map_or_else(|| "claims.json".to_string(), |f| format!("{f}.png"));
-        let rhs = if v.times == 1.0 {
+        let mut rhs = if v.times == 1.0 {
             side_text(&v.right)
         } else {
             format!("{} × {}", v.times, side_text(&v.right))
         };
-        let line = format!(
-            "mean {} of {} {} {}",
-            v.metric,
-            side_text(&v.left),
-            v.op,
-            rhs
-        );
+        if v.plus != 0.0 {
+            let _ = write!(
+                rhs,
+                " {} {}",
+                if v.plus < 0.0 { "−" } else { "+" },
+                v.plus.abs()
+            );
+        }
+        let lhs = match &cl.each {
+            None => side_text(&v.left),
+            Some(path) => {
+                let at: Vec<String> = v
+                    .each
+                    .iter()
+                    .map(|e| {
+                        let mark = if e.agrees { "" } else { " ✗" };
+                        match &e.left.estimate {
+                            Some(x) => format!(
+                                "{} = {}: {:.4} [{:.4}, {:.4}] (n = {}){mark}",
+                                path, e.value, x.mean, x.ci90_low, x.ci90_high, e.left.n
+                            ),
+                            None => format!("{path} = {}: no values{mark}", e.value),
+                        }
+                    })
+                    .collect();
+                format!("{} at each {path} ({})", v.left.what, at.join("; "))
+            }
+        };
+        let line = format!("mean {} of {lhs} {} {rhs}", v.metric, v.op);
         let claim = Claim {
             section: v.name.to_string(),
             quote: v.statement.to_string(),
