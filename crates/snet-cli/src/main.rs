@@ -157,6 +157,9 @@ enum Command {
         /// The files each mode's `runs` and `summary` are written as.
         #[arg(long, value_enum, default_value_t)]
         format: columnar::Format,
+        /// Each factor's `quick` values instead of all of them (a smaller campaign).
+        #[arg(long)]
+        quick: bool,
     },
     /// Join the shard folders of one sweep (or of one campaign) into the files one machine
     /// would have written.
@@ -307,6 +310,7 @@ fn main() -> ExitCode {
             shard,
             out,
             format,
+            quick,
         } => shard
             .as_deref()
             .map(|t| campaign::parse_shard(t).map_err(input))
@@ -318,6 +322,7 @@ fn main() -> ExitCode {
                     shard,
                     out,
                     format,
+                    quick,
                 })
             }),
         Command::Merge { dirs, out } => {
@@ -407,7 +412,7 @@ fn validate(files: &[PathBuf]) -> Result<()> {
         let verdict = text.and_then(|text| {
             if is_experiment {
                 let dir = f.parent().unwrap_or(std::path::Path::new("."));
-                experiment::parse(&name, &text, &experiment::Source::Files(dir))
+                experiment::parse(&name, &text, &experiment::Source::Files(dir), false)
                     .map(|c| {
                         format!(
                             "experiment {}, {} modes, {} runs",

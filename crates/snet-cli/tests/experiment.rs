@@ -510,6 +510,24 @@ plus = -0.5
         assert!(head.contains(column), "{head}");
         assert_eq!(runs.lines().count(), 1 + cells * 2, "{runs}");
     }
+    // --quick: the noise mode runs its quick values only, into a folder of its own.
+    let quick = dir.join("quick");
+    succeed(
+        snet()
+            .arg("campaign")
+            .arg(&file)
+            .arg("--quick")
+            .arg("--out")
+            .arg(&quick),
+    );
+    let runs = text(&quick.join("noise").join("runs.csv"));
+    assert_eq!(runs.lines().count(), 1 + 2 * 2, "{runs}");
+    let o = output(snet().arg("campaign").arg(&file).arg("--out").arg(&quick));
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "the full runs are another experiment"
+    );
     let svg = text(&out.join("split.svg"));
     for m in ["time_s", "moving_s", "turning_s"] {
         assert!(svg.contains(m), "the legend names {m}");

@@ -351,23 +351,26 @@ pub(crate) enum Source<'a> {
     Shipped,
 }
 
-/// Reads and checks the experiment file at `path`.
-pub fn load(path: &Path) -> Result<Checked> {
+/// Reads and checks the experiment file at `path` (`quick`: each factor's `quick` values).
+pub fn load(path: &Path, quick: bool) -> Result<Checked> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("{file}: cannot read: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
-    parse(&file, &text, &Source::Files(dir))
+    parse(&file, &text, &Source::Files(dir), quick)
 }
 
-/// Checks the experiment `text` (named `file` in errors).
-pub(crate) fn parse(file: &str, text: &str, source: &Source<'_>) -> Result<Checked> {
-    let experiment: Experiment =
+/// Checks the experiment `text` (named `file` in errors; `quick`: each factor's `quick`
+/// values).
+pub(crate) fn parse(file: &str, text: &str, source: &Source<'_>, quick: bool) -> Result<Checked> {
+    let mut experiment: Experiment =
         toml::from_str(text).map_err(|e| InputError(format!("{file}: {e}")))?;
+    if quick {
+        experiment.quick();
+    }
     check::check(source, experiment).map_err(|e| InputError(format!("{file}: {e}")).into())
 }
 
-/// `field: reason`.
 /// Options of `snet campaign`.
 pub struct CampaignArgs {
     /// The experiment file.
@@ -380,6 +383,9 @@ pub struct CampaignArgs {
     pub out: PathBuf,
     /// The files each mode's `runs` and `summary` are written as.
     pub format: crate::columnar::Format,
+    /// Each factor's `quick` values instead of all of them (a campaign folder holds one or
+    /// the other: the runs differ).
+    pub quick: bool,
 }
 
 /// `experiment.json`: what a campaign folder holds, for `snet merge` and resumes.
@@ -419,7 +425,7 @@ fn read_checked(dir: &Path) -> Result<Checked> {
 /// (not for a shard: `snet merge` of the shard folders makes them).
 pub fn campaign(a: &CampaignArgs) -> Result<()> {
     anyhow::ensure!(a.jobs >= 1, "--jobs: at least 1");
-    let c = load(&a.file)?;
+    let c = load(&a.file, a.quick)?;
     run(&c, a.jobs, a.shard, a.format, &a.out)?;
     if a.shard.is_some() {
         eprintln!(
