@@ -30,6 +30,23 @@ fn row(
     );
 }
 
+/// The rows of every mode × cell of a thesis part run as an experiment file.
+fn campaign_rows(md: &mut String, part: &str, done: &[(String, crate::experiment::Concluded)]) {
+    for c in done.iter().flat_map(|(_, c)| &c.cells) {
+        if let Some(time) = c.get("time_s") {
+            row(
+                md,
+                part,
+                &c.config,
+                c.runs,
+                time,
+                c.get("limit_s"),
+                c.get("time_over_limit"),
+            );
+        }
+    }
+}
+
 /// The section: §5.1's configurations, the behaviours no thesis part runs
 /// ([`crate::limits`]), every §5.2 cell and §5.3's corner cells (1 robot × 1 trip and the
 /// largest team × the most trips), both modes each.
@@ -42,19 +59,7 @@ pub(crate) fn section(
     let mut md = String::from(
         "## Time against the physical limit\n\nThe limit of a run is what a robot with perfect knowledge would need: straight segments at `max_speed` between the points its task must visit (§5.1 and `to-source-snet-gradient`: start → the hottest s-element, or the source without the S-Net; `follow-path-snet`: the grid fast-marching time of the fastest path to the `[path]` target; `go-to-clique-point`: start → where the clique's frame puts the point; §5.2: each robot's start → where it ended, the largest; §5.3: start → out → Home per round trip), plus the turns on the spot at `max_turn_rate`. `time / limit` is per run (§5.1 and other: per robot and run); mean and 90 % interval.\n\n| part | configuration | runs | time (s) | limit (s) | time / limit |\n|---|---|---|---|---|---|\n",
     );
-    for c in s51.iter().flat_map(|(_, c)| &c.cells) {
-        if let Some(time) = c.get("time_s") {
-            row(
-                &mut md,
-                "§5.1",
-                &c.config,
-                c.runs,
-                time,
-                c.get("limit_s"),
-                c.get("time_over_limit"),
-            );
-        }
-    }
+    campaign_rows(&mut md, "§5.1", s51);
     for c in limits {
         row(
             &mut md,
@@ -66,19 +71,7 @@ pub(crate) fn section(
             c.time_over_limit.as_ref(),
         );
     }
-    for c in s52.iter().flat_map(|(_, c)| &c.cells) {
-        if let Some(time) = c.get("time_s") {
-            row(
-                &mut md,
-                "§5.2",
-                &c.config,
-                c.runs,
-                time,
-                c.get("limit_s"),
-                c.get("time_over_limit"),
-            );
-        }
-    }
+    campaign_rows(&mut md, "§5.2", s52);
     if let Some(s) = s53 {
         let corners = [
             (s.robots.first().copied(), s.trips.first().copied()),
