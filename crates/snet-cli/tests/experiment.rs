@@ -180,7 +180,7 @@ fn campaigns_are_the_same_bytes_on_one_or_two_threads_and_in_merged_shards() {
 fn the_thesis_5_1_file_is_the_same_bytes_in_merged_shards() {
     let dir = scratch("experiment-thesis-5.1");
     let file = copy_of("thesis-5.1.toml", &dir, |t| {
-        t.replace("replications = 10", "replications = 2")
+        t.replace("replications = 12", "replications = 2")
     });
     same_on_threads_and_shards(
         &dir,
