@@ -297,6 +297,25 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
             ));
         }
     }
+    for (k, t) in e.tables.iter().enumerate() {
+        let field = format!("tables[{k}]");
+        if t.name.is_empty() || t.name.contains(['/', '\\']) {
+            return Err(bad(format!("{field}.name"), "a file stem without folders"));
+        }
+        if e.tables[..k].iter().any(|o| o.name == t.name) {
+            return Err(bad(
+                format!("{field}.name"),
+                format!("{:?} is named twice", t.name),
+            ));
+        }
+        metric(format!("{field}.metric"), &t.metric)?;
+        let m = mode_index(format!("{field}.mode"), &t.mode)?;
+        factor(format!("{field}.rows"), m, &t.rows)?;
+        factor(format!("{field}.columns"), m, &t.columns)?;
+        if t.rows == t.columns {
+            return Err(bad(format!("{field}.columns"), "is the rows' factor"));
+        }
+    }
     Ok(Checked {
         experiment: e,
         factors: modes_factors,

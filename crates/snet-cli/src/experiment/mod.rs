@@ -13,9 +13,11 @@
 mod check;
 mod report;
 mod set;
+mod table;
 mod trace;
 
 pub(crate) use report::{CellSummary, Concluded, conclude};
+pub use table::TableSpec;
 
 use crate::campaign::{self, Factor};
 use crate::io::InputError;
@@ -53,6 +55,9 @@ pub struct Experiment {
     /// Trace figures: one run's robot paths over its world, drawn by running it again.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub traces: Vec<TraceSpec>,
+    /// Tables: a metric's mean per value of two factors of one mode.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tables: Vec<TableSpec>,
 }
 
 /// A trace figure: the paths of the robots of one run (a mode, a value of every factor, a

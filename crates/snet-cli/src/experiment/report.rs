@@ -13,16 +13,16 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// One mode's finished sweep.
-struct ModeRuns {
-    name: String,
-    design: Design,
+pub(super) struct ModeRuns {
+    pub(super) name: String,
+    pub(super) design: Design,
     rows: Rows,
 }
 
 impl ModeRuns {
     /// The values of `metric` over the runs at `at` (factor path → what it takes; others
     /// pooled).
-    fn values(&self, metric: &str, at: &[(&str, At)]) -> Vec<f64> {
+    pub(super) fn values(&self, metric: &str, at: &[(&str, At)]) -> Vec<f64> {
         let Some(m) = METRICS.iter().position(|x| *x == metric) else {
             return Vec::new();
         };
@@ -362,6 +362,13 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
     for t in &c.experiment.traces {
         super::trace::draw(c, t, out).with_context(|| format!("trace {:?}", t.name))?;
     }
+    let mut tables = String::new();
+    for t in &c.experiment.tables {
+        let md =
+            super::table::write(&modes, t, out).with_context(|| format!("table {:?}", t.name))?;
+        tables.push_str(&md);
+        tables.push('\n');
+    }
     let verdicts = c
         .experiment
         .claims
@@ -464,6 +471,10 @@ pub(crate) fn conclude(c: &Checked, out: &Path) -> Result<Concluded> {
         };
         md.push_str(&claim.markdown());
         claims.push(claim);
+    }
+    if !tables.is_empty() {
+        md.push_str("## Tables\n\nMeans over the runs of each cell (also as `NAME.csv`).\n\n");
+        md.push_str(&tables);
     }
     if !e.figures.is_empty() || !e.traces.is_empty() {
         md.push_str("## Figures\n\n");
