@@ -138,15 +138,7 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
     };
     for (k, f) in e.figures.iter().enumerate() {
         let field = format!("figures[{k}]");
-        if f.name.is_empty() || f.name.contains(['/', '\\']) {
-            return Err(bad(format!("{field}.name"), "a file stem without folders"));
-        }
-        if e.figures[..k].iter().any(|o| o.name == f.name) {
-            return Err(bad(
-                format!("{field}.name"),
-                format!("{:?} is named twice", f.name),
-            ));
-        }
+        stem(&field, &f.name, e.figures[..k].iter().map(|o| &o.name))?;
         match (f.metric.is_empty(), f.metrics.is_empty()) {
             (false, true) => metric(format!("{field}.metric"), &f.metric)?,
             (true, false) => {
@@ -253,20 +245,12 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
     }
     for (k, t) in e.traces.iter().enumerate() {
         let field = format!("traces[{k}]");
-        if t.name.is_empty() || t.name.contains(['/', '\\']) {
-            return Err(bad(format!("{field}.name"), "a file stem without folders"));
-        }
-        if e.traces[..k].iter().any(|o| o.name == t.name)
-            || e.figures.iter().any(|f| f.name == t.name)
-        {
-            return Err(bad(
-                format!("{field}.name"),
-                format!(
-                    "{:?} is named twice (figures and traces share the folder)",
-                    t.name
-                ),
-            ));
-        }
+        let before = e.figures.iter().map(|f| &f.name);
+        stem(
+            &field,
+            &t.name,
+            before.chain(e.traces[..k].iter().map(|o| &o.name)),
+        )?;
         let m = selection(
             field.clone(),
             &Selection {
@@ -299,15 +283,7 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
     }
     for (k, t) in e.tables.iter().enumerate() {
         let field = format!("tables[{k}]");
-        if t.name.is_empty() || t.name.contains(['/', '\\']) {
-            return Err(bad(format!("{field}.name"), "a file stem without folders"));
-        }
-        if e.tables[..k].iter().any(|o| o.name == t.name) {
-            return Err(bad(
-                format!("{field}.name"),
-                format!("{:?} is named twice", t.name),
-            ));
-        }
+        stem(&field, &t.name, e.tables[..k].iter().map(|o| &o.name))?;
         metric(format!("{field}.metric"), &t.metric)?;
         let m = mode_index(format!("{field}.mode"), &t.mode)?;
         factor(format!("{field}.rows"), m, &t.rows)?;
@@ -322,6 +298,25 @@ pub(super) fn check(source: &Source<'_>, e: Experiment) -> Result<Checked, Strin
         scenarios,
         texts,
     })
+}
+
+/// `FIELD.name`: a file stem without folders that none of the names `before` has (figures
+/// and traces share the output folder as `NAME.png` and `.svg`; tables write `NAME.csv`).
+fn stem<'a>(
+    field: &str,
+    name: &str,
+    mut before: impl Iterator<Item = &'a String>,
+) -> Result<(), String> {
+    if name.is_empty() || name.contains(['/', '\\']) {
+        return Err(bad(format!("{field}.name"), "a file stem without folders"));
+    }
+    if before.any(|o| o == name) {
+        return Err(bad(
+            format!("{field}.name"),
+            format!("{name:?} is named twice"),
+        ));
+    }
+    Ok(())
 }
 
 /// The factors `specs` (at `field`), parsed: a list or a range each, finite values, no path

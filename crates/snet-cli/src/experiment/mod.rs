@@ -368,11 +368,24 @@ pub fn load(path: &Path, quick: bool) -> Result<Checked> {
 /// Checks the experiment `text` (named `file` in errors; `quick`: each factor's `quick`
 /// values).
 pub(crate) fn parse(file: &str, text: &str, source: &Source<'_>, quick: bool) -> Result<Checked> {
+    parse_with(file, text, source, |e| {
+        if quick {
+            e.quick();
+        }
+    })
+}
+
+/// [`parse`] with `adjust` applied to the file before it is checked (`snet reproduce`:
+/// `--quick` and the replications of `--seeds`).
+fn parse_with(
+    file: &str,
+    text: &str,
+    source: &Source<'_>,
+    adjust: impl FnOnce(&mut Experiment),
+) -> Result<Checked> {
     let mut experiment: Experiment =
         toml::from_str(text).map_err(|e| InputError(format!("{file}: {e}")))?;
-    if quick {
-        experiment.quick();
-    }
+    adjust(&mut experiment);
     check::check(source, experiment).map_err(|e| InputError(format!("{file}: {e}")).into())
 }
 
@@ -482,23 +495,20 @@ pub(crate) fn reproduce(
     let mut done = Vec::new();
     for (name, _, text) in crate::shipped::EXPERIMENTS.iter().filter(|e| e.1 == part) {
         let file = format!("experiments/{name}");
-        let mut e: Experiment =
-            toml::from_str(text).map_err(|x| InputError(format!("{file}: {x}")))?;
-        if quick {
-            e.quick();
-        }
         let stem = name.trim_end_matches(".toml");
-        let folder = if stem.starts_with("thesis-") {
-            e.replications = seeds;
-            stem.to_string()
-        } else if seeds < e.replications {
-            e.replications = seeds;
-            format!("experiment-{stem}-r{seeds}")
-        } else {
-            format!("experiment-{stem}")
-        };
-        let c =
-            check::check(&Source::Shipped, e).map_err(|x| InputError(format!("{file}: {x}")))?;
+        let mut folder = format!("experiment-{stem}");
+        let c = parse_with(&file, text, &Source::Shipped, |e| {
+            if quick {
+                e.quick();
+            }
+            if stem.starts_with("thesis-") {
+                e.replications = seeds;
+                folder = stem.to_string();
+            } else if seeds < e.replications {
+                e.replications = seeds;
+                folder = format!("experiment-{stem}-r{seeds}");
+            }
+        })?;
         let dir = out.join(&folder);
         run(&c, jobs, None, format, &dir)?;
         let concluded = conclude(&c, &dir)?;
